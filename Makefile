@@ -1,0 +1,34 @@
+# semiframe — root Makefile.
+# Each part of the project owns one fragment in mk/ (chip, tree, renderer, ...);
+# this file only holds what every fragment shares and the top-level targets.
+# `make help` lists the targets.
+
+.DEFAULT_GOAL := help
+SHELL := /bin/bash
+
+include mk/common.mk
+include $(sort $(filter-out mk/common.mk,$(wildcard mk/*.mk)))
+
+.PHONY: help deps test lint clean
+help:
+	@echo "semiframe — hierarchically composited ray-cast volume rendering (Malzbender 1990)"
+	@echo
+	@echo "  make sim [SCENE=scenes/x.ini]  render a scene, run it through the RTL chip tree, check every pixel"
+	@echo "  make test                      every test; ends with 'N passed, N failed'"
+	@echo "  make lint                      verilator -Wall and iverilog -g2005 on the RTL, C with -Wall -Wextra"
+	@echo "  make deps                      check (and as root install) the tools and libraries"
+	@echo "  make clean                     remove build/ and sim/out/"
+	@$(foreach t,$(HELP_LINES),echo "  $(t)";)
+
+deps:
+	@scripts/deps.sh $(DEPS_ALL)
+
+# Every fragment appends its test targets to TESTS; the runner runs each one,
+# counts the PASS/FAIL lines it prints and ends with the one summary line.
+test: deps
+	@tests/run_all.sh $(TESTS)
+
+lint: $(LINT_TARGETS)
+
+clean:
+	rm -rf $(BUILD) sim/out

@@ -1,0 +1,22 @@
+/* sf_err.h — how every semiframe library call reports a failure.
+ *
+ * A call that can fail takes an `sf_err *` last and returns 0 on success or -1 on
+ * failure, having written one line into err->msg of the form
+ * "<input>: <problem>" (the file, option or parameter, then what is wrong).
+ * Programs print that line to stderr and exit non-zero. err may be NULL.
+ */
+#ifndef SF_ERR_H
+#define SF_ERR_H
+
+#include <stddef.h>
+
+typedef struct sf_err {
+    char msg[512];
+} sf_err;
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 2, 3)))
+#endif
+int sf_err_set(sf_err *err, const char *fmt, ...); /* always returns -1 */
+
+#endif

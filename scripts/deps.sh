@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# deps.sh GROUP... — check that the tools and libraries a group of targets needs are
+# present. Missing Debian packages are installed when running as root; otherwise the
+# exact apt-get command is printed and the script fails.
+#
+# Groups: c (C model, renderer, tests), hdl (Verilator, Icarus), synth (Yosys,
+# nextpnr-ice40, icestorm), fuzz (clang + libFuzzer runtime), mpi (Open MPI),
+# plot (gnuplot), waves (GTKWave, only for viewing).
+set -euo pipefail
+
+# check kind:probe:package — kind is cmd (on PATH), pc (pkg-config module) or file.
+declare -A GROUP=(
+  [c]="cmd:gcc:gcc cmd:make:make cmd:pkg-config:pkg-config pc:libpng:libpng-dev pc:zlib:zlib1g-dev pc:inih:libinih-dev"
+  [hdl]="cmd:verilator:verilator cmd:iverilog:iverilog cmd:g++:g++"
+  [synth]="cmd:yosys:yosys cmd:nextpnr-ice40:nextpnr-ice40 cmd:icepack:fpga-icestorm"
+  [fuzz]="cmd:clang:clang file:/usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a:libclang-rt-14-dev"
+  [mpi]="cmd:mpicc:libopenmpi-dev cmd:mpirun:openmpi-bin"
+  [plot]="cmd:gnuplot:gnuplot-nox"
+  [waves]="cmd:gtkwave:gtkwave"
+)
+
+missing=()
+for g in "$@"; do
+  [[ -n "${GROUP[$g]+x}" ]] || { echo "deps.sh: unknown group '$g'" >&2; exit 2; }
+  for item in ${GROUP[$g]}; do
+    IFS=: read -r kind probe pkg <<<"$item"
+    case $kind in
+      cmd)  command -v "$probe" >/dev/null 2>&1 && continue ;;
+      pc)   pkg-config --exists "$probe" 2>/dev/null && continue ;;
+      file) [[ -e $probe ]] && continue ;;
+    esac
+    missing+=("$pkg")
+  done
+done
+((${#missing[@]})) || exit 0
+
+mapfile -t missing < <(printf '%s\n' "${missing[@]}" | sort -u)
+cmd="apt-get install -y --no-install-recommends ${missing[*]}"
+if [[ $(id -u) -eq 0 ]]; then
+  echo "deps.sh: installing ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq >/dev/null
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+else
+  echo "deps.sh: missing packages; run: sudo apt-get update && sudo $cmd" >&2
+  exit 1
+fi
