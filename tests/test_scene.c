@@ -1,0 +1,159 @@
+/* test_scene.c — the scene parser: the built-in default equals scenes/default.ini,
+ * every key takes its documented values, and every bad input is an error that
+ * names the file, the line and the problem.
+ *
+ * Each bad case is a one-line mutation of a scene that parses: the good scene is
+ * checked to parse (so the error is due to the mutated line, and the check that
+ * expects an error can tell a good scene from a bad one).
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "sf_scene.h"
+
+/* A minimal good scene; line numbers below refer to it. */
+static const char *base_lines[] = {
+    "[scene]",                    /* 1 */
+    "name = t1",                  /* 2 */
+    "[volume]",                   /* 3 */
+    "synthetic = shells",         /* 4 */
+    "size = 16 16 16",            /* 5 */
+    "[transfer]",                 /* 6 */
+    "color = 0 1 1 1",            /* 7 */
+    "alpha = 0 0",                /* 8 */
+    "alpha = 1 0.5",              /* 9 */
+    "[image]",                    /* 10 */
+    "width = 32",                 /* 11 */
+    "height = 24",                /* 12 */
+    "[blocks]",                   /* 13 */
+    "grid = 2 1 1",               /* 14 */
+    "[chip]",                     /* 15 */
+    "W = 12",                     /* 16 */
+    "round = 0",                  /* 17 */
+    NULL,
+};
+
+/* The base text with line `line` (1-based) replaced by `repl` (NULL: unchanged). */
+static char *mutate(int line, const char *repl)
+{
+    static char buf[4096];
+    buf[0] = 0;
+    for (int i = 0; base_lines[i]; i++) {
+        strcat(buf, (i + 1 == line && repl) ? repl : base_lines[i]);
+        strcat(buf, "\n");
+    }
+    return buf;
+}
+
+static void bad_case(const char *what, int line, const char *repl, const char *expect)
+{
+    sf_scene s;
+    sf_err err = {{0}};
+    int rc = sf_scene_parse_string("t.ini", mutate(line, repl), ".", &s, &err);
+    char want_line[32];
+    snprintf(want_line, sizeof want_line, "t.ini:%d:", line);
+    int ok = rc == -1 && strstr(err.msg, expect) && strstr(err.msg, want_line);
+    check(ok, what, "line %d '%s' -> rc=%d \"%s\" (want \"%s\" and \"%s\")", line, repl, rc, err.msg, want_line,
+          expect);
+}
+
+int main(void)
+{
+    sf_scene s, t;
+    sf_err err = {{0}};
+    static char a[16384], b[16384];
+
+    /* The base scene parses, with the values it says. */
+    int rc = sf_scene_parse_string("t.ini", mutate(0, NULL), ".", &s, &err);
+    check(rc == 0 && s.w == 12 && s.round == 0 && s.grid[0] == 2 && s.width == 32 && s.height == 24 &&
+              s.synth == SF_SCENE_SYNTH_SHELLS && s.nalpha == 2 && s.ncolor == 1 && !strcmp(s.name, "t1"),
+          "base-scene", "rc=%d %s W=%d round=%d grid=%d %dx%d", rc, err.msg, s.w, s.round, s.grid[0], s.width,
+          s.height);
+
+    /* The built-in default and scenes/default.ini are the same scene. */
+    rc = sf_scene_default(&s, &err);
+    check(rc == 0, "default-parses", "%s", rc ? err.msg : "ok");
+    int rc2 = sf_scene_load("scenes/default.ini", &t, &err);
+    check(rc2 == 0, "default-file-parses", "%s", rc2 ? err.msg : "ok");
+    if (rc == 0 && rc2 == 0) {
+        sf_scene_format(&s, a, sizeof a);
+        sf_scene_format(&t, b, sizeof b);
+        check(!strcmp(a, b), "default-file-equals-builtin", "%s", strcmp(a, b) ? "differ" : "identical");
+        /* ... and the comparison can tell two scenes apart */
+        t.w = s.w == 16 ? 12 : 16;
+        sf_scene_format(&t, b, sizeof b);
+        check(strcmp(a, b) != 0, "format-detects-difference", "W changed -> %s", strcmp(a, b) ? "differ" : "same");
+    }
+
+    /* The formatted text parses back to the same scene. */
+    if (rc == 0) {
+        sf_scene_format(&s, a, sizeof a);
+        rc = sf_scene_parse_string("fmt", a, ".", &t, &err);
+        sf_scene_format(&t, b, sizeof b);
+        check(rc == 0 && !strcmp(a, b), "format-roundtrip", "%s", rc ? err.msg : (strcmp(a, b) ? "differ" : "ok"));
+    }
+
+    /* Bad values: each names file:line and the problem. */
+    bad_case("unknown-key", 12, "heigth = 24", "unknown key 'heigth'");
+    bad_case("unknown-section", 13, "[blokcs]", "unknown section [blokcs]");
+    bad_case("w-too-big", 16, "W = 25", "lane width W must be in 8..24");
+    bad_case("w-too-small", 16, "W = 7", "lane width W must be in 8..24");
+    bad_case("w-not-int", 16, "W = 12.5", "not an integer");
+    bad_case("grid-zero", 14, "grid = 0 1 1", "block grid count must be in 1..64");
+    bad_case("grid-short", 14, "grid = 2 1", "expected three integers");
+    bad_case("round-2", 17, "round = 2", "round");
+    bad_case("width-zero", 11, "width = 0", "image width");
+    bad_case("duplicate-key", 12, "width = 32", "width given twice");
+    bad_case("bad-synthetic", 4, "synthetic = teapot", "not one of");
+    bad_case("alpha-range", 9, "alpha = 1 1.5", "opacity must be in [0, 1]");
+    bad_case("alpha-order", 9, "alpha = 0 0.5", "values must increase");
+    bad_case("color-arity", 7, "color = 0 1 1", "expected 'value r g b'");
+    bad_case("syntax", 10, "image width", "syntax error");
+    bad_case("trailing-junk", 11, "width = 32 px", "not an integer");
+    bad_case("key-outside-section", 1, "width = 3", "outside any section");
+
+    /* Whole-file problems. */
+    {
+        const char *no_vol = "[transfer]\ncolor = 0 1 1 1\nalpha = 0 0\n";
+        rc = sf_scene_parse_string("nv.ini", no_vol, ".", &s, &err);
+        check(rc == -1 && strstr(err.msg, "nv.ini") && strstr(err.msg, "no volume"), "no-volume", "%s", err.msg);
+        const char *both = "[volume]\nfile = x.nrrd\nsynthetic = ramp\nsize = 4 4 4\n[transfer]\ncolor = 0 1 1 "
+                           "1\nalpha = 0 0\n";
+        rc = sf_scene_parse_string("both.ini", both, ".", &s, &err);
+        check(rc == -1 && strstr(err.msg, "both file and synthetic"), "file-and-synthetic", "%s", err.msg);
+        rc = sf_scene_load("build/no/such/scene.ini", &s, &err);
+        check(rc == -1 && strstr(err.msg, "build/no/such/scene.ini") && strstr(err.msg, "cannot open"),
+              "missing-scene-file", "%s", err.msg);
+        const char *more = "[volume]\nsynthetic = ramp\nsize = 4 4 4\n[blocks]\ngrid = 8 1 1\n[transfer]\ncolor = 0 1 "
+                           "1 1\nalpha = 0 0\n";
+        rc = sf_scene_parse_string("more.ini", more, ".", &s, &err);
+        check(rc == -1 && strstr(err.msg, "more blocks than voxels"), "grid-exceeds-volume", "%s", err.msg);
+    }
+
+    /* Paths: relative to the scene's directory, $SHARED_DATA from the environment. */
+    {
+        const char *f = "[volume]\nfile = vol/x.nrrd\n[transfer]\ncolor = 0 1 1 1\nalpha = 0 0\n";
+        rc = sf_scene_parse_string("p.ini", f, "scenes", &s, &err);
+        check(rc == 0 && !strcmp(s.file, "scenes/vol/x.nrrd"), "relative-path", "%s", rc ? err.msg : s.file);
+        setenv("SHARED_DATA", "/data/here", 1);
+        const char *g = "[volume]\nfile = $SHARED_DATA/headsq.nhdr\n[transfer]\ncolor = 0 1 1 1\nalpha = 0 0\n";
+        rc = sf_scene_parse_string("p.ini", g, "scenes", &s, &err);
+        check(rc == 0 && !strcmp(s.file, "/data/here/headsq.nhdr"), "shared-data-path", "%s",
+              rc ? err.msg : s.file);
+    }
+
+    /* Overrides use the same checks. */
+    {
+        sf_scene_parse_string("t.ini", mutate(0, NULL), ".", &s, &err);
+        rc = sf_scene_override(&s, "image.width=64", &err);
+        check(rc == 0 && s.width == 64, "override", "rc=%d width=%d", rc, s.width);
+        rc = sf_scene_override(&s, "chip.W=30", &err);
+        check(rc == -1 && strstr(err.msg, "--set chip.W=30") && strstr(err.msg, "8..24") && s.w == 12,
+              "override-bad", "%s (W stays %d)", err.msg, s.w);
+        rc = sf_scene_override(&s, "chip.Q=1", &err);
+        check(rc == -1 && strstr(err.msg, "unknown key 'Q'"), "override-unknown", "%s", err.msg);
+    }
+    return check_exit();
+}
