@@ -108,6 +108,12 @@ int sf_stream_decode(const char *name, const unsigned char *buf, size_t len, sf_
                           SF_FRAME_MAX_DIM);
     if (check_shape(name, (int)width, (int)height, buf[20], buf[21], err))
         return -1;
+    /* Check the size the header implies before allocating: a 64-byte file claiming
+     * 16384x16384 must not allocate 4 GiB (found by tests/fuzz/fuzz_stream.c). */
+    size_t need = SF_STREAM_HEADER + (size_t)width * height * SF_LANES * (size_t)((buf[20] + 7) / 8);
+    if (len != need)
+        return sf_err_set(err, "%s: %zu bytes, but a %ux%u W=%d stream has %zu (%s)", name, len, (unsigned)width,
+                          (unsigned)height, buf[20], need, len < need ? "truncated" : "trailing bytes");
     sf_frame g;
     if (sf_frame_init(&g, (int)width, (int)height, buf[20], (sf_mode)buf[21], err))
         return -1;
@@ -115,12 +121,6 @@ int sf_stream_decode(const char *name, const unsigned char *buf, size_t len, sf_
     for (int a = 0; a < 3; a++) {
         g.lo[a] = (int32_t)get_u32(buf + 28 + 4 * a);
         g.hi[a] = (int32_t)get_u32(buf + 40 + 4 * a);
-    }
-    size_t need = sf_stream_size(&g);
-    if (len != need) {
-        sf_frame_free(&g);
-        return sf_err_set(err, "%s: %zu bytes, but a %ux%u W=%d stream has %zu (%s)", name, len, (unsigned)width,
-                          (unsigned)height, buf[20], need, len < need ? "truncated" : "trailing bytes");
     }
     int bpl = (g.w + 7) / 8;
     uint32_t m = sf_max(g.w);

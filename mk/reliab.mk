@@ -1,0 +1,61 @@
+# reliab.mk — reliability: libFuzzer targets for every parser, AXI4-Stream protocol
+# checkers, the soak run, four-state and reset checks (issue 9, docs/reliability.md).
+
+# ---- Fuzzing ------------------------------------------------------------------
+# Each tests/fuzz/fuzz_<name>.c is one libFuzzer target build/fuzz/fuzz_<name>.
+# The library is rebuilt with clang and coverage instrumentation (gcc's libsf.a has
+# none, so the fuzzer would be blind inside the parsers); ASan+UBSan as in the tests.
+FUZZ_CC      := clang
+FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+# Other parts' sources are compiled without -Werror here: clang warns about things
+# gcc does not, and a clang-only warning in someone else's file must not hide a crash.
+FUZZ_CFLAGS  := $(CSTD) -Wall -Wextra -O1 -g $(INCLUDES) $(PKG_CFLAGS) -pthread $(FUZZ_SAN)
+FUZZ_SRCS    := $(wildcard tests/fuzz/fuzz_*.c)
+FUZZ_NAMES   := $(patsubst tests/fuzz/fuzz_%.c,%,$(FUZZ_SRCS))
+FUZZ_BINS    := $(FUZZ_NAMES:%=$(BUILD)/fuzz/fuzz_%)
+FUZZ_LIB     := $(BUILD)/fuzz/libsf-fuzz.a
+FUZZ_OBJS    := $(LIB_SRCS:%.c=$(BUILD)/fuzz/obj/%.o)
+# make test: seconds per target; make fuzz: seconds per target (capped at FUZZ_RUNS execs).
+FUZZ_SMOKE_SECS ?= 4
+FUZZ_SECS    ?= 600
+FUZZ_RUNS    ?= 10000000
+
+.PHONY: deps-fuzz fuzz-build fuzz fuzz-seeds test-fuzz-smoke
+deps-fuzz:
+	@scripts/deps.sh fuzz
+
+$(BUILD)/fuzz/obj/%.o: %.c $(HDRS) | deps-fuzz
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -c $< -o $@
+$(FUZZ_LIB): $(FUZZ_OBJS)
+	@mkdir -p $(dir $@)
+	rm -f $@ && ar rcs $@ $^
+$(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_common.h $(FUZZ_LIB) $(HDRS) | deps-fuzz
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -Werror -fsanitize=fuzzer -Itests/fuzz -o $@ $< $(FUZZ_LIB) $(LDLIBS)
+# The canary: the stream target with a planted out-of-bounds read, to show that the
+# smoke run does catch a bug (the fuzzer must find it within seconds).
+$(BUILD)/fuzz/canary_stream: tests/fuzz/fuzz_stream.c tests/fuzz/fuzz_common.h $(FUZZ_LIB) $(HDRS) | deps-fuzz
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -Werror -DFUZZ_CANARY -fsanitize=fuzzer -Itests/fuzz -o $@ $< $(FUZZ_LIB) $(LDLIBS)
+
+fuzz-build: $(FUZZ_BINS)
+
+# Seed corpus of the stream target, regenerated from the encoder (committed).
+$(BUILD)/fuzz/gen_seeds: tests/fuzz/gen_seeds.c $(LIB) $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -o $@ $< $(LIB) $(LDLIBS)
+fuzz-seeds: $(BUILD)/fuzz/gen_seeds
+	$< tests/fuzz/corpus/stream
+
+test-fuzz-smoke: $(FUZZ_BINS) $(BUILD)/fuzz/canary_stream
+	@tests/fuzz/run_fuzz.sh smoke $(FUZZ_SMOKE_SECS) $(FUZZ_NAMES)
+	@tests/fuzz/run_fuzz.sh canary 30 stream
+
+# Minutes per target; figures appended to build/fuzz/report.txt (docs/reliability.md).
+fuzz: $(FUZZ_BINS)
+	@FUZZ_RUNS=$(FUZZ_RUNS) tests/fuzz/run_fuzz.sh long $(FUZZ_SECS) $(FUZZ_NAMES)
+
+TESTS += test-fuzz-smoke
+HELP_LINES += "make fuzz                      every parser under libFuzzer, FUZZ_SECS each (FUZZ_RUNS=1e7 cap)"
+HELP_LINES += "make test-fuzz-smoke           a few seconds of each fuzz target plus corpus/regression replay"
