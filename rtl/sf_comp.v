@@ -1,0 +1,354 @@
+/*
+ * sf_comp.v — the semiframe compositing chip: one node of the tree (docs/chip.md).
+ *
+ * Language: Verilog-2005.
+ *
+ * Joins one pixel from each child stream and emits their composite, 1 pixel per clock:
+ *   volume mode: T = sf_mul(F.T, K.T);  C = sat(F.C + sf_mul(K.C, F.T)) per colour lane
+ *   Z mode:      the input with the smaller Z passes all four lanes; a tie goes to F
+ * where F is the input in front (b when cfg_b_front, else a) and K the one behind. The
+ * arithmetic is sf_chip_pixel() of cmodel/sf_arith.h, bit for bit.
+ *
+ * Structure (why): every s_axis_*_tready is a flip-flop (sf_skid on each input) and the
+ * datapath is a free-running pipeline with no stall enable, so m_axis_tready fans out to
+ * nothing but the output FIFO's read logic. Instead of stalling, the join only fires
+ * while the output FIFO has room for everything already in flight (credit counter
+ * occ_reg), so a stalled output can never overflow it. Clock rate therefore does not
+ * depend on tree depth or on the width of the datapath.
+ *
+ *   s_axis_a -> sf_skid -+           +-> sf_mul x4 ---------+
+ *                        +-> join -> S0                    +-> sat add -> out FIFO -> m_axis
+ *   s_axis_b -> sf_skid -+  (credit) +-> Z compare -> P ---+   (OUT_DEPTH entries, read
+ *                                                              into the output register)
+ *
+ * Framing: after reset each input drops beats until it presents tuser=1 (start of
+ * frame), then joins; a reset in mid-frame thus recovers at the next SOF. The joined
+ * pair's tuser/tlast should agree; when they do not, stat_sync_err is set (sticky) and
+ * the beat is still emitted with tuser/tlast taken from input a: never a hang, never a
+ * lost beat. cfg_zmode and cfg_b_front are sampled with the joined SOF beat (a's tuser)
+ * and hold for the frame.
+ */
+
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module sf_comp #
+(
+    // Lane width in bits (8..24); a pixel is 4 lanes
+    parameter W = 16,
+    // 1 = correctly rounded sf_mul, 0 = truncating (x*y) >> W
+    parameter ROUND = 1,
+    // Adder-tree levels of sf_mul between pipeline registers (1 = one adder per stage)
+    parameter MUL_LEVELS = 1,
+    // Output FIFO depth in beats; 0 = the minimum that sustains 1 pixel per clock
+    parameter OUT_DEPTH = 0
+)
+(
+    input  wire           clk,
+    input  wire           rst,
+
+    input  wire           cfg_zmode,
+    input  wire           cfg_b_front,
+
+    input  wire [4*W-1:0] s_axis_a_tdata,
+    input  wire           s_axis_a_tvalid,
+    output wire           s_axis_a_tready,
+    input  wire           s_axis_a_tuser,
+    input  wire           s_axis_a_tlast,
+
+    input  wire [4*W-1:0] s_axis_b_tdata,
+    input  wire           s_axis_b_tvalid,
+    output wire           s_axis_b_tready,
+    input  wire           s_axis_b_tuser,
+    input  wire           s_axis_b_tlast,
+
+    output wire [4*W-1:0] m_axis_tdata,
+    output wire           m_axis_tvalid,
+    input  wire           m_axis_tready,
+    output wire           m_axis_tuser,
+    output wire           m_axis_tlast,
+
+    output wire           stat_sat,
+    output wire           stat_sync_err
+);
+
+// sf_mul's pipeline: ceil(log2 W / MUL_LEVELS) tree stages + 2 rounding stages
+localparam MUL_NL = $clog2(W);
+localparam MUL_LATENCY = (MUL_NL + MUL_LEVELS - 1) / MUL_LEVELS + 2;
+// Pipeline registers from the join to the FIFO write: S0, sf_mul, the saturating add
+localparam PIPE_STAGES = 1 + MUL_LATENCY + 1;
+// Output FIFO: beats in flight when the join fires are PIPE_STAGES + FIFO + output
+// register; full rate needs room for all of them plus the one being joined
+localparam OUT_DEPTH_MIN = PIPE_STAGES + 2;
+localparam OUT_DEPTH_EFF = OUT_DEPTH > 0 ? OUT_DEPTH : OUT_DEPTH_MIN;
+localparam PTR_W = $clog2(OUT_DEPTH_EFF) > 0 ? $clog2(OUT_DEPTH_EFF) : 1;
+// Credit: joined beats not yet handed out on m_axis (pipeline + FIFO + output reg)
+localparam CAP = OUT_DEPTH_EFF + 1;
+localparam OCC_W = $clog2(CAP + 1);
+// Payload through the skids and the FIFO: {tlast, tuser, tdata}
+localparam PW = 4 * W + 2;
+// Clocks from a beat accepted on both s_axis (skids empty, output never stalled) to the
+// same pixel's beat valid on m_axis: skid 1, join->S0 1, pipeline PIPE_STAGES-1,
+// FIFO write 1, FIFO->output register 1
+// Not read inside the chip: it is its datasheet figure. Public so that Verilator
+// harnesses read it from the model instead of repeating the formula.
+/* verilator lint_off UNUSEDPARAM */
+localparam LATENCY /*verilator public*/ = PIPE_STAGES + 3;
+/* verilator lint_on UNUSEDPARAM */
+
+// synthesis translate_off
+initial begin
+    if (W < 8 || W > 24) begin
+        $display("sf_comp: W must be 8..24 (got %0d)", W);
+        $finish;
+    end
+end
+// synthesis translate_on
+
+// ---------------------------------------------------------------- input skids
+wire [PW-1:0] a_data, b_data;
+wire          a_valid, b_valid;
+wire          a_pop, b_pop;
+
+sf_skid #(.DATA_WIDTH(PW)) u_skid_a (
+    .clk(clk), .rst(rst),
+    .s_data({s_axis_a_tlast, s_axis_a_tuser, s_axis_a_tdata}),
+    .s_valid(s_axis_a_tvalid), .s_ready(s_axis_a_tready),
+    .m_data(a_data), .m_valid(a_valid), .m_ready(a_pop)
+);
+
+sf_skid #(.DATA_WIDTH(PW)) u_skid_b (
+    .clk(clk), .rst(rst),
+    .s_data({s_axis_b_tlast, s_axis_b_tuser, s_axis_b_tdata}),
+    .s_valid(s_axis_b_tvalid), .s_ready(s_axis_b_tready),
+    .m_data(b_data), .m_valid(b_valid), .m_ready(b_pop)
+);
+
+wire a_user = a_data[4*W];
+wire a_last = a_data[4*W+1];
+wire b_user = b_data[4*W];
+wire b_last = b_data[4*W+1];
+
+// ---------------------------------------------------------------- join
+// An input is "in frame" once it has presented a SOF since reset; before that its
+// beats are dropped so that both inputs start joining at their own SOF.
+reg in_frame_a_reg = 1'b0;
+reg in_frame_b_reg = 1'b0;
+reg [OCC_W-1:0] occ_reg = {OCC_W{1'b0}}, occ_next;
+reg cfg_zmode_reg = 1'b0;
+reg cfg_b_front_reg = 1'b0;
+reg sync_err_reg = 1'b0;
+reg sat_reg = 1'b0;
+
+wire a_join_ok = a_valid && (in_frame_a_reg || a_user);
+wire b_join_ok = b_valid && (in_frame_b_reg || b_user);
+wire credit = {{(32-OCC_W){1'b0}}, occ_reg} < CAP;
+wire join_fire = a_join_ok && b_join_ok && credit;
+
+assign a_pop = join_fire || (a_valid && !in_frame_a_reg && !a_user);
+assign b_pop = join_fire || (b_valid && !in_frame_b_reg && !b_user);
+
+// Configuration of this beat: the live inputs on a SOF beat, else the captured frame's.
+wire zmode_j = a_user ? cfg_zmode : cfg_zmode_reg;
+wire b_front_j = a_user ? cfg_b_front : cfg_b_front_reg;
+
+wire m_handshake = m_axis_tvalid && m_axis_tready;
+
+always @* begin
+    occ_next = occ_reg;
+    if (join_fire && !m_handshake) begin
+        occ_next = occ_reg + 1'b1;
+    end else if (!join_fire && m_handshake) begin
+        occ_next = occ_reg - 1'b1;
+    end
+end
+
+// ---------------------------------------------------------------- S0: joined pair, F/K order
+reg           v0_reg = 1'b0;
+reg           z0_reg;
+reg           user0_reg, last0_reg;
+reg [4*W-1:0] f0_reg, k0_reg;
+
+always @(posedge clk) begin
+    v0_reg <= join_fire;
+    z0_reg <= zmode_j;
+    user0_reg <= a_user;
+    last0_reg <= a_last;
+    f0_reg <= b_front_j ? b_data[4*W-1:0] : a_data[4*W-1:0];
+    k0_reg <= b_front_j ? a_data[4*W-1:0] : b_data[4*W-1:0];
+
+    if (rst) begin
+        v0_reg <= 1'b0;
+    end
+end
+
+// ---------------------------------------------------------------- multipliers
+// Colour: sf_mul(K.C, F.T); transparency: sf_mul(F.T, K.T) — the operand order of
+// sf_over() in cmodel/sf_arith.h (the product is symmetric, the tree shape is not).
+wire [W-1:0] f0_t = f0_reg[3*W +: W];
+wire [W-1:0] k0_t = k0_reg[3*W +: W];
+wire [4*W-1:0] mul_out;
+
+genvar c;
+generate
+    for (c = 0; c < 3; c = c + 1) begin : g_cmul
+        sf_mul #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS)) u_mul (
+            .clk(clk), .x(k0_reg[c*W +: W]), .y(f0_t), .m(mul_out[c*W +: W])
+        );
+    end
+endgenerate
+
+sf_mul #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS)) u_tmul (
+    .clk(clk), .x(f0_t), .y(k0_t), .m(mul_out[3*W +: W])
+);
+
+// ---------------------------------------------------------------- pass-through lanes P
+// P carries what the last stage needs besides the products: in Z mode the winning
+// pixel, in volume mode F (its colour lanes are the add's other operand). The Z compare
+// sits in the first stage, so one 4W-wide delay line serves both modes.
+wire k_nearer = k0_reg[3*W +: W] < f0_reg[3*W +: W];
+
+reg [4*W-1:0] p_pipe [1:MUL_LATENCY];
+reg [MUL_LATENCY:1] v_pipe = {MUL_LATENCY{1'b0}};
+reg [MUL_LATENCY:1] z_pipe, user_pipe, last_pipe;
+
+integer i;
+always @(posedge clk) begin
+    p_pipe[1] <= (z0_reg && k_nearer) ? k0_reg : f0_reg;
+    v_pipe[1] <= v0_reg;
+    z_pipe[1] <= z0_reg;
+    user_pipe[1] <= user0_reg;
+    last_pipe[1] <= last0_reg;
+    for (i = 2; i <= MUL_LATENCY; i = i + 1) begin
+        p_pipe[i] <= p_pipe[i-1];
+        v_pipe[i] <= v_pipe[i-1];
+        z_pipe[i] <= z_pipe[i-1];
+        user_pipe[i] <= user_pipe[i-1];
+        last_pipe[i] <= last_pipe[i-1];
+    end
+
+    if (rst) begin
+        v_pipe <= {MUL_LATENCY{1'b0}};
+    end
+end
+
+// ---------------------------------------------------------------- last stage: saturating add
+wire [4*W-1:0] p_end = p_pipe[MUL_LATENCY];
+wire           z_end = z_pipe[MUL_LATENCY];
+wire           v_end = v_pipe[MUL_LATENCY];
+
+reg  [4*W-1:0] res;
+reg  [2:0]     lane_sat;
+reg  [W:0]     csum;
+integer n;
+always @* begin
+    for (n = 0; n < 3; n = n + 1) begin
+        csum = {1'b0, p_end[n*W +: W]} + {1'b0, mul_out[n*W +: W]};
+        lane_sat[n] = csum[W];
+        res[n*W +: W] = csum[W] ? {W{1'b1}} : csum[W-1:0];
+    end
+    res[3*W +: W] = mul_out[3*W +: W];
+end
+
+reg           vl_reg = 1'b0;
+reg [PW-1:0]  out_pix_reg;
+
+always @(posedge clk) begin
+    vl_reg <= v_end;
+    out_pix_reg <= {last_pipe[MUL_LATENCY], user_pipe[MUL_LATENCY], z_end ? p_end : res};
+
+    if (v_end && !z_end && |lane_sat) begin
+        sat_reg <= 1'b1;
+    end
+
+    if (rst) begin
+        vl_reg <= 1'b0;
+        sat_reg <= 1'b0;
+    end
+end
+
+// ---------------------------------------------------------------- output FIFO + register
+// Memory written from the last stage, read synchronously into the output register
+// (maps onto block RAM where there is one). The credit counter guarantees a write
+// never finds it full, so there is no write-side ready.
+reg [PW-1:0]    mem [0:OUT_DEPTH_EFF-1];
+reg [PTR_W-1:0] wr_ptr_reg = {PTR_W{1'b0}};
+reg [PTR_W-1:0] rd_ptr_reg = {PTR_W{1'b0}};
+reg [PTR_W:0]   fifo_count_reg = {(PTR_W+1){1'b0}};
+reg [PW-1:0]    m_data_reg;
+reg             m_valid_reg = 1'b0;
+
+wire fifo_wr = vl_reg;
+wire fifo_rd = (fifo_count_reg != 0) && (!m_valid_reg || m_axis_tready);
+
+always @(posedge clk) begin
+    if (fifo_wr) begin
+        mem[wr_ptr_reg] <= out_pix_reg;
+    end
+    if (fifo_rd) begin
+        m_data_reg <= mem[rd_ptr_reg];
+    end
+end
+
+always @(posedge clk) begin
+    if (fifo_wr) begin
+        wr_ptr_reg <= ({{(32-PTR_W){1'b0}}, wr_ptr_reg} == OUT_DEPTH_EFF - 1) ? {PTR_W{1'b0}} : wr_ptr_reg + 1'b1;
+    end
+    if (fifo_rd) begin
+        rd_ptr_reg <= ({{(32-PTR_W){1'b0}}, rd_ptr_reg} == OUT_DEPTH_EFF - 1) ? {PTR_W{1'b0}} : rd_ptr_reg + 1'b1;
+    end
+    if (fifo_wr && !fifo_rd) begin
+        fifo_count_reg <= fifo_count_reg + 1'b1;
+    end else if (!fifo_wr && fifo_rd) begin
+        fifo_count_reg <= fifo_count_reg - 1'b1;
+    end
+    if (fifo_rd) begin
+        m_valid_reg <= 1'b1;
+    end else if (m_axis_tready) begin
+        m_valid_reg <= 1'b0;
+    end
+
+    if (rst) begin
+        wr_ptr_reg <= {PTR_W{1'b0}};
+        rd_ptr_reg <= {PTR_W{1'b0}};
+        fifo_count_reg <= {(PTR_W+1){1'b0}};
+        m_valid_reg <= 1'b0;
+    end
+end
+
+// ---------------------------------------------------------------- join control state
+always @(posedge clk) begin
+    occ_reg <= occ_next;
+    if (join_fire && a_user) begin
+        cfg_zmode_reg <= cfg_zmode;
+        cfg_b_front_reg <= cfg_b_front;
+    end
+    if (join_fire) begin
+        in_frame_a_reg <= 1'b1;
+        in_frame_b_reg <= 1'b1;
+        if (a_user != b_user || a_last != b_last) begin
+            sync_err_reg <= 1'b1;
+        end
+    end
+
+    if (rst) begin
+        occ_reg <= {OCC_W{1'b0}};
+        in_frame_a_reg <= 1'b0;
+        in_frame_b_reg <= 1'b0;
+        cfg_zmode_reg <= 1'b0;
+        cfg_b_front_reg <= 1'b0;
+        sync_err_reg <= 1'b0;
+    end
+end
+
+assign m_axis_tdata = m_data_reg[4*W-1:0];
+assign m_axis_tuser = m_data_reg[4*W];
+assign m_axis_tlast = m_data_reg[4*W+1];
+assign m_axis_tvalid = m_valid_reg;
+assign stat_sat = sat_reg;
+assign stat_sync_err = sync_err_reg;
+
+endmodule
+
+`default_nettype wire
