@@ -680,9 +680,6 @@ int sf_scene_validate(const sf_scene *s, sf_err *err)
     double upn = sqrt(s->up[0] * s->up[0] + s->up[1] * s->up[1] + s->up[2] * s->up[2]);
     if (upn < 1e-9)
         return sf_err_set(err, "%s: camera up vector is zero", n);
-    double ln = sqrt(s->light[0] * s->light[0] + s->light[1] * s->light[1] + s->light[2] * s->light[2]);
-    if (s->shading && ln < 1e-9)
-        return sf_err_set(err, "%s: light direction is zero", n);
     if (s->synth == SF_SCENE_SYNTH_NONE && !s->file[0])
         return sf_err_set(err, "%s: no volume", n);
     return 0;

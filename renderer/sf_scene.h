@@ -67,7 +67,8 @@ typedef struct sf_scene {
     double early_termination; /* stop a ray when T falls below this (0 = never) */
     int trilinear;        /* 1 trilinear, 0 nearest */
     int shading;          /* Blinn-Phong on/off */
-    double light[3];      /* direction towards the light, camera-relative: x right, y up, z to the viewer */
+    double light[3];      /* direction towards the light, camera-relative: x right, y up,
+                             z towards the viewer; 0 0 0 = headlight */
     double ambient, diffuse, specular, shininess;
     int threads;
     double background[3]; /* display background colour, [0,1] */
