@@ -2,9 +2,24 @@
 # (in `make test`) and `make trade`, the trade study that writes docs/trade.md.
 
 # ---- numerical extremes, in `make test` -------------------------------------------
+# The arithmetic and tree tests need only cmodel/: they link the sanitized cmodel
+# objects directly (not libsf-san.a), so a renderer file that does not build yet cannot
+# stop them. Explicit rules win over the pattern rule in mk/common.mk.
+TRADE_CMODEL_OBJS_SAN := $(filter $(BUILD)/obj-san/cmodel/%,$(LIB_OBJS_SAN))
+$(BUILD)/tests/test_extremes_arith $(BUILD)/tests/test_extremes_tree: $(BUILD)/tests/%: tests/%.c \
+		$(TRADE_CMODEL_OBJS_SAN) $(HDRS) | deps-c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_SAN) -Itests -o $@ $< $(TRADE_CMODEL_OBJS_SAN) -lm -pthread
+
 .PHONY: test-extremes-arith
 TESTS += test-extremes-arith
 test-extremes-arith: $(BUILD)/tests/test_extremes_arith
 	$<
 
 HELP_LINES += "make test-extremes-arith       rounding, C<=1-T invariant (10^7 inputs), quantization"
+
+.PHONY: test-extremes-tree
+TESTS += test-extremes-tree
+test-extremes-tree: $(BUILD)/tests/test_extremes_tree
+	$<
+HELP_LINES += "make test-extremes-tree        identity, absorption, invariant, drift at every node of 1024-leaf trees"
