@@ -1,0 +1,202 @@
+/* volume_mhd.c — the MetaImage header parser (ITK's MetaIO format): .mhd with a
+ * separate ElementDataFile, .mha with "ElementDataFile = LOCAL" and the voxels right
+ * after that line.
+ *
+ * Keys read (case-insensitive): ObjectType, NDims (3), DimSize, ElementType
+ * (MET_UCHAR MET_USHORT MET_SHORT MET_FLOAT), ElementSpacing (else ElementSize),
+ * ElementByteOrderMSB / BinaryDataByteOrderMSB, BinaryData (False = ascii voxels),
+ * CompressedData (zlib), CompressedDataSize, HeaderSize (-1: voxels are the last
+ * bytes), ElementNumberOfChannels (1), Offset/Position/Origin, TransformMatrix
+ * (diagonal only), ElementDataFile (last key; LIST is refused). Others are ignored.
+ */
+#include "volume_priv.h"
+
+#include <limits.h>
+#include <stdio.h>
+#include <string.h>
+
+static int parse_bool(const char *v, int *out)
+{
+    if (sf_streq_ci(v, "true") || sf_streq_ci(v, "1")) {
+        *out = 1;
+        return 0;
+    }
+    if (sf_streq_ci(v, "false") || sf_streq_ci(v, "0")) {
+        *out = 0;
+        return 0;
+    }
+    return -1;
+}
+
+static int parse_doubles(char *v, double *out, int n)
+{
+    char *tok[16];
+    if (sf_split(v, tok, n) != n)
+        return -1;
+    for (int i = 0; i < n; i++)
+        if (sf_parse_double(tok[i], &out[i]))
+            return -1;
+    return 0;
+}
+
+int sf_mhd_parse(const char *name, const char *buf, size_t len, sf_volume_info *info, sf_err *err)
+{
+    sf_info_init(info, SF_VOL_MHD);
+    sf_lines c = {buf, len, 0};
+    const char *line;
+    size_t n;
+    int nl, lineno = 0;
+    int have_ndims = 0, have_dims = 0, have_type = 0, have_spacing = 0, have_size = 0;
+    int binary = 1, compressed = 0;
+    long long header_size = 0;
+    double elsize[3] = {1, 1, 1};
+    char text[8192];
+    while (sf_line_next(&c, &line, &n, &nl)) {
+        lineno++;
+        if (sf_copy_trim(text, sizeof text, line, n))
+            return sf_err_set(err, "%s: line %d is too long or holds a NUL byte", name, lineno);
+        if (!text[0] || text[0] == '#')
+            continue;
+        char *eq = strchr(text, '=');
+        if (!eq)
+            return sf_err_set(err, "%s: line %d '%.40s' is not 'Key = Value'", name, lineno, text);
+        *eq = '\0';
+        char key[128], val[8192];
+        if (sf_copy_trim(key, sizeof key, text, strlen(text)) ||
+            sf_copy_trim(val, sizeof val, eq + 1, strlen(eq + 1)))
+            return sf_err_set(err, "%s: line %d: key too long", name, lineno);
+        char *tok[16];
+        if (sf_streq_ci(key, "ObjectType")) {
+            if (!sf_streq_ci(val, "Image"))
+                return sf_err_set(err, "%s: ObjectType '%.40s' is not supported (Image only)", name,
+                                  val);
+        } else if (sf_streq_ci(key, "NDims")) {
+            long long d;
+            if (sf_parse_ll(val, LLONG_MIN, LLONG_MAX, &d))
+                return sf_err_set(err, "%s: NDims: '%.40s' is not an integer", name, val);
+            if (d != 3)
+                return sf_err_set(err, "%s: NDims %lld is not supported (3 only)", name, d);
+            have_ndims = 1;
+        } else if (sf_streq_ci(key, "DimSize")) {
+            long long d[3];
+            if (sf_split(val, tok, 3) != 3)
+                return sf_err_set(err, "%s: DimSize: need exactly 3 sizes", name);
+            for (int i = 0; i < 3; i++)
+                if (sf_parse_ll(tok[i], LLONG_MIN, LLONG_MAX, &d[i]))
+                    return sf_err_set(err, "%s: DimSize: '%.40s' is not an integer", name, tok[i]);
+            if (sf_check_dims(name, d, info->dims, err))
+                return -1;
+            have_dims = 1;
+        } else if (sf_streq_ci(key, "ElementType")) {
+            if (sf_streq_ci(val, "MET_UCHAR"))
+                info->type = SF_VOX_U8;
+            else if (sf_streq_ci(val, "MET_USHORT"))
+                info->type = SF_VOX_U16;
+            else if (sf_streq_ci(val, "MET_SHORT"))
+                info->type = SF_VOX_I16;
+            else if (sf_streq_ci(val, "MET_FLOAT"))
+                info->type = SF_VOX_F32;
+            else if (!strncmp(val, "MET_", 4))
+                return sf_err_set(err, "%s: ElementType %.40s is not supported (MET_UCHAR, "
+                                  "MET_USHORT, MET_SHORT, MET_FLOAT are)", name, val);
+            else
+                return sf_err_set(err, "%s: unknown ElementType '%.40s'", name, val);
+            have_type = 1;
+        } else if (sf_streq_ci(key, "ElementSpacing") || sf_streq_ci(key, "ElementSize")) {
+            double s[3];
+            if (parse_doubles(val, s, 3))
+                return sf_err_set(err, "%s: %s: need 3 finite numbers", name, key);
+            if (sf_check_spacing(name, key, s, err))
+                return -1;
+            if (sf_streq_ci(key, "ElementSpacing")) {
+                memcpy(info->spacing, s, sizeof s);
+                have_spacing = 1;
+            } else {
+                memcpy(elsize, s, sizeof s);
+                have_size = 1;
+            }
+        } else if (sf_streq_ci(key, "ElementByteOrderMSB") ||
+                   sf_streq_ci(key, "BinaryDataByteOrderMSB") || sf_streq_ci(key, "ByteOrderMSB")) {
+            if (parse_bool(val, &info->big_endian))
+                return sf_err_set(err, "%s: %s: '%.40s' is not True or False", name, key, val);
+        } else if (sf_streq_ci(key, "BinaryData")) {
+            if (parse_bool(val, &binary))
+                return sf_err_set(err, "%s: BinaryData: '%.40s' is not True or False", name, val);
+        } else if (sf_streq_ci(key, "CompressedData")) {
+            if (parse_bool(val, &compressed))
+                return sf_err_set(err, "%s: CompressedData: '%.40s' is not True or False", name, val);
+        } else if (sf_streq_ci(key, "CompressedDataSize")) {
+            if (sf_parse_ll(val, 0, LLONG_MAX / 2, &info->compressed_size))
+                return sf_err_set(err, "%s: CompressedDataSize: '%.40s' is not an integer >= 0",
+                                  name, val);
+        } else if (sf_streq_ci(key, "HeaderSize")) {
+            if (sf_parse_ll(val, -1, LLONG_MAX / 2, &header_size))
+                return sf_err_set(err, "%s: HeaderSize: '%.40s' is not an integer >= -1", name, val);
+        } else if (sf_streq_ci(key, "ElementNumberOfChannels")) {
+            long long ch;
+            if (sf_parse_ll(val, LLONG_MIN, LLONG_MAX, &ch) || ch != 1)
+                return sf_err_set(err, "%s: ElementNumberOfChannels '%.40s' is not supported "
+                                  "(1 only)", name, val);
+        } else if (sf_streq_ci(key, "Offset") || sf_streq_ci(key, "Position") ||
+                   sf_streq_ci(key, "Origin")) {
+            if (parse_doubles(val, info->origin, 3))
+                return sf_err_set(err, "%s: %s: need 3 finite numbers", name, key);
+        } else if (sf_streq_ci(key, "TransformMatrix") || sf_streq_ci(key, "Rotation") ||
+                   sf_streq_ci(key, "Orientation")) {
+            double m[9];
+            if (parse_doubles(val, m, 9))
+                return sf_err_set(err, "%s: %s: need 9 finite numbers", name, key);
+            for (int i = 0; i < 9; i++)
+                if (i % 4 && m[i] != 0.0)
+                    return sf_err_set(err, "%s: %s is not diagonal (oblique volumes are not "
+                                      "supported)", name, key);
+        } else if (sf_streq_ci(key, "ElementDataFile")) {
+            if (!have_ndims)
+                return sf_err_set(err, "%s: missing required field 'NDims'", name);
+            if (!have_dims)
+                return sf_err_set(err, "%s: missing required field 'DimSize'", name);
+            if (!have_type)
+                return sf_err_set(err, "%s: missing required field 'ElementType'", name);
+            if (!have_spacing && have_size)
+                memcpy(info->spacing, elsize, sizeof elsize);
+            info->encoding = compressed ? SF_ENC_GZIP : binary ? SF_ENC_RAW : SF_ENC_ASCII;
+            info->gzip = compressed;
+            if (header_size != 0 && info->encoding != SF_ENC_RAW)
+                return sf_err_set(err, "%s: HeaderSize with %s data is not supported", name,
+                                  compressed ? "compressed" : "ascii");
+            int nt = sf_split(val, tok, 4);
+            if (nt == 0)
+                return sf_err_set(err, "%s: ElementDataFile: empty", name);
+            if (nt > 1 || sf_streq_ci(tok[0], "LIST"))
+                return sf_err_set(err, "%s: ElementDataFile: multi-file data (LIST or a file "
+                                  "pattern) is not supported", name);
+            if (sf_streq_ci(tok[0], "LOCAL")) {
+                if (!nl)
+                    return sf_err_set(err, "%s: truncated data: nothing after ElementDataFile = LOCAL",
+                                      name);
+                if (header_size != 0)
+                    return sf_err_set(err, "%s: HeaderSize with LOCAL data is not supported", name);
+                if (snprintf(info->data_path, sizeof info->data_path, "%s", name) >=
+                    (int)sizeof info->data_path)
+                    return sf_err_set(err, "%.200s...: path too long", name);
+                info->attached = 1;
+                info->data_offset = (long long)c.pos;
+                return 0;
+            }
+            if (sf_resolve_path(name, tok[0], info->data_path, sizeof info->data_path, name, err))
+                return -1;
+            info->attached = 0;
+            info->data_offset = header_size;
+            return 0;
+        }
+        /* Other keys (AnatomicalOrientation, CenterOfRotation, ElementMin, ...) do
+         * not change the voxels. */
+    }
+    if (!have_ndims)
+        return sf_err_set(err, "%s: missing required field 'NDims'", name);
+    if (!have_dims)
+        return sf_err_set(err, "%s: missing required field 'DimSize'", name);
+    if (!have_type)
+        return sf_err_set(err, "%s: missing required field 'ElementType'", name);
+    return sf_err_set(err, "%s: missing required field 'ElementDataFile'", name);
+}
