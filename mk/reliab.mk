@@ -59,3 +59,39 @@ fuzz: $(FUZZ_BINS)
 TESTS += test-fuzz-smoke
 HELP_LINES += "make fuzz                      every parser under libFuzzer, FUZZ_SECS each (FUZZ_RUNS=1e7 cap)"
 HELP_LINES += "make test-fuzz-smoke           a few seconds of each fuzz target plus corpus/regression replay"
+
+# ---- Protocol checkers ----------------------------------------------------------
+# rtl/sf_axis_check.v (one port) and rtl/sf_axis_pair_check.v (EOL count on both
+# inputs of a chip), exercised by tb/reliab/axis_check_tb.v in Icarus (four-state)
+# and Verilator (--binary --timing), each fault once and correct traffic.
+CHECK_RTL := rtl/sf_axis_check.v rtl/sf_axis_pair_check.v
+RB        := $(BUILD)/reliab
+
+.PHONY: test-checkers lint-reliab
+$(RB)/axis_check_tb.vvp: tb/reliab/axis_check_tb.v $(CHECK_RTL) | deps-hdl
+	@mkdir -p $(dir $@)
+	$(IVERILOG) -o $@ $^
+$(RB)/axis_check_tb_fatal.vvp: tb/reliab/axis_check_tb.v $(CHECK_RTL) | deps-hdl
+	@mkdir -p $(dir $@)
+	$(IVERILOG) -DFATAL_MONITORS -o $@ $^
+$(RB)/vchk/axis_check_tb: tb/reliab/axis_check_tb.v $(CHECK_RTL) | deps-hdl
+	@mkdir -p $(dir $@)
+	$(VERILATOR) --binary --timing -Wall -Mdir $(dir $@) --top-module axis_check_tb -j 2 \
+	  -CFLAGS -O1 -o axis_check_tb $^ >$(RB)/vchk.log 2>&1 || { cat $(RB)/vchk.log; exit 1; }
+$(RB)/vchk-fatal/axis_check_tb: tb/reliab/axis_check_tb.v $(CHECK_RTL) | deps-hdl
+	@mkdir -p $(dir $@)
+	$(VERILATOR) --binary --timing -Wall -DFATAL_MONITORS -Mdir $(dir $@) --top-module axis_check_tb -j 2 \
+	  -CFLAGS -O1 -o axis_check_tb $^ >$(RB)/vchk-fatal.log 2>&1 || { cat $(RB)/vchk-fatal.log; exit 1; }
+
+test-checkers: $(RB)/axis_check_tb.vvp $(RB)/axis_check_tb_fatal.vvp $(RB)/vchk/axis_check_tb $(RB)/vchk-fatal/axis_check_tb
+	@tb/reliab/run_axis_check.sh $^
+
+# The monitors lint clean on their own, and vanish under synthesis (0 cells).
+lint-reliab: | deps-hdl
+	$(VERILATOR) --lint-only -Wall rtl/sf_axis_check.v
+	$(VERILATOR) --lint-only -Wall rtl/sf_axis_pair_check.v
+	$(IVERILOG) -o /dev/null $(CHECK_RTL)
+
+TESTS += test-checkers
+LINT_TARGETS += lint-reliab
+HELP_LINES += "make test-checkers             AXI4-Stream monitors fire on each injected fault, silent on good traffic"
