@@ -100,7 +100,7 @@ synth_ice40 $dsp -top sf_ice40_top -json $D/top.json; tee -o $D/top_stat.txt sta
   emit fmax "$best"; emit fmax_seed "$bestseed"
   log=$D/pnr-seed$bestseed.log
   for k in ICESTORM_LC ICESTORM_DSP ICESTORM_RAM SB_IO; do
-    v=$(grep -E "^Info:[[:space:]]+$k:" "$log" | tail -n 1 | awk '{print $3 $4}' | tr -d ' ')
+    v=$(grep -E "^Info:[[:space:]]+$k:" "$log" | tail -n 1 | awk '{print $3 $4}' | tr -d ' ' || true)
     emit "util.$k" "${v:-0/0}"
   done
   # Second opinion from IceStorm's own timing analyser on the best routed design.

@@ -1,0 +1,61 @@
+# mk/synth.mk — synthesis, place and route, timing and formal proofs of the chip (issue 7).
+#
+# Every run of syn/sf_synth.sh writes one key=value result file under build/synth/; the
+# file name says the configuration: <kind>-W<w>-R<round>[-<PARAM>+<value>...].txt with
+# kind = generic | latency | hx8k | up5k. syn/synth_report.sh turns them into docs/synth.md.
+# `make -j2 synth` runs the independent configurations two at a time.
+
+SYN_OUT    := $(BUILD)/synth
+SYN_RTL    := $(wildcard rtl/*.v)
+SYN_DEPS   := $(SYN_RTL) syn/sf_synth.sh
+SYN_WS     := 8 12 16 24
+SYN_ROUNDS := 0 1
+# Pipelining before/after (issue 7): sf_mul's adder-tree levels per register stage at W=16
+# (4 = the whole 16x16 product in one stage, 2 = two adders per stage); the third point,
+# 1 = one adder per stage, is the chip's default and so is the plain W16-R1 run.
+SYN_MUL_LEVELS := 4 2
+
+# Configuration name pieces: W16-R1-MUL_LEVELS+2 -> 16, 1, MUL_LEVELS=2
+syn_w = $(patsubst W%,%,$(word 1,$(subst -, ,$(1))))
+syn_r = $(patsubst R%,%,$(word 2,$(subst -, ,$(1))))
+syn_p = $(subst +,=,$(wordlist 3,99,$(subst -, ,$(1))))
+
+SYN_ALL_WR := $(foreach w,$(SYN_WS),$(foreach r,$(SYN_ROUNDS),W$(w)-R$(r)))
+SYN_PIPE   := $(foreach l,$(SYN_MUL_LEVELS),W16-R1-MUL_LEVELS+$(l))
+SYN_GENERIC := $(SYN_ALL_WR:%=$(SYN_OUT)/generic-%.txt) $(SYN_PIPE:%=$(SYN_OUT)/generic-%.txt)
+SYN_LATENCY := $(SYN_ALL_WR:%=$(SYN_OUT)/latency-%.txt) $(SYN_PIPE:%=$(SYN_OUT)/latency-%.txt)
+# Place and route: W=16 both roundings on both devices, the other widths rounded, and the
+# pipelining points.
+SYN_PNR_CFG := W16-R0 W16-R1 W8-R1 W12-R1 W24-R1 $(SYN_PIPE)
+SYN_PNR     := $(foreach d,hx8k up5k,$(SYN_PNR_CFG:%=$(SYN_OUT)/$(d)-%.txt))
+SYN_RESULTS := $(SYN_GENERIC) $(SYN_LATENCY) $(SYN_PNR)
+
+.PHONY: synth deps-synth test-synth
+deps-synth:
+	@scripts/deps.sh synth
+
+$(SYN_OUT)/generic-%.txt: $(SYN_DEPS) | deps-synth
+	@mkdir -p $(dir $@)
+	syn/sf_synth.sh generic $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
+$(SYN_OUT)/latency-%.txt: $(SYN_DEPS) syn/sf_latency_tb.v | deps-hdl
+	@mkdir -p $(dir $@)
+	syn/sf_synth.sh latency $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
+$(SYN_OUT)/hx8k-%.txt: $(SYN_DEPS) syn/sf_ice40_top.v syn/hx8k_ct256.pcf | deps-synth
+	@mkdir -p $(dir $@)
+	syn/sf_synth.sh ice40 hx8k $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
+$(SYN_OUT)/up5k-%.txt: $(SYN_DEPS) syn/sf_ice40_top.v syn/up5k_sg48.pcf | deps-synth
+	@mkdir -p $(dir $@)
+	syn/sf_synth.sh ice40 up5k $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
+
+docs/synth.md: $(SYN_RESULTS) syn/synth_report.sh
+	syn/synth_report.sh $(SYN_OUT) $@
+
+synth: docs/synth.md
+
+# Fast check for `make test`: generic synthesis of W=8 and W=16 has no latch, and the
+# latch check itself fires on a module that has one.
+test-synth: | deps-synth
+	@syn/test_synth.sh
+
+TESTS += test-synth
+HELP_LINES += "make -j2 synth               Yosys + nextpnr-ice40 for every W/ROUND and pipelining point -> docs/synth.md (~10 min)"
