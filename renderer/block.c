@@ -1,0 +1,160 @@
+/* block.c — a block's private copy of its voxels plus ghost layers, and the
+ * per-brick value ranges that let the ray caster skip empty space.
+ *
+ * This is what makes the object-space subdivision honest: the ray caster samples a
+ * block only through this copy, never through the whole volume, exactly as an ICE
+ * processor holding only its block of data would.
+ */
+#include <float.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "render_internal.h"
+
+void sf_block_data_free(sf_block_data *b)
+{
+    if (!b)
+        return;
+    free(b->vox);
+    free(b->bempty);
+    free(b);
+}
+
+static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *err)
+{
+    const sf_volume *v = r->vol;
+    sf_block_data *b = calloc(1, sizeof *b);
+    if (!b)
+        return sf_err_set(err, "block %d: out of memory", block);
+    b->block = block;
+    sf_kd_block_box(r->o.grid, r->dims, block, b->lo, b->hi);
+    b->nonempty_box = 1;
+    size_t n = 1;
+    for (int a = 0; a < 3; a++) {
+        int N = r->dims[a];
+        b->shi[a] = b->hi[a] < N - 1 ? b->hi[a] : N - 1;
+        if (b->hi[a] <= b->lo[a])
+            b->nonempty_box = 0;
+        int c0 = b->lo[a] - r->ghost_lo[a], c1 = b->hi[a] + r->ghost_hi[a]; /* [c0, c1) */
+        c0 = c0 < 0 ? 0 : c0;
+        c1 = c1 > N ? N : c1;
+        if (c1 <= c0) { /* an empty box (more blocks than voxels) still gets one voxel */
+            c0 = c0 < N - 1 ? c0 : N - 1;
+            c1 = c0 + 1;
+        }
+        b->clo[a] = c0;
+        b->cdims[a] = c1 - c0;
+        /* The volume handed in may itself be a sub-box; it must hold the copy. */
+        if (c0 < v->lo[a] || c1 > v->lo[a] + v->dims[a]) {
+            sf_block_data_free(b);
+            return sf_err_set(err, "%s: block %d needs voxels [%d,%d) along %c but the volume holds [%d,%d)",
+                              v->name, block, c0, c1, "xyz"[a], v->lo[a], v->lo[a] + v->dims[a]);
+        }
+        n *= (size_t)b->cdims[a];
+    }
+    b->sy = (size_t)b->cdims[0];
+    b->sz = (size_t)b->cdims[0] * (size_t)b->cdims[1];
+    b->vox = malloc(n * sizeof *b->vox);
+    if (!b->vox) {
+        sf_block_data_free(b);
+        return sf_err_set(err, "block %d: out of memory for %zu voxels", block, n);
+    }
+    for (int z = 0; z < b->cdims[2]; z++)
+        for (int y = 0; y < b->cdims[1]; y++) {
+            const float *src = v->data + (size_t)(b->clo[0] - v->lo[0]) +
+                               (size_t)v->dims[0] * ((size_t)(b->clo[1] + y - v->lo[1]) +
+                                                     (size_t)v->dims[1] * (size_t)(b->clo[2] + z - v->lo[2]));
+            memcpy(b->vox + (size_t)y * b->sy + (size_t)z * b->sz, src, (size_t)b->cdims[0] * sizeof *src);
+        }
+
+    /* Bricks of the block's cells: a sample p with floor(p) in brick cells [c0, c1)
+     * reads voxels c0 .. c1 (the +1 of trilinear and of nearest rounding up, clipped
+     * at the volume edge), so that is the range a brick must be judged on. */
+    int B = r->o.brick;
+    b->bsize = B;
+    size_t nb = 1;
+    for (int a = 0; a < 3; a++) {
+        int cells = b->hi[a] - b->lo[a];
+        b->bdims[a] = cells > 0 ? (cells + B - 1) / B : 1;
+        nb *= (size_t)b->bdims[a];
+    }
+    b->bempty = malloc(nb);
+    if (!b->bempty) {
+        sf_block_data_free(b);
+        return sf_err_set(err, "block %d: out of memory for %zu bricks", block, nb);
+    }
+    b->fmin = DBL_MAX;
+    b->fmax = -DBL_MAX;
+    for (int bz = 0; bz < b->bdims[2]; bz++)
+        for (int by = 0; by < b->bdims[1]; by++)
+            for (int bx = 0; bx < b->bdims[0]; bx++) {
+                int bi[3] = {bx, by, bz}, v0[3], v1[3];
+                for (int a = 0; a < 3; a++) {
+                    int c0 = b->lo[a] + bi[a] * B, c1 = c0 + B < b->hi[a] ? c0 + B : b->hi[a];
+                    v0[a] = c0;
+                    v1[a] = c1 < r->dims[a] - 1 ? c1 : r->dims[a] - 1; /* inclusive */
+                    if (v1[a] < v0[a])
+                        v1[a] = v0[a] < r->dims[a] ? v0[a] : r->dims[a] - 1;
+                    v0[a] -= b->clo[a];
+                    v1[a] -= b->clo[a];
+                }
+                float mn = FLT_MAX, mx = -FLT_MAX;
+                for (int z = v0[2]; z <= v1[2]; z++)
+                    for (int y = v0[1]; y <= v1[1]; y++) {
+                        const float *row = b->vox + (size_t)y * b->sy + (size_t)z * b->sz;
+                        for (int x = v0[0]; x <= v1[0]; x++) {
+                            mn = row[x] < mn ? row[x] : mn;
+                            mx = row[x] > mx ? row[x] : mx;
+                        }
+                    }
+                b->bempty[(size_t)bx + (size_t)b->bdims[0] * ((size_t)by + (size_t)b->bdims[1] * (size_t)bz)] =
+                    (unsigned char)sf_tf_lut_range_empty(&r->lut, mn, mx);
+                if (mn < b->fmin)
+                    b->fmin = mn;
+                if (mx > b->fmax)
+                    b->fmax = mx;
+            }
+    if (!b->nonempty_box) {
+        b->empty = 1;
+    } else if (r->o.mode == SF_RENDER_ISO) {
+        /* A crossing needs values on both sides of the isovalue somewhere in the
+         * copy (which holds the sample before the block too). */
+        float mn = FLT_MAX, mx = -FLT_MAX;
+        for (size_t i = 0; i < n; i++) {
+            mn = b->vox[i] < mn ? b->vox[i] : mn;
+            mx = b->vox[i] > mx ? b->vox[i] : mx;
+        }
+        b->empty = !(mn < r->o.isovalue && mx >= r->o.isovalue);
+    } else {
+        b->empty = sf_tf_lut_range_empty(&r->lut, b->fmin, b->fmax);
+    }
+    *out = b;
+    return 0;
+}
+
+int sf_block_data_get(sf_renderer *r, int block, sf_block_data **out, sf_err *err)
+{
+    if (block < 0 || block >= r->nblocks)
+        return sf_err_set(err, "block %d: no such block (grid has %d)", block, r->nblocks);
+    pthread_mutex_lock(&r->lock);
+    sf_block_data *b = r->bd[block];
+    pthread_mutex_unlock(&r->lock);
+    if (b) {
+        *out = b;
+        return 0;
+    }
+    /* Build outside the lock (copies can be large); a racing builder's copy is
+     * identical, so the loser just frees its own. */
+    if (make(r, block, &b, err))
+        return -1;
+    pthread_mutex_lock(&r->lock);
+    if (r->bd[block]) {
+        sf_block_data_free(b);
+        b = r->bd[block];
+    } else {
+        r->bd[block] = b;
+    }
+    pthread_mutex_unlock(&r->lock);
+    *out = b;
+    return 0;
+}

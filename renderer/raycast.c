@@ -1,0 +1,267 @@
+/* raycast.c — one ray through one block: the sample lattice, classification,
+ * shading, front-to-back compositing (paper eqs. 4, 5) with early termination and
+ * empty-space skipping, and the isosurface first hit.
+ *
+ * Everything here is a function of (ray, lattice index k) and the block's copy, and
+ * the copy is read at global voxel coordinates, so a sample has the same position
+ * and value in every block decomposition (see sf_render.h, "global sample lattice").
+ */
+#include <math.h>
+
+#include "render_internal.h"
+#include "sf_sample.h"
+#include "sf_shade.h"
+
+/* The block owns p: lo <= p < hi, and p inside the data hull p <= N-1. */
+static inline int owns(const sf_block_data *b, const int dims[3], const double p[3])
+{
+    for (int a = 0; a < 3; a++)
+        if (!(p[a] >= (double)b->lo[a] && p[a] < (double)b->hi[a] && p[a] <= (double)(dims[a] - 1)))
+            return 0;
+    return 1;
+}
+
+static inline int in_volume(const int dims[3], const double p[3])
+{
+    for (int a = 0; a < 3; a++)
+        if (!(p[a] >= 0.0 && p[a] <= (double)(dims[a] - 1)))
+            return 0;
+    return 1;
+}
+
+static inline double sample_value(const sf_renderer *r, const sf_block_data *b, const double p[3])
+{
+    return r->o.interp == SF_INTERP_NEAREST ? sf_sample_nearest(b, r->dims, p) : sf_sample_trilinear(b, r->dims, p);
+}
+
+/* Classify the sample at p: returns its opacity (uncorrected, per step0) and its
+ * colour; 0 means nothing to composite. */
+static inline double classify(const sf_renderer *r, const sf_block_data *b, const double p[3], double rgb[3])
+{
+    double e[4];
+    if (r->o.classify == SF_CLASSIFY_POST || r->o.interp == SF_INTERP_NEAREST) {
+        double val = sample_value(r, b, p);
+        double a = sf_lut_alpha(&r->lut, val);
+        if (!(a > 0.0))
+            return 0.0;
+        sf_lut_rgba(&r->lut, val, e);
+        rgb[0] = e[0];
+        rgb[1] = e[1];
+        rgb[2] = e[2];
+        return a;
+    }
+    /* Pre-classification: classify the corner voxels, interpolate opacity and
+     * opacity-weighted colour (no colour bleeding from transparent voxels). */
+    int i0[3], i1[3];
+    double f[3], c[8], ca[8], cr[8], cg[8], cb[8];
+    sf_cell(p, r->dims, i0, i1, f);
+    sf_corners(b, i0, i1, c);
+    for (int k = 0; k < 8; k++) {
+        sf_lut_rgba(&r->lut, c[k], e);
+        ca[k] = e[3];
+        cr[k] = e[0] * e[3];
+        cg[k] = e[1] * e[3];
+        cb[k] = e[2] * e[3];
+    }
+    double a = sf_trilerp(ca, f);
+    if (!(a > 0.0))
+        return 0.0;
+    rgb[0] = fmin(1.0, sf_trilerp(cr, f) / a);
+    rgb[1] = fmin(1.0, sf_trilerp(cg, f) / a);
+    rgb[2] = fmin(1.0, sf_trilerp(cb, f) / a);
+    return a;
+}
+
+/* Slab test of the ray (voxel coordinates) against the closed box [lo, shi]. */
+static int clip_box(const sf_block_data *b, const double ov[3], const double dv[3], double *t0, double *t1)
+{
+    double lo = -INFINITY, hi = INFINITY;
+    for (int a = 0; a < 3; a++) {
+        if (dv[a] == 0.0) {
+            if (ov[a] < (double)b->lo[a] || ov[a] > (double)b->shi[a])
+                return 0;
+            continue;
+        }
+        double ta = ((double)b->lo[a] - ov[a]) / dv[a], tb = ((double)b->shi[a] - ov[a]) / dv[a];
+        if (ta > tb) {
+            double s = ta;
+            ta = tb;
+            tb = s;
+        }
+        lo = ta > lo ? ta : lo;
+        hi = tb < hi ? tb : hi;
+    }
+    *t0 = lo;
+    *t1 = hi;
+    return lo <= hi;
+}
+
+/* Ray parameter where the ray leaves the brick holding cell c. */
+static double brick_exit(const sf_block_data *b, const int c[3], const double ov[3], const double dv[3])
+{
+    double te = INFINITY;
+    for (int a = 0; a < 3; a++) {
+        if (dv[a] == 0.0)
+            continue;
+        int bi = (c[a] - b->lo[a]) / b->bsize;
+        int blo = b->lo[a] + bi * b->bsize, bhi = blo + b->bsize < b->hi[a] ? blo + b->bsize : b->hi[a];
+        double t = ((double)(dv[a] > 0.0 ? bhi : blo) - ov[a]) / dv[a];
+        te = t < te ? t : te;
+    }
+    return te;
+}
+
+void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, double out[4],
+                 sf_render_stats *st)
+{
+    int iso = r->o.mode == SF_RENDER_ISO;
+    out[0] = out[1] = out[2] = 0.0;
+    out[3] = 1.0; /* volume: T = 1; Z mode: Z = 1 (no hit) */
+    if (!b->nonempty_box)
+        return;
+    double o[3], d[3], ov[3], dv[3];
+    sf_view_ray(v, x, y, o, d);
+    for (int a = 0; a < 3; a++) {
+        ov[a] = o[a] / r->sp[a];
+        dv[a] = d[a] / r->sp[a];
+    }
+    double t0, t1;
+    if (!clip_box(b, ov, dv, &t0, &t1))
+        return;
+    double step = r->o.step, tb = v->t_base;
+    /* One lattice point of margin each end: membership is decided by owns(), on the
+     * exact sample position, not by the clip. */
+    double kf0 = ceil((t0 - tb) / step) - 1.0, kf1 = floor((t1 - tb) / step) + 1.0;
+    if (v->perspective) {
+        double kpos = floor(-tb / step); /* t_k > 0 needs k > -tb/step */
+        kf0 = kf0 > kpos ? kf0 : kpos;
+    }
+    if (!(kf0 <= kf1))
+        return;
+    long long k0 = (long long)kf0, k1 = (long long)kf1;
+    st->rays++;
+
+    if (iso) {
+        double iv = r->o.isovalue, vprev = 0.0;
+        long long kprev = k0 - 2;
+        int have_prev = 0;
+        for (long long k = k0; k <= k1; k++) {
+            double t = tb + (double)k * step, p[3];
+            if (v->perspective && !(t > 0.0))
+                continue;
+            for (int a = 0; a < 3; a++)
+                p[a] = ov[a] + t * dv[a];
+            if (!owns(b, r->dims, p))
+                continue;
+            st->samples++;
+            st->classified++;
+            double val = sample_value(r, b, p);
+            double tp = tb + (double)(k - 1) * step, pp[3];
+            for (int a = 0; a < 3; a++)
+                pp[a] = ov[a] + tp * dv[a];
+            if (!(have_prev && kprev == k - 1)) {
+                /* The sample before the block (or before the volume): the interval
+                 * [k-1, k] belongs to the block owning k, whose copy holds k-1. */
+                have_prev = (!v->perspective || tp > 0.0) && in_volume(r->dims, pp);
+                if (have_prev)
+                    vprev = sample_value(r, b, pp);
+            }
+            if (have_prev && ((vprev < iv) != (val < iv))) {
+                double fr = (iv - vprev) / (val - vprev);
+                double ts = tp + fr * step, ps[3];
+                for (int a = 0; a < 3; a++) { /* stay on the segment despite rounding */
+                    double lo = pp[a] < p[a] ? pp[a] : p[a], hi = pp[a] < p[a] ? p[a] : pp[a];
+                    ps[a] = ov[a] + ts * dv[a];
+                    ps[a] = ps[a] < lo ? lo : ps[a] > hi ? hi : ps[a];
+                }
+                double rgb[3] = {r->iso_rgb[0], r->iso_rgb[1], r->iso_rgb[2]};
+                if (r->o.shading) {
+                    double g[3];
+                    sf_sample_gradient(b, r->dims, r->sp, ps, r->o.interp == SF_INTERP_NEAREST, g);
+                    sf_shade(&r->shade, g, d, rgb);
+                }
+                double z = (ts - v->znear) / (v->zfar - v->znear);
+                z = z > 0.0 ? z : 0.0;
+                if (!(z < 1.0)) /* Z = 1 means "no hit" */
+                    z = nextafter(1.0, 0.0);
+                out[0] = rgb[0];
+                out[1] = rgb[1];
+                out[2] = rgb[2];
+                out[3] = z;
+                return;
+            }
+            vprev = val;
+            kprev = k;
+            have_prev = 1;
+        }
+        return;
+    }
+
+    double C[3] = {0.0, 0.0, 0.0}, T = 1.0, thr = r->o.et_threshold;
+    int skip = r->o.empty_skip, nearest = r->o.interp == SF_INTERP_NEAREST;
+    for (long long k = k0; k <= k1; k++) {
+        double t = tb + (double)k * step, p[3];
+        if (v->perspective && !(t > 0.0))
+            continue;
+        for (int a = 0; a < 3; a++)
+            p[a] = ov[a] + t * dv[a];
+        if (!owns(b, r->dims, p))
+            continue;
+        st->samples++;
+        if (skip) {
+            int c[3], bi[3];
+            for (int a = 0; a < 3; a++) {
+                c[a] = (int)floor(p[a]);
+                bi[a] = (c[a] - b->lo[a]) / b->bsize;
+            }
+            if (b->bempty[(size_t)bi[0] + (size_t)b->bdims[0] * ((size_t)bi[1] + (size_t)b->bdims[1] * (size_t)bi[2])]) {
+                /* Jump to two lattice points before the brick's exit: everything
+                 * skipped lies well inside this empty brick, and the points near the
+                 * exit are tested again, so skipping never changes the result. */
+                double te = brick_exit(b, c, ov, dv);
+                double kk = floor((te - tb) / step) - 1.0;
+                if (kk > (double)(k + 1) && kk <= (double)k1) {
+                    st->skipped += (long long)kk - k;
+                    k = (long long)kk - 1;
+                } else if (kk > (double)k1) {
+                    st->skipped += 1;
+                    break;
+                } else {
+                    st->skipped++;
+                }
+                continue;
+            }
+        }
+        double rgb[3];
+        double alpha = classify(r, b, p, rgb);
+        st->classified++;
+        if (!(alpha > 0.0))
+            continue;
+        double g[3] = {0.0, 0.0, 0.0};
+        if (r->need_grad)
+            sf_sample_gradient(b, r->dims, r->sp, p, nearest, g);
+        if (r->o.gradient_opacity) {
+            double m = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * r->gref_inv;
+            alpha *= m < 1.0 ? m : 1.0;
+            if (!(alpha > 0.0))
+                continue;
+        }
+        if (r->alpha_exp != 1.0) /* a' = 1 - (1-a)^(step/step0) */
+            alpha = alpha >= 1.0 ? 1.0 : -expm1(r->alpha_exp * log1p(-alpha));
+        if (r->o.shading)
+            sf_shade(&r->shade, g, d, rgb);
+        double w = T * alpha;
+        C[0] += w * rgb[0];
+        C[1] += w * rgb[1];
+        C[2] += w * rgb[2];
+        T *= 1.0 - alpha;
+        if (T < thr) {
+            st->terminated++;
+            break;
+        }
+    }
+    out[0] = C[0];
+    out[1] = C[1];
+    out[2] = C[2];
+    out[3] = T;
+}

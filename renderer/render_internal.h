@@ -1,0 +1,142 @@
+/* render_internal.h — what the ray caster's files share and nothing else sees:
+ * the classification tables, a block's copy of its voxels, the renderer context
+ * and the per-ray set-up. The public API is sf_render.h.
+ */
+#ifndef SF_RENDER_INTERNAL_H
+#define SF_RENDER_INTERNAL_H
+
+#include <math.h>
+#include <pthread.h>
+#include <stddef.h>
+
+#include "sf_render.h"
+#include "sf_shade.h"
+
+/* Classification tables sampled from the piecewise-linear transfer function over
+ * [d0, d1] (the span of all control points); a lookup interpolates linearly
+ * between neighbouring entries, so a value range [lo, hi] touches entries
+ * floor(x(lo)) .. floor(x(hi))+1 only — which makes the zero-opacity test of a
+ * brick exact. Entries are float (half the cache of double); lookups return double. */
+typedef struct sf_tf_lut {
+    int n;
+    double d0, d1, scale;   /* x = (v - d0) * scale, scale = (n-1)/(d1-d0) */
+    float *rgba;            /* n * 4: r, g, b, opacity (uncorrected, per step0) */
+    int *nonzero;           /* n+1 prefix counts of entries with opacity > 0 */
+} sf_tf_lut;
+
+int sf_tf_lut_build(const sf_tf *tf, int n, sf_tf_lut *lut, sf_err *err);
+void sf_tf_lut_free(sf_tf_lut *lut);
+/* 1 when every value in [lo, hi] classifies to zero opacity. */
+int sf_tf_lut_range_empty(const sf_tf_lut *lut, double lo, double hi);
+
+static inline void sf_lut_index(const sf_tf_lut *lut, double v, int *i, double *f)
+{
+    double x = (v - lut->d0) * lut->scale;
+    if (!(x > 0.0)) { /* also NaN */
+        *i = 0;
+        *f = 0.0;
+        return;
+    }
+    if (x >= (double)(lut->n - 1)) {
+        *i = lut->n - 1;
+        *f = 0.0;
+        return;
+    }
+    double fi = floor(x);
+    *i = (int)fi;
+    *f = x - fi;
+}
+
+static inline double sf_lut_alpha(const sf_tf_lut *lut, double v)
+{
+    int i;
+    double f;
+    sf_lut_index(lut, v, &i, &f);
+    const float *e = lut->rgba + 4 * (size_t)i;
+    if (f == 0.0)
+        return e[3];
+    return e[3] + f * ((double)e[7] - e[3]);
+}
+
+static inline void sf_lut_rgba(const sf_tf_lut *lut, double v, double out[4])
+{
+    int i;
+    double f;
+    sf_lut_index(lut, v, &i, &f);
+    const float *e = lut->rgba + 4 * (size_t)i;
+    for (int c = 0; c < 4; c++)
+        out[c] = f == 0.0 ? (double)e[c] : e[c] + f * ((double)e[c + 4] - e[c]);
+}
+
+/* One block's own voxels plus ghosts, copied out of the volume, with per-brick
+ * value ranges and their zero-opacity flags for this renderer's transfer function. */
+typedef struct sf_block_data {
+    int block;
+    int lo[3], hi[3];       /* the block's half-open voxel box */
+    int shi[3];             /* closed upper bound of sample positions: min(hi, N-1) */
+    int nonempty_box;       /* lo <= shi on every axis (a block can hold no voxel) */
+    int clo[3], cdims[3];   /* copy: global voxel of vox[0], and its size */
+    size_t sy, sz;          /* strides of the copy */
+    float *vox;
+    int bsize;              /* brick edge */
+    int bdims[3];
+    unsigned char *bempty;  /* per brick: 1 = every sample in it has zero opacity */
+    double fmin, fmax;      /* value range of the footprint of the whole block */
+    int empty;              /* sf_render_block_is_empty */
+} sf_block_data;
+
+struct sf_renderer {
+    const sf_volume *vol;
+    int dims[3];            /* the full volume */
+    double sp[3];
+    double minsp;
+    sf_render_opts o;       /* auto values resolved */
+    sf_tf tf;
+    sf_tf_lut lut;
+    double alpha_exp;       /* step / step0: opacity correction exponent */
+    double gref_inv;        /* 1 / gradient_ref */
+    double iso_rgb[3];      /* TF colour at the isovalue */
+    sf_shade_params shade;
+    int need_grad;
+    int ghost_lo[3], ghost_hi[3];
+    int nblocks;
+    sf_block_data **bd;     /* per block, made on first use */
+    pthread_mutex_t lock;   /* guards bd[] creation */
+    sf_render_stats stats;
+};
+
+/* Make (or return the cached) copy of block b. Thread-safe. */
+int sf_block_data_get(sf_renderer *r, int block, sf_block_data **out, sf_err *err);
+void sf_block_data_free(sf_block_data *b);
+
+/* The camera resolved into an orthonormal frame and a pixel size. */
+typedef struct sf_view {
+    int perspective;
+    int width, height;
+    double eye[3], fwd[3], right[3], upv[3];
+    double pix;             /* world (parallel) or tangent (perspective) units per pixel */
+    double t_base;          /* lattice origin along each ray (see sf_render.h) */
+    double znear, zfar;
+} sf_view;
+
+int sf_view_make(const sf_camera *c, const sf_renderer *r, sf_view *v, sf_err *err);
+/* Ray through the centre of pixel (x, y): origin and unit direction, world. */
+void sf_view_ray(const sf_view *v, int x, int y, double o[3], double d[3]);
+/* Pixel rectangle covering the projection of a closed world box [a, b]; the
+ * whole image when part of the box is not in front of a perspective eye. */
+void sf_view_rect(const sf_view *v, const double a[3], const double b[3], int rect[4]);
+
+/* Cast the ray of pixel (x, y) through block b; out gets the four lanes. */
+void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, double out[4],
+                 sf_render_stats *st);
+
+static inline void sf_render_stats_add(sf_render_stats *a, const sf_render_stats *b)
+{
+    a->rays += b->rays;
+    a->samples += b->samples;
+    a->classified += b->classified;
+    a->skipped += b->skipped;
+    a->terminated += b->terminated;
+}
+
+#endif

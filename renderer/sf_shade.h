@@ -1,0 +1,53 @@
+/* sf_shade.h — Blinn-Phong shading of a sample with a directional light.
+ *
+ * colour' = colour * (ka + kd * max(0, N.L)) + ks * max(0, N.H)^shininess, each
+ * channel clipped to 1 (so a sample's premultiplied colour never exceeds its
+ * opacity and the semiframe keeps C <= 1-T). N is the normalised gradient turned
+ * to face the viewer (two-sided lighting: a volume has no inside); L points to the
+ * light (the headlight is -ray direction); H = normalize(L + V), V = -ray. A zero
+ * gradient has no normal: the sample gets ka + kd, no highlight.
+ */
+#ifndef SF_SHADE_H
+#define SF_SHADE_H
+
+#include <math.h>
+
+typedef struct sf_shade_params {
+    double ka, kd, ks, shininess;
+    double light[3];   /* unit, towards the light */
+    int headlight;     /* light = -ray direction */
+} sf_shade_params;
+
+static inline void sf_shade(const sf_shade_params *s, const double g[3], const double d[3], double rgb[3])
+{
+    double gg = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+    double lit, spec = 0.0;
+    if (!(gg > 0.0)) {
+        lit = s->ka + s->kd;
+    } else {
+        double inv = 1.0 / sqrt(gg), n[3] = {g[0] * inv, g[1] * inv, g[2] * inv};
+        if (n[0] * d[0] + n[1] * d[1] + n[2] * d[2] > 0.0) { /* face the viewer */
+            n[0] = -n[0];
+            n[1] = -n[1];
+            n[2] = -n[2];
+        }
+        double l[3], h[3];
+        for (int a = 0; a < 3; a++) {
+            l[a] = s->headlight ? -d[a] : s->light[a];
+            h[a] = l[a] - d[a];
+        }
+        double hn = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+        double ndl = n[0] * l[0] + n[1] * l[1] + n[2] * l[2];
+        lit = s->ka + s->kd * (ndl > 0.0 ? ndl : 0.0);
+        if (hn > 0.0 && s->ks > 0.0) {
+            double ndh = (n[0] * h[0] + n[1] * h[1] + n[2] * h[2]) / hn;
+            spec = ndh > 0.0 ? s->ks * pow(ndh, s->shininess) : 0.0;
+        }
+    }
+    for (int c = 0; c < 3; c++) {
+        double v = rgb[c] * lit + spec;
+        rgb[c] = v < 1.0 ? (v > 0.0 ? v : 0.0) : 1.0;
+    }
+}
+
+#endif
