@@ -2,7 +2,11 @@
  * conversion for the PNG (see sf_sim.h). */
 #include "sf_sim.h"
 
+#include <errno.h>
 #include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 
 void sf_sim_error(const sf_frame *disp, const double *ref, double *max_err_lsb, double *psnr_db)
@@ -55,4 +59,22 @@ double sf_sim_now_ms(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec / 1e6;
+}
+
+int sf_sim_mkdir_p(const char *path, sf_err *err)
+{
+    char buf[8192];
+    if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf)
+        return sf_err_set(err, "%.100s...: path too long", path);
+    for (char *p = buf + 1; *p; p++) {
+        if (*p != '/')
+            continue;
+        *p = 0;
+        if (mkdir(buf, 0777) && errno != EEXIST)
+            return sf_err_set(err, "%s: cannot create directory: %s", buf, strerror(errno));
+        *p = '/';
+    }
+    if (mkdir(buf, 0777) && errno != EEXIST)
+        return sf_err_set(err, "%s: cannot create directory: %s", buf, strerror(errno));
+    return 0;
 }

@@ -12,6 +12,7 @@
 #include <stdint.h>
 
 #include "sf_arith.h"
+#include "sf_err.h"
 #include "sf_frame.h"
 
 /* Error of the colour lanes (R G B) of a W-bit display frame against double ones
@@ -28,6 +29,9 @@ size_t sf_sim_mismatches(const sf_frame *a, const sf_frame *b, long long *first)
 /* Colour lanes of a frame as 8-bit RGB (rows top to bottom) for PNG, converted
  * through sf_unorm (the one quantizer). out holds pixels * 3 bytes. */
 void sf_sim_rgb8(const sf_frame *f, unsigned char *out);
+
+/* mkdir -p; fails naming the directory. */
+int sf_sim_mkdir_p(const char *path, sf_err *err);
 
 /* Milliseconds on the monotonic clock. */
 double sf_sim_now_ms(void);
