@@ -103,6 +103,8 @@ struct sf_renderer {
     sf_block_data **bd;     /* per block, made on first use */
     pthread_mutex_t lock;   /* guards bd[] creation */
     sf_render_stats stats;
+    double test_lattice_offset; /* tests only: shifts block b's lattice by b times this,
+                                   the deliberately wrong variant of the decomposition test */
 };
 
 /* Make (or return the cached) copy of block b. Thread-safe. */

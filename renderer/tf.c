@@ -154,10 +154,11 @@ void sf_tf_lut_free(sf_tf_lut *lut)
 
 int sf_tf_lut_range_empty(const sf_tf_lut *lut, double lo, double hi)
 {
-    int i0, i1;
-    double f;
-    sf_lut_index(lut, lo, &i0, &f);
-    sf_lut_index(lut, hi, &i1, &f);
-    i1 = i1 + 1 < lut->n ? i1 + 1 : lut->n - 1; /* a lookup reads entry i and i+1 */
+    /* A lookup at x reads entry floor(x), and floor(x)+1 unless x is an integer, so
+     * values in [lo, hi] read entries floor(x(lo)) .. ceil(x(hi)) (clamped as
+     * sf_lut_index clamps). */
+    double x0 = (lo - lut->d0) * lut->scale, x1 = (hi - lut->d0) * lut->scale, top = (double)(lut->n - 1);
+    int i0 = !(x0 > 0.0) ? 0 : x0 >= top ? lut->n - 1 : (int)floor(x0);
+    int i1 = !(x1 > 0.0) ? 0 : x1 >= top ? lut->n - 1 : (int)ceil(x1);
     return lut->nonzero[i1 + 1] - lut->nonzero[i0] == 0;
 }

@@ -1,0 +1,17 @@
+# render.mk — the ray caster (renderer/sf_render.h): its tests and its benchmark.
+# The library sources (renderer/*.c) are picked up by mk/common.mk.
+
+RENDER_TESTS := test_render test_render_units
+
+.PHONY: test-render bench-render
+TESTS += test-render
+# Both programs run even when the first fails, so one run shows every FAIL line.
+test-render: $(RENDER_TESTS:%=$(BUILD)/tests/%)
+	@rc=0; for t in $(RENDER_TESTS); do $(BUILD)/tests/$$t || rc=1; done; exit $$rc
+HELP_LINES += "make test-render                ray caster: decomposition exact, interpolation, threads, quantization"
+
+# The benchmark: 256^3 synthetic volumes and the CT head into 512x512 (docs/renderer.md).
+BENCH_RENDER_ARGS ?=
+bench-render: $(BIN)/semiframe-benchrender
+	nice $(BIN)/semiframe-benchrender --data $(SHARED_DATA) $(BENCH_RENDER_ARGS)
+HELP_LINES += "make bench-render               ms/frame and samples/s of the ray caster, 256^3 -> 512x512"
