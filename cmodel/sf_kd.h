@@ -23,6 +23,9 @@
 #ifndef SF_KD_H
 #define SF_KD_H
 
+#include <stddef.h>
+#include <stdint.h>
+
 #include "sf_err.h"
 
 #define SF_KD_MAX_BLOCKS 4096
@@ -81,5 +84,17 @@ int sf_kd_front_perspective(const sf_kd *kd, const sf_kd_node *n, const int dims
  * perspective (eye != NULL). */
 void sf_kd_fronts(const sf_kd *kd, const int dims[3], const double view_dir[3],
                   const double eye[3], unsigned char *front);
+
+/* Text forms shared by the command-line tools (cmodel/sf_kd_text.c).
+ * A grid is "GXxGYxGZ" ("2x3x5"); a lone "N" means Nx1x1. A keep-mask is one
+ * character per block in block-id order, '1' keep and '0' cull, whitespace ignored;
+ * "all" (or NULL) keeps every block, and "@FILE" reads the mask from a file. */
+int sf_kd_parse_grid(const char *s, int grid[3], sf_err *err);
+/* keep receives nblocks entries; *have_mask is 0 when the mask keeps everything by
+ * spelling ("all"), so callers can tell a full tree from a culled one. */
+int sf_kd_parse_keep(const char *s, int nblocks, unsigned char *keep, int *have_mask, sf_err *err);
+/* A short name of a topology for file and folder names: "g2x3x5" for a full grid,
+ * "g4x4x4-k" + 16 hex digits of a hash of the mask for a culled one. */
+void sf_kd_key(const int grid[3], const unsigned char *keep, char *buf, size_t len);
 
 #endif

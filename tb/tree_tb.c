@@ -1,0 +1,1101 @@
+/* tree_tb.c — the tree harness's logic: everything but the Verilator calls (docs/tree.md).
+ *
+ * Feeds N leaf streams into a Verilated chip tree (tb/tree_main.cpp) and checks the
+ * root stream, beat by beat, against the C model of the same tree (cmodel/sf_tree.c):
+ *   - leaves come from stream files (--leaves) or are random valid semiframes made
+ *     in-process (--random WxH), one or more frames back to back;
+ *   - every leaf has its own random gaps and the root its own random backpressure
+ *     (--stall, --backpressure; --no-stall for the full-rate cycle count);
+ *   - each frame has its own configuration (mode, view sign bits or per-node front
+ *     bits), applied the way a host would: after the root has emitted the previous
+ *     frame's start-of-frame beat, i.e. once every chip has captured it;
+ *   - it reports pixels, cycles, pixels per cycle, latency, mismatches, lost,
+ *     duplicated and extra beats, and the status flags against the model's.
+ *
+ * Cycle protocol: the C side sets the inputs for a cycle, settle() evaluates with clk
+ * low (so the outputs, including any tready that depends on a tvalid, are final), the
+ * handshakes of the coming edge are read off, and tick() evaluates the rising edge. */
+#include "tree_tb.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "sf_arith.h"
+#include "sf_err.h"
+#include "sf_frame.h"
+#include "sf_kd.h"
+#include "sf_randframe.h"
+#include "sf_tree.h"
+
+/* ------------------------------------------------------------------ io buffers */
+
+int tree_tb_io_init(tree_tb_io *io, int nleaves, int nchips, int w, int round)
+{
+    memset(io, 0, sizeof *io);
+    io->nleaves = nleaves;
+    io->nchips = nchips;
+    io->w = w;
+    io->round = round;
+    io->words_data = (nleaves * 4 * w + 31) / 32;
+    io->words_leaf = (nleaves + 31) / 32;
+    io->words_chip = ((nchips > 0 ? nchips : 1) + 31) / 32;
+    /* one spare word each, so a bit field may always be read as 64 bits */
+    io->s_tdata = calloc((size_t)io->words_data + 1, 4);
+    io->s_tvalid = calloc((size_t)io->words_leaf + 1, 4);
+    io->s_tuser = calloc((size_t)io->words_leaf + 1, 4);
+    io->s_tlast = calloc((size_t)io->words_leaf + 1, 4);
+    io->s_tready = calloc((size_t)io->words_leaf + 1, 4);
+    io->node_front = calloc((size_t)io->words_chip + 1, 4);
+    io->node_stat_sat = calloc((size_t)io->words_chip + 1, 4);
+    io->node_stat_sync_err = calloc((size_t)io->words_chip + 1, 4);
+    if (!io->s_tdata || !io->s_tvalid || !io->s_tuser || !io->s_tlast || !io->s_tready || !io->node_front ||
+        !io->node_stat_sat || !io->node_stat_sync_err) {
+        tree_tb_io_free(io);
+        return -1;
+    }
+    return 0;
+}
+
+void tree_tb_io_free(tree_tb_io *io)
+{
+    free(io->s_tdata);
+    free(io->s_tvalid);
+    free(io->s_tuser);
+    free(io->s_tlast);
+    free(io->s_tready);
+    free(io->node_front);
+    free(io->node_stat_sat);
+    free(io->node_stat_sync_err);
+    memset(io, 0, sizeof *io);
+}
+
+static inline void put_bits(uint32_t *v, unsigned off, unsigned n, uint32_t x)
+{
+    unsigned wi = off >> 5, bi = off & 31;
+    uint64_t cur = (uint64_t)v[wi] | ((uint64_t)v[wi + 1] << 32);
+    uint64_t mask = (((uint64_t)1 << n) - 1) << bi;
+    cur = (cur & ~mask) | (((uint64_t)x << bi) & mask);
+    v[wi] = (uint32_t)cur;
+    v[wi + 1] = (uint32_t)(cur >> 32);
+}
+
+static inline uint32_t get_bits(const uint32_t *v, unsigned off, unsigned n)
+{
+    unsigned wi = off >> 5, bi = off & 31;
+    uint64_t cur = (uint64_t)v[wi] | ((uint64_t)v[wi + 1] << 32);
+    return (uint32_t)((cur >> bi) & (((uint64_t)1 << n) - 1));
+}
+
+static inline void put_bit(uint32_t *v, int i, int b)
+{
+    if (b)
+        v[i >> 5] |= 1u << (i & 31);
+    else
+        v[i >> 5] &= ~(1u << (i & 31));
+}
+
+static inline int get_bit(const uint32_t *v, int i) { return (int)((v[i >> 5] >> (i & 31)) & 1u); }
+
+/* ------------------------------------------------------------------ options */
+
+typedef struct frame_cfg {
+    sf_mode mode;
+    int view_sign[3];
+    int persp_en;
+    unsigned char *node_front; /* nchips */
+    char label[80];
+} frame_cfg;
+
+typedef struct opts {
+    const char **leaf_files;
+    int nleaf_files;
+    int rand_w, rand_h;
+    int frames;
+    int sweep;
+    int mode; /* -1: from the leaves */
+    int have_view_dir, have_view_sign, have_eye, have_front_bits;
+    double view_dir[3], eye[3];
+    int view_sign[3];
+    const char *front_bits;
+    int dims[3], have_dims;
+    double p_gap, p_bp;
+    uint64_t seed;
+    int wrong_front; /* -1 none */
+    int wrong_round;
+    const char *out, *json, *trace;
+    long trace_first, trace_last;
+    int print_pixels;
+    int progress, quiet;
+    long long max_idle;
+} opts;
+
+static void usage(FILE *fp, const tree_tb_build *b)
+{
+    fprintf(fp,
+            "usage: Vtree [options]   (this build: grid %s, keep %s, key %s, %s)\n"
+            "Run the Verilated chip tree on leaf streams; compare every root beat with the C model.\n"
+            "\n"
+            "Leaves (one of):\n"
+            "  --leaves F...       one stream file per leaf (matched to leaves by the block id in\n"
+            "                      each header, or taken in leaf order when the ids are -1)\n"
+            "  --random WxH        random valid semiframes made in-process\n"
+            "  --sweep             random leaves, one frame per configuration: the 8 view octants,\n"
+            "                      the 6 axis views, perspective eyes outside, inside and on split\n"
+            "                      planes, each in volume and Z mode (implies --random 16x8 unless given)\n"
+            "Configuration (default: view sign bits 000, parallel):\n"
+            "  --view-dir X,Y,Z    parallel view direction (voxel coordinates)\n"
+            "  --view-sign BITS    the 3 broadcast bits, x first, e.g. 101\n"
+            "  --eye X,Y,Z         perspective eye (voxel coordinates; needs the volume --dims)\n"
+            "  --front-bits BITS   perspective with explicit node_front bits, chip 0 first\n"
+            "  --dims X,Y,Z        volume size in voxels (default: from the leaves' block boxes,\n"
+            "                      else 8 voxels per block)\n"
+            "  --mode volume|z     (default: the leaves' mode; volume for random leaves)\n"
+            "  --frames K          repeat the frame K times back to back (default 1)\n"
+            "Traffic:\n"
+            "  --stall P           probability a leaf inserts a gap before a beat (default 0.25)\n"
+            "  --backpressure P    probability the root's tready is low in a cycle (default 0.25)\n"
+            "  --no-stall          both 0: full rate, for cycle counts\n"
+            "  --seed S            random seed (default 1)\n"
+            "Checking the check:\n"
+            "  --wrong-front C     flip chip C's front bit in the C model only (must then mismatch)\n"
+            "  --wrong-round       use the other ROUND in the C model only (must then mismatch)\n"
+            "Output:\n"
+            "  --out FILE          write the root stream of frame 0 as received from the RTL\n"
+            "  --json FILE         write the figures as JSON\n"
+            "  --trace FILE        dump waves (FST; needs a build with --trace)\n"
+            "  --trace-window A:B  dump only from the first leaf beat of root pixel A to root pixel B\n"
+            "  --print-pixels N    print the first N mismatching beats (default 8)\n"
+            "  --progress          progress line on stderr even when it is not a terminal\n"
+            "  --quiet             only the summary line\n"
+            "Exit status: 0 all beats matched, 1 a mismatch or a lost/extra beat, 2 bad usage.\n",
+            b->grid, b->keep, b->key, b->opt);
+}
+
+static int parse_vec3(const char *opt, const char *s, double v[3])
+{
+    char *end;
+    const char *p = s;
+    for (int i = 0; i < 3; i++) {
+        errno = 0;
+        v[i] = strtod(p, &end);
+        if (errno || end == p || !isfinite(v[i]) || (i < 2 && *end != ',') || (i == 2 && *end)) {
+            fprintf(stderr, "tree: %s '%s': expected X,Y,Z\n", opt, s);
+            return -1;
+        }
+        p = end + 1;
+    }
+    return 0;
+}
+
+static int parse_prob(const char *opt, const char *s, double *p)
+{
+    char *end;
+    errno = 0;
+    *p = strtod(s, &end);
+    if (errno || *end || end == s || !(*p >= 0.0 && *p < 1.0)) {
+        fprintf(stderr, "tree: %s '%s': expected a probability in [0, 1)\n", opt, s);
+        return -1;
+    }
+    return 0;
+}
+
+static int parse_long(const char *opt, const char *s, long lo, long hi, long *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (errno || *end || end == s || v < lo || v > hi) {
+        fprintf(stderr, "tree: %s '%s': expected an integer %ld..%ld\n", opt, s, lo, hi);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static int parse_size(const char *opt, const char *s, int *w, int *h)
+{
+    char *end;
+    errno = 0;
+    long a = strtol(s, &end, 10);
+    if (errno || *end != 'x' || a < 1 || a > SF_FRAME_MAX_DIM)
+        goto bad;
+    const char *p = end + 1;
+    long b = strtol(p, &end, 10);
+    if (errno || *end || end == p || b < 1 || b > SF_FRAME_MAX_DIM)
+        goto bad;
+    *w = (int)a;
+    *h = (int)b;
+    return 0;
+bad:
+    fprintf(stderr, "tree: %s '%s': expected WIDTHxHEIGHT, each 1..%d\n", opt, s, SF_FRAME_MAX_DIM);
+    return -1;
+}
+
+/* Returns 0 ok, 1 --help printed, -1 bad usage. */
+static int parse_opts(int argc, char **argv, opts *o, const tree_tb_build *b)
+{
+    memset(o, 0, sizeof *o);
+    o->frames = 1;
+    o->mode = -1;
+    o->p_gap = 0.25;
+    o->p_bp = 0.25;
+    o->seed = 1;
+    o->wrong_front = -1;
+    o->trace_first = 0;
+    o->trace_last = -1;
+    o->print_pixels = 8;
+    o->progress = isatty(2);
+    o->max_idle = 200000;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        long v;
+#define NEED()                                                                                   \
+    do {                                                                                         \
+        if (i + 1 >= argc) {                                                                     \
+            fprintf(stderr, "tree: %s needs a value (--help)\n", a);                             \
+            return -1;                                                                           \
+        }                                                                                        \
+    } while (0)
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout, b);
+            return 1;
+        } else if (!strcmp(a, "--leaves")) {
+            o->leaf_files = (const char **)&argv[i + 1];
+            while (i + 1 < argc && strncmp(argv[i + 1], "--", 2) != 0) {
+                o->nleaf_files++;
+                i++;
+            }
+            if (!o->nleaf_files) {
+                fprintf(stderr, "tree: --leaves needs at least one stream file\n");
+                return -1;
+            }
+        } else if (!strcmp(a, "--random")) {
+            NEED();
+            if (parse_size(a, argv[++i], &o->rand_w, &o->rand_h))
+                return -1;
+        } else if (!strcmp(a, "--sweep")) {
+            o->sweep = 1;
+        } else if (!strcmp(a, "--view-dir")) {
+            NEED();
+            if (parse_vec3(a, argv[++i], o->view_dir))
+                return -1;
+            o->have_view_dir = 1;
+        } else if (!strcmp(a, "--view-sign")) {
+            NEED();
+            const char *s = argv[++i];
+            if (strlen(s) != 3 || strspn(s, "01") != 3) {
+                fprintf(stderr, "tree: --view-sign '%s': expected 3 bits, x first, e.g. 101\n", s);
+                return -1;
+            }
+            for (int k = 0; k < 3; k++)
+                o->view_sign[k] = s[k] == '1';
+            o->have_view_sign = 1;
+        } else if (!strcmp(a, "--eye")) {
+            NEED();
+            if (parse_vec3(a, argv[++i], o->eye))
+                return -1;
+            o->have_eye = 1;
+        } else if (!strcmp(a, "--front-bits")) {
+            NEED();
+            o->front_bits = argv[++i];
+            o->have_front_bits = 1;
+        } else if (!strcmp(a, "--dims")) {
+            NEED();
+            double d[3];
+            if (parse_vec3(a, argv[++i], d))
+                return -1;
+            for (int k = 0; k < 3; k++) {
+                if (d[k] < 1 || d[k] > 1e6 || d[k] != floor(d[k])) {
+                    fprintf(stderr, "tree: --dims '%s': expected three positive integers\n", argv[i]);
+                    return -1;
+                }
+                o->dims[k] = (int)d[k];
+            }
+            o->have_dims = 1;
+        } else if (!strcmp(a, "--mode")) {
+            NEED();
+            const char *s = argv[++i];
+            if (!strcmp(s, "volume"))
+                o->mode = SF_MODE_VOLUME;
+            else if (!strcmp(s, "z") || !strcmp(s, "Z"))
+                o->mode = SF_MODE_Z;
+            else {
+                fprintf(stderr, "tree: --mode '%s': expected volume or z\n", s);
+                return -1;
+            }
+        } else if (!strcmp(a, "--frames")) {
+            NEED();
+            if (parse_long(a, argv[++i], 1, 1000000, &v))
+                return -1;
+            o->frames = (int)v;
+        } else if (!strcmp(a, "--stall")) {
+            NEED();
+            if (parse_prob(a, argv[++i], &o->p_gap))
+                return -1;
+        } else if (!strcmp(a, "--backpressure")) {
+            NEED();
+            if (parse_prob(a, argv[++i], &o->p_bp))
+                return -1;
+        } else if (!strcmp(a, "--no-stall")) {
+            o->p_gap = o->p_bp = 0.0;
+        } else if (!strcmp(a, "--seed")) {
+            NEED();
+            if (parse_long(a, argv[++i], 0, 0x7fffffffL, &v))
+                return -1;
+            o->seed = (uint64_t)v;
+        } else if (!strcmp(a, "--wrong-front")) {
+            NEED();
+            if (parse_long(a, argv[++i], 0, SF_KD_MAX_BLOCKS, &v))
+                return -1;
+            o->wrong_front = (int)v;
+        } else if (!strcmp(a, "--wrong-round")) {
+            o->wrong_round = 1;
+        } else if (!strcmp(a, "--out")) {
+            NEED();
+            o->out = argv[++i];
+        } else if (!strcmp(a, "--json")) {
+            NEED();
+            o->json = argv[++i];
+        } else if (!strcmp(a, "--trace")) {
+            NEED();
+            o->trace = argv[++i];
+        } else if (!strcmp(a, "--trace-window")) {
+            NEED();
+            const char *s = argv[++i];
+            char *end;
+            errno = 0;
+            o->trace_first = strtol(s, &end, 10);
+            if (errno || *end != ':' || o->trace_first < 0) {
+                fprintf(stderr, "tree: --trace-window '%s': expected FIRST:LAST root pixel indices\n", s);
+                return -1;
+            }
+            const char *p = end + 1;
+            o->trace_last = strtol(p, &end, 10);
+            if (errno || *end || end == p || o->trace_last < o->trace_first) {
+                fprintf(stderr, "tree: --trace-window '%s': expected FIRST:LAST root pixel indices\n", s);
+                return -1;
+            }
+        } else if (!strcmp(a, "--print-pixels")) {
+            NEED();
+            if (parse_long(a, argv[++i], 0, 1000000, &v))
+                return -1;
+            o->print_pixels = (int)v;
+        } else if (!strcmp(a, "--progress")) {
+            o->progress = 1;
+        } else if (!strcmp(a, "--quiet")) {
+            o->quiet = 1;
+        } else {
+            fprintf(stderr, "tree: %s: unknown option (--help lists them)\n", a);
+            return -1;
+        }
+#undef NEED
+    }
+    int nsrc = (o->nleaf_files > 0) + (o->rand_w > 0 && !o->sweep) + o->sweep;
+    if (nsrc == 0) {
+        fprintf(stderr, "tree: no leaves: give --leaves FILE..., --random WxH or --sweep (--help)\n");
+        return -1;
+    }
+    if (o->nleaf_files && (o->rand_w || o->sweep)) {
+        fprintf(stderr, "tree: --leaves cannot be combined with --random or --sweep\n");
+        return -1;
+    }
+    int ncfg = o->have_view_dir + o->have_view_sign + o->have_eye + o->have_front_bits;
+    if (ncfg > 1 || (ncfg && o->sweep)) {
+        fprintf(stderr, "tree: give at most one of --view-dir, --view-sign, --eye, --front-bits (none with --sweep)\n");
+        return -1;
+    }
+    if (o->sweep && !o->rand_w) {
+        o->rand_w = 16;
+        o->rand_h = 8;
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------------ the run */
+
+typedef struct tb {
+    opts o;
+    sf_kd kd;
+    int n, nchips, w, round;
+    int width, height;
+    size_t P;
+    int nframes;
+    frame_cfg *cfg;
+    sf_frame *pool;
+    int npool;
+    const sf_frame **leaf; /* nframes * n */
+    sf_frame *expect;      /* nframes */
+    unsigned char *exp_chip_sat;
+    int exp_sat;
+    double model_ms;
+} tb;
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
+static void cfg_parallel(frame_cfg *c, int nchips, const int sign[3], sf_mode mode, const char *label)
+{
+    c->mode = mode;
+    memcpy(c->view_sign, sign, sizeof c->view_sign);
+    c->persp_en = 0;
+    memset(c->node_front, 0, (size_t)(nchips > 0 ? nchips : 1));
+    snprintf(c->label, sizeof c->label, "%s", label);
+}
+
+static void cfg_eye(const tb *t, frame_cfg *c, const int dims[3], const double eye[3], sf_mode mode,
+                    const char *what)
+{
+    c->mode = mode;
+    c->view_sign[0] = c->view_sign[1] = c->view_sign[2] = 0;
+    c->persp_en = 1;
+    memset(c->node_front, 0, (size_t)(t->nchips > 0 ? t->nchips : 1));
+    sf_kd_fronts(&t->kd, dims, NULL, eye, c->node_front);
+    snprintf(c->label, sizeof c->label, "eye %s (%.1f,%.1f,%.1f)", what, eye[0], eye[1], eye[2]);
+}
+
+/* The sweep's configurations, each once per mode. Returns the count written. */
+static int sweep_cfgs(tb *t, const int dims[3], frame_cfg *out, int cap)
+{
+    frame_cfg base[64];
+    int nb = 0;
+    unsigned char *store = calloc(64, (size_t)(t->nchips > 0 ? t->nchips : 1));
+    if (!store)
+        return -1;
+    for (int i = 0; i < 64; i++)
+        base[i].node_front = store + (size_t)i * (size_t)(t->nchips > 0 ? t->nchips : 1);
+    for (int s = 0; s < 8; s++) {
+        int sign[3] = {s & 1, (s >> 1) & 1, (s >> 2) & 1};
+        char l[40];
+        snprintf(l, sizeof l, "octant %cx%cy%cz", sign[0] ? '-' : '+', sign[1] ? '-' : '+', sign[2] ? '-' : '+');
+        cfg_parallel(&base[nb++], t->nchips, sign, SF_MODE_VOLUME, l);
+    }
+    for (int a = 0; a < 3; a++)
+        for (int neg = 0; neg < 2; neg++) {
+            double d[3] = {0, 0, 0};
+            d[a] = neg ? -1.0 : 1.0;
+            int sign[3];
+            sf_kd_view_signs(d, sign);
+            char l[40];
+            snprintf(l, sizeof l, "axis %c%c", neg ? '-' : '+', "xyz"[a]);
+            cfg_parallel(&base[nb++], t->nchips, sign, SF_MODE_VOLUME, l);
+        }
+    double c[3] = {dims[0] / 2.0, dims[1] / 2.0, dims[2] / 2.0};
+    double outside[3][3] = {{-0.5 * dims[0], -0.5 * dims[1], -0.5 * dims[2]},
+                            {1.5 * dims[0], 1.5 * dims[1], 1.5 * dims[2]},
+                            {1.5 * dims[0], -0.5 * dims[1], c[2] + 0.3}};
+    for (int k = 0; k < 3; k++)
+        cfg_eye(t, &base[nb++], dims, outside[k], SF_MODE_VOLUME, "outside");
+    uint64_t rs = t->o.seed * 7919u + 17u;
+    double inside[3][3] = {{c[0] + 0.37, c[1] - 0.29, c[2] + 0.11}, {0}, {0}};
+    for (int k = 1; k < 3; k++)
+        for (int a = 0; a < 3; a++)
+            inside[k][a] = (sf_rand_below(&rs, 1000) + 0.5) / 1000.0 * dims[a];
+    for (int k = 0; k < 3; k++)
+        cfg_eye(t, &base[nb++], dims, inside[k], SF_MODE_VOLUME, "inside");
+    /* exactly on the split plane of the root, of a middle chip and of the last chip */
+    int on[3] = {0, t->nchips / 2, t->nchips - 1};
+    for (int k = 0; k < 3 && t->nchips > 0; k++) {
+        const sf_kd_node *nd = &t->kd.node[t->kd.chip_node[on[k]]];
+        double eye[3] = {inside[k][0], inside[k][1], inside[k][2]};
+        eye[nd->axis] = (double)sf_kd_split_plane(&t->kd, nd, dims);
+        char what[40];
+        snprintf(what, sizeof what, "on plane of chip %d", on[k]);
+        cfg_eye(t, &base[nb++], dims, eye, SF_MODE_VOLUME, what);
+    }
+    int n = 0;
+    for (int m = 0; m < 2; m++)
+        for (int i = 0; i < nb && n < cap; i++) {
+            frame_cfg *d = &out[n++];
+            unsigned char *nf = d->node_front;
+            *d = base[i];
+            d->node_front = nf;
+            memcpy(nf, base[i].node_front, (size_t)(t->nchips > 0 ? t->nchips : 1));
+            d->mode = m ? SF_MODE_Z : SF_MODE_VOLUME;
+            size_t L = strlen(d->label);
+            snprintf(d->label + L, sizeof d->label - L, "%s", m ? ", Z" : ", volume");
+        }
+    free(store);
+    return n;
+}
+
+/* Volume size for perspective eyes and split planes. */
+static void pick_dims(tb *t, int dims[3])
+{
+    if (t->o.have_dims) {
+        memcpy(dims, t->o.dims, 3 * sizeof *dims);
+        return;
+    }
+    int any = 0;
+    for (int a = 0; a < 3; a++)
+        dims[a] = 0;
+    for (int i = 0; t->npool && i < t->n; i++) {
+        const sf_frame *f = t->leaf[i];
+        for (int a = 0; a < 3; a++)
+            if (f->hi[a] > dims[a]) {
+                dims[a] = f->hi[a];
+                any = 1;
+            }
+    }
+    if (!any || t->o.rand_w)
+        for (int a = 0; a < 3; a++)
+            dims[a] = 8 * t->kd.grid[a];
+}
+
+static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
+{
+    sf_err err;
+    int grid[3], have_mask;
+    if (sf_kd_parse_grid(b->grid, grid, &err)) {
+        fprintf(stderr, "tree: build: %s\n", err.msg);
+        return -1;
+    }
+    int nb = grid[0] * grid[1] * grid[2];
+    unsigned char *keep = malloc((size_t)nb);
+    if (!keep || sf_kd_parse_keep(b->keep, nb, keep, &have_mask, &err) ||
+        sf_kd_build(&t->kd, grid, have_mask ? keep : NULL, &err)) {
+        fprintf(stderr, "tree: build: %s\n", keep ? err.msg : "out of memory");
+        free(keep);
+        return -1;
+    }
+    free(keep);
+    t->n = t->kd.nleaves;
+    t->nchips = t->kd.nchips;
+    t->w = io->w;
+    t->round = io->round;
+    if (t->n != io->nleaves || t->nchips != io->nchips) {
+        fprintf(stderr, "tree: build: model has %d leaves and %d chips, but grid %s gives %d and %d\n", io->nleaves,
+                io->nchips, b->grid, t->n, t->nchips);
+        return -1;
+    }
+    opts *o = &t->o;
+    if (o->wrong_front >= 0 && o->wrong_front >= t->nchips) {
+        fprintf(stderr, "tree: --wrong-front %d: this tree has %d chips\n", o->wrong_front, t->nchips);
+        return -1;
+    }
+    if (o->have_front_bits &&
+        ((int)strlen(o->front_bits) != t->nchips || strspn(o->front_bits, "01") != strlen(o->front_bits))) {
+        fprintf(stderr, "tree: --front-bits '%s': expected %d bits (one per chip, chip 0 first)\n", o->front_bits,
+                t->nchips);
+        return -1;
+    }
+
+    /* leaves */
+    if (o->nleaf_files) {
+        if (o->nleaf_files != t->n) {
+            fprintf(stderr, "tree: --leaves: %d files, but this tree has %d leaves\n", o->nleaf_files, t->n);
+            return -1;
+        }
+        t->npool = t->n;
+        t->pool = calloc((size_t)t->n, sizeof *t->pool);
+        if (!t->pool)
+            return -1;
+        for (int i = 0; i < t->n; i++)
+            if (sf_stream_read(o->leaf_files[i], &t->pool[i], &err)) {
+                fprintf(stderr, "tree: %s\n", err.msg);
+                return -1;
+            }
+        t->nframes = o->frames;
+    } else {
+        t->nframes = o->frames;
+    }
+
+    /* per-frame configuration */
+    int cap = o->sweep ? 128 : t->nframes;
+    t->cfg = calloc((size_t)cap, sizeof *t->cfg);
+    unsigned char *fstore = calloc((size_t)cap, (size_t)(t->nchips > 0 ? t->nchips : 1));
+    if (!t->cfg || !fstore)
+        return -1;
+    for (int f = 0; f < cap; f++)
+        t->cfg[f].node_front = fstore + (size_t)f * (size_t)(t->nchips > 0 ? t->nchips : 1);
+    t->leaf = NULL;
+    int dims[3];
+    if (o->nleaf_files) {
+        t->leaf = calloc((size_t)t->n * (size_t)(o->frames), sizeof *t->leaf);
+        if (!t->leaf)
+            return -1;
+        /* match files to leaves by block id when every id is a leaf's, else by order */
+        int by_id = 1;
+        for (int i = 0; i < t->n && by_id; i++) {
+            int found = 0;
+            for (int j = 0; j < t->n; j++)
+                found += t->pool[j].block == t->kd.node[t->kd.leaf_node[i]].block;
+            by_id = found == 1;
+        }
+        if (!by_id) {
+            for (int j = 0; j < t->n; j++)
+                if (t->pool[j].block != -1) {
+                    int ok = 0;
+                    for (int i = 0; i < t->n; i++)
+                        ok |= t->kd.node[t->kd.leaf_node[i]].block == t->pool[j].block;
+                    fprintf(stderr, "tree: %s: block id %d %s\n", o->leaf_files[j], t->pool[j].block,
+                            ok ? "appears twice among the leaves (or another leaf's is missing)"
+                               : "is not a leaf of this tree");
+                    return -1;
+                }
+        }
+        for (int i = 0; i < t->n; i++) {
+            int j = i;
+            if (by_id)
+                for (j = 0; j < t->n; j++)
+                    if (t->pool[j].block == t->kd.node[t->kd.leaf_node[i]].block)
+                        break;
+            for (int f = 0; f < o->frames; f++)
+                t->leaf[(size_t)f * (size_t)t->n + (size_t)i] = &t->pool[j];
+        }
+        const sf_frame *f0 = t->leaf[0];
+        for (int i = 0; i < t->n; i++) {
+            const sf_frame *f = t->leaf[i];
+            int j = (int)(f - t->pool);
+            if (f->width != f0->width || f->height != f0->height || f->w != t->w || f->mode != f0->mode) {
+                fprintf(stderr, "tree: %s: %dx%d W=%d %s; the tree needs %dx%d W=%d %s like the first leaf\n",
+                        o->leaf_files[j], f->width, f->height, f->w, f->mode ? "Z" : "volume", f0->width,
+                        f0->height, t->w, f0->mode ? "Z" : "volume");
+                return -1;
+            }
+        }
+        t->width = f0->width;
+        t->height = f0->height;
+        if (o->mode >= 0 && o->mode != (int)f0->mode) {
+            fprintf(stderr, "tree: --mode %s, but the leaves are %s-mode streams\n", o->mode ? "z" : "volume",
+                    f0->mode ? "Z" : "volume");
+            return -1;
+        }
+        pick_dims(t, dims);
+    } else {
+        t->width = o->rand_w;
+        t->height = o->rand_h;
+        pick_dims(t, dims);
+    }
+    if (o->sweep) {
+        t->nframes = sweep_cfgs(t, dims, t->cfg, cap);
+        if (t->nframes < 0)
+            return -1;
+    } else {
+        sf_mode mode = o->nleaf_files ? t->leaf[0]->mode : (o->mode >= 0 ? (sf_mode)o->mode : SF_MODE_VOLUME);
+        frame_cfg *c = &t->cfg[0];
+        if (o->have_eye) {
+            cfg_eye(t, c, dims, o->eye, mode, "given");
+        } else if (o->have_front_bits) {
+            c->mode = mode;
+            c->persp_en = 1;
+            for (int k = 0; k < t->nchips; k++)
+                c->node_front[k] = o->front_bits[k] == '1';
+            snprintf(c->label, sizeof c->label, "front bits %s", o->front_bits);
+        } else {
+            int sign[3] = {0, 0, 0};
+            if (o->have_view_dir)
+                sf_kd_view_signs(o->view_dir, sign);
+            else if (o->have_view_sign)
+                memcpy(sign, o->view_sign, sizeof sign);
+            char l[40];
+            snprintf(l, sizeof l, "view sign %d%d%d", sign[0], sign[1], sign[2]);
+            cfg_parallel(c, t->nchips, sign, mode, l);
+        }
+        for (int f = 1; f < t->nframes; f++) {
+            unsigned char *nf = t->cfg[f].node_front;
+            t->cfg[f] = *c;
+            t->cfg[f].node_front = nf;
+            memcpy(nf, c->node_front, (size_t)(t->nchips > 0 ? t->nchips : 1));
+        }
+    }
+    t->P = (size_t)t->width * (size_t)t->height;
+
+    /* random leaves: one frame per (frame, leaf), capped at 256 MiB of pixels; past the
+     * cap leaves share frames round-robin (the benchmark's 64 x 1024x1024 case) */
+    if (!o->nleaf_files) {
+        size_t per = t->P * SF_LANES * sizeof(uint32_t);
+        size_t want = (size_t)t->nframes * (size_t)t->n;
+        size_t capn = ((size_t)256 << 20) / per;
+        if (capn < 1)
+            capn = 1;
+        t->npool = (int)(want < capn ? want : capn);
+        if ((size_t)t->npool < want)
+            for (int f = 1; f < t->nframes; f++)
+                if (t->cfg[f].mode != t->cfg[0].mode) {
+                    fprintf(stderr, "tree: --random %dx%d: too large to vary the mode per frame\n", t->width,
+                            t->height);
+                    return -1;
+                }
+        t->pool = calloc((size_t)t->npool, sizeof *t->pool);
+        t->leaf = calloc(want, sizeof *t->leaf);
+        if (!t->pool || !t->leaf)
+            return -1;
+        for (size_t k = 0; k < want; k++) {
+            int f = (int)(k / (size_t)t->n), i = (int)(k % (size_t)t->n);
+            size_t pk = k % (size_t)t->npool;
+            if (k < (size_t)t->npool) {
+                uint64_t s = o->seed * 0x9E3779B97F4A7C15ull + k * 0xD1B54A32D192ED03ull + 1;
+                if (sf_frame_random(&t->pool[pk], t->width, t->height, t->w, t->cfg[f].mode, s,
+                                    t->kd.node[t->kd.leaf_node[i]].block, &err)) {
+                    fprintf(stderr, "tree: %s\n", err.msg);
+                    return -1;
+                }
+            }
+            t->leaf[k] = &t->pool[pk];
+        }
+    }
+
+    /* the C model's root stream, frame by frame */
+    double t0 = now_ms();
+    t->expect = calloc((size_t)t->nframes, sizeof *t->expect);
+    t->exp_chip_sat = calloc((size_t)(t->nchips > 0 ? t->nchips : 1), 1);
+    unsigned char *front = calloc((size_t)(t->nchips > 0 ? t->nchips : 1), 1);
+    unsigned char *csat = calloc((size_t)(t->nchips > 0 ? t->nchips : 1), 1);
+    if (!t->expect || !t->exp_chip_sat || !front || !csat)
+        return -1;
+    sf_chip_cfg cc = {t->w, o->wrong_round ? !t->round : t->round};
+    for (int f = 0; f < t->nframes; f++) {
+        const frame_cfg *c = &t->cfg[f];
+        const sf_frame **lv = t->leaf + (size_t)f * (size_t)t->n;
+        /* identical leaves and configuration: reuse the previous frame's result */
+        if (f > 0 && !memcmp(lv, lv - t->n, (size_t)t->n * sizeof *lv) && c->mode == t->cfg[f - 1].mode &&
+            c->persp_en == t->cfg[f - 1].persp_en &&
+            !memcmp(c->view_sign, t->cfg[f - 1].view_sign, sizeof c->view_sign) &&
+            !memcmp(c->node_front, t->cfg[f - 1].node_front, (size_t)t->nchips)) {
+            t->expect[f] = t->expect[f - 1];
+            t->expect[f].px = NULL; /* shared: see expect_px() */
+            continue;
+        }
+        sf_tree_fronts(&t->kd, c->view_sign, c->persp_en, c->node_front, front);
+        if (o->wrong_front >= 0)
+            front[o->wrong_front] ^= 1;
+        int any = 0;
+        if (sf_tree_composite(&t->kd, lv, front, c->mode, cc, &t->expect[f], csat, &any, &err)) {
+            fprintf(stderr, "tree: %s\n", err.msg);
+            return -1;
+        }
+        for (int k = 0; k < t->nchips; k++)
+            t->exp_chip_sat[k] |= csat[k];
+        t->exp_sat |= any;
+    }
+    free(front);
+    free(csat);
+    t->model_ms = now_ms() - t0;
+    return 0;
+}
+
+/* Expected root lanes of global beat idx (frames that repeat their predecessor
+ * share its pixels). */
+static const uint32_t *expect_px(const tb *t, size_t idx)
+{
+    int f = (int)(idx / t->P);
+    while (f > 0 && !t->expect[f].px)
+        f--;
+    return t->expect[f].px + (idx % t->P) * SF_LANES;
+}
+
+typedef struct run_stats {
+    long long cycles, beats_out, mismatches, dup, skip, extra, lost, bad_user_last;
+    long long latency, first_in, first_out, last_out;
+    long long leaf_short;
+    int flags_bad;
+    double sim_ms;
+    int hang;
+} run_stats;
+
+static void progress_line(const tb *t, long long cycle, long long got, size_t total, double t0)
+{
+    fprintf(stderr, "\rtree: %lld cycles, root pixel %lld/%zu (%.0f%%), %.1f s", cycle, got, total,
+            100.0 * (double)got / (double)total, (now_ms() - t0) / 1e3);
+    (void)t;
+}
+
+static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame *root_out)
+{
+    opts *o = &t->o;
+    int n = t->n, w = t->w;
+    size_t total = (size_t)t->nframes * t->P;
+    size_t *pos = calloc((size_t)n, sizeof *pos);
+    unsigned char *valid = calloc((size_t)n, 1);
+    long long *first_fire = malloc((size_t)n * sizeof *first_fire);
+    if (!pos || !valid || !first_fire)
+        return -1;
+    for (int i = 0; i < n; i++)
+        first_fire[i] = -1;
+    memset(rs, 0, sizeof *rs);
+    rs->first_out = rs->last_out = -1;
+    uint64_t rng = o->seed * 0xA24BAED4963EE407ull + 12345u;
+    /* probabilities as 32-bit thresholds: a draw below the threshold means "stall" */
+    uint32_t gap_th = (uint32_t)(o->p_gap * 4294967296.0), bp_th = (uint32_t)(o->p_bp * 4294967296.0);
+    int tracing = 0, trace_on = 0;
+    if (o->trace) {
+        if (!m->trace_open) {
+            fprintf(stderr, "tree: --trace: this model was built without tracing (tb/tree_build.sh --trace)\n");
+            return -1;
+        }
+        if (m->trace_open(m->ctx, o->trace))
+            return -1;
+        tracing = 1;
+        trace_on = o->trace_last < 0;
+        m->trace_enable(m->ctx, trace_on);
+    }
+
+    /* reset: a few clocks with nothing valid */
+    io->rst = 1;
+    io->m_tready = 1;
+    for (int k = 0; k < 4; k++) {
+        m->settle(m->ctx, io);
+        m->tick(m->ctx);
+    }
+    io->rst = 0;
+
+    int cfg_frame = -1;
+#define APPLY_CFG(f)                                                                 \
+    do {                                                                             \
+        const frame_cfg *c_ = &t->cfg[(f)];                                          \
+        io->cfg_zmode = c_->mode == SF_MODE_Z;                                       \
+        io->view_sign = (uint32_t)(c_->view_sign[0] | c_->view_sign[1] << 1 | c_->view_sign[2] << 2); \
+        io->persp_en = (uint32_t)c_->persp_en;                                       \
+        for (int k_ = 0; k_ < t->nchips; k_++)                                       \
+            put_bit(io->node_front, k_, c_->node_front[k_]);                         \
+        cfg_frame = (f);                                                             \
+    } while (0)
+    APPLY_CFG(0);
+
+    const int lane_bits = 4 * w;
+    /* decide(i): present leaf i's next beat this cycle, or a gap */
+#define DECIDE(i)                                                                    \
+    do {                                                                             \
+        size_t p_ = pos[(i)];                                                        \
+        int ok_ = p_ < total;                                                        \
+        size_t px_ = ok_ ? p_ % t->P : 0;                                            \
+        int f_ = ok_ ? (int)(p_ / t->P) : 0;                                         \
+        if (ok_ && px_ == 0 && f_ > cfg_frame)                                       \
+            ok_ = 0;                                                                 \
+        if (ok_ && gap_th && (uint32_t)(sf_rand_next(&rng) >> 32) < gap_th)          \
+            ok_ = 0;                                                                 \
+        valid[(i)] = (unsigned char)ok_;                                             \
+        put_bit(io->s_tvalid, (i), ok_);                                             \
+        if (ok_) {                                                                   \
+            const sf_frame *lf_ = t->leaf[(size_t)f_ * (size_t)n + (size_t)(i)];    \
+            const uint32_t *q_ = lf_->px + px_ * SF_LANES;                           \
+            unsigned off_ = (unsigned)((i) * lane_bits);                             \
+            for (int l_ = 0; l_ < 4; l_++)                                           \
+                put_bits(io->s_tdata, off_ + (unsigned)(l_ * w), (unsigned)w, q_[l_]); \
+            put_bit(io->s_tuser, (i), px_ == 0);                                     \
+            put_bit(io->s_tlast, (i), (int)(px_ % (size_t)t->width) == t->width - 1); \
+        }                                                                            \
+    } while (0)
+    for (int i = 0; i < n; i++)
+        DECIDE(i);
+
+    double t0 = now_ms(), last_prog = t0;
+    long long cycle = 0, idle = 0, drain = -1;
+    size_t got = 0;
+    int printed = 0;
+    uint32_t mask = sf_max(w);
+    for (;;) {
+        int bp = drain < 0 && bp_th && (uint32_t)(sf_rand_next(&rng) >> 32) < bp_th;
+        io->m_tready = !bp;
+        if (tracing && !trace_on && o->trace_last >= 0) {
+            for (int i = 0; i < n && !trace_on; i++)
+                trace_on = valid[i] && pos[i] >= (size_t)o->trace_first;
+            if (trace_on)
+                m->trace_enable(m->ctx, 1);
+        }
+        m->settle(m->ctx, io);
+
+        /* the root's beat at this edge */
+        if (io->m_tvalid && io->m_tready) {
+            idle = 0;
+            rs->beats_out++;
+            if (rs->first_out < 0)
+                rs->first_out = cycle;
+            rs->last_out = cycle;
+            if (got >= total) {
+                rs->extra++;
+            } else {
+                size_t px = got % t->P;
+                const uint32_t *e = expect_px(t, got);
+                uint32_t g[4];
+                for (int l = 0; l < 4; l++)
+                    g[l] = get_bits(io->m_tdata, (unsigned)(l * w), (unsigned)w) & mask;
+                int user = (int)io->m_tuser, last = (int)io->m_tlast;
+                int eu = px == 0, el = (int)(px % (size_t)t->width) == t->width - 1;
+                int data_ok = !memcmp(g, e, sizeof g);
+                if (!data_ok || user != eu || last != el) {
+                    rs->mismatches++;
+                    if (data_ok)
+                        rs->bad_user_last++;
+                    const char *why = "";
+                    if (!data_ok && got > 0 && !memcmp(g, expect_px(t, got - 1), sizeof g)) {
+                        rs->dup++;
+                        why = " (equals the previous beat: duplicated?)";
+                    } else if (!data_ok && got + 1 < total && !memcmp(g, expect_px(t, got + 1), sizeof g)) {
+                        rs->skip++;
+                        why = " (equals the next beat: one lost?)";
+                    }
+                    if (printed < o->print_pixels) {
+                        printed++;
+                        fprintf(stderr,
+                                "tree: mismatch at frame %zu pixel %zu (x=%zu y=%zu) [%s]: rtl %x %x %x %x user %d "
+                                "last %d, model %x %x %x %x user %d last %d%s\n",
+                                got / t->P, px, px % (size_t)t->width, px / (size_t)t->width,
+                                t->cfg[got / t->P].label, g[0], g[1], g[2], g[3], user, last, e[0], e[1], e[2], e[3],
+                                eu, el, why);
+                    }
+                }
+                if (root_out && got < t->P)
+                    memcpy(root_out->px + px * SF_LANES, g, sizeof g);
+                /* every chip has captured this frame's configuration: the next may go */
+                if (px == 0) {
+                    int f = (int)(got / t->P);
+                    if (f + 1 < t->nframes && cfg_frame < f + 1)
+                        APPLY_CFG(f + 1);
+                }
+                if (tracing && o->trace_last >= 0 && trace_on && (long)got >= o->trace_last) {
+                    trace_on = 0;
+                    tracing = 0;
+                    m->trace_enable(m->ctx, 0);
+                }
+            }
+            got++;
+        } else {
+            idle++;
+        }
+        /* the leaves' beats at this edge */
+        for (int i = 0; i < n; i++)
+            if (valid[i] && get_bit(io->s_tready, i)) {
+                if (pos[i] == 0)
+                    first_fire[i] = cycle;
+                pos[i]++;
+                valid[i] = 0;
+            }
+        m->tick(m->ctx);
+        cycle++;
+        for (int i = 0; i < n; i++)
+            if (!valid[i])
+                DECIDE(i);
+
+        if (drain < 0 && got >= total)
+            drain = 64 + 32LL * t->kd.depth; /* time for any extra beat to surface */
+        if (drain >= 0 && drain-- == 0)
+            break;
+        if (idle > o->max_idle) {
+            rs->hang = 1;
+            break;
+        }
+        if (o->progress && (cycle & 0xffff) == 0 && now_ms() - last_prog > 500) {
+            last_prog = now_ms();
+            progress_line(t, cycle, (long long)got, total, t0);
+        }
+    }
+    rs->sim_ms = now_ms() - t0;
+    if (o->progress && rs->sim_ms > 500)
+        fprintf(stderr, "\n");
+#undef DECIDE
+#undef APPLY_CFG
+    rs->cycles = rs->last_out + 1;
+    long long in0 = -1;
+    for (int i = 0; i < n; i++) {
+        if (first_fire[i] > in0)
+            in0 = first_fire[i];
+        if (pos[i] != total)
+            rs->leaf_short++;
+    }
+    rs->first_in = in0;
+    rs->latency = rs->first_out >= 0 && in0 >= 0 ? rs->first_out - in0 : -1;
+    rs->lost = got < total ? (long long)(total - got) : 0;
+    /* status flags against the model */
+    if ((int)io->stat_sat != t->exp_sat || io->stat_sync_err != 0)
+        rs->flags_bad++;
+    for (int k = 0; k < t->nchips; k++)
+        if (get_bit(io->node_stat_sat, k) != t->exp_chip_sat[k] || get_bit(io->node_stat_sync_err, k))
+            rs->flags_bad++;
+    if (tracing || o->trace)
+        m->trace_enable(m->ctx, 0);
+    free(pos);
+    free(valid);
+    free(first_fire);
+    return 0;
+}
+
+int tree_tb_main(int argc, char **argv, const tree_tb_build *build, tree_tb_io *io, tree_tb_model *model)
+{
+    tb t;
+    memset(&t, 0, sizeof t);
+    int pr = parse_opts(argc, argv, &t.o, build);
+    if (pr)
+        return pr > 0 ? 0 : 2;
+    if (setup(&t, build, io))
+        return 2;
+    sf_frame root;
+    memset(&root, 0, sizeof root);
+    sf_err err;
+    if (t.o.out && sf_frame_init(&root, t.width, t.height, t.w, t.cfg[0].mode, &err)) {
+        fprintf(stderr, "tree: %s\n", err.msg);
+        return 2;
+    }
+    run_stats rs;
+    if (run(&t, io, model, &rs, t.o.out ? &root : NULL))
+        return 2;
+    if (model->finish)
+        model->finish(model->ctx);
+    size_t total = (size_t)t.nframes * t.P;
+    int ok = rs.mismatches == 0 && rs.lost == 0 && rs.extra == 0 && !rs.hang && rs.flags_bad == 0 &&
+             rs.leaf_short == 0;
+    double ppc = rs.cycles > 0 ? (double)rs.beats_out / (double)rs.cycles : 0.0;
+    double pps = rs.sim_ms > 0 ? (double)rs.beats_out / (rs.sim_ms / 1e3) : 0.0;
+    if (!t.o.quiet)
+        for (int f = 0; f < t.nframes && t.o.sweep; f++)
+            fprintf(stderr, "tree: frame %d: %s\n", f, t.cfg[f].label);
+    printf("tree %s: leaves %d chips %d depth %d frames %d pixels %zu cycles %lld pixels/cycle %.4f latency %lld "
+           "mismatches %lld lost %lld duplicated %lld extra %lld flags_bad %d sim_ms %.1f model_ms %.1f "
+           "pixels/s %.0f chip-pixels/s %.0f stall %.2f backpressure %.2f%s -> %s\n",
+           build->key, t.n, t.nchips, t.kd.depth, t.nframes, total, rs.cycles, ppc, rs.latency, rs.mismatches,
+           rs.lost + rs.skip, rs.dup, rs.extra, rs.flags_bad, rs.sim_ms, t.model_ms, pps, pps * t.nchips, t.o.p_gap,
+           t.o.p_bp, rs.hang ? " HANG" : "", ok ? "ok" : "MISMATCH");
+    if (t.o.json) {
+        FILE *fp = fopen(t.o.json, "w");
+        if (!fp) {
+            fprintf(stderr, "tree: %s: cannot create: %s\n", t.o.json, strerror(errno));
+            return 2;
+        }
+        fprintf(fp,
+                "{\"key\": \"%s\", \"grid\": \"%s\", \"leaves\": %d, \"chips\": %d, \"depth\": %d, \"frames\": %d, "
+                "\"width\": %d, \"height\": %d, \"W\": %d, \"round\": %d, \"pixels\": %zu, \"cycles\": %lld, "
+                "\"pixels_per_cycle\": %.6f, \"latency_cycles\": %lld, \"mismatches\": %lld, \"lost\": %lld, "
+                "\"duplicated\": %lld, \"extra\": %lld, \"flags_bad\": %d, \"stat_sat\": %u, "
+                "\"stat_sync_err\": %u, \"hang\": %d, \"sim_ms\": %.3f, \"model_ms\": %.3f, "
+                "\"pixels_per_s\": %.1f, \"chip_pixels_per_s\": %.1f, \"ok\": %s}\n",
+                build->key, build->grid, t.n, t.nchips, t.kd.depth, t.nframes, t.width, t.height, t.w, t.round,
+                total, rs.cycles, ppc, rs.latency, rs.mismatches, rs.lost + rs.skip, rs.dup, rs.extra, rs.flags_bad,
+                io->stat_sat, io->stat_sync_err, rs.hang, rs.sim_ms, t.model_ms, pps, pps * t.nchips,
+                ok ? "true" : "false");
+        if (fclose(fp) != 0) {
+            fprintf(stderr, "tree: %s: write failed\n", t.o.json);
+            return 2;
+        }
+    }
+    if (t.o.out) {
+        if (sf_stream_write(t.o.out, &root, &err)) {
+            fprintf(stderr, "tree: %s\n", err.msg);
+            return 2;
+        }
+        sf_frame_free(&root);
+    }
+    for (int f = 0; f < t.nframes; f++)
+        if (t.expect[f].px)
+            sf_frame_free(&t.expect[f]);
+    for (int k = 0; k < t.npool; k++)
+        sf_frame_free(&t.pool[k]);
+    free(t.pool);
+    free(t.leaf);
+    free(t.expect);
+    free(t.exp_chip_sat);
+    if (t.cfg)
+        free(t.cfg[0].node_front);
+    free(t.cfg);
+    sf_kd_free(&t.kd);
+    return ok ? 0 : 1;
+}
