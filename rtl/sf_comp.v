@@ -345,7 +345,9 @@ end
 assign m_axis_tdata = m_data_reg[4*W-1:0];
 assign m_axis_tuser = m_data_reg[4*W];
 assign m_axis_tlast = m_data_reg[4*W+1];
-assign m_axis_tvalid = m_valid_reg;
+// Low while rst is high (AXI: "during reset, TVALID must be driven LOW"), also in
+// the first reset cycle, before m_valid_reg has cleared (docs/reliability.md).
+assign m_axis_tvalid = m_valid_reg && !rst;
 assign stat_sat = sat_reg;
 assign stat_sync_err = sync_err_reg;
 

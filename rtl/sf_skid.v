@@ -92,7 +92,11 @@ always @(posedge clk) begin
     end
 end
 
-assign s_ready = s_ready_reg;
+// Not ready while rst is high, including the first reset cycle, when s_ready_reg
+// still holds its pre-reset value: a beat taken at that edge would be discarded,
+// and if it was a start of frame the whole next frame with it (a source that is not
+// itself reset keeps going). Found by tb/reliab/reset_tb.v (docs/reliability.md).
+assign s_ready = s_ready_reg && !rst;
 assign m_data = m_data_reg;
 assign m_valid = m_valid_reg;
 
