@@ -6,7 +6,8 @@
  * the cycle, the instance (%m) and the signal:
  *   - tvalid dropped before its handshake (AXI4-Stream: once valid, hold until ready);
  *   - tdata, tuser or tlast changed while tvalid && !tready;
- *   - a beat accepted (tvalid && tready) while rst is high;
+ *   - a beat accepted (tvalid && tready) while rst is high (any reset cycle,
+ *     the first included);
  *   - four-state (not under Verilator, which is two-state): X/Z on tvalid or tready
  *     after reset, or on tdata/tuser/tlast while tvalid;
  *   - framing (CHECK_FRAME): start of frame in the middle of a line, lines of one
@@ -130,6 +131,9 @@ always @(posedge clk) begin
                 `SF_AXIS_REPORT("tlast", "changed while tvalid && !tready")
         end
     end
+    // AXI: no transfer while in reset, including the first reset cycle (a chip must
+    // gate its registered tready/tvalid with rst, or a beat of the next frame, maybe
+    // its SOF, is taken and thrown away).
     if (rst === 1'b1 && handshake)
         `SF_AXIS_REPORT("tready", "beat accepted while rst is high")
 
