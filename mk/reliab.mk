@@ -95,3 +95,18 @@ lint-reliab: | deps-hdl
 TESTS += test-checkers
 LINT_TARGETS += lint-reliab
 HELP_LINES += "make test-checkers             AXI4-Stream monitors fire on each injected fault, silent on good traffic"
+
+# ---- Mid-frame reset and four-state (Icarus) --------------------------------------
+# tb/reliab/reset_tb.v: sf_comp_checked under reset in mid frame, W = 8, 16, 24,
+# expected beats from the C model (tb/reliab/reset_vec.c); X/Z after reset fails.
+CHIP_RTL := $(filter-out $(CHECK_RTL) rtl/sf_comp_checked.v,$(wildcard rtl/sf_comp.v rtl/sf_mul.v rtl/sf_skid.v))
+$(RB)/reset_vec: tb/reliab/reset_vec.c $(LIB) $(HDRS)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -o $@ $< $(LIB) $(LDLIBS)
+
+.PHONY: test-reset-fourstate
+test-reset-fourstate: $(RB)/reset_vec | deps-hdl
+	@tb/reliab/run_reset.sh $(RB)/reset_vec rtl/sf_comp_checked.v $(CHIP_RTL) $(CHECK_RTL)
+
+TESTS += test-reset-fourstate
+HELP_LINES += "make test-reset-fourstate      Icarus: reset mid-frame recovers at the next SOF; X/Z after reset fails"
