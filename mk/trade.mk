@@ -23,3 +23,9 @@ TESTS += test-extremes-tree
 test-extremes-tree: $(BUILD)/tests/test_extremes_tree
 	$<
 HELP_LINES += "make test-extremes-tree        identity, absorption, invariant, drift at every node of 1024-leaf trees"
+
+.PHONY: test-extremes-render
+TESTS += test-extremes-render
+test-extremes-render: $(BUILD)/tests/test_extremes_render
+	$<
+HELP_LINES += "make test-extremes-render      ray caster at the extremes: opacity 1, alpha 1e-7 x 10^5, steps 1/64..8, corners"
