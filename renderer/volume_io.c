@@ -190,12 +190,25 @@ int sf_volume_load_info(const sf_volume_info *info, sf_volume *v, sf_err *err)
     return rc;
 }
 
+/* A detached data file's message names that file; add the header that named it. */
+static int name_header(const sf_volume_info *info, const char *header, sf_err *err)
+{
+    if (err && !info->attached && info->format != SF_VOL_RAW) {
+        size_t l = strlen(err->msg);
+        const char *base = strrchr(header, '/');
+        snprintf(err->msg + l, sizeof err->msg - l, " (data file of %s)", base ? base + 1 : header);
+    }
+    return -1;
+}
+
 int sf_volume_load(const char *path, sf_volume *v, sf_err *err)
 {
     sf_volume_info info;
     memset(v, 0, sizeof *v);
-    if (sf_volume_probe(path, &info, err) || sf_volume_load_info(&info, v, err))
+    if (sf_volume_probe(path, &info, err))
         return -1;
+    if (sf_volume_load_info(&info, v, err))
+        return name_header(&info, path, err);
     snprintf(v->name, sizeof v->name, "%s", path);
     return 0;
 }
@@ -302,9 +315,10 @@ int sf_volume_load_box(const char *path, const int lo[3], const int hi[3], sf_vo
 {
     sf_volume_info info;
     memset(v, 0, sizeof *v);
-    if (sf_volume_probe(path, &info, err) ||
-        sf_volume_load_box_info(&info, lo, hi, v, bytes_read, err))
+    if (sf_volume_probe(path, &info, err))
         return -1;
+    if (sf_volume_load_box_info(&info, lo, hi, v, bytes_read, err))
+        return name_header(&info, path, err);
     snprintf(v->name, sizeof v->name, "%s", path);
     return 0;
 }

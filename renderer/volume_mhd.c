@@ -28,6 +28,20 @@ static int parse_bool(const char *v, int *out)
     return -1;
 }
 
+/* MetaIO's other element types: refused as unsupported rather than unknown. */
+static int known_met(const char *v)
+{
+    static const char *const t[] = {"MET_CHAR", "MET_INT", "MET_UINT", "MET_LONG", "MET_ULONG",
+                                    "MET_LONG_LONG", "MET_ULONG_LONG", "MET_DOUBLE", "MET_STRING",
+                                    "MET_OTHER", NULL};
+    for (int i = 0; t[i]; i++)
+        if (sf_streq_ci(v, t[i]))
+            return 1;
+    size_t n = strlen(v);
+    return n > 6 && !strncmp(v, "MET_", 4) &&
+           (!strcmp(v + n - 6, "_ARRAY") || !strcmp(v + n - 7, "_MATRIX"));
+}
+
 static int parse_doubles(char *v, double *out, int n)
 {
     char *tok[16];
@@ -96,7 +110,7 @@ int sf_mhd_parse(const char *name, const char *buf, size_t len, sf_volume_info *
                 info->type = SF_VOX_I16;
             else if (sf_streq_ci(val, "MET_FLOAT"))
                 info->type = SF_VOX_F32;
-            else if (!strncmp(val, "MET_", 4))
+            else if (known_met(val))
                 return sf_err_set(err, "%s: ElementType %.40s is not supported (MET_UCHAR, "
                                   "MET_USHORT, MET_SHORT, MET_FLOAT are)", name, val);
             else

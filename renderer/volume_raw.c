@@ -128,6 +128,9 @@ static int inflate_exact(const char *name, const unsigned char *src, size_t len,
             break;
         if (rc == Z_BUF_ERROR && in_done == len) {
             inflateEnd(&zs);
+            if (out_done == need)
+                return sf_err_set(err, "%s: truncated data: compressed stream cut short (its end "
+                                  "and checksum are missing)", name);
             return sf_err_set(err, "%s: truncated data: compressed stream ends after %zu of %zu "
                               "bytes", name, out_done, need);
         }
