@@ -1,0 +1,70 @@
+# mk/chip.mk — the compositing chip: Verilator bench, Icarus vector bench, arithmetic
+# tests, RTL lint, benchmark (docs/chip.md).
+#
+#   make test-chip          every chip instance (W 8/12/16/24 x ROUND 0/1 + pipeline
+#                           variants, tb/chip_top.v) against the C model, one Verilator build
+#   make test-arith         sf_mul against exact integer division, every pair, W = 8..12
+#   make test-arith-long    the same at W = 16 (4.3e9 pairs a rounding mode; minutes)
+#   make test-chip-icarus   four-state replay of C-model vectors with iverilog -g2005
+#   make lint-rtl           verilator --lint-only -Wall and iverilog -g2005 -Wall on rtl/*.v
+#   make bench-chip         Verilator throughput (beats/s, median of 5) and latency
+
+CHIP_BUILD := $(BUILD)/chip
+RTL_SRCS   := $(wildcard rtl/*.v)
+CHIP_RTL   := rtl/sf_comp.v rtl/sf_mul.v rtl/sf_skid.v
+# The bench's C logic: optimised, not sanitized (it runs millions of cycles; the C
+# model it calls is also covered by the sanitized tests).
+CHIP_TB_CFLAGS := $(CSTD) $(WARN) -O2 -g $(INCLUDES) -Itests -Itb
+
+# Verilator models: the C++ layer at -O1 keeps each build short (budget: make test-chip
+# under 3 minutes on 2 cores including the build); the benchmark build is -O2.
+CHIP_VMAKE_TEST  := OPT_FAST=-O1 OPT_SLOW=-O0 OPT_GLOBAL=-O1
+CHIP_VMAKE_BENCH := OPT_FAST=-O2 OPT_SLOW=-O1 OPT_GLOBAL=-O2
+
+$(CHIP_BUILD)/chip_tb.o: tb/chip_tb.c tb/chip_tb.h cmodel/sf_chip.h cmodel/sf_arith.h tests/check.h | deps-c
+	@mkdir -p $(dir $@)
+	$(CC) $(CHIP_TB_CFLAGS) -c $< -o $@
+
+# $(1) = build dir, $(2) = extra verilator args, $(3) = make flags for the C++ build
+define CHIP_VERILATE
+	@mkdir -p $(1)
+	$(VERILATOR) $(VFLAGS) --cc --exe --build -j 2 --x-assign unique --x-initial unique \
+	  --top-module chip_top --Mdir $(1) -o Vchip_top $(2) \
+	  -CFLAGS "$(VERILATOR_CFLAGS) -I$(CURDIR)/tb" -MAKEFLAGS "$(3)" \
+	  tb/chip_top.v $(CURDIR)/tb/chip_main.cpp $(CURDIR)/$(CHIP_BUILD)/chip_tb.o $(CURDIR)/$(LIB) \
+	  >$(1)/build.log 2>&1 || { tail -n 30 $(1)/build.log; exit 1; }
+endef
+
+$(CHIP_BUILD)/test/Vchip_top: tb/chip_top.v tb/chip_main.cpp $(CHIP_RTL) $(CHIP_BUILD)/chip_tb.o $(LIB) | deps-hdl
+	$(call CHIP_VERILATE,$(CHIP_BUILD)/test,,$(CHIP_VMAKE_TEST))
+
+$(CHIP_BUILD)/bench/Vchip_top: tb/chip_top.v tb/chip_main.cpp $(CHIP_RTL) $(CHIP_BUILD)/chip_tb.o $(LIB) | deps-hdl
+	$(call CHIP_VERILATE,$(CHIP_BUILD)/bench,-GNINST=1 -GFIRST=5,$(CHIP_VMAKE_BENCH))
+
+.PHONY: test-chip bench-chip lint-rtl chip-tb
+chip-tb: $(CHIP_BUILD)/test/Vchip_top
+
+TESTS += test-chip
+test-chip: $(CHIP_BUILD)/test/Vchip_top
+	@$< +verilator+seed+7 +verilator+rand+reset+2 $(CHIP_ARGS)
+
+bench-chip: $(CHIP_BUILD)/bench/Vchip_top
+	@nice $< --bench $(CHIP_ARGS)
+
+# Lint: every rtl/*.v with itself as the top, sf_comp/sf_mul at every W and ROUND,
+# and the bench top; then Icarus over all of rtl/ (any warning fails).
+LINT_TARGETS += lint-rtl
+lint-rtl: | deps-hdl
+	@set -e; for f in $(RTL_SRCS); do \
+	  $(VERILATOR) --lint-only -Wall -Irtl --top-module $$(basename $$f .v) $$f; done; \
+	for w in 8 12 16 24; do for r in 0 1; do \
+	  $(VERILATOR) --lint-only -Wall -Irtl -GW=$$w -GROUND=$$r rtl/sf_comp.v; \
+	  $(VERILATOR) --lint-only -Wall -Irtl -GW=$$w -GROUND=$$r -GMUL_LEVELS=2 rtl/sf_mul.v; done; done; \
+	$(VERILATOR) --lint-only -Wall -Irtl tb/chip_top.v; \
+	out=$$($(IVERILOG) -o /dev/null $(RTL_SRCS) 2>&1); \
+	if [ -n "$$out" ]; then echo "$$out"; echo "lint-rtl: iverilog warnings"; exit 1; fi; \
+	echo "lint-rtl: verilator -Wall and iverilog -g2005 -Wall clean on $(words $(RTL_SRCS)) files"
+
+HELP_LINES += "make test-chip          chip RTL vs C model: every W/ROUND, random stalls, extremes, resets"
+HELP_LINES += "make bench-chip         Verilator throughput (beats/s) and latency of one chip"
+HELP_LINES += "make lint-rtl           verilator -Wall + iverilog -g2005 -Wall on rtl/*.v"

@@ -1,0 +1,887 @@
+/* chip_tb.c — the chip bench: every output beat of rtl/sf_comp.v against the C model
+ * (docs/chip.md, "Verification").
+ *
+ * All instances of tb/chip_top.v (every W x ROUND, plus pipeline variants) run side by
+ * side, each with its own sources and sink. A phase is one scenario — random valid
+ * semiframes, arbitrary values, directed extremes, exhaustive W=8 pairs, full rate,
+ * mid-frame resets, framing mismatches — run on every instance at once. Each source
+ * offers beats with random gaps (and never withdraws one); each sink applies random
+ * backpressure. Every handshaked input beat goes into the stream-level C model
+ * (cmodel/sf_chip.h, which calls sf_chip_pixel of sf_arith.h), and every output
+ * handshake is compared with the model's next expected beat: lanes, tuser, tlast, in
+ * order, none missing, none extra. The model joins as soon as it has both beats, so it
+ * runs ahead of the RTL; the RTL's sticky flags may therefore lag the model's but
+ * never lead them, and must equal them once the phase has drained.
+ *
+ * Configuration pins: in "window" phases the bench drives a frame's cfg_zmode and
+ * cfg_b_front from the cycle its first SOF beat is offered until the output SOF beat
+ * comes out, and random garbage at every other cycle, so any sampling other than
+ * "captured with the SOF beat" is caught. Sources hold back the next SOF while a
+ * window is open.
+ *
+ * Checks that could pass vacuously are shown to fail: the same comparison is run
+ * against deliberately wrong models (truncating vs rounding, live instead of captured
+ * configuration, one expected beat skipped) and must report mismatches; the identity
+ * property must fail on the truncating instances; the full-rate check must fail on
+ * the instance whose output FIFO is below full-rate depth.
+ */
+#include "chip_tb.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "sf_arith.h"
+#include "sf_chip.h"
+
+/* ------------------------------------------------------------------ random */
+
+static uint64_t mix64(uint64_t x)
+{
+    x += 0x9e3779b97f4a7c15ull;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+}
+
+typedef struct rng {
+    uint64_t s;
+} rng;
+
+static uint64_t rng_next(rng *r)
+{
+    r->s += 0x9e3779b97f4a7c15ull;
+    uint64_t x = r->s;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+}
+
+/* Uniform in [0, n], n < 2^32. */
+static uint32_t rng_upto(rng *r, uint32_t n) { return (uint32_t)(rng_next(r) % ((uint64_t)n + 1)); }
+
+static int rng_chance(rng *r, double p) { return p > 0 && (double)(rng_next(r) >> 11) * 0x1p-53 < p; }
+
+/* A lane value in [0, lim], biased towards the ends where arithmetic breaks. */
+static uint32_t pick(rng *r, uint32_t lim)
+{
+    uint32_t k = (uint32_t)(rng_next(r) % 20);
+    switch (k) {
+    case 0: case 1: return 0;
+    case 2: case 3: return lim;
+    case 4: return lim ? 1 : 0;
+    case 5: return lim ? lim - 1 : 0;
+    case 6: return lim / 2;
+    case 7: return lim / 2 + (lim > 0);
+    default: return rng_upto(r, lim);
+    }
+}
+
+/* ------------------------------------------------------------------ bus packing */
+
+static int bit_of(uint32_t m, int i) { return (int)((m >> i) & 1u); }
+static void set_bit(uint32_t *m, int i, int v) { *m = (*m & ~(1u << i)) | ((uint32_t)(v != 0) << i); }
+
+static void put_bits(uint32_t *words, int pos, int n, uint32_t v)
+{
+    for (int k = 0; k < n; k++, pos++) {
+        uint32_t b = (v >> k) & 1u;
+        words[pos / 32] = (words[pos / 32] & ~(1u << (pos % 32))) | (b << (pos % 32));
+    }
+}
+
+static uint32_t get_bits(const uint32_t *words, int pos, int n)
+{
+    uint32_t v = 0;
+    for (int k = 0; k < n; k++, pos++)
+        v |= ((words[pos / 32] >> (pos % 32)) & 1u) << k;
+    return v;
+}
+
+static void put_px(uint32_t *words, int inst, int w, const uint32_t px[SF_LANES])
+{
+    for (int l = 0; l < SF_LANES; l++)
+        put_bits(words, inst * CHIP_TB_SLOT + l * w, w, px[l]);
+}
+
+static void get_px(const uint32_t *words, int inst, int w, uint32_t px[SF_LANES])
+{
+    for (int l = 0; l < SF_LANES; l++)
+        px[l] = get_bits(words, inst * CHIP_TB_SLOT + l * w, w);
+}
+
+/* ------------------------------------------------------------------ phases */
+
+typedef enum { GEN_VALID, GEN_ANY, GEN_DIRECTED, GEN_EXH8 } gen_kind;
+typedef enum { CFG_CONST, CFG_WINDOW } cfg_kind;
+typedef enum { WRONG_NONE, WRONG_ROUND, WRONG_LIVE_CFG, WRONG_SKIP } wrong_kind;
+
+typedef struct phase {
+    const char *name;
+    gen_kind gen;
+    cfg_kind cfg;
+    long beats;          /* per input per instance */
+    double gap_a, gap_b; /* probability a source idles a cycle */
+    double bp;           /* probability the sink drops tready a cycle */
+    int fw, fh;          /* frame size; 0 = random per frame */
+    int sync_mismatch;   /* b's frames differ from a's every third frame */
+    int resets;          /* reset each instance a few times mid-frame */
+    int w8_only;         /* only the W=8 instances take part */
+    wrong_kind wrong;    /* the model is deliberately wrong: expect mismatches */
+    int rate;            /* measure latency and bubbles (needs no gaps, no bp) */
+    int props;           /* check identity / absorption / Z-min on the outputs */
+} phase;
+
+/* ------------------------------------------------------------------ per instance */
+
+typedef struct rec {
+    sf_chip_beat beat;
+    long frame;
+    int zmode, bf;        /* the frame's configuration */
+    int live_z, live_bf;  /* the pins in the cycle of the handshake */
+} rec;
+
+typedef struct exp_rec {
+    sf_chip_beat out, f, k; /* expected output; the front and back inputs */
+    int mode;
+} exp_rec;
+
+#define QN 256 /* far above what can be in flight (skids + pipeline + FIFO) */
+
+typedef struct recq {
+    rec r[QN];
+    int head, n;
+} recq;
+
+typedef struct expq {
+    exp_rec r[QN];
+    int head, n;
+} expq;
+
+typedef struct src {
+    rng r;
+    long made;       /* beats generated so far */
+    int offering;    /* tvalid is up with cur */
+    rec cur;
+    long frame;      /* position of the next beat to make */
+    int x, y, fw, fh;
+} src;
+
+typedef struct inst {
+    int id, w, round, ml, od;
+    uint32_t max;
+    int active;
+    src sa, sb;
+    recq qa, qb;
+    expq qe;
+    sf_chip_state st;
+    rng r;
+    long window; /* frame whose SOF configuration window is open, -1 none */
+    uint64_t seed;
+    int cz, cbf; /* constant configuration of CFG_CONST phases */
+    /* counters */
+    long in_a, in_b, out, joined, mism, extra, overflow, flag_early;
+    long prop_checked, prop_viol, lost_exp, lost_in, out_after_reset;
+    int skipped;
+    long first_in, last_in, first_out, last_out, in_both;
+    long reset_at[3];
+    int reset_len[3], reset_left, resets_done;
+    char first_err[320];
+    int done_at_cycle;
+} inst;
+
+typedef struct bench {
+    chip_tb_bus *bus;
+    const chip_tb_model *model;
+    int ninst;
+    inst in[CHIP_TB_NINST];
+    long cycle;   /* cycles since the start of the phase */
+    long total_cycles;
+    uint64_t seed;
+    int verbose;
+} bench;
+
+static void q_push(recq *q, const rec *r, long *overflow)
+{
+    if (q->n == QN) {
+        (*overflow)++;
+        return;
+    }
+    q->r[(q->head + q->n) % QN] = *r;
+    q->n++;
+}
+
+static void q_pop(recq *q)
+{
+    q->head = (q->head + 1) % QN;
+    q->n--;
+}
+
+static void e_push(expq *q, const exp_rec *r, long *overflow)
+{
+    if (q->n == QN) {
+        (*overflow)++;
+        return;
+    }
+    q->r[(q->head + q->n) % QN] = *r;
+    q->n++;
+}
+
+static exp_rec e_pop(expq *q)
+{
+    exp_rec r = q->r[q->head];
+    q->head = (q->head + 1) % QN;
+    q->n--;
+    return r;
+}
+
+/* Frame geometry of frame `f` on input `in` (a=0, b=1). */
+static void frame_geom(const phase *ph, const inst *it, long f, int in, int *fw, int *fh)
+{
+    if (ph->fw) {
+        *fw = ph->fw;
+        *fh = ph->fh;
+    } else {
+        uint64_t h = mix64(it->seed ^ ((uint64_t)f * 0x51ed27ull));
+        *fw = 1 + (int)(h % 40);
+        *fh = 1 + (int)((h >> 16) % 5);
+    }
+    if (ph->sync_mismatch && in == 1 && f % 3 == 2)
+        *fw += 1; /* b's lines one pixel longer: tlast and then tuser disagree */
+}
+
+/* The configuration of frame f. */
+static void frame_cfg(const phase *ph, const inst *it, long f, int *zmode, int *bf)
+{
+    if (ph->gen == GEN_DIRECTED || ph->gen == GEN_EXH8) {
+        *zmode = (int)((f >> 1) & 1);
+        *bf = (int)(f & 1);
+    } else if (ph->cfg == CFG_CONST) {
+        *zmode = it->cz;
+        *bf = it->cbf;
+    } else {
+        uint64_t h = mix64(it->seed ^ 0xc0f1ull ^ ((uint64_t)f << 20));
+        *zmode = (int)(h & 1);
+        *bf = (int)((h >> 1) & 1);
+    }
+}
+
+/* Lanes of beat k for a source; `front` says whether this input is F this frame. */
+static void gen_px(const phase *ph, inst *it, src *s, long k, int front, uint32_t px[SF_LANES])
+{
+    uint32_t m = it->max;
+    switch (ph->gen) {
+    case GEN_VALID: /* a valid semiframe pixel: C <= 1 - T per channel */
+        px[SF_LANE_T] = pick(&s->r, m);
+        for (int c = 0; c < 3; c++)
+            px[c] = pick(&s->r, m - px[SF_LANE_T]);
+        break;
+    case GEN_ANY:
+        for (int c = 0; c < SF_LANES; c++)
+            px[c] = pick(&s->r, m);
+        break;
+    case GEN_DIRECTED: {
+        /* 5^4 combinations of the extremes for (F.C, F.T, K.C, K.T); lane 1 swaps the
+         * colours, lane 2 sits exactly on C = 1 - T. */
+        const uint32_t e[5] = {0, 1, m / 2, m - 1, m};
+        long c = k % 625;
+        uint32_t fc = e[c % 5], ft = e[(c / 5) % 5], kc = e[(c / 25) % 5], kt = e[(c / 125) % 5];
+        if (front) {
+            px[0] = fc; px[1] = kc; px[2] = m - ft; px[3] = ft;
+        } else {
+            px[0] = kc; px[1] = fc; px[2] = m - kt; px[3] = kt;
+        }
+        break;
+    }
+    case GEN_EXH8: {
+        /* Pair k: lane 0 is sf_mul(K.C = j, F.T = i) alone (F.C = 0), lane 3 is
+         * sf_mul(F.T = i, K.T = j): every (C, T) pair at W=8 once a frame. */
+        uint32_t i = (uint32_t)(k & 255), j = (uint32_t)((k >> 8) & 255);
+        if (front) {
+            px[0] = 0; px[1] = m - i; px[2] = pick(&s->r, m); px[3] = i;
+        } else {
+            px[0] = j; px[1] = j; px[2] = pick(&s->r, m); px[3] = j;
+        }
+        break;
+    }
+    }
+}
+
+/* Make the next beat of a source, if it may: returns 0 to idle this cycle. */
+static int src_make(const phase *ph, inst *it, src *s, int in)
+{
+    if (s->made >= ph->beats)
+        return 0;
+    int sof = s->x == 0 && s->y == 0;
+    if (sof && ph->cfg == CFG_WINDOW) {
+        if (it->window < 0)
+            it->window = s->frame;
+        else if (it->window != s->frame)
+            return 0; /* another frame's SOF window is open */
+    }
+    rec *r = &s->cur;
+    memset(r, 0, sizeof *r);
+    r->frame = s->frame;
+    frame_cfg(ph, it, s->frame, &r->zmode, &r->bf);
+    int front = (in == 1) == (r->bf != 0);
+    gen_px(ph, it, s, s->made, front, r->beat.px);
+    r->beat.user = sof;
+    r->beat.last = s->x == s->fw - 1;
+    s->made++;
+    if (++s->x == s->fw) {
+        s->x = 0;
+        if (++s->y == s->fh) {
+            s->y = 0;
+            s->frame++;
+            frame_geom(ph, it, s->frame, in, &s->fw, &s->fh);
+        }
+    }
+    return 1;
+}
+
+static void inst_start(bench *b, inst *it, const phase *ph, int pidx)
+{
+    int id = it->id, w = it->w, round = it->round, ml = it->ml, od = it->od;
+    memset(it, 0, sizeof *it);
+    it->id = id; it->w = w; it->round = round; it->ml = ml; it->od = od;
+    it->max = sf_max(w);
+    it->active = !(ph->w8_only && w != 8);
+    it->seed = mix64(b->seed ^ ((uint64_t)pidx << 40) ^ ((uint64_t)id << 32));
+    it->r.s = it->seed ^ 0x1111;
+    it->sa.r.s = it->seed ^ 0x2222;
+    it->sb.r.s = it->seed ^ 0x3333;
+    it->cz = (int)(mix64(it->seed) & 1);
+    it->cbf = (int)((mix64(it->seed) >> 1) & 1);
+    it->window = -1;
+    frame_geom(ph, it, 0, 0, &it->sa.fw, &it->sa.fh);
+    frame_geom(ph, it, 0, 1, &it->sb.fw, &it->sb.fh);
+    sf_chip_cfg cfg = {w, round};
+    if (ph->wrong == WRONG_ROUND)
+        cfg.round = !round;
+    sf_chip_reset(&it->st, cfg);
+    it->first_in = it->first_out = -1;
+    if (ph->resets) {
+        /* Mid-frame (frames are 37 wide, odd offsets), lengths 1..3 cycles. */
+        it->reset_at[0] = 1500 + 97 * id;
+        it->reset_at[1] = 4100 + 31 * id;
+        it->reset_at[2] = 7000 + 13 * id;
+        it->reset_len[0] = 1; it->reset_len[1] = 3; it->reset_len[2] = 2;
+    }
+    it->done_at_cycle = -1;
+}
+
+/* Inputs of one instance for this cycle. */
+static void inst_drive(bench *b, inst *it, const phase *ph)
+{
+    chip_tb_bus *bus = b->bus;
+    int i = it->id;
+    int rst = 0;
+    if (ph->resets && it->resets_done < 3 && b->cycle >= it->reset_at[it->resets_done]) {
+        if (it->reset_left == 0)
+            it->reset_left = it->reset_len[it->resets_done];
+        rst = 1;
+    }
+    set_bit(&bus->rst, i, rst);
+
+    src *ss[2] = {&it->sa, &it->sb};
+    double gap[2] = {ph->gap_a, ph->gap_b};
+    for (int in = 0; in < 2; in++) {
+        src *s = ss[in];
+        if (it->active && !s->offering && !rng_chance(&s->r, gap[in]))
+            s->offering = src_make(ph, it, s, in);
+        uint32_t *td = in ? bus->b_tdata : bus->a_tdata;
+        put_px(td, i, it->w, s->cur.beat.px);
+        set_bit(in ? &bus->b_tvalid : &bus->a_tvalid, i, s->offering);
+        set_bit(in ? &bus->b_tuser : &bus->a_tuser, i, s->cur.beat.user);
+        set_bit(in ? &bus->b_tlast : &bus->a_tlast, i, s->cur.beat.last);
+    }
+    set_bit(&bus->m_tready, i, !rng_chance(&it->r, ph->bp));
+
+    int z, bf;
+    if (ph->cfg == CFG_WINDOW && it->window < 0) {
+        uint64_t g = rng_next(&it->r); /* garbage between windows */
+        z = (int)(g & 1);
+        bf = (int)((g >> 1) & 1);
+    } else {
+        frame_cfg(ph, it, it->window < 0 ? 0 : it->window, &z, &bf);
+    }
+    set_bit(&bus->cfg_zmode, i, z);
+    set_bit(&bus->cfg_b_front, i, bf);
+}
+
+static void note_err(inst *it, const char *fmt, long n, const uint32_t *got, const uint32_t *exp)
+{
+    if (it->first_err[0])
+        return;
+    snprintf(it->first_err, sizeof it->first_err, fmt, n, (unsigned)got[0], (unsigned)got[1],
+             (unsigned)got[2], (unsigned)got[3], (unsigned)exp[0], (unsigned)exp[1], (unsigned)exp[2],
+             (unsigned)exp[3]);
+}
+
+/* The identity / absorption / Z-min properties, straight from the inputs. */
+static void check_props(inst *it, const exp_rec *e, const uint32_t got[SF_LANES])
+{
+    const uint32_t *f = e->f.px, *k = e->k.px, m = it->max;
+    int bad = 0;
+    it->prop_checked++;
+    if (e->mode == SF_MODE_Z) {
+        const uint32_t *win = k[3] < f[3] ? k : f;
+        for (int c = 0; c < SF_LANES; c++)
+            bad |= got[c] != win[c];
+    } else {
+        for (int c = 0; c < 3; c++) {
+            if (f[3] == m && f[c] == 0)
+                bad |= got[c] != k[c]; /* transparent empty front passes the back */
+            if (f[3] == 0)
+                bad |= got[c] != f[c]; /* opaque front hides the back */
+            if (k[3] == m && k[c] == 0)
+                bad |= got[c] != f[c]; /* transparent empty back adds nothing */
+        }
+        if (f[3] == m)
+            bad |= got[3] != k[3];
+        if (k[3] == m)
+            bad |= got[3] != f[3];
+        if (f[3] == 0 || k[3] == 0)
+            bad |= got[3] != 0;
+    }
+    if (bad)
+        it->prop_viol++;
+}
+
+/* Run the model over what the inputs have delivered: drop, then join. */
+static void model_advance(inst *it, const phase *ph)
+{
+    for (;;) {
+        if (it->qa.n && sf_chip_drops(&it->st, 0, &it->qa.r[it->qa.head].beat)) {
+            q_pop(&it->qa);
+            continue;
+        }
+        if (it->qb.n && sf_chip_drops(&it->st, 1, &it->qb.r[it->qb.head].beat)) {
+            q_pop(&it->qb);
+            continue;
+        }
+        if (!it->qa.n || !it->qb.n)
+            return;
+        const rec *ra = &it->qa.r[it->qa.head], *rb = &it->qb.r[it->qb.head];
+        exp_rec e;
+        memset(&e, 0, sizeof e);
+        if (ph->wrong == WRONG_LIVE_CFG && !ra->beat.user) {
+            /* Wrong on purpose: a chip that used the pins of every beat. */
+            it->st.mode = ra->live_z ? SF_MODE_Z : SF_MODE_VOLUME;
+            it->st.b_front = ra->live_bf;
+        }
+        sf_chip_join(&it->st, &ra->beat, &rb->beat, ra->zmode, ra->bf, &e.out);
+        e.f = it->st.b_front ? rb->beat : ra->beat;
+        e.k = it->st.b_front ? ra->beat : rb->beat;
+        e.mode = it->st.mode;
+        e_push(&it->qe, &e, &it->overflow);
+        it->joined++;
+        q_pop(&it->qa);
+        q_pop(&it->qb);
+    }
+}
+
+/* Handshakes of one instance in this cycle (inputs settled, before the edge). */
+static void inst_sample(bench *b, inst *it, const phase *ph)
+{
+    chip_tb_bus *bus = b->bus;
+    int i = it->id;
+    int rst = bit_of(bus->rst, i);
+
+    if (bit_of(bus->m_tvalid, i) && bit_of(bus->m_tready, i)) {
+        uint32_t got[SF_LANES];
+        get_px(bus->m_tdata, i, it->w, got);
+        int gu = bit_of(bus->m_tuser, i), gl = bit_of(bus->m_tlast, i);
+        it->out++;
+        if (it->first_out < 0)
+            it->first_out = b->cycle;
+        it->last_out = b->cycle;
+        if (it->resets_done > 0)
+            it->out_after_reset++;
+        if (ph->wrong == WRONG_SKIP && it->out == 100 && it->qe.n > 1) {
+            e_pop(&it->qe); /* wrong on purpose: lose one expected beat */
+            it->skipped = 1;
+        }
+        if (!it->qe.n) {
+            it->extra++;
+            if (!it->first_err[0])
+                snprintf(it->first_err, sizeof it->first_err, "beat %ld: output with none expected",
+                         it->out);
+        } else {
+            exp_rec e = e_pop(&it->qe);
+            int bad = gu != e.out.user || gl != e.out.last;
+            for (int c = 0; c < SF_LANES; c++)
+                bad |= got[c] != e.out.px[c];
+            if (bad) {
+                it->mism++;
+                note_err(it, "beat %ld: got %x %x %x %x, model %x %x %x %x", it->out, got, e.out.px);
+            }
+            if (ph->props)
+                check_props(it, &e, got);
+        }
+        if (gu && ph->cfg == CFG_WINDOW)
+            it->window = -1; /* this frame's SOF is out: the configuration may change */
+    }
+
+    src *ss[2] = {&it->sa, &it->sb};
+    recq *qs[2] = {&it->qa, &it->qb};
+    int hs[2];
+    for (int in = 0; in < 2; in++) {
+        src *s = ss[in];
+        hs[in] = bit_of(in ? bus->b_tvalid : bus->a_tvalid, i) &&
+                 bit_of(in ? bus->b_tready : bus->a_tready, i);
+        if (hs[in]) {
+            s->cur.live_z = bit_of(bus->cfg_zmode, i);
+            s->cur.live_bf = bit_of(bus->cfg_b_front, i);
+            q_push(qs[in], &s->cur, &it->overflow);
+            s->offering = 0;
+            if (in)
+                it->in_b++;
+            else
+                it->in_a++;
+        }
+    }
+    if (hs[0] && hs[1]) {
+        it->in_both++;
+        if (it->first_in < 0)
+            it->first_in = b->cycle;
+        it->last_in = b->cycle;
+    }
+
+    /* The RTL's sticky flags may lag the (eager) model's, never lead them. */
+    if ((bit_of(bus->stat_sat, i) && !it->st.sat) || (bit_of(bus->stat_sync_err, i) && !it->st.sync_err))
+        it->flag_early++;
+
+    if (rst) {
+        /* Synchronous reset at this edge: everything inside the chip is gone. */
+        it->lost_exp += it->qe.n;
+        it->lost_in += it->qa.n + it->qb.n;
+        it->qa.n = it->qb.n = it->qe.n = 0;
+        sf_chip_reset(&it->st, it->st.cfg);
+        it->window = -1;
+        if (--it->reset_left == 0)
+            it->resets_done++;
+        return;
+    }
+    model_advance(it, ph);
+}
+
+static int inst_drained(const inst *it, const phase *ph)
+{
+    if (!it->active)
+        return 1;
+    if (it->sa.made < ph->beats || it->sb.made < ph->beats || it->sa.offering || it->sb.offering)
+        return 0;
+    return it->qe.n == 0 && (!ph->resets || it->resets_done == 3);
+}
+
+static void cycle(bench *b)
+{
+    b->model->settle(b->model->ctx, b->bus);
+    b->model->tick(b->model->ctx, b->bus);
+    b->cycle++;
+    b->total_cycles++;
+}
+
+/* Reset every instance for a few cycles with all sources idle. */
+static void reset_all(bench *b)
+{
+    chip_tb_bus *bus = b->bus;
+    bus->rst = (1u << b->ninst) - 1u;
+    bus->a_tvalid = bus->b_tvalid = 0;
+    bus->m_tready = 0;
+    for (int k = 0; k < 4; k++)
+        cycle(b);
+    bus->rst = 0;
+}
+
+static int run_phase(bench *b, const phase *ph, int pidx, int report)
+{
+    reset_all(b);
+    for (int i = 0; i < b->ninst; i++)
+        inst_start(b, &b->in[i], ph, pidx);
+    b->cycle = 0;
+    long limit = 40 * ph->beats + 20000, tail = -1;
+    int timeout = 0;
+    for (;;) {
+        for (int i = 0; i < b->ninst; i++)
+            inst_drive(b, &b->in[i], ph);
+        b->model->settle(b->model->ctx, b->bus);
+        for (int i = 0; i < b->ninst; i++)
+            inst_sample(b, &b->in[i], ph);
+        b->model->tick(b->model->ctx, b->bus);
+        b->cycle++;
+        b->total_cycles++;
+        if (tail < 0) {
+            int all = 1;
+            for (int i = 0; i < b->ninst; i++) {
+                all &= inst_drained(&b->in[i], ph);
+                if (inst_drained(&b->in[i], ph) && b->in[i].done_at_cycle < 0)
+                    b->in[i].done_at_cycle = (int)b->cycle;
+            }
+            if (all)
+                tail = b->cycle + 64; /* keep the sinks open: any extra beat shows up */
+        } else if (b->cycle >= tail) {
+            break;
+        }
+        if (b->cycle > limit) {
+            timeout = 1;
+            break;
+        }
+    }
+    if (!report)
+        return 0;
+
+    int ok_all = 1;
+    for (int i = 0; i < b->ninst; i++) {
+        inst *it = &b->in[i];
+        if (!it->active)
+            continue;
+        char nm[96];
+        snprintf(nm, sizeof nm, "chip %s W=%d R=%d ML=%d D=%d", ph->name, it->w, it->round, it->ml,
+                 it->od);
+        int rtl_sat = bit_of(b->bus->stat_sat, i), rtl_sync = bit_of(b->bus->stat_sync_err, i);
+        if (ph->wrong != WRONG_NONE) {
+            const char *what = ph->wrong == WRONG_ROUND    ? "a model with the other rounding"
+                               : ph->wrong == WRONG_LIVE_CFG ? "a model that ignores SOF capture"
+                                                             : "a model missing one beat";
+            ok_all &= check(!timeout && (it->mism > 0 || it->extra > 0), nm,
+                            "comparison against %s reports %ld mismatched or unexpected beats in %ld (must be > 0)",
+                            what, it->mism + it->extra, it->out);
+            continue;
+        }
+        /* Every joined beat came out once, except those a reset destroyed inside the chip. */
+        int ok = !timeout && it->mism == 0 && it->extra == 0 && it->overflow == 0 &&
+                 it->out + it->lost_exp == it->joined && it->qe.n == 0;
+        ok_all &= check(ok, nm,
+                        "%ld+%ld beats in, %ld joined, %ld out, %ld mismatches, %ld extra%s%s%s",
+                        it->in_a, it->in_b, it->joined, it->out, it->mism, it->extra,
+                        timeout ? ", TIMEOUT" : "", it->first_err[0] ? "; first: " : "", it->first_err);
+        char fn[120];
+        snprintf(fn, sizeof fn, "%s flags", nm);
+        ok = it->flag_early == 0 && rtl_sat == it->st.sat && rtl_sync == it->st.sync_err;
+        if (ph->gen == GEN_VALID)
+            ok &= rtl_sat == 0; /* the C <= 1-T invariant: valid input never saturates */
+        if (ph->gen == GEN_DIRECTED)
+            ok &= rtl_sat == 1; /* the directed set has C > 1-T pairs */
+        ok &= rtl_sync == (ph->sync_mismatch ? 1 : 0);
+        ok_all &= check(ok, fn, "stat_sat %d (model %d), stat_sync_err %d (model %d), %ld early",
+                        rtl_sat, it->st.sat, rtl_sync, it->st.sync_err, it->flag_early);
+        if (ph->resets) {
+            snprintf(fn, sizeof fn, "%s recovery", nm);
+            ok_all &= check(it->resets_done == 3 && it->out_after_reset > 0 && it->mism == 0, fn,
+                            "3 mid-frame resets, %ld joined + %ld unjoined beats lost inside the chip, "
+                            "%ld matched beats after the first",
+                            it->lost_exp, it->lost_in, it->out_after_reset);
+        }
+        if (ph->props) {
+            snprintf(fn, sizeof fn, "%s properties", nm);
+            if (it->round)
+                ok_all &= check(it->prop_viol == 0 && it->prop_checked > 0, fn,
+                                "identity, absorption, Z-min: %ld beats, %ld violations", it->prop_checked,
+                                it->prop_viol);
+            else
+                ok_all &= check(it->prop_viol > 0, fn,
+                                "truncating sf_mul breaks identity: %ld violations in %ld beats (must be > 0)",
+                                it->prop_viol, it->prop_checked);
+        }
+        if (ph->rate) {
+            snprintf(fn, sizeof fn, "%s rate", nm);
+            long span = it->last_out - it->first_out + 1;
+            int lat = (int)(it->first_out - it->first_in);
+            int want = sf_chip_latency(it->w, it->ml);
+            int full = it->od == 0 || it->od >= sf_chip_out_depth_min(it->w, it->ml);
+            int no_bubble = span == it->out && it->in_both == it->last_in - it->first_in + 1;
+            double ppc = (double)it->out / (double)(it->last_out - it->first_in + 1 - lat);
+            ok = lat == want && it->out == ph->beats && (full ? no_bubble : !no_bubble);
+            ok_all &= check(ok, fn,
+                            "latency %d (LATENCY %d), %ld beats in %ld output cycles: %.4f pixels/clock%s",
+                            lat, want, it->out, span, ppc,
+                            full ? "" : " (FIFO below full-rate depth: must throttle)");
+        }
+    }
+    return ok_all;
+}
+
+/* ------------------------------------------------------------------ benchmark */
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cmp_d(const void *x, const void *y)
+{
+    double a = *(const double *)x, c = *(const double *)y;
+    return (a > c) - (a < c);
+}
+
+static int run_bench(bench *b, long beats, int reps)
+{
+    phase ph = {"bench", GEN_ANY, CFG_CONST, beats, 0, 0, 0, 256, 256, 0, 0, 0, WRONG_NONE, 1, 0};
+    double rate[32];
+    if (reps > 32)
+        reps = 32;
+    long cyc = 0;
+    for (int r = 0; r < reps; r++) {
+        long c0 = b->total_cycles;
+        double t0 = now_s();
+        run_phase(b, &ph, 1000 + r, 0);
+        double t = now_s() - t0;
+        cyc = b->total_cycles - c0;
+        rate[r] = (double)beats / t;
+    }
+    qsort(rate, (size_t)reps, sizeof rate[0], cmp_d);
+    for (int i = 0; i < b->ninst; i++) {
+        inst *it = &b->in[i];
+        printf("bench-chip: W=%d ROUND=%d MUL_LEVELS=%d: %ld beats in %ld cycles, latency %ld cycles "
+               "(LATENCY %d), %.4f pixels/clock\n",
+               it->w, it->round, it->ml, it->out, cyc, it->first_out - it->first_in,
+               sf_chip_latency(it->w, it->ml),
+               (double)it->out / (double)(it->last_out - it->first_out + 1));
+    }
+    printf("bench-chip: %d instance(s) in the model, Verilator throughput median of %d runs: "
+           "%.3g beats/s per instance (min %.3g, max %.3g)\n",
+           b->ninst, reps, rate[reps / 2], rate[0], rate[reps - 1]);
+    return 0;
+}
+
+/* ------------------------------------------------------------------ main */
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: Vchip_top [--quick] [--seed N] [--only NAME] [--list]\n"
+            "       Vchip_top --bench [--beats N] [--reps N]\n"
+            "Runs every chip instance of tb/chip_top.v against the C model (cmodel/sf_chip.h)\n"
+            "and prints one PASS/FAIL line per check (docs/chip.md, \"Verification\").\n"
+            "  --quick     a tenth of the random beats\n"
+            "  --seed N    random seed (default 1)\n"
+            "  --only NAME run only the phase NAME (see --list)\n"
+            "  --progress  progress line on stderr (default: when stderr is a terminal)\n"
+            "  --bench     no checks: time full-rate runs, print beats/s (median) and latency\n");
+}
+
+static int parse_long(const char *opt, const char *s, long lo, long hi, long *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 0);
+    if (errno || end == s || *end || v < lo || v > hi) {
+        fprintf(stderr, "%s: expected an integer in [%ld, %ld], got '%s'\n", opt, lo, hi, s);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int chip_tb_run(int argc, char **argv, chip_tb_bus *bus, const chip_tb_model *model)
+{
+    static bench b; /* large; one per process */
+    memset(&b, 0, sizeof b);
+    b.bus = bus;
+    b.model = model;
+    b.seed = 1;
+    int quick = 0, do_bench = 0, list = 0, progress = isatty(2);
+    long beats = 1L << 20, reps = 5;
+    const char *only = NULL;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        long v;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
+            return 0;
+        } else if (!strcmp(a, "--quick")) {
+            quick = 1;
+        } else if (!strcmp(a, "--bench")) {
+            do_bench = 1;
+        } else if (!strcmp(a, "--list")) {
+            list = 1;
+        } else if (!strcmp(a, "--progress")) {
+            progress = 1;
+        } else if (!strcmp(a, "--seed") && i + 1 < argc) {
+            if (parse_long(a, argv[++i], 0, 0x7fffffffL, &v))
+                return 2;
+            b.seed = (uint64_t)v;
+        } else if (!strcmp(a, "--beats") && i + 1 < argc) {
+            if (parse_long(a, argv[++i], 1, 1L << 30, &beats))
+                return 2;
+        } else if (!strcmp(a, "--reps") && i + 1 < argc) {
+            if (parse_long(a, argv[++i], 1, 32, &reps))
+                return 2;
+        } else if (!strcmp(a, "--only") && i + 1 < argc) {
+            only = argv[++i];
+        } else if (a[0] == '+') {
+            continue; /* +verilator+... plusargs are Verilator's */
+        } else {
+            fprintf(stderr, "%s: unknown option (try --help)\n", a);
+            return 2;
+        }
+    }
+
+    /* How many instances the model holds, and their parameters, from chip_top. */
+    model->settle(model->ctx, bus);
+    for (int i = 0; i < CHIP_TB_NINST && bus->info_w[i]; i++) {
+        inst *it = &b.in[i];
+        it->id = i;
+        it->w = (int)bus->info_w[i];
+        it->round = (int)bus->info_round[i];
+        it->ml = (int)bus->info_mul_levels[i];
+        it->od = (int)bus->info_out_depth[i];
+        b.ninst = i + 1;
+    }
+    if (b.ninst == 0 || b.ninst > 31) {
+        fprintf(stderr, "chip_top: the model reports %d instances\n", b.ninst);
+        return 2;
+    }
+    if (do_bench)
+        return run_bench(&b, beats, (int)reps);
+
+    long k = quick ? 10 : 1;
+    /*   name         gen           cfg         beats/input    gap_a gap_b bp   fw  fh sync rst w8 wrong rate props */
+    const phase phases[] = {
+        {"valid", GEN_VALID, CFG_WINDOW, 600000 / k, 0.3, 0.3, 0.3, 0, 0, 0, 0, 0, WRONG_NONE, 0, 0},
+        {"any", GEN_ANY, CFG_WINDOW, 400000 / k, 0.5, 0.1, 0.5, 0, 0, 0, 0, 0, WRONG_NONE, 0, 0},
+        {"directed", GEN_DIRECTED, CFG_WINDOW, 4 * 625, 0.2, 0.2, 0.2, 25, 25, 0, 0, 0, WRONG_NONE, 0, 1},
+        {"exhaustive8", GEN_EXH8, CFG_WINDOW, 4 * 65536, 0.1, 0.1, 0.1, 256, 256, 0, 0, 1, WRONG_NONE, 0, 1},
+        {"fullrate", GEN_ANY, CFG_CONST, 65536, 0, 0, 0, 256, 256, 0, 0, 0, WRONG_NONE, 1, 0},
+        {"fullrate-frames", GEN_ANY, CFG_CONST, 8192, 0, 0, 0, 16, 4, 0, 0, 0, WRONG_NONE, 1, 0},
+        {"reset", GEN_VALID, CFG_CONST, 12000, 0.2, 0.2, 0.2, 37, 3, 0, 1, 0, WRONG_NONE, 0, 0},
+        {"sync", GEN_ANY, CFG_CONST, 20000, 0.2, 0.3, 0.2, 0, 0, 1, 0, 0, WRONG_NONE, 0, 0},
+        {"wrong-round", GEN_ANY, CFG_WINDOW, 20000, 0.2, 0.2, 0.2, 0, 0, 0, 0, 0, WRONG_ROUND, 0, 0},
+        {"wrong-cfg", GEN_ANY, CFG_WINDOW, 20000, 0.2, 0.2, 0.2, 0, 0, 0, 0, 0, WRONG_LIVE_CFG, 0, 0},
+        {"wrong-skip", GEN_ANY, CFG_WINDOW, 20000, 0.2, 0.2, 0.2, 0, 0, 0, 0, 0, WRONG_SKIP, 0, 0},
+    };
+    int nph = (int)(sizeof phases / sizeof phases[0]);
+    if (list) {
+        for (int p = 0; p < nph; p++)
+            printf("%s\n", phases[p].name);
+        return 0;
+    }
+    int ran = 0;
+    double t0 = now_s();
+    for (int p = 0; p < nph; p++) {
+        if (only && strcmp(only, phases[p].name))
+            continue;
+        if (progress)
+            fprintf(stderr, "\rchip bench: phase %d/%d %-16s (%.0f s)   ", p + 1, nph, phases[p].name,
+                    now_s() - t0);
+        run_phase(&b, &phases[p], p, 1);
+        ran++;
+    }
+    if (progress)
+        fprintf(stderr, "\n");
+    if (!ran) {
+        fprintf(stderr, "--only %s: no such phase (try --list)\n", only);
+        return 2;
+    }
+    printf("chip bench: %d instances, %d phases, %ld cycles, %.1f s\n", b.ninst, ran, b.total_cycles,
+           now_s() - t0);
+    return check_exit();
+}

@@ -1,0 +1,129 @@
+/*
+ * chip_top.v — Verilator top for the chip bench: ten sf_comp instances side by side.
+ *
+ * Language: Verilog-2005.
+ *
+ * One Verilator build covers every configuration the bench checks (one build instead
+ * of ten keeps `make test-chip` inside its time budget). Instance i owns a 96-bit slot
+ * of each tdata bus (lanes at its own W, packed R,G,B,A from the slot's bit 0) and bit i
+ * of every 1-bit bus. Instance i is row FIRST+i of the table. The instance table lives here only: the bench reads each
+ * instance's parameters back from the info_* outputs instead of repeating them.
+ *
+ *   i   W   ROUND MUL_LEVELS OUT_DEPTH   why
+ *   0   8   0     1          0 (min)     every W x ROUND
+ *   1   8   1     1          0
+ *   2  12   0     1          0
+ *   3  12   1     1          0
+ *   4  16   0     1          0
+ *   5  16   1     1          0
+ *   6  24   0     1          0
+ *   7  24   1     1          0
+ *   8  16   1     2          0           coarser multiplier pipeline
+ *   9  16   1     4          3           output FIFO below full-rate depth (credit throttles)
+ */
+
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module chip_top #
+(
+    // Number of chip instances
+    parameter NINST = 10,
+    // Table row of instance 0 (the benchmark build takes a single row: NINST=1, FIRST=5)
+    parameter FIRST = 0,
+    // tdata slot width per instance (4 lanes at the largest W)
+    parameter SLOT = 96
+)
+(
+    input  wire                clk,
+    input  wire [NINST-1:0]    rst,
+    input  wire [NINST-1:0]    cfg_zmode,
+    input  wire [NINST-1:0]    cfg_b_front,
+
+    input  wire [NINST*SLOT-1:0] a_tdata,
+    input  wire [NINST-1:0]    a_tvalid,
+    output wire [NINST-1:0]    a_tready,
+    input  wire [NINST-1:0]    a_tuser,
+    input  wire [NINST-1:0]    a_tlast,
+
+    input  wire [NINST*SLOT-1:0] b_tdata,
+    input  wire [NINST-1:0]    b_tvalid,
+    output wire [NINST-1:0]    b_tready,
+    input  wire [NINST-1:0]    b_tuser,
+    input  wire [NINST-1:0]    b_tlast,
+
+    output wire [NINST*SLOT-1:0] m_tdata,
+    output wire [NINST-1:0]    m_tvalid,
+    input  wire [NINST-1:0]    m_tready,
+    output wire [NINST-1:0]    m_tuser,
+    output wire [NINST-1:0]    m_tlast,
+
+    output wire [NINST-1:0]    stat_sat,
+    output wire [NINST-1:0]    stat_sync_err,
+
+    // Instance parameters, 32 bits each, read by the bench
+    output wire [NINST*32-1:0] info_w,
+    output wire [NINST*32-1:0] info_round,
+    output wire [NINST*32-1:0] info_mul_levels,
+    output wire [NINST*32-1:0] info_out_depth
+);
+
+// The instance table (see the header comment).
+function integer p_w;
+    input integer i;
+    p_w = (i < 2) ? 8 : (i < 4) ? 12 : (i < 6 || i >= 8) ? 16 : 24;
+endfunction
+function integer p_round;
+    input integer i;
+    p_round = (i < 8) ? (i % 2) : 1;
+endfunction
+function integer p_mul_levels;
+    input integer i;
+    p_mul_levels = (i == 8) ? 2 : (i == 9) ? 4 : 1;
+endfunction
+function integer p_out_depth;
+    input integer i;
+    p_out_depth = (i == 9) ? 3 : 0;
+endfunction
+
+genvar i;
+generate
+    for (i = 0; i < NINST; i = i + 1) begin : g_inst
+        localparam R = FIRST + i;
+        localparam WI = p_w(R);
+
+        sf_comp #(
+            .W(WI),
+            .ROUND(p_round(R)),
+            .MUL_LEVELS(p_mul_levels(R)),
+            .OUT_DEPTH(p_out_depth(R))
+        ) dut (
+            .clk(clk), .rst(rst[i]),
+            .cfg_zmode(cfg_zmode[i]), .cfg_b_front(cfg_b_front[i]),
+            .s_axis_a_tdata(a_tdata[i*SLOT +: 4*WI]), .s_axis_a_tvalid(a_tvalid[i]),
+            .s_axis_a_tready(a_tready[i]), .s_axis_a_tuser(a_tuser[i]), .s_axis_a_tlast(a_tlast[i]),
+            .s_axis_b_tdata(b_tdata[i*SLOT +: 4*WI]), .s_axis_b_tvalid(b_tvalid[i]),
+            .s_axis_b_tready(b_tready[i]), .s_axis_b_tuser(b_tuser[i]), .s_axis_b_tlast(b_tlast[i]),
+            .m_axis_tdata(m_tdata[i*SLOT +: 4*WI]), .m_axis_tvalid(m_tvalid[i]),
+            .m_axis_tready(m_tready[i]), .m_axis_tuser(m_tuser[i]), .m_axis_tlast(m_tlast[i]),
+            .stat_sat(stat_sat[i]), .stat_sync_err(stat_sync_err[i])
+        );
+
+        if (4*WI < SLOT) begin : g_pad
+            assign m_tdata[i*SLOT+4*WI +: SLOT-4*WI] = {(SLOT-4*WI){1'b0}};
+            // Slot bits above 4W of the inputs are not connected (the bench drives zeros).
+            wire unused_pad = &{1'b0, a_tdata[i*SLOT+4*WI +: SLOT-4*WI],
+                                b_tdata[i*SLOT+4*WI +: SLOT-4*WI]};
+        end
+
+        assign info_w[i*32 +: 32] = p_w(R);
+        assign info_round[i*32 +: 32] = p_round(R);
+        assign info_mul_levels[i*32 +: 32] = p_mul_levels(R);
+        assign info_out_depth[i*32 +: 32] = p_out_depth(R);
+    end
+endgenerate
+
+endmodule
+
+`default_nettype wire
