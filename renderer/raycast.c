@@ -128,7 +128,7 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
     double t0, t1;
     if (!clip_box(b, ov, dv, &t0, &t1))
         return;
-    double step = r->o.step, tb = v->t_base + r->test_lattice_offset * (double)b->block;
+    double step = r->o.step, tb = v->t_base + (r->nblocks > 1 ? r->test_lattice_offset * (double)(b->block + 1) : 0.0);
     /* One lattice point of margin each end: membership is decided by owns(), on the
      * exact sample position, not by the clip. */
     double kf0 = ceil((t0 - tb) / step) - 1.0, kf1 = floor((t1 - tb) / step) + 1.0;

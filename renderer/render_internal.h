@@ -16,11 +16,12 @@
  * [d0, d1] (the span of all control points); a lookup interpolates linearly
  * between neighbouring entries, so a value range [lo, hi] touches entries
  * floor(x(lo)) .. floor(x(hi))+1 only — which makes the zero-opacity test of a
- * brick exact. Entries are float (half the cache of double); lookups return double. */
+ * brick exact. Entries are double: a float table would limit every opacity to
+ * 6e-8 relative, one LSB at W = 24, and the ground truth must be finer than that. */
 typedef struct sf_tf_lut {
     int n;
     double d0, d1, scale;   /* x = (v - d0) * scale, scale = (n-1)/(d1-d0) */
-    float *rgba;            /* n * 4: r, g, b, opacity (uncorrected, per step0) */
+    double *rgba;           /* n * 4: r, g, b, opacity (uncorrected, per step0) */
     int *nonzero;           /* n+1 prefix counts of entries with opacity > 0 */
 } sf_tf_lut;
 
@@ -52,10 +53,10 @@ static inline double sf_lut_alpha(const sf_tf_lut *lut, double v)
     int i;
     double f;
     sf_lut_index(lut, v, &i, &f);
-    const float *e = lut->rgba + 4 * (size_t)i;
+    const double *e = lut->rgba + 4 * (size_t)i;
     if (f == 0.0)
         return e[3];
-    return e[3] + f * ((double)e[7] - e[3]);
+    return e[3] + f * (e[7] - e[3]);
 }
 
 static inline void sf_lut_rgba(const sf_tf_lut *lut, double v, double out[4])
@@ -63,9 +64,9 @@ static inline void sf_lut_rgba(const sf_tf_lut *lut, double v, double out[4])
     int i;
     double f;
     sf_lut_index(lut, v, &i, &f);
-    const float *e = lut->rgba + 4 * (size_t)i;
+    const double *e = lut->rgba + 4 * (size_t)i;
     for (int c = 0; c < 4; c++)
-        out[c] = f == 0.0 ? (double)e[c] : e[c] + f * ((double)e[c + 4] - e[c]);
+        out[c] = f == 0.0 ? e[c] : e[c] + f * (e[c + 4] - e[c]);
 }
 
 /* One block's own voxels plus ghosts, copied out of the volume, with per-brick
@@ -103,7 +104,8 @@ struct sf_renderer {
     sf_block_data **bd;     /* per block, made on first use */
     pthread_mutex_t lock;   /* guards bd[] creation */
     sf_render_stats stats;
-    double test_lattice_offset; /* tests only: shifts block b's lattice by b times this,
+    double test_lattice_offset; /* tests only: with more than one block, shifts block
+                                   b's lattice by (b+1) times this,
                                    the deliberately wrong variant of the decomposition test */
 };
 

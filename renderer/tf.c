@@ -135,12 +135,12 @@ int sf_tf_lut_build(const sf_tf *tf, int n, sf_tf_lut *lut, sf_err *err)
         double v = i == n - 1 ? d1 : d0 + (double)i / lut->scale;
         double rgb[3];
         sf_tf_color(tf, v, rgb);
-        float *e = lut->rgba + 4 * (size_t)i;
-        e[0] = (float)rgb[0];
-        e[1] = (float)rgb[1];
-        e[2] = (float)rgb[2];
-        e[3] = (float)sf_tf_opacity(tf, v);
-        lut->nonzero[i + 1] = lut->nonzero[i] + (e[3] > 0.0f);
+        double *e = lut->rgba + 4 * (size_t)i;
+        e[0] = rgb[0];
+        e[1] = rgb[1];
+        e[2] = rgb[2];
+        e[3] = sf_tf_opacity(tf, v);
+        lut->nonzero[i + 1] = lut->nonzero[i] + (e[3] > 0.0);
     }
     return 0;
 }
