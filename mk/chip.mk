@@ -68,3 +68,21 @@ lint-rtl: | deps-hdl
 HELP_LINES += "make test-chip          chip RTL vs C model: every W/ROUND, random stalls, extremes, resets"
 HELP_LINES += "make bench-chip         Verilator throughput (beats/s) and latency of one chip"
 HELP_LINES += "make lint-rtl           verilator -Wall + iverilog -g2005 -Wall on rtl/*.v"
+
+# Arithmetic: every pair at W = 8..12 under the sanitizers (the pattern rule of
+# mk/common.mk); W = 16 is 8.6e9 multiplies, so that run uses an -O2 build without
+# sanitizers and sits behind its own target.
+TESTS += test-arith
+.PHONY: test-arith test-arith-long
+test-arith: $(BUILD)/tests/test_arith
+	@$<
+
+$(CHIP_BUILD)/test_arith_fast: tests/test_arith.c cmodel/sf_arith.h tests/check.h | deps-c
+	@mkdir -p $(dir $@)
+	$(CC) $(CSTD) $(WARN) -O2 $(INCLUDES) -Itests -o $@ $<
+
+test-arith-long: $(CHIP_BUILD)/test_arith_fast
+	@nice $< --w 16
+
+HELP_LINES += "make test-arith         sf_mul vs exact division, every pair W=8..12"
+HELP_LINES += "make test-arith-long    the same at W=16 (4.3e9 pairs a rounding mode)"
