@@ -5,8 +5,9 @@ VOLUME_TESTS := $(BUILD)/tests/test_volume $(BUILD)/tests/test_volume_synth $(BU
 
 .PHONY: test-volume lint-volume
 # Budget: < 60 s. The real files come from $(SHARED_DATA); missing files FAIL.
-test-volume: $(VOLUME_TESTS)
-	@set -e; for t in $(VOLUME_TESTS); do SF_SHARED_DATA=$(SHARED_DATA) $$t; done
+test-volume: $(VOLUME_TESTS) $(BIN)/semiframe-volume_info-san
+	@set -e; for t in $(VOLUME_TESTS); do SF_SHARED_DATA=$(SHARED_DATA) $$t; done; \
+	tests/test_volume_cli.sh $(BIN)/semiframe-volume_info-san $(SHARED_DATA)
 
 lint-volume: $(LIB)
 	@echo "volume sources compile clean with $(WARN)"

@@ -122,6 +122,9 @@ int sf_volume_decode_raw(const char *name, const void *buf, size_t len, const in
                          sf_voxel_type type, int big_endian, const double spacing[3],
                          sf_volume *v, sf_err *err);
 
+/* Write v as NRRD: float32 little-endian, its spacing, raw or gzip encoding. */
+int sf_volume_write_nrrd(const char *path, const sf_volume *v, int gzip, sf_err *err);
+
 static inline float sf_volume_at(const sf_volume *v, int x, int y, int z)
 {
     return v->data[(size_t)x + (size_t)v->dims[0] * ((size_t)y + (size_t)v->dims[1] * (size_t)z)];

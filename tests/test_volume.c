@@ -943,6 +943,41 @@ static void test_bad(void)
           "the bad-input check rejects a good file, a message without the name, a two-line message");
 }
 
+/* The NRRD writer against the readers: float32 raw and gzip round-trip to the bit. */
+static void test_write(void)
+{
+    float vals[GN];
+    gen_values(SF_VOX_F32, vals);
+    const int dims[3] = {GX, GY, GZ};
+    const double sp[3] = {0.1, 3.2, 1.0 / 3.0};
+    unsigned char raw[GN * 4];
+    encode(SF_VOX_F32, 0, vals, raw);
+    sf_volume v;
+    sf_err e = {""};
+    if (sf_volume_decode_raw("vals", raw, sizeof raw, dims, SF_VOX_F32, 0, sp, &v, &e)) {
+        check(0, "volume_write_nrrd", "%s", e.msg);
+        return;
+    }
+    for (int gz = 0; gz < 2; gz++) {
+        char path[512];
+        path_in(path, sizeof path, tmpdir, gz ? "w.gz.nrrd" : "w.nrrd");
+        sf_volume r;
+        long bad = -2;
+        if (!sf_volume_write_nrrd(path, &v, gz, &e) && !sf_volume_load(path, &r, &e)) {
+            bad = mismatches(&r, dims, sp, vals);
+            sf_volume_free(&r);
+        }
+        check(bad == 0, "volume_write_nrrd", "float32 %s NRRD written and read back: %ld voxels differ "
+              "(spacing %.17g kept) %s", gz ? "gzip" : "raw", bad, sp[2], e.msg);
+    }
+    char path[512];
+    path_in(path, sizeof path, tmpdir, "no/such/dir/w.nrrd");
+    int rc = sf_volume_write_nrrd(path, &v, 0, &e);
+    check(rc == -1 && strstr(e.msg, "w.nrrd") && strstr(e.msg, "cannot create"), "volume_write_nrrd_error",
+          "%s", e.msg);
+    sf_volume_free(&v);
+}
+
 int main(void)
 {
     shared = getenv("SF_SHARED_DATA");
@@ -960,6 +995,7 @@ int main(void)
     test_generated();
     test_box_generated();
     test_bad();
+    test_write();
     char cmd[400];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
     if (system(cmd) != 0)
