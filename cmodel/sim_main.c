@@ -48,7 +48,8 @@ static void usage(FILE *fp)
             "  --seed N          harness random seed (with --stalls)\n"
             "  --trace FILE      dump waves (FST, or VCD if FILE ends .vcd) of --window only\n"
             "  --window X0,Y0,X1,Y1  pixel window for --trace (half-open; default the first line)\n"
-            "  --tree-dir DIR    Verilator build cache (default build/tree)\n"
+            "  --inject-fault P  flip one bit of the C model's root pixel P before comparing\n"
+            "                    (tests that the check can fail: expect mismatches 1, exit 1)\n"
             "  --progress        progress lines on stderr even when it is not a terminal\n"
             "  --quiet           no summary\n"
             "  --help            this text\n");
@@ -65,7 +66,7 @@ typedef struct sim_opts {
     const char *trace;
     int window[4];
     int have_window;
-    const char *tree_dir;
+    long long fault_pixel; /* -1: none */
 } sim_opts;
 
 static int progress_on;
@@ -337,7 +338,7 @@ static int run_rtl(const sim_opts *o, const sf_scene_run *r, char (*leaf_paths)[
 
 int main(int argc, char **argv)
 {
-    sim_opts o = {.cull = 1, .tree_dir = "build/tree", .seed = 1};
+    sim_opts o = {.cull = 1, .seed = 1, .fault_pixel = -1};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -381,8 +382,13 @@ int main(int argc, char **argv)
             }
             o.have_window = 1;
             i++;
-        } else if (!strcmp(a, "--tree-dir") && v) {
-            o.tree_dir = v;
+        } else if (!strcmp(a, "--inject-fault") && v) {
+            char *end;
+            o.fault_pixel = strtoll(v, &end, 10);
+            if (*end || end == v || o.fault_pixel < 0) {
+                fprintf(stderr, "sim: --inject-fault '%s': expected a pixel index\n", v);
+                return 2;
+            }
             i++;
         } else if (!strcmp(a, "--progress")) {
             o.progress = 1;
@@ -501,6 +507,8 @@ int main(int argc, char **argv)
             fprintf(stderr, "%s\n", err.msg);
             goto done;
         }
+        if (o.fault_pixel >= 0 && (size_t)o.fault_pixel < sf_frame_pixels(&model))
+            model.px[(size_t)o.fault_pixel * SF_LANES] ^= 1u; /* a wrong expected value */
         t0 = sf_sim_now_ms();
         mismatches = (long long)sf_sim_mismatches(&rtl, &model, &first_bad);
         model_ms += sf_sim_now_ms() - t0;

@@ -1,24 +1,43 @@
 # mk/sim.mk — scenes, `semiframe render`, and `make sim` end to end (docs/sim.md).
 #
-#   make sim [SCENE=scenes/x.ini]       render, cull, build/cache the Verilator tree for
-#                                        the kept blocks, stream, check every pixel, report
-#   make waves [SCENE=..] [WINDOW=..]    FST (or VCD) of a pixel window + GTKWave save file
-#   make vectors                         gate-array test vectors + Icarus replay
+#   make sim [SCENE=scenes/x.ini] [SIM_ARGS='--set image.width=64 --stalls']
+#       render, cull the empty blocks, build (cached) the Verilator tree of exactly
+#       the kept blocks, stream, compare every root pixel with the C model, write
+#       sim/out/<scene>/{image.png,root.sfs,semiframes/,report.json}
+#   make waves [SCENE=..] [WINDOW=x0,y0,x1,y1] [WAVES_FORMAT=vcd]
+#       the same run with a wave dump of that pixel window + a GTKWave save file
+#   make vectors
+#       gate-array test vectors (tb/icarus format) + their Icarus replay
 #
-# The scene is the one source of W, ROUND, grid and mode: the driver reads it and
-# passes them on to the tree generator and the harness.
+# The scene is the one source of W, ROUND, grid and mode: semiframe-sim reads it and
+# passes them to the tree generator/build (tb/tree_build.sh) and the harness.
 
 SCENE    ?=
-SIM_OUT  ?= sim/out
 SIM_ARGS ?=
 SIM_BIN  := $(BIN)/semiframe-sim
 RENDER_BIN := $(BIN)/semiframe-render
+SIM_SCENE_ARG = $(if $(SCENE),$(SCENE),--default)
+SIM_TOOLS := $(SIM_BIN) $(RENDER_BIN) $(BIN)/semiframe-stream $(BIN)/semiframe
 
-.PHONY: sim waves vectors test-scene test-sim
+.PHONY: sim render waves vectors test-scene test-sim test-scene-errors
 
-HELP_LINES += "make sim SCENE=scenes/x.ini  (SIM_ARGS='--set image.width=64 ...') one scene end to end"
+HELP_LINES += "make sim SCENE=scenes/x.ini        one scene end to end (SIM_ARGS='--set image.width=64 --stalls ...')"
+HELP_LINES += "make render SCENE=scenes/x.ini     render only: block streams + C-model PNG, no RTL"
+
+sim: $(SIM_TOOLS) | deps-c deps-hdl
+	@$(SIM_BIN) $(SIM_SCENE_ARG) $(SIM_ARGS)
+
+render: $(RENDER_BIN) | deps-c
+	@$(RENDER_BIN) $(SIM_SCENE_ARG) $(SIM_ARGS)
 
 # --- tests -----------------------------------------------------------------
-TESTS += test-scene
+TESTS += test-scene test-scene-errors test-sim
+
 test-scene: $(BUILD)/tests/test_scene
 	@$<
+
+test-scene-errors: $(RENDER_BIN) $(SIM_BIN) | deps-c
+	@BIN=$(BIN) tests/sim_badscene.sh
+
+test-sim: $(SIM_TOOLS) $(SIM_BIN)-san | deps-c deps-hdl
+	@BIN=$(BIN) nice tests/sim_e2e.sh

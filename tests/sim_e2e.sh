@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# sim_e2e.sh — `semiframe sim` end to end (target test-sim, docs/sim.md "Tests").
+#
+#   1. the default scene through the RTL tree: exit 0, mismatches 0 in report.json;
+#      and the same check made to fail: a flipped bit in the C model's root must give
+#      mismatches 1 and exit 1;
+#   2. every scene in scenes/ at a small image (64x48) through the RTL tree;
+#   3. culling: the empty-block scene models fewer blocks than it has, and its culled
+#      RTL root stream is bit-identical to the full tree's under ROUND=1; under
+#      ROUND=0 (T = 1.0 is no identity there) the two differ, and by how much is reported;
+#   4. the renderer and driver under ASan/UBSan on a small default scene.
+# Prints one PASS/FAIL line per check (tests/run_all.sh counts them).
+set -uo pipefail
+BIN=${BIN:-build/bin}
+OUT=${OUT:-build/sim-test}
+SIM=$BIN/semiframe-sim
+fails=0
+pass() { echo "PASS $1: $2"; }
+fail() { echo "FAIL $1: $2"; fails=$((fails + 1)); }
+# number after "key": in a report.json
+jnum() { grep -o "\"$2\": [-0-9.]*" "$1" | head -n1 | awk '{print $2}'; }
+rm -rf "$OUT"
+mkdir -p "$OUT"
+
+# 1. default scene, full size
+"$SIM" --default --out "$OUT/default" >"$OUT/default.log" 2>&1
+rc=$?
+rep=$OUT/default/report.json
+m=$( [[ -f $rep ]] && jnum "$rep" mismatches)
+ppc=$( [[ -f $rep ]] && jnum "$rep" pixels_per_cycle)
+if ((rc == 0)) && [[ $m == 0 && -s $OUT/default/image.png && -s $OUT/default/root.sfs ]]; then
+  pass sim-default "exit 0, mismatches 0, $(jnum "$rep" pixels) pixels, $ppc px/cycle, PSNR $(jnum "$rep" psnr_db) dB"
+else
+  fail sim-default "exit $rc, mismatches '$m' (log $OUT/default.log)"; tail -5 "$OUT/default.log"
+fi
+# the check can fail: one wrong expected bit
+"$SIM" --default --out "$OUT/fault" --inject-fault 1234 --set image.width=64 --set image.height=48 >"$OUT/fault.log" 2>&1
+rc=$?
+m=$( [[ -f $OUT/fault/report.json ]] && jnum "$OUT/fault/report.json" mismatches)
+fp=$( [[ -f $OUT/fault/report.json ]] && jnum "$OUT/fault/report.json" first_mismatch)
+if ((rc == 1)) && [[ $m == 1 && $fp == 1234 ]]; then
+  pass sim-detects-fault "flipped bit at pixel 1234 -> exit 1, mismatches 1, first_mismatch 1234"
+else
+  fail sim-detects-fault "flipped bit -> exit $rc, mismatches '$m', first '$fp' (want 1, 1, 1234)"
+fi
+
+# 2. every scene, small image
+for scene in scenes/*.ini; do
+  name=$(basename "$scene" .ini)
+  "$SIM" "$scene" --out "$OUT/$name" --set image.width=64 --set image.height=48 >"$OUT/$name.log" 2>&1
+  rc=$?
+  rep=$OUT/$name/report.json
+  m=$( [[ -f $rep ]] && jnum "$rep" mismatches)
+  if ((rc == 0)) && [[ $m == 0 && -s $OUT/$name/image.png ]]; then
+    pass "sim-scene-$name" "exit 0, mismatches 0, blocks $(jnum "$rep" blocks_modelled)/$(jnum "$rep" blocks_total), $(jnum "$rep" chips) chips, max $(jnum "$rep" max_err_lsb) LSB"
+  else
+    fail "sim-scene-$name" "exit $rc, mismatches '$m' (log $OUT/$name.log)"; tail -5 "$OUT/$name.log"
+  fi
+done
+
+# 3. culling is lossless under ROUND=1 (the scene's own), and not under ROUND=0
+E=scenes/empty_blocks.ini
+small=(--set image.width=64 --set image.height=48)
+rep=$OUT/empty_blocks/report.json
+bm=$(jnum "$rep" blocks_modelled); bt=$(jnum "$rep" blocks_total)
+if [[ -n $bm && -n $bt ]] && ((bm < bt)); then
+  pass cull-models-fewer "blocks_modelled $bm < blocks_total $bt, chips $(jnum "$rep" chips)"
+else
+  fail cull-models-fewer "blocks_modelled '$bm', blocks_total '$bt'"
+fi
+"$SIM" "$E" --out "$OUT/eb-full" --no-cull --model-only "${small[@]}" >"$OUT/eb-full.log" 2>&1
+if cmp -s "$OUT/empty_blocks/root.sfs" "$OUT/eb-full/root.sfs"; then
+  pass cull-lossless-round1 "culled RTL root stream == full-tree root stream, byte for byte"
+else
+  fail cull-lossless-round1 "culled and full-tree root streams differ"
+fi
+if cmp -s "$OUT/empty_blocks/image.png" "$OUT/eb-full/image.png"; then
+  pass cull-same-image "culled and full-tree images identical"
+else
+  fail cull-same-image "images differ"
+fi
+"$SIM" "$E" --out "$OUT/eb-r0" --model-only --set chip.round=0 "${small[@]}" >"$OUT/eb-r0.log" 2>&1
+"$SIM" "$E" --out "$OUT/eb-r0-full" --model-only --no-cull --set chip.round=0 "${small[@]}" >"$OUT/eb-r0-full.log" 2>&1
+d=$("$BIN/semiframe-stream" diff "$OUT/eb-r0/root.sfs" "$OUT/eb-r0-full/root.sfs" 2>&1)
+if (($? == 1)); then
+  pass cull-differs-round0 "ROUND=0 (mul(x,1.0) = x-1): $d"
+else
+  fail cull-differs-round0 "ROUND=0 culled and full trees should differ: $d"
+fi
+
+# 4. sanitized driver on a small default scene (C model only; the harness is not ours)
+if "$SIM-san" --default --model-only --out "$OUT/san" --set image.width=40 --set image.height=24 >"$OUT/san.log" 2>&1; then
+  pass sim-sanitized "semiframe-sim-san --default --model-only at 40x24: clean"
+else
+  fail sim-sanitized "see $OUT/san.log"; tail -5 "$OUT/san.log"
+fi
+((fails == 0))
