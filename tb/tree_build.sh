@@ -29,8 +29,8 @@ while (($#)); do
 done
 [[ -n $grid ]] || { echo "tree_build.sh: --grid is required (--help)" >&2; exit 2; }
 case $opt in
-  test) opt_c="-O1"; vl_opt="" ;;
-  fast) opt_c="-O3 -march=native"; vl_opt="-O3" ;;
+  test) opt_c="-O1"; arch=""; vl_opt="" ;;
+  fast) opt_c="-O3"; arch="-march=native"; vl_opt="-O3" ;;
   *) echo "tree_build.sh: --opt '$opt': expected test or fast" >&2; exit 2 ;;
 esac
 
@@ -85,10 +85,10 @@ if ((stale)); then
   top=$(pwd)
   rm -f "$bin"
   nice verilator --cc --exe --build -j 2 -Wall -Wno-fatal $vl_opt \
-    --x-assign fast --x-initial fast --no-timing "${tr_flags[@]}" \
+    --x-assign fast --x-initial fast --no-timing ${TREE_VFLAGS:-} "${tr_flags[@]}" \
     --top-module sf_tree --prefix Vtree -Irtl \
     --Mdir "$dir/obj" -o "$top/$bin" \
-    -CFLAGS "$opt_c -std=c++14 -I$top/tb -I$top/$dir" \
+    -CFLAGS "$opt_c $arch -std=c++14 -I$top/tb -I$top/$dir" \
     -MAKEFLAGS "OPT_FAST=$opt_c OPT_SLOW=-O1 OPT_GLOBAL=$opt_c" \
     "$dir/sf_tree.v" "$top/tb/tree_main.cpp" "$top/$lib" -LDFLAGS "-lm" \
     >"$dir/build.log" 2>&1 || { echo "tree_build.sh: Verilator build failed, see $dir/build.log:" >&2; tail -20 "$dir/build.log" >&2; exit 1; }
