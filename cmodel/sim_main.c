@@ -227,7 +227,7 @@ static int run_rtl(const sim_opts *o, const sf_scene_run *r, char (*leaf_paths)[
     while (ol && (out[ol - 1] == '\n' || out[ol - 1] == ' '))
         out[--ol] = 0;
     const char *last = strrchr(out, '\n');
-    snprintf(rr->binary, sizeof rr->binary, "%s", last ? last + 1 : out);
+    snprintf(rr->binary, sizeof rr->binary, "%.4095s", last ? last + 1 : out);
     if (st != 0 || !rr->binary[0])
         return sf_err_set(err, "%s --grid %s --keep %s: tree build failed (exit %d)", script, grid,
                           kd->nleaves < r->full.nblocks ? "<mask>" : "all", st);
