@@ -46,7 +46,8 @@ $(BUILD)/fuzz/gen_seeds: tests/fuzz/gen_seeds.c $(LIB) $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -o $@ $< $(LIB) $(LDLIBS)
 fuzz-seeds: $(BUILD)/fuzz/gen_seeds
-	$< tests/fuzz/corpus/stream
+	$< tests/fuzz/corpus
+	mkdir -p tests/fuzz/corpus/scene && cp scenes/*.ini tests/fuzz/corpus/scene/
 
 test-fuzz-smoke: $(FUZZ_BINS) $(BUILD)/fuzz/canary_stream
 	@tests/fuzz/run_fuzz.sh smoke $(FUZZ_SMOKE_SECS) $(FUZZ_NAMES)
@@ -99,7 +100,7 @@ HELP_LINES += "make test-checkers             AXI4-Stream monitors fire on each 
 # ---- Mid-frame reset and four-state (Icarus) --------------------------------------
 # tb/reliab/reset_tb.v: sf_comp_checked under reset in mid frame, W = 8, 16, 24,
 # expected beats from the C model (tb/reliab/reset_vec.c); X/Z after reset fails.
-CHIP_RTL := $(filter-out $(CHECK_RTL) rtl/sf_comp_checked.v,$(wildcard rtl/sf_comp.v rtl/sf_mul.v rtl/sf_skid.v))
+CHIP_RTL := $(filter-out $(CHECK_RTL) rtl/sf_comp_checked.v,$(wildcard rtl/*.v))
 $(RB)/reset_vec: tb/reliab/reset_vec.c $(LIB) $(HDRS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -o $@ $< $(LIB) $(LDLIBS)

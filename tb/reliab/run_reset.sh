@@ -17,7 +17,7 @@ P=$((WIDTH * HEIGHT))
 
 build() { # name W extra-iverilog-args...
   local name=$1 w=$2; shift 2
-  iverilog -g2005 -Wall -o "$B/$name.vvp" -Preset_tb.W="$w" -Preset_tb.WIDTH=$WIDTH -Preset_tb.HEIGHT=$HEIGHT \
+  iverilog -g2005 -Wall -s reset_tb -o "$B/$name.vvp" -Preset_tb.W="$w" -Preset_tb.WIDTH=$WIDTH -Preset_tb.HEIGHT=$HEIGHT \
     -Preset_tb.FRAMES=$FRAMES "$@" tb/reliab/reset_tb.v "${rtl[@]}" >>"$log" 2>&1
 }
 

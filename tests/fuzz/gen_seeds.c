@@ -1,15 +1,18 @@
-/* gen_seeds.c — writes the seed corpus of the stream fuzz target.
+/* gen_seeds.c — writes the seed corpora of the fuzz targets.
  *
- * Usage: gen_seeds DIR — writes small valid stream files for each lane width class
- * (1, 2 and 3 bytes a lane), both modes, and a few near-misses (truncated, bad
- * magic, a lane above 2^W-1), so the fuzzer starts from inputs that reach every
- * branch of the decoder. The committed tests/fuzz/corpus/stream/ came from here;
- * `make fuzz-seeds` regenerates it. Seeds stay tiny: libFuzzer mutates small inputs
- * fastest.
+ * Usage: gen_seeds DIR — writes DIR/<target>/ for stream, nrrd, mhd, vtk and raw:
+ * small valid inputs of every type, endianness and encoding each reader knows, and
+ * a few near-misses (truncated, bad magic, a value out of range), so the fuzzer
+ * starts from inputs that reach every branch. Scene seeds are the scenes/ INI files
+ * files (copied by `make fuzz-seeds`). The committed tests/fuzz/corpus/ came from
+ * here; `make fuzz-seeds` regenerates it. Seeds stay tiny: libFuzzer mutates small
+ * inputs fastest.
  */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <zlib.h>
 
 #include "sf_frame.h"
 
@@ -64,13 +67,117 @@ static int seed(const char *dir, const char *name, int width, int height, int w,
     return rc;
 }
 
+/* A text header followed by binary voxel bytes, as one seed file. */
+static int header_seed(const char *dir, const char *name, const char *header, const void *body, size_t n)
+{
+    size_t h = strlen(header);
+    unsigned char *buf = malloc(h + n + 1);
+    if (!buf)
+        return -1;
+    memcpy(buf, header, h);
+    if (n)
+        memcpy(buf + h, body, n);
+    int rc = write_bytes(dir, name, buf, h + n);
+    free(buf);
+    return rc;
+}
+
+/* zlib (gzip=0, MetaImage) or gzip (gzip=1, NRRD) compression of n bytes. */
+static size_t deflate_buf(const unsigned char *in, size_t n, unsigned char *out, size_t cap, int gzip)
+{
+    z_stream zs;
+    memset(&zs, 0, sizeof zs);
+    if (deflateInit2(&zs, 9, Z_DEFLATED, gzip ? 31 : 15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+        return 0;
+    zs.next_in = (unsigned char *)in;
+    zs.avail_in = (uInt)n;
+    zs.next_out = out;
+    zs.avail_out = (uInt)cap;
+    int rc = deflate(&zs, Z_FINISH);
+    size_t got = cap - zs.avail_out;
+    deflateEnd(&zs);
+    return rc == Z_STREAM_END ? got : 0;
+}
+
+static const char *subdir(const char *dir, const char *target, char *buf, size_t len)
+{
+    snprintf(buf, len, "%s/%s", dir, target);
+    mkdir(buf, 0777);
+    return buf;
+}
+
+static int volume_seeds(const char *dir)
+{
+    char d[4096];
+    static const unsigned char u8[8] = {0, 1, 2, 3, 250, 251, 254, 255};
+    static const unsigned char u16be[8] = {0x00, 0x01, 0x12, 0x34, 0xff, 0xfe, 0x0f, 0x56};
+    float f32[4] = {0.0f, 1.5f, -2.25f, 1e6f};
+    unsigned char z[256];
+    size_t zn;
+    char hdr[1024];
+    int rc = 0;
+
+    subdir(dir, "nrrd", d, sizeof d);
+    rc |= header_seed(d, "uchar_raw.nrrd", "NRRD0004\n# seed\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n", u8, 8);
+    rc |= header_seed(d, "ushort_be.nrrd",
+                      "NRRD0005\ntype: ushort\ndimension: 3\nsizes: 2 1 2\nendian: big\nspacings: 1 2 0.5\n"
+                      "encoding: raw\n\n", u16be, 8);
+    rc |= header_seed(d, "float_ascii.nrrd",
+                      "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 1\nencoding: ascii\n\n", "1 2.5 -3 4e2\n", 13);
+    rc |= header_seed(d, "short_dirs.nrrd",
+                      "NRRD0005\ntype: short\ndimension: 3\nspace: left-posterior-superior\nsizes: 2 2 1\n"
+                      "space directions: (1,0,0) (0,2,0) (0,0,3)\nendian: little\nencoding: raw\n\n", u16be, 8);
+    zn = deflate_buf(u16be, 8, z, sizeof z, 1);
+    rc |= header_seed(d, "ushort_gzip.nrrd",
+                      "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 1 2 2\nendian: little\nencoding: gzip\n\n", z, zn);
+    rc |= header_seed(d, "detached.nrrd",
+                      "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4 4\nencoding: raw\ndata file: vol.raw\n\n", NULL, 0);
+
+    subdir(dir, "mhd", d, sizeof d);
+    rc |= header_seed(d, "uchar_local.mha",
+                      "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n"
+                      "ElementSpacing = 1 1 2\nElementDataFile = LOCAL\n", u8, 8);
+    rc |= header_seed(d, "short_msb.mha",
+                      "ObjectType = Image\nNDims = 3\nBinaryData = True\nBinaryDataByteOrderMSB = True\n"
+                      "DimSize = 2 2 1\nElementType = MET_SHORT\nElementDataFile = LOCAL\n", u16be, 8);
+    zn = deflate_buf((const unsigned char *)f32, sizeof f32, z, sizeof z, 0);
+    snprintf(hdr, sizeof hdr,
+             "ObjectType = Image\nNDims = 3\nDimSize = 4 1 1\nElementType = MET_FLOAT\nCompressedData = True\n"
+             "CompressedDataSize = %zu\nElementDataFile = LOCAL\n", zn);
+    rc |= header_seed(d, "float_zlib.mha", hdr, z, zn);
+    rc |= header_seed(d, "detached.mhd",
+                      "ObjectType = Image\nNDims = 3\nDimSize = 64 64 93\nElementType = MET_USHORT\n"
+                      "HeaderSize = -1\nElementDataFile = vol.raw\n", NULL, 0);
+
+    subdir(dir, "vtk", d, sizeof d);
+    rc |= header_seed(d, "uchar_binary.vtk",
+                      "# vtk DataFile Version 3.0\nseed\nBINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\n"
+                      "SPACING 1 1 1\nORIGIN 0 0 0\nPOINT_DATA 8\nSCALARS s unsigned_char 1\nLOOKUP_TABLE default\n",
+                      u8, 8);
+    rc |= header_seed(d, "short_binary.vtk",
+                      "# vtk DataFile Version 2.0\nseed\nBINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 1\n"
+                      "ASPECT_RATIO 1 1 2\nPOINT_DATA 4\nSCALARS s short\nLOOKUP_TABLE default\n", u16be, 8);
+    rc |= header_seed(d, "float_ascii.vtk",
+                      "# vtk DataFile Version 3.0\nseed\nASCII\n\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 1 2\n"
+                      "ORIGIN 0 0 0\nSPACING 0.5 1 1\nPOINT_DATA 4\nSCALARS v float 1\nLOOKUP_TABLE default\n"
+                      "1.0 -2 3.5e1 0\n", NULL, 0);
+
+    subdir(dir, "raw", d, sizeof d);
+    rc |= header_seed(d, "uint8.raw", "vol.raw:2x2x2:uint8\n", u8, 8);
+    rc |= header_seed(d, "uint16be.raw", "vol.raw:2x1x2:uint16be:1x1x2.5\n", u16be, 8);
+    rc |= header_seed(d, "int16.raw", "dir/vol.raw:2x2x1:int16\n", u16be, 8);
+    rc |= header_seed(d, "float32.raw", "vol.raw:4x1x1:float32:1x1x1\n", f32, sizeof f32);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2 || strcmp(argv[1], "--help") == 0) {
-        fprintf(argc == 2 ? stdout : stderr, "usage: gen_seeds DIR\nwrites the stream fuzz seed corpus into DIR\n");
+        fprintf(argc == 2 ? stdout : stderr, "usage: gen_seeds DIR\nwrites the fuzz seed corpora into DIR/<target>/\n");
         return argc == 2 ? 0 : 2;
     }
-    const char *d = argv[1];
+    char d[4096];
+    subdir(argv[1], "stream", d, sizeof d);
     int rc = 0;
     rc |= seed(d, "vol_w8_1x1.sfs", 1, 1, 8, SF_MODE_VOLUME, 0);
     rc |= seed(d, "vol_w12_3x2.sfs", 3, 2, 12, SF_MODE_VOLUME, 0);
@@ -79,5 +186,6 @@ int main(int argc, char **argv)
     rc |= seed(d, "bad_truncated.sfs", 2, 2, 16, SF_MODE_VOLUME, 1);
     rc |= seed(d, "bad_magic.sfs", 1, 1, 8, SF_MODE_VOLUME, 2);
     rc |= seed(d, "bad_lane_w12.sfs", 1, 1, 12, SF_MODE_VOLUME, 3);
+    rc |= volume_seeds(argv[1]);
     return rc ? 1 : 0;
 }
