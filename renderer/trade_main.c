@@ -70,6 +70,8 @@ static void usage(FILE *fp)
             "  --reps N         timed renders per point, median reported (default 3)\n"
             "  --gt-div N       ground-truth step = scene step / N (default 8, at least 8)\n"
             "  --only LIST      comma list of studies: renderer,chip,blocks,levels (default all)\n"
+            "  --icarus DIR     instead of the studies: write the scene's quantized leaves, the C\n"
+            "                   model's root and the bench parameters for scripts/trade/icarus_tree_tb.v\n"
             "  --progress       progress lines on stderr (default: when stderr is a terminal)\n"
             "  --help           this text\n");
 }
@@ -637,6 +639,101 @@ static int study_levels(trade *t, sf_err *err)
     return 0;
 }
 
+/* ---------------------------------------------------------------- Icarus vectors */
+
+/* Print the low nbits of a little-endian bit buffer as hex, most significant first. */
+static void put_hex(FILE *f, const unsigned char *bits, int nbits)
+{
+    for (int d = (nbits + 3) / 4 - 1; d >= 0; d--) {
+        int v = 0;
+        for (int b = 3; b >= 0; b--) {
+            int i = d * 4 + b;
+            v = v * 2 + (i < nbits ? bits[i] : 0);
+        }
+        fputc("0123456789abcdef"[v], f);
+    }
+    fputc('\n', f);
+}
+
+static void set_lane(unsigned char *bits, int at, uint32_t v, int w)
+{
+    for (int b = 0; b < w; b++)
+        bits[at + b] = (unsigned char)((v >> b) & 1u);
+}
+
+/* The scene's quantized leaves as $readmemh lines for scripts/trade/icarus_tree_tb.v,
+ * the C model's root beats to compare with, the front bits and the bench parameters. */
+static int write_icarus(trade *t, const char *dir, sf_err *err)
+{
+    sf_render_opts o = t->base;
+    memcpy(o.grid, t->sc.grid, sizeof o.grid);
+    point p;
+    if (sf_sim_mkdir_p(dir, err) || render_point(t, &o, 0, 1, &p, err))
+        return -1;
+    int nb = p.nblocks, w = t->sc.w, nl = p.kd.nleaves, rc = -1;
+    sf_frame *q = calloc((size_t)nb, sizeof *q), root;
+    const sf_frame **leaves = calloc((size_t)nl, sizeof *leaves);
+    unsigned char *bits = calloc((size_t)nl * 4 * (size_t)w, 1);
+    FILE *fl = NULL, *fe = NULL, *fp = NULL;
+    char path[4096];
+    memset(&root, 0, sizeof root);
+    if (!q || !leaves || !bits) {
+        sf_err_set(err, "trade: out of memory");
+        goto done;
+    }
+    for (int i = 0; i < nb; i++)
+        if (sf_fframe_quantize(&p.frames[i], w, &q[i], err))
+            goto done;
+    for (int i = 0; i < nl; i++)
+        leaves[i] = &q[p.kd.node[p.kd.leaf_node[i]].block];
+    sf_chip_cfg cfg = {w, t->sc.round};
+    double t0 = sf_sim_now_ms();
+    if (sf_tree_composite(&p.kd, leaves, p.front, SF_MODE_VOLUME, cfg, &root, NULL, NULL, err))
+        goto done;
+    double model_ms = sf_sim_now_ms() - t0;
+    snprintf(path, sizeof path, "%s/leaves.hex", dir);
+    fl = fopen(path, "w");
+    snprintf(path, sizeof path, "%s/expected.hex", dir);
+    fe = fopen(path, "w");
+    snprintf(path, sizeof path, "%s/params.sh", dir);
+    fp = fopen(path, "w");
+    if (!fl || !fe || !fp) {
+        sf_err_set(err, "%s: cannot write the Icarus vectors", dir);
+        goto done;
+    }
+    size_t npx = sf_frame_pixels(&root);
+    for (size_t px = 0; px < npx; px++) {
+        for (int i = 0; i < nl; i++)
+            for (int l = 0; l < SF_LANES; l++)
+                set_lane(bits, (i * 4 + l) * w, leaves[i]->px[px * SF_LANES + (size_t)l], w);
+        put_hex(fl, bits, nl * 4 * w);
+        for (int l = 0; l < SF_LANES; l++)
+            set_lane(bits, l * w, root.px[px * SF_LANES + (size_t)l], w);
+        put_hex(fe, bits, 4 * w);
+    }
+    fprintf(fp, "N=%d\nNC=%d\nW=%d\nROUND=%d\nWIDTH=%d\nHEIGHT=%d\nPIX=%zu\nGRID=%dx%dx%d\nMODEL_MS=%.3f\nFRONT=", nl,
+            p.kd.nchips, w, t->sc.round, root.width, root.height, npx, o.grid[0], o.grid[1], o.grid[2], model_ms);
+    for (int c = p.kd.nchips - 1; c >= 0; c--)
+        fputc(p.front[c] ? '1' : '0', fp);
+    fprintf(fp, "%s\n", p.kd.nchips ? "" : "0");
+    rc = 0;
+done:
+    if (fl)
+        fclose(fl);
+    if (fe)
+        fclose(fe);
+    if (fp)
+        fclose(fp);
+    for (int i = 0; q && i < nb; i++)
+        sf_frame_free(&q[i]);
+    free(q);
+    free(leaves);
+    free(bits);
+    sf_frame_free(&root);
+    point_free(&p);
+    return rc;
+}
+
 /* ---------------------------------------------------------------- main */
 
 int main(int argc, char **argv)
@@ -646,7 +743,7 @@ int main(int argc, char **argv)
     t.reps = 3;
     t.gt_div = 8;
     t.progress = isatty(2);
-    const char *scene = NULL, *sets[MAX_SETS];
+    const char *scene = NULL, *sets[MAX_SETS], *icarus = NULL;
     int nsets = 0, use_default = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -658,7 +755,7 @@ int main(int argc, char **argv)
         } else if (!strcmp(a, "--progress")) {
             t.progress = 1;
         } else if ((!strcmp(a, "--set") || !strcmp(a, "--out") || !strcmp(a, "--reps") || !strcmp(a, "--gt-div") ||
-                    !strcmp(a, "--only")) && i + 1 < argc) {
+                    !strcmp(a, "--only") || !strcmp(a, "--icarus")) && i + 1 < argc) {
             const char *v = argv[++i];
             if (!strcmp(a, "--set")) {
                 if (nsets == MAX_SETS) {
@@ -670,6 +767,8 @@ int main(int argc, char **argv)
                 t.out = v;
             } else if (!strcmp(a, "--only")) {
                 t.only = v;
+            } else if (!strcmp(a, "--icarus")) {
+                icarus = v;
             } else {
                 char *end;
                 long n = strtol(v, &end, 10);
@@ -693,6 +792,8 @@ int main(int argc, char **argv)
             return 2;
         }
     }
+    if (icarus && !t.out)
+        t.out = icarus;
     if (!!scene == !!use_default || !t.out) {
         fprintf(stderr, "semiframe trade: give one scene file or --default, and --out DIR (try --help)\n");
         return 2;
@@ -719,6 +820,10 @@ int main(int argc, char **argv)
     t.base = t.run.opts;
     t.base.grid[0] = t.base.grid[1] = t.base.grid[2] = 1;
     t.base.progress = 0;
+    if (icarus) {
+        rc = write_icarus(&t, icarus, &err) ? 1 : 0;
+        goto fail;
+    }
     char mdpath[4096];
     snprintf(mdpath, sizeof mdpath, "%s/trade.md", t.out);
     t.md = fopen(mdpath, "w");
