@@ -10,6 +10,12 @@
  *     pair's tuser or tlast disagreed. Both sticky until reset.
  * Plus the chip's pipeline figures (latency, output FIFO depth) as functions of its
  * Verilog parameters, the same formulas as the localparams in rtl/sf_comp.v.
+ *
+ * And a cycle-accurate model (sf_chip_cyc): the same registers as rtl/sf_comp.v (two
+ * skid buffers, credit counter, pipeline, output FIFO and register), so that every
+ * port can be predicted clock by clock. It is what test vectors for a gate-array
+ * tester are made from (tb/icarus/chip_vecgen.c, docs/vectors.md); the Verilator
+ * bench checks it against the RTL on every cycle of every instance.
  */
 #ifndef SF_CHIP_H
 #define SF_CHIP_H
@@ -17,6 +23,7 @@
 #include <stdint.h>
 
 #include "sf_arith.h"
+#include "sf_err.h"
 
 /* One stream beat: four lanes plus the AXI4-Stream video sideband. */
 typedef struct sf_chip_beat {
@@ -52,5 +59,55 @@ void sf_chip_join(sf_chip_state *s, const sf_chip_beat *a, const sf_chip_beat *b
  * pixel per clock (the default, OUT_DEPTH=0). */
 int sf_chip_latency(int w, int mul_levels);
 int sf_chip_out_depth_min(int w, int mul_levels);
+
+/* ---- cycle-accurate model -------------------------------------------------- */
+
+#define SF_CHIP_CYC_MAX 64 /* largest PIPE_STAGES and OUT_DEPTH the model holds */
+
+/* The chip's input ports in one cycle. */
+typedef struct sf_chip_in {
+    int rst, cfg_zmode, cfg_b_front;
+    sf_chip_beat a, b;   /* s_axis_a/b tdata, tuser, tlast */
+    int a_valid, b_valid; /* s_axis_a/b tvalid */
+    int m_ready;          /* m_axis_tready */
+} sf_chip_in;
+
+/* The chip's output ports in one cycle. m is meaningful only while m_valid. */
+typedef struct sf_chip_out {
+    int a_ready, b_ready; /* s_axis_a/b tready */
+    int m_valid;
+    sf_chip_beat m;
+    int stat_sat, stat_sync_err;
+} sf_chip_out;
+
+typedef struct sf_chip_skid {
+    int s_ready, m_valid, t_valid;
+    sf_chip_beat m, t;
+} sf_chip_skid;
+
+typedef struct sf_chip_stage {
+    int valid, sat; /* sat: this beat clipped a colour add */
+    sf_chip_beat px;
+} sf_chip_stage;
+
+typedef struct sf_chip_cyc {
+    sf_chip_cfg cfg;
+    int pipe_stages, out_depth, cap;
+    sf_chip_skid skid[2];
+    int in_frame[2], occ, cfg_zmode, cfg_b_front, sat, sync_err;
+    sf_chip_stage pipe[SF_CHIP_CYC_MAX]; /* [0] = S0 ... [pipe_stages-1] = FIFO write */
+    sf_chip_beat fifo[SF_CHIP_CYC_MAX];
+    int fifo_head, fifo_count;
+    int m_valid;
+    sf_chip_beat m;
+} sf_chip_cyc;
+
+/* A chip with parameters W, ROUND (cfg), MUL_LEVELS, OUT_DEPTH (0 = the default),
+ * in its power-up state (control registers zero, as their initial values in the RTL). */
+int sf_chip_cyc_init(sf_chip_cyc *c, sf_chip_cfg cfg, int mul_levels, int out_depth, sf_err *err);
+/* The outputs in a cycle with inputs `in` (they depend on rst combinationally). */
+void sf_chip_cyc_eval(const sf_chip_cyc *c, const sf_chip_in *in, sf_chip_out *out);
+/* The rising clock edge at the end of that cycle. */
+void sf_chip_cyc_step(sf_chip_cyc *c, const sf_chip_in *in);
 
 #endif

@@ -26,8 +26,10 @@ $(CHIP_BUILD)/chip_tb.o: tb/chip_tb.c tb/chip_tb.h cmodel/sf_chip.h cmodel/sf_ar
 	$(CC) $(CHIP_TB_CFLAGS) -c $< -o $@
 
 # $(1) = build dir, $(2) = extra verilator args, $(3) = make flags for the C++ build
+# (The binary is removed first: Verilator's own make does not see chip_tb.o and
+# libsf.a as prerequisites and would not relink.)
 define CHIP_VERILATE
-	@mkdir -p $(1)
+	@mkdir -p $(1) && rm -f $(1)/Vchip_top
 	$(VERILATOR) $(VFLAGS) --cc --exe --build -j 2 --x-assign unique --x-initial unique \
 	  --top-module chip_top --Mdir $(1) -o Vchip_top $(2) \
 	  -CFLAGS "$(VERILATOR_CFLAGS) -I$(CURDIR)/tb" -MAKEFLAGS "$(3)" \

@@ -192,6 +192,9 @@ typedef struct inst {
     int reset_len[3], reset_left, resets_done;
     char first_err[320];
     int done_at_cycle;
+    sf_chip_cyc cm;  /* cycle-accurate model, compared on every port every cycle */
+    long cyc_cmp, cyc_diff;
+    char cyc_err[200];
 } inst;
 
 typedef struct bench {
@@ -372,6 +375,13 @@ static void inst_start(bench *b, inst *it, const phase *ph, int pidx)
         it->reset_len[0] = 1; it->reset_len[1] = 3; it->reset_len[2] = 2;
     }
     it->done_at_cycle = -1;
+    sf_err err;
+    if (sf_chip_cyc_init(&it->cm, (sf_chip_cfg){w, round}, ml, od, &err)) {
+        fprintf(stderr, "chip_top instance %d: %s\n", id, err.msg);
+        exit(2);
+    }
+    if (ph->wrong == WRONG_SKIP)
+        it->cm.pipe_stages++; /* wrong on purpose: one pipeline stage too many */
 }
 
 /* Inputs of one instance for this cycle. */
@@ -485,12 +495,56 @@ static void model_advance(inst *it, const phase *ph)
     }
 }
 
+/* Every output port against the cycle-accurate model, then its clock edge. */
+static void cyc_compare(inst *it, const chip_tb_bus *bus)
+{
+    int i = it->id;
+    sf_chip_in in;
+    memset(&in, 0, sizeof in);
+    in.rst = bit_of(bus->rst, i);
+    in.cfg_zmode = bit_of(bus->cfg_zmode, i);
+    in.cfg_b_front = bit_of(bus->cfg_b_front, i);
+    get_px(bus->a_tdata, i, it->w, in.a.px);
+    in.a.user = bit_of(bus->a_tuser, i);
+    in.a.last = bit_of(bus->a_tlast, i);
+    in.a_valid = bit_of(bus->a_tvalid, i);
+    get_px(bus->b_tdata, i, it->w, in.b.px);
+    in.b.user = bit_of(bus->b_tuser, i);
+    in.b.last = bit_of(bus->b_tlast, i);
+    in.b_valid = bit_of(bus->b_tvalid, i);
+    in.m_ready = bit_of(bus->m_tready, i);
+    sf_chip_out o;
+    sf_chip_cyc_eval(&it->cm, &in, &o);
+    int bad = o.a_ready != bit_of(bus->a_tready, i) || o.b_ready != bit_of(bus->b_tready, i) ||
+              o.m_valid != bit_of(bus->m_tvalid, i) || o.stat_sat != bit_of(bus->stat_sat, i) ||
+              o.stat_sync_err != bit_of(bus->stat_sync_err, i);
+    if (o.m_valid) {
+        uint32_t got[SF_LANES];
+        get_px(bus->m_tdata, i, it->w, got);
+        bad |= o.m.user != bit_of(bus->m_tuser, i) || o.m.last != bit_of(bus->m_tlast, i);
+        for (int c = 0; c < SF_LANES; c++)
+            bad |= got[c] != o.m.px[c];
+    }
+    it->cyc_cmp++;
+    if (bad) {
+        if (!it->cyc_diff)
+            snprintf(it->cyc_err, sizeof it->cyc_err,
+                     "cycle %ld: rtl ready %d%d valid %d sat %d sync %d, model %d%d %d %d %d", it->cyc_cmp,
+                     bit_of(bus->a_tready, i), bit_of(bus->b_tready, i), bit_of(bus->m_tvalid, i),
+                     bit_of(bus->stat_sat, i), bit_of(bus->stat_sync_err, i), o.a_ready, o.b_ready,
+                     o.m_valid, o.stat_sat, o.stat_sync_err);
+        it->cyc_diff++;
+    }
+    sf_chip_cyc_step(&it->cm, &in);
+}
+
 /* Handshakes of one instance in this cycle (inputs settled, before the edge). */
 static void inst_sample(bench *b, inst *it, const phase *ph)
 {
     chip_tb_bus *bus = b->bus;
     int i = it->id;
     int rst = bit_of(bus->rst, i);
+    cyc_compare(it, bus);
 
     if (bit_of(bus->m_tvalid, i) && bit_of(bus->m_tready, i)) {
         uint32_t got[SF_LANES];
@@ -652,6 +706,13 @@ static int run_phase(bench *b, const phase *ph, int pidx, int report)
             ok_all &= check(!timeout && (it->mism > 0 || it->extra > 0), nm,
                             "comparison against %s reports %ld mismatched or unexpected beats in %ld (must be > 0)",
                             what, it->mism + it->extra, it->out);
+            if (ph->wrong == WRONG_SKIP) {
+                char cn[120];
+                snprintf(cn, sizeof cn, "%s cycles", nm);
+                ok_all &= check(it->cyc_diff > 0, cn,
+                                "a cycle model one stage too long differs on %ld of %ld cycles (must be > 0)",
+                                it->cyc_diff, it->cyc_cmp);
+            }
             continue;
         }
         /* Every joined beat came out once, except those a reset destroyed inside the chip. */
@@ -662,6 +723,10 @@ static int run_phase(bench *b, const phase *ph, int pidx, int report)
                         it->in_a, it->in_b, it->joined, it->out, it->mism, it->extra,
                         timeout ? ", TIMEOUT" : "", it->first_err[0] ? "; first: " : "", it->first_err);
         char fn[120];
+        snprintf(fn, sizeof fn, "%s cycles", nm);
+        ok_all &= check(it->cyc_diff == 0, fn, "%ld cycles, every port equals the cycle-accurate model: "
+                        "%ld differ%s%s", it->cyc_cmp, it->cyc_diff, it->cyc_diff ? "; first: " : "",
+                        it->cyc_err);
         snprintf(fn, sizeof fn, "%s flags", nm);
         ok = it->flag_early == 0 && rtl_sat == it->st.sat && rtl_sync == it->st.sync_err;
         if (ph->gen == GEN_VALID)
