@@ -101,7 +101,7 @@ int main(void)
         {"ML cos(pi r/2)=1/12: rho_r = -1", &ml, 2.0 / M_PI * acos(1.0 / 12.0), 0, 0, 0.4},
         /* Shepp-Logan modified: brain = 1 - 0.8 */
         {"Shepp-Logan centre: 1 - 0.8", &sl, 0, 0, 0, 0.2},
-        {"Shepp-Logan right ventricle: 1 - 0.8 - 0.2", &sl, 0.22, 0, 0, 0.0},
+        {"Shepp-Logan right ventricle: 1 - 0.8 - 0.2, exactly", &sl, 0.22, 0, 0, 0.0},
         {"Shepp-Logan skull rim (inside I, outside II)", &sl, 0, 0.90, 0, 1.0},
         {"Shepp-Logan outside", &sl, 0.9, 0.9, 0.9, 0.0},
         {"Shepp-Logan blob VI centre (0,0.1,0.25): inside I, II, VI (V ends at 1.95 > 1)", &sl, 0, 0.1, 0.25, 0.3},
@@ -115,7 +115,7 @@ int main(void)
     int nh = (int)(sizeof hv / sizeof hv[0]), bad = 0;
     for (int i = 0; i < nh; i++) {
         double got = sf_synth_eval(hv[i].s, hv[i].x, hv[i].y, hv[i].z);
-        if (fabs(got - hv[i].want) > 1e-12) {
+        if (fabs(got - hv[i].want) > 1e-12 || (hv[i].want == 0 && got != 0)) {
             bad++;
             check(0, "synth_hand_values", "%s: got %.15g want %.15g", hv[i].what, got, hv[i].want);
         }
