@@ -9,8 +9,14 @@ test-volume: $(VOLUME_TESTS) $(BIN)/semiframe-volume_info-san
 	@set -e; for t in $(VOLUME_TESTS); do SF_SHARED_DATA=$(SHARED_DATA) $$t; done; \
 	tests/test_volume_cli.sh $(BIN)/semiframe-volume_info-san $(SHARED_DATA)
 
+VOLUME_SRCS := $(wildcard renderer/volume_*.c) renderer/sf_synth.c renderer/sf_png.c
+# gcc builds them with -Werror for the library; clang (when present) gets a second look.
 lint-volume: $(LIB)
-	@echo "volume sources compile clean with $(WARN)"
+	@if command -v clang >/dev/null; then \
+	  for f in $(VOLUME_SRCS) $(wildcard tests/test_volume*.c); do \
+	    clang $(CSTD) $(WARN) -Itests $(INCLUDES) $(PKG_CFLAGS) -fsyntax-only $$f || exit 1; done; \
+	  echo "lint-volume: gcc and clang -Wall -Wextra -Werror clean"; \
+	else echo "lint-volume: gcc -Wall -Wextra -Werror clean (clang not installed)"; fi
 
 TESTS += test-volume
 LINT_TARGETS += lint-volume
