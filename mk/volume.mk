@@ -6,8 +6,8 @@ VOLUME_TESTS := $(BUILD)/tests/test_volume $(BUILD)/tests/test_volume_synth $(BU
 .PHONY: test-volume lint-volume
 # Budget: < 60 s. The real files come from $(SHARED_DATA); missing files FAIL.
 test-volume: $(VOLUME_TESTS) $(BIN)/semiframe-volume_info-san
-	@set -e; for t in $(VOLUME_TESTS); do SF_SHARED_DATA=$(SHARED_DATA) $$t; done; \
-	tests/test_volume_cli.sh $(BIN)/semiframe-volume_info-san $(SHARED_DATA)
+	@rc=0; for t in $(VOLUME_TESTS); do SF_SHARED_DATA=$(SHARED_DATA) $$t || rc=1; done; \
+	tests/test_volume_cli.sh $(BIN)/semiframe-volume_info-san $(SHARED_DATA) || rc=1; exit $$rc
 
 VOLUME_SRCS := $(wildcard renderer/volume_*.c) renderer/sf_synth.c renderer/sf_png.c
 # gcc builds them with -Werror for the library; clang (when present) gets a second look.
