@@ -2,24 +2,25 @@
 # tree_build.sh — generate and Verilate the chip tree for one topology, cached.
 #
 #   tb/tree_build.sh --grid GXxGYxGZ [--keep MASK|@FILE] [--w W] [--round R]
-#                    [--opt test|fast] [--trace] [--quiet]
+#                    [--mul-levels L] [--opt test|fast] [--trace] [--quiet]
 #
 # Prints the harness binary's path (build/tree/<key>/Vtree) on standard output; its
 # options are in `Vtree --help` and docs/tree.md. <key> names the topology and the
-# build: g<grid>[-k<mask hash>]-w<W>-r<ROUND>-<opt>[-trace]. A build is redone only
+# build: g<grid>[-k<mask hash>]-w<W>-r<ROUND>[-m<L>]-<opt>[-trace]. A build is redone only
 # when the netlist, the RTL, the harness or the C model changed; a fresh one prints
 # its wall time on stderr. --opt test (default) compiles the C++ at -O1 for the
 # tests' many small builds; --opt fast at -O3 -march=native for the benchmark.
 # Run from the repository root (the Makefile does).
 set -euo pipefail
 
-grid= keep=all w=16 round=1 opt=test trace=0 quiet=0
+grid= keep=all w=16 round=1 opt=test trace=0 quiet=0 mul=1
 while (($#)); do
   case $1 in
     --grid) grid=$2; shift 2 ;;
     --keep) keep=$2; shift 2 ;;
     --w) w=$2; shift 2 ;;
     --round) round=$2; shift 2 ;;
+    --mul-levels) mul=$2; shift 2 ;;
     --opt) opt=$2; shift 2 ;;
     --trace) trace=1; shift ;;
     --quiet) quiet=1; shift ;;
@@ -42,14 +43,14 @@ fi
 treegen=$BUILD/tree/tools/treegen
 lib=$BUILD/tree/libtree-$opt.a
 
-base=$("$treegen" --grid "$grid" --keep "$keep" --w "$w" --round "$round" --key)
+base=$("$treegen" --grid "$grid" --keep "$keep" --w "$w" --round "$round" --mul-levels "$mul" --key)
 key=$base-$opt
 ((trace)) && key=$key-trace
 dir=$BUILD/tree/$key
 mkdir -p "$dir"
 
 # Netlist: rewrite only when it changes, so the cache survives re-generation.
-"$treegen" --grid "$grid" --keep "$keep" --w "$w" --round "$round" --out "$dir/sf_tree.v.new"
+"$treegen" --grid "$grid" --keep "$keep" --w "$w" --round "$round" --mul-levels "$mul" --out "$dir/sf_tree.v.new"
 if cmp -s "$dir/sf_tree.v.new" "$dir/sf_tree.v"; then rm "$dir/sf_tree.v.new"; else mv "$dir/sf_tree.v.new" "$dir/sf_tree.v"; fi
 info=$("$treegen" --grid "$grid" --keep "$keep" --info)
 nleaves=$(awk '$1=="leaves"{print $2}' <<<"$info")
@@ -84,6 +85,12 @@ if ((stale)); then
   ((trace)) && tr_flags=(--trace-fst --trace-structs)
   top=$(pwd)
   rm -f "$bin"
+  # Verilator's runtime (verilated*.o) is the same for every topology of one flavour:
+  # compile it once and seed each new build folder with it (make sees it up to date).
+  rt=$BUILD/tree/vlrt-$opt
+  ((trace)) && rt=$rt-trace
+  mkdir -p "$dir/obj"
+  if [[ -d $rt ]]; then cp -p "$rt"/*.o "$dir/obj/" 2>/dev/null || true; fi
   nice verilator --cc --exe --build -j 2 -Wall -Wno-fatal $vl_opt \
     --x-assign fast --x-initial fast --no-timing ${TREE_VFLAGS:-} "${tr_flags[@]}" \
     --top-module sf_tree --prefix Vtree -Irtl \
@@ -92,6 +99,9 @@ if ((stale)); then
     -MAKEFLAGS "OPT_FAST=$opt_c OPT_SLOW=-O1 OPT_GLOBAL=$opt_c" \
     "$dir/sf_tree.v" "$top/tb/tree_main.cpp" "$top/$lib" -LDFLAGS "-lm" \
     >"$dir/build.log" 2>&1 || { echo "tree_build.sh: Verilator build failed, see $dir/build.log:" >&2; tail -20 "$dir/build.log" >&2; exit 1; }
+  if [[ ! -d $rt ]]; then
+    mkdir -p "$rt.tmp" && cp -p "$dir"/obj/verilated*.o "$rt.tmp/" && mv "$rt.tmp" "$rt" 2>/dev/null || rm -rf "$rt.tmp"
+  fi
   end=$(date +%s.%N)
   secs=$(awk -v a="$start" -v b="$end" 'BEGIN{printf "%.1f", b-a}')
   echo "$secs" >"$dir/build_seconds"

@@ -128,6 +128,7 @@ typedef struct opts {
     uint64_t seed;
     int wrong_front; /* -1 none */
     int wrong_round;
+    long long inject_drop, inject_dup; /* -1 none */
     const char *out, *json, *trace;
     long trace_first, trace_last;
     int print_pixels;
@@ -165,6 +166,8 @@ static void usage(FILE *fp, const tree_tb_build *b)
             "Checking the check:\n"
             "  --wrong-front C     flip chip C's front bit in the C model only (must then mismatch)\n"
             "  --wrong-round       use the other ROUND in the C model only (must then mismatch)\n"
+            "  --inject-drop K     discard the K-th root beat before checking (must count one lost)\n"
+            "  --inject-dup K      check the K-th root beat twice (must count one duplicated)\n"
             "Output:\n"
             "  --out FILE          write the root stream of frame 0 as received from the RTL\n"
             "  --json FILE         write the figures as JSON\n"
@@ -247,6 +250,7 @@ static int parse_opts(int argc, char **argv, opts *o, const tree_tb_build *b)
     o->p_bp = 0.25;
     o->seed = 1;
     o->wrong_front = -1;
+    o->inject_drop = o->inject_dup = -1;
     o->trace_first = 0;
     o->trace_last = -1;
     o->print_pixels = 8;
@@ -356,6 +360,14 @@ static int parse_opts(int argc, char **argv, opts *o, const tree_tb_build *b)
             o->wrong_front = (int)v;
         } else if (!strcmp(a, "--wrong-round")) {
             o->wrong_round = 1;
+        } else if (!strcmp(a, "--inject-drop") || !strcmp(a, "--inject-dup")) {
+            NEED();
+            if (parse_long(a, argv[++i], 0, 0x7fffffffL, &v))
+                return -1;
+            if (a[9] == 'r')
+                o->inject_drop = v;
+            else
+                o->inject_dup = v;
         } else if (!strcmp(a, "--out")) {
             NEED();
             o->out = argv[++i];
@@ -892,7 +904,7 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
     double t0 = now_ms(), last_prog = t0;
     long long cycle = 0, idle = 0, drain = -1;
     size_t got = 0;
-    int printed = 0;
+    int printed = 0, prev_ok = 1;
     uint32_t mask = sf_max(w);
     for (;;) {
         int bp = drain < 0 && bp_th && (uint32_t)(sf_rand_next(&rng) >> 32) < bp_th;
@@ -905,13 +917,23 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
         }
         m->settle(m->ctx, io);
 
-        /* the root's beat at this edge */
+        /* the root's beat at this edge (checked 0 or 2 times when a fault is injected) */
+        int reps = 0;
         if (io->m_tvalid && io->m_tready) {
             idle = 0;
+            reps = 1;
+            if (o->inject_drop == rs->beats_out)
+                reps = 0;
+            if (o->inject_dup == rs->beats_out)
+                reps = 2;
             rs->beats_out++;
             if (rs->first_out < 0)
                 rs->first_out = cycle;
             rs->last_out = cycle;
+        } else {
+            idle++;
+        }
+        for (int rep = 0; rep < reps; rep++) {
             if (got >= total) {
                 rs->extra++;
             } else {
@@ -927,14 +949,16 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
                     rs->mismatches++;
                     if (data_ok)
                         rs->bad_user_last++;
+                    /* the onset of a misalignment: the stream repeats or skips a beat */
                     const char *why = "";
                     if (!data_ok && got > 0 && !memcmp(g, expect_px(t, got - 1), sizeof g)) {
-                        rs->dup++;
+                        rs->dup += prev_ok;
                         why = " (equals the previous beat: duplicated?)";
                     } else if (!data_ok && got + 1 < total && !memcmp(g, expect_px(t, got + 1), sizeof g)) {
-                        rs->skip++;
+                        rs->skip += prev_ok;
                         why = " (equals the next beat: one lost?)";
                     }
+                    prev_ok = 0;
                     if (printed < o->print_pixels) {
                         printed++;
                         fprintf(stderr,
@@ -945,6 +969,8 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
                                 eu, el, why);
                     }
                 }
+                else
+                    prev_ok = 1;
                 if (root_out && got < t->P)
                     memcpy(root_out->px + px * SF_LANES, g, sizeof g);
                 /* every chip has captured this frame's configuration: the next may go */
@@ -960,8 +986,6 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
                 }
             }
             got++;
-        } else {
-            idle++;
         }
         /* the leaves' beats at this edge */
         for (int i = 0; i < n; i++)
@@ -1050,10 +1074,10 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *build, tree_tb_io *
         for (int f = 0; f < t.nframes && t.o.sweep; f++)
             fprintf(stderr, "tree: frame %d: %s\n", f, t.cfg[f].label);
     printf("tree %s: leaves %d chips %d depth %d frames %d pixels %zu cycles %lld pixels/cycle %.4f latency %lld "
-           "mismatches %lld lost %lld duplicated %lld extra %lld flags_bad %d sim_ms %.1f model_ms %.1f "
+           "mismatches %lld lost %lld skipped %lld duplicated %lld extra %lld flags_bad %d sim_ms %.1f model_ms %.1f "
            "pixels/s %.0f chip-pixels/s %.0f stall %.2f backpressure %.2f%s -> %s\n",
            build->key, t.n, t.nchips, t.kd.depth, t.nframes, total, rs.cycles, ppc, rs.latency, rs.mismatches,
-           rs.lost + rs.skip, rs.dup, rs.extra, rs.flags_bad, rs.sim_ms, t.model_ms, pps, pps * t.nchips, t.o.p_gap,
+           rs.lost, rs.skip, rs.dup, rs.extra, rs.flags_bad, rs.sim_ms, t.model_ms, pps, pps * t.nchips, t.o.p_gap,
            t.o.p_bp, rs.hang ? " HANG" : "", ok ? "ok" : "MISMATCH");
     if (t.o.json) {
         FILE *fp = fopen(t.o.json, "w");
@@ -1065,11 +1089,12 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *build, tree_tb_io *
                 "{\"key\": \"%s\", \"grid\": \"%s\", \"leaves\": %d, \"chips\": %d, \"depth\": %d, \"frames\": %d, "
                 "\"width\": %d, \"height\": %d, \"W\": %d, \"round\": %d, \"pixels\": %zu, \"cycles\": %lld, "
                 "\"pixels_per_cycle\": %.6f, \"latency_cycles\": %lld, \"mismatches\": %lld, \"lost\": %lld, "
+                "\"skipped\": %lld, "
                 "\"duplicated\": %lld, \"extra\": %lld, \"flags_bad\": %d, \"stat_sat\": %u, "
                 "\"stat_sync_err\": %u, \"hang\": %d, \"sim_ms\": %.3f, \"model_ms\": %.3f, "
                 "\"pixels_per_s\": %.1f, \"chip_pixels_per_s\": %.1f, \"ok\": %s}\n",
                 build->key, build->grid, t.n, t.nchips, t.kd.depth, t.nframes, t.width, t.height, t.w, t.round,
-                total, rs.cycles, ppc, rs.latency, rs.mismatches, rs.lost + rs.skip, rs.dup, rs.extra, rs.flags_bad,
+                total, rs.cycles, ppc, rs.latency, rs.mismatches, rs.lost, rs.skip, rs.dup, rs.extra, rs.flags_bad,
                 io->stat_sat, io->stat_sync_err, rs.hang, rs.sim_ms, t.model_ms, pps, pps * t.nchips,
                 ok ? "true" : "false");
         if (fclose(fp) != 0) {
