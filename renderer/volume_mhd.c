@@ -178,13 +178,12 @@ int sf_mhd_parse(const char *name, const char *buf, size_t len, sf_volume_info *
             if (header_size != 0 && info->encoding != SF_ENC_RAW)
                 return sf_err_set(err, "%s: HeaderSize with %s data is not supported", name,
                                   compressed ? "compressed" : "ascii");
-            int nt = sf_split(val, tok, 4);
-            if (nt == 0)
+            if (!val[0])
                 return sf_err_set(err, "%s: ElementDataFile: empty", name);
-            if (nt > 1 || sf_streq_ci(tok[0], "LIST"))
+            if (sf_multi_file(val))
                 return sf_err_set(err, "%s: ElementDataFile: multi-file data (LIST or a file "
                                   "pattern) is not supported", name);
-            if (sf_streq_ci(tok[0], "LOCAL")) {
+            if (sf_streq_ci(val, "LOCAL")) {
                 if (!nl)
                     return sf_err_set(err, "%s: truncated data: nothing after ElementDataFile = LOCAL",
                                       name);
@@ -197,7 +196,7 @@ int sf_mhd_parse(const char *name, const char *buf, size_t len, sf_volume_info *
                 info->data_offset = (long long)c.pos;
                 return 0;
             }
-            if (sf_resolve_path(name, tok[0], info->data_path, sizeof info->data_path, name, err))
+            if (sf_resolve_path(name, val, info->data_path, sizeof info->data_path, name, err))
                 return -1;
             info->attached = 0;
             info->data_offset = header_size;

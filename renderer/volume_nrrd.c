@@ -226,13 +226,12 @@ int sf_nrrd_parse(const char *name, const char *buf, size_t len, sf_volume_info 
             if (parse_vector(&p, info->origin))
                 return sf_err_set(err, "%s: space origin: need a vector (x,y,z)", name);
         } else if (!strcmp(field, "data file") || !strcmp(field, "datafile")) {
-            int nt = sf_split(val, tok, 4);
-            if (nt == 0)
+            if (!val[0])
                 return sf_err_set(err, "%s: data file: empty", name);
-            if (nt > 1 || !strncmp(tok[0], "LIST", 4))
+            if (sf_multi_file(val))
                 return sf_err_set(err, "%s: data file: multi-file data (LIST or a file pattern) is "
                                   "not supported", name);
-            snprintf(datafile, sizeof datafile, "%s", tok[0]);
+            snprintf(datafile, sizeof datafile, "%s", val); /* a name may hold spaces */
         } else if (!strcmp(field, "byte skip") || !strcmp(field, "byteskip")) {
             if (sf_parse_ll(val, -1, LLONG_MAX / 2, &byte_skip))
                 return sf_err_set(err, "%s: byte skip: '%.40s' is not an integer >= -1", name, val);

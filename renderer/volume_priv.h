@@ -36,6 +36,10 @@ int sf_parse_double(const char *tok, double *out);
  * (max+1 when there were more). */
 int sf_split(char *s, char **tok, int max);
 
+/* A data-file value naming several files: "LIST" or "pattern%d min max step [subdim]"
+ * (anything else, spaces included, is one file name). */
+int sf_multi_file(const char *val);
+
 /* dims: each in 1..INT_MAX, product at most SF_VOLUME_MAX_VOXELS. Parsed values
  * arrive as long long so that a header's 2^40 is refused, not wrapped. */
 int sf_check_dims(const char *name, const long long d[3], int out[3], sf_err *err);

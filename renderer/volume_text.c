@@ -196,3 +196,22 @@ int sf_tail_ok(sf_volume_format fmt, const unsigned char *tail, size_t n)
     }
     return -1;
 }
+
+int sf_multi_file(const char *val)
+{
+    char buf[4096], *tok[8];
+    if (snprintf(buf, sizeof buf, "%s", val) >= (int)sizeof buf)
+        return 0;
+    int nt = sf_split(buf, tok, 6);
+    if (nt >= 1 && sf_strneq_ci(tok[0], "LIST", 4) && (tok[0][4] == '\0'))
+        return 1;
+    /* "name%03d.raw min max step [subdim]": a printf pattern and three or four integers. */
+    if (nt < 4 || nt > 5 || !strchr(tok[0], '%'))
+        return 0;
+    for (int i = 1; i < nt; i++) {
+        long long x;
+        if (sf_parse_ll(tok[i], LLONG_MIN, LLONG_MAX, &x))
+            return 0;
+    }
+    return 1;
+}

@@ -748,6 +748,11 @@ static void test_bad(void)
              "missing data");
     bad_case("multi-file LIST", "list.nhdr", NH("sizes: 2 2 2\nencoding: raw\ndata file: LIST\na\nb\n"),
              NULL, 0, "not supported");
+    bad_case("multi-file pattern", "pat.nhdr",
+             NH("sizes: 2 2 2\nencoding: raw\ndata file: slice%03d.raw 1 2 1\n"), NULL, 0, "not supported");
+    bad_case("mhd multi-file pattern", "pat.mhd",
+             "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = s%d.raw 1 2 1\n", NULL,
+             0, "not supported");
     bad_case("missing data file", "md.nhdr", NH("sizes: 2 2 2\nencoding: raw\ndata file: nowhere.raw\n"),
              NULL, 0, "cannot open");
     bad_case("ascii value out of range for uchar", "ar.nrrd", NH("sizes: 2 1 1\nencoding: ascii\n\n"),
@@ -919,6 +924,26 @@ static void test_bad(void)
         if (!bad_ok(rc, &e, "mem-raw", "at least 1")) {
             bad_failed++;
             check(0, "volume_bad_input", "raw zero dims: '%s'", e.msg);
+        }
+    }
+    /* Not multi-file: a data file name with a space in it. */
+    {
+        char dp[512];
+        path_in(dp, sizeof dp, tmpdir, "my data.raw");
+        write_file(dp, data, 8, NULL, 0);
+        const char *hs[2] = {NH("sizes: 2 2 2\nencoding: raw\ndata file: my data.raw\n"),
+                             "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = my data.raw\n"};
+        const char *names[2] = {"space.nhdr", "space.mhd"};
+        for (int k = 0; k < 2; k++) {
+            path_in(path, sizeof path, tmpdir, names[k]);
+            write_file(path, hs[k], strlen(hs[k]), NULL, 0);
+            sf_volume v;
+            sf_err e = {""};
+            int rc = sf_volume_load(path, &v, &e);
+            check(rc == 0 && v.dims[2] == 2 && v.data[7] == 7, "volume_data_file_space",
+                  "%s naming 'my data.raw' loads (%s)", names[k], e.msg);
+            if (rc == 0)
+                sf_volume_free(&v);
         }
     }
     check(bad_failed == 0, "volume_bad_input", "%d bad inputs (file and memory) each fail with one line "
