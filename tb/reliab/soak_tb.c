@@ -1,0 +1,477 @@
+/* soak_tb.c — the soak run: a long stream of frames through the Verilated chip tree
+ * under random stalls, every root beat checked against the C model (docs/reliability.md,
+ * "Soak").
+ *
+ * It replaces the logic of the tree harness (tb/tree_tb.c) behind the same thin
+ * Verilator layer (tb/tree_main.cpp, unchanged): this file defines tree_tb_main, and
+ * tree_tb.c's definition is linked weakened (mk/reliab.mk), so the port I/O code
+ * (tree_tb_io_init) is shared rather than copied. The difference from the tree
+ * harness is memory: the tree harness holds every frame's expected stream, a soak
+ * of 10^8 beats cannot, so frames cycle through a few leaf sets and view
+ * configurations whose expected root streams are computed once (3 leaf sets x 10
+ * configurations = 30 distinct frames, in an order with period 30).
+ *
+ * Counted: beats accepted at every leaf (each must take exactly as many beats as
+ * the root must give) and at the root; lost, duplicated, extra and mismatched root
+ * beats; the status flags against the model. Chips are sf_comp_checked, so every
+ * stream port of every chip is under a protocol monitor for the whole soak.
+ * Self-checks (--fault-model, --fault-drop): a deliberately wrong model bit must
+ * give exactly one mismatch; a leaf that skips one beat must fail the run.
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "sf_arith.h"
+#include "sf_frame.h"
+#include "sf_kd.h"
+#include "sf_randframe.h"
+#include "sf_tree.h"
+#include "tree_tb.h"
+
+#define NSETS 3  /* leaf sets: two in volume mode, one in Z mode */
+#define NCFGS 10 /* 8 parallel view octants, 2 perspective (random node_front) */
+
+typedef struct soak_opts {
+    long long beats;      /* root beats to run */
+    int width, height;
+    double p_gap, p_bp;
+    uint64_t seed;
+    int progress, quiet;
+    long long fault_model; /* root beat whose expected value is wrong, -1: none */
+    long long fault_drop;  /* leaf 0 skips its beat with this index, -1: none */
+    const char *json;
+} soak_opts;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static void usage(FILE *fp, const tree_tb_build *b)
+{
+    fprintf(fp,
+            "usage: Vsoak [options]   (this build: grid %s, key %s)\n"
+            "Stream frames through the Verilated chip tree (sf_comp_checked: protocol monitors on\n"
+            "every port) under random stalls; check every root beat against the C model.\n"
+            "  --beats N          root beats to run (default 100000000; 1e8 style accepted)\n"
+            "  --size WxH         frame size (default 128x64)\n"
+            "  --stall P          probability a leaf inserts a gap before a beat (default 0.25)\n"
+            "  --backpressure P   probability the root's tready is low in a cycle (default 0.25)\n"
+            "  --seed S           random seed (default 1)\n"
+            "  --json FILE        write the figures as JSON\n"
+            "  --progress         progress line on stderr even when it is not a terminal\n"
+            "  --quiet            only the summary line\n"
+            "Checking the check:\n"
+            "  --fault-model K    corrupt the expected value of root beat K (must give 1 mismatch)\n"
+            "  --fault-drop K     leaf 0 silently skips its beat K (the run must fail)\n"
+            "Exit status: 0 no lost, duplicated, extra or mismatched beat; 1 otherwise; 2 bad usage.\n",
+            b->grid, b->key);
+}
+
+static int parse_count(const char *opt, const char *s, long long lo, long long *out)
+{
+    char *end;
+    errno = 0;
+    double d = strtod(s, &end); /* accepts 1e8 as well as 100000000 */
+    if (errno || *end || end == s || d < (double)lo || d > 9e18 || d != (double)(long long)d) {
+        fprintf(stderr, "soak: %s '%s': expected a whole number >= %lld\n", opt, s, lo);
+        return -1;
+    }
+    *out = (long long)d;
+    return 0;
+}
+
+static int parse_prob(const char *opt, const char *s, double *p)
+{
+    char *end;
+    errno = 0;
+    *p = strtod(s, &end);
+    if (errno || *end || end == s || !(*p >= 0.0 && *p < 1.0)) {
+        fprintf(stderr, "soak: %s '%s': expected a probability in [0, 1)\n", opt, s);
+        return -1;
+    }
+    return 0;
+}
+
+/* 0 ok, 1 help printed, -1 bad usage */
+static int parse_opts(int argc, char **argv, soak_opts *o, const tree_tb_build *b)
+{
+    memset(o, 0, sizeof *o);
+    o->beats = 100000000LL;
+    o->width = 128;
+    o->height = 64;
+    o->p_gap = o->p_bp = 0.25;
+    o->seed = 1;
+    o->fault_model = o->fault_drop = -1;
+    o->progress = isatty(2);
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        long long n;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout, b);
+            return 1;
+        } else if (!strcmp(a, "--progress")) {
+            o->progress = 1;
+            continue;
+        } else if (!strcmp(a, "--quiet")) {
+            o->quiet = 1;
+            continue;
+        }
+        if (!v) {
+            fprintf(stderr, "soak: %s: unknown option or missing value (--help)\n", a);
+            return -1;
+        }
+        i++;
+        if (!strcmp(a, "--beats")) {
+            if (parse_count(a, v, 1, &o->beats))
+                return -1;
+        } else if (!strcmp(a, "--size")) {
+            char *end;
+            long w = strtol(v, &end, 10), h = *end == 'x' ? strtol(end + 1, &end, 10) : 0;
+            if (*end || w < 1 || h < 1 || w > 4096 || h > 4096) {
+                fprintf(stderr, "soak: --size '%s': expected WIDTHxHEIGHT, each 1..4096\n", v);
+                return -1;
+            }
+            o->width = (int)w;
+            o->height = (int)h;
+        } else if (!strcmp(a, "--stall")) {
+            if (parse_prob(a, v, &o->p_gap))
+                return -1;
+        } else if (!strcmp(a, "--backpressure")) {
+            if (parse_prob(a, v, &o->p_bp))
+                return -1;
+        } else if (!strcmp(a, "--seed")) {
+            if (parse_count(a, v, 0, &n))
+                return -1;
+            o->seed = (uint64_t)n;
+        } else if (!strcmp(a, "--json")) {
+            o->json = v;
+        } else if (!strcmp(a, "--fault-model")) {
+            if (parse_count(a, v, 0, &o->fault_model))
+                return -1;
+        } else if (!strcmp(a, "--fault-drop")) {
+            if (parse_count(a, v, 0, &o->fault_drop))
+                return -1;
+        } else {
+            fprintf(stderr, "soak: %s: unknown option (--help)\n", a);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static inline void put_bit(uint32_t *v, int i, int b)
+{
+    if (b)
+        v[i >> 5] |= 1u << (i & 31);
+    else
+        v[i >> 5] &= ~(1u << (i & 31));
+}
+static inline int get_bit(const uint32_t *v, int i) { return (int)((v[i >> 5] >> (i & 31)) & 1u); }
+static inline void put_bits(uint32_t *v, unsigned off, unsigned n, uint32_t x)
+{
+    for (unsigned k = 0; k < n; k++)
+        put_bit(v, (int)(off + k), (int)((x >> k) & 1u));
+}
+static inline uint32_t get_bits(const uint32_t *v, unsigned off, unsigned n)
+{
+    uint32_t x = 0;
+    for (unsigned k = 0; k < n; k++)
+        x |= (uint32_t)get_bit(v, (int)(off + k)) << k;
+    return x;
+}
+
+/* One view configuration of the tree's inputs. */
+typedef struct soak_cfg {
+    int view_sign[3];
+    int persp_en;
+    unsigned char *node_front; /* nchips */
+} soak_cfg;
+
+typedef struct soak {
+    soak_opts o;
+    sf_kd kd;
+    int n, nchips, w;
+    size_t P;
+    sf_frame *leaves;       /* NSETS * n */
+    soak_cfg cfg[NCFGS];
+    sf_frame expect[NSETS * NCFGS];
+    int exp_sat;
+} soak;
+
+static sf_mode set_mode(int set) { return set == NSETS - 1 ? SF_MODE_Z : SF_MODE_VOLUME; }
+/* Frame f uses leaf set f % NSETS and configuration f % NCFGS (coprime: period 30). */
+static int frame_set(long long f) { return (int)(f % NSETS); }
+static int frame_cfg(long long f) { return (int)(f % NCFGS); }
+
+static int setup(soak *s, const tree_tb_build *b, tree_tb_io *io)
+{
+    sf_err err;
+    int grid[3];
+    if (sf_kd_parse_grid(b->grid, grid, &err) || sf_kd_build(&s->kd, grid, NULL, &err)) {
+        fprintf(stderr, "soak: %s\n", err.msg);
+        return -1;
+    }
+    if (strcmp(b->keep, "all") != 0) {
+        fprintf(stderr, "soak: this build has a keep-mask (%s); the soak runs full trees only\n", b->keep);
+        return -1;
+    }
+    s->n = s->kd.nleaves;
+    s->nchips = s->kd.nchips;
+    s->w = io->w;
+    if (s->n != io->nleaves || s->nchips != io->nchips) {
+        fprintf(stderr, "soak: grid %s gives %d leaves, the model has %d\n", b->grid, s->n, io->nleaves);
+        return -1;
+    }
+    s->P = (size_t)s->o.width * (size_t)s->o.height;
+    s->leaves = calloc((size_t)NSETS * (size_t)s->n, sizeof *s->leaves);
+    if (!s->leaves)
+        return -1;
+    for (int set = 0; set < NSETS; set++)
+        for (int i = 0; i < s->n; i++) {
+            uint64_t seed = s->o.seed * 0x9E3779B97F4A7C15ull + (uint64_t)(set * s->n + i) * 0xD1B54A32D192ED03ull + 7;
+            if (sf_frame_random(&s->leaves[set * s->n + i], s->o.width, s->o.height, s->w, set_mode(set), seed,
+                                s->kd.node[s->kd.leaf_node[i]].block, &err)) {
+                fprintf(stderr, "soak: %s\n", err.msg);
+                return -1;
+            }
+        }
+    uint64_t rng = s->o.seed ^ 0x5DEECE66Dull;
+    for (int c = 0; c < NCFGS; c++) {
+        soak_cfg *k = &s->cfg[c];
+        k->node_front = calloc((size_t)(s->nchips > 0 ? s->nchips : 1), 1);
+        if (!k->node_front)
+            return -1;
+        if (c < 8) {
+            for (int a = 0; a < 3; a++)
+                k->view_sign[a] = (c >> a) & 1;
+        } else {
+            k->persp_en = 1;
+            for (int ch = 0; ch < s->nchips; ch++)
+                k->node_front[ch] = (unsigned char)(sf_rand_next(&rng) & 1u);
+        }
+    }
+    unsigned char *front = calloc((size_t)(s->nchips > 0 ? s->nchips : 1), 1);
+    const sf_frame **lv = calloc((size_t)s->n, sizeof *lv);
+    if (!front || !lv)
+        return -1;
+    sf_chip_cfg cc = {s->w, io->round};
+    for (int set = 0; set < NSETS; set++)
+        for (int c = 0; c < NCFGS; c++) {
+            for (int i = 0; i < s->n; i++)
+                lv[i] = &s->leaves[set * s->n + i];
+            sf_tree_fronts(&s->kd, s->cfg[c].view_sign, s->cfg[c].persp_en, s->cfg[c].node_front, front);
+            int any = 0;
+            if (sf_tree_composite(&s->kd, lv, front, set_mode(set), cc, &s->expect[set * NCFGS + c], NULL, &any,
+                                  &err)) {
+                fprintf(stderr, "soak: %s\n", err.msg);
+                return -1;
+            }
+            s->exp_sat |= any;
+        }
+    free(front);
+    free(lv);
+    return 0;
+}
+
+static void apply_cfg(const soak *s, tree_tb_io *io, long long f)
+{
+    const soak_cfg *c = &s->cfg[frame_cfg(f)];
+    io->cfg_zmode = set_mode(frame_set(f)) == SF_MODE_Z;
+    io->view_sign = (uint32_t)(c->view_sign[0] | c->view_sign[1] << 1 | c->view_sign[2] << 2);
+    io->persp_en = (uint32_t)c->persp_en;
+    for (int k = 0; k < s->nchips; k++)
+        put_bit(io->node_front, k, c->node_front[k]);
+}
+
+int tree_tb_main(int argc, char **argv, const tree_tb_build *b, tree_tb_io *io, tree_tb_model *m)
+{
+    static soak s;
+    int pr = parse_opts(argc, argv, &s.o, b);
+    if (pr)
+        return pr > 0 ? 0 : 2;
+    if (setup(&s, b, io))
+        return 2;
+    const soak_opts *o = &s.o;
+    const int n = s.n, w = s.w, lane_bits = 4 * w;
+    const long long total = o->beats;
+    const long long nframes = (total + (long long)s.P - 1) / (long long)s.P;
+    /* The last frame may be partial in the count but is sent whole: a frame is the
+     * unit of the protocol. The beats actually checked are nframes * P. */
+    const long long beats = nframes * (long long)s.P;
+    long long *pos = calloc((size_t)n, sizeof *pos);
+    unsigned char *valid = calloc((size_t)n, 1);
+    if (!pos || !valid)
+        return 2;
+    uint64_t rng = o->seed * 0xA24BAED4963EE407ull + 99991u;
+    uint32_t gap_th = (uint32_t)(o->p_gap * 4294967296.0), bp_th = (uint32_t)(o->p_bp * 4294967296.0);
+    uint32_t mask = sf_max(w);
+
+    io->rst = 1;
+    io->m_tready = 1;
+    for (int k = 0; k < 4; k++) {
+        m->settle(m->ctx, io);
+        m->tick(m->ctx);
+    }
+    io->rst = 0;
+    long long cfg_frame = 0;
+    apply_cfg(&s, io, 0);
+
+    /* Leaf i presents its beat pos[i] (or a gap). A leaf does not start frame f's
+     * SOF before frame f's configuration is on the inputs (applied once the root has
+     * shown frame f-1's first pixel: every chip has captured f-1's by then). */
+#define DECIDE(i)                                                                            \
+    do {                                                                                     \
+        long long p_ = pos[(i)];                                                             \
+        if (o->fault_drop >= 0 && (i) == 0 && p_ == o->fault_drop) {                         \
+            pos[0] = ++p_; /* the injected fault: this beat is never sent */                  \
+        }                                                                                    \
+        int ok_ = p_ < beats;                                                                \
+        long long f_ = ok_ ? p_ / (long long)s.P : 0;                                        \
+        size_t px_ = ok_ ? (size_t)(p_ % (long long)s.P) : 0;                                \
+        if (ok_ && px_ == 0 && f_ > cfg_frame)                                               \
+            ok_ = 0;                                                                         \
+        if (ok_ && gap_th && (uint32_t)(sf_rand_next(&rng) >> 32) < gap_th)                  \
+            ok_ = 0;                                                                         \
+        valid[(i)] = (unsigned char)ok_;                                                     \
+        put_bit(io->s_tvalid, (i), ok_);                                                     \
+        if (ok_) {                                                                           \
+            const sf_frame *lf_ = &s.leaves[frame_set(f_) * n + (i)];                        \
+            const uint32_t *q_ = lf_->px + px_ * SF_LANES;                                   \
+            unsigned off_ = (unsigned)((i) * lane_bits);                                     \
+            for (int l_ = 0; l_ < 4; l_++)                                                   \
+                put_bits(io->s_tdata, off_ + (unsigned)(l_ * w), (unsigned)w, q_[l_]);       \
+            put_bit(io->s_tuser, (i), px_ == 0);                                             \
+            put_bit(io->s_tlast, (i), (int)(px_ % (size_t)o->width) == o->width - 1);        \
+        }                                                                                    \
+    } while (0)
+    for (int i = 0; i < n; i++)
+        DECIDE(i);
+
+    long long cycle = 0, idle = 0, drain = -1, got = 0;
+    long long mismatches = 0, dup = 0, skip = 0, extra = 0;
+    int printed = 0, hang = 0;
+    double t0 = now_s(), last_prog = t0;
+    for (;;) {
+        io->m_tready = !(drain < 0 && bp_th && (uint32_t)(sf_rand_next(&rng) >> 32) < bp_th);
+        m->settle(m->ctx, io);
+        if (io->m_tvalid && io->m_tready) {
+            idle = 0;
+            if (got >= beats) {
+                extra++;
+            } else {
+                long long f = got / (long long)s.P;
+                size_t px = (size_t)(got % (long long)s.P);
+                const sf_frame *ef = &s.expect[frame_set(f) * NCFGS + frame_cfg(f)];
+                uint32_t e[4], g[4];
+                memcpy(e, ef->px + px * SF_LANES, sizeof e);
+                if (got == o->fault_model)
+                    e[0] ^= 1u; /* the injected fault: the model is wrong here */
+                for (int l = 0; l < 4; l++)
+                    g[l] = get_bits(io->m_tdata, (unsigned)(l * w), (unsigned)w) & mask;
+                int eu = px == 0, el = (int)(px % (size_t)o->width) == o->width - 1;
+                if (memcmp(g, e, sizeof g) || (int)io->m_tuser != eu || (int)io->m_tlast != el) {
+                    mismatches++;
+                    const char *why = "";
+                    if (px > 0 && !memcmp(g, ef->px + (px - 1) * SF_LANES, sizeof g)) {
+                        dup++;
+                        why = " (equals the previous beat: duplicated?)";
+                    } else if (px + 1 < s.P && !memcmp(g, ef->px + (px + 1) * SF_LANES, sizeof g)) {
+                        skip++;
+                        why = " (equals the next beat: one lost?)";
+                    }
+                    if (printed++ < 8)
+                        fprintf(stderr,
+                                "soak: mismatch at root beat %lld (frame %lld pixel %zu): rtl %x %x %x %x user %d "
+                                "last %d, model %x %x %x %x user %d last %d%s\n",
+                                got, f, px, g[0], g[1], g[2], g[3], (int)io->m_tuser, (int)io->m_tlast, e[0], e[1],
+                                e[2], e[3], eu, el, why);
+                }
+                if (px == 0 && f + 1 < nframes && cfg_frame < f + 1) {
+                    cfg_frame = f + 1;
+                    apply_cfg(&s, io, f + 1);
+                }
+            }
+            got++;
+        } else {
+            idle++;
+        }
+        for (int i = 0; i < n; i++)
+            if (valid[i] && get_bit(io->s_tready, i)) {
+                pos[i]++;
+                valid[i] = 0;
+            }
+        m->tick(m->ctx);
+        cycle++;
+        for (int i = 0; i < n; i++)
+            if (!valid[i])
+                DECIDE(i);
+        if (drain < 0 && got >= beats)
+            drain = 64 + 32LL * s.kd.depth; /* time for any extra beat to surface */
+        if (drain >= 0 && drain-- == 0)
+            break;
+        if (idle > 100000) {
+            hang = 1;
+            break;
+        }
+        if (o->progress && (cycle & 0xfffff) == 0 && now_s() - last_prog > 1.0) {
+            last_prog = now_s();
+            double el = last_prog - t0;
+            fprintf(stderr, "\rsoak: %lld/%lld root beats (%.1f%%), %.0f beats/s, %lld mismatches, %.0f s left   ",
+                    got, beats, 100.0 * (double)got / (double)beats, (double)got / el, mismatches,
+                    got ? el * (double)(beats - got) / (double)got : 0.0);
+        }
+    }
+    double secs = now_s() - t0;
+    if (o->progress && secs > 1.0)
+        fprintf(stderr, "\n");
+#undef DECIDE
+    m->finish(m->ctx);
+
+    long long lost = got < beats ? beats - got : 0, leaf_bad = 0, leaf_min = beats, leaf_max = 0;
+    for (int i = 0; i < n; i++) {
+        if (pos[i] != beats)
+            leaf_bad++;
+        if (pos[i] < leaf_min)
+            leaf_min = pos[i];
+        if (pos[i] > leaf_max)
+            leaf_max = pos[i];
+    }
+    int flags_bad = (int)io->stat_sat != s.exp_sat || io->stat_sync_err != 0;
+    int ok = !mismatches && !lost && !extra && !leaf_bad && !hang && !flags_bad;
+    double bps = secs > 0 ? (double)got / secs : 0.0;
+    printf("soak %s: leaves %d chips %d depth %d frames %lld (%dx%d, %d distinct) root beats %lld/%lld "
+           "leaf beats %lld..%lld of %lld each (%lld leaves short) cycles %lld mismatches %lld lost %lld "
+           "duplicated %lld extra %lld flags_bad %d hang %d sim_s %.1f beats/s %.0f chip-beats/s %.0f "
+           "stall %.2f backpressure %.2f seed %llu -> %s\n",
+           b->key, n, s.nchips, s.kd.depth, nframes, o->width, o->height, NSETS * NCFGS, got, beats, leaf_min,
+           leaf_max, beats, leaf_bad, cycle, mismatches, lost + skip, dup, extra, flags_bad, hang, secs, bps,
+           bps * s.nchips, o->p_gap, o->p_bp, (unsigned long long)o->seed, ok ? "ok" : "FAILED");
+    if (o->json) {
+        FILE *fp = fopen(o->json, "w");
+        if (!fp) {
+            fprintf(stderr, "soak: %s: cannot create\n", o->json);
+            return 1;
+        }
+        fprintf(fp,
+                "{\"key\": \"%s\", \"leaves\": %d, \"chips\": %d, \"depth\": %d, \"frames\": %lld, \"width\": %d, "
+                "\"height\": %d, \"root_beats\": %lld, \"expected_beats\": %lld, \"leaf_beats_min\": %lld, "
+                "\"leaf_beats_max\": %lld, \"leaves_short\": %lld, \"cycles\": %lld, \"mismatches\": %lld, "
+                "\"lost\": %lld, \"duplicated\": %lld, \"extra\": %lld, \"flags_bad\": %d, \"hang\": %d, "
+                "\"sim_s\": %.3f, \"beats_per_s\": %.1f, \"stall\": %.3f, \"backpressure\": %.3f, \"seed\": %llu, "
+                "\"ok\": %s}\n",
+                b->key, n, s.nchips, s.kd.depth, nframes, o->width, o->height, got, beats, leaf_min, leaf_max,
+                leaf_bad, cycle, mismatches, lost + skip, dup, extra, flags_bad, hang, secs, bps, o->p_gap, o->p_bp,
+                (unsigned long long)o->seed, ok ? "true" : "false");
+        fclose(fp);
+    }
+    free(pos);
+    free(valid);
+    return ok ? 0 : 1;
+}
