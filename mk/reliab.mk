@@ -13,8 +13,16 @@ FUZZ_CFLAGS  := $(CSTD) -Wall -Wextra -O1 -g $(INCLUDES) $(PKG_CFLAGS) -pthread 
 FUZZ_SRCS    := $(wildcard tests/fuzz/fuzz_*.c)
 FUZZ_NAMES   := $(patsubst tests/fuzz/fuzz_%.c,%,$(FUZZ_SRCS))
 FUZZ_BINS    := $(FUZZ_NAMES:%=$(BUILD)/fuzz/fuzz_%)
-FUZZ_LIB     := $(BUILD)/fuzz/libsf-fuzz.a
-FUZZ_OBJS    := $(LIB_SRCS:%.c=$(BUILD)/fuzz/obj/%.o)
+# Each target links only the sources of the parser it drives (not all of libsf), so
+# that a half-finished file elsewhere in the library cannot stop the fuzzers.
+FUZZ_VOLUME_SRCS := $(filter-out %_main.c,$(wildcard renderer/volume_*.c)) cmodel/sf_err.c
+FUZZ_DEPS_stream := cmodel/sf_frame.c cmodel/sf_err.c
+FUZZ_DEPS_nrrd   := $(FUZZ_VOLUME_SRCS)
+FUZZ_DEPS_mhd    := $(FUZZ_VOLUME_SRCS)
+FUZZ_DEPS_vtk    := $(FUZZ_VOLUME_SRCS)
+FUZZ_DEPS_raw    := $(FUZZ_VOLUME_SRCS)
+FUZZ_DEPS_scene  := renderer/sf_scene.c cmodel/sf_kd.c cmodel/sf_err.c
+fuzz_objs = $(patsubst %.c,$(BUILD)/fuzz/obj/%.o,$(FUZZ_DEPS_$(1)))
 # make test: seconds per target; make fuzz: seconds per target (capped at FUZZ_RUNS execs).
 FUZZ_SMOKE_SECS ?= 4
 FUZZ_SECS    ?= 600
@@ -27,17 +35,15 @@ deps-fuzz:
 $(BUILD)/fuzz/obj/%.o: %.c $(HDRS) | deps-fuzz
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -c $< -o $@
-$(FUZZ_LIB): $(FUZZ_OBJS)
+.SECONDEXPANSION:
+$(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $$(call fuzz_objs,$$*) $(wildcard tests/fuzz/*.h) $(HDRS) | deps-fuzz
 	@mkdir -p $(dir $@)
-	rm -f $@ && ar rcs $@ $^
-$(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_common.h $(FUZZ_LIB) $(HDRS) | deps-fuzz
-	@mkdir -p $(dir $@)
-	$(FUZZ_CC) $(FUZZ_CFLAGS) -Werror -fsanitize=fuzzer -Itests/fuzz -o $@ $< $(FUZZ_LIB) $(LDLIBS)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -Werror -fsanitize=fuzzer -Itests/fuzz -o $@ $< $(call fuzz_objs,$*) $(LDLIBS)
 # The canary: the stream target with a planted out-of-bounds read, to show that the
 # smoke run does catch a bug (the fuzzer must find it within seconds).
-$(BUILD)/fuzz/canary_stream: tests/fuzz/fuzz_stream.c tests/fuzz/fuzz_common.h $(FUZZ_LIB) $(HDRS) | deps-fuzz
+$(BUILD)/fuzz/canary_stream: tests/fuzz/fuzz_stream.c $(call fuzz_objs,stream) $(wildcard tests/fuzz/*.h) $(HDRS) | deps-fuzz
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) $(FUZZ_CFLAGS) -Werror -DFUZZ_CANARY -fsanitize=fuzzer -Itests/fuzz -o $@ $< $(FUZZ_LIB) $(LDLIBS)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -Werror -DFUZZ_CANARY -fsanitize=fuzzer -Itests/fuzz -o $@ $< $(call fuzz_objs,stream) $(LDLIBS)
 
 fuzz-build: $(FUZZ_BINS)
 
