@@ -29,3 +29,12 @@ TESTS += test-extremes-render
 test-extremes-render: $(BUILD)/tests/test_extremes_render
 	$<
 HELP_LINES += "make test-extremes-render      ray caster at the extremes: opacity 1, alpha 1e-7 x 10^5, steps 1/64..8, corners"
+
+# ---- the trade study (NOT in make test: it takes many minutes) ---------------------
+# make trade [SCENE=scenes/x.ini] [REPS=3] [TRADE_SETS='--set image.width=128 ...']
+.PHONY: trade deps-plot
+deps-plot:
+	@scripts/deps.sh plot
+trade: $(BIN)/semiframe-trade $(BIN)/semiframe-sim $(BIN)/semiframe-treegen | deps-c deps-plot
+	SHARED_DATA=$(SHARED_DATA) scripts/trade/run.sh $(SCENE)
+HELP_LINES += "make trade [SCENE=..]          speed-for-accuracy study -> docs/trade.md + docs/trade/*.png (minutes)"

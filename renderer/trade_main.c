@@ -532,15 +532,19 @@ static int study_blocks(trade *t, sf_err *err)
     static const int grids[][3] = {{1, 1, 1}, {2, 1, 1}, {2, 2, 1}, {2, 2, 2}, {4, 2, 2},
                                    {4, 4, 2}, {4, 4, 4}, {8, 4, 4}, {8, 8, 4}, {8, 8, 8}};
     FILE *f = open_tsv(t, "blocks.tsv", "blocks\tgrid\tdepth\trender_ms\tfloat_tree_ms\tctree_ms\tempty\tfloat_vs_single\t"
-                                        "psnr_tree_db\tmax_err_tree_lsb8\tmax_err_tree_lsbw", err);
+                                        "psnr_tree_db\tmax_err_tree_lsb8\tmax_err_tree_lsbw\tpsnr_chip_db\t"
+                                        "max_err_chip_lsbw", err);
     if (!f)
         return -1;
     fprintf(t->md, "\n### Block count\n\nScene settings, every block rendered (no culling); *render* = all blocks, "
-                   "median of %d; the tree error is the W=%d ROUND=%d display (C model) against the single-block float "
-                   "render with the same settings; *float vs single* = max difference of the float composite over "
-                   "the blocks (should be rounding only).\n\n| blocks | grid | tree depth | render ms | float tree ms | "
-                   "C-model tree ms | empty blocks | float vs single | PSNR tree dB | max err tree (1/255) | max err "
-                   "(W LSB) |\n|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+                   "median of %d. *float vs single* = max difference of the float composite over the blocks from the "
+                   "single-block float render (rounding only without early termination; with it, each block stops on "
+                   "its own T, so the difference can reach the threshold). *tree* = the W=%d ROUND=%d display (C model) "
+                   "against the single-block float render; *chip* = the same display against the float composite of "
+                   "the same blocks (the fixed-point tree alone).\n\n| blocks | grid | tree depth | render ms | float "
+                   "tree ms | C-model tree ms | empty blocks | float vs single | PSNR tree dB | max err tree (1/255) | "
+                   "max err tree (W LSB) | PSNR chip dB | max err chip (W LSB) |\n"
+                   "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
             t->reps, t->sc.w, t->sc.round);
     point single;
     sf_render_opts o = t->base;
@@ -592,11 +596,15 @@ static int study_blocks(trade *t, sf_err *err)
             double d = fabs(p.root.px[i] - single.root.px[i]);
             dmax = d > dmax || d != d ? d : dmax;
         }
+        double pc, mc;
         disp_error(disp, single.disp, npx, &pt, &mt);
-        fprintf(f, "%d\t%s\t%d\t%.3f\t%.3f\t%.3f\t%d\t%.3g\t%.3f\t%.4f\t%.3f\n", p.nblocks, label, p.kd.depth, p.ms,
-                p.comp_ms, ctree_ms, empty, dmax, pt, mt * 255, mt * sf_max(t->sc.w));
-        fprintf(t->md, "| %d | %s | %d | %.1f | %.1f | %.1f | %d | %.2g | %.2f | %.3f | %.1f |\n", p.nblocks, label,
-                p.kd.depth, p.ms, p.comp_ms, ctree_ms, empty, dmax, pt, mt * 255, mt * sf_max(t->sc.w));
+        disp_error(disp, p.disp, npx, &pc, &mc);
+        fprintf(f, "%d\t%s\t%d\t%.3f\t%.3f\t%.3f\t%d\t%.3g\t%.3f\t%.4f\t%.3f\t%.3f\t%.3f\n", p.nblocks, label,
+                p.kd.depth, p.ms, p.comp_ms, ctree_ms, empty, dmax, pt, mt * 255, mt * sf_max(t->sc.w), pc,
+                mc * sf_max(t->sc.w));
+        fprintf(t->md, "| %d | %s | %d | %.1f | %.1f | %.1f | %d | %.2g | %.2f | %.3f | %.1f | %.2f | %.2f |\n",
+                p.nblocks, label, p.kd.depth, p.ms, p.comp_ms, ctree_ms, empty, dmax, pt, mt * 255,
+                mt * sf_max(t->sc.w), pc, mc * sf_max(t->sc.w));
         point_free(&p);
     }
     free(disp);

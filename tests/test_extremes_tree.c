@@ -545,9 +545,9 @@ static drift_stats drift_case(const int grid[3], int w, int round, int npx, uint
 static void test_drift(void)
 {
     int grid[3] = {16, 8, 8}; /* 1024 leaves, depth 10 */
-    static const int ws[] = {8, 12, 16, 24};
+    static const int ws[] = {8, 10, 12, 16, 24};
     const int n = 1024;
-    for (int wi = 0; wi < 4; wi++) {
+    for (int wi = 0; wi < 5; wi++) {
         drift_stats s1 = drift_case(grid, ws[wi], 1, 256, 500 + (uint64_t)wi);
         drift_stats s0 = drift_case(grid, ws[wi], 0, 256, 500 + (uint64_t)wi);
         /* a-priori bounds (docs/error-model.md): |dT| <= (N-1)/2, |dC| <= N-1 LSB */
