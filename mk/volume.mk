@@ -21,3 +21,20 @@ lint-volume: $(LIB)
 TESTS += test-volume
 LINT_TARGETS += lint-volume
 HELP_LINES += "make test-volume              volume readers, synthetic volumes, PNG: real files, generated files, every bad input"
+
+# Reader throughput on a 256^3 float32 Marschner-Lobb volume (not a test): generate,
+# write raw and gzip NRRD, load each, read a 128^3 box of the raw one. Figures: docs/volumes.md.
+BENCH_VOL_DIR := $(BUILD)/bench-volume
+.PHONY: bench-volume
+bench-volume: $(BIN)/semiframe-volume_info
+	@mkdir -p $(BENCH_VOL_DIR); b=$(BIN)/semiframe-volume_info; d=$(BENCH_VOL_DIR); \
+	TIMEFORMAT='%3R s'; \
+	echo "generate 256^3 + write raw NRRD (64 MiB of float32):"; { time nice $$b --synth ml --size 256x256x256 --write-nrrd $$d/ml.nrrd >/dev/null; } 2>&1; \
+	echo "generate + write gzip NRRD:"; { time nice $$b --synth ml --size 256x256x256 --write-nrrd $$d/mlz.nrrd --gzip >/dev/null; } 2>&1; \
+	ls -l $$d/ml.nrrd $$d/mlz.nrrd | awk '{print "  " $$5 " bytes  " $$9}'; \
+	echo "generate only:"; { time nice $$b --synth ml --size 256x256x256 >/dev/null; } 2>&1; \
+	echo "load raw NRRD:"; { time nice $$b $$d/ml.nrrd >/dev/null; } 2>&1; \
+	echo "load gzip NRRD:"; { time nice $$b $$d/mlz.nrrd >/dev/null; } 2>&1; \
+	echo "box 128^3 of the raw NRRD:"; { time nice $$b --box 64,64,64,192,192,192 $$d/ml.nrrd | grep box; } 2>&1; \
+	rm -rf $$d
+HELP_LINES += "make bench-volume             reader throughput: 256^3 float NRRD raw/gzip load, 128^3 box read"

@@ -104,7 +104,8 @@ static double shepp_eval(double x, double y, double z)
     double f = 0;
     for (int e = 0; e < 10; e++) {
         const double *q = shepp[e];
-        double phi = q[7] * M_PI / 180.0, c = cos(phi), s = sin(phi);
+        /* Only two angles occur: +-18 degrees (and 0). */
+        double c = q[7] == 0 ? 1.0 : 0.95105651629515357212, s = q[7] == 0 ? 0.0 : q[7] > 0 ? 0.30901699437494742410 : -0.30901699437494742410;
         double dx = x - q[4], dy = y - q[5], dz = z - q[6];
         /* Into the ellipsoid's frame: rotate by -phi about z. */
         double u = c * dx + s * dy, v = -s * dx + c * dy;
@@ -205,6 +206,30 @@ int sf_synth_make(const sf_synth *s, const int dims[3], sf_volume *v, sf_err *er
     if (sf_volume_alloc(v, dims, name, err))
         return -1;
     float *p = v->data;
+    if (s->kind == SF_SYNTH_ML) {
+        /* Separable: the z term per slice, the radial term per (x, y), then the very
+         * expression sf_synth_eval computes, so every voxel is bit-identical to it. */
+        size_t nxy = (size_t)dims[0] * (size_t)dims[1];
+        double *rho = malloc(nxy * sizeof *rho);
+        if (!rho) {
+            sf_volume_free(v);
+            return sf_err_set(err, "%s: out of memory", name);
+        }
+        for (int j = 0; j < dims[1]; j++)
+            for (int i = 0; i < dims[0]; i++) {
+                double x = sf_synth_coord(dims[0], i), y = sf_synth_coord(dims[1], j);
+                double r = sqrt(x * x + y * y);
+                rho[(size_t)j * (size_t)dims[0] + (size_t)i] = cos(2.0 * M_PI * s->ml_fm * cos(M_PI * r / 2.0));
+            }
+        for (int k = 0; k < dims[2]; k++) {
+            double sz = sin(M_PI * sf_synth_coord(dims[2], k) / 2.0);
+            for (size_t q = 0; q < nxy; q++)
+                *p++ = (float)((1.0 - sz + s->ml_alpha * (1.0 + rho[q])) / (2.0 * (1.0 + s->ml_alpha)));
+        }
+        free(rho);
+        sf_volume_set_range(v);
+        return 0;
+    }
     for (int k = 0; k < dims[2]; k++) {
         double z = sf_synth_coord(dims[2], k);
         for (int j = 0; j < dims[1]; j++) {

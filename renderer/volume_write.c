@@ -40,7 +40,7 @@ int sf_volume_write_nrrd(const char *path, const sf_volume *v, int gzip, sf_err 
         z_stream zs;
         memset(&zs, 0, sizeof zs);
         unsigned char out[65536];
-        ok = deflateInit2(&zs, 6, Z_DEFLATED, 31, 8, Z_DEFAULT_STRATEGY) == Z_OK;
+        ok = deflateInit2(&zs, 1, Z_DEFLATED, 31, 8, Z_DEFAULT_STRATEGY) == Z_OK; /* speed over size */
         size_t done = 0;
         int rc = Z_OK;
         while (ok && rc != Z_STREAM_END) {
