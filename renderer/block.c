@@ -16,7 +16,12 @@ void sf_block_data_free(sf_block_data *b)
     if (!b)
         return;
     free(b->vox);
+    for (int a = 0; a < 3; a++)
+        free(b->off[a]);
     free(b->bempty);
+    free(b->bx);
+    free(b->by);
+    free(b->bz);
     free(b);
 }
 
@@ -52,9 +57,25 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
         }
         n *= (size_t)b->cdims[a];
     }
-    b->sy = (size_t)b->cdims[0];
-    b->sz = (size_t)b->cdims[0] * (size_t)b->cdims[1];
-    b->vox = malloc(n * sizeof *b->vox);
+    /* Bricked layout through per-axis offset tables (render_internal.h). */
+    const int VB = SF_VOX_BRICK;
+    int nvb[3];
+    for (int a = 0; a < 3; a++)
+        nvb[a] = (b->cdims[a] + VB - 1) / VB;
+    size_t nalloc = (size_t)nvb[0] * nvb[1] * nvb[2] * VB * VB * VB;
+    ptrdiff_t bstride[3] = {(ptrdiff_t)VB * VB * VB, (ptrdiff_t)VB * VB * VB * nvb[0],
+                            (ptrdiff_t)VB * VB * VB * nvb[0] * nvb[1]};
+    ptrdiff_t lstride[3] = {1, VB, (ptrdiff_t)VB * VB};
+    for (int a = 0; a < 3; a++) {
+        b->off[a] = malloc((size_t)b->cdims[a] * sizeof *b->off[a]);
+        if (!b->off[a]) {
+            sf_block_data_free(b);
+            return sf_err_set(err, "block %d: out of memory", block);
+        }
+        for (int i = 0; i < b->cdims[a]; i++)
+            b->off[a][i] = (i / VB) * bstride[a] + (i % VB) * lstride[a];
+    }
+    b->vox = calloc(nalloc, sizeof *b->vox);
     if (!b->vox) {
         sf_block_data_free(b);
         return sf_err_set(err, "block %d: out of memory for %zu voxels", block, n);
@@ -64,7 +85,9 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
             const float *src = v->data + (size_t)(b->clo[0] - v->lo[0]) +
                                (size_t)v->dims[0] * ((size_t)(b->clo[1] + y - v->lo[1]) +
                                                      (size_t)v->dims[1] * (size_t)(b->clo[2] + z - v->lo[2]));
-            memcpy(b->vox + (size_t)y * b->sy + (size_t)z * b->sz, src, (size_t)b->cdims[0] * sizeof *src);
+            float *dst = b->vox + b->off[1][y] + b->off[2][z];
+            for (int x = 0; x < b->cdims[0]; x++)
+                dst[b->off[0][x]] = src[x];
         }
 
     /* Bricks of the block's cells: a sample p with floor(p) in brick cells [c0, c1)
@@ -79,7 +102,18 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
         nb *= (size_t)b->bdims[a];
     }
     b->bempty = malloc(nb);
-    if (!b->bempty) {
+    int *tab[3];
+    for (int a = 0; a < 3; a++) {
+        int cells = b->hi[a] - b->lo[a] > 0 ? b->hi[a] - b->lo[a] : 1;
+        tab[a] = malloc((size_t)cells * sizeof *tab[a]);
+        int mulb = a == 0 ? 1 : a == 1 ? b->bdims[0] : b->bdims[0] * b->bdims[1];
+        for (int c = 0; tab[a] && c < cells; c++)
+            tab[a][c] = (c / B) * mulb;
+    }
+    b->bx = tab[0];
+    b->by = tab[1];
+    b->bz = tab[2];
+    if (!b->bempty || !b->bx || !b->by || !b->bz) {
         sf_block_data_free(b);
         return sf_err_set(err, "block %d: out of memory for %zu bricks", block, nb);
     }
@@ -101,10 +135,11 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
                 float mn = FLT_MAX, mx = -FLT_MAX;
                 for (int z = v0[2]; z <= v1[2]; z++)
                     for (int y = v0[1]; y <= v1[1]; y++) {
-                        const float *row = b->vox + (size_t)y * b->sy + (size_t)z * b->sz;
+                        const float *row = b->vox + b->off[1][y] + b->off[2][z];
                         for (int x = v0[0]; x <= v1[0]; x++) {
-                            mn = row[x] < mn ? row[x] : mn;
-                            mx = row[x] > mx ? row[x] : mx;
+                            float val = row[b->off[0][x]];
+                            mn = val < mn ? val : mn;
+                            mx = val > mx ? val : mx;
                         }
                     }
                 b->bempty[(size_t)bx + (size_t)b->bdims[0] * ((size_t)by + (size_t)b->bdims[1] * (size_t)bz)] =
@@ -120,10 +155,13 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
         /* A crossing needs values on both sides of the isovalue somewhere in the
          * copy (which holds the sample before the block too). */
         float mn = FLT_MAX, mx = -FLT_MAX;
-        for (size_t i = 0; i < n; i++) {
-            mn = b->vox[i] < mn ? b->vox[i] : mn;
-            mx = b->vox[i] > mx ? b->vox[i] : mx;
-        }
+        for (int z = 0; z < b->cdims[2]; z++)
+            for (int y = 0; y < b->cdims[1]; y++)
+                for (int x = 0; x < b->cdims[0]; x++) {
+                    float val = b->vox[b->off[0][x] + b->off[1][y] + b->off[2][z]];
+                    mn = val < mn ? val : mn;
+                    mx = val > mx ? val : mx;
+                }
         b->empty = !(mn < r->o.isovalue && mx >= r->o.isovalue);
     } else {
         b->empty = sf_tf_lut_range_empty(&r->lut, b->fmin, b->fmax);

@@ -29,18 +29,31 @@ static inline int in_volume(const int dims[3], const double p[3])
     return 1;
 }
 
+/* The value at p (used by the isosurface search). */
 static inline double sample_value(const sf_renderer *r, const sf_block_data *b, const double p[3])
 {
-    return r->o.interp == SF_INTERP_NEAREST ? sf_sample_nearest(b, r->dims, p) : sf_sample_trilinear(b, r->dims, p);
+    if (r->o.interp == SF_INTERP_NEAREST)
+        return sf_sample_nearest(b, r->dims, p);
+    return sf_sample_trilinear(b, r->dims, r->inv_sp, p);
 }
 
-/* Classify the sample at p: returns its opacity (uncorrected, per step0) and its
- * colour; 0 means nothing to composite. */
-static inline double classify(const sf_renderer *r, const sf_block_data *b, const double p[3], double rgb[3])
+static inline void sample_gradient(const sf_renderer *r, const sf_block_data *b, const sf_cellq *q, const double p[3],
+                                   double g[3])
+{
+    if (r->o.interp == SF_INTERP_NEAREST)
+        sf_nearest_gradient(b, r->dims, r->inv_sp, p, g);
+    else
+        sf_cellq_gradient(b, q, g);
+}
+
+/* Classify the sample at p (cell q): returns its opacity (uncorrected, per step0)
+ * and its colour; 0 means nothing to composite. */
+static inline double classify(const sf_renderer *r, const sf_block_data *b, const sf_cellq *q, const double p[3],
+                              double rgb[3])
 {
     double e[4];
-    if (r->o.classify == SF_CLASSIFY_POST || r->o.interp == SF_INTERP_NEAREST) {
-        double val = sample_value(r, b, p);
+    if (r->o.interp == SF_INTERP_NEAREST || r->o.classify == SF_CLASSIFY_POST) {
+        double val = r->o.interp == SF_INTERP_NEAREST ? sf_sample_nearest(b, r->dims, p) : sf_cellq_value(b, q);
         double a = sf_lut_alpha(&r->lut, val);
         if (!(a > 0.0))
             return 0.0;
@@ -52,10 +65,8 @@ static inline double classify(const sf_renderer *r, const sf_block_data *b, cons
     }
     /* Pre-classification: classify the corner voxels, interpolate opacity and
      * opacity-weighted colour (no colour bleeding from transparent voxels). */
-    int i0[3], i1[3];
-    double f[3], c[8], ca[8], cr[8], cg[8], cb[8];
-    sf_cell(p, r->dims, i0, i1, f);
-    sf_corners(b, i0, i1, c);
+    double c[8], ca[8], cr[8], cg[8], cb[8];
+    sf_cellq_corners(b, q, c);
     for (int k = 0; k < 8; k++) {
         sf_lut_rgba(&r->lut, c[k], e);
         ca[k] = e[3];
@@ -63,12 +74,12 @@ static inline double classify(const sf_renderer *r, const sf_block_data *b, cons
         cg[k] = e[1] * e[3];
         cb[k] = e[2] * e[3];
     }
-    double a = sf_trilerp(ca, f);
+    double a = sf_trilerp(ca, q->f);
     if (!(a > 0.0))
         return 0.0;
-    rgb[0] = fmin(1.0, sf_trilerp(cr, f) / a);
-    rgb[1] = fmin(1.0, sf_trilerp(cg, f) / a);
-    rgb[2] = fmin(1.0, sf_trilerp(cb, f) / a);
+    rgb[0] = fmin(1.0, sf_trilerp(cr, q->f) / a);
+    rgb[1] = fmin(1.0, sf_trilerp(cg, q->f) / a);
+    rgb[2] = fmin(1.0, sf_trilerp(cb, q->f) / a);
     return a;
 }
 
@@ -177,7 +188,9 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
                 double rgb[3] = {r->iso_rgb[0], r->iso_rgb[1], r->iso_rgb[2]};
                 if (r->o.shading) {
                     double g[3];
-                    sf_sample_gradient(b, r->dims, r->sp, ps, r->o.interp == SF_INTERP_NEAREST, g);
+                    sf_cellq q;
+                    sf_cellq_make(b, r->dims, r->inv_sp, ps, &q);
+                    sample_gradient(r, b, &q, ps, g);
                     sf_shade(&r->shade, g, d, rgb);
                 }
                 double z = (ts - v->znear) / (v->zfar - v->znear);
@@ -209,37 +222,35 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
             continue;
         st->samples++;
         if (skip) {
-            int c[3], bi[3];
-            for (int a = 0; a < 3; a++) {
-                c[a] = (int)floor(p[a]);
-                bi[a] = (c[a] - b->lo[a]) / b->bsize;
-            }
-            if (b->bempty[(size_t)bi[0] + (size_t)b->bdims[0] * ((size_t)bi[1] + (size_t)b->bdims[1] * (size_t)bi[2])]) {
+            int c[3] = {(int)p[0], (int)p[1], (int)p[2]}; /* floor: p >= 0 */
+            if (b->bempty[b->bx[c[0] - b->lo[0]] + b->by[c[1] - b->lo[1]] + b->bz[c[2] - b->lo[2]]]) {
                 /* Jump to two lattice points before the brick's exit: everything
                  * skipped lies well inside this empty brick, and the points near the
                  * exit are tested again, so skipping never changes the result. */
                 double te = brick_exit(b, c, ov, dv);
                 double kk = floor((te - tb) / step) - 1.0;
-                if (kk > (double)(k + 1) && kk <= (double)k1) {
-                    st->skipped += (long long)kk - k;
-                    k = (long long)kk - 1;
-                } else if (kk > (double)k1) {
-                    st->skipped += 1;
+                st->skipped++;
+                if (kk > (double)k1)
                     break;
-                } else {
-                    st->skipped++;
+                if (kk > (double)(k + 1)) {
+                    st->skipped += (long long)kk - k - 1;
+                    st->samples += (long long)kk - k - 1;
+                    k = (long long)kk - 1;
                 }
                 continue;
             }
         }
+        sf_cellq q;
+        if (!nearest)
+            sf_cellq_make(b, r->dims, r->inv_sp, p, &q);
         double rgb[3];
-        double alpha = classify(r, b, p, rgb);
+        double alpha = classify(r, b, &q, p, rgb);
         st->classified++;
         if (!(alpha > 0.0))
             continue;
         double g[3] = {0.0, 0.0, 0.0};
         if (r->need_grad)
-            sf_sample_gradient(b, r->dims, r->sp, p, nearest, g);
+            sample_gradient(r, b, &q, p, g);
         if (r->o.gradient_opacity) {
             double m = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * r->gref_inv;
             alpha *= m < 1.0 ? m : 1.0;

@@ -1,7 +1,9 @@
 /* render_blocks.c — the renderer context (options, tables, block copies) and
  * rendering blocks in parallel with pthreads.
  *
- * Work is cut into items of (block, band of rows) and handed out by an atomic
+ * Work is cut into items of (block, 16x16 tile of its rectangle) — square tiles
+ * because neighbouring rays then walk the same few cache lines of the block — and
+ * handed out by an atomic
  * counter. A pixel's value depends only on its ray and its block's copy, never on
  * which thread computed it or in which order, so any thread count gives the same
  * bits.
@@ -15,8 +17,9 @@
 #include <unistd.h>
 
 #include "render_internal.h"
+#include "sf_sample.h"
 
-#define BAND_ROWS 4
+#define TILE 16
 
 void sf_render_opts_default(sf_render_opts *o)
 {
@@ -148,6 +151,7 @@ int sf_renderer_new(const sf_volume *v, const sf_tf *tf, const sf_render_opts *o
         }
         r->minsp = r->sp[a] < r->minsp ? r->sp[a] : r->minsp;
     }
+    sf_inv_spacing(r->sp, r->inv_sp);
     if (r->o.step == 0.0)
         r->o.step = r->minsp;
     if (r->o.threads == 0) {
@@ -236,7 +240,7 @@ typedef struct job {
     const sf_view *view;
     int nitems;
     int *item_block;        /* per item: block */
-    int *item_y0;           /* per item: first row of its band */
+    int *item_x0, *item_y0; /* per item: top-left pixel of its tile */
     sf_fframe *frames;      /* indexed by block */
     sf_block_data **bds;    /* indexed by block */
     atomic_int next;
@@ -261,7 +265,7 @@ static void progress(job *j, int force)
     if (force || since(&j->last, &now) >= 0.25) {
         j->last = now;
         int d = atomic_load(&j->done);
-        fprintf(stderr, "\rrender: %d/%d bands, %.1f s%s", d, j->nitems, since(&j->t0, &now), force ? "\n" : "");
+        fprintf(stderr, "\rrender: %d/%d tiles, %.1f s%s", d, j->nitems, since(&j->t0, &now), force ? "\n" : "");
         fflush(stderr);
     }
     pthread_mutex_unlock(&j->plock);
@@ -284,9 +288,11 @@ static void *worker(void *p)
         int blk = j->item_block[it];
         sf_fframe *f = &j->frames[blk];
         const sf_block_data *b = j->bds[blk];
-        int y1 = j->item_y0[it] + BAND_ROWS < f->rect[3] ? j->item_y0[it] + BAND_ROWS : f->rect[3];
-        for (int y = j->item_y0[it]; y < y1; y++)
-            for (int x = f->rect[0]; x < f->rect[2]; x++)
+        int x0 = j->item_x0[it], y0 = j->item_y0[it];
+        int x1 = x0 + TILE < f->rect[2] ? x0 + TILE : f->rect[2];
+        int y1 = y0 + TILE < f->rect[3] ? y0 + TILE : f->rect[3];
+        for (int y = y0; y < y1; y++)
+            for (int x = x0; x < x1; x++)
                 sf_cast_ray(j->r, b, j->view, x, y, sf_fframe_pixel(f, x, y), st);
         atomic_fetch_add(&j->done, 1);
         progress(j, 0);
@@ -370,7 +376,7 @@ int sf_render_blocks(sf_renderer *r, const sf_camera *c, const unsigned char *ke
             wb[a] = (double)bd->shi[a] * r->sp[a];
         }
         sf_view_rect(&view, wa, wb, f->rect);
-        nitems += (f->rect[3] - f->rect[1] + BAND_ROWS - 1) / BAND_ROWS;
+        nitems += ((f->rect[3] - f->rect[1] + TILE - 1) / TILE) * ((f->rect[2] - f->rect[0] + TILE - 1) / TILE);
     }
     if (rc) {
         for (int b = 0; b < r->nblocks; b++)
@@ -379,18 +385,21 @@ int sf_render_blocks(sf_renderer *r, const sf_camera *c, const unsigned char *ke
         return -1;
     }
     j.item_block = malloc((size_t)(nitems > 0 ? nitems : 1) * sizeof *j.item_block);
+    j.item_x0 = malloc((size_t)(nitems > 0 ? nitems : 1) * sizeof *j.item_x0);
     j.item_y0 = malloc((size_t)(nitems > 0 ? nitems : 1) * sizeof *j.item_y0);
-    if (!j.item_block || !j.item_y0) {
+    if (!j.item_block || !j.item_x0 || !j.item_y0) {
         rc = sf_err_set(err, "render: out of memory");
     } else {
         int it = 0;
         for (int b = 0; b < r->nblocks; b++) {
             if (!frames[b].px)
                 continue;
-            for (int y = frames[b].rect[1]; y < frames[b].rect[3]; y += BAND_ROWS) {
-                j.item_block[it] = b;
-                j.item_y0[it++] = y;
-            }
+            for (int y = frames[b].rect[1]; y < frames[b].rect[3]; y += TILE)
+                for (int x = frames[b].rect[0]; x < frames[b].rect[2]; x += TILE) {
+                    j.item_block[it] = b;
+                    j.item_x0[it] = x;
+                    j.item_y0[it++] = y;
+                }
         }
         j.nitems = nitems;
         atomic_init(&j.next, 0);
@@ -404,6 +413,7 @@ int sf_render_blocks(sf_renderer *r, const sf_camera *c, const unsigned char *ke
         pthread_mutex_destroy(&j.plock);
     }
     free(j.item_block);
+    free(j.item_x0);
     free(j.item_y0);
     free(j.bds);
     if (rc)

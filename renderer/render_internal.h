@@ -43,9 +43,8 @@ static inline void sf_lut_index(const sf_tf_lut *lut, double v, int *i, double *
         *f = 0.0;
         return;
     }
-    double fi = floor(x);
-    *i = (int)fi;
-    *f = x - fi;
+    *i = (int)x; /* x > 0: truncation is floor, without a libm call */
+    *f = x - (double)*i;
 }
 
 static inline double sf_lut_alpha(const sf_tf_lut *lut, double v)
@@ -69,6 +68,8 @@ static inline void sf_lut_rgba(const sf_tf_lut *lut, double v, double out[4])
         out[c] = f == 0.0 ? e[c] : e[c] + f * (e[c + 4] - e[c]);
 }
 
+#define SF_VOX_BRICK 4
+
 /* One block's own voxels plus ghosts, copied out of the volume, with per-brick
  * value ranges and their zero-opacity flags for this renderer's transfer function. */
 typedef struct sf_block_data {
@@ -76,12 +77,18 @@ typedef struct sf_block_data {
     int lo[3], hi[3];       /* the block's half-open voxel box */
     int shi[3];             /* closed upper bound of sample positions: min(hi, N-1) */
     int nonempty_box;       /* lo <= shi on every axis (a block can hold no voxel) */
-    int clo[3], cdims[3];   /* copy: global voxel of vox[0], and its size */
-    size_t sy, sz;          /* strides of the copy */
+    int clo[3], cdims[3];   /* copy: global voxel of its first voxel, and its size */
+    /* The copy is stored in bricks of SF_VOX_BRICK^3 voxels (cache locality for rays
+     * in any direction); the layout is separable, so voxel (x,y,z) of the copy is
+     * vox[off[0][x] + off[1][y] + off[2][z]] and the samplers never see bricks. */
+    ptrdiff_t *off[3];
     float *vox;
     int bsize;              /* brick edge */
     int bdims[3];
     unsigned char *bempty;  /* per brick: 1 = every sample in it has zero opacity */
+    int *bx, *by, *bz;      /* per cell (from lo) along each axis: brick index part of
+                               bempty (already times the brick strides), so the ray
+                               loop never divides */
     double fmin, fmax;      /* value range of the footprint of the whole block */
     int empty;              /* sf_render_block_is_empty */
 } sf_block_data;
@@ -91,6 +98,7 @@ struct sf_renderer {
     int dims[3];            /* the full volume */
     double sp[3];
     double minsp;
+    double inv_sp[3][3];    /* 1/(d*spacing) for the central differences (sf_sample.h) */
     sf_render_opts o;       /* auto values resolved */
     sf_tf tf;
     sf_tf_lut lut;

@@ -4,29 +4,53 @@
  *
  * Positions are GLOBAL voxel coordinates inside [0, N-1]; indices are clamped to
  * the volume's edge (not the block's), then offset into the copy, so a block and
- * the single-block render compute bit-identical values: floor() and p - floor(p)
- * are exact, and nothing depends on where the copy starts.
+ * the single-block render compute bit-identical values: floor(p) and p - floor(p)
+ * are exact, and nothing depends on where the copy starts. (floor is (int)p: p is
+ * never negative here, and the cast avoids a libm call on baseline x86-64.)
+ *
+ * Gradient at voxel i along an axis: (v[i+1] - v[i-1]) / (d h) with both
+ * neighbours clamped to the volume and d their true index distance (2 inside, 1 at
+ * an edge: one-sided), zero along an axis of one voxel. Exact for a linear field.
  */
 #ifndef SF_SAMPLE_H
 #define SF_SAMPLE_H
 
 #include <math.h>
+#include <stddef.h>
 
 #include "render_internal.h"
 
-static inline float sf_bd_at(const sf_block_data *b, int x, int y, int z)
-{
-    return b->vox[(size_t)(x - b->clo[0]) + (size_t)(y - b->clo[1]) * b->sy + (size_t)(z - b->clo[2]) * b->sz];
-}
+/* One sample position's cell: the interpolation weights, and for each axis the
+ * copy offsets (already times the stride) of indices i0-1, i0, i1, i1+1 (clamped),
+ * where i0 = floor(p), i1 = i0 + 1 (clamped); lo1 = index slot of i1's lower
+ * neighbour; inv = 1 / (d h) of the central differences at i0 and i1. */
+typedef struct sf_cellq {
+    double f[3];
+    ptrdiff_t o[3][4];
+    int lo1[3];
+    double inv[3][2];
+} sf_cellq;
 
-/* Corner cells of position p: i0 = floor(p), i1 = i0+1 clipped at N-1, f = p - i0. */
-static inline void sf_cell(const double p[3], const int dims[3], int i0[3], int i1[3], double f[3])
+static inline void sf_cellq_make(const sf_block_data *b, const int dims[3], const double inv_sp[3][3],
+                                 const double p[3], sf_cellq *q)
 {
     for (int a = 0; a < 3; a++) {
-        double fl = floor(p[a]);
-        i0[a] = (int)fl;
-        f[a] = p[a] - fl;
-        i1[a] = i0[a] + 1 < dims[a] ? i0[a] + 1 : dims[a] - 1;
+        int n1 = dims[a] - 1;
+        int i0 = (int)p[a];
+        int i1 = i0 < n1 ? i0 + 1 : n1;
+        int im = i0 > 0 ? i0 - 1 : 0, i2 = i1 < n1 ? i1 + 1 : n1;
+        int l1 = i1 > i0 ? i0 : im;
+        q->f[a] = p[a] - (double)i0;
+        const ptrdiff_t *t = b->off[a] - b->clo[a];
+        /* i0-1 and i1+1 may lie outside the copy when no gradient is needed (no
+         * ghosts for them): their slots are only read by the gradient. */
+        q->o[a][0] = im >= b->clo[a] ? t[im] : 0;
+        q->o[a][1] = t[i0];
+        q->o[a][2] = t[i1];
+        q->o[a][3] = i2 < b->clo[a] + b->cdims[a] ? t[i2] : 0;
+        q->lo1[a] = i1 > i0 ? 1 : 0;
+        q->inv[a][0] = inv_sp[a][i1 - im];
+        q->inv[a][1] = inv_sp[a][i2 - l1];
     }
 }
 
@@ -40,79 +64,97 @@ static inline double sf_trilerp(const double c[8], const double f[3])
 }
 
 /* The eight corner values, order x fastest: c[ix + 2*iy + 4*iz]. */
-static inline void sf_corners(const sf_block_data *b, const int i0[3], const int i1[3], double c[8])
+static inline void sf_cellq_corners(const sf_block_data *b, const sf_cellq *q, double c[8])
 {
-    for (int k = 0; k < 8; k++)
-        c[k] = sf_bd_at(b, (k & 1) ? i1[0] : i0[0], (k & 2) ? i1[1] : i0[1], (k & 4) ? i1[2] : i0[2]);
+    const float *v = b->vox;
+    ptrdiff_t x0 = q->o[0][1], x1 = q->o[0][2], y0 = q->o[1][1], y1 = q->o[1][2], z0 = q->o[2][1], z1 = q->o[2][2];
+    c[0] = v[x0 + y0 + z0];
+    c[1] = v[x1 + y0 + z0];
+    c[2] = v[x0 + y1 + z0];
+    c[3] = v[x1 + y1 + z0];
+    c[4] = v[x0 + y0 + z1];
+    c[5] = v[x1 + y0 + z1];
+    c[6] = v[x0 + y1 + z1];
+    c[7] = v[x1 + y1 + z1];
+}
+
+static inline double sf_cellq_value(const sf_block_data *b, const sf_cellq *q)
+{
+    double c[8];
+    sf_cellq_corners(b, q, c);
+    return sf_trilerp(c, q->f);
+}
+
+static inline void sf_cellq_gradient(const sf_block_data *b, const sf_cellq *q, double g[3])
+{
+    const float *v = b->vox;
+    double gx[8], gy[8], gz[8];
+    for (int k = 0; k < 8; k++) {
+        int ix = 1 + (k & 1), iy = 1 + ((k >> 1) & 1), iz = 1 + (k >> 2);
+        ptrdiff_t ox = q->o[0][ix], oy = q->o[1][iy], oz = q->o[2][iz];
+        int lx = ix == 1 ? 0 : q->lo1[0], ly = iy == 1 ? 0 : q->lo1[1], lz = iz == 1 ? 0 : q->lo1[2];
+        gx[k] = ((double)v[q->o[0][ix + 1] + oy + oz] - (double)v[q->o[0][lx] + oy + oz]) * q->inv[0][ix - 1];
+        gy[k] = ((double)v[ox + q->o[1][iy + 1] + oz] - (double)v[ox + q->o[1][ly] + oz]) * q->inv[1][iy - 1];
+        gz[k] = ((double)v[ox + oy + q->o[2][iz + 1]] - (double)v[ox + oy + q->o[2][lz]]) * q->inv[2][iz - 1];
+    }
+    g[0] = sf_trilerp(gx, q->f);
+    g[1] = sf_trilerp(gy, q->f);
+    g[2] = sf_trilerp(gz, q->f);
+}
+
+/* Nearest voxel: round half up, clamped at the volume edge. */
+static inline const float *sf_nearest_ptr(const sf_block_data *b, const int dims[3], const double p[3], int idx[3])
+{
+    for (int a = 0; a < 3; a++) {
+        int i = (int)(p[a] + 0.5);
+        idx[a] = i < dims[a] ? i : dims[a] - 1;
+    }
+    return b->vox + b->off[0][idx[0] - b->clo[0]] + b->off[1][idx[1] - b->clo[1]] + b->off[2][idx[2] - b->clo[2]];
 }
 
 static inline double sf_sample_nearest(const sf_block_data *b, const int dims[3], const double p[3])
 {
-    int i[3];
+    int idx[3];
+    return *sf_nearest_ptr(b, dims, p, idx);
+}
+
+/* Gradient at the nearest voxel (nearest mode): the cell of that voxel with f = 0. */
+static inline void sf_nearest_gradient(const sf_block_data *b, const int dims[3], const double inv_sp[3][3],
+                                       const double p[3], double g[3])
+{
+    int idx[3];
+    sf_nearest_ptr(b, dims, p, idx);
+    double pv[3] = {idx[0], idx[1], idx[2]};
+    sf_cellq q;
+    sf_cellq_make(b, dims, inv_sp, pv, &q);
+    sf_cellq_gradient(b, &q, g);
+}
+
+/* Convenience forms for tests and tools. */
+static inline double sf_sample_trilinear(const sf_block_data *b, const int dims[3], const double inv_sp[3][3],
+                                         const double p[3])
+{
+    sf_cellq q;
+    sf_cellq_make(b, dims, inv_sp, p, &q);
+    return sf_cellq_value(b, &q);
+}
+
+static inline void sf_sample_gradient(const sf_block_data *b, const int dims[3], const double inv_sp[3][3],
+                                      const double p[3], double g[3])
+{
+    sf_cellq q;
+    sf_cellq_make(b, dims, inv_sp, p, &q);
+    sf_cellq_gradient(b, &q, g);
+}
+
+/* inv_sp[a][d] = 1 / (d * spacing[a]) for d = 1, 2; 0 for d = 0 (a one-voxel axis). */
+static inline void sf_inv_spacing(const double sp[3], double inv_sp[3][3])
+{
     for (int a = 0; a < 3; a++) {
-        i[a] = (int)floor(p[a] + 0.5);
-        i[a] = i[a] < dims[a] ? i[a] : dims[a] - 1;
+        inv_sp[a][0] = 0.0;
+        inv_sp[a][1] = 1.0 / sp[a];
+        inv_sp[a][2] = 1.0 / (2.0 * sp[a]);
     }
-    return sf_bd_at(b, i[0], i[1], i[2]);
-}
-
-static inline double sf_sample_trilinear(const sf_block_data *b, const int dims[3], const double p[3])
-{
-    int i0[3], i1[3];
-    double f[3], c[8];
-    sf_cell(p, dims, i0, i1, f);
-    sf_corners(b, i0, i1, c);
-    return sf_trilerp(c, f);
-}
-
-/* Central difference at voxel (x,y,z), world units: (v[i+1] - v[i-1]) / (2 h),
- * one-sided at the volume edge (the neighbour index clamps and the divisor is the
- * true distance), zero along an axis of one voxel. Exact for a linear field. */
-static inline void sf_grad_voxel(const sf_block_data *b, const int dims[3], const double sp[3], int x, int y, int z,
-                                 double g[3])
-{
-    int q[3] = {x, y, z};
-    for (int a = 0; a < 3; a++) {
-        int lo = q[a] > 0 ? q[a] - 1 : 0, hi = q[a] + 1 < dims[a] ? q[a] + 1 : dims[a] - 1;
-        if (hi == lo) {
-            g[a] = 0.0;
-            continue;
-        }
-        int ql[3] = {x, y, z}, qh[3] = {x, y, z};
-        ql[a] = lo;
-        qh[a] = hi;
-        g[a] = ((double)sf_bd_at(b, qh[0], qh[1], qh[2]) - (double)sf_bd_at(b, ql[0], ql[1], ql[2])) /
-               ((double)(hi - lo) * sp[a]);
-    }
-}
-
-/* Gradient at p: central differences at the 8 corner voxels, interpolated
- * trilinearly (nearest mode takes the nearest voxel's). */
-static inline void sf_sample_gradient(const sf_block_data *b, const int dims[3], const double sp[3], const double p[3],
-                                      int nearest, double g[3])
-{
-    if (nearest) {
-        int i[3];
-        for (int a = 0; a < 3; a++) {
-            i[a] = (int)floor(p[a] + 0.5);
-            i[a] = i[a] < dims[a] ? i[a] : dims[a] - 1;
-        }
-        sf_grad_voxel(b, dims, sp, i[0], i[1], i[2], g);
-        return;
-    }
-    int i0[3], i1[3];
-    double f[3], gx[8], gy[8], gz[8];
-    sf_cell(p, dims, i0, i1, f);
-    for (int k = 0; k < 8; k++) {
-        double gk[3];
-        sf_grad_voxel(b, dims, sp, (k & 1) ? i1[0] : i0[0], (k & 2) ? i1[1] : i0[1], (k & 4) ? i1[2] : i0[2], gk);
-        gx[k] = gk[0];
-        gy[k] = gk[1];
-        gz[k] = gk[2];
-    }
-    g[0] = sf_trilerp(gx, f);
-    g[1] = sf_trilerp(gy, f);
-    g[2] = sf_trilerp(gz, f);
 }
 
 #endif

@@ -18,6 +18,22 @@ typedef struct sf_shade_params {
     int headlight;     /* light = -ray direction */
 } sf_shade_params;
 
+/* x^e: by squaring when e is a small whole number (the usual case; pow() costs as
+ * much as the rest of a sample), else pow(). */
+static inline double sf_shade_pow(double x, double e)
+{
+    if (e >= 0.0 && e <= 1024.0 && e == (double)(int)e) {
+        double r = 1.0, b = x;
+        for (int n = (int)e; n; n >>= 1) {
+            if (n & 1)
+                r *= b;
+            b *= b;
+        }
+        return r;
+    }
+    return pow(x, e);
+}
+
 static inline void sf_shade(const sf_shade_params *s, const double g[3], const double d[3], double rgb[3])
 {
     double gg = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
@@ -41,7 +57,7 @@ static inline void sf_shade(const sf_shade_params *s, const double g[3], const d
         lit = s->ka + s->kd * (ndl > 0.0 ? ndl : 0.0);
         if (hn > 0.0 && s->ks > 0.0) {
             double ndh = (n[0] * h[0] + n[1] * h[1] + n[2] * h[2]) / hn;
-            spec = ndh > 0.0 ? s->ks * pow(ndh, s->shininess) : 0.0;
+            spec = ndh > 0.0 ? s->ks * sf_shade_pow(ndh, s->shininess) : 0.0;
         }
     }
     for (int c = 0; c < 3; c++) {

@@ -87,19 +87,17 @@ static void test_ramp(void)
         for (int a = 0; a < 3; a++) /* a fifth of the points on a face */
             p[a] = n % 5 == 0 && a == n % 3 ? (n % 2 ? 0.0 : dims[a] - 1) : urand() * (dims[a] - 1);
         double exact = A * p[0] + B * p[1] + C * p[2];
-        ei = fmax(ei, fabs(sf_sample_trilinear(bd, dims, p) - exact));
+        ei = fmax(ei, fabs(sf_sample_trilinear(bd, dims, r->inv_sp, p) - exact));
         en = fmax(en, fabs(sf_sample_nearest(bd, dims, p) - exact));
-        sf_sample_gradient(bd, dims, sp, p, 0, g);
+        sf_sample_gradient(bd, dims, r->inv_sp, p, g);
         double ge[3] = {A / sp[0], B / sp[1], C / sp[2]};
         for (int a = 0; a < 3; a++)
             eg = fmax(eg, fabs(g[a] - ge[a]));
         /* The wrong variant: a plain clamped central difference, (v[i+1]-v[i-1])/2h
          * even where i+1 or i-1 was clamped at the edge. */
-        int i0[3], i1[3];
-        double f[3];
-        sf_cell(p, dims, i0, i1, f);
+        int i0[3] = {(int)p[0], (int)p[1], (int)p[2]};
         int lo = i0[0] > 0 ? i0[0] - 1 : 0, hi = i0[0] + 1 < dims[0] ? i0[0] + 1 : dims[0] - 1;
-        double gbad = ((double)sf_bd_at(bd, hi, i0[1], i0[2]) - sf_bd_at(bd, lo, i0[1], i0[2])) / (2.0 * sp[0]);
+        double gbad = ((double)sf_volume_at(&v, hi, i0[1], i0[2]) - sf_volume_at(&v, lo, i0[1], i0[2])) / (2.0 * sp[0]);
         eg_bad = fmax(eg_bad, fabs(gbad - ge[0]));
     }
     check(ei < 1e-5, "ramp-trilinear-exact", "max |trilinear - a x+b y+c z| = %.3g over 20000 points (< 1e-5)", ei);
@@ -155,13 +153,13 @@ static void test_ml(void)
         for (int a = 0; a < 3; a++)
             p[a] = urand() * (n - 1);
         double exact = ml(-1 + h * p[0], -1 + h * p[1], -1 + h * p[2]);
-        double d = fabs(sf_sample_trilinear(bd, dims, p) - exact);
+        double d = fabs(sf_sample_trilinear(bd, dims, r->inv_sp, p) - exact);
         e = fmax(e, d);
         esum += d;
         /* The wrong variant: the sample position off by half a voxel in x. */
         memcpy(q, p, sizeof q);
         q[0] = p[0] + 0.5 <= n - 1 ? p[0] + 0.5 : p[0] - 0.5;
-        eshift = fmax(eshift, fabs(sf_sample_trilinear(bd, dims, q) - exact));
+        eshift = fmax(eshift, fabs(sf_sample_trilinear(bd, dims, r->inv_sp, q) - exact));
     }
     check(e <= bound, "ml-trilinear-bound", "ML %d^3: max error %.4g, mean %.3g, within the Taylor bound %.4g", n, e,
           esum / N, bound);
