@@ -175,8 +175,35 @@ int sf_volume_load_info(const sf_volume_info *info, sf_volume *v, sf_err *err)
         close(fd);
         return -1;
     }
-    size_t n = info->encoding == SF_ENC_RAW ? voxels(info->dims) * sf_voxel_size(info->type)
-                                            : (size_t)(size - off);
+    if (info->encoding == SF_ENC_RAW) {
+        /* Read and convert 1 MiB at a time: peak memory is the floats alone. The size
+         * was checked by locate(), so only read errors and NaN/Inf remain. */
+        size_t nv = voxels(info->dims), ts = sf_voxel_size(info->type);
+        size_t chunk = ((size_t)1 << 20) / ts;
+        unsigned char *buf = malloc(chunk * ts);
+        if (!buf || sf_volume_alloc(v, info->dims, path, err)) {
+            free(buf);
+            close(fd);
+            return buf ? -1 : sf_err_set(err, "%s: out of memory", path);
+        }
+        for (size_t i = 0; i < nv; i += chunk) {
+            size_t m = nv - i < chunk ? nv - i : chunk;
+            if (read_at(fd, buf, m * ts, off + (long long)(i * ts), path, err) ||
+                sf_convert_raw(path, info->type, info->big_endian, buf, m, v->data + i, info->dims, i,
+                               err)) {
+                free(buf);
+                close(fd);
+                sf_volume_free(v);
+                return -1;
+            }
+        }
+        free(buf);
+        close(fd);
+        memcpy(v->spacing, info->spacing, sizeof v->spacing);
+        sf_volume_set_range(v);
+        return 0;
+    }
+    size_t n = (size_t)(size - off);
     unsigned char *buf = malloc(n ? n : 1);
     if (!buf) {
         close(fd);

@@ -995,6 +995,51 @@ static void test_write(void)
         check(bad == 0, "volume_write_nrrd", "float32 %s NRRD written and read back: %ld voxels differ "
               "(spacing %.17g kept) %s", gz ? "gzip" : "raw", bad, sp[2], e.msg);
     }
+    /* Larger than the loader's 1 MiB read chunk: 80x70x60 float32 = 1.34 MB, and a NaN
+     * beyond the first chunk is reported at its own voxel. */
+    {
+        const int bd[3] = {80, 70, 60};
+        size_t nb = (size_t)bd[0] * bd[1] * bd[2];
+        e.msg[0] = '\0';
+        float *fv = malloc(nb * sizeof *fv);
+        unsigned char *le = malloc(nb * 4);
+        for (size_t i = 0; i < nb; i++) {
+            fv[i] = (float)i * 0.25f - 1000.0f;
+            uint32_t u;
+            memcpy(&u, &fv[i], 4);
+            for (int b = 0; b < 4; b++)
+                le[4 * i + (size_t)b] = (unsigned char)(u >> (8 * b));
+        }
+        char bp[512], hdr[256];
+        path_in(bp, sizeof bp, tmpdir, "big.nrrd");
+        int hn = snprintf(hdr, sizeof hdr, "NRRD0004\ntype: float\ndimension: 3\nsizes: 80 70 60\n"
+                          "endian: little\nencoding: raw\n\n");
+        write_file(bp, hdr, (size_t)hn, le, nb * 4);
+        sf_volume r;
+        long bad = -2;
+        if (!sf_volume_load(bp, &r, &e)) {
+            const double one[3] = {1, 1, 1};
+            bad = mismatches(&r, bd, one, fv);
+            sf_volume_free(&r);
+        }
+        check(bad == 0, "volume_load_chunks", "80x70x60 float32 (1.34 MB, several read chunks): %ld "
+              "voxels differ %s", bad, e.msg);
+        float nanv = NAN;
+        uint32_t u;
+        memcpy(&u, &nanv, 4);
+        for (int b = 0; b < 4; b++)
+            le[4 * 300000 + (size_t)b] = (unsigned char)(u >> (8 * b));
+        write_file(bp, hdr, (size_t)hn, le, nb * 4);
+        sf_err ne = {""};
+        int rc = sf_volume_load(bp, &r, &ne);
+        if (rc == 0)
+            sf_volume_free(&r);
+        /* voxel 300000 = (300000 % 80, 3750 % 70, 3750 / 70) = (0, 40, 53) */
+        check(rc == -1 && strstr(ne.msg, "voxel (0,40,53) is NaN"), "volume_load_chunks_nan",
+              "NaN at linear voxel 300000 (second 1 MiB chunk): %s", ne.msg);
+        free(fv);
+        free(le);
+    }
     char path[512];
     path_in(path, sizeof path, tmpdir, "no/such/dir/w.nrrd");
     int rc = sf_volume_write_nrrd(path, &v, 0, &e);
