@@ -23,6 +23,7 @@
 
 #include "sf_err.h"
 #include "sf_frame.h"
+#include "sf_gtkw.h"
 #include "sf_kd.h"
 #include "sf_png.h"
 #include "sf_render.h"
@@ -46,8 +47,10 @@ static void usage(FILE *fp)
             "  --model-only      skip the RTL: C model and reference only (mismatches not measured)\n"
             "  --stalls          random leaf gaps and root backpressure in the harness\n"
             "  --seed N          harness random seed (with --stalls)\n"
-            "  --trace FILE      dump waves (FST, or VCD if FILE ends .vcd) of --window only\n"
-            "  --window X0,Y0,X1,Y1  pixel window for --trace (half-open; default the first line)\n"
+            "  --waves           dump waves of --window only to OUT/waves.fst, and write the GTKWave\n"
+            "                    save files OUT/waves.gtkw and sim/<scene>.gtkw (see docs/sim.md)\n"
+            "  --vcd             with --waves: VCD (OUT/waves.vcd) instead of FST\n"
+            "  --window X0,Y0,X1,Y1  pixel window for --waves (half-open; default the first line)\n"
             "  --inject-fault P  flip one bit of the C model's root pixel P before comparing\n"
             "                    (tests that the check can fail: expect mismatches 1, exit 1)\n"
             "  --progress        progress lines on stderr even when it is not a terminal\n"
@@ -63,7 +66,8 @@ typedef struct sim_opts {
     const char *out_dir;
     int cull, model_only, stalls, progress, quiet;
     unsigned long seed;
-    const char *trace;
+    const char *trace; /* the FST the harness writes (NULL: no waves) */
+    int waves, vcd;
     int window[4];
     int have_window;
     long long fault_pixel; /* -1: none */
@@ -336,6 +340,39 @@ static int run_rtl(const sim_opts *o, const sf_scene_run *r, char (*leaf_paths)[
     return 0;
 }
 
+/* After a traced run: VCD if asked (fst2vcd, from GTKWave), and the save files. */
+static int write_waves(const sim_opts *o, const sf_scene_run *r, const char *out, sf_err *err)
+{
+    char dump[4400], gtkw[4400], title[512];
+    snprintf(dump, sizeof dump, "%s", o->trace);
+    if (o->vcd) {
+        snprintf(dump, sizeof dump, "%s/waves.vcd", out);
+        char cmd[9000];
+        snprintf(cmd, sizeof cmd, "fst2vcd -f '%s' -o '%s' >/dev/null 2>&1", o->trace, dump);
+        if (system(cmd) != 0)
+            return sf_err_set(err, "%s: fst2vcd (GTKWave) failed to convert %s", dump, o->trace);
+        remove(o->trace);
+    }
+    int x0 = 0, y0 = 0, x1 = r->sc.width, y1 = 1;
+    if (o->have_window)
+        x0 = o->window[0], y0 = o->window[1], x1 = o->window[2], y1 = o->window[3];
+    snprintf(title, sizeof title, "scene %s, pixels x %d..%d, y %d..%d (root pixels %ld..%ld), W=%d", r->sc.name, x0,
+             x1 - 1, y0, y1 - 1, (long)y0 * r->sc.width + x0, (long)(y1 - 1) * r->sc.width + x1 - 1, r->cfg.w);
+    snprintf(gtkw, sizeof gtkw, "%s/waves.gtkw", out);
+    if (sf_gtkw_write(gtkw, dump, &r->kd, r->cfg.w, title, err))
+        return -1;
+    step("waves: %s, save file %s", dump, gtkw);
+    /* the copy under sim/ (for the default output folder only, so a run elsewhere
+     * never repoints it) opens from the repository root: gtkwave sim/<scene>.gtkw */
+    if (o->out_dir)
+        return 0;
+    snprintf(gtkw, sizeof gtkw, "sim/%s.gtkw", r->sc.name);
+    if (sf_gtkw_write(gtkw, dump, &r->kd, r->cfg.w, title, err))
+        return -1;
+    step("waves: save file %s", gtkw);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     sim_opts o = {.cull = 1, .seed = 1, .fault_pixel = -1};
@@ -371,9 +408,10 @@ int main(int argc, char **argv)
                 return 2;
             }
             i++;
-        } else if (!strcmp(a, "--trace") && v) {
-            o.trace = v;
-            i++;
+        } else if (!strcmp(a, "--waves")) {
+            o.waves = 1;
+        } else if (!strcmp(a, "--vcd")) {
+            o.vcd = 1;
         } else if (!strcmp(a, "--window") && v) {
             if (sscanf(v, "%d,%d,%d,%d", &o.window[0], &o.window[1], &o.window[2], &o.window[3]) != 4 ||
                 o.window[0] < 0 || o.window[1] < 0 || o.window[2] <= o.window[0] || o.window[3] <= o.window[1]) {
@@ -436,6 +474,18 @@ int main(int argc, char **argv)
         snprintf(out, sizeof out, "%s", o.out_dir);
     else
         snprintf(out, sizeof out, "sim/out/%s", sc.name);
+    char trace_path[4300];
+    if (o.waves) {
+        if (o.model_only) {
+            fprintf(stderr, "sim: --waves needs the RTL (not --model-only)\n");
+            return 2;
+        }
+        snprintf(trace_path, sizeof trace_path, "%s/waves.fst", out);
+        o.trace = trace_path;
+    } else if (o.vcd || o.have_window) {
+        fprintf(stderr, "sim: --vcd and --window go with --waves\n");
+        return 2;
+    }
     char sfdir[4200];
     snprintf(sfdir, sizeof sfdir, "%s/semiframes", out);
     if (sf_sim_mkdir_p(sfdir, &err)) {
@@ -513,6 +563,10 @@ int main(int argc, char **argv)
         mismatches = (long long)sf_sim_mismatches(&rtl, &model, &first_bad);
         model_ms += sf_sim_now_ms() - t0;
         root = &rtl;
+        if (o.waves && write_waves(&o, &run, out, &err)) {
+            fprintf(stderr, "%s\n", err.msg);
+            goto done;
+        }
     } else if (sf_stream_write(root_path, &model, &err)) {
         fprintf(stderr, "%s\n", err.msg);
         goto done;

@@ -19,7 +19,7 @@ RENDER_BIN := $(BIN)/semiframe-render
 SIM_SCENE_ARG = $(if $(SCENE),$(SCENE),--default)
 SIM_TOOLS := $(SIM_BIN) $(RENDER_BIN) $(BIN)/semiframe-stream $(BIN)/semiframe
 
-.PHONY: sim render waves vectors test-scene test-sim test-scene-errors
+.PHONY: sim render waves vectors test-scene test-sim test-scene-errors test-waves
 
 HELP_LINES += "make sim SCENE=scenes/x.ini        one scene end to end (SIM_ARGS='--set image.width=64 --stalls ...')"
 HELP_LINES += "make render SCENE=scenes/x.ini     render only: block streams + C-model PNG, no RTL"
@@ -41,3 +41,16 @@ test-scene-errors: $(RENDER_BIN) $(SIM_BIN) | deps-c
 
 test-sim: $(SIM_TOOLS) $(SIM_BIN)-san | deps-c deps-hdl
 	@BIN=$(BIN) nice tests/sim_e2e.sh
+
+# --- waves -----------------------------------------------------------------
+WINDOW ?=
+WAVES_FORMAT ?= fst
+HELP_LINES += "make waves SCENE=.. WINDOW=x0,y0,x1,y1  FST (WAVES_FORMAT=vcd: VCD) of a pixel window + sim/<scene>.gtkw"
+waves: $(SIM_TOOLS) | deps-c deps-hdl
+	@$(SIM_BIN) $(SIM_SCENE_ARG) --waves $(if $(WINDOW),--window $(WINDOW)) \
+	  $(if $(filter vcd,$(WAVES_FORMAT)),--vcd) $(SIM_ARGS)
+	@echo "open with: gtkwave sim/<scene>.gtkw   (e.g. gtkwave sim/default.gtkw)"
+
+TESTS += test-waves
+test-waves: $(SIM_TOOLS) | deps-c deps-hdl
+	@BIN=$(BIN) nice tests/sim_waves.sh
