@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 static int check_shape(const char *name, int width, int height, int w, int mode, sf_err *err)
 {
@@ -170,7 +171,10 @@ int sf_stream_read(const char *path, sf_frame *f, sf_err *err)
     FILE *fp = fopen(path, "rb");
     if (!fp)
         return sf_err_set(err, "%s: cannot open: %s", path, strerror(errno));
-    if (fseek(fp, 0, SEEK_END) != 0) {
+    /* A directory opens and seeks on Linux, and ftell then says LONG_MAX: check the
+     * file type first (found by tests/reliab/bad_inputs.sh). */
+    struct stat st;
+    if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode) || fseek(fp, 0, SEEK_END) != 0) {
         fclose(fp);
         return sf_err_set(err, "%s: not a regular file", path);
     }
