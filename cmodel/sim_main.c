@@ -50,7 +50,7 @@ static void usage(FILE *fp)
             "  --waves           dump waves of --window only to OUT/waves.fst, and write the GTKWave\n"
             "                    save files OUT/waves.gtkw and sim/<scene>.gtkw (see docs/sim.md)\n"
             "  --vcd             with --waves: VCD (OUT/waves.vcd) instead of FST\n"
-            "  --window X0,Y0,X1,Y1  pixel window for --waves (half-open; default the first line)\n"
+            "  --window X0,Y0,X1,Y1  pixel window for --waves (half-open; default the middle line)\n"
             "  --inject-fault P  flip one bit of the C model's root pixel P before comparing\n"
             "                    (tests that the check can fail: expect mismatches 1, exit 1)\n"
             "  --progress        progress lines on stderr even when it is not a terminal\n"
@@ -287,9 +287,7 @@ static int run_rtl(const sim_opts *o, const sf_scene_run *r, char (*leaf_paths)[
     hargv[n++] = "--json";
     hargv[n++] = json;
     if (o->trace) {
-        int x0 = 0, y0 = 0, x1 = r->sc.width, y1 = 1;
-        if (o->have_window)
-            x0 = o->window[0], y0 = o->window[1], x1 = o->window[2], y1 = o->window[3];
+        int x0 = o->window[0], y0 = o->window[1], x1 = o->window[2], y1 = o->window[3];
         long first = (long)y0 * r->sc.width + x0, lastp = (long)(y1 - 1) * r->sc.width + (x1 - 1);
         snprintf(window, sizeof window, "%ld:%ld", first, lastp);
         hargv[n++] = "--trace";
@@ -353,9 +351,7 @@ static int write_waves(const sim_opts *o, const sf_scene_run *r, const char *out
             return sf_err_set(err, "%s: fst2vcd (GTKWave) failed to convert %s", dump, o->trace);
         remove(o->trace);
     }
-    int x0 = 0, y0 = 0, x1 = r->sc.width, y1 = 1;
-    if (o->have_window)
-        x0 = o->window[0], y0 = o->window[1], x1 = o->window[2], y1 = o->window[3];
+    int x0 = o->window[0], y0 = o->window[1], x1 = o->window[2], y1 = o->window[3];
     snprintf(title, sizeof title, "scene %s, pixels x %d..%d, y %d..%d (root pixels %ld..%ld), W=%d", r->sc.name, x0,
              x1 - 1, y0, y1 - 1, (long)y0 * r->sc.width + x0, (long)(y1 - 1) * r->sc.width + x1 - 1, r->cfg.w);
     snprintf(gtkw, sizeof gtkw, "%s/waves.gtkw", out);
@@ -469,6 +465,9 @@ int main(int argc, char **argv)
         return 2;
     }
 
+    if (!o.have_window) { /* the middle line: the first is usually all background */
+        o.window[0] = 0, o.window[1] = sc.height / 2, o.window[2] = sc.width, o.window[3] = sc.height / 2 + 1;
+    }
     char out[4096];
     if (o.out_dir)
         snprintf(out, sizeof out, "%s", o.out_dir);
