@@ -190,10 +190,14 @@ static long invalid_pixels(const sf_fframe *f)
     return bad;
 }
 
-/* The classification tables hold float: a TF colour or opacity reaches the ray as
- * the nearest float, so the closed forms below use that value (the 6e-8 relative
- * difference is the tables' precision, stated in docs/error-model.md). */
+/* The classification tables may hold float or double: a TF colour or opacity reaches
+ * the ray as the table stores it. The first hit of the opacity-1 test tells which
+ * (C must equal the colour exactly, in one of the two representations); every closed
+ * form below then uses tab(x), the value as stored. docs/error-model.md states the
+ * tables' precision. */
+static int g_tab32 = -1; /* -1 unknown, 0 double tables, 1 float tables */
 static double f32(double x) { return (double)(float)x; }
+static double tab(double x) { return g_tab32 == 1 ? f32(x) : x; }
 
 static int is_identity(const double *p) { return p[0] == 0.0 && p[1] == 0.0 && p[2] == 0.0 && p[3] == 1.0; }
 
@@ -242,7 +246,11 @@ static void test_opaque_first(void)
                         if (is_identity(p))
                             continue;
                         hit++;
-                        if (p[3] == 0.0 && p[0] == f32(rgb[0]) && p[1] == f32(rgb[1]) && p[2] == f32(rgb[2]))
+                        if (g_tab32 < 0 && p[0] == f32(rgb[0]) && p[0] != rgb[0])
+                            g_tab32 = 1;
+                        else if (g_tab32 < 0 && p[0] == rgb[0])
+                            g_tab32 = 0;
+                        if (p[3] == 0.0 && p[0] == tab(rgb[0]) && p[1] == tab(rgb[1]) && p[2] == tab(rgb[2]))
                             exact++;
                         else
                             other++;
@@ -250,9 +258,10 @@ static void test_opaque_first(void)
                     sf_fframe_free(&ro.root);
                 }
         if (!pass)
-            check(hit > 0 && other == 0 && invalid == 0, "render_opacity1_first_sample",
+            check(hit > 0 && other == 0 && invalid == 0 && g_tab32 >= 0, "render_opacity1_first_sample",
                   "opacity 1, steps 1/64..8, 1 and 8 blocks, axis and oblique view: %ld rays hit, %ld exactly T=0 "
-                  "C=colour, %ld not, %ld invalid pixels", hit, exact, other, invalid);
+                  "C=colour (as the %s tables hold it), %ld not, %ld invalid pixels", hit, exact,
+                  g_tab32 == 1 ? "float" : g_tab32 == 0 ? "double" : "unknown", other, invalid);
         else
             check(other > 0, "render_opacity1_detects", "opacity 0.999 instead: %ld of %ld hit rays not exactly "
                   "T=0 C=colour (the check can fail)", other, hit);
@@ -288,7 +297,7 @@ static void test_tiny_alpha(void)
             continue;
         long long n = ro.st.rays ? ro.st.samples / ro.st.rays : 0;
         /* the effective per-sample alpha the renderer must use */
-        double ae = corr ? -expm1((step / 1.0) * log1p(-f32(a0))) : f32(a);
+        double ae = corr ? -expm1((step / 1.0) * log1p(-tab(a0))) : tab(a);
         double worst_t = 0.0, worst_c = 0.0, worst_tf = 0.0;
         long hit = 0, invalid = invalid_pixels(&ro.root);
         for (int i = 0; i < 9; i++) {
@@ -300,7 +309,7 @@ static void test_tiny_alpha(void)
             double et = fabs(p[3] - texp) / texp;
             worst_t = et > worst_t ? et : worst_t;
             for (int ch = 0; ch < 3; ch++) {
-                double cexp = f32(rgb[ch]) * -expm1((double)n * log1p(-ae));
+                double cexp = tab(rgb[ch]) * -expm1((double)n * log1p(-ae));
                 double ec = fabs(p[ch] - cexp) / cexp;
                 worst_c = ec > worst_c ? ec : worst_c;
             }
@@ -358,11 +367,11 @@ static void step_case(double step, int correct, double *excess, double *cerr, lo
             if (is_identity(p))
                 continue;
             (*hits)++;
-            double lrep = log(p[3]) / log1p(-f32(a0)); /* path length the opacity represents */
+            double lrep = log(p[3]) / log1p(-tab(a0)); /* path length the opacity represents */
             double ex = fabs(lrep - 31.0) / step - 1.0;
             *excess = ex > *excess ? ex : *excess;
             for (int ch = 0; ch < 3; ch++) {
-                double ce = fabs(p[ch] - f32(rgb[ch]) * (1.0 - p[3])) / (f32(rgb[ch]) * (1.0 - p[3]));
+                double ce = fabs(p[ch] - tab(rgb[ch]) * (1.0 - p[3])) / (tab(rgb[ch]) * (1.0 - p[3]));
                 *cerr = ce > *cerr ? ce : *cerr;
             }
         }
