@@ -19,6 +19,10 @@ void sf_block_data_free(sf_block_data *b)
     for (int a = 0; a < 3; a++)
         free(b->off[a]);
     free(b->bempty);
+    for (int a = 0; a < 3; a++) {
+        free(b->blo[a]);
+        free(b->bhi[a]);
+    }
     free(b->bx);
     free(b->by);
     free(b->bz);
@@ -107,13 +111,19 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
         int cells = b->hi[a] - b->lo[a] > 0 ? b->hi[a] - b->lo[a] : 1;
         tab[a] = malloc((size_t)cells * sizeof *tab[a]);
         int mulb = a == 0 ? 1 : a == 1 ? b->bdims[0] : b->bdims[0] * b->bdims[1];
-        for (int c = 0; tab[a] && c < cells; c++)
+        b->blo[a] = malloc((size_t)cells * sizeof *b->blo[a]);
+        b->bhi[a] = malloc((size_t)cells * sizeof *b->bhi[a]);
+        for (int c = 0; tab[a] && b->blo[a] && b->bhi[a] && c < cells; c++) {
             tab[a][c] = (c / B) * mulb;
+            b->blo[a][c] = b->lo[a] + (c / B) * B;
+            b->bhi[a][c] = b->blo[a][c] + B < b->hi[a] ? b->blo[a][c] + B : b->hi[a];
+        }
     }
     b->bx = tab[0];
     b->by = tab[1];
     b->bz = tab[2];
-    if (!b->bempty || !b->bx || !b->by || !b->bz) {
+    if (!b->bempty || !b->bx || !b->by || !b->bz || !b->blo[0] || !b->blo[1] || !b->blo[2] || !b->bhi[0] ||
+        !b->bhi[1] || !b->bhi[2]) {
         sf_block_data_free(b);
         return sf_err_set(err, "block %d: out of memory for %zu bricks", block, nb);
     }

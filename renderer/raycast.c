@@ -107,19 +107,27 @@ static int clip_box(const sf_block_data *b, const double ov[3], const double dv[
     return lo <= hi;
 }
 
-/* Ray parameter where the ray leaves the brick holding cell c. */
-static double brick_exit(const sf_block_data *b, const int c[3], const double ov[3], const double dv[3])
+/* Ray parameter where the ray leaves the brick holding cell c (idv = 1/dv, 0 for
+ * an axis the ray does not move along). */
+static inline double brick_exit(const sf_block_data *b, const int c[3], const double ov[3], const double dv[3],
+                                const double idv[3])
 {
     double te = INFINITY;
     for (int a = 0; a < 3; a++) {
         if (dv[a] == 0.0)
             continue;
-        int bi = (c[a] - b->lo[a]) / b->bsize;
-        int blo = b->lo[a] + bi * b->bsize, bhi = blo + b->bsize < b->hi[a] ? blo + b->bsize : b->hi[a];
-        double t = ((double)(dv[a] > 0.0 ? bhi : blo) - ov[a]) / dv[a];
+        int k = c[a] - b->lo[a];
+        double t = ((double)(dv[a] > 0.0 ? b->bhi[a][k] : b->blo[a][k]) - ov[a]) * idv[a];
         te = t < te ? t : te;
     }
     return te;
+}
+
+/* floor() without the libm call (x may be negative; |x| < 2^62 here). */
+static inline double fast_floor(double x)
+{
+    double t = (double)(long long)x;
+    return t > x ? t - 1.0 : t;
 }
 
 void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, double out[4],
@@ -130,11 +138,12 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
     out[3] = 1.0; /* volume: T = 1; Z mode: Z = 1 (no hit) */
     if (!b->nonempty_box)
         return;
-    double o[3], d[3], ov[3], dv[3];
+    double o[3], d[3], ov[3], dv[3], idv[3];
     sf_view_ray(v, x, y, o, d);
     for (int a = 0; a < 3; a++) {
         ov[a] = o[a] / r->sp[a];
         dv[a] = d[a] / r->sp[a];
+        idv[a] = dv[a] != 0.0 ? 1.0 / dv[a] : 0.0;
     }
     double t0, t1;
     if (!clip_box(b, ov, dv, &t0, &t1))
@@ -212,6 +221,7 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
 
     double C[3] = {0.0, 0.0, 0.0}, T = 1.0, thr = r->o.et_threshold;
     int skip = r->o.empty_skip, nearest = r->o.interp == SF_INTERP_NEAREST;
+    double inv_step = 1.0 / step;
     for (long long k = k0; k <= k1; k++) {
         double t = tb + (double)k * step, p[3];
         if (v->perspective && !(t > 0.0))
@@ -227,9 +237,11 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
                 /* Jump to two lattice points before the brick's exit: everything
                  * skipped lies well inside this empty brick, and the points near the
                  * exit are tested again, so skipping never changes the result. */
-                double te = brick_exit(b, c, ov, dv);
-                double kk = floor((te - tb) / step) - 1.0;
+                double te = brick_exit(b, c, ov, dv, idv);
                 st->skipped++;
+                if (!(te - tb < (double)k1 * step + step)) /* the brick reaches past the box */
+                    break;
+                double kk = fast_floor((te - tb) * inv_step) - 1.0;
                 if (kk > (double)k1)
                     break;
                 if (kk > (double)(k + 1)) {

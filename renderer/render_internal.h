@@ -89,6 +89,8 @@ typedef struct sf_block_data {
     int *bx, *by, *bz;      /* per cell (from lo) along each axis: brick index part of
                                bempty (already times the brick strides), so the ray
                                loop never divides */
+    int *blo[3], *bhi[3];   /* per cell (from lo): first cell of its brick, and one past
+                               its last (the planes a ray leaves the brick through) */
     double fmin, fmax;      /* value range of the footprint of the whole block */
     int empty;              /* sf_render_block_is_empty */
 } sf_block_data;
