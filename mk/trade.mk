@@ -30,6 +30,14 @@ test-extremes-render: $(BUILD)/tests/test_extremes_render
 	$<
 HELP_LINES += "make test-extremes-render      ray caster at the extremes: opacity 1, alpha 1e-7 x 10^5, steps 1/64..8, corners"
 
+# The study's figures reproduce (two runs of a tiny scene agree once timings are blanked),
+# run with the sanitized build of semiframe trade so its memory handling is checked too.
+.PHONY: test-trade-repro
+TESTS += test-trade-repro
+test-trade-repro: $(BIN)/semiframe-trade-san
+	TRADE_BIN=$< tests/test_trade_repro.sh
+HELP_LINES += "make test-trade-repro          semiframe trade figures reproduce run to run (and a changed knob shows)"
+
 # ---- the trade study (NOT in make test: it takes many minutes) ---------------------
 # make trade [SCENE=scenes/x.ini] [REPS=3] [TRADE_SETS='--set image.width=128 ...']
 .PHONY: trade deps-plot
