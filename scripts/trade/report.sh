@@ -138,11 +138,19 @@ first=$1
   echo
   echo "| W | ROUND | generic cells | flip-flops | logic depth | HX8K LUT4 | HX8K Fmax MHz | UP5K LUT4 | UP5K DSP | PSNR chip dB | max err (1/255) |"
   echo "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+  cost=$first/cost.tsv
+  : >"$cost"
   for w in 8 10 12 16 24; do
     for r in 1 0; do
       g=$BUILD/synth/generic-W$w-R$r.txt h=$BUILD/synth/hx8k-W$w-R$r.txt u=$BUILD/synth/up5k-W$w-R$r.txt
       echo "| $w | $r | $(scells "$g") | $(sffs "$g") | $(sget "$g" depth) | $(sget "$h" chip.SB_LUT4) | $(sget "$h" fmax) | $(sget "$u" chip.SB_LUT4) | $(sget "$u" util.ICESTORM_DSP) | $(cget "$first" $w $r 3) | $(cget "$first" $w $r 4) |"
+      printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$w" "$r" "$(scells "$g")" "$(sget "$h" chip.SB_LUT4)" "$(cget "$first" $w $r 3)" "$(cget "$first" $w $r 4)" >>"$cost"
     done
   done
+  if awk -F'\t' '$3 != "-" { n++ } END { exit !(n > 0) }' "$cost"; then
+    gnuplot -e "data='$cost'; out='$plotdir/chip-cost.png'; name='$(basename "$first")'" "$here/cost.gp"
+    echo
+    echo "![Chip cost against chip error]($rel/chip-cost.png)"
+  fi
 } >"$doc"
 echo "report.sh: wrote $doc and $(ls "$plotdir" | wc -l) plots in $plotdir"
