@@ -88,3 +88,17 @@ test-arith-long: $(CHIP_BUILD)/test_arith_fast
 
 HELP_LINES += "make test-arith         sf_mul vs exact division, every pair W=8..12"
 HELP_LINES += "make test-arith-long    the same at W=16 (4.3e9 pairs a rounding mode)"
+
+# Icarus: vectors from the cycle-accurate C model (tb/icarus/chip_vecgen.c, format in
+# docs/vectors.md), replayed four-state by tb/icarus/chip_replay_tb.v.
+CHIP_VECGEN := $(CHIP_BUILD)/chip_vecgen
+$(CHIP_VECGEN): tb/icarus/chip_vecgen.c tb/icarus/chip_vec.c tb/icarus/chip_vec.h $(LIB) | deps-c
+	@mkdir -p $(dir $@)
+	$(CC) $(CHIP_TB_CFLAGS) -Itb/icarus -o $@ tb/icarus/chip_vecgen.c tb/icarus/chip_vec.c $(LIB) $(LDLIBS)
+
+TESTS += test-chip-icarus
+.PHONY: test-chip-icarus chip-vectors
+test-chip-icarus: $(CHIP_VECGEN) | deps-hdl
+	@tb/icarus/chip_icarus.sh $(CHIP_VECGEN) $(CHIP_BUILD)/icarus
+
+HELP_LINES += "make test-chip-icarus   Icarus four-state replay of C-model vectors, every W/ROUND + canaries"
