@@ -129,3 +129,36 @@ test-bad-inputs: $(BAD_PROGS)
 
 TESTS += test-bad-inputs
 HELP_LINES += "make test-bad-inputs           every bad-input class: non-zero exit, one line naming the input, no crash"
+
+# ---- Soak ------------------------------------------------------------------------
+# tb/reliab/soak_tb.c over the tree's Verilator layer, every chip sf_comp_checked.
+# make soak: 10^8 root beats through the 64-leaf tree (4x4x4) under random stalls.
+# make test runs a 4-leaf smoke of the same machinery plus its two self-checks.
+SOAK_GRID  ?= 4x4x4
+SOAK_BEATS ?= 1e8
+.PHONY: soak test-soak-smoke test-valgrind
+soak: tree-tools deps-hdl
+	@tb/reliab/run_soak.sh long $(SOAK_GRID) $(SOAK_BEATS)
+test-soak-smoke: tree-tools deps-hdl
+	@tb/reliab/run_soak.sh smoke 2x2x1 200000
+
+# Verilated harnesses under valgrind (Verilator's runtime is not ASan-built).
+$(RB)/valgrind_canary: tests/reliab/valgrind_canary.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CSTD) -O0 -g -o $@ $<
+# valgrind is in no group of scripts/deps.sh: checked (and installed as root) here.
+.PHONY: deps-valgrind
+deps-valgrind:
+	@command -v valgrind >/dev/null 2>&1 || { \
+	  if [ "$$(id -u)" = 0 ]; then echo "reliab.mk: installing valgrind" >&2; \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends valgrind >/dev/null || \
+	    { apt-get update -qq >/dev/null && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends valgrind >/dev/null; }; \
+	  else echo "reliab.mk: valgrind missing; run: sudo apt-get update && sudo apt-get install -y valgrind" >&2; exit 1; fi; }
+test-valgrind: $(RB)/valgrind_canary tree-tools deps-hdl deps-valgrind
+	@bin=$$(TREE_NO_MAKE=1 tb/tree_build.sh --grid 2x2x1 --quiet) && \
+	  soak=$$(tb/reliab/soak_build.sh --grid 2x2x1) && \
+	  tests/reliab/run_valgrind.sh $(RB)/valgrind_canary $$bin $$soak
+
+TESTS += test-soak-smoke test-valgrind
+HELP_LINES += "make soak                      10^8 beats through the 64-leaf tree, random stalls, every beat checked"
+HELP_LINES += "make test-valgrind             the Verilated tree harness and soak under valgrind memcheck"
