@@ -27,6 +27,13 @@ template <std::size_t N> void get(uint32_t *dst, const VlWide<N> &src)
     for (std::size_t i = 0; i < N; i++)
         dst[i] = src[i];
 }
+// A one-instance build (bench-chip) makes the 32-bit info buses scalars.
+void get(uint32_t *dst, IData src) { dst[0] = src; }
+void get(uint32_t *dst, QData src)
+{
+    dst[0] = static_cast<uint32_t>(src);
+    dst[1] = static_cast<uint32_t>(src >> 32);
+}
 
 void pull(Vchip_top *t, chip_tb_bus *b)
 {

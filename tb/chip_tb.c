@@ -86,20 +86,23 @@ static uint32_t pick(rng *r, uint32_t lim)
 static int bit_of(uint32_t m, int i) { return (int)((m >> i) & 1u); }
 static void set_bit(uint32_t *m, int i, int v) { *m = (*m & ~(1u << i)) | ((uint32_t)(v != 0) << i); }
 
+/* n <= 24 bits at bit position pos of a word array; a field may straddle two words. */
 static void put_bits(uint32_t *words, int pos, int n, uint32_t v)
 {
-    for (int k = 0; k < n; k++, pos++) {
-        uint32_t b = (v >> k) & 1u;
-        words[pos / 32] = (words[pos / 32] & ~(1u << (pos % 32))) | (b << (pos % 32));
-    }
+    int i = pos / 32, sh = pos % 32;
+    uint64_t mask = (((uint64_t)1 << n) - 1) << sh, val = ((uint64_t)v << sh) & mask;
+    words[i] = (uint32_t)((words[i] & ~(uint32_t)mask) | (uint32_t)val);
+    if (sh + n > 32)
+        words[i + 1] = (uint32_t)((words[i + 1] & ~(uint32_t)(mask >> 32)) | (uint32_t)(val >> 32));
 }
 
 static uint32_t get_bits(const uint32_t *words, int pos, int n)
 {
-    uint32_t v = 0;
-    for (int k = 0; k < n; k++, pos++)
-        v |= ((words[pos / 32] >> (pos % 32)) & 1u) << k;
-    return v;
+    int i = pos / 32, sh = pos % 32;
+    uint64_t v = words[i];
+    if (sh + n > 32)
+        v |= (uint64_t)words[i + 1] << 32;
+    return (uint32_t)((v >> sh) & (((uint64_t)1 << n) - 1));
 }
 
 static void put_px(uint32_t *words, int inst, int w, const uint32_t px[SF_LANES])
@@ -781,10 +784,70 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* Process CPU time: the machine is shared, so wall-clock rates would measure the
+ * neighbours; the benchmark reports beats per CPU second. */
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static int cmp_d(const void *x, const void *y)
 {
     double a = *(const double *)x, c = *(const double *)y;
     return (a > c) - (a < c);
+}
+
+/* The Verilator model alone: every source always valid (new data after each
+ * handshake), the sink always ready, no model, no checks. */
+static double bench_raw(bench *b, long beats, long *cycles)
+{
+    chip_tb_bus *bus = b->bus;
+    uint32_t pat[256][SF_LANES];
+    rng r = {b->seed};
+    for (int k = 0; k < 256; k++)
+        for (int l = 0; l < SF_LANES; l++)
+            pat[k][l] = (uint32_t)rng_next(&r);
+    reset_all(b);
+    uint32_t all = (1u << b->ninst) - 1u;
+    long out = 0, cyc = 0, na = 0, nb = 0;
+    bus->a_tvalid = bus->b_tvalid = bus->m_tready = all;
+    bus->a_tuser = bus->b_tuser = all; /* one frame: SOF on the first beat only */
+    bus->a_tlast = bus->b_tlast = 0;
+    double t0 = cpu_s();
+    while (out < beats) {
+        b->model->settle(b->model->ctx, bus);
+        int a_hs = bus->a_tready & 1, b_hs = bus->b_tready & 1;
+        if (bus->m_tvalid & 1)
+            out++;
+        b->model->tick(b->model->ctx, bus);
+        cyc++;
+        for (int i = 0; i < b->ninst; i++) {
+            uint32_t px[SF_LANES];
+            int w = b->in[i].w;
+            if (a_hs) {
+                for (int l = 0; l < SF_LANES; l++)
+                    px[l] = pat[na & 255][l] & sf_max(w);
+                put_px(bus->a_tdata, i, w, px);
+            }
+            if (b_hs) {
+                for (int l = 0; l < SF_LANES; l++)
+                    px[l] = pat[(nb + 77) & 255][l] & sf_max(w);
+                put_px(bus->b_tdata, i, w, px);
+            }
+        }
+        if (a_hs) {
+            na++;
+            bus->a_tuser = 0;
+        }
+        if (b_hs) {
+            nb++;
+            bus->b_tuser = 0;
+        }
+    }
+    *cycles = cyc;
+    return (double)out / (cpu_s() - t0);
 }
 
 static int run_bench(bench *b, long beats, int reps)
@@ -796,9 +859,9 @@ static int run_bench(bench *b, long beats, int reps)
     long cyc = 0;
     for (int r = 0; r < reps; r++) {
         long c0 = b->total_cycles;
-        double t0 = now_s();
+        double t0 = cpu_s();
         run_phase(b, &ph, 1000 + r, 0);
-        double t = now_s() - t0;
+        double t = cpu_s() - t0;
         cyc = b->total_cycles - c0;
         rate[r] = (double)beats / t;
     }
@@ -811,9 +874,19 @@ static int run_bench(bench *b, long beats, int reps)
                sf_chip_latency(it->w, it->ml),
                (double)it->out / (double)(it->last_out - it->first_out + 1));
     }
-    printf("bench-chip: %d instance(s) in the model, Verilator throughput median of %d runs: "
-           "%.3g beats/s per instance (min %.3g, max %.3g)\n",
-           b->ninst, reps, rate[reps / 2], rate[0], rate[reps - 1]);
+    printf("bench-chip: full bench (sources, sink, stream and cycle models, checks), median of %d runs: "
+           "%.3g beats per CPU second (min %.3g, max %.3g)\n",
+           reps, rate[reps / 2], rate[0], rate[reps - 1]);
+    long rc = 0;
+    for (int r = 0; r < reps; r++)
+        rate[r] = bench_raw(b, beats, &rc);
+    qsort(rate, (size_t)reps, sizeof rate[0], cmp_d);
+    printf("bench-chip: Verilator model alone (always valid, always ready), median of %d runs: "
+           "%.3g beats per CPU second = %.3g cycles/s (min %.3g, max %.3g)\n",
+           reps, rate[reps / 2], rate[reps / 2] * (double)rc / (double)beats, rate[0], rate[reps - 1]);
+    if (b->ninst > 1)
+        printf("bench-chip: note: the model holds %d instances; the rates are for all of them together\n",
+               b->ninst);
     return 0;
 }
 
