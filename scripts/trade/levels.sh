@@ -31,11 +31,16 @@ if command -v verilator >/dev/null 2>&1; then
   times=()
   for ((i = 0; i < REPS + 1; i++)); do   # the first run may build the tree (cached after)
     nice "$bin/semiframe-sim" "${src[@]}" "${sets[@]}" --no-cull --quiet --out "$out/sim" >/dev/null
-    ((i == 0)) || times+=("$(jget "$out/sim/report.json" sim_ms)")
+    if ((i == 0)); then
+      b0=$(jget "$out/sim/report.json" build_ms) c0=$(jget "$out/sim/report.json" build_cached)
+    else
+      times+=("$(jget "$out/sim/report.json" sim_ms)")
+    fi
   done
+  if [[ $c0 == true ]]; then bnote="Verilator build was cached"; else bnote="Verilator build $b0 ms (not included)"; fi
   ms=$(printf '%s\n' "${times[@]}" | median)
   r=$out/sim/report.json
-  echo -e "Verilator RTL (tree harness, -O1 test build)\t$ms\t$(jget "$r" pixels)\t$(jget "$r" chips)\t$(jget "$r" mismatches)\tbuild $(jget "$r" build_ms) ms when not cached; $(jget "$r" cycles) cycles" >>"$tsv"
+  echo -e "Verilator RTL (tree harness, -O1 test build)\t$ms\t$(jget "$r" pixels)\t$(jget "$r" chips)\t$(jget "$r" mismatches)\t$bnote; $(jget "$r" cycles) cycles" >>"$tsv"
 else
   echo -e "Verilator RTL\t-\t-\t-\t-\tverilator not installed" >>"$tsv"
 fi
