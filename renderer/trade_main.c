@@ -28,6 +28,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "sf_err.h"
@@ -101,6 +102,15 @@ static void progress(const trade *t, const char *fmt, const char *what)
     }
 }
 
+/* CPU time of the whole process, every thread, in ms: much less sensitive than the
+ * wall clock to other jobs on a shared machine (but blind to thread speed-up). */
+static double cpu_now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -141,7 +151,8 @@ typedef struct point {
     int nblocks;
     sf_fframe root;
     double *disp;           /* display, width*height*SF_LANES */
-    double ms;              /* median render time of all blocks */
+    double ms;              /* median render time of all blocks (wall clock) */
+    double cpu_ms;          /* median CPU time of the same renders (all threads) */
     double comp_ms;         /* median float composite time */
     sf_render_stats st;
 } point;
@@ -167,7 +178,7 @@ static int render_point(const trade *t, const sf_render_opts *o, int reps, int w
     if (sf_renderer_new(&t->run.vol, &t->run.tf, o, &r, err))
         return -1;
     int nb = sf_renderer_nblocks(r), rc = -1;
-    double times[64], ctimes[64];
+    double times[64], ctimes[64], cpus[64];
     if (reps > 64)
         reps = 64;
     p->nblocks = nb;
@@ -184,10 +195,10 @@ static int render_point(const trade *t, const sf_render_opts *o, int reps, int w
     for (int rep = 0; rep <= reps; rep++) {
         for (int i = 0; i < nb; i++)
             sf_fframe_free(&p->frames[i]);
-        double t0 = sf_sim_now_ms();
+        double t0 = sf_sim_now_ms(), c0 = cpu_now_ms();
         if (sf_render_blocks(r, &t->run.cam, NULL, p->frames, err))
             goto done;
-        double t1 = sf_sim_now_ms();
+        double t1 = sf_sim_now_ms(), c1 = cpu_now_ms();
         for (int i = 0; i < p->kd.nleaves; i++)
             leaves[i] = &p->frames[p->kd.node[p->kd.leaf_node[i]].block];
         sf_fframe_free(&p->root);
@@ -197,11 +208,13 @@ static int render_point(const trade *t, const sf_render_opts *o, int reps, int w
         if (rep > 0 || reps == 0) {
             int k = reps == 0 ? 0 : rep - 1;
             times[k] = t1 - t0;
+            cpus[k] = c1 - c0;
             ctimes[k] = t2 - t1;
         }
     }
     p->ms = median(times, reps ? reps : 1);
     p->comp_ms = median(ctimes, reps ? reps : 1);
+    p->cpu_ms = median(cpus, reps ? reps : 1);
     sf_renderer_stats(r, &p->st);
     sf_fframe bgd;
     if (sf_fframe_background(&p->root, t->run.sc.background, &bgd, err))
@@ -375,14 +388,15 @@ static int study_renderer(trade *t, sf_err *err)
         add_knob(k, &n, "threads", thr_l[i], &o, 1, threads[i] == b->threads);
     }
 
-    FILE *f = open_tsv(t, "renderer.tsv", "study\tvalue\tdefault\tms\tpsnr_db\tmax_err_lsb8\tsamples\tclassified\tterminated",
+    FILE *f = open_tsv(t, "renderer.tsv", "study\tvalue\tdefault\tms\tpsnr_db\tmax_err_lsb8\tsamples\tclassified\tterminated\tcpu_ms",
                        err);
     if (!f)
         return -1;
     fprintf(t->md, "\n### Renderer knobs\n\nOne block, float composite, display over the background; each row changes "
                    "one knob from the scene's settings (marked *). Error against the ground truth; time = median of %d "
-                   "renders.\n\n| knob | value | ms/frame | PSNR dB | max err (1/255) | samples | classified | rays "
-                   "terminated |\n|---|---|---:|---:|---:|---:|---:|---:|\n",
+                   "renders (wall clock; CPU = the process's CPU time over all threads, steadier on a loaded machine)."
+                   "\n\n| knob | value | ms/frame | CPU ms | PSNR dB | max err (1/255) | samples | classified | rays "
+                   "terminated |\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n",
             t->reps);
     int w = b->width, h = b->height;
     double *up = malloc((size_t)w * h * SF_LANES * sizeof *up);
@@ -405,10 +419,11 @@ static int study_renderer(trade *t, sf_err *err)
         }
         double psnr, mx;
         disp_error(img, t->gt, (size_t)w * h, &psnr, &mx);
-        fprintf(f, "%s\t%s\t%d\t%.3f\t%.3f\t%.4f\t%lld\t%lld\t%lld\n", k[i].study, k[i].label, k[i].is_default, p.ms,
-                psnr, mx * 255.0, p.st.samples, p.st.classified, p.st.terminated);
-        fprintf(t->md, "| %s | %s%s | %.1f | %.2f | %.2f | %lld | %lld | %lld |\n", k[i].study, k[i].label,
-                k[i].is_default ? " *" : "", p.ms, psnr, mx * 255.0, p.st.samples, p.st.classified, p.st.terminated);
+        fprintf(f, "%s\t%s\t%d\t%.3f\t%.3f\t%.4f\t%lld\t%lld\t%lld\t%.3f\n", k[i].study, k[i].label, k[i].is_default,
+                p.ms, psnr, mx * 255.0, p.st.samples, p.st.classified, p.st.terminated, p.cpu_ms);
+        fprintf(t->md, "| %s | %s%s | %.1f | %.1f | %.2f | %.2f | %lld | %lld | %lld |\n", k[i].study, k[i].label,
+                k[i].is_default ? " *" : "", p.ms, p.cpu_ms, psnr, mx * 255.0, p.st.samples, p.st.classified,
+                p.st.terminated);
         if (!strcmp(k[i].study, "default") && write_png(t, "default.png", img, w, h, err)) {
             point_free(&p);
             free(up);
@@ -533,7 +548,7 @@ static int study_blocks(trade *t, sf_err *err)
                                    {4, 4, 2}, {4, 4, 4}, {8, 4, 4}, {8, 8, 4}, {8, 8, 8}};
     FILE *f = open_tsv(t, "blocks.tsv", "blocks\tgrid\tdepth\trender_ms\tfloat_tree_ms\tctree_ms\tempty\tfloat_vs_single\t"
                                         "psnr_tree_db\tmax_err_tree_lsb8\tmax_err_tree_lsbw\tpsnr_chip_db\t"
-                                        "max_err_chip_lsbw", err);
+                                        "max_err_chip_lsbw\trender_cpu_ms", err);
     if (!f)
         return -1;
     fprintf(t->md, "\n### Block count\n\nScene settings, every block rendered (no culling); *render* = all blocks, "
@@ -543,8 +558,8 @@ static int study_blocks(trade *t, sf_err *err)
                    "against the single-block float render; *chip* = the same display against the float composite of "
                    "the same blocks (the fixed-point tree alone).\n\n| blocks | grid | tree depth | render ms | float "
                    "tree ms | C-model tree ms | empty blocks | float vs single | PSNR tree dB | max err tree (1/255) | "
-                   "max err tree (W LSB) | PSNR chip dB | max err chip (W LSB) |\n"
-                   "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+                   "max err tree (W LSB) | PSNR chip dB | max err chip (W LSB) | render CPU ms |\n"
+                   "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
             t->reps, t->sc.w, t->sc.round);
     point single;
     sf_render_opts o = t->base;
@@ -599,12 +614,12 @@ static int study_blocks(trade *t, sf_err *err)
         double pc, mc;
         disp_error(disp, single.disp, npx, &pt, &mt);
         disp_error(disp, p.disp, npx, &pc, &mc);
-        fprintf(f, "%d\t%s\t%d\t%.3f\t%.3f\t%.3f\t%d\t%.3g\t%.3f\t%.4f\t%.3f\t%.3f\t%.3f\n", p.nblocks, label,
-                p.kd.depth, p.ms, p.comp_ms, ctree_ms, empty, dmax, pt, mt * 255, mt * sf_max(t->sc.w), pc,
-                mc * sf_max(t->sc.w));
-        fprintf(t->md, "| %d | %s | %d | %.1f | %.1f | %.1f | %d | %.2g | %.2f | %.3f | %.1f | %.2f | %.2f |\n",
+        fprintf(f, "%d\t%s\t%d\t%.3f\t%.3f\t%.3f\t%d\t%.3g\t%.3f\t%.4f\t%.3f\t%.3f\t%.3f\t%.3f\n", p.nblocks,
+                label, p.kd.depth, p.ms, p.comp_ms, ctree_ms, empty, dmax, pt, mt * 255, mt * sf_max(t->sc.w), pc,
+                mc * sf_max(t->sc.w), p.cpu_ms);
+        fprintf(t->md, "| %d | %s | %d | %.1f | %.1f | %.1f | %d | %.2g | %.2f | %.3f | %.1f | %.2f | %.2f | %.1f |\n",
                 p.nblocks, label, p.kd.depth, p.ms, p.comp_ms, ctree_ms, empty, dmax, pt, mt * 255,
-                mt * sf_max(t->sc.w), pc, mc * sf_max(t->sc.w));
+                mt * sf_max(t->sc.w), pc, mc * sf_max(t->sc.w), p.cpu_ms);
         point_free(&p);
     }
     free(disp);

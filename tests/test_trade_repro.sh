@@ -10,7 +10,7 @@ out=$BUILD/trade/repro
 rm -rf "$out"
 small=(--default --set "volume.size=24 24 24" --set image.width=24 --set image.height=24 --reps 1)
 # timing columns per table (1-based), blanked before comparing
-declare -A timecols=([renderer.tsv]="4" [chip.tsv]="9" [blocks.tsv]="4 5 6")
+declare -A timecols=([renderer.tsv]="4 10" [chip.tsv]="9" [blocks.tsv]="4 5 6 14")
 strip() { awk -F'\t' -v c="${timecols[$(basename "$1")]}" 'BEGIN { OFS = "\t"; n = split(c, k, " ") }
   { for (i = 1; i <= n; i++) $k[i] = "-"; print }' "$1"; }
 mkdir -p "$out"

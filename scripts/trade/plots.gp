@@ -17,15 +17,15 @@ lab(c) = (column(3) == 1 ? (strcol(1) eq "default" ? "scene default" : "") : spr
 set output out."-pareto.png"
 set multiplot layout 1,2 title "Renderer knobs, scene ".name." (one block, vs ground truth)"
 set logscale x
-set xlabel "ms per frame (median)"
+set xlabel "CPU ms per frame (median; all threads)"
 set ylabel "PSNR dB (higher is better)"
-plot dir."/renderer.tsv" every ::1 using 4:5 with points pt 7 ps 1.2 title "knob settings", \
-     "" every ::1 using 4:5:(lab(0)) with labels offset 0.6,0.6 left font ",7" notitle, \
+plot dir."/renderer.tsv" every ::1 using 10:5 with points pt 7 ps 1.2 title "knob settings", \
+     "" every ::1 using 10:5:(lab(0)) with labels offset 0.6,0.6 left font ",7" notitle, \
      dir."/front_psnr.tsv" using 1:2 with lines lw 2 lc rgb "#d62728" title "Pareto front"
 set ylabel "max error, 8-bit display LSB (lower is better)"
 set logscale y
-plot dir."/renderer.tsv" every ::1 using 4:6 with points pt 7 ps 1.2 title "knob settings", \
-     "" every ::1 using 4:6:(lab(0)) with labels offset 0.6,0.6 left font ",7" notitle, \
+plot dir."/renderer.tsv" every ::1 using 10:6 with points pt 7 ps 1.2 title "knob settings", \
+     "" every ::1 using 10:6:(lab(0)) with labels offset 0.6,0.6 left font ",7" notitle, \
      dir."/front_max.tsv" using 1:2 with lines lw 2 lc rgb "#d62728" title "Pareto front"
 unset multiplot
 unset logscale
@@ -53,7 +53,8 @@ set multiplot layout 1,2 title "Block count, scene ".name
 set logscale x 2
 set xlabel "blocks"
 set ylabel "ms per frame (median)"
-plot dir."/blocks.tsv" every ::1 using 1:4 with linespoints pt 7 lw 2 title "render, all blocks", \
+plot dir."/blocks.tsv" every ::1 using 1:4 with linespoints pt 7 lw 2 title "render, all blocks (wall)", \
+     "" every ::1 using 1:14 with linespoints pt 6 lw 2 title "render, all blocks (CPU)", \
      "" every ::1 using 1:6 with linespoints pt 5 lw 2 title "C-model tree", \
      "" every ::1 using 1:5 with linespoints pt 9 lw 2 title "float tree"
 set ylabel "max error of the chip tree display, W LSB"

@@ -15,9 +15,11 @@ BUILD=${BUILD:-build}
 mkdir -p "$plotdir" "$(dirname "$doc")"
 rel=$(realpath --relative-to="$(dirname "$doc")" "$plotdir")
 
-# Pareto fronts (minimum time for a given error) of the renderer knobs.
+# Pareto fronts (minimum CPU time for a given error) of the renderer knobs. CPU time,
+# not wall time: the machine is shared, and CPU time is the steadier of the two (the
+# thread rows, where only wall time shows the gain, are excluded from the front).
 for d in "$@"; do
-  awk -F'\t' 'NR > 1 { print $4 "\t" $5 "\t" $6 }' "$d/renderer.tsv" | sort -g -k1,1 >"$d/pts.tsv"
+  awk -F'\t' 'NR > 1 && $1 != "threads" { print $10 "\t" $5 "\t" $6 }' "$d/renderer.tsv" | sort -g -k1,1 >"$d/pts.tsv"
   awk -F'\t' 'BEGIN { b = -1 } $2 > b { print $1 "\t" $2; b = $2 }' "$d/pts.tsv" >"$d/front_psnr.tsv"
   awk -F'\t' 'BEGIN { b = 1e300 } $3 < b { print $1 "\t" $3; b = $3 }' "$d/pts.tsv" >"$d/front_max.tsv"
   for r in 0 1; do awk -F'\t' -v r=$r 'NR > 1 && $2 == r' "$d/chip.tsv" >"$d/chip_r$r.tsv"; done
@@ -59,11 +61,11 @@ first=$1
   echo "## Why the default scene uses step 0.5 and W = 16"
   echo
   s25=$(rget "$first" step 0.25 5); s5=$(rget "$first" step 0.5 5); s1=$(rget "$first" step 1 5)
-  t25=$(rget "$first" step 0.25 4); t5=$(rget "$first" step 0.5 4); t1=$(rget "$first" step 1 4)
+  t25=$(rget "$first" step 0.25 10); t5=$(rget "$first" step 0.5 10); t1=$(rget "$first" step 1 10)
   m25=$(rget "$first" step 0.25 6); m5=$(rget "$first" step 0.5 6); m1=$(rget "$first" step 1 6)
   awk -v s25="$s25" -v s5="$s5" -v s1="$s1" -v t25="$t25" -v t5="$t5" -v t1="$t1" -v m25="$m25" -v m5="$m5" \
       -v m1="$m1" -v n="$(basename "$first")" 'BEGIN {
-    printf "**Step.** On scene `%s`, step 0.5 voxel gives %.1f dB (max %.1f/255) in %.0f ms. Halving it to\n", n, s5, m5, t5
+    printf "**Step.** On scene `%s`, step 0.5 voxel gives %.1f dB (max %.1f/255) in %.0f CPU ms. Halving it to\n", n, s5, m5, t5
     printf "0.25 costs %.1fx the time for %+.1f dB; doubling it to 1 saves %.0f%% of the time and loses %.1f dB\n", t25 / t5, s25 - s5, 100 * (1 - t1 / t5), s5 - s1
     printf "(max error %.1f/255). ", m1
     if (s5 - s1 > 3 && t25 / t5 > 1.5)
