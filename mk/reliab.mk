@@ -97,6 +97,8 @@ test-checkers: $(RB)/axis_check_tb.vvp $(RB)/axis_check_tb_fatal.vvp $(RB)/vchk/
 lint-reliab: | deps-hdl
 	$(VERILATOR) --lint-only -Wall rtl/sf_axis_check.v
 	$(VERILATOR) --lint-only -Wall rtl/sf_axis_pair_check.v
+	$(VERILATOR) --lint-only -Wall -Irtl rtl/sf_comp_checked.v
+	$(VERILATOR) --lint-only -Wall -Irtl -GCHECK_FRAME=0 rtl/sf_comp_checked.v
 	$(IVERILOG) -o /dev/null $(CHECK_RTL)
 
 TESTS += test-checkers
@@ -136,9 +138,11 @@ HELP_LINES += "make test-bad-inputs           every bad-input class: non-zero ex
 # make test runs a 4-leaf smoke of the same machinery plus its two self-checks.
 SOAK_GRID  ?= 4x4x4
 SOAK_BEATS ?= 1e8
+# SOAK_PLAIN=1: plain sf_comp chips (no monitors), about 1.5x faster.
+SOAK_PLAIN ?= 0
 .PHONY: soak test-soak-smoke test-valgrind
 soak: tree-tools deps-hdl
-	@tb/reliab/run_soak.sh long $(SOAK_GRID) $(SOAK_BEATS)
+	@SOAK_PLAIN=$(SOAK_PLAIN) tb/reliab/run_soak.sh long $(SOAK_GRID) $(SOAK_BEATS)
 test-soak-smoke: tree-tools deps-hdl
 	@tb/reliab/run_soak.sh smoke 2x2x1 200000
 

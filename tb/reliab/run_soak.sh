@@ -9,7 +9,9 @@
 #          summary line and build/soak/soak.json; exit status of the soak.
 set -uo pipefail
 mode=$1 grid=$2 beats=$3
-bin=$(tb/reliab/soak_build.sh --grid "$grid") || { echo "FAIL soak-build-$grid: soak_build.sh failed"; exit 1; }
+plain=()
+[[ ${SOAK_PLAIN:-0} == 1 ]] && plain=(--plain)
+bin=$(tb/reliab/soak_build.sh --grid "$grid" "${plain[@]}") || { echo "FAIL soak-build-$grid: soak_build.sh failed"; exit 1; }
 log=build/soak/$mode-$grid.log
 if [[ $mode == long ]]; then
   nice "$bin" --beats "$beats" --json build/soak/soak.json ${SOAK_ARGS:-} 2>&1 | tee "$log"

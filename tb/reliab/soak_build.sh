@@ -1,21 +1,24 @@
 #!/usr/bin/env bash
-# soak_build.sh --grid G [--w W] [--round R] — build the soak binary for one tree.
+# soak_build.sh --grid G [--w W] [--round R] [--plain] — build the soak binary for one tree.
 #
 # The tree's netlist comes from the tree generator (semiframe treegen, the one
 # topology source) with every sf_comp instance switched to sf_comp_checked (same
 # ports and parameters, plus protocol monitors on all three stream ports), so the
-# whole soak runs under the monitors. The harness is tb/tree_main.cpp (the tree's
-# thin Verilator layer, unchanged) over tb/reliab/soak_tb.c, with tb/tree_tb.c
-# linked in with its tree_tb_main weakened so that the soak's replaces it.
-# Prints the binary's path. Needs `make tree-tools` done (mk/reliab.mk does it).
+# whole soak runs under the monitors. --plain keeps sf_comp (about 1.5x faster:
+# the monitors cost a third of the simulation time of a 64-leaf tree).
+# The harness is tb/tree_main.cpp (the tree's thin Verilator layer, unchanged) over
+# tb/reliab/soak_tb.c, with tb/tree_tb.c linked in with its tree_tb_main weakened so
+# that the soak's replaces it. Prints the binary's path. Needs `make tree-tools`
+# done (mk/reliab.mk does it).
 set -euo pipefail
-grid= w=16 round=1
+grid= w=16 round=1 plain=0
 while (($#)); do
   case $1 in
+    --plain) plain=1; shift ;;
     --grid) grid=$2; shift 2 ;;
     --w) w=$2; shift 2 ;;
     --round) round=$2; shift 2 ;;
-    -h|--help) sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "soak_build.sh: $1: unknown option (--help)" >&2; exit 2 ;;
   esac
 done
@@ -24,6 +27,7 @@ BUILD=${BUILD:-build}
 T=$BUILD/tree
 treegen=$T/tools/treegen
 key=$("$treegen" --grid "$grid" --w "$w" --round "$round" --key)-checked
+((plain)) && key=${key%-checked}-plain
 dir=$BUILD/soak/$key
 mkdir -p "$dir"
 
@@ -31,8 +35,13 @@ mkdir -p "$dir"
 nchips=$("$treegen" --grid "$grid" --info | awk '$1=="chips"{print $2}')
 nleaves=$("$treegen" --grid "$grid" --info | awk '$1=="leaves"{print $2}')
 grid_n=$("$treegen" --grid "$grid" --info | awk '$1=="grid"{print $2}')
-sed -E 's/^sf_comp #\(/sf_comp_checked #(/' "$dir/sf_tree.v.gen" >"$dir/sf_tree.v.new"
-swapped=$(grep -c '^sf_comp_checked #(' "$dir/sf_tree.v.new" || true)
+if ((plain)); then
+  cp "$dir/sf_tree.v.gen" "$dir/sf_tree.v.new"
+  swapped=$(grep -c '^sf_comp #(' "$dir/sf_tree.v.new" || true)
+else
+  sed -E 's/^sf_comp #\(/sf_comp_checked #(/' "$dir/sf_tree.v.gen" >"$dir/sf_tree.v.new"
+  swapped=$(grep -c '^sf_comp_checked #(' "$dir/sf_tree.v.new" || true)
+fi
 if [[ $swapped != "$nchips" ]]; then
   echo "soak_build.sh: expected $nchips 'sf_comp #(' instances in the generated netlist, switched $swapped" >&2
   exit 1

@@ -174,17 +174,26 @@ static inline void put_bit(uint32_t *v, int i, int b)
         v[i >> 5] &= ~(1u << (i & 31));
 }
 static inline int get_bit(const uint32_t *v, int i) { return (int)((v[i >> 5] >> (i & 31)) & 1u); }
+/* n <= 32 bits at bit offset off of a little-endian word array (io's bus layout),
+ * word at a time: the soak writes 4 lanes a leaf beat, ~40 leaf beats a cycle. The
+ * second word is touched only when the field crosses into it (m_tdata has exactly
+ * the words it needs). */
 static inline void put_bits(uint32_t *v, unsigned off, unsigned n, uint32_t x)
 {
-    for (unsigned k = 0; k < n; k++)
-        put_bit(v, (int)(off + k), (int)((x >> k) & 1u));
+    unsigned k = off >> 5, b = off & 31;
+    uint64_t m = (n == 32 ? 0xffffffffull : ((1ull << n) - 1)) << b;
+    uint64_t y = (uint64_t)x << b;
+    v[k] = (v[k] & ~(uint32_t)m) | ((uint32_t)y & (uint32_t)m);
+    if (b + n > 32)
+        v[k + 1] = (v[k + 1] & ~(uint32_t)(m >> 32)) | ((uint32_t)(y >> 32) & (uint32_t)(m >> 32));
 }
 static inline uint32_t get_bits(const uint32_t *v, unsigned off, unsigned n)
 {
-    uint32_t x = 0;
-    for (unsigned k = 0; k < n; k++)
-        x |= (uint32_t)get_bit(v, (int)(off + k)) << k;
-    return x;
+    unsigned k = off >> 5, b = off & 31;
+    uint64_t cur = v[k];
+    if (b + n > 32)
+        cur |= (uint64_t)v[k + 1] << 32;
+    return (uint32_t)((cur >> b) & (n == 32 ? 0xffffffffull : ((1ull << n) - 1)));
 }
 
 /* One view configuration of the tree's inputs. */
