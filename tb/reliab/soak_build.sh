@@ -18,7 +18,7 @@ while (($#)); do
     --grid) grid=$2; shift 2 ;;
     --w) w=$2; shift 2 ;;
     --round) round=$2; shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "soak_build.sh: $1: unknown option (--help)" >&2; exit 2 ;;
   esac
 done
