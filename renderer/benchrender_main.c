@@ -31,8 +31,11 @@ static void usage(FILE *f)
             "  --image N       image edge in pixels (512)\n"
             "  --repeats R     frames timed per configuration, median reported (3)\n"
             "  --threads T     worker threads (1: the per-core figure)\n"
+            "  --brick B       empty-space brick edge in voxels (the default, 8)\n"
             "  --out DIR       write a PNG of each default frame there (build/bench)\n"
             "  --only NAME     run one volume: ml, shells, ct, ct256\n"
+            "  --config NAME   run one configuration: default, no-early-termination,\n"
+            "                  no-empty-skip, brute-force\n"
             "  --help          this text\n");
 }
 
@@ -196,8 +199,8 @@ static void tf_ct(sf_tf *tf)
 
 int main(int argc, char **argv)
 {
-    const char *data = "../shared/data", *outdir = "build/bench", *only = NULL;
-    int size = 256, image = 512, repeats = 3, threads = 1;
+    const char *data = "../shared/data", *outdir = "build/bench", *only = NULL, *config = NULL;
+    int size = 256, image = 512, repeats = 3, threads = 1, brick = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -218,6 +221,8 @@ int main(int argc, char **argv)
             outdir = val;
         else if (!strcmp(a, "--only"))
             only = val;
+        else if (!strcmp(a, "--config"))
+            config = val;
         else if (!strcmp(a, "--size") && isnum && n >= 2 && n <= 1024)
             size = (int)n;
         else if (!strcmp(a, "--image") && isnum && n >= 1 && n <= 8192)
@@ -226,6 +231,8 @@ int main(int argc, char **argv)
             repeats = (int)n;
         else if (!strcmp(a, "--threads") && isnum && n >= 0 && n <= 1024)
             threads = (int)n;
+        else if (!strcmp(a, "--brick") && isnum && n >= 1 && n <= 1024)
+            brick = (int)n;
         else {
             fprintf(stderr, "benchrender: %s %s: unknown option or bad value (see --help)\n", a, val);
             return 2;
@@ -315,6 +322,8 @@ int main(int argc, char **argv)
             sf_render_opts_default(&o);
             o.width = o.height = image;
             o.threads = threads;
+            if (brick)
+                o.brick = brick;
             const char *label = "default";
             if (c == 1) {
                 o.et_threshold = 0.0;
@@ -327,6 +336,8 @@ int main(int argc, char **argv)
                 o.empty_skip = 0;
                 label = "brute-force";
             }
+            if (config && strcmp(config, label))
+                continue;
             if (run(&vols[k], &o, label, repeats, outdir))
                 return 1;
         }

@@ -42,6 +42,9 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
     for (int a = 0; a < 3; a++) {
         int N = r->dims[a];
         b->shi[a] = b->hi[a] < N - 1 ? b->hi[a] : N - 1;
+        b->dlo[a] = (double)b->lo[a];
+        b->dhi[a] = (double)b->hi[a];
+        b->dtop[a] = (double)(N - 1);
         if (b->hi[a] <= b->lo[a])
             b->nonempty_box = 0;
         int c0 = b->lo[a] - r->ghost_lo[a], c1 = b->hi[a] + r->ghost_hi[a]; /* [c0, c1) */

@@ -12,11 +12,12 @@
 #include "sf_sample.h"
 #include "sf_shade.h"
 
-/* The block owns p: lo <= p < hi, and p inside the data hull p <= N-1. */
-static inline int owns(const sf_block_data *b, const int dims[3], const double p[3])
+/* The block owns p: lo <= p < hi, and p inside the data hull p <= N-1 (bounds
+ * kept as doubles in the block: converting them per sample cost 6% of a frame). */
+static inline int owns(const sf_block_data *b, const double p[3])
 {
     for (int a = 0; a < 3; a++)
-        if (!(p[a] >= (double)b->lo[a] && p[a] < (double)b->hi[a] && p[a] <= (double)(dims[a] - 1)))
+        if (!(p[a] >= b->dlo[a] && p[a] < b->dhi[a] && p[a] <= b->dtop[a]))
             return 0;
     return 1;
 }
@@ -54,13 +55,22 @@ static inline double classify(const sf_renderer *r, const sf_block_data *b, cons
     double e[4];
     if (r->o.interp == SF_INTERP_NEAREST || r->o.classify == SF_CLASSIFY_POST) {
         double val = r->o.interp == SF_INTERP_NEAREST ? sf_sample_nearest(b, r->dims, p) : sf_cellq_value(b, q);
-        double a = sf_lut_alpha(&r->lut, val);
+        int i;
+        double f;
+        sf_lut_index(&r->lut, val, &i, &f);
+        const double *t = r->lut.rgba + 4 * (size_t)i;
+        if (f == 0.0) { /* on an entry (or clamped at an end) */
+            rgb[0] = t[0];
+            rgb[1] = t[1];
+            rgb[2] = t[2];
+            return t[3];
+        }
+        double a = t[3] + f * (t[7] - t[3]);
         if (!(a > 0.0))
             return 0.0;
-        sf_lut_rgba(&r->lut, val, e);
-        rgb[0] = e[0];
-        rgb[1] = e[1];
-        rgb[2] = e[2];
+        rgb[0] = t[0] + f * (t[4] - t[0]);
+        rgb[1] = t[1] + f * (t[5] - t[1]);
+        rgb[2] = t[2] + f * (t[6] - t[2]);
         return a;
     }
     /* Pre-classification: classify the corner voxels, interpolate opacity and
@@ -171,7 +181,7 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
                 continue;
             for (int a = 0; a < 3; a++)
                 p[a] = ov[a] + t * dv[a];
-            if (!owns(b, r->dims, p))
+            if (!owns(b, p))
                 continue;
             st->samples++;
             st->classified++;
@@ -228,22 +238,22 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
             continue;
         for (int a = 0; a < 3; a++)
             p[a] = ov[a] + t * dv[a];
-        if (!owns(b, r->dims, p))
+        if (!owns(b, p))
             continue;
         st->samples++;
         if (skip) {
             int c[3] = {(int)p[0], (int)p[1], (int)p[2]}; /* floor: p >= 0 */
             if (b->bempty[b->bx[c[0] - b->lo[0]] + b->by[c[1] - b->lo[1]] + b->bz[c[2] - b->lo[2]]]) {
-                /* Jump to two lattice points before the brick's exit: everything
-                 * skipped lies well inside this empty brick, and the points near the
-                 * exit are tested again, so skipping never changes the result. */
+                /* Jump to the first lattice point at or after the brick's exit,
+                 * less a margin far above rounding (1e-6 step): every point skipped
+                 * lies inside this empty brick, and the point at the exit is tested
+                 * again, so skipping never changes the result. */
                 double te = brick_exit(b, c, ov, dv, idv);
                 st->skipped++;
-                if (!(te - tb < (double)k1 * step + step)) /* the brick reaches past the box */
+                double u = (te - tb) * inv_step - 1e-6;
+                if (!(u < (double)k1)) /* the brick reaches past the box */
                     break;
-                double kk = fast_floor((te - tb) * inv_step) - 1.0;
-                if (kk > (double)k1)
-                    break;
+                double kk = -fast_floor(-u); /* ceil */
                 if (kk > (double)(k + 1)) {
                     st->skipped += (long long)kk - k - 1;
                     st->samples += (long long)kk - k - 1;

@@ -77,6 +77,7 @@ typedef struct sf_block_data {
     int lo[3], hi[3];       /* the block's half-open voxel box */
     int shi[3];             /* closed upper bound of sample positions: min(hi, N-1) */
     int nonempty_box;       /* lo <= shi on every axis (a block can hold no voxel) */
+    double dlo[3], dhi[3], dtop[3]; /* lo, hi and N-1 as doubles, for the ownership test */
     int clo[3], cdims[3];   /* copy: global voxel of its first voxel, and its size */
     /* The copy is stored in bricks of SF_VOX_BRICK^3 voxels (cache locality for rays
      * in any direction); the layout is separable, so voxel (x,y,z) of the copy is
