@@ -268,8 +268,36 @@ int sf_volume_load_box_info(const sf_volume_info *info, const int lo_in[3], cons
     if (bytes_read)
         *bytes_read = 0;
 
+    if (info->encoding == SF_ENC_GZIP) {
+        /* Compressed data cannot be seeked into: read all of it, inflate it as a stream
+         * and keep only the box's voxels. */
+        int fd;
+        long long size, off;
+        if (open_sized(path, "data file", &fd, &size, err))
+            return -1;
+        if (locate(info, fd, size, &off, err)) {
+            close(fd);
+            return -1;
+        }
+        size_t n = (size_t)(size - off);
+        unsigned char *buf = malloc(n ? n : 1);
+        if (!buf) {
+            close(fd);
+            return sf_err_set(err, "%s: out of memory for %zu bytes", path, n);
+        }
+        int rc = read_at(fd, buf, n, off, path, err);
+        close(fd);
+        if (!rc)
+            rc = sf_decode_gzip_box(info, path, buf, n, lo, hi, v, err);
+        free(buf);
+        if (rc)
+            return -1;
+        if (bytes_read)
+            *bytes_read = (long long)n;
+        return 0;
+    }
     if (info->encoding != SF_ENC_RAW) {
-        /* Compressed or text data cannot be seeked into: decode it all, keep the box. */
+        /* Text data cannot be seeked into: decode it all, keep the box. */
         sf_volume full;
         int fd;
         long long size, off;

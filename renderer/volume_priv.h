@@ -67,6 +67,10 @@ int sf_convert_raw(const char *name, sf_voxel_type type, int big_endian, const u
 /* Allocate v's voxels for dims d (already checked against SF_VOLUME_MAX_VOXELS); v is
  * zeroed first, spacing 1, name copied. */
 int sf_volume_alloc(sf_volume *v, const int d[3], const char *name, sf_err *err);
+/* Inflate compressed voxel data (info->encoding gzip), keeping only the box [lo, hi)
+ * (already clipped, non-empty): memory is the box plus 1 MiB, not the volume. */
+int sf_decode_gzip_box(const sf_volume_info *info, const char *name, const void *data, size_t len,
+                       const int lo[3], const int hi[3], sf_volume *v, sf_err *err);
 /* vmin/vmax from the data. */
 void sf_volume_set_range(sf_volume *v);
 

@@ -88,70 +88,126 @@ int sf_convert_raw(const char *name, sf_voxel_type type, int big_endian, const u
     return 0;
 }
 
-/* Inflate gzip or zlib data (auto-detected) into exactly need bytes. */
-static int inflate_exact(const char *name, const unsigned char *src, size_t len, unsigned char *dst,
-                         size_t need, size_t *used, sf_err *err)
+/* Where inflated voxels go: a whole volume, or only the voxels inside a box. */
+typedef struct voxel_sink {
+    const char *name;
+    sf_voxel_type type;
+    int big_endian;
+    const int *dims;   /* the whole volume's */
+    float *dst;        /* the whole volume, or the box (dims hi - lo) */
+    int box;           /* 0: dst is the whole volume */
+    int lo[3], hi[3];  /* the box, clipped */
+} voxel_sink;
+
+/* n voxels of raw bytes, the first of which has linear index first in the volume. */
+static int sink_put(const voxel_sink *k, const unsigned char *src, size_t first, size_t n, sf_err *err)
 {
+    if (!k->box)
+        return sf_convert_raw(k->name, k->type, k->big_endian, src, n, k->dst + first, k->dims, first,
+                              err);
+    size_t ts = sf_voxel_size(k->type), nx = (size_t)k->dims[0], ny = (size_t)k->dims[1];
+    size_t bx = (size_t)(k->hi[0] - k->lo[0]), by = (size_t)(k->hi[1] - k->lo[1]);
+    size_t i = first, end = first + n;
+    while (i < end) {
+        /* The rest of the row that voxel i is in. */
+        size_t x = i % nx, row = i / nx, y = row % ny, z = row / ny;
+        size_t row_end = i - x + nx < end ? i - x + nx : end;
+        if (y >= (size_t)k->lo[1] && y < (size_t)k->hi[1] && z >= (size_t)k->lo[2] &&
+            z < (size_t)k->hi[2]) {
+            size_t x0 = x > (size_t)k->lo[0] ? x : (size_t)k->lo[0];
+            size_t x1 = x + (row_end - i) < (size_t)k->hi[0] ? x + (row_end - i) : (size_t)k->hi[0];
+            if (x1 > x0) {
+                float *d = k->dst + (x0 - (size_t)k->lo[0]) +
+                           bx * ((y - (size_t)k->lo[1]) + by * (z - (size_t)k->lo[2]));
+                if (sf_convert_raw(k->name, k->type, k->big_endian, src + (i - first + x0 - x) * ts,
+                                   x1 - x0, d, k->dims, i + x0 - x, err))
+                    return -1;
+            }
+        }
+        i = row_end;
+    }
+    return 0;
+}
+
+/* Inflate gzip or zlib data (auto-detected, windowBits 15+32) that must hold exactly
+ * need bytes, handing whole voxels to the sink 1 MiB at a time; *used is the
+ * compressed bytes consumed. */
+static int inflate_voxels(const char *name, const unsigned char *src, size_t len, size_t need,
+                          const voxel_sink *k, size_t *used, sf_err *err)
+{
+    size_t ts = sf_voxel_size(k->type);
+    size_t cap = (((size_t)1 << 20) / ts) * ts; /* whole voxels */
+    unsigned char *buf = malloc(cap);
+    if (!buf)
+        return sf_err_set(err, "%s: out of memory", name);
     z_stream zs;
     memset(&zs, 0, sizeof zs);
-    if (inflateInit2(&zs, 15 + 32) != Z_OK)
+    if (inflateInit2(&zs, 15 + 32) != Z_OK) {
+        free(buf);
         return sf_err_set(err, "%s: zlib cannot start inflating", name);
-    size_t in_done = 0, out_done = 0;
-    int rc = Z_OK;
+    }
+    size_t in_done = 0, out_done = 0, have = 0;
+    int rc = 0, zrc;
     unsigned char spill[64];
     for (;;) {
         /* zlib counts in uInt: feed at most 1 GiB a call. */
         size_t in_chunk = len - in_done > (1u << 30) ? (1u << 30) : len - in_done;
-        size_t out_room = need - out_done;
+        size_t room = need - out_done < cap - have ? need - out_done : cap - have;
         zs.next_in = (unsigned char *)(uintptr_t)(src + in_done);
         zs.avail_in = (uInt)in_chunk;
-        if (out_room) {
-            zs.next_out = dst + out_done;
-            zs.avail_out = (uInt)(out_room > (1u << 30) ? (1u << 30) : out_room);
+        if (room) {
+            zs.next_out = buf + have;
+            zs.avail_out = (uInt)room;
         } else {
-            /* Output full: any further byte means the data is longer than the header says. */
+            /* Output complete: any further byte means more data than the header says. */
             zs.next_out = spill;
             zs.avail_out = sizeof spill;
         }
         uInt avail_out0 = zs.avail_out;
-        rc = inflate(&zs, Z_NO_FLUSH);
+        zrc = inflate(&zs, Z_NO_FLUSH);
         in_done += in_chunk - zs.avail_in;
         size_t produced = avail_out0 - zs.avail_out;
-        if (out_room)
+        if (room) {
+            have += produced;
             out_done += produced;
-        else if (produced) {
-            inflateEnd(&zs);
-            return sf_err_set(err, "%s: header and data size disagree: compressed data inflates to "
-                              "more than the %zu bytes the header declares", name, need);
-        }
-        if (rc == Z_STREAM_END)
+        } else if (produced) {
+            rc = sf_err_set(err, "%s: header and data size disagree: compressed data inflates to "
+                            "more than the %zu bytes the header declares", name, need);
             break;
-        if (rc == Z_BUF_ERROR && in_done == len) {
-            inflateEnd(&zs);
+        }
+        /* A full buffer, or all the voxels: hand them on (have is whole voxels then). */
+        if (have == cap || (out_done == need && have)) {
+            if (sink_put(k, buf, (out_done - have) / ts, have / ts, err)) {
+                rc = -1;
+                break;
+            }
+            have = 0;
+        }
+        if (zrc == Z_STREAM_END) {
+            if (out_done < need)
+                rc = sf_err_set(err, "%s: truncated data: compressed data inflates to %zu bytes, the "
+                                "header declares %zu", name, out_done, need);
+            break;
+        }
+        if (zrc == Z_BUF_ERROR && in_done == len) {
             if (out_done == need)
-                return sf_err_set(err, "%s: truncated data: compressed stream cut short (its end "
-                                  "and checksum are missing)", name);
-            return sf_err_set(err, "%s: truncated data: compressed stream ends after %zu of %zu "
-                              "bytes", name, out_done, need);
+                rc = sf_err_set(err, "%s: truncated data: compressed stream cut short (its end "
+                                "and checksum are missing)", name);
+            else
+                rc = sf_err_set(err, "%s: truncated data: compressed stream ends after %zu of %zu "
+                                "bytes", name, out_done, need);
+            break;
         }
-        if (rc != Z_OK && rc != Z_BUF_ERROR) {
-            const char *m = zs.msg ? zs.msg : "error";
-            sf_err_set(err, "%s: corrupt compressed data (zlib: %s)", name, m);
-            inflateEnd(&zs);
-            return -1;
-        }
-        if (in_done == len && zs.avail_out && !produced) {
-            inflateEnd(&zs);
-            return sf_err_set(err, "%s: truncated data: compressed stream ends after %zu of %zu "
-                              "bytes", name, out_done, need);
+        if (zrc != Z_OK && zrc != Z_BUF_ERROR) {
+            rc = sf_err_set(err, "%s: corrupt compressed data (zlib: %s)", name,
+                            zs.msg ? zs.msg : "error");
+            break;
         }
     }
     inflateEnd(&zs);
-    if (out_done < need)
-        return sf_err_set(err, "%s: truncated data: compressed data inflates to %zu bytes, the "
-                          "header declares %zu", name, out_done, need);
+    free(buf);
     *used = in_done;
-    return 0;
+    return rc;
 }
 
 static int is_ws(unsigned char ch) { return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n' || ch == '\v' || ch == '\f'; }
@@ -242,7 +298,6 @@ int sf_volume_decode_data(const sf_volume_info *info, const char *name, const vo
         return sf_err_set(err, "%s: unknown voxel type", name);
     size_t need = n * ts; /* n <= 2^36, ts <= 4: no overflow */
     size_t used = 0;
-    unsigned char *raw = NULL;
     const unsigned char *bytes = NULL;
 
     switch (info->encoding) {
@@ -259,14 +314,6 @@ int sf_volume_decode_data(const sf_volume_info *info, const char *name, const vo
         if (need / 1032 > len + 64)
             return sf_err_set(err, "%s: header and data size disagree: %zu compressed bytes cannot "
                               "hold the %zu bytes the header declares", name, len, need);
-        raw = malloc(need);
-        if (!raw)
-            return sf_err_set(err, "%s: out of memory for %zu voxel bytes", name, need);
-        if (inflate_exact(name, src, len, raw, need, &used, err)) {
-            free(raw);
-            return -1;
-        }
-        bytes = raw;
         break;
     case SF_ENC_ASCII:
         /* Each value takes at least one character and one separator. */
@@ -278,16 +325,17 @@ int sf_volume_decode_data(const sf_volume_info *info, const char *name, const vo
         return sf_err_set(err, "%s: unknown encoding", name);
     }
 
-    if (sf_volume_alloc(v, d, name, err)) {
-        free(raw);
+    if (sf_volume_alloc(v, d, name, err))
         return -1;
-    }
     int rc;
-    if (info->encoding == SF_ENC_ASCII)
+    if (info->encoding == SF_ENC_ASCII) {
         rc = parse_ascii(name, info->type, src, len, v->data, n, d, &used, err);
-    else
+    } else if (info->encoding == SF_ENC_GZIP) {
+        voxel_sink k = {name, info->type, info->big_endian, d, v->data, 0, {0, 0, 0}, {0, 0, 0}};
+        rc = inflate_voxels(name, src, len, need, &k, &used, err);
+    } else {
         rc = sf_convert_raw(name, info->type, info->big_endian, bytes, n, v->data, d, 0, err);
-    free(raw);
+    }
     if (!rc && used < len && sf_tail_ok(info->format, src + used, len - used))
         rc = sf_err_set(err, "%s: header and data size disagree: %zu bytes follow the %zu bytes of "
                         "voxel data", name, len - used, used);
@@ -296,6 +344,34 @@ int sf_volume_decode_data(const sf_volume_info *info, const char *name, const vo
         return -1;
     }
     memcpy(v->spacing, info->spacing, sizeof v->spacing);
+    set_range(v);
+    return 0;
+}
+
+int sf_decode_gzip_box(const sf_volume_info *info, const char *name, const void *data, size_t len,
+                       const int lo[3], const int hi[3], sf_volume *v, sf_err *err)
+{
+    const unsigned char *src = data;
+    size_t need = voxel_count(info->dims) * sf_voxel_size(info->type);
+    if (need / 1032 > len + 64)
+        return sf_err_set(err, "%s: header and data size disagree: %zu compressed bytes cannot "
+                          "hold the %zu bytes the header declares", name, len, need);
+    int bd[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+    if (sf_volume_alloc(v, bd, name, err))
+        return -1;
+    voxel_sink k = {name, info->type, info->big_endian, info->dims, v->data, 1,
+                    {lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
+    size_t used = 0;
+    int rc = inflate_voxels(name, src, len, need, &k, &used, err);
+    if (!rc && used < len && sf_tail_ok(info->format, src + used, len - used))
+        rc = sf_err_set(err, "%s: header and data size disagree: %zu bytes follow the compressed "
+                        "voxel data", name, len - used);
+    if (rc) {
+        sf_volume_free(v);
+        return -1;
+    }
+    memcpy(v->spacing, info->spacing, sizeof v->spacing);
+    memcpy(v->lo, lo, sizeof v->lo);
     set_range(v);
     return 0;
 }

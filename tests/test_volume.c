@@ -1024,6 +1024,48 @@ static void test_write(void)
         }
         check(bad == 0, "volume_load_chunks", "80x70x60 float32 (1.34 MB, several read chunks): %ld "
               "voxels differ %s", bad, e.msg);
+        /* The same volume gzip-compressed by the NRRD writer: a box read inflates it as
+         * a stream (several 1 MiB output chunks) and keeps only the box. */
+        {
+            char zp[512];
+            path_in(zp, sizeof zp, tmpdir, "bigz.nrrd");
+            sf_volume full, b;
+            sf_err ze = {""};
+            const int lo[3] = {3, 5, 10}, hi[3] = {77, 66, 55};
+            long diff = -1, diff_shift = -1;
+            long long br = -1;
+            if (!sf_volume_load(bp, &full, &ze)) {
+                if (!sf_volume_write_nrrd(zp, &full, 1, &ze) &&
+                    !sf_volume_load_box(zp, lo, hi, &b, &br, &ze)) {
+                    sf_volume zfull;
+                    long zd = -1;
+                    if (!sf_volume_load(zp, &zfull, &ze)) {
+                        const double one[3] = {1, 1, 1};
+                        zd = mismatches(&zfull, bd, one, full.data);
+                        sf_volume_free(&zfull);
+                    }
+                    check(zd == 0, "volume_load_gzip_chunks", "the whole gzip NRRD (several inflate "
+                          "chunks) equals the raw one: %ld differ", zd);
+                    diff = diff_shift = 0;
+                    for (int z = lo[2]; z < hi[2]; z++)
+                        for (int y = lo[1]; y < hi[1]; y++)
+                            for (int x = lo[0]; x < hi[0]; x++) {
+                                float g = sf_volume_at(&b, x - lo[0], y - lo[1], z - lo[2]);
+                                diff += g != sf_volume_at(&full, x, y, z);
+                                diff_shift += g != sf_volume_at(&full, x, y + 1, z);
+                            }
+                    sf_volume_free(&b);
+                }
+                sf_volume_free(&full);
+            }
+            struct stat zs;
+            long long zsize = stat(zp, &zs) ? -1 : (long long)zs.st_size;
+            check(diff == 0 && br > 0 && br < zsize, "volume_box_gzip_stream",
+                  "box [3,77)x[5,66)x[10,55) of a 1.34 MB gzip NRRD: %ld voxels differ from the full "
+                  "load; %lld compressed bytes read (file %lld) %s", diff, br, zsize, ze.msg);
+            check(diff_shift > 1000, "volume_box_gzip_stream_wrong_variant",
+                  "against the region shifted by one row: %ld differ", diff_shift);
+        }
         float nanv = NAN;
         uint32_t u;
         memcpy(&u, &nanv, 4);
