@@ -82,8 +82,10 @@ int sf_volume_load_raw(const char *path, const int dims[3], sf_voxel_type type, 
 /* Read only the voxels of box [lo, hi) (clipped to the volume), seeking row by row
  * in uncompressed files; *bytes_read reports the voxel bytes actually read. Used by
  * per-block and per-rank readers that must never read the whole file. gzip and
- * ascii data cannot be seeked: the whole data region is read and decoded, and
- * *bytes_read says so (it is then the size of that region). */
+ * ascii data cannot be seeked: the whole data region is read (*bytes_read is then
+ * its size); gzip is inflated as a stream keeping only the box (memory: box +
+ * 1 MiB). Only the voxels kept are checked for NaN/Inf; sizes are checked as for a
+ * full load. */
 int sf_volume_load_box(const char *path, const int lo[3], const int hi[3], sf_volume *v,
                        long long *bytes_read, sf_err *err);
 void sf_volume_free(sf_volume *v);
