@@ -88,7 +88,9 @@ static void write_netlist(FILE *fp, const sf_kd *kd, const char *module, int w, 
             "// Topology, split axes and leaf order come from sf_kd_build (cmodel/sf_kd.c), the one\n"
             "// k-d hierarchy function; the C model (cmodel/sf_tree.c) composites in the same shape.\n"
             "// Chip c's input a is its low-coordinate child, input b its high one, and its front\n"
-            "// select is persp_en ? node_front[c] : view_sign[its split axis] (docs/tree.md).\n"
+            "// select is persp_en ? node_front[c] : view_sign[its split axis] (docs/tree.md), taken\n"
+            "// through one register: the configuration inputs must hold their new value from at\n"
+            "// least one clock before a frame's first beat is offered on any leaf.\n"
             "//\n",
             kd->grid[0], kd->grid[1], kd->grid[2], n, nc, kd->depth);
     for (int i = 0; i < n; i++) {
@@ -109,7 +111,7 @@ static void write_netlist(FILE *fp, const sf_kd *kd, const char *module, int w, 
             ") (\n"
             "    input  wire                 clk,\n"
             "    input  wire                 rst,\n"
-            "    // configuration: every chip captures it with its start-of-frame beat\n"
+            "    // configuration, registered once here; every chip captures it with its SOF beat\n"
             "    input  wire                 cfg_zmode,\n"
             "    input  wire [2:0]           view_sign,\n"
             "    input  wire                 persp_en,\n"
@@ -164,6 +166,20 @@ static void write_netlist(FILE *fp, const sf_kd *kd, const char *module, int w, 
                 fprintf(fp, ", view_sign[%d]", a);
         fprintf(fp, "};\n\n");
     }
+    /* The configuration fans out to every chip: one register per chip at the root of the
+     * broadcast keeps that fan-out off the chips' paths (and, in Verilator, keeps the
+     * chips' front muxes out of the logic re-evaluated on every input change). */
+    fprintf(fp,
+            "// configuration register: the front select of every chip, and the mode\n"
+            "reg [%d:0] b_front_q;\n"
+            "reg cfg_zmode_q;\n"
+            "always @(posedge clk) begin\n"
+            "    cfg_zmode_q <= cfg_zmode;\n",
+            nc - 1);
+    for (int c = 0; c < nc; c++)
+        fprintf(fp, "    b_front_q[%d] <= persp_en ? node_front[%d] : view_sign[%d];\n", c, c,
+                kd->node[kd->chip_node[c]].axis);
+    fprintf(fp, "end\n\n");
     for (int k = 0; k < kd->nnodes; k++)
         fprintf(fp, "wire [4*W-1:0] n%d_tdata;\nwire n%d_tvalid, n%d_tready, n%d_tuser, n%d_tlast;\n", k, k, k, k,
                 k);
@@ -198,9 +214,9 @@ static void write_netlist(FILE *fp, const sf_kd *kd, const char *module, int w, 
         fprintf(fp,
                 "sf_comp #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS)) u_chip%d (\n"
                 "    .clk(clk), .rst(rst),\n"
-                "    .cfg_zmode(cfg_zmode),\n"
-                "    .cfg_b_front(persp_en ? node_front[%d] : view_sign[%d]),\n",
-                c, c, nd->axis);
+                "    .cfg_zmode(cfg_zmode_q),\n"
+                "    .cfg_b_front(b_front_q[%d]),\n",
+                c, c);
         const char *side[2] = {"a", "b"};
         int child[2] = {nd->low, nd->high};
         for (int s = 0; s < 2; s++)

@@ -92,6 +92,21 @@ static inline uint32_t get_bits(const uint32_t *v, unsigned off, unsigned n)
     return (uint32_t)((cur >> bi) & (((uint64_t)1 << n) - 1));
 }
 
+/* Leaf i's pixel into the tdata bus; W = 8 and 16 fill whole words. */
+static inline void pack_pixel(uint32_t *v, int i, int w, int lane_bits, const uint32_t *q)
+{
+    if (w == 16) {
+        v[2 * i] = q[0] | q[1] << 16;
+        v[2 * i + 1] = q[2] | q[3] << 16;
+    } else if (w == 8) {
+        v[i] = q[0] | q[1] << 8 | q[2] << 16 | q[3] << 24;
+    } else {
+        unsigned off = (unsigned)(i * lane_bits);
+        for (int l = 0; l < 4; l++)
+            put_bits(v, off + (unsigned)(l * w), (unsigned)w, q[l]);
+    }
+}
+
 static inline void put_bit(uint32_t *v, int i, int b)
 {
     if (b)
@@ -891,9 +906,7 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
         if (ok_) {                                                                   \
             const sf_frame *lf_ = t->leaf[(size_t)f_ * (size_t)n + (size_t)(i)];    \
             const uint32_t *q_ = lf_->px + px_ * SF_LANES;                           \
-            unsigned off_ = (unsigned)((i) * lane_bits);                             \
-            for (int l_ = 0; l_ < 4; l_++)                                           \
-                put_bits(io->s_tdata, off_ + (unsigned)(l_ * w), (unsigned)w, q_[l_]); \
+            pack_pixel(io->s_tdata, (i), w, lane_bits, q_);                           \
             put_bit(io->s_tuser, (i), px_ == 0);                                     \
             put_bit(io->s_tlast, (i), (int)(px_ % (size_t)t->width) == t->width - 1); \
         }                                                                            \

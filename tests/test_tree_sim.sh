@@ -1,0 +1,145 @@
+#!/usr/bin/env bash
+# test_tree_sim.sh — the RTL chip tree in Verilator against the C model of the tree,
+# beat by beat (docs/tree.md, "Tests").
+#
+# One Verilator build per (topology, W) — the view, front bits and mode are run-time
+# inputs, so each build runs the whole sweep (8 octants, 6 axis views, perspective
+# eyes outside, inside and on split planes, in volume and Z mode: 46 back-to-back
+# frames with the configuration changing at every frame):
+#   - under random leaf gaps and root backpressure: every beat equal, none lost,
+#     skipped, duplicated or extra, the status flags equal to the model's;
+#   - with no stalls: latency = depth x (one chip's latency, measured on the 2-leaf
+#     tree) and cycles <= pixels + depth x latency + 2, i.e. 1 pixel per clock;
+#   - with a wrong front bit on one chip, a wrong ROUND, a dropped or a duplicated
+#     root beat injected into the C side: the same comparison must fail.
+# Leaf counts N = 1, 2, 3, 5, 7 (a culled 2x2x2), 8, 27, 30, 64 (4x4x4 and 8x4x2).
+set -uo pipefail
+BUILD=${BUILD:-build}
+fails=0
+pass() { echo "PASS tree sim $1: $2"; }
+fail() { echo "FAIL tree sim $1: $2"; fails=$((fails + 1)); }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+# field LINE NAME: the value after NAME in a harness summary line
+field() { awk -v k="$2" '{for (i = 1; i < NF; i++) if ($i == k) {print $(i + 1); exit}}' <<<"$1"; }
+
+build() { # build GRID KEEP W -> path of Vtree (empty on failure)
+  tb/tree_build.sh --grid "$1" --keep "$2" --w "$3" --quiet 2>"$tmp/build.err" || {
+    fail "build $1 keep $2 W=$3" "$(tail -5 "$tmp/build.err")"
+    return 1
+  }
+}
+
+# The latency of one chip, measured where it is alone: the 2-leaf tree.
+bin2=$(build 2x1x1 all 16) || exit 1
+line=$("$bin2" --random 16x8 --no-stall --quiet)
+L1=$(field "$line" latency)
+if [[ $L1 =~ ^[0-9]+$ ]] && ((L1 > 0)); then
+  pass "chip latency" "one chip (2-leaf tree, W=16): $L1 cycles from the leaves' first beat to the root's"
+else
+  fail "chip latency" "could not measure: $line"
+  L1=0
+fi
+
+# name grid keep W  (the leaf count follows from grid and keep)
+cases=(
+  "N1 1x1x1 all 16"
+  "N2 2x1x1 all 16"
+  "N3 3x1x1 all 16"
+  "N3 3x1x1 all 8"
+  "N5 5x1x1 all 16"
+  "N7 2x2x2 11110111 16"
+  "N8 2x2x2 all 16"
+  "N27 3x3x3 all 16"
+  "N30 2x3x5 all 16"
+  "N30 2x3x5 all 8"
+  "N64 4x4x4 all 16"
+  "N64 8x4x2 all 8"
+  "N64 8x4x2 all 16"
+)
+for c in "${cases[@]}"; do
+  read -r name grid keep w <<<"$c"
+  bin=$(build "$grid" "$keep" "$w") || continue
+  key="$name $grid${keep/all/} W=$w"
+  [[ $keep != all ]] && key="$name $grid keep $keep W=$w"
+
+  # 1. the sweep under random stalls, two seeds
+  for seed in 1 2; do
+    line=$("$bin" --sweep --seed "$seed" --stall 0.3 --backpressure 0.3 --quiet 2>"$tmp/err")
+    rc=$?
+    m=$(field "$line" mismatches) lost=$(field "$line" lost) sk=$(field "$line" skipped)
+    dup=$(field "$line" duplicated) ex=$(field "$line" extra) fl=$(field "$line" flags_bad)
+    px=$(field "$line" pixels) fr=$(field "$line" frames)
+    if ((rc == 0)) && [[ "$m$lost$sk$dup$ex$fl" == 000000 ]] && ((fr >= 40)); then
+      pass "$key stalls seed $seed" "$fr frames, $px root beats equal to the C model, none lost/skipped/duplicated/extra, flags equal ($(field "$line" pixels/cycle) px/clk)"
+    else
+      fail "$key stalls seed $seed" "rc $rc: $line $(head -3 "$tmp/err")"
+    fi
+  done
+
+  # 2. full rate: every beat equal, 1 pixel per clock, latency = depth x L1
+  line=$("$bin" --sweep --no-stall --quiet 2>"$tmp/err")
+  rc=$?
+  d=$(field "$line" depth) cyc=$(field "$line" cycles) lat=$(field "$line" latency) px=$(field "$line" pixels)
+  limit=$((px + d * L1 + 2))
+  if ((rc == 0)) && ((lat == d * L1)) && ((cyc <= limit)); then
+    pass "$key full rate" "$px pixels in $cyc cycles <= P + depth x latency + 2 = $limit; latency $lat = depth $d x $L1"
+  else
+    fail "$key full rate" "rc $rc, cycles $cyc (limit $limit), latency $lat (want $d x $L1): $line"
+  fi
+
+  # 3. the comparison can fail: a wrong front bit on the root and on the last chip
+  nchips=$(field "$line" chips)
+  for chip in 0 $((nchips - 1)); do
+    ((nchips > 0)) || break
+    line=$("$bin" --sweep --wrong-front "$chip" --quiet --print-pixels 0 2>/dev/null)
+    rc=$?
+    m=$(field "$line" mismatches)
+    if ((rc == 1)) && ((m > 0)); then
+      pass "$key wrong front bit chip $chip caught" "model with chip $chip's bit flipped: $m mismatching beats, exit 1"
+    else
+      fail "$key wrong front bit chip $chip caught" "rc $rc: $line"
+    fi
+    ((nchips > 1)) || break
+  done
+done
+
+# 4. more ways the comparison must fail (on the 30-leaf tree): ROUND, a dropped beat,
+#    a duplicated beat
+bin=$(build 2x3x5 all 16) && {
+  line=$("$bin" --sweep --wrong-round --quiet --print-pixels 0 2>/dev/null); rc=$?
+  m=$(field "$line" mismatches)
+  if ((rc == 1 && m > 0)); then pass "wrong ROUND caught" "model with ROUND=0: $m mismatching beats"; else fail "wrong ROUND caught" "rc $rc: $line"; fi
+  line=$("$bin" --sweep --inject-drop 1000 --quiet --print-pixels 0 2>/dev/null); rc=$?
+  if ((rc == 1)) && [[ $(field "$line" lost) == 1 && $(field "$line" skipped) == 1 ]]; then
+    pass "dropped beat caught" "root beat 1000 discarded: lost 1, skipped 1, $(field "$line" mismatches) mismatches"
+  else fail "dropped beat caught" "rc $rc: $line"; fi
+  line=$("$bin" --sweep --inject-dup 1000 --quiet --print-pixels 0 2>/dev/null); rc=$?
+  if ((rc == 1)) && [[ $(field "$line" duplicated) == 1 && $(field "$line" extra) == 1 ]]; then
+    pass "duplicated beat caught" "root beat 1000 checked twice: duplicated 1, extra 1"
+  else fail "duplicated beat caught" "rc $rc: $line"; fi
+}
+
+# 5. stream files in and out: leaves from `stream gen`, matched by block id (given in
+#    reverse order); the root stream written by the RTL is the same under different
+#    stall patterns, and different with a wrong front bit
+bin=$(build 3x1x1 all 16) && {
+  "$BUILD/tree/tools/stream" gen --size 32x4 --grid 3x1x1 --prefix "$tmp/leaf" --seed 5
+  ok=1
+  "$bin" --leaves "$tmp/leaf2.sfs" "$tmp/leaf1.sfs" "$tmp/leaf0.sfs" --view-dir -1,0.5,0.2 --seed 1 --out "$tmp/r1.sfs" --quiet >"$tmp/l1" || ok=0
+  "$bin" --leaves "$tmp/leaf0.sfs" "$tmp/leaf1.sfs" "$tmp/leaf2.sfs" --view-dir -1,0.5,0.2 --seed 9 --stall 0.6 --out "$tmp/r2.sfs" --quiet >"$tmp/l2" || ok=0
+  "$BUILD/tree/tools/stream" diff "$tmp/r1.sfs" "$tmp/r2.sfs" >"$tmp/d" || ok=0
+  "$bin" --leaves "$tmp/leaf0.sfs" "$tmp/leaf1.sfs" "$tmp/leaf2.sfs" --view-dir 1,0.5,0.2 --out "$tmp/r3.sfs" --quiet >/dev/null || ok=0
+  "$BUILD/tree/tools/stream" diff "$tmp/r1.sfs" "$tmp/r3.sfs" >/dev/null && ok=0
+  if ((ok)); then
+    pass "stream files" "leaves from files (any order, by block id), root streams equal across stall patterns, differ with the view"
+  else
+    fail "stream files" "$(cat "$tmp/l1" "$tmp/l2" "$tmp/d")"
+  fi
+  "$bin" --leaves "$tmp/leaf0.sfs" "$tmp/leaf1.sfs" >/dev/null 2>"$tmp/e"; rc=$?
+  if ((rc == 2)) && grep -q "2 files, but this tree has 3 leaves" "$tmp/e"; then
+    pass "harness rejects wrong leaf count" "$(cat "$tmp/e")"
+  else fail "harness rejects wrong leaf count" "rc $rc $(cat "$tmp/e")"; fi
+}
+((fails == 0))
