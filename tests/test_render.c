@@ -470,6 +470,13 @@ int main(void)
     test_threads(&s[0]);
     test_threads(&s[2]);
     test_skip_and_et(&s[1]);
+    /* Mostly empty space: a small ball in one corner, so most bricks are skipped. */
+    scene sparse = s[0];
+    sparse.name = "corner-ball-sparse";
+    make_vol(&sparse.vol, dims, sp1, f_corner);
+    tf_ramp(&sparse.tf, 0.1, 1.0, 0.6);
+    test_skip_and_et(&sparse);
+    free(sparse.vol.data);
     test_empty_blocks();
     test_subbox(&s[1]);
     test_subbox(&s[2]);
