@@ -124,11 +124,13 @@ void sf_chip_cyc_step(sf_chip_cyc *c, const sf_chip_in *in)
         s0.px.last = a->last;
     }
 
-    /* Last stage: the saturating add sets the sticky flag as the beat enters the
-     * FIFO-write register (sf_comp.v: sat_reg with vl_reg). */
+    /* Last stage: the saturating add's clip bits are registered beside the beat
+     * entering the FIFO-write register (sat_lanes_reg), and set the sticky flag one
+     * edge later. */
     const sf_chip_stage *v_end = &c->pipe[c->pipe_stages - 2];
-    if (v_end->valid && v_end->sat)
+    if (c->sat_pending)
         c->sat = 1;
+    c->sat_pending = v_end->valid && v_end->sat;
 
     /* Output FIFO and register (read before write: the RTL reads the old word). */
     if (fifo_rd) {
@@ -171,6 +173,7 @@ void sf_chip_cyc_step(sf_chip_cyc *c, const sf_chip_in *in)
         for (int k = 0; k < c->pipe_stages; k++)
             c->pipe[k].valid = 0;
         c->sat = 0;
+        c->sat_pending = 0;
         c->fifo_head = c->fifo_count = 0;
         c->m_valid = 0;
         c->occ = 0;

@@ -95,6 +95,7 @@ typedef struct sf_chip_cyc {
     int pipe_stages, out_depth, cap;
     sf_chip_skid skid[2];
     int in_frame[2], occ, cfg_zmode, cfg_b_front, sat, sync_err;
+    int sat_pending; /* sat_lanes_reg: the last stage's beat clipped, flag set next edge */
     sf_chip_stage pipe[SF_CHIP_CYC_MAX]; /* [0] = S0 ... [pipe_stages-1] = FIFO write */
     sf_chip_beat fifo[SF_CHIP_CYC_MAX];
     int fifo_head, fifo_count;

@@ -253,17 +253,23 @@ end
 
 reg           vl_reg = 1'b0;
 reg [PW-1:0]  out_pix_reg;
+// Which lanes of the last beat clipped (volume mode, valid beats only). Registered
+// first and ORed into the sticky flag a cycle later, so that the flag's enable is not
+// at the end of the add's carry chain (the critical path on iCE40 HX8K otherwise).
+reg [2:0]     sat_lanes_reg = 3'b000;
 
 always @(posedge clk) begin
     vl_reg <= v_end;
     out_pix_reg <= {last_pipe[MUL_LATENCY], user_pipe[MUL_LATENCY], z_end ? p_end : res};
+    sat_lanes_reg <= lane_sat & {3{v_end && !z_end}};
 
-    if (v_end && !z_end && |lane_sat) begin
+    if (|sat_lanes_reg) begin
         sat_reg <= 1'b1;
     end
 
     if (rst) begin
         vl_reg <= 1'b0;
+        sat_lanes_reg <= 3'b000;
         sat_reg <= 1'b0;
     end
 end
