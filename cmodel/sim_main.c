@@ -51,6 +51,9 @@ static void usage(FILE *fp)
             "                    save files OUT/waves.gtkw and sim/<scene>.gtkw (see docs/sim.md)\n"
             "  --vcd             with --waves: VCD (OUT/waves.vcd) instead of FST\n"
             "  --window X0,Y0,X1,Y1  pixel window for --waves (half-open; default the middle line)\n"
+            "  --root-inputs DIR write the root chip's two input streams (the composites of its\n"
+            "                    low and high subtrees) to DIR/a.sfs, DIR/b.sfs and DIR/root.txt\n"
+            "                    (front bit, mode): the scene's beats for one chip's test vectors\n"
             "  --inject-fault P  flip one bit of the C model's root pixel P before comparing\n"
             "                    (tests that the check can fail: expect mismatches 1, exit 1)\n"
             "  --progress        progress lines on stderr even when it is not a terminal\n"
@@ -71,6 +74,7 @@ typedef struct sim_opts {
     int window[4];
     int have_window;
     long long fault_pixel; /* -1: none */
+    const char *root_inputs;
 } sim_opts;
 
 static int progress_on;
@@ -338,6 +342,85 @@ static int run_rtl(const sim_opts *o, const sf_scene_run *r, char (*leaf_paths)[
     return 0;
 }
 
+/* The root chip's two inputs: the culled tree of the blocks on each side of the
+ * root's split is exactly the root's low (high) subtree, since every node keeps its
+ * split from the full hierarchy. Checked: one sf_chip_pixel of the two gives the
+ * model's root. */
+static int write_root_inputs(const char *dir, const sf_scene_run *r, const sf_frame *model, sf_err *err)
+{
+    const sf_kd *kd = &r->kd;
+    if (kd->nchips < 1)
+        return sf_err_set(err, "--root-inputs: the scene's tree has no chip (one block)");
+    if (sf_sim_mkdir_p(dir, err))
+        return -1;
+    const sf_kd_node *root = &kd->node[kd->chip_node[0]];
+    sf_frame side[2] = {{0}};
+    int nb = r->full.nblocks, rc = -1;
+    unsigned char *keep = calloc((size_t)nb, 1), *front = calloc((size_t)nb, 1);
+    const sf_frame **leaves = calloc((size_t)nb, sizeof *leaves);
+    if (!keep || !front || !leaves) {
+        sf_err_set(err, "sim: out of memory");
+        goto out;
+    }
+    for (int s = 0; s < 2; s++) {
+        const sf_kd_node *ch = &kd->node[s ? root->high : root->low];
+        for (int b = 0; b < nb; b++) {
+            int x = b % r->sc.grid[0], y = (b / r->sc.grid[0]) % r->sc.grid[1], z = b / (r->sc.grid[0] * r->sc.grid[1]);
+            keep[b] = (unsigned char)(r->keep[b] && x >= ch->glo[0] && x < ch->ghi[0] && y >= ch->glo[1] &&
+                                      y < ch->ghi[1] && z >= ch->glo[2] && z < ch->ghi[2]);
+        }
+        sf_kd sub;
+        if (sf_kd_build(&sub, r->sc.grid, keep, err))
+            goto out;
+        sf_scene_run_leaves(r, &sub, leaves);
+        sf_camera_kd_fronts(&r->cam, &sub, r->vol.dims, r->vol.spacing, front);
+        int sat = 0;
+        int crc = sf_tree_composite(&sub, leaves, front, r->mode, r->cfg, &side[s], NULL, &sat, err);
+        sf_kd_free(&sub);
+        if (crc)
+            goto out;
+    }
+    size_t n = sf_frame_pixels(model);
+    for (size_t i = 0; i < n; i++) {
+        uint32_t o[SF_LANES];
+        int sat = 0;
+        sf_chip_pixel(side[0].px + i * SF_LANES, side[1].px + i * SF_LANES, r->front[0], r->mode, r->cfg, o, &sat);
+        if (memcmp(o, model->px + i * SF_LANES, sizeof o)) {
+            sf_err_set(err, "--root-inputs: pixel %zu: the root chip of the two subtree composites differs from the "
+                       "tree model", i);
+            goto out;
+        }
+    }
+    char p[4400];
+    snprintf(p, sizeof p, "%s/a.sfs", dir);
+    if (sf_stream_write(p, &side[0], err))
+        goto out;
+    snprintf(p, sizeof p, "%s/b.sfs", dir);
+    if (sf_stream_write(p, &side[1], err))
+        goto out;
+    snprintf(p, sizeof p, "%s/root.txt", dir);
+    FILE *fp = fopen(p, "w");
+    if (!fp) {
+        sf_err_set(err, "%s: cannot create: %s", p, strerror(errno));
+        goto out;
+    }
+    fprintf(fp, "scene %s\nwidth %d\nheight %d\nW %d\nround %d\nmode %s\nb_front %d\naxis %c\n", r->sc.name,
+            r->sc.width, r->sc.height, r->cfg.w, r->cfg.round, r->mode == SF_MODE_Z ? "z" : "volume", r->front[0],
+            "xyz"[root->axis]);
+    if (fclose(fp)) {
+        sf_err_set(err, "%s: write failed", p);
+        goto out;
+    }
+    rc = 0;
+out:
+    sf_frame_free(&side[0]);
+    sf_frame_free(&side[1]);
+    free(keep);
+    free(front);
+    free(leaves);
+    return rc;
+}
+
 /* After a traced run: VCD if asked (fst2vcd, from GTKWave), and the save files. */
 static int write_waves(const sim_opts *o, const sf_scene_run *r, const char *out, sf_err *err)
 {
@@ -415,6 +498,9 @@ int main(int argc, char **argv)
                 return 2;
             }
             o.have_window = 1;
+            i++;
+        } else if (!strcmp(a, "--root-inputs") && v) {
+            o.root_inputs = v;
             i++;
         } else if (!strcmp(a, "--inject-fault") && v) {
             char *end;
@@ -538,6 +624,11 @@ int main(int argc, char **argv)
     char model_path[4300];
     snprintf(model_path, sizeof model_path, "%s/model_root.sfs", out);
     if (sf_stream_write(model_path, &model, &err)) {
+        fprintf(stderr, "%s\n", err.msg);
+        goto done;
+    }
+
+    if (o.root_inputs && write_root_inputs(o.root_inputs, &run, &model, &err)) {
         fprintf(stderr, "%s\n", err.msg);
         goto done;
     }

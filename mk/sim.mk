@@ -19,7 +19,7 @@ RENDER_BIN := $(BIN)/semiframe-render
 SIM_SCENE_ARG = $(if $(SCENE),$(SCENE),--default)
 SIM_TOOLS := $(SIM_BIN) $(RENDER_BIN) $(BIN)/semiframe-stream $(BIN)/semiframe
 
-.PHONY: sim render waves vectors test-scene test-sim test-scene-errors test-waves
+.PHONY: sim render waves vectors test-scene test-sim test-scene-errors test-waves test-vectors
 
 HELP_LINES += "make sim SCENE=scenes/x.ini        one scene end to end (SIM_ARGS='--set image.width=64 --stalls ...')"
 HELP_LINES += "make render SCENE=scenes/x.ini     render only: block streams + C-model PNG, no RTL"
@@ -54,3 +54,16 @@ waves: $(SIM_TOOLS) | deps-c deps-hdl
 TESTS += test-waves
 test-waves: $(SIM_TOOLS) | deps-c deps-hdl
 	@BIN=$(BIN) nice tests/sim_waves.sh
+
+# --- vectors ---------------------------------------------------------------
+# The vector format and generator are the chip's (tb/icarus/chip_vec*.c,
+# docs/vectors.md); sim/vectors.sh adds the scene's beats, the Icarus replay with a
+# flipped-bit canary, and the toggle coverage of the chip (Verilator).
+VEC_OUT ?= sim/out/vectors
+HELP_LINES += "make vectors                       gate-array test vectors of one chip (+ scene beats), Icarus replay, toggle coverage"
+vectors: $(CHIP_VECGEN) $(SIM_BIN) | deps-c deps-hdl
+	@sim/vectors.sh $(CHIP_VECGEN) $(SIM_BIN) $(VEC_OUT)
+
+TESTS += test-vectors
+test-vectors: $(CHIP_VECGEN) $(SIM_BIN) | deps-c deps-hdl
+	@VEC_SCALE=1 VEC_SIZE=48x32 sim/vectors.sh $(CHIP_VECGEN) $(SIM_BIN) $(BUILD)/sim-test-vectors --no-cover

@@ -1,0 +1,162 @@
+#!/usr/bin/env bash
+# vectors.sh — test vectors for a gate-array prototype of one chip (make vectors,
+# docs/sim.md "Vectors"; file format: docs/vectors.md).
+#
+#   sim/vectors.sh VECGEN SIM OUTDIR [--no-cover]
+#
+# Vector sets (one folder each: in.hex, exp.hex, meta.txt; $readmemh-readable, one
+# cycle a line, every input port and every expected output, 'x' = don't care):
+#   chip_w<W>r<R>/     tb/icarus/chip_vecgen's scenario: reset, directed extremes in
+#                      both modes and both front orders at full rate, random valid
+#                      semiframes with gaps on both inputs and output backpressure,
+#                      arbitrary values (saturation), a reset mid-frame, lines of
+#                      unequal length (stat_sync_err)
+#   scene_<name>/      beats from a rendered scene: the root chip's two inputs (the
+#                      C-model composites of its low and high subtrees, semiframe-sim
+#                      --root-inputs) with the scene's front bit, under random stalls
+# Each set is replayed four-state under Icarus (tb/icarus/chip_replay_tb.v: an X on a
+# checked output fails), a copy with one expected bit flipped must fail, and (unless
+# --no-cover) the sets' toggle coverage of the chip is measured with Verilator
+# (--coverage-toggle over the same bench, sim/vec_cov_main.cpp) into OUTDIR/coverage.txt.
+#
+# Environment: VEC_W (16), VEC_ROUND (1), VEC_SCALE (4: length of the random segments),
+# VEC_SCENE (scene file; default the built-in scene), VEC_SIZE (96x64: its image).
+# Prints PASS/FAIL lines (tests/run_all.sh format); exit status 1 on any FAIL.
+set -uo pipefail
+vecgen=$1 sim=$2 out=$3
+cover=1
+[[ ${4:-} == --no-cover ]] && cover=0
+W=${VEC_W:-16} R=${VEC_ROUND:-1} SCALE=${VEC_SCALE:-4} SIZE=${VEC_SIZE:-96x64}
+BUILD=${BUILD:-build}
+rtl=(rtl/sf_comp.v rtl/sf_mul.v rtl/sf_skid.v)
+mkdir -p "$out"
+fails=0
+pass() { echo "PASS $1: $2"; }
+fail() { echo "FAIL $1: $2"; fails=$((fails + 1)); }
+meta() { awk -v k="$2" '$1 == k { print $2 }' "$1/meta.txt"; }
+progress() { [[ -t 2 || -n ${VEC_PROGRESS:-} ]] && echo "vectors: $*" >&2; return 0; }
+
+# 1. the vector sets
+sets=()
+d=$out/chip_w${W}r$R
+progress "directed + random set -> $d"
+if "$vecgen" --w "$W" --round "$R" --seed 5 --scale "$SCALE" --out "$d" >/dev/null; then
+  sets+=("$d")
+else
+  fail vectors-gen "chip_vecgen --w $W --round $R failed"
+fi
+scene_arg=--default
+[[ -n ${VEC_SCENE:-} ]] && scene_arg=$VEC_SCENE
+sname=$(basename "${VEC_SCENE:-default}" .ini)
+ri=$out/scene_$sname.inputs
+progress "rendering $sname at $SIZE for the root chip's inputs"
+if "$sim" "$scene_arg" --model-only --quiet --set "chip.W=$W" --set "chip.round=$R" \
+     --set "image.width=${SIZE%x*}" --set "image.height=${SIZE#*x}" --root-inputs "$ri" --out "$ri/run" >/dev/null; then
+  bf=$(awk '$1 == "b_front" { print $2 }' "$ri/root.txt")
+  d=$out/scene_$sname
+  if "$vecgen" --w "$W" --round "$R" --seed 7 --a "$ri/a.sfs" --b "$ri/b.sfs" --b-front "$bf" --out "$d" >/dev/null; then
+    sets+=("$d")
+  else
+    fail vectors-gen-scene "chip_vecgen --a/--b on $ri failed"
+  fi
+else
+  fail vectors-gen-scene "semiframe-sim $scene_arg --root-inputs failed"
+fi
+
+# 2. four-state replay under Icarus
+vvp=$out/replay_w${W}r$R.vvp
+log=$(iverilog -g2005 -Wall -P chip_replay_tb.W="$W" -P chip_replay_tb.ROUND="$R" -o "$vvp" \
+      tb/icarus/chip_replay_tb.v "${rtl[@]}" 2>&1)
+if [[ $? -ne 0 || -n $log ]]; then
+  fail vectors-icarus-build "iverilog: ${log:-failed}"
+  exit 1
+fi
+replay() { vvp -n "$vvp" +vec="$1" +cycles="$(meta "$1" CYCLES)" +name="$2"; }
+for d in "${sets[@]}"; do
+  progress "Icarus replay of $d ($(meta "$d" CYCLES) cycles)"
+  res=$(replay "$d" "vectors-icarus $(basename "$d")")
+  grep -E '^(PASS|FAIL|    )' <<<"$res"
+  grep -q '^FAIL' <<<"$res" && fails=$((fails + 1))
+done
+
+# 3. one flipped expected bit must fail: bit 0 of m_tdata on the line of the 100th
+# output beat of the scene set (a line whose m_tvalid digit is 1: tdata is checked)
+if ((${#sets[@]} == 2)); then
+  src=${sets[1]} fl=$out/flipped
+  rm -rf "$fl" && mkdir -p "$fl" && cp "$src/in.hex" "$src/meta.txt" "$fl/"
+  awk 'BEGIN { n = 0 }
+       /^\/\// { print; next }
+       { split($0, f, "_"); if (substr(f[1], 3, 1) == "1" && ++n == 100) {
+           t = f[2]; last = substr(t, length(t), 1)
+           v = index("0123456789abcdef", last) - 1; v = (v % 2) ? v - 1 : v + 1
+           f[2] = substr(t, 1, length(t) - 1) substr("0123456789abcdef", v + 1, 1)
+           $0 = f[1] "_" f[2]; line = NR }
+         print }
+       END { print line > "/dev/stderr" }' "$src/exp.hex" >"$fl/exp.hex" 2>"$fl/flipped_line"
+  res=$(replay "$fl" "vectors-icarus flipped")
+  n=$(grep -c 'm_axis_tdata' <<<"$res")
+  if grep -q '^FAIL vectors-icarus flipped' <<<"$res" && [[ $n == 1 ]]; then
+    pass vectors-flipped-bit-fails "one flipped expected bit (exp.hex line $(cat "$fl/flipped_line")) -> replay FAILs with exactly that mismatch"
+  else
+    fail vectors-flipped-bit-fails "a flipped expected bit was not reported exactly once: $(head -3 <<<"$res")"
+  fi
+fi
+
+# 4. toggle coverage of the chip by these sets (Verilator, same bench)
+if ((cover)); then
+  cdir=$BUILD/sim-vectors/cov-w${W}r$R
+  bin=$cdir/Vreplay
+  stale=0
+  [[ -x $bin ]] || stale=1
+  for s in "${rtl[@]}" tb/icarus/chip_replay_tb.v sim/vec_cov_main.cpp "$0"; do [[ $s -nt $bin ]] && stale=1; done
+  if ((stale)); then
+    progress "Verilator coverage build of the replay bench (W=$W ROUND=$R), once"
+    mkdir -p "$cdir"
+    top=$(pwd)
+    if ! nice verilator --cc --exe --build --timing --coverage-toggle -j 2 -Wno-fatal -Wno-lint -Wno-style \
+         --top-module chip_replay_tb -GW="$W" -GROUND="$R" -Irtl --Mdir "$cdir/obj" -o "$top/$bin" \
+         -MAKEFLAGS "OPT_FAST=-O1 OPT_SLOW=-O1 OPT_GLOBAL=-O1" \
+         tb/icarus/chip_replay_tb.v "${rtl[@]}" "$top/sim/vec_cov_main.cpp" >"$cdir/build.log" 2>&1; then
+      fail vectors-coverage "Verilator build failed, see $cdir/build.log"
+      exit 1
+    fi
+  fi
+  dats=()
+  for d in "${sets[@]}"; do
+    "$bin" +vec="$d" +cycles="$(meta "$d" CYCLES)" +name=cov +cov="$d/coverage.dat" >/dev/null 2>&1
+    dats+=("$d/coverage.dat")
+  done
+  # Each toggle point is one bit of one signal of the chip (page v_toggle/..., "h" =
+  # an instance under TOP.chip_replay_tb.dut): its count is the number of times it changed, so >= 2 means it
+  # went both ways. Counts are summed over the sets.
+  awk -v out="$out/coverage.txt" '
+    BEGIN { A = sprintf("%c", 1); B = sprintf("%c", 2) }
+    /^C / {
+      q1 = index($0, "\047"); rest = substr($0, q1 + 1); q2 = index(rest, "\047")
+      key = substr(rest, 1, q2 - 1); cnt = substr(rest, q2 + 2) + 0
+      if (!index(key, A "page" B "v_toggle/")) next
+      if (!index(key, A "h" B "TOP.chip_replay_tb.dut")) next
+      sum[key] += cnt
+    }
+    END {
+      for (k in sum) {
+        tot++; if (sum[k] >= 1) one++; if (sum[k] >= 2) two++
+        else { n = split(k, p, A); nm = ""; h = ""
+               for (i = 1; i <= n; i++) { split(p[i], kv, B); if (kv[1] == "o") nm = kv[2]; if (kv[1] == "h") h = kv[2] }
+               miss[h "." nm] = sum[k] }
+      }
+      printf "toggle points (signal bits) of the chip: %d\n", tot > out
+      printf "toggled at least once: %d (%.2f%%)\n", one, 100 * one / tot > out
+      printf "toggled both ways (>= 2 changes): %d (%.2f%%)\n", two, 100 * two / tot > out
+      printf "bits not toggled both ways (changes):\n" > out
+      for (m in miss) printf "  %s %d\n", m, miss[m] > out
+      printf "%d %d %d\n", tot, one, two
+    }' "${dats[@]}" >"$out/coverage.sum"
+  read -r tot one two <"$out/coverage.sum"
+  if [[ -n ${tot:-} ]] && ((tot > 0)); then
+    pass vectors-coverage "toggle coverage of sf_comp (W=$W ROUND=$R) over ${#sets[@]} sets: $two of $tot bits both ways ($(awk -v a="$two" -v b="$tot" 'BEGIN{printf "%.1f", 100*a/b}')%), $one at least once; details $out/coverage.txt"
+  else
+    fail vectors-coverage "no toggle points found (see ${dats[*]})"
+  fi
+fi
+((fails == 0))
