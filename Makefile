@@ -18,7 +18,7 @@ help:
 	@echo "  make lint                      verilator -Wall and iverilog -g2005 on the RTL, C with -Wall -Wextra"
 	@echo "  make deps                      check (and as root install) the tools and libraries"
 	@echo "  make clean                     remove build/ and sim/out/"
-	@$(foreach t,$(HELP_LINES),echo "  $(t)";)
+	@printf "  %s\n" $(HELP_LINES)
 
 deps:
 	@scripts/deps.sh $(DEPS_ALL)
