@@ -61,6 +61,7 @@ lint-rtl: | deps-hdl
 	  $(VERILATOR) --lint-only -Wall -Irtl --top-module $$(basename $$f .v) $$f; done; \
 	for w in 8 12 16 24; do for r in 0 1; do \
 	  $(VERILATOR) --lint-only -Wall -Irtl -GW=$$w -GROUND=$$r rtl/sf_comp.v; \
+	  $(VERILATOR) --lint-only -Wall -Irtl -GW=$$w -GROUND=$$r -GMUL_DSP=1 rtl/sf_comp.v; \
 	  $(VERILATOR) --lint-only -Wall -Irtl -GW=$$w -GROUND=$$r -GMUL_LEVELS=2 rtl/sf_mul.v; done; done; \
 	$(VERILATOR) --lint-only -Wall -Irtl tb/chip_top.v; \
 	out=$$($(IVERILOG) -o /dev/null $(RTL_SRCS) 2>&1); \

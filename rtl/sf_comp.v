@@ -42,7 +42,9 @@ module sf_comp #
     // Adder-tree levels of sf_mul between pipeline registers (1 = one adder per stage)
     parameter MUL_LEVELS = 1,
     // Output FIFO depth in beats; 0 = the minimum that sustains 1 pixel per clock
-    parameter OUT_DEPTH = 0
+    parameter OUT_DEPTH = 0,
+    // 1 = sf_mul as plain x * y (hard multipliers, e.g. iCE40 UP5K); same latency, same bits
+    parameter MUL_DSP = 0
 )
 (
     input  wire           clk,
@@ -97,14 +99,14 @@ localparam PW = 4 * W + 2;
 localparam LATENCY /*verilator public*/ = PIPE_STAGES + 3;
 /* verilator lint_on UNUSEDPARAM */
 
-// synthesis translate_off
+`ifndef SYNTHESIS
 initial begin
     if (W < 8 || W > 24) begin
         $display("sf_comp: W must be 8..24 (got %0d)", W);
         $finish;
     end
 end
-// synthesis translate_on
+`endif
 
 // ---------------------------------------------------------------- input skids
 wire [PW-1:0] a_data, b_data;
@@ -193,13 +195,13 @@ wire [4*W-1:0] mul_out;
 genvar c;
 generate
     for (c = 0; c < 3; c = c + 1) begin : g_cmul
-        sf_mul #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS)) u_mul (
+        sf_mul #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .MUL_DSP(MUL_DSP)) u_mul (
             .clk(clk), .x(k0_reg[c*W +: W]), .y(f0_t), .m(mul_out[c*W +: W])
         );
     end
 endgenerate
 
-sf_mul #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS)) u_tmul (
+sf_mul #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .MUL_DSP(MUL_DSP)) u_tmul (
     .clk(clk), .x(f0_t), .y(k0_t), .m(mul_out[3*W +: W])
 );
 

@@ -19,6 +19,9 @@
  * constant bits to trim). A register follows every MUL_LEVELS levels, so with
  * MUL_LEVELS=1 every pipeline stage is exactly one adder. The two rounding adds get a
  * stage each.
+ *
+ * MUL_DSP=1 replaces the tree by `x * y` and MUL_STAGES plain registers (same latency,
+ * same result), so that synthesis for a device with multipliers can use them.
  */
 
 `resetall
@@ -32,7 +35,10 @@ module sf_mul #
     // 1 = correctly rounded unorm multiply, 0 = truncating (x*y) >> W
     parameter ROUND = 1,
     // Adder-tree levels between pipeline registers (1 = one adder per stage)
-    parameter MUL_LEVELS = 1
+    parameter MUL_LEVELS = 1,
+    // 1 = the product as a plain x * y followed by the same number of registers, for a
+    // device with hard multipliers (iCE40 UP5K SB_MAC16 absorbs the first register)
+    parameter MUL_DSP = 0
 )
 (
     input  wire         clk,
@@ -53,7 +59,7 @@ localparam MUL_STAGES = (NL + MUL_LEVELS - 1) / MUL_LEVELS;
 localparam LATENCY = MUL_STAGES + 2;
 /* verilator lint_on UNUSEDPARAM */
 
-// synthesis translate_off
+`ifndef SYNTHESIS
 initial begin
     if (W < 8 || W > 24) begin
         $display("sf_mul: W must be 8..24 (got %0d)", W);
@@ -64,10 +70,29 @@ initial begin
         $finish;
     end
 end
-// synthesis translate_on
+`endif
 
-genvar l, j;
+// The full product x*y, 2W bits, MUL_STAGES clocks after x, y.
+wire [2*W-1:0] p;
+
+genvar l, j, s;
 generate
+if (MUL_DSP != 0) begin : g_dsp
+    // g_stage[s].q is the product s clocks after x, y.
+    for (s = 1; s <= MUL_STAGES; s = s + 1) begin : g_stage
+        reg [2*W-1:0] q;
+        if (s == 1) begin : g_mul
+            always @(posedge clk) begin
+                q <= {{W{1'b0}}, x} * {{W{1'b0}}, y};
+            end
+        end else begin : g_delay
+            always @(posedge clk) begin
+                q <= g_stage[s-1].q;
+            end
+        end
+    end
+    assign p = g_stage[MUL_STAGES].q;
+end else begin : g_tree
     // g_lvl[l].t[j].v holds x * y[j*2^l +: 2^l], W + 2^l bits.
     for (l = 0; l <= NL; l = l + 1) begin : g_lvl
         for (j = 0; j < (NT >> l); j = j + 1) begin : t
@@ -96,11 +121,14 @@ generate
             end
         end
     end
+    // The tree's top bits above 2W-1 are always zero (y's padding bits are zero).
+    wire [W+NT-1:0] p_full = g_lvl[NL].t[0].v;
+    assign p = p_full[2*W-1:0];
+    if (NT > W) begin : g_unused_pad
+        wire unused_pad = &{1'b0, p_full[W+NT-1:2*W]};
+    end
+end
 endgenerate
-
-// The full product x*y (2W bits; the tree's top bits above 2W-1 are always zero).
-wire [W+NT-1:0] p_full = g_lvl[NL].t[0].v;
-wire [2*W-1:0] p = p_full[2*W-1:0];
 
 // Rounding stage 1: t = p + 2^(W-1)   (ROUND=0: t = p)
 reg [2*W:0] t_reg;
@@ -118,13 +146,7 @@ end
 assign m = m_reg;
 
 // Unused: the low half of the rounding sum, and its carry-out (provably zero:
-// round(x*y / (2^W-1)) <= 2^W-1); with W not a power of two also the tree's padding
-// bits above 2W-1 (zero because y's padding bits are zero).
-generate
-    if (NT > W) begin : g_unused_pad
-        wire unused_pad = &{1'b0, p_full[W+NT-1:2*W]};
-    end
-endgenerate
+// round(x*y / (2^W-1)) <= 2^W-1).
 wire unused_sum = &{1'b0, r_sum[2*W], r_sum[W-1:0]};
 
 endmodule

@@ -49,6 +49,7 @@ void pull(Vchip_top *t, chip_tb_bus *b)
     get(b->info_round, t->info_round);
     get(b->info_mul_levels, t->info_mul_levels);
     get(b->info_out_depth, t->info_out_depth);
+    get(b->info_mul_dsp, t->info_mul_dsp);
 }
 
 void settle(void *p, chip_tb_bus *b)

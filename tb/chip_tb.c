@@ -175,7 +175,7 @@ typedef struct src {
 } src;
 
 typedef struct inst {
-    int id, w, round, ml, od;
+    int id, w, round, ml, od, dsp;
     uint32_t max;
     int active;
     src sa, sb;
@@ -351,9 +351,9 @@ static int src_make(const phase *ph, inst *it, src *s, int in)
 
 static void inst_start(bench *b, inst *it, const phase *ph, int pidx)
 {
-    int id = it->id, w = it->w, round = it->round, ml = it->ml, od = it->od;
+    int id = it->id, w = it->w, round = it->round, ml = it->ml, od = it->od, dsp = it->dsp;
     memset(it, 0, sizeof *it);
-    it->id = id; it->w = w; it->round = round; it->ml = ml; it->od = od;
+    it->id = id; it->w = w; it->round = round; it->ml = ml; it->od = od; it->dsp = dsp;
     it->max = sf_max(w);
     it->active = !(ph->w8_only && w != 8);
     it->seed = mix64(b->seed ^ ((uint64_t)pidx << 40) ^ ((uint64_t)id << 32));
@@ -699,8 +699,8 @@ static int run_phase(bench *b, const phase *ph, int pidx, int report)
         if (!it->active)
             continue;
         char nm[96];
-        snprintf(nm, sizeof nm, "chip %s W=%d R=%d ML=%d D=%d", ph->name, it->w, it->round, it->ml,
-                 it->od);
+        snprintf(nm, sizeof nm, "chip %s W=%d R=%d ML=%d D=%d%s", ph->name, it->w, it->round, it->ml,
+                 it->od, it->dsp ? " DSP" : "");
         int rtl_sat = bit_of(b->bus->stat_sat, i), rtl_sync = bit_of(b->bus->stat_sync_err, i);
         if (ph->wrong != WRONG_NONE) {
             const char *what = ph->wrong == WRONG_ROUND    ? "a model with the other rounding"
@@ -972,6 +972,7 @@ int chip_tb_run(int argc, char **argv, chip_tb_bus *bus, const chip_tb_model *mo
         it->round = (int)bus->info_round[i];
         it->ml = (int)bus->info_mul_levels[i];
         it->od = (int)bus->info_out_depth[i];
+        it->dsp = (int)bus->info_mul_dsp[i];
         b.ninst = i + 1;
     }
     if (b.ninst == 0 || b.ninst > 31) {

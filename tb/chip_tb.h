@@ -17,7 +17,7 @@
 extern "C" {
 #endif
 
-#define CHIP_TB_NINST 10  /* NINST of tb/chip_top.v */
+#define CHIP_TB_NINST 12  /* NINST of tb/chip_top.v */
 #define CHIP_TB_SLOT 96   /* SLOT of tb/chip_top.v: tdata bits per instance */
 #define CHIP_TB_WORDS (CHIP_TB_NINST * CHIP_TB_SLOT / 32)
 
@@ -34,7 +34,7 @@ typedef struct chip_tb_bus {
     uint32_t m_tvalid, m_tuser, m_tlast;
     uint32_t stat_sat, stat_sync_err;
     uint32_t info_w[CHIP_TB_NINST], info_round[CHIP_TB_NINST];
-    uint32_t info_mul_levels[CHIP_TB_NINST], info_out_depth[CHIP_TB_NINST];
+    uint32_t info_mul_levels[CHIP_TB_NINST], info_out_depth[CHIP_TB_NINST], info_mul_dsp[CHIP_TB_NINST];
 } chip_tb_bus;
 
 typedef struct chip_tb_model {

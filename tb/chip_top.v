@@ -9,7 +9,7 @@
  * of every 1-bit bus. Instance i is row FIRST+i of the table. The instance table lives here only: the bench reads each
  * instance's parameters back from the info_* outputs instead of repeating them.
  *
- *   i   W   ROUND MUL_LEVELS OUT_DEPTH   why
+ *   i   W   ROUND MUL_LEVELS OUT_DEPTH   why (MUL_DSP = 0 unless noted)
  *   0   8   0     1          0 (min)     every W x ROUND
  *   1   8   1     1          0
  *   2  12   0     1          0
@@ -20,6 +20,8 @@
  *   7  24   1     1          0
  *   8  16   1     2          0           coarser multiplier pipeline
  *   9  16   1     4          3           output FIFO below full-rate depth (credit throttles)
+ *  10  16   1     1          0           MUL_DSP=1: sf_mul as x * y (hard-multiplier form)
+ *  11  24   0     2          0           MUL_DSP=1
  */
 
 `resetall
@@ -29,7 +31,7 @@
 module chip_top #
 (
     // Number of chip instances
-    parameter NINST = 10,
+    parameter NINST = 12,
     // Table row of instance 0 (the benchmark build takes a single row: NINST=1, FIRST=5)
     parameter FIRST = 0,
     // tdata slot width per instance (4 lanes at the largest W)
@@ -66,21 +68,26 @@ module chip_top #
     output wire [NINST*32-1:0] info_w,
     output wire [NINST*32-1:0] info_round,
     output wire [NINST*32-1:0] info_mul_levels,
-    output wire [NINST*32-1:0] info_out_depth
+    output wire [NINST*32-1:0] info_out_depth,
+    output wire [NINST*32-1:0] info_mul_dsp
 );
 
 // The instance table (see the header comment).
 function integer p_w;
     input integer i;
-    p_w = (i < 2) ? 8 : (i < 4) ? 12 : (i < 6 || i >= 8) ? 16 : 24;
+    p_w = (i < 2) ? 8 : (i < 4) ? 12 : (i < 6 || i == 8 || i == 9 || i == 10) ? 16 : 24;
 endfunction
 function integer p_round;
     input integer i;
-    p_round = (i < 8) ? (i % 2) : 1;
+    p_round = (i < 8) ? (i % 2) : (i == 11) ? 0 : 1;
 endfunction
 function integer p_mul_levels;
     input integer i;
-    p_mul_levels = (i == 8) ? 2 : (i == 9) ? 4 : 1;
+    p_mul_levels = (i == 8 || i == 11) ? 2 : (i == 9) ? 4 : 1;
+endfunction
+function integer p_mul_dsp;
+    input integer i;
+    p_mul_dsp = (i >= 10) ? 1 : 0;
 endfunction
 function integer p_out_depth;
     input integer i;
@@ -97,7 +104,8 @@ generate
             .W(WI),
             .ROUND(p_round(R)),
             .MUL_LEVELS(p_mul_levels(R)),
-            .OUT_DEPTH(p_out_depth(R))
+            .OUT_DEPTH(p_out_depth(R)),
+            .MUL_DSP(p_mul_dsp(R))
         ) dut (
             .clk(clk), .rst(rst[i]),
             .cfg_zmode(cfg_zmode[i]), .cfg_b_front(cfg_b_front[i]),
@@ -121,6 +129,7 @@ generate
         assign info_round[i*32 +: 32] = p_round(R);
         assign info_mul_levels[i*32 +: 32] = p_mul_levels(R);
         assign info_out_depth[i*32 +: 32] = p_out_depth(R);
+        assign info_mul_dsp[i*32 +: 32] = p_mul_dsp(R);
     end
 endgenerate
 
