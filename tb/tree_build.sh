@@ -48,6 +48,9 @@ key=$base-$opt
 ((trace)) && key=$key-trace
 dir=$BUILD/tree/$key
 mkdir -p "$dir"
+# One build of a key at a time (tests and `make sim` may ask for the same one at once).
+exec 9>"$dir/.lock"
+flock 9
 
 # Netlist: rewrite only when it changes, so the cache survives re-generation.
 "$treegen" --grid "$grid" --keep "$keep" --w "$w" --round "$round" --mul-levels "$mul" --out "$dir/sf_tree.v.new"

@@ -609,8 +609,10 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
         fprintf(stderr, "tree: --wrong-front %d: this tree has %d chips\n", o->wrong_front, t->nchips);
         return -1;
     }
+    /* a one-leaf tree has no chips; its node_front port is one unused bit, so "0" is fine too */
     if (o->have_front_bits &&
-        ((int)strlen(o->front_bits) != t->nchips || strspn(o->front_bits, "01") != strlen(o->front_bits))) {
+        (((int)strlen(o->front_bits) != t->nchips && !(t->nchips == 0 && strlen(o->front_bits) <= 1)) ||
+         strspn(o->front_bits, "01") != strlen(o->front_bits))) {
         fprintf(stderr, "tree: --front-bits '%s': expected %d bits (one per chip, chip 0 first)\n", o->front_bits,
                 t->nchips);
         return -1;
