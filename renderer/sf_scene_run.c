@@ -280,3 +280,38 @@ void sf_scene_run_keep_string(const sf_scene_run *r, char *buf)
         buf[b] = r->keep[b] ? '1' : '0';
     buf[r->full.nblocks] = 0;
 }
+
+/* For programs that read the volume themselves (semiframe-mpi: box reads per rank). */
+int sf_scene_run_probe(const sf_scene *s, sf_volume_info *info, sf_err *err)
+{
+    if (s->synth != SF_SCENE_SYNTH_NONE)
+        return sf_err_set(err, "%s: the volume is synthetic: there is no file to probe", s->source);
+    if (s->raw) {
+        static const sf_voxel_type types[] = {SF_VOX_U8, SF_VOX_U16, SF_VOX_I16, SF_VOX_F32};
+        double sp[3] = {1, 1, 1};
+        if (sf_volume_raw_info(s->file, s->raw_dims, types[s->raw_type], s->raw_big_endian, sp, info, err))
+            return -1;
+    } else if (sf_volume_probe(s->file, info, err)) {
+        return -1;
+    }
+    if (s->spacing[0] > 0)
+        memcpy(info->spacing, s->spacing, sizeof info->spacing);
+    for (int a = 0; a < 3; a++)
+        if (s->grid[a] > info->dims[a])
+            return sf_err_set(err, "%s: block grid %dx%dx%d has more blocks than the volume's %d voxels along %c",
+                              s->source, s->grid[0], s->grid[1], s->grid[2], info->dims[a], "xyz"[a]);
+    return 0;
+}
+
+int sf_scene_run_setup(const sf_scene *s, const int dims[3], const double spacing[3], sf_tf *tf, sf_camera *cam,
+                       sf_render_opts *o, sf_err *err)
+{
+    sf_volume v;
+    memset(&v, 0, sizeof v);
+    memcpy(v.dims, dims, sizeof v.dims);
+    memcpy(v.spacing, spacing, sizeof v.spacing);
+    if (make_tf(s, tf, err) || make_camera(s, &v, cam, err))
+        return -1;
+    make_opts(s, &v, cam, o);
+    return 0;
+}

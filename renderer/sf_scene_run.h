@@ -58,4 +58,15 @@ void sf_scene_run_fleaves(const sf_scene_run *r, const sf_kd *kd, sf_fframe **le
  * '0' culled): the form treegen and the cache key use. buf >= nblocks + 1. */
 void sf_scene_run_keep_string(const sf_scene_run *r, char *buf);
 
+/* For programs that read the volume themselves (semiframe-mpi reads one box per
+ * block and rank): the header of the scene's volume file (raw or by extension)
+ * with the scene's spacing applied and the block grid checked against its dims, as
+ * sf_scene_run_render loads it; fails for a synthetic volume. */
+int sf_scene_run_probe(const sf_scene *s, sf_volume_info *info, sf_err *err);
+/* The transfer function, camera and renderer options sf_scene_run_render derives
+ * from the scene for a volume of dims voxels and the given spacing (opts.volume_dims
+ * is left zero; set it when rendering from a sub-box). */
+int sf_scene_run_setup(const sf_scene *s, const int dims[3], const double spacing[3], sf_tf *tf, sf_camera *cam,
+                       sf_render_opts *o, sf_err *err);
+
 #endif
