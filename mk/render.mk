@@ -15,3 +15,12 @@ BENCH_RENDER_ARGS ?=
 bench-render: $(BIN)/semiframe-benchrender
 	nice $(BIN)/semiframe-benchrender --data $(SHARED_DATA) $(BENCH_RENDER_ARGS)
 HELP_LINES += "make bench-render               ms/frame and samples/s of the ray caster, 256^3 -> 512x512"
+
+# Lint: the ray caster's sources also pass -Wpedantic -Wconversion (syntax only, fast).
+RENDER_SRCS := $(addprefix renderer/,tf.c camera.c block.c raycast.c render_blocks.c quantize.c fcomposite.c \
+		benchrender_main.c)
+.PHONY: lint-render
+LINT_TARGETS += lint-render
+lint-render: | deps-c
+	@for f in $(RENDER_SRCS); do $(CC) $(CFLAGS) -Wpedantic -Wconversion -Wno-sign-conversion -fsyntax-only $$f || exit 1; done
+	@echo "lint-render: $(words $(RENDER_SRCS)) files clean (-Wall -Wextra -Wpedantic -Wconversion)"

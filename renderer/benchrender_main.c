@@ -65,7 +65,7 @@ typedef struct bench_vol {
     const char *name, *what;
     sf_volume v;
     sf_tf tf;
-    double dir[3];
+    double dir[3], up[3];
 } bench_vol;
 
 static void write_png(const char *dir, const char *name, const sf_fframe *f)
@@ -95,9 +95,8 @@ static int run(bench_vol *bv, const sf_render_opts *o, const char *label, int re
         fprintf(stderr, "benchrender: %s\n", err.msg);
         return -1;
     }
-    double up[3] = {0, 0, 1};
     sf_camera cam;
-    sf_camera_fit(bv->v.dims, bv->v.spacing, bv->dir, up, 0, &cam);
+    sf_camera_fit(bv->v.dims, bv->v.spacing, bv->dir, bv->up, 0, &cam);
     sf_fframe f;
     double t0 = now_ms();
     if (sf_render_block(r, &cam, 0, &f, &err)) {
@@ -256,6 +255,7 @@ int main(int argc, char **argv)
         memset(b, 0, sizeof *b);
         b->name = names[k];
         memcpy(b->dir, view, sizeof b->dir);
+        b->up[2] = 1.0;
         if (k < 2) {
             sf_synth s;
             sf_synth_defaults(&s, k == 0 ? SF_SYNTH_ML : SF_SYNTH_SHELLS);
@@ -291,9 +291,12 @@ int main(int argc, char **argv)
                 return 1;
             }
             tf_ct(&b->tf);
-            b->dir[0] = 0.3; /* face-on-ish */
+            /* Slice 1 is the crown (VTK shows headsq with view-up -z): face-on, from
+             * slightly above. */
+            b->dir[0] = 0.3;
             b->dir[1] = -1.0;
-            b->dir[2] = 0.15;
+            b->dir[2] = -0.15;
+            b->up[2] = -1.0;
             if (k == 2) {
                 b->v = ct;
                 b->what = "CT head 64x64x93 (3.2,3.2,1.5)";
