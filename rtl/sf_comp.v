@@ -169,12 +169,21 @@ end
 // ---------------------------------------------------------------- S0: joined pair, F/K order
 reg           v0_reg = 1'b0;
 reg           z0_reg;
+reg           take_k0_reg;
 reg           user0_reg, last0_reg;
 reg [4*W-1:0] f0_reg, k0_reg;
+
+// Z mode: K wins only when strictly nearer (a tie goes to F). Compared here, on the
+// skid outputs, rather than on f0/k0: the result is then a register when it selects
+// the 4W-bit pass-through lanes (a carry chain followed by a 4W fan-out was the next
+// critical path on iCE40 HX8K).
+wire a_nearer = a_data[3*W +: W] < b_data[3*W +: W];
+wire b_nearer = b_data[3*W +: W] < a_data[3*W +: W];
 
 always @(posedge clk) begin
     v0_reg <= join_fire;
     z0_reg <= zmode_j;
+    take_k0_reg <= zmode_j && (b_front_j ? a_nearer : b_nearer);
     user0_reg <= a_user;
     last0_reg <= a_last;
     f0_reg <= b_front_j ? b_data[4*W-1:0] : a_data[4*W-1:0];
@@ -207,9 +216,8 @@ sf_mul #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .MUL_DSP(MUL_DSP)) u_tmu
 
 // ---------------------------------------------------------------- pass-through lanes P
 // P carries what the last stage needs besides the products: in Z mode the winning
-// pixel, in volume mode F (its colour lanes are the add's other operand). The Z compare
-// sits in the first stage, so one 4W-wide delay line serves both modes.
-wire k_nearer = k0_reg[3*W +: W] < f0_reg[3*W +: W];
+// pixel, in volume mode F (its colour lanes are the add's other operand), so one
+// 4W-wide delay line serves both modes.
 
 reg [4*W-1:0] p_pipe [1:MUL_LATENCY];
 reg [MUL_LATENCY:1] v_pipe = {MUL_LATENCY{1'b0}};
@@ -217,7 +225,7 @@ reg [MUL_LATENCY:1] z_pipe, user_pipe, last_pipe;
 
 integer i;
 always @(posedge clk) begin
-    p_pipe[1] <= (z0_reg && k_nearer) ? k0_reg : f0_reg;
+    p_pipe[1] <= take_k0_reg ? k0_reg : f0_reg;
     v_pipe[1] <= v0_reg;
     z_pipe[1] <= z0_reg;
     user_pipe[1] <= user0_reg;
