@@ -30,6 +30,10 @@ SYN_PNR_CFG := W16-R0 W16-R1 W8-R1 W12-R1 W24-R1 $(SYN_PIPE)
 SYN_PNR     := $(foreach d,hx8k up5k,$(SYN_PNR_CFG:%=$(SYN_OUT)/$(d)-%.txt))
 SYN_RESULTS := $(SYN_GENERIC) $(SYN_LATENCY) $(SYN_PNR)
 
+# Formal proofs (formal/run_formal.sh): every proof, then the summary docs/synth.md shows.
+FORMAL_DEPS := $(SYN_RTL) $(wildcard formal/*.v formal/mut/*.v) formal/run_formal.sh
+FORMAL_SUMMARY := $(BUILD)/formal/full/summary.md
+
 .PHONY: synth deps-synth test-synth
 deps-synth:
 	@scripts/deps.sh synth
@@ -47,7 +51,8 @@ $(SYN_OUT)/up5k-%.txt: $(SYN_DEPS) syn/sf_ice40_top.v syn/up5k_sg48.pcf | deps-s
 	@mkdir -p $(dir $@)
 	syn/sf_synth.sh ice40 up5k $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
 
-docs/synth.md: $(SYN_RESULTS) syn/synth_report.sh
+# The report pastes in the full formal summary, so `make synth` also runs `make formal`.
+docs/synth.md: $(SYN_RESULTS) $(FORMAL_SUMMARY) syn/synth_report.sh
 	syn/synth_report.sh $(SYN_OUT) $@
 
 synth: docs/synth.md
@@ -57,5 +62,17 @@ synth: docs/synth.md
 test-synth: | deps-synth
 	@syn/test_synth.sh
 
-TESTS += test-synth
-HELP_LINES += "make -j2 synth               Yosys + nextpnr-ice40 for every W/ROUND and pipelining point -> docs/synth.md (~10 min)"
+$(FORMAL_SUMMARY): $(FORMAL_DEPS) | deps-synth
+	SF_FORMAL_OUT=$(BUILD)/formal/full formal/run_formal.sh
+
+.PHONY: formal test-formal
+formal: $(FORMAL_SUMMARY)
+
+# The quick subset (W=8 chip proofs, W=8/16 sf_mul proofs, stream induction), each with its
+# broken variant: about 80 s of CPU.
+test-formal: | deps-synth
+	@SF_FORMAL_OUT=$(BUILD)/formal/quick formal/run_formal.sh --quick
+
+TESTS += test-synth test-formal
+HELP_LINES += "make -j2 synth               Yosys + nextpnr-ice40 for every W/ROUND and pipelining point + make formal -> docs/synth.md (~20 min)"
+HELP_LINES += "make formal                  Yosys sat proofs of the chip's arithmetic and stream protocol, each with a broken variant that must fail"
