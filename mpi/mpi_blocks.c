@@ -1,0 +1,89 @@
+/* mpi_blocks.c — which rank owns which block, and each rank's reads of its blocks'
+ * voxels (box + ghost layers, never the whole file) for `semiframe mpi`. */
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sf_mpi.h"
+
+int sf_mpi_assign(const char *spec, const sf_kd *full, int nranks, int *owner, sf_err *err)
+{
+    int nb = full->nblocks;
+    if (!spec || !strcmp(spec, "contiguous")) {
+        /* leaves in leaf order: a run of consecutive leaves is mostly whole subtrees */
+        for (int i = 0; i < full->nleaves; i++) {
+            int b = full->node[full->leaf_node[i]].block;
+            /* leaf i belongs to the r with floor(r*N/P) <= i < floor((r+1)*N/P) */
+            int r = 0;
+            while (r + 1 < nranks && (long long)(r + 1) * full->nleaves / nranks <= i)
+                r++;
+            owner[b] = r;
+        }
+        return 0;
+    }
+    if (!strcmp(spec, "roundrobin")) {
+        for (int b = 0; b < nb; b++)
+            owner[b] = b % nranks;
+        return 0;
+    }
+    const char *p = spec;
+    for (int b = 0; b < nb; b++) {
+        char *end;
+        errno = 0;
+        long v = strtol(p, &end, 10);
+        if (end == p || errno)
+            return sf_err_set(err, "--assign %s: entry %d is not a rank number (need %d, one per block id)", spec, b,
+                              nb);
+        if (v < 0 || v >= nranks)
+            return sf_err_set(err, "--assign %s: block %d -> rank %ld, but there are %d ranks", spec, b, v, nranks);
+        owner[b] = (int)v;
+        p = end;
+        if (b + 1 < nb) {
+            if (*p != ',')
+                return sf_err_set(err, "--assign %s: %d entries, the grid has %d blocks", spec, b + 1, nb);
+            p++;
+        }
+    }
+    if (*p)
+        return sf_err_set(err, "--assign %s: more entries than the grid's %d blocks", spec, nb);
+    return 0;
+}
+
+int sf_mpi_block_load(const sf_volume_info *info, const int grid[3], int block, const int below[3],
+                      const int above[3], int extra, sf_mpi_block *b, int *did_read, sf_err *err)
+{
+    int lo[3], hi[3], rlo[3], rhi[3];
+    sf_kd_block_box(grid, info->dims, block, lo, hi);
+    for (int a = 0; a < 3; a++) {
+        rlo[a] = lo[a] - below[a] - extra;
+        rhi[a] = hi[a] + above[a] + extra;
+        rlo[a] = rlo[a] < 0 ? 0 : rlo[a];
+        rhi[a] = rhi[a] > info->dims[a] ? info->dims[a] : rhi[a];
+    }
+    *did_read = 0;
+    if (b->loaded && b->block == block) {
+        int covered = 1;
+        for (int a = 0; a < 3; a++)
+            covered = covered && b->rlo[a] <= rlo[a] && b->rhi[a] >= rhi[a];
+        if (covered)
+            return 0; /* the voxels stay where they are: a new view moves none */
+    }
+    sf_mpi_block_free(b);
+    b->block = block;
+    memcpy(b->lo, lo, sizeof lo);
+    memcpy(b->hi, hi, sizeof hi);
+    memcpy(b->rlo, rlo, sizeof rlo);
+    memcpy(b->rhi, rhi, sizeof rhi);
+    if (sf_volume_load_box_info(info, rlo, rhi, &b->vol, &b->bytes_read, err))
+        return -1;
+    b->loaded = 1;
+    *did_read = 1;
+    return 0;
+}
+
+void sf_mpi_block_free(sf_mpi_block *b)
+{
+    if (b->loaded)
+        sf_volume_free(&b->vol);
+    memset(b, 0, sizeof *b);
+}

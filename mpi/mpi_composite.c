@@ -1,0 +1,158 @@
+/* mpi_composite.c — the hardware's compositing tree spread over MPI ranks
+ * (sf_mpi.h, docs/mpi.md).
+ *
+ * Fixed-point compositing is not associative, so the ranks do not invent their own
+ * reduction order (no MPI_Reduce, no binary swap): every chip of the k-d tree is
+ * evaluated once, by one rank, from exactly the two child frames the RTL chip
+ * would see, with sf_chip_pixel. What is distributed is only WHERE each chip runs.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sf_mpi.h"
+
+/* Where each node's frame is produced: a leaf on its block's owner, a chip on the
+ * rank of its low child (a rank owning a whole subtree composites it without
+ * sending anything; a chip joining two ranks costs one frame transfer). */
+static void node_ranks(const sf_kd *kd, const int *owner, int *where)
+{
+    for (int i = kd->nnodes - 1; i >= 0; i--) { /* children have larger indices (preorder) */
+        const sf_kd_node *n = &kd->node[i];
+        where[i] = n->leaf ? owner[n->block] : where[n->low];
+    }
+}
+
+/* The chip on every pixel: out = chip(a = low, b = high, front bit). */
+static void chip_frame(const sf_frame *a, const sf_frame *b, int b_front, sf_mode mode, sf_chip_cfg cfg,
+                       sf_frame *out, int *sat)
+{
+    size_t n = sf_frame_pixels(out);
+    for (size_t p = 0; p < n; p++)
+        sf_chip_pixel(a->px + p * SF_LANES, b->px + p * SF_LANES, b_front, mode, cfg, out->px + p * SF_LANES, sat);
+}
+
+int sf_mpi_composite(MPI_Comm comm, const sf_kd *kd, const int *owner, const sf_frame *frames,
+                     const unsigned char *front, sf_mode mode, sf_chip_cfg cfg, int width, int height,
+                     int root_rank, int flip_chip, sf_frame *root, int *sat, sf_mpi_comp_stats *st, sf_err *err)
+{
+    int me;
+    MPI_Comm_rank(comm, &me);
+    memset(st, 0, sizeof *st);
+    memset(root, 0, sizeof *root);
+    int nn = kd->nnodes, rc = -1, any_sat = 0;
+    int *where = calloc((size_t)nn, sizeof *where);
+    sf_frame *made = calloc((size_t)nn, sizeof *made);      /* chip results made here */
+    sf_frame *got = calloc((size_t)nn, sizeof *got);        /* frames received from other ranks */
+    const sf_frame **val = calloc((size_t)nn, sizeof *val); /* node -> its frame on this rank */
+    unsigned char **sbuf = calloc((size_t)nn, sizeof *sbuf);
+    MPI_Request *req = calloc((size_t)nn + 1, sizeof *req);
+    unsigned char *rbuf = NULL;
+    int nreq = 0;
+    sf_frame tmpl = {0};
+    if (!where || !made || !got || !val || !sbuf || !req) {
+        sf_err_set(err, "mpi composite: out of memory");
+        goto done;
+    }
+    node_ranks(kd, owner, where);
+    /* every stream of this frame has the same size: header + lanes of W bits */
+    if (sf_frame_init(&tmpl, width, height, cfg.w, mode, err))
+        goto done;
+    size_t len = sf_stream_size(&tmpl);
+    if (len > (size_t)0x7fffffff) {
+        sf_err_set(err, "mpi composite: a %dx%d semiframe stream exceeds one MPI message", width, height);
+        goto done;
+    }
+    rbuf = malloc(len);
+    if (!rbuf) {
+        sf_err_set(err, "mpi composite: out of memory");
+        goto done;
+    }
+
+    for (int i = nn - 1; i >= 0; i--) {
+        const sf_kd_node *n = &kd->node[i];
+        if (where[i] != me)
+            continue;
+        if (n->leaf) {
+            val[i] = &frames[n->block];
+        } else {
+            const sf_frame *in[2];
+            int kids[2] = {n->low, n->high};
+            for (int k = 0; k < 2; k++) {
+                int c = kids[k];
+                if (where[c] == me) {
+                    in[k] = val[c];
+                    continue;
+                }
+                /* tag = node index: unique within the frame's composite */
+                MPI_Recv(rbuf, (int)len, MPI_BYTE, where[c], c, comm, MPI_STATUS_IGNORE);
+                char name[64];
+                snprintf(name, sizeof name, "rank %d node %d", where[c], c);
+                if (sf_stream_decode(name, rbuf, len, &got[c], err))
+                    goto done;
+                st->bytes_recv += (long long)len;
+                st->frames_recv++;
+                in[k] = &got[c];
+            }
+            if (sf_frame_init(&made[i], width, height, cfg.w, mode, err))
+                goto done;
+            made[i].block = -1;
+            int bf = front[n->chip] ^ (n->chip == flip_chip);
+            chip_frame(in[0], in[1], bf, mode, cfg, &made[i], &any_sat);
+            st->chips++;
+            val[i] = &made[i];
+        }
+        /* the parent lives elsewhere (or this is the root and root_rank is elsewhere): send */
+        int dest = n->parent >= 0 ? where[n->parent] : root_rank;
+        if (dest != me) {
+            sbuf[i] = malloc(len);
+            if (!sbuf[i]) {
+                sf_err_set(err, "mpi composite: out of memory");
+                goto done;
+            }
+            if (sf_stream_encode(val[i], sbuf[i], len, err))
+                goto done;
+            MPI_Isend(sbuf[i], (int)len, MPI_BYTE, dest, i, comm, &req[nreq++]);
+            st->bytes_sent += (long long)len;
+            st->frames_sent++;
+        }
+    }
+    if (me == root_rank) {
+        const sf_frame *r = NULL;
+        if (where[0] == me) {
+            r = val[0];
+        } else {
+            MPI_Recv(rbuf, (int)len, MPI_BYTE, where[0], 0, comm, MPI_STATUS_IGNORE);
+            if (sf_stream_decode("root", rbuf, len, &got[0], err))
+                goto done;
+            st->bytes_recv += (long long)len;
+            st->frames_recv++;
+            r = &got[0];
+        }
+        if (sf_frame_init(root, width, height, cfg.w, mode, err))
+            goto done;
+        memcpy(root->px, r->px, sf_frame_pixels(root) * SF_LANES * sizeof *root->px);
+        root->block = -1;
+    }
+    /* the saturation flags of every chip end on the root rank, like the RTL's ORed stat_sat */
+    MPI_Reduce(&any_sat, sat, 1, MPI_INT, MPI_LOR, root_rank, comm);
+    rc = 0;
+done:
+    if (nreq)
+        MPI_Waitall(nreq, req, MPI_STATUSES_IGNORE);
+    if (made && got && sbuf)
+        for (int i = 0; i < nn; i++) {
+            sf_frame_free(&made[i]);
+            sf_frame_free(&got[i]);
+            free(sbuf[i]);
+        }
+    sf_frame_free(&tmpl);
+    free(rbuf);
+    free(where);
+    free(made);
+    free(got);
+    free(val);
+    free(sbuf);
+    free(req);
+    return rc;
+}

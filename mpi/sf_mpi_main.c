@@ -1,0 +1,576 @@
+/* sf_mpi_main.c — `semiframe mpi`: the renderer and the chip tree over MPI ranks
+ * (docs/mpi.md).
+ *
+ * Each rank owns some blocks of the scene's k-d grid, reads only their voxels plus
+ * ghost layers from the volume file, keeps them for the whole run, and for every
+ * frame (a view or transfer function broadcast by rank 0) renders its blocks'
+ * semiframes; the semiframes are then composited over the hardware's tree
+ * (mpi_composite.c) so rank 0's root stream and image are bit-identical to
+ * `semiframe render` on one process. Only semiframes move between ranks.
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "sf_mpi.h"
+#include "sf_png.h"
+#include "sf_render.h"
+#include "sf_scene.h"
+#include "sf_scene_run.h"
+#include "sf_sim.h"
+#include "sf_synth.h"
+
+#define MAX_SETS 64
+#define MAX_FRAMES 4096
+
+static void usage(FILE *fp)
+{
+    fprintf(fp,
+            "usage: mpirun -n P semiframe-mpi SCENE.ini | --default [options]\n"
+            "Render a scene on P MPI ranks: each rank reads only its blocks' voxels (plus ghost\n"
+            "layers), renders their semiframes, and the ranks composite them over the chip tree\n"
+            "(the same tree, operator and order as the hardware), so rank 0's root stream and\n"
+            "image equal `semiframe render`'s bit for bit.\n"
+            "\n"
+            "  --default        the built-in scene (its synthetic volume is written once by rank 0\n"
+            "                   to DIR/volume.nrrd, then read per rank like any file)\n"
+            "  --set S.K=V      override a scene key in every frame, e.g. --set image.width=64\n"
+            "  --orbit K        K frames, the eye turned by 360/K degrees of azimuth each time\n"
+            "  --frame S.ini    one more frame from another scene file (same volume and block grid;\n"
+            "                   view, transfer function, image, render and chip keys may differ)\n"
+            "  --assign SPEC    block -> rank: contiguous (leaf-order runs, default), roundrobin,\n"
+            "                   or one rank per block id, e.g. 0,0,1,2,2\n"
+            "  --no-cull        composite every block, empty or not\n"
+            "  --write-leaves   each rank writes its blocks' semiframes (DIR/frame_NNNN/semiframes/)\n"
+            "  --out DIR        output directory (default sim/out/<scene name>-mpi)\n"
+            "  --fault KIND     for tests: 'order' flips the root chip's front bit, 'ghost' reads one\n"
+            "                   voxel more than the ghosts need on every side\n"
+            "  --progress       progress line on stderr even when it is not a terminal\n"
+            "  --help           this text\n"
+            "Writes DIR/frame_NNNN/root.sfs and render.png per frame and DIR/mpi_report.tsv (one row\n"
+            "per frame and rank: blocks, bytes read and expected, render and composite ms, bytes\n"
+            "sent). Exit status 0 on success, 1 on a bad scene or volume, 2 on a bad option.\n");
+}
+
+typedef struct args {
+    const char *scene, *out, *assign, *fault, *sets[MAX_SETS], *frame_files[MAX_FRAMES];
+    int nsets, nframe_files, use_default, orbit, cull, write_leaves, progress, help;
+} args;
+
+static int parse_args(int argc, char **argv, args *a, sf_err *err)
+{
+    memset(a, 0, sizeof *a);
+    a->cull = 1;
+    for (int i = 1; i < argc; i++) {
+        const char *s = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(s, "--help") || !strcmp(s, "-h")) {
+            a->help = 1;
+        } else if (!strcmp(s, "--default")) {
+            a->use_default = 1;
+        } else if (!strcmp(s, "--set") && v) {
+            if (a->nsets >= MAX_SETS)
+                return sf_err_set(err, "--set: more than %d overrides", MAX_SETS);
+            a->sets[a->nsets++] = argv[++i];
+        } else if (!strcmp(s, "--frame") && v) {
+            if (a->nframe_files >= MAX_FRAMES)
+                return sf_err_set(err, "--frame: more than %d frames", MAX_FRAMES);
+            a->frame_files[a->nframe_files++] = argv[++i];
+        } else if (!strcmp(s, "--orbit") && v) {
+            char *end;
+            long k = strtol(v, &end, 10);
+            if (*end || end == v || k < 1 || k > MAX_FRAMES)
+                return sf_err_set(err, "--orbit %s: need a frame count 1..%d", v, MAX_FRAMES);
+            a->orbit = (int)k;
+            i++;
+        } else if (!strcmp(s, "--assign") && v) {
+            a->assign = argv[++i];
+        } else if (!strcmp(s, "--out") && v) {
+            a->out = argv[++i];
+        } else if (!strcmp(s, "--fault") && v) {
+            if (strcmp(v, "order") && strcmp(v, "ghost"))
+                return sf_err_set(err, "--fault %s: not one of order, ghost", v);
+            a->fault = argv[++i];
+        } else if (!strcmp(s, "--no-cull")) {
+            a->cull = 0;
+        } else if (!strcmp(s, "--write-leaves")) {
+            a->write_leaves = 1;
+        } else if (!strcmp(s, "--progress")) {
+            a->progress = 1;
+        } else if (s[0] == '-') {
+            return sf_err_set(err, "mpi: unknown option '%s' (or missing value; --help lists them)", s);
+        } else if (!a->scene) {
+            a->scene = s;
+        } else {
+            return sf_err_set(err, "mpi: more than one scene ('%s' and '%s')", a->scene, s);
+        }
+    }
+    if (!a->help && !!a->scene == a->use_default)
+        return sf_err_set(err, "mpi: give one scene file or --default (--help for usage)");
+    if (a->orbit + a->nframe_files > MAX_FRAMES)
+        return sf_err_set(err, "mpi: more than %d frames", MAX_FRAMES);
+    return 0;
+}
+
+/* 1 on every rank when any rank failed; the failing ranks print their message. */
+static int any_failed(int failed, int rank, const sf_err *err)
+{
+    int any = 0;
+    if (failed)
+    {
+        if (rank)
+            fprintf(stderr, "rank %d: %s\n", rank, err->msg);
+        else
+            fprintf(stderr, "%s\n", err->msg);
+    }
+    MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    return any;
+}
+
+/* Fields a frame may not change: they decide which voxels each rank holds. */
+static int same_volume(const sf_scene *a, const sf_scene *b)
+{
+    return !strcmp(a->file, b->file) && a->synth == b->synth && !memcmp(a->size, b->size, sizeof a->size) &&
+           a->raw == b->raw && !memcmp(a->raw_dims, b->raw_dims, sizeof a->raw_dims) && a->raw_type == b->raw_type &&
+           a->raw_big_endian == b->raw_big_endian && !memcmp(a->spacing, b->spacing, sizeof a->spacing) &&
+           !memcmp(a->grid, b->grid, sizeof a->grid);
+}
+
+static int load_scene(const char *path, int use_default, const args *a, sf_scene *s, sf_err *err)
+{
+    if (use_default ? sf_scene_default(s, err) : sf_scene_load(path, s, err))
+        return -1;
+    for (int i = 0; i < a->nsets; i++)
+        if (sf_scene_override(s, a->sets[i], err))
+            return -1;
+    return 0;
+}
+
+/* Rank 0: the frames of the run (view/transfer function per frame). */
+static int build_frames(const args *a, sf_scene **frames_out, int *nframes, sf_err *err)
+{
+    sf_scene base;
+    if (load_scene(a->scene, a->use_default, a, &base, err))
+        return -1;
+    int n = (a->orbit ? a->orbit : 1) + a->nframe_files;
+    sf_scene *f = calloc((size_t)n, sizeof *f);
+    if (!f)
+        return sf_err_set(err, "mpi: out of memory");
+    int k = 0;
+    for (int i = 0; i < (a->orbit ? a->orbit : 1); i++) {
+        f[k] = base;
+        if (a->orbit) {
+            char set[128];
+            snprintf(set, sizeof set, "camera.azimuth=%.17g", base.azimuth + 360.0 * i / a->orbit);
+            if (sf_scene_override(&f[k], set, err)) {
+                free(f);
+                return -1;
+            }
+        }
+        k++;
+    }
+    for (int i = 0; i < a->nframe_files; i++, k++) {
+        if (load_scene(a->frame_files[i], 0, a, &f[k], err)) {
+            free(f);
+            return -1;
+        }
+        if (!same_volume(&base, &f[k])) {
+            free(f);
+            return sf_err_set(err, "%s: changes the volume or the block grid; a frame may change only the view, "
+                              "transfer function, image, render and chip keys", a->frame_files[i]);
+        }
+    }
+    *frames_out = f;
+    *nframes = n;
+    return 0;
+}
+
+/* Rank 0, synthetic scenes: generate the volume once and write it as NRRD, so the
+ * ranks read boxes of a file like for any other scene. */
+static int stage_synthetic(sf_scene *frames, int n, const char *out, sf_err *err)
+{
+    const sf_scene *s = &frames[0];
+    sf_synth syn;
+    if (sf_synth_parse(sf_scene_synth_name(s->synth), &syn, err))
+        return -1;
+    sf_volume v;
+    if (sf_synth_make(&syn, s->size, &v, err))
+        return -1;
+    char path[4096];
+    snprintf(path, sizeof path, "%s/volume.nrrd", out);
+    int rc = sf_volume_write_nrrd(path, &v, 0, err);
+    sf_volume_free(&v);
+    if (rc)
+        return -1;
+    for (int i = 0; i < n; i++) {
+        frames[i].synth = SF_SCENE_SYNTH_NONE;
+        snprintf(frames[i].file, sizeof frames[i].file, "%s", path);
+    }
+    return 0;
+}
+
+/* Per-rank figures of one frame, gathered on rank 0 for the report. */
+enum { ST_BLOCKS, ST_RENDERED, ST_READS, ST_BYTES_READ, ST_BYTES_EXPECTED, ST_RESIDENT, ST_RENDER_MS, ST_COMP_MS,
+       ST_SENT, ST_RECV, ST_FRAMES_SENT, ST_CHIPS, ST_N };
+
+typedef struct rank_state {
+    int rank, nranks;
+    sf_volume_info info;
+    sf_kd full;
+    int *owner;            /* block -> rank */
+    sf_mpi_block *blk;     /* nblocks; only owned ones are used */
+    sf_frame *q;           /* nblocks quantized semiframes (owned, kept ones this frame) */
+    unsigned char *empty, *keep, *front;
+    long long total_read, total_expected;
+} rank_state;
+
+static int ghost_of(const sf_volume_info *info, const sf_tf *tf, const sf_render_opts *o, int below[3], int above[3],
+                    sf_err *err)
+{
+    /* The renderer says how many ghost layers these options need; ask it over a
+     * one-voxel stand-in volume (no voxels are read for that). */
+    float one = 0.0f;
+    sf_volume dummy;
+    memset(&dummy, 0, sizeof dummy);
+    dummy.dims[0] = dummy.dims[1] = dummy.dims[2] = 1;
+    memcpy(dummy.spacing, info->spacing, sizeof dummy.spacing);
+    dummy.data = &one;
+    snprintf(dummy.name, sizeof dummy.name, "%.200s", info->data_path);
+    sf_renderer *r;
+    if (sf_renderer_new(&dummy, tf, o, &r, err))
+        return -1;
+    sf_render_ghost(r, below, above);
+    sf_renderer_free(r);
+    return 0;
+}
+
+static int write_frame_outputs(const char *dir, const sf_scene *sc, const sf_frame *root, sf_err *err)
+{
+    char path[4400];
+    snprintf(path, sizeof path, "%s/root.sfs", dir);
+    if (sf_stream_write(path, root, err))
+        return -1;
+    sf_frame disp = {0};
+    int dsat = 0;
+    if (sf_frame_background(root, sc->background, sc->round, &disp, &dsat, err))
+        return -1;
+    unsigned char *rgb = malloc(sf_frame_pixels(&disp) * 3);
+    int rc = -1;
+    if (!rgb) {
+        sf_err_set(err, "mpi: out of memory");
+    } else {
+        sf_sim_rgb8(&disp, rgb);
+        snprintf(path, sizeof path, "%s/render.png", dir);
+        rc = sf_png_write_rgb8(path, disp.width, disp.height, rgb, err);
+    }
+    free(rgb);
+    sf_frame_free(&disp);
+    return rc;
+}
+
+/* One frame on every rank. Returns 0, or -1 with err set on a failing rank (the
+ * caller agrees on failure collectively). st receives this rank's figures. */
+static int render_frame(rank_state *rs, const args *a, const sf_scene *sc, const char *fdir, double st[ST_N],
+                        sf_renderer **rd, sf_err *err)
+{
+    int nb = rs->full.nblocks;
+    sf_tf tf;
+    sf_camera cam;
+    sf_render_opts o;
+    if (sf_scene_run_setup(sc, rs->info.dims, rs->info.spacing, &tf, &cam, &o, err))
+        return -1;
+    memcpy(o.volume_dims, rs->info.dims, sizeof o.volume_dims);
+    int below[3], above[3];
+    if (ghost_of(&rs->info, &tf, &o, below, above, err))
+        return -1;
+    int extra = a->fault && !strcmp(a->fault, "ghost");
+    double t0 = MPI_Wtime();
+    for (int b = 0; b < nb; b++) {
+        if (rs->owner[b] != rs->rank)
+            continue;
+        st[ST_BLOCKS]++;
+        int did = 0;
+        if (sf_mpi_block_load(&rs->info, sc->grid, b, below, above, extra, &rs->blk[b], &did, err))
+            return -1;
+        if (did) {
+            /* expected: the block box plus exactly the renderer's ghosts, clipped (with
+             * --fault ghost the read box is wider and the two must differ) */
+            long long exp = 1;
+            for (int i = 0; i < 3; i++) {
+                int lo = rs->blk[b].lo[i] - below[i], hi = rs->blk[b].hi[i] + above[i];
+                lo = lo < 0 ? 0 : lo;
+                hi = hi > rs->info.dims[i] ? rs->info.dims[i] : hi;
+                exp *= hi - lo;
+            }
+            exp *= (long long)sf_voxel_size(rs->info.type);
+            st[ST_READS]++;
+            st[ST_BYTES_READ] += (double)rs->blk[b].bytes_read;
+            st[ST_BYTES_EXPECTED] += (double)exp;
+        }
+        st[ST_RESIDENT] += (double)rs->blk[b].vol.dims[0] * rs->blk[b].vol.dims[1] * rs->blk[b].vol.dims[2] *
+                           (double)sf_voxel_size(rs->info.type);
+        if (sf_renderer_new(&rs->blk[b].vol, &tf, &o, &rd[b], err))
+            return -1;
+        int e = sf_render_block_is_empty(rd[b], b);
+        if (e < 0)
+            return sf_err_set(err, "%s: block %d: emptiness test failed", sc->source, b);
+        rs->empty[b] = (unsigned char)e;
+    }
+    /* every rank learns every block's emptiness (nblocks bytes), so all build the same culled tree */
+    MPI_Allreduce(MPI_IN_PLACE, rs->empty, nb, MPI_UNSIGNED_CHAR, MPI_MAX, MPI_COMM_WORLD);
+    int nkeep = 0;
+    for (int b = 0; b < nb; b++) {
+        rs->keep[b] = (unsigned char)(!a->cull || !rs->empty[b]);
+        nkeep += rs->keep[b];
+    }
+    if (!nkeep)
+        rs->keep[0] = 1; /* as sf_scene_run_render: an all-empty grid keeps block 0 */
+    sf_mode mode = sc->mode == SF_SCENE_ISO ? SF_MODE_Z : SF_MODE_VOLUME;
+    for (int b = 0; b < nb; b++) {
+        if (rs->owner[b] != rs->rank)
+            continue;
+        sf_frame_free(&rs->q[b]);
+        sf_fframe ff = {0};
+        if (rs->keep[b]) {
+            st[ST_RENDERED]++;
+            if (sf_render_block(rd[b], &cam, b, &ff, err))
+                return -1;
+        } else {
+            /* culled: the identity frame it would render to (only written with --write-leaves) */
+            if (sf_fframe_init(&ff, sc->width, sc->height, mode, err))
+                return -1;
+            ff.block = b;
+            sf_kd_block_box(sc->grid, rs->info.dims, b, ff.lo, ff.hi);
+        }
+        int rc = sf_fframe_quantize(&ff, sc->w, &rs->q[b], err);
+        sf_fframe_free(&ff);
+        if (rc)
+            return -1;
+        if (a->write_leaves) {
+            char path[4400];
+            snprintf(path, sizeof path, "%s/semiframes/block_%04d.sfs", fdir, b);
+            if (sf_stream_write(path, &rs->q[b], err))
+                return -1;
+        }
+    }
+    st[ST_RENDER_MS] = (MPI_Wtime() - t0) * 1e3;
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    MPI_Init(&argc, &argv);
+    rank_state rs;
+    memset(&rs, 0, sizeof rs);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rs.rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &rs.nranks);
+    sf_err err = {{0}};
+    args a;
+    /* every rank parses the same argv; only rank 0 speaks */
+    if (parse_args(argc, argv, &a, &err)) {
+        if (!rs.rank)
+            fprintf(stderr, "%s\n", err.msg);
+        MPI_Finalize();
+        return 2;
+    }
+    if (a.help) {
+        if (!rs.rank)
+            usage(stdout);
+        MPI_Finalize();
+        return 0;
+    }
+    int progress = a.progress || isatty(2);
+    sf_scene *frames = NULL;
+    int nframes = 0, fail = 0, rc = 1;
+    char out[4096] = "";
+    FILE *tsv = NULL;
+    sf_renderer **rd = NULL;
+
+    /* ---- rank 0: scene, frames, output directory, volume header; then broadcast */
+    if (!rs.rank) {
+        fail = build_frames(&a, &frames, &nframes, &err);
+        if (!fail) {
+            if (a.out)
+                snprintf(out, sizeof out, "%s", a.out);
+            else
+                snprintf(out, sizeof out, "sim/out/%s-mpi", frames[0].name);
+            fail = sf_sim_mkdir_p(out, &err);
+        }
+        if (!fail && frames[0].synth != SF_SCENE_SYNTH_NONE)
+            fail = stage_synthetic(frames, nframes, out, &err);
+        if (!fail)
+            fail = sf_scene_run_probe(&frames[0], &rs.info, &err);
+        if (!fail && rs.info.encoding != SF_ENC_RAW)
+            fprintf(stderr, "mpi: %s: %s data cannot be seeked: every rank reads the whole data region\n",
+                    rs.info.data_path, rs.info.encoding == SF_ENC_GZIP ? "gzip" : "ascii");
+    }
+    if (any_failed(fail, rs.rank, &err))
+        goto finish;
+    MPI_Bcast(&nframes, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    MPI_Bcast(&rs.info, (int)sizeof rs.info, MPI_BYTE, 0, MPI_COMM_WORLD);
+    MPI_Bcast(out, (int)sizeof out, MPI_CHAR, 0, MPI_COMM_WORLD);
+
+    sf_scene sc;
+    if (!rs.rank)
+        sc = frames[0];
+    MPI_Bcast(&sc, (int)sizeof sc, MPI_BYTE, 0, MPI_COMM_WORLD);
+    fail = sf_kd_build(&rs.full, sc.grid, NULL, &err);
+    int nb = fail ? 0 : rs.full.nblocks;
+    if (!fail) {
+        rs.owner = calloc((size_t)nb, sizeof *rs.owner);
+        rs.blk = calloc((size_t)nb, sizeof *rs.blk);
+        rs.q = calloc((size_t)nb, sizeof *rs.q);
+        rs.empty = calloc((size_t)nb, 1);
+        rs.keep = calloc((size_t)nb, 1);
+        rs.front = calloc((size_t)nb, 1);
+        rd = calloc((size_t)nb, sizeof *rd);
+        if (!rs.owner || !rs.blk || !rs.q || !rs.empty || !rs.keep || !rs.front || !rd)
+            fail = sf_err_set(&err, "mpi: out of memory");
+    }
+    if (!fail)
+        fail = sf_mpi_assign(a.assign, &rs.full, rs.nranks, rs.owner, &err);
+    if (any_failed(fail && !rs.rank, rs.rank, &err) || fail)
+        goto finish;
+
+    if (!rs.rank) {
+        char path[4200];
+        snprintf(path, sizeof path, "%s/mpi_report.tsv", out);
+        tsv = fopen(path, "w");
+        if (!tsv)
+            fail = sf_err_set(&err, "%s: cannot create: %s", path, strerror(errno));
+        else
+            fprintf(tsv, "frame\tranks\trank\tblocks\trendered\treads\tbytes_read\tbytes_expected\tbytes_resident"
+                         "\tdata_bytes\trender_ms\tcomposite_ms\tbytes_sent\tbytes_recv\tframes_sent\tchips"
+                         "\tcontrol_bytes\n");
+        printf("mpi %s: %d ranks, grid %dx%dx%d, %d frames; blocks per rank:", sc.name, rs.nranks, sc.grid[0],
+               sc.grid[1], sc.grid[2], nframes);
+        for (int r = 0; r < rs.nranks; r++) {
+            printf(" %d:", r);
+            int first = 1;
+            for (int b = 0; b < nb; b++)
+                if (rs.owner[b] == r) {
+                    printf("%s%d", first ? "" : ",", b);
+                    first = 0;
+                }
+            if (first)
+                printf("-");
+        }
+        printf("\n");
+    }
+    if (any_failed(fail, rs.rank, &err))
+        goto finish;
+
+    long long data_bytes =
+        (long long)rs.info.dims[0] * rs.info.dims[1] * rs.info.dims[2] * (long long)sf_voxel_size(rs.info.type);
+    for (int k = 0; k < nframes; k++) {
+        /* the frame's view and transfer function: the only thing broadcast */
+        if (!rs.rank)
+            sc = frames[k];
+        MPI_Bcast(&sc, (int)sizeof sc, MPI_BYTE, 0, MPI_COMM_WORLD);
+        long long control = (long long)sizeof sc + nb; /* scene + emptiness allreduce */
+        char fdir[4200];
+        snprintf(fdir, sizeof fdir, "%s/frame_%04d", out, k);
+        if (!rs.rank) {
+            char sdir[4300];
+            snprintf(sdir, sizeof sdir, "%s/semiframes", fdir);
+            fail = sf_sim_mkdir_p(a.write_leaves ? sdir : fdir, &err);
+        }
+        if (any_failed(fail, rs.rank, &err))
+            goto finish;
+        double st[ST_N] = {0};
+        fail = render_frame(&rs, &a, &sc, fdir, st, rd, &err);
+        for (int b = 0; b < nb; b++) {
+            sf_renderer_free(rd[b]);
+            rd[b] = NULL;
+        }
+        if (any_failed(fail, rs.rank, &err))
+            goto finish;
+
+        /* every rank builds the same culled tree and front bits from the broadcast state */
+        sf_kd kd;
+        if (sf_kd_build(&kd, sc.grid, a.cull ? rs.keep : NULL, &err)) {
+            fprintf(stderr, "%s\n", err.msg);
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        }
+        sf_tf tf;
+        sf_camera cam;
+        sf_render_opts o;
+        sf_scene_run_setup(&sc, rs.info.dims, rs.info.spacing, &tf, &cam, &o, &err);
+        sf_camera_kd_fronts(&cam, &kd, rs.info.dims, rs.info.spacing, rs.front);
+        sf_mode mode = sc.mode == SF_SCENE_ISO ? SF_MODE_Z : SF_MODE_VOLUME;
+        sf_chip_cfg cfg = {sc.w, sc.round};
+        int flip = a.fault && !strcmp(a.fault, "order") && kd.nchips > 0 ? 0 : -1;
+
+        MPI_Barrier(MPI_COMM_WORLD); /* the composite's time starts when every render is done */
+        double t0 = MPI_Wtime();
+        sf_frame root = {0};
+        int sat = 0;
+        sf_mpi_comp_stats cs;
+        if (sf_mpi_composite(MPI_COMM_WORLD, &kd, rs.owner, rs.q, rs.front, mode, cfg, sc.width, sc.height, 0, flip,
+                             &root, &sat, &cs, &err)) {
+            fprintf(stderr, "rank %d: %s\n", rs.rank, err.msg);
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        }
+        st[ST_COMP_MS] = (MPI_Wtime() - t0) * 1e3;
+        st[ST_SENT] = (double)cs.bytes_sent;
+        st[ST_RECV] = (double)cs.bytes_recv;
+        st[ST_FRAMES_SENT] = cs.frames_sent;
+        st[ST_CHIPS] = cs.chips;
+        rs.total_read += (long long)st[ST_BYTES_READ];
+        rs.total_expected += (long long)st[ST_BYTES_EXPECTED];
+
+        double *all = rs.rank ? NULL : calloc((size_t)rs.nranks * ST_N, sizeof *all);
+        MPI_Gather(st, ST_N, MPI_DOUBLE, all, ST_N, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+        if (!rs.rank) {
+            fail = write_frame_outputs(fdir, &sc, &root, &err);
+            double rmax = 0, cmax = 0, moved = 0, nmoved = 0;
+            for (int r = 0; r < rs.nranks && all; r++) {
+                const double *s = all + (size_t)r * ST_N;
+                rmax = s[ST_RENDER_MS] > rmax ? s[ST_RENDER_MS] : rmax;
+                cmax = s[ST_COMP_MS] > cmax ? s[ST_COMP_MS] : cmax;
+                moved += s[ST_SENT];
+                nmoved += s[ST_FRAMES_SENT];
+                fprintf(tsv, "%d\t%d\t%d\t%.0f\t%.0f\t%.0f\t%.0f\t%.0f\t%.0f\t%lld\t%.3f\t%.3f\t%.0f\t%.0f\t%.0f\t%.0f\t%lld\n",
+                        k, rs.nranks, r, s[ST_BLOCKS], s[ST_RENDERED], s[ST_READS], s[ST_BYTES_READ],
+                        s[ST_BYTES_EXPECTED], s[ST_RESIDENT], data_bytes, s[ST_RENDER_MS], s[ST_COMP_MS], s[ST_SENT],
+                        s[ST_RECV], s[ST_FRAMES_SENT], s[ST_CHIPS], control);
+                if (s[ST_READS] > 0)
+                    printf("  frame %d rank %d: read %.0f bytes of %lld for %.0f blocks + ghosts (expected %.0f: %s)\n",
+                           k, r, s[ST_BYTES_READ], data_bytes, s[ST_BLOCKS], s[ST_BYTES_EXPECTED],
+                           s[ST_BYTES_READ] == s[ST_BYTES_EXPECTED] ? "equal" : "DIFFERENT");
+            }
+            fflush(tsv);
+            printf("frame %d: azimuth %g, %d of %d blocks modelled, render %.1f ms (slowest rank), composite %.1f ms, "
+                   "moved %.0f semiframes = %.0f bytes%s\n",
+                   k, sc.azimuth, kd.nleaves, nb, rmax, cmax, nmoved, moved, sat ? " (a colour add SATURATED)" : "");
+            if (progress)
+                fprintf(stderr, "\rmpi: frame %d/%d%s", k + 1, nframes, k + 1 == nframes ? "\n" : "");
+            free(all);
+        }
+        sf_frame_free(&root);
+        sf_kd_free(&kd);
+        if (any_failed(fail, rs.rank, &err))
+            goto finish;
+    }
+    rc = 0;
+finish:
+    if (tsv)
+        fclose(tsv);
+    for (int b = 0; b < rs.full.nblocks && rs.blk; b++) {
+        sf_mpi_block_free(&rs.blk[b]);
+        if (rs.q)
+            sf_frame_free(&rs.q[b]);
+    }
+    free(rd);
+    free(rs.owner);
+    free(rs.blk);
+    free(rs.q);
+    free(rs.empty);
+    free(rs.keep);
+    free(rs.front);
+    sf_kd_free(&rs.full);
+    free(frames);
+    MPI_Finalize();
+    return rc;
+}
