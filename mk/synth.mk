@@ -25,10 +25,17 @@ SYN_PIPE   := $(foreach l,$(SYN_MUL_LEVELS),W16-R1-MUL_LEVELS+$(l))
 SYN_GENERIC := $(SYN_ALL_WR:%=$(SYN_OUT)/generic-%.txt) $(SYN_PIPE:%=$(SYN_OUT)/generic-%.txt)
 SYN_LATENCY := $(SYN_ALL_WR:%=$(SYN_OUT)/latency-%.txt) $(SYN_PIPE:%=$(SYN_OUT)/latency-%.txt)
 # Place and route: W=16 both roundings on both devices, the other widths rounded, and the
-# pipelining points.
-SYN_PNR_CFG := W16-R0 W16-R1 W8-R1 W12-R1 W24-R1 $(SYN_PIPE)
-SYN_PNR     := $(foreach d,hx8k up5k,$(SYN_PNR_CFG:%=$(SYN_OUT)/$(d)-%.txt))
+# pipelining points. UP5K runs use its SB_MAC16 multipliers (sf_comp MUL_DSP=1), plus the
+# LUT-only build at W=16 for comparison (and for the pipelining points).
+SYN_PNR_HX8K := W16-R0 W16-R1 W8-R1 W12-R1 W24-R1 $(SYN_PIPE)
+SYN_PNR_UP5K := $(foreach c,W16-R0 W16-R1 W8-R1 W12-R1 W24-R1,$(c)-MUL_DSP+1) W16-R1 $(SYN_PIPE)
+SYN_PNR     := $(SYN_PNR_HX8K:%=$(SYN_OUT)/hx8k-%.txt) $(SYN_PNR_UP5K:%=$(SYN_OUT)/up5k-%.txt)
 SYN_RESULTS := $(SYN_GENERIC) $(SYN_LATENCY) $(SYN_PNR)
+# nextpnr seeds: several at W=16 (the headline and pipelining figures: placement is random,
+# best kept, spread reported), one elsewhere (W=24 fills the HX8K and routes slowly). On
+# UP5K only the two W=16 ROUND=1 headline builds (DSP and LUT-only) get several.
+SYN_SEEDS_MAIN ?= 1 2 3
+syn_seeds = $(if $(filter 16,$(call syn_w,$(1))),$(SYN_SEEDS_MAIN),1)
 
 # Formal proofs (formal/run_formal.sh): every proof, then the summary docs/synth.md shows.
 FORMAL_DEPS := $(SYN_RTL) $(wildcard formal/*.v formal/mut/*.v) formal/run_formal.sh
@@ -46,10 +53,10 @@ $(SYN_OUT)/latency-%.txt: $(SYN_DEPS) syn/sf_latency_tb.v | deps-hdl
 	syn/sf_synth.sh latency $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
 $(SYN_OUT)/hx8k-%.txt: $(SYN_DEPS) syn/sf_ice40_top.v syn/hx8k_ct256.pcf | deps-synth
 	@mkdir -p $(dir $@)
-	syn/sf_synth.sh ice40 hx8k $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
+	SF_SEEDS="$(call syn_seeds,$*)" syn/sf_synth.sh ice40 hx8k $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
 $(SYN_OUT)/up5k-%.txt: $(SYN_DEPS) syn/sf_ice40_top.v syn/up5k_sg48.pcf | deps-synth
 	@mkdir -p $(dir $@)
-	syn/sf_synth.sh ice40 up5k $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
+	SF_SEEDS="$(if $(filter W16-R1 W16-R1-MUL_DSP+1,$*),$(SYN_SEEDS_MAIN),1)" syn/sf_synth.sh ice40 up5k $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
 
 # The report pastes in the full formal summary, so `make synth` also runs `make formal`.
 docs/synth.md: $(SYN_RESULTS) $(FORMAL_SUMMARY) syn/synth_report.sh

@@ -16,7 +16,8 @@
 # set with Yosys chparam on sf_comp, so the wrapper needs no knowledge of them.
 # Logs and netlists go beside OUT (OUT.d/). Environment: SF_RTL (directory of the chip's
 # Verilog, default rtl), SF_SEEDS (nextpnr seeds, default "1 2 3"; the best Fmax is kept),
-# SF_FREQ (nextpnr target MHz, default 100).
+# SF_FREQ (nextpnr target MHz, default 100), SF_PNR_TIMEOUT (seconds per nextpnr run, default
+# 1200; a run that does not finish is recorded as fit=no, "not routed").
 set -euo pipefail
 
 die() { echo "sf_synth.sh: $*" >&2; exit 1; }
@@ -88,14 +89,34 @@ synth_ice40 $dsp -top sf_ice40_top -json $D/top.json; tee -o $D/top_stat.txt sta
   for seed in ${SF_SEEDS:-1 2 3}; do
     log=$D/pnr-seed$seed.log
     cmd="nextpnr-ice40 $pnrdev --json $D/top.json --pcf $pcf --freq $freq --seed $seed --timing-allow-fail --asc $D/top-seed$seed.asc"
-    nice nextpnr-ice40 $pnrdev --json "$D/top.json" --pcf "$pcf" --freq "$freq" --seed "$seed" \
-      --timing-allow-fail --asc "$D/top-seed$seed.asc" >"$log" 2>&1 || die "nextpnr failed (log $log)"
+    if ! timeout "${SF_PNR_TIMEOUT:-1200}" nice nextpnr-ice40 $pnrdev --json "$D/top.json" --pcf "$pcf" --freq "$freq" --seed "$seed" \
+      --timing-allow-fail --asc "$D/top-seed$seed.asc" >"$log" 2>&1; then
+      # A design larger than the device, or one too congested to route within
+      # SF_PNR_TIMEOUT seconds, is a result (recorded), not a broken flow.
+      if ! grep -q '^ERROR' "$log"; then
+        grep -E "^Info:[[:space:]]+ICESTORM_LC:" "$log" | tail -n 1 | awk '{print "util.ICESTORM_LC=" $3 $4}' >>"$OUT.tmp"
+        emit fit no
+        emit fit_error "not routed within ${SF_PNR_TIMEOUT:-1200} s (seed $seed)"
+        emit pnr_cmd "${cmd//$D/OUT.d}"
+        mv "$OUT.tmp" "$OUT"
+        exit 0
+      fi
+      if grep -qE 'Unable to place|no BELs remaining|too many|exceeds' "$log"; then
+        emit fit no
+        emit fit_error "$(grep -m1 -E '^ERROR' "$log" | cut -c1-160)"
+        emit pnr_cmd "${cmd//$D/OUT.d}"
+        mv "$OUT.tmp" "$OUT"
+        exit 0
+      fi
+      die "nextpnr failed (log $log)"
+    fi
     # The last "Max frequency" line is the post-route figure (earlier ones are pre-route).
     f=$(grep -o "Max frequency for clock '[^']*': [0-9.]* MHz" "$log" | tail -n 1 | sed 's/.*: \([0-9.]*\) MHz/\1/')
     [[ -n $f ]] || die "no Max frequency line in $log"
     emit "fmax_seed$seed" "$f"
     if [[ -z $best ]] || awk -v a="$f" -v b="$best" 'BEGIN{exit !(a>b)}'; then best=$f bestseed=$seed; fi
   done
+  emit fit yes
   emit pnr_cmd "${cmd//$D/OUT.d}"
   emit fmax "$best"; emit fmax_seed "$bestseed"
   log=$D/pnr-seed$bestseed.log

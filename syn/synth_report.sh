@@ -131,6 +131,10 @@ for d in hx8k up5k; do
     lut=$(sum_cells "$f" chip '^SB_LUT4$'); car=$(sum_cells "$f" chip '^SB_CARRY$')
     ff=$(sum_cells "$f" chip '^SB_DFF'); dsp=$(sum_cells "$f" chip '^SB_MAC16$'); ram=$(sum_cells "$f" chip '^SB_RAM')
     fm=$(get "$f" fmax)
+    if [[ $(get "$f" fit) == no ]]; then
+      echo "$w|$d | $w | $r | ${p:--} | $lut | $car | $ff | $dsp | $ram | does not fit: $(get "$f" fit_error | sed 's/|/\\|/g') | - | - | - | - |"
+      continue
+    fi
     seeds=$(grep -E '^fmax_seed[0-9]+=' "$f" | sed 's/^fmax_seed[0-9]*=//' | paste -sd/ -)
     echo "$w|$d | $w | $r | ${p:--} | $lut | $car | $ff | $dsp | $ram | $(get "$f" util.ICESTORM_LC) | **$(fmt "$fm" 1)** ($seeds) | $(get "$f" icetime_mhz) | $(fps "$fm") | $(ratio "$fm") |"
   done | sort -t'|' -k1,1n -k4 | cut -d'|' -f2- | sed 's/^/| /'
