@@ -140,9 +140,12 @@ SOAK_GRID  ?= 4x4x4
 SOAK_BEATS ?= 1e8
 # SOAK_PLAIN=1: plain sf_comp chips (no monitors), about 1.5x faster.
 SOAK_PLAIN ?= 0
+# Split into SOAK_CHUNKS complete runs (seeds 1..), SOAK_JOBS at a time.
+SOAK_CHUNKS ?= 4
+SOAK_JOBS ?= 1
 .PHONY: soak test-soak-smoke test-valgrind
 soak: tree-tools deps-hdl
-	@SOAK_PLAIN=$(SOAK_PLAIN) tb/reliab/run_soak.sh long $(SOAK_GRID) $(SOAK_BEATS)
+	@SOAK_PLAIN=$(SOAK_PLAIN) SOAK_CHUNKS=$(SOAK_CHUNKS) SOAK_JOBS=$(SOAK_JOBS) tb/reliab/run_soak.sh long $(SOAK_GRID) $(SOAK_BEATS)
 test-soak-smoke: tree-tools deps-hdl
 	@tb/reliab/run_soak.sh smoke 2x2x1 200000
 

@@ -14,8 +14,32 @@ plain=()
 bin=$(tb/reliab/soak_build.sh --grid "$grid" "${plain[@]}") || { echo "FAIL soak-build-$grid: soak_build.sh failed"; exit 1; }
 log=build/soak/$mode-$grid.log
 if [[ $mode == long ]]; then
-  nice "$bin" --beats "$beats" --json build/soak/soak.json ${SOAK_ARGS:-} 2>&1 | tee "$log"
-  exit "${PIPESTATUS[0]}"
+  # SOAK_CHUNKS runs of BEATS/SOAK_CHUNKS beats with seeds 1..SOAK_CHUNKS, SOAK_JOBS at
+  # a time: each run is a complete soak (its own summary and JSON), so a long soak
+  # cut short still leaves whole, checked runs; the totals are summed at the end.
+  chunks=${SOAK_CHUNKS:-1} jobs=${SOAK_JOBS:-1}
+  per=$(awk -v b="$beats" -v c="$chunks" 'BEGIN{printf "%.0f", (b + c - 1) / c}')
+  : >"$log"
+  pids=()
+  for ((k = 1; k <= chunks; k++)); do
+    ( nice "$bin" --beats "$per" --seed $k --json build/soak/soak-$k.json ${SOAK_ARGS:-} \
+        >build/soak/soak-$k.out 2>build/soak/soak-$k.err; echo $? >build/soak/soak-$k.rc ) &
+    pids+=($!)
+    if ((${#pids[@]} >= jobs)); then wait "${pids[0]}"; pids=("${pids[@]:1}"); fi
+  done
+  wait
+  rc=0
+  for ((k = 1; k <= chunks; k++)); do
+    cat build/soak/soak-$k.out | tee -a "$log"
+    [[ $(cat build/soak/soak-$k.rc) == 0 ]] || rc=1
+  done
+  awk 'match($0, /root beats [0-9]+/) { split(substr($0, RSTART, RLENGTH), a, " "); got += a[3] }
+       match($0, /mismatches [0-9]+ lost [0-9]+ duplicated [0-9]+ extra [0-9]+/) {
+         split(substr($0, RSTART, RLENGTH), b, " "); mm += b[2]; lo += b[4]; du += b[6]; ex += b[8] }
+       match($0, /sim_s [0-9.]+/) { split(substr($0, RSTART, RLENGTH), c, " "); s += c[2] }
+       END { printf "soak total: %d runs, %d root beats, mismatches %d lost %d duplicated %d extra %d, %.0f s of simulation, %.0f beats/s per run\n", NR, got, mm, lo, du, ex, s, got / (s > 0 ? s : 1) }' \
+    build/soak/soak-*.out | tee -a "$log"
+  exit $rc
 fi
 status=0
 out=$("$bin" --beats "$beats" --seed 3 2>&1); rc=$?
