@@ -14,6 +14,7 @@
 #   scene_<name>/      beats from a rendered scene: the root chip's two inputs (the
 #                      C-model composites of its low and high subtrees, semiframe-sim
 #                      --root-inputs) with the scene's front bit, under random stalls
+#   all_w<W>r<R>/      the two back to back, each after its own reset
 # Each set is replayed four-state under Icarus (tb/icarus/chip_replay_tb.v: an X on a
 # checked output fails), a copy with one expected bit flipped must fail, and (unless
 # --no-cover) the sets' toggle coverage of the chip is measured with Verilator
@@ -61,6 +62,22 @@ if "$sim" "$scene_arg" --model-only --quiet --set "chip.W=$W" --set "chip.round=
   fi
 else
   fail vectors-gen-scene "semiframe-sim $scene_arg --root-inputs failed"
+fi
+
+# The sets back to back as one (each starts with its own reset): the prototype's whole
+# run, and the one the coverage is measured on (a sticky flag set in the first set is
+# cleared by the second's reset, so it is seen going both ways).
+if ((${#sets[@]} == 2)); then
+  all=$out/all_w${W}r$R
+  mkdir -p "$all"
+  for f in in exp; do
+    { grep '^//' "${sets[0]}/$f.hex"; grep -hv '^//' "${sets[0]}/$f.hex" "${sets[1]}/$f.hex"; } >"$all/$f.hex"
+  done
+  c0=$(meta "${sets[0]}" CYCLES) c1=$(meta "${sets[1]}" CYCLES)
+  b0=$(meta "${sets[0]}" BEATS_OUT) b1=$(meta "${sets[1]}" BEATS_OUT)
+  grep -v -e '^CYCLES' -e '^BEATS_OUT' "${sets[0]}/meta.txt" >"$all/meta.txt"
+  printf 'CYCLES %d\nBEATS_OUT %d\n' $((c0 + c1)) $((b0 + b1)) >>"$all/meta.txt"
+  sets+=("$all")
 fi
 
 # 2. four-state replay under Icarus
@@ -121,14 +138,12 @@ if ((cover)); then
       exit 1
     fi
   fi
-  dats=()
-  for d in "${sets[@]}"; do
-    "$bin" +vec="$d" +cycles="$(meta "$d" CYCLES)" +name=cov +cov="$d/coverage.dat" >/dev/null 2>&1
-    dats+=("$d/coverage.dat")
-  done
+  d=${sets[${#sets[@]} - 1]} # the combined set
+  "$bin" +vec="$d" +cycles="$(meta "$d" CYCLES)" +name=cov +cov="$d/coverage.dat" >/dev/null 2>&1
+  dats=("$d/coverage.dat")
   # Each toggle point is one bit of one signal of the chip (page v_toggle/..., "h" =
-  # an instance under TOP.chip_replay_tb.dut): its count is the number of times it changed, so >= 2 means it
-  # went both ways. Counts are summed over the sets.
+  # an instance under TOP.chip_replay_tb.dut): its count is the number of times it
+  # changed, so >= 2 means it went both ways.
   awk -v out="$out/coverage.txt" '
     BEGIN { A = sprintf("%c", 1); B = sprintf("%c", 2) }
     /^C / {
@@ -154,7 +169,7 @@ if ((cover)); then
     }' "${dats[@]}" >"$out/coverage.sum"
   read -r tot one two <"$out/coverage.sum"
   if [[ -n ${tot:-} ]] && ((tot > 0)); then
-    pass vectors-coverage "toggle coverage of sf_comp (W=$W ROUND=$R) over ${#sets[@]} sets: $two of $tot bits both ways ($(awk -v a="$two" -v b="$tot" 'BEGIN{printf "%.1f", 100*a/b}')%), $one at least once; details $out/coverage.txt"
+    pass vectors-coverage "toggle coverage of sf_comp (W=$W ROUND=$R) over $(basename "$d") ($(meta "$d" CYCLES) cycles): $two of $tot bits both ways ($(awk -v a="$two" -v b="$tot" 'BEGIN{printf "%.1f", 100*a/b}')%), $one at least once; details $out/coverage.txt"
   else
     fail vectors-coverage "no toggle points found (see ${dats[*]})"
   fi
