@@ -30,6 +30,7 @@ module sf_comp_checked #
     parameter ROUND = 1,
     parameter MUL_LEVELS = 1,
     parameter OUT_DEPTH = 0,
+    parameter MUL_DSP = 0,
     // 1: the first violation ends the simulation ($fatal); 0: report and continue
     parameter CHECK_FATAL = 1,
     // 1: check framing (SOF at line start, equal lines, same EOLs per frame on a and b)
@@ -64,7 +65,7 @@ module sf_comp_checked #
     output wire           stat_sync_err
 );
 
-sf_comp #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .OUT_DEPTH(OUT_DEPTH)) u_comp (
+sf_comp #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .OUT_DEPTH(OUT_DEPTH), .MUL_DSP(MUL_DSP)) u_comp (
     .clk(clk), .rst(rst), .cfg_zmode(cfg_zmode), .cfg_b_front(cfg_b_front),
     .s_axis_a_tdata(s_axis_a_tdata), .s_axis_a_tvalid(s_axis_a_tvalid), .s_axis_a_tready(s_axis_a_tready),
     .s_axis_a_tuser(s_axis_a_tuser), .s_axis_a_tlast(s_axis_a_tlast),
