@@ -46,7 +46,8 @@ static void usage(FILE *fp)
             "  --write-leaves   each rank writes its blocks' semiframes (DIR/frame_NNNN/semiframes/)\n"
             "  --out DIR        output directory (default sim/out/<scene name>-mpi)\n"
             "  --fault KIND     for tests: 'order' flips the root chip's front bit, 'ghost' reads one\n"
-            "                   voxel more than the ghosts need on every side\n"
+            "                   voxel more than the ghosts need on every side, 'reload' reads the\n"
+            "                   voxels again for every frame\n"
             "  --progress       progress line on stderr even when it is not a terminal\n"
             "  --help           this text\n"
             "Writes DIR/frame_NNNN/root.sfs and render.png per frame and DIR/mpi_report.tsv (one row\n"
@@ -89,8 +90,8 @@ static int parse_args(int argc, char **argv, args *a, sf_err *err)
         } else if (!strcmp(s, "--out") && v) {
             a->out = argv[++i];
         } else if (!strcmp(s, "--fault") && v) {
-            if (strcmp(v, "order") && strcmp(v, "ghost"))
-                return sf_err_set(err, "--fault %s: not one of order, ghost", v);
+            if (strcmp(v, "order") && strcmp(v, "ghost") && strcmp(v, "reload"))
+                return sf_err_set(err, "--fault %s: not one of order, ghost, reload", v);
             a->fault = argv[++i];
         } else if (!strcmp(s, "--no-cull")) {
             a->cull = 0;
@@ -291,6 +292,8 @@ static int render_frame(rank_state *rs, const args *a, const sf_scene *sc, const
             continue;
         st[ST_BLOCKS]++;
         int did = 0;
+        if (a->fault && !strcmp(a->fault, "reload"))
+            sf_mpi_block_free(&rs->blk[b]);
         if (sf_mpi_block_load(&rs->info, sc->grid, b, below, above, extra, &rs->blk[b], &did, err))
             return -1;
         if (did) {
