@@ -41,6 +41,8 @@ PROOFS=(
 "mul-one-W8|q|sf_mul_props|W=8 ROUND=1 PROP=2|pipe|0|P=BREAK=1|mul(x,1.0)=x, mul(1.0,y)=y (truncating sf_mul fails)"
 "mul-one-W16|q|sf_mul_props|W=16 ROUND=1 PROP=2|pipe|0|P=BREAK=1|mul(x,1.0)=x, mul(1.0,y)=y (truncating sf_mul fails)"
 "mul-one-W24|-|sf_mul_props|W=24 ROUND=1 PROP=2|pipe|0|P=BREAK=1|mul(x,1.0)=x, mul(1.0,y)=y (truncating sf_mul fails)"
+"mul-exact-W8-dsp|-|sf_mul_props|W=8 ROUND=1 PROP=1 MUL_DSP=1|pipe|0|P=BREAK=1|MUL_DSP=1 build: round(x*y/255) for every pair (truncating fails)"
+"mul-one-W16-dsp|-|sf_mul_props|W=16 ROUND=1 PROP=2 MUL_DSP=1|pipe|0|P=BREAK=1|MUL_DSP=1 build: mul(x,1.0)=x, mul(1.0,y)=y (truncating fails)"
 "mul-zero-W8|q|sf_mul_props|W=8 ROUND=1 PROP=3|pipe|0|P=BREAK=1|mul(x,0)=0, mul(0,y)=0 (the same check with 1 in place of 0 fails)"
 "mul-zero-W16|q|sf_mul_props|W=16 ROUND=1 PROP=3|pipe|0|P=BREAK=1|mul(x,0)=0, mul(0,y)=0 (the same check with 1 in place of 0 fails)"
 "lane-invariant-W8|q|sf_over_lane_props|W=8 ROUND=1|pipe|0|M=formal/mut/sf_mul_bad_round.v|valid F,K => F.C+mul(K.C,F.T) <= 1-mul(F.T,K.T): result valid, add never saturates (sf_mul rounding constant 2^W instead of 2^(W-1) fails)"

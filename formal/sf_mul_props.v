@@ -28,6 +28,8 @@ module sf_mul_props #(
     parameter ROUND = 1,
     // sf_mul adder-tree levels per pipeline stage
     parameter MUL_LEVELS = 1,
+    // 1 = sf_mul's hard-multiplier build (x*y and plain registers) instead of the adder tree
+    parameter MUL_DSP = 0,
     // which property (see header)
     parameter PROP = 1,
     // 1 = deliberately wrong check
@@ -50,9 +52,9 @@ module sf_mul_props #(
     wire [W-1:0] k = (PROP == 2) ? ONE : ZERO_PIN;
     wire [W-1:0] m_x, m_y;
 
-    sf_mul #(.W(W), .ROUND(DUT_ROUND), .MUL_LEVELS(MUL_LEVELS)) u_mx (
+    sf_mul #(.W(W), .ROUND(DUT_ROUND), .MUL_LEVELS(MUL_LEVELS), .MUL_DSP(MUL_DSP)) u_mx (
         .clk(clk), .x(x), .y(PROP == 1 ? y : k), .m(m_x));
-    sf_mul #(.W(W), .ROUND(DUT_ROUND), .MUL_LEVELS(MUL_LEVELS)) u_my (
+    sf_mul #(.W(W), .ROUND(DUT_ROUND), .MUL_LEVELS(MUL_LEVELS), .MUL_DSP(MUL_DSP)) u_my (
         .clk(clk), .x(k), .y(y), .m(m_y));
 
     // The operands delayed by the multiplier's latency.
