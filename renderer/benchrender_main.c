@@ -7,7 +7,7 @@
  * reports the median ms per frame of a few repeats, lattice points and classified
  * samples per second, and the same with early termination and/or empty-space
  * skipping switched off. The first frame (which also copies the block out of the
- * volume) is reported separately. A PNG of each default frame goes to --out.
+ * volume and computes its gradients) is reported separately, in CPU time. A PNG of each default frame goes to --out.
  */
 #include <math.h>
 #include <stdio.h>
@@ -98,13 +98,13 @@ static int run(bench_vol *bv, const sf_render_opts *o, const char *label, int re
     sf_camera cam;
     sf_camera_fit(bv->v.dims, bv->v.spacing, bv->dir, bv->up, 0, &cam);
     sf_fframe f;
-    double t0 = now_ms();
+    double t0 = cpu_ms();
     if (sf_render_block(r, &cam, 0, &f, &err)) {
         fprintf(stderr, "benchrender: %s\n", err.msg);
         sf_renderer_free(r);
         return -1;
     }
-    double first = now_ms() - t0;
+    double first = cpu_ms() - t0; /* CPU time, like cpu_ms: includes the block copy */
     if (outdir && strcmp(label, "default") == 0)
         write_png(outdir, bv->name, &f);
     sf_fframe_free(&f);
@@ -317,7 +317,7 @@ int main(int argc, char **argv)
     for (int k = 0; k < nv; k++)
         printf("# %-7s %s: %dx%dx%d voxels, spacing %g %g %g\n", vols[k].name, vols[k].what, vols[k].v.dims[0],
                vols[k].v.dims[1], vols[k].v.dims[2], vols[k].v.spacing[0], vols[k].v.spacing[1], vols[k].v.spacing[2]);
-    printf("%-8s %-22s %9s %9s %9s %8s %8s %7s %8s\n", "volume", "config", "first_ms", "wall_ms", "cpu_ms", "Mpts/s",
+    printf("%-8s %-22s %9s %9s %9s %8s %8s %7s %8s\n", "volume", "config", "first_cpu", "wall_ms", "cpu_ms", "Mpts/s",
            "Msmp/s", "skip", "ET_rays");
     for (int k = 0; k < nv; k++) {
         for (int c = 0; c < 4; c++) {

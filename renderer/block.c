@@ -29,6 +29,72 @@ void sf_block_data_free(sf_block_data *b)
     free(b);
 }
 
+/* Central differences (paper eq. 3) at every voxel of the copy, world units:
+ * (v[i+1] - v[i-1]) / (d h), both neighbours clamped to the VOLUME and d their true
+ * distance (one-sided at an edge; zero along a one-voxel axis), so the result is
+ * the same in every block. The copy's outermost ghost layer lacks a neighbour that
+ * lies in the volume but outside the copy; those voxels get a one-sided value that
+ * no sample ever reads (samples read gradients at the corners of cells inside the
+ * block, and the ghosts reach one voxel further). */
+typedef struct grad_tabs {
+    ptrdiff_t *nlo[3], *nhi[3]; /* per axis and copy index: offsets of the two neighbours */
+    double *ninv[3];            /* and 1/(d h) */
+} grad_tabs;
+
+static void grad_tabs_free(grad_tabs *t)
+{
+    for (int a = 0; a < 3; a++) {
+        free(t->nlo[a]);
+        free(t->nhi[a]);
+        free(t->ninv[a]);
+    }
+}
+
+static int grad_tabs_make(const sf_renderer *r, const sf_block_data *b, grad_tabs *t)
+{
+    int ok = 1;
+    memset(t, 0, sizeof *t);
+    for (int a = 0; a < 3; a++) {
+        t->nlo[a] = malloc((size_t)b->cdims[a] * sizeof *t->nlo[a]);
+        t->nhi[a] = malloc((size_t)b->cdims[a] * sizeof *t->nhi[a]);
+        t->ninv[a] = malloc((size_t)b->cdims[a] * sizeof *t->ninv[a]);
+        ok = ok && t->nlo[a] && t->nhi[a] && t->ninv[a];
+        for (int i = 0; ok && i < b->cdims[a]; i++) {
+            int g = b->clo[a] + i, n1 = r->dims[a] - 1;
+            int glo = g > 0 ? g - 1 : 0, ghi = g < n1 ? g + 1 : n1;
+            int cl = glo - b->clo[a], ch = ghi - b->clo[a];
+            cl = cl < 0 ? 0 : cl;
+            ch = ch > b->cdims[a] - 1 ? b->cdims[a] - 1 : ch;
+            t->nlo[a][i] = b->off[a][cl];
+            t->nhi[a][i] = b->off[a][ch];
+            t->ninv[a][i] = r->inv_sp[a][ghi - glo]; /* the true distance, from the volume's clamp */
+        }
+    }
+    if (!ok)
+        grad_tabs_free(t);
+    return ok ? 0 : -1;
+}
+
+/* Gradients of the copy's voxels in the local box [q0, q1] (inclusive). */
+static void make_gradients(sf_block_data *b, const grad_tabs *t, const int q0[3], const int q1[3])
+{
+    const float *v = b->vox;
+    for (int z = q0[2]; z <= q1[2]; z++)
+        for (int y = q0[1]; y <= q1[1]; y++) {
+            ptrdiff_t oy = b->off[1][y], oz = b->off[2][z];
+            ptrdiff_t yl = t->nlo[1][y] + oz, yh = t->nhi[1][y] + oz, zl = t->nlo[2][z] + oy, zh = t->nhi[2][z] + oy;
+            double iy = t->ninv[1][y], iz = t->ninv[2][z];
+            for (int x = q0[0]; x <= q1[0]; x++) {
+                ptrdiff_t ox = b->off[0][x];
+                float *dst = b->vox + ox + oy + oz;
+                dst[1] = (float)(((double)v[t->nhi[0][x] + oy + oz] - (double)v[t->nlo[0][x] + oy + oz]) *
+                                 t->ninv[0][x]);
+                dst[2] = (float)(((double)v[ox + yh] - (double)v[ox + yl]) * iy);
+                dst[3] = (float)(((double)v[ox + zh] - (double)v[ox + zl]) * iz);
+            }
+        }
+}
+
 static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *err)
 {
     const sf_volume *v = r->vol;
@@ -70,9 +136,13 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
     for (int a = 0; a < 3; a++)
         nvb[a] = (b->cdims[a] + VB - 1) / VB;
     size_t nalloc = (size_t)nvb[0] * nvb[1] * nvb[2] * VB * VB * VB;
-    ptrdiff_t bstride[3] = {(ptrdiff_t)VB * VB * VB, (ptrdiff_t)VB * VB * VB * nvb[0],
-                            (ptrdiff_t)VB * VB * VB * nvb[0] * nvb[1]};
-    ptrdiff_t lstride[3] = {1, VB, (ptrdiff_t)VB * VB};
+    /* With gradients each voxel holds (value, gx, gy, gz): the central differences
+     * are computed once here instead of 48 loads per sample. */
+    ptrdiff_t vs = r->need_grad ? 4 : 1;
+    b->vstride = (int)vs;
+    nalloc *= (size_t)vs;
+    ptrdiff_t bstride[3] = {vs * VB * VB * VB, vs * VB * VB * VB * nvb[0], vs * VB * VB * VB * nvb[0] * nvb[1]};
+    ptrdiff_t lstride[3] = {vs, vs * VB, vs * VB * VB};
     for (int a = 0; a < 3; a++) {
         b->off[a] = malloc((size_t)b->cdims[a] * sizeof *b->off[a]);
         if (!b->off[a]) {
@@ -130,6 +200,12 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
         sf_block_data_free(b);
         return sf_err_set(err, "block %d: out of memory for %zu bricks", block, nb);
     }
+    grad_tabs gt;
+    memset(&gt, 0, sizeof gt);
+    if (r->need_grad && grad_tabs_make(r, b, &gt)) {
+        sf_block_data_free(b);
+        return sf_err_set(err, "block %d: out of memory for gradients", block);
+    }
     b->fmin = DBL_MAX;
     b->fmax = -DBL_MAX;
     for (int bz = 0; bz < b->bdims[2]; bz++)
@@ -155,13 +231,26 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
                             mx = val > mx ? val : mx;
                         }
                     }
+                int be = sf_tf_lut_range_empty(&r->lut, mn, mx);
                 b->bempty[(size_t)bx + (size_t)b->bdims[0] * ((size_t)by + (size_t)b->bdims[1] * (size_t)bz)] =
-                    (unsigned char)sf_tf_lut_range_empty(&r->lut, mn, mx);
+                    (unsigned char)be;
+                /* Gradients are read only where the opacity is not zero, i.e. at the
+                 * corners of cells in non-empty bricks (volume mode): compute just
+                 * those (the rest stay 0 and are never read). */
+                if (r->need_grad && !be && r->o.mode == SF_RENDER_VOLUME)
+                    make_gradients(b, &gt, v0, v1);
                 if (mn < b->fmin)
                     b->fmin = mn;
                 if (mx > b->fmax)
                     b->fmax = mx;
             }
+    if (r->need_grad && r->o.mode == SF_RENDER_ISO) {
+        /* The isosurface reads gradients wherever it hits, also between the block
+         * and the sample before it, in the ghosts. */
+        int q0[3] = {0, 0, 0}, q1[3] = {b->cdims[0] - 1, b->cdims[1] - 1, b->cdims[2] - 1};
+        make_gradients(b, &gt, q0, q1);
+    }
+    grad_tabs_free(&gt);
     if (!b->nonempty_box) {
         b->empty = 1;
     } else if (r->o.mode == SF_RENDER_ISO) {

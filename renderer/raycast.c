@@ -35,14 +35,14 @@ static inline double sample_value(const sf_renderer *r, const sf_block_data *b, 
 {
     if (r->o.interp == SF_INTERP_NEAREST)
         return sf_sample_nearest(b, r->dims, p);
-    return sf_sample_trilinear(b, r->dims, r->inv_sp, p);
+    return sf_sample_trilinear(b, r->dims, p);
 }
 
 static inline void sample_gradient(const sf_renderer *r, const sf_block_data *b, const sf_cellq *q, const double p[3],
                                    double g[3])
 {
     if (r->o.interp == SF_INTERP_NEAREST)
-        sf_nearest_gradient(b, r->dims, r->inv_sp, p, g);
+        sf_nearest_gradient(b, r->dims, p, g);
     else
         sf_cellq_gradient(b, q, g);
 }
@@ -208,7 +208,7 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
                 if (r->o.shading) {
                     double g[3];
                     sf_cellq q;
-                    sf_cellq_make(b, r->dims, r->inv_sp, ps, &q);
+                    sf_cellq_make(b, r->dims, ps, &q);
                     sample_gradient(r, b, &q, ps, g);
                     sf_shade(&r->shade, g, d, rgb);
                 }
@@ -264,7 +264,7 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
         }
         sf_cellq q;
         if (!nearest)
-            sf_cellq_make(b, r->dims, r->inv_sp, p, &q);
+            sf_cellq_make(b, r->dims, p, &q);
         double rgb[3];
         double alpha = classify(r, b, &q, p, rgb);
         st->classified++;

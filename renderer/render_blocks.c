@@ -248,6 +248,9 @@ typedef struct job {
     pthread_mutex_t plock;  /* progress printing */
     struct timespec t0, last;
     sf_render_stats *tstats; /* per thread */
+    int prep;               /* 1: the items are blocks whose copies to make */
+    int *prep_rc;           /* per item: sf_block_data_get's result */
+    sf_err *prep_err;       /* per item: its message */
 } job;
 
 static double since(const struct timespec *a, const struct timespec *b)
@@ -286,6 +289,10 @@ static void *worker(void *p)
         if (it >= j->nitems)
             break;
         int blk = j->item_block[it];
+        if (j->prep) {
+            j->prep_rc[it] = sf_block_data_get(j->r, blk, &j->bds[blk], &j->prep_err[it]);
+            continue;
+        }
         sf_fframe *f = &j->frames[blk];
         const sf_block_data *b = j->bds[blk];
         int x0 = j->item_x0[it], y0 = j->item_y0[it];
@@ -351,6 +358,41 @@ int sf_render_blocks(sf_renderer *r, const sf_camera *c, const unsigned char *ke
     if (!j.bds)
         return sf_err_set(err, "render: out of memory");
     int nitems = 0, rc = 0;
+    pthread_mutex_init(&j.plock, NULL);
+    clock_gettime(CLOCK_MONOTONIC, &j.t0);
+    j.last = j.t0;
+    /* Phase 1: make the block copies (once per renderer), in parallel too. */
+    j.item_block = malloc((size_t)r->nblocks * sizeof *j.item_block);
+    j.prep_rc = calloc((size_t)r->nblocks, sizeof *j.prep_rc);
+    j.prep_err = calloc((size_t)r->nblocks, sizeof *j.prep_err);
+    if (!j.item_block || !j.prep_rc || !j.prep_err) {
+        rc = sf_err_set(err, "render: out of memory");
+    } else {
+        for (int b = 0; b < r->nblocks; b++)
+            if (!keep || keep[b])
+                j.item_block[j.nitems++] = b;
+        j.prep = 1;
+        atomic_init(&j.next, 0);
+        atomic_init(&j.done, 0);
+        rc = run_job(&j, r->o.threads, err);
+        for (int i = 0; rc == 0 && i < j.nitems; i++)
+            if (j.prep_rc[i]) { /* the lowest failing block's message, whatever the threads */
+                *err = j.prep_err[i];
+                rc = -1;
+            }
+        memset(&r->stats, 0, sizeof r->stats);
+    }
+    free(j.item_block);
+    free(j.prep_rc);
+    free(j.prep_err);
+    j.item_block = NULL;
+    j.prep = 0;
+    j.nitems = 0;
+    if (rc) {
+        pthread_mutex_destroy(&j.plock);
+        free(j.bds);
+        return -1;
+    }
     for (int b = 0; b < r->nblocks; b++) {
         memset(&frames[b], 0, sizeof frames[b]);
         if (keep && !keep[b])
@@ -381,6 +423,7 @@ int sf_render_blocks(sf_renderer *r, const sf_camera *c, const unsigned char *ke
     if (rc) {
         for (int b = 0; b < r->nblocks; b++)
             sf_fframe_free(&frames[b]);
+        pthread_mutex_destroy(&j.plock);
         free(j.bds);
         return -1;
     }
@@ -404,14 +447,11 @@ int sf_render_blocks(sf_renderer *r, const sf_camera *c, const unsigned char *ke
         j.nitems = nitems;
         atomic_init(&j.next, 0);
         atomic_init(&j.done, 0);
-        pthread_mutex_init(&j.plock, NULL);
-        clock_gettime(CLOCK_MONOTONIC, &j.t0);
-        j.last = j.t0;
         rc = run_job(&j, r->o.threads, err);
         if (r->o.progress && since(&j.t0, &j.last) > 0.0)
             progress(&j, 1);
-        pthread_mutex_destroy(&j.plock);
     }
+    pthread_mutex_destroy(&j.plock);
     free(j.item_block);
     free(j.item_x0);
     free(j.item_y0);

@@ -84,6 +84,8 @@ typedef struct sf_block_data {
      * vox[off[0][x] + off[1][y] + off[2][z]] and the samplers never see bricks. */
     ptrdiff_t *off[3];
     float *vox;
+    int vstride;            /* floats per voxel: 1 (value), or 4 (value, gradient x y z)
+                               when the renderer needs gradients */
     int bsize;              /* brick edge */
     int bdims[3];
     unsigned char *bempty;  /* per brick: 1 = every sample in it has zero opacity */

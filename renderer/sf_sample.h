@@ -8,9 +8,8 @@
  * are exact, and nothing depends on where the copy starts. (floor is (int)p: p is
  * never negative here, and the cast avoids a libm call on baseline x86-64.)
  *
- * Gradient at voxel i along an axis: (v[i+1] - v[i-1]) / (d h) with both
- * neighbours clamped to the volume and d their true index distance (2 inside, 1 at
- * an edge: one-sided), zero along an axis of one voxel. Exact for a linear field.
+ * Gradients: central differences at the voxels (block.c computes them into the
+ * copy, see make_gradients there), interpolated trilinearly to the sample.
  */
 #ifndef SF_SAMPLE_H
 #define SF_SAMPLE_H
@@ -21,36 +20,22 @@
 #include "render_internal.h"
 
 /* One sample position's cell: the interpolation weights, and for each axis the
- * copy offsets (already times the stride) of indices i0-1, i0, i1, i1+1 (clamped),
- * where i0 = floor(p), i1 = i0 + 1 (clamped); lo1 = index slot of i1's lower
- * neighbour; inv = 1 / (d h) of the central differences at i0 and i1. */
+ * copy offsets of indices i0 = floor(p) and i1 = i0 + 1 (clamped at N-1). */
 typedef struct sf_cellq {
     double f[3];
-    ptrdiff_t o[3][4];
-    int lo1[3];
-    double inv[3][2];
+    ptrdiff_t o[3][2];
 } sf_cellq;
 
-static inline void sf_cellq_make(const sf_block_data *b, const int dims[3], const double inv_sp[3][3],
-                                 const double p[3], sf_cellq *q)
+static inline void sf_cellq_make(const sf_block_data *b, const int dims[3], const double p[3], sf_cellq *q)
 {
     for (int a = 0; a < 3; a++) {
         int n1 = dims[a] - 1;
         int i0 = (int)p[a];
         int i1 = i0 < n1 ? i0 + 1 : n1;
-        int im = i0 > 0 ? i0 - 1 : 0, i2 = i1 < n1 ? i1 + 1 : n1;
-        int l1 = i1 > i0 ? i0 : im;
-        q->f[a] = p[a] - (double)i0;
         const ptrdiff_t *t = b->off[a] - b->clo[a];
-        /* i0-1 and i1+1 may lie outside the copy when no gradient is needed (no
-         * ghosts for them): their slots are only read by the gradient. */
-        q->o[a][0] = im >= b->clo[a] ? t[im] : 0;
-        q->o[a][1] = t[i0];
-        q->o[a][2] = t[i1];
-        q->o[a][3] = i2 < b->clo[a] + b->cdims[a] ? t[i2] : 0;
-        q->lo1[a] = i1 > i0 ? 1 : 0;
-        q->inv[a][0] = inv_sp[a][i1 - im];
-        q->inv[a][1] = inv_sp[a][i2 - l1];
+        q->f[a] = p[a] - (double)i0;
+        q->o[a][0] = t[i0];
+        q->o[a][1] = t[i1];
     }
 }
 
@@ -63,19 +48,27 @@ static inline double sf_trilerp(const double c[8], const double f[3])
     return sf_lerp(sf_lerp(x00, x10, f[1]), sf_lerp(x01, x11, f[1]), f[2]);
 }
 
-/* The eight corner values, order x fastest: c[ix + 2*iy + 4*iz]. */
+/* The eight corner offsets, order x fastest: k = ix + 2*iy + 4*iz. */
+static inline void sf_cellq_offsets(const sf_cellq *q, ptrdiff_t c[8])
+{
+    ptrdiff_t x0 = q->o[0][0], x1 = q->o[0][1], y0 = q->o[1][0], y1 = q->o[1][1], z0 = q->o[2][0], z1 = q->o[2][1];
+    c[0] = x0 + y0 + z0;
+    c[1] = x1 + y0 + z0;
+    c[2] = x0 + y1 + z0;
+    c[3] = x1 + y1 + z0;
+    c[4] = x0 + y0 + z1;
+    c[5] = x1 + y0 + z1;
+    c[6] = x0 + y1 + z1;
+    c[7] = x1 + y1 + z1;
+}
+
+/* The eight corner values. */
 static inline void sf_cellq_corners(const sf_block_data *b, const sf_cellq *q, double c[8])
 {
-    const float *v = b->vox;
-    ptrdiff_t x0 = q->o[0][1], x1 = q->o[0][2], y0 = q->o[1][1], y1 = q->o[1][2], z0 = q->o[2][1], z1 = q->o[2][2];
-    c[0] = v[x0 + y0 + z0];
-    c[1] = v[x1 + y0 + z0];
-    c[2] = v[x0 + y1 + z0];
-    c[3] = v[x1 + y1 + z0];
-    c[4] = v[x0 + y0 + z1];
-    c[5] = v[x1 + y0 + z1];
-    c[6] = v[x0 + y1 + z1];
-    c[7] = v[x1 + y1 + z1];
+    ptrdiff_t o[8];
+    sf_cellq_offsets(q, o);
+    for (int k = 0; k < 8; k++)
+        c[k] = b->vox[o[k]];
 }
 
 static inline double sf_cellq_value(const sf_block_data *b, const sf_cellq *q)
@@ -85,17 +78,18 @@ static inline double sf_cellq_value(const sf_block_data *b, const sf_cellq *q)
     return sf_trilerp(c, q->f);
 }
 
+/* Gradient at the sample: the corners' central differences (stored with the
+ * voxels, block.c) interpolated trilinearly. Only for a copy with vstride 4. */
 static inline void sf_cellq_gradient(const sf_block_data *b, const sf_cellq *q, double g[3])
 {
-    const float *v = b->vox;
+    ptrdiff_t o[8];
+    sf_cellq_offsets(q, o);
     double gx[8], gy[8], gz[8];
     for (int k = 0; k < 8; k++) {
-        int ix = 1 + (k & 1), iy = 1 + ((k >> 1) & 1), iz = 1 + (k >> 2);
-        ptrdiff_t ox = q->o[0][ix], oy = q->o[1][iy], oz = q->o[2][iz];
-        int lx = ix == 1 ? 0 : q->lo1[0], ly = iy == 1 ? 0 : q->lo1[1], lz = iz == 1 ? 0 : q->lo1[2];
-        gx[k] = ((double)v[q->o[0][ix + 1] + oy + oz] - (double)v[q->o[0][lx] + oy + oz]) * q->inv[0][ix - 1];
-        gy[k] = ((double)v[ox + q->o[1][iy + 1] + oz] - (double)v[ox + q->o[1][ly] + oz]) * q->inv[1][iy - 1];
-        gz[k] = ((double)v[ox + oy + q->o[2][iz + 1]] - (double)v[ox + oy + q->o[2][lz]]) * q->inv[2][iz - 1];
+        const float *v = b->vox + o[k];
+        gx[k] = v[1];
+        gy[k] = v[2];
+        gz[k] = v[3];
     }
     g[0] = sf_trilerp(gx, q->f);
     g[1] = sf_trilerp(gy, q->f);
@@ -118,32 +112,28 @@ static inline double sf_sample_nearest(const sf_block_data *b, const int dims[3]
     return *sf_nearest_ptr(b, dims, p, idx);
 }
 
-/* Gradient at the nearest voxel (nearest mode): the cell of that voxel with f = 0. */
-static inline void sf_nearest_gradient(const sf_block_data *b, const int dims[3], const double inv_sp[3][3],
-                                       const double p[3], double g[3])
+/* Gradient at the nearest voxel (nearest mode). */
+static inline void sf_nearest_gradient(const sf_block_data *b, const int dims[3], const double p[3], double g[3])
 {
     int idx[3];
-    sf_nearest_ptr(b, dims, p, idx);
-    double pv[3] = {idx[0], idx[1], idx[2]};
-    sf_cellq q;
-    sf_cellq_make(b, dims, inv_sp, pv, &q);
-    sf_cellq_gradient(b, &q, g);
+    const float *v = sf_nearest_ptr(b, dims, p, idx);
+    g[0] = v[1];
+    g[1] = v[2];
+    g[2] = v[3];
 }
 
 /* Convenience forms for tests and tools. */
-static inline double sf_sample_trilinear(const sf_block_data *b, const int dims[3], const double inv_sp[3][3],
-                                         const double p[3])
+static inline double sf_sample_trilinear(const sf_block_data *b, const int dims[3], const double p[3])
 {
     sf_cellq q;
-    sf_cellq_make(b, dims, inv_sp, p, &q);
+    sf_cellq_make(b, dims, p, &q);
     return sf_cellq_value(b, &q);
 }
 
-static inline void sf_sample_gradient(const sf_block_data *b, const int dims[3], const double inv_sp[3][3],
-                                      const double p[3], double g[3])
+static inline void sf_sample_gradient(const sf_block_data *b, const int dims[3], const double p[3], double g[3])
 {
     sf_cellq q;
-    sf_cellq_make(b, dims, inv_sp, p, &q);
+    sf_cellq_make(b, dims, p, &q);
     sf_cellq_gradient(b, &q, g);
 }
 

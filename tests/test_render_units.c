@@ -87,9 +87,9 @@ static void test_ramp(void)
         for (int a = 0; a < 3; a++) /* a fifth of the points on a face */
             p[a] = n % 5 == 0 && a == n % 3 ? (n % 2 ? 0.0 : dims[a] - 1) : urand() * (dims[a] - 1);
         double exact = A * p[0] + B * p[1] + C * p[2];
-        ei = fmax(ei, fabs(sf_sample_trilinear(bd, dims, r->inv_sp, p) - exact));
+        ei = fmax(ei, fabs(sf_sample_trilinear(bd, dims, p) - exact));
         en = fmax(en, fabs(sf_sample_nearest(bd, dims, p) - exact));
-        sf_sample_gradient(bd, dims, r->inv_sp, p, g);
+        sf_sample_gradient(bd, dims, p, g);
         double ge[3] = {A / sp[0], B / sp[1], C / sp[2]};
         for (int a = 0; a < 3; a++)
             eg = fmax(eg, fabs(g[a] - ge[a]));
@@ -153,13 +153,13 @@ static void test_ml(void)
         for (int a = 0; a < 3; a++)
             p[a] = urand() * (n - 1);
         double exact = ml(-1 + h * p[0], -1 + h * p[1], -1 + h * p[2]);
-        double d = fabs(sf_sample_trilinear(bd, dims, r->inv_sp, p) - exact);
+        double d = fabs(sf_sample_trilinear(bd, dims, p) - exact);
         e = fmax(e, d);
         esum += d;
         /* The wrong variant: the sample position off by half a voxel in x. */
         memcpy(q, p, sizeof q);
         q[0] = p[0] + 0.5 <= n - 1 ? p[0] + 0.5 : p[0] - 0.5;
-        eshift = fmax(eshift, fabs(sf_sample_trilinear(bd, dims, r->inv_sp, q) - exact));
+        eshift = fmax(eshift, fabs(sf_sample_trilinear(bd, dims, q) - exact));
     }
     check(e <= bound, "ml-trilinear-bound", "ML %d^3: max error %.4g, mean %.3g, within the Taylor bound %.4g", n, e,
           esum / N, bound);
