@@ -76,9 +76,11 @@ module sf_mul_props #(
     wire [2*W+2:0] lhs = {x0, 1'b0} * y0;
     // 2m(2^W-1) as a shift and a subtraction: the spec needs only one true multiplier
     wire [2*W+2:0] mm = ({{(W+2){1'b0}}, m_x, 1'b0} << W) - {{(W+2){1'b0}}, m_x, 1'b0};
-    wire exact_round = (lhs < mm + ONE) && (mm < lhs + ONE);
+    wire [2*W+2:0] one_w = {{(W+3){1'b0}}, ONE};
+    wire exact_round = (lhs < mm + one_w) && (mm < lhs + one_w);
     wire [2*W-1:0] prod = x0 * y0;
     wire exact_trunc = m_x == prod[2*W-1:W];
+    wire unused_prod = &{1'b0, prod[W-1:0]};
     wire p_exact = ROUND ? exact_round : exact_trunc;
 
     wire p_one = (m_x == x0) && (m_y == y0);

@@ -80,6 +80,21 @@ formal: $(FORMAL_SUMMARY)
 test-formal: | deps-synth
 	@SF_FORMAL_OUT=$(BUILD)/formal/quick formal/run_formal.sh --quick
 
+# Lint of the synthesis and proof wrappers (the chip itself is linted by lint-rtl).
+SYN_LINT_TOPS := syn/sf_ice40_top.v formal/sf_mul_props.v formal/sf_comp_props.v \
+                 formal/sf_comp_stream.v formal/sf_over_lane_props.v
+.PHONY: lint-synth
+lint-synth: | deps-hdl
+	@set -e; for f in $(SYN_LINT_TOPS); do \
+	  $(VERILATOR) --lint-only -Wall -Irtl $(SYN_RTL) $$f --top-module $$(basename $$f .v); \
+	  $(IVERILOG) -o /dev/null -Irtl $(SYN_RTL) $$f -s $$(basename $$f .v); done
+	@$(VERILATOR) --lint-only -Wall --timing -Irtl $(SYN_RTL) syn/sf_latency_tb.v --top-module sf_latency_tb
+	@$(IVERILOG) -o /dev/null -Irtl $(SYN_RTL) syn/sf_latency_tb.v -s sf_latency_tb
+	@$(VERILATOR) --lint-only -Wall formal/mut/sf_mul_bad_round.v --top-module sf_mul
+	@$(IVERILOG) -o /dev/null formal/mut/sf_mul_bad_round.v
+	@echo "lint-synth: clean"
+
+LINT_TARGETS += lint-synth
 TESTS += test-synth test-formal
 HELP_LINES += "make -j2 synth               Yosys + nextpnr-ice40 for every W/ROUND and pipelining point + make formal -> docs/synth.md (~20 min)"
 HELP_LINES += "make formal                  Yosys sat proofs of the chip's arithmetic and stream protocol, each with a broken variant that must fail"

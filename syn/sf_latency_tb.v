@@ -19,7 +19,7 @@ module sf_latency_tb;
     parameter ROUND = 1;
 
     reg clk = 1'b0, rst = 1'b1;
-    always #5 clk = ~clk;
+    always #5 clk <= ~clk;
 
     wire [4*W-1:0] m_tdata;
     wire a_tready, b_tready, m_tvalid, m_tuser, m_tlast, stat_sat, stat_sync_err;
@@ -54,9 +54,12 @@ module sf_latency_tb;
         end
     end
 
+    // Only valid is measured here; the data and status are checked by the chip's own benches.
+    wire unused = &{1'b0, m_tdata, m_tuser, m_tlast, stat_sat, stat_sync_err};
+
     initial begin
         repeat (4) @(posedge clk);
-        rst <= 1'b0;
+        rst = 1'b0;
         wait (window == 256);
         $display("latency=%0d", t_out - t_in);
         $display("declared=%0d", dut.LATENCY);

@@ -4,6 +4,8 @@
 // Same ports, parameters and latency as rtl/sf_mul.v, but the rounding constant is 2^W
 // instead of 2^(W-1) (a one-character slip): products round up by about half an LSB, so
 // F.C + mul(K.C, F.T) + mul(F.T, K.T) can exceed 1.0 for valid inputs.
+// It must be named sf_mul to replace the real one, hence the file-name waiver.
+/* verilator lint_off DECLFILENAME */
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
@@ -27,6 +29,8 @@ module sf_mul #(
     wire [2*W+1:0] t = x * y + (ROUND != 0 ? (1 << W) : 0);
     wire [2*W+1:0] r = ROUND != 0 ? (t + (t >> W)) >> W : t >> W;
 
+    wire unused_r = &{1'b0, r[2*W+1:W]};
+
     reg [W-1:0] d [1:LAT];
     integer i;
     always @(posedge clk) begin
@@ -36,5 +40,7 @@ module sf_mul #(
     assign m = d[LAT];
 endmodule
 
+// It must be named sf_mul to replace the real one, hence the file-name waiver.
+/* verilator lint_off DECLFILENAME */
 `resetall
 `default_nettype wire
