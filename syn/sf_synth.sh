@@ -25,7 +25,7 @@ die() { echo "sf_synth.sh: $*" >&2; exit 1; }
 [[ ${1:-} == --help || ${1:-} == -h ]] && { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0; }
 
 RTL=${SF_RTL:-rtl}
-SYN=$(cd "$(dirname "$0")" && pwd)
+SYN=$(dirname "$0")   # relative, so that the commands recorded in the report carry no machine path
 shopt -s nullglob
 srcs=("$RTL"/*.v)
 ((${#srcs[@]})) || die "$RTL: no Verilog sources"

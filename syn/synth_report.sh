@@ -49,7 +49,7 @@ generic_sums() {
     END { printf "%d %d %.0f %s\n", cells, ffs, nand, (unk == "" ? "-" : unk) }' "$1"
 }
 # chip_sum FILE PREFIX REGEX -> sum of PREFIX.<cell> counts whose cell matches REGEX
-sum_cells() { awk -F= -v p="$2." -v re="$3" 'index($1, p) == 1 { c = substr($1, length(p) + 1); if (c ~ re) s += $2 } END { print s + 0 }' "$1"; }
+sum_cells() { [[ -f $1 ]] || { echo; return; }; awk -F= -v p="$2." -v re="$3" 'index($1, p) == 1 { c = substr($1, length(p) + 1); if (c ~ re) s += $2 } END { print s + 0 }' "$1"; }
 fmt() { awk -v x="$1" -v d="$2" 'BEGIN { if (x == "" || x == "?") print "?"; else printf "%." d "f", x }'; }
 fps() { awk -v f="$1" -v n="$FRAME" 'BEGIN { if (f == "" ) print "?"; else printf "%.1f", f * 1e6 / n }'; }
 ratio() { awk -v f="$1" -v p="$PAPER_MHZ" 'BEGIN { if (f == "") print "?"; else printf "%.1fx", f / p }'; }
