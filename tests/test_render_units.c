@@ -300,6 +300,19 @@ static void test_quantize(void)
             prevt = q[3];
         }
         check(mono, "quant-monotone", "W=%d: non-decreasing over 200001 values", w);
+        if (wi == 0) {
+            /* The same scan catches a decrease: a quantizer that wraps at 1.0 (the
+             * classic (uint8_t)(v*256) bug) fails it. */
+            int mono_bad = 1;
+            uint32_t pv = 0;
+            for (int i = 0; i <= 200000; i++) {
+                uint32_t qb = (uint32_t)((double)i / 200000.0 * 256.0) & m;
+                if (qb < pv)
+                    mono_bad = 0;
+                pv = qb;
+            }
+            check(!mono_bad, "quant-monotone-negative", "a wrapping quantizer is caught");
+        }
         /* C <= 1-T on the boundary C = 1-T, including T exactly on a rounding tie,
          * where rounding C and T independently breaks it. */
         int bad = 0, bad_naive = 0;
