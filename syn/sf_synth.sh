@@ -124,6 +124,12 @@ synth_ice40 $dsp -top sf_ice40_top -json $D/top.json; tee -o $D/top_stat.txt sta
     v=$(grep -E "^Info:[[:space:]]+$k:" "$log" | tail -n 1 | awk '{print $3 $4}' | tr -d ' ' || true)
     emit "util.$k" "${v:-0/0}"
   done
+  # The critical register-to-register path of the best run: first source, setup endpoint,
+  # and nextpnr's logic/routing split (cell names are Yosys's, derived from the RTL names).
+  crit=$(awk '/Critical path report for clock/{on=1; next} on && /Critical path report/{exit}
+    on && /Source / && !src {src=$NF} on && /Setup /{dst=$NF} on && /ns logic/{split($0, a, "Info: "); lr=a[2]}
+    END {if (src != "") print src " -> " dst " (" lr ")"}' "$log" | sed 's/\.\(Q\|O\|COUT\|RDATA[^ ]*\)\( \|$\)/\2/')
+  emit crit_path "${crit:-?}"
   # Second opinion from IceStorm's own timing analyser on the best routed design.
   ic=$(icetime -d "$dev" -m -t "$D/top-seed$bestseed.asc" 2>/dev/null | sed -n 's/^Total path delay: \([0-9.]*\) ns (\([0-9.]*\) MHz).*/\2/p' | tail -n 1 || true)
   emit icetime_mhz "${ic:-?}"

@@ -140,6 +140,14 @@ for d in hx8k up5k; do
   done | sort -t'|' -k1,1n -k4 | cut -d'|' -f2- | sed 's/^/| /'
 done
 echo
+echo "Critical register-to-register path of each routed build (nextpnr's report for the best seed;"
+echo "cell names are Yosys's, derived from the RTL's):"
+echo
+for f in "$R"/hx8k-W*.txt "$R"/up5k-W*.txt; do
+  [[ -f $f && $(get "$f" fit) != no ]] || continue
+  echo "- $(basename "$f" .txt): \`$(get "$f" crit_path)\`"
+done
+echo
 echo "## Pipelining: before and after (issue 7)"
 echo
 echo "sf_comp's parameter MUL_LEVELS sets how many levels of sf_mul's partial-product adder tree"
