@@ -9,8 +9,23 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "sf_mpi.h"
+
+double sf_mpi_thread_cpu_ms(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return (double)t.tv_sec * 1e3 + (double)t.tv_nsec * 1e-6;
+}
+
+double sf_mpi_process_cpu_ms(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec * 1e3 + (double)t.tv_nsec * 1e-6;
+}
 
 /* Where each node's frame is produced: a leaf on its block's owner, a chip on the
  * rank of its low child (a rank owning a whole subtree composites it without
@@ -88,8 +103,10 @@ int sf_mpi_composite(MPI_Comm comm, const sf_kd *kd, const int *owner, const sf_
                 MPI_Recv(rbuf, (int)len, MPI_BYTE, where[c], c, comm, MPI_STATUS_IGNORE);
                 char name[64];
                 snprintf(name, sizeof name, "rank %d node %d", where[c], c);
+                double c0 = sf_mpi_thread_cpu_ms();
                 if (sf_stream_decode(name, rbuf, len, &got[c], err))
                     goto done;
+                st->codec_cpu_ms += sf_mpi_thread_cpu_ms() - c0;
                 st->bytes_recv += (long long)len;
                 st->frames_recv++;
                 in[k] = &got[c];
@@ -98,7 +115,9 @@ int sf_mpi_composite(MPI_Comm comm, const sf_kd *kd, const int *owner, const sf_
                 goto done;
             made[i].block = -1;
             int bf = front[n->chip] ^ (n->chip == flip_chip);
+            double c0 = sf_mpi_thread_cpu_ms();
             chip_frame(in[0], in[1], bf, mode, cfg, &made[i], &any_sat);
+            st->chip_cpu_ms += sf_mpi_thread_cpu_ms() - c0;
             st->chips++;
             val[i] = &made[i];
         }
@@ -110,8 +129,10 @@ int sf_mpi_composite(MPI_Comm comm, const sf_kd *kd, const int *owner, const sf_
                 sf_err_set(err, "mpi composite: out of memory");
                 goto done;
             }
+            double c0 = sf_mpi_thread_cpu_ms();
             if (sf_stream_encode(val[i], sbuf[i], len, err))
                 goto done;
+            st->codec_cpu_ms += sf_mpi_thread_cpu_ms() - c0;
             MPI_Isend(sbuf[i], (int)len, MPI_BYTE, dest, i, comm, &req[nreq++]);
             st->bytes_sent += (long long)len;
             st->frames_sent++;
@@ -123,8 +144,10 @@ int sf_mpi_composite(MPI_Comm comm, const sf_kd *kd, const int *owner, const sf_
             r = val[0];
         } else {
             MPI_Recv(rbuf, (int)len, MPI_BYTE, where[0], 0, comm, MPI_STATUS_IGNORE);
+            double c0 = sf_mpi_thread_cpu_ms();
             if (sf_stream_decode("root", rbuf, len, &got[0], err))
                 goto done;
+            st->codec_cpu_ms += sf_mpi_thread_cpu_ms() - c0;
             st->bytes_recv += (long long)len;
             st->frames_recv++;
             r = &got[0];

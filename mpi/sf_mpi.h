@@ -54,7 +54,14 @@ typedef struct sf_mpi_comp_stats {
     long long bytes_sent, bytes_recv; /* semiframe stream bytes this rank sent/received */
     int frames_sent, frames_recv;
     int chips;                        /* chips this rank evaluated */
+    double chip_cpu_ms;               /* CPU time in the chips' pixel loops */
+    double codec_cpu_ms;              /* CPU time encoding/decoding streams */
 } sf_mpi_comp_stats;
+
+/* CPU time of the calling thread / of the whole process, in ms (the machine may be
+ * shared, so wall time alone says little about the work a rank did). */
+double sf_mpi_thread_cpu_ms(void);
+double sf_mpi_process_cpu_ms(void);
 
 /* Composite the kept blocks' semiframes over kd (the culled tree every rank built
  * from the same keep-mask) exactly as the hardware tree does: every chip c merges

@@ -213,7 +213,7 @@ static int stage_synthetic(sf_scene *frames, int n, const char *out, sf_err *err
 
 /* Per-rank figures of one frame, gathered on rank 0 for the report. */
 enum { ST_BLOCKS, ST_RENDERED, ST_READS, ST_BYTES_READ, ST_BYTES_EXPECTED, ST_RESIDENT, ST_RENDER_MS, ST_COMP_MS,
-       ST_SENT, ST_RECV, ST_FRAMES_SENT, ST_CHIPS, ST_N };
+       ST_SENT, ST_RECV, ST_FRAMES_SENT, ST_CHIPS, ST_RENDER_CPU, ST_CHIP_CPU, ST_CODEC_CPU, ST_N };
 
 typedef struct rank_state {
     int rank, nranks;
@@ -286,7 +286,7 @@ static int render_frame(rank_state *rs, const args *a, const sf_scene *sc, const
     if (ghost_of(&rs->info, &tf, &o, below, above, err))
         return -1;
     int extra = a->fault && !strcmp(a->fault, "ghost");
-    double t0 = MPI_Wtime();
+    double t0 = MPI_Wtime(), c0 = sf_mpi_process_cpu_ms();
     for (int b = 0; b < nb; b++) {
         if (rs->owner[b] != rs->rank)
             continue;
@@ -358,6 +358,7 @@ static int render_frame(rank_state *rs, const args *a, const sf_scene *sc, const
         }
     }
     st[ST_RENDER_MS] = (MPI_Wtime() - t0) * 1e3;
+    st[ST_RENDER_CPU] = sf_mpi_process_cpu_ms() - c0;
     return 0;
 }
 
@@ -445,7 +446,7 @@ int main(int argc, char **argv)
         else
             fprintf(tsv, "frame\tranks\trank\tblocks\trendered\treads\tbytes_read\tbytes_expected\tbytes_resident"
                          "\tdata_bytes\trender_ms\tcomposite_ms\tbytes_sent\tbytes_recv\tframes_sent\tchips"
-                         "\tcontrol_bytes\n");
+                         "\tcontrol_bytes\trender_cpu_ms\tchip_cpu_ms\tcodec_cpu_ms\n");
         printf("mpi %s: %d ranks, grid %dx%dx%d, %d frames; blocks per rank:", sc.name, rs.nranks, sc.grid[0],
                sc.grid[1], sc.grid[2], nframes);
         for (int r = 0; r < rs.nranks; r++) {
@@ -520,6 +521,8 @@ int main(int argc, char **argv)
         st[ST_RECV] = (double)cs.bytes_recv;
         st[ST_FRAMES_SENT] = cs.frames_sent;
         st[ST_CHIPS] = cs.chips;
+        st[ST_CHIP_CPU] = cs.chip_cpu_ms;
+        st[ST_CODEC_CPU] = cs.codec_cpu_ms;
         rs.total_read += (long long)st[ST_BYTES_READ];
         rs.total_expected += (long long)st[ST_BYTES_EXPECTED];
 
@@ -534,10 +537,11 @@ int main(int argc, char **argv)
                 cmax = s[ST_COMP_MS] > cmax ? s[ST_COMP_MS] : cmax;
                 moved += s[ST_SENT];
                 nmoved += s[ST_FRAMES_SENT];
-                fprintf(tsv, "%d\t%d\t%d\t%.0f\t%.0f\t%.0f\t%.0f\t%.0f\t%.0f\t%lld\t%.3f\t%.3f\t%.0f\t%.0f\t%.0f\t%.0f\t%lld\n",
+                fprintf(tsv, "%d\t%d\t%d\t%.0f\t%.0f\t%.0f\t%.0f\t%.0f\t%.0f\t%lld\t%.3f\t%.3f\t%.0f\t%.0f\t%.0f\t%.0f\t%lld\t%.3f\t%.3f\t%.3f\n",
                         k, rs.nranks, r, s[ST_BLOCKS], s[ST_RENDERED], s[ST_READS], s[ST_BYTES_READ],
                         s[ST_BYTES_EXPECTED], s[ST_RESIDENT], data_bytes, s[ST_RENDER_MS], s[ST_COMP_MS], s[ST_SENT],
-                        s[ST_RECV], s[ST_FRAMES_SENT], s[ST_CHIPS], control);
+                        s[ST_RECV], s[ST_FRAMES_SENT], s[ST_CHIPS], control, s[ST_RENDER_CPU], s[ST_CHIP_CPU],
+                        s[ST_CODEC_CPU]);
                 if (s[ST_READS] > 0)
                     printf("  frame %d rank %d: read %.0f bytes of %lld for %.0f blocks + ghosts (expected %.0f: %s)\n",
                            k, r, s[ST_BYTES_READ], data_bytes, s[ST_BLOCKS], s[ST_BYTES_EXPECTED],
