@@ -179,3 +179,45 @@ done:
     free(req);
     return rc;
 }
+
+int sf_mpi_gather_leaves(MPI_Comm comm, const sf_kd *kd, const int *owner, const sf_frame *frames, sf_mode mode,
+                         sf_chip_cfg cfg, int width, int height, int root_rank, sf_frame *all, long long *bytes,
+                         sf_err *err)
+{
+    int me;
+    MPI_Comm_rank(comm, &me);
+    *bytes = 0;
+    sf_frame tmpl = {0};
+    if (sf_frame_init(&tmpl, width, height, cfg.w, mode, err))
+        return -1;
+    size_t len = sf_stream_size(&tmpl);
+    sf_frame_free(&tmpl);
+    unsigned char *buf = malloc(len);
+    if (!buf)
+        return sf_err_set(err, "mpi gather: out of memory");
+    int rc = 0;
+    /* leaf order on every rank; blocking sends are safe: root_rank receives in the same order */
+    for (int i = 0; i < kd->nleaves && !rc; i++) {
+        int b = kd->node[kd->leaf_node[i]].block, src = owner[b];
+        if (me == root_rank && src == me) {
+            rc = sf_frame_init(&all[b], width, height, cfg.w, mode, err);
+            if (!rc) {
+                memcpy(all[b].px, frames[b].px, sf_frame_pixels(&all[b]) * SF_LANES * sizeof *all[b].px);
+                all[b].block = b;
+            }
+        } else if (me == root_rank) {
+            MPI_Recv(buf, (int)len, MPI_BYTE, src, 1000000 + b, comm, MPI_STATUS_IGNORE);
+            char name[64];
+            snprintf(name, sizeof name, "rank %d block %d", src, b);
+            rc = sf_stream_decode(name, buf, len, &all[b], err);
+        } else if (src == me) {
+            rc = sf_stream_encode(&frames[b], buf, len, err);
+            if (!rc) {
+                MPI_Send(buf, (int)len, MPI_BYTE, root_rank, 1000000 + b, comm);
+                *bytes += (long long)len;
+            }
+        }
+    }
+    free(buf);
+    return rc;
+}

@@ -58,6 +58,14 @@ typedef struct sf_mpi_comp_stats {
     double codec_cpu_ms;              /* CPU time encoding/decoding streams */
 } sf_mpi_comp_stats;
 
+/* For --check: every kept leaf's semiframe gathered on root_rank into all[block]
+ * (initialized there; other entries stay zeroed), so rank 0 can run the C model
+ * tree (sf_tree_composite) over them and compare its root with the distributed one.
+ * Costs one stream per leaf not on root_rank: *bytes receives what was sent. */
+int sf_mpi_gather_leaves(MPI_Comm comm, const sf_kd *kd, const int *owner, const sf_frame *frames, sf_mode mode,
+                         sf_chip_cfg cfg, int width, int height, int root_rank, sf_frame *all, long long *bytes,
+                         sf_err *err);
+
 /* CPU time of the calling thread / of the whole process, in ms (the machine may be
  * shared, so wall time alone says little about the work a rank did). */
 double sf_mpi_thread_cpu_ms(void);

@@ -21,6 +21,7 @@
 #include "sf_scene_run.h"
 #include "sf_sim.h"
 #include "sf_synth.h"
+#include "sf_tree.h"
 
 #define MAX_SETS 64
 #define MAX_FRAMES 4096
@@ -43,6 +44,8 @@ static void usage(FILE *fp)
             "  --assign SPEC    block -> rank: contiguous (leaf-order runs, default), roundrobin,\n"
             "                   or one rank per block id, e.g. 0,0,1,2,2\n"
             "  --no-cull        composite every block, empty or not\n"
+            "  --check          also gather every leaf on rank 0, run the C model tree over them\n"
+            "                   (sf_tree_composite) and require its root == the distributed root\n"
             "  --write-leaves   each rank writes its blocks' semiframes (DIR/frame_NNNN/semiframes/)\n"
             "  --out DIR        output directory (default sim/out/<scene name>-mpi)\n"
             "  --fault KIND     for tests: 'order' flips the root chip's front bit, 'ghost' reads one\n"
@@ -57,7 +60,7 @@ static void usage(FILE *fp)
 
 typedef struct args {
     const char *scene, *out, *assign, *fault, *sets[MAX_SETS], *frame_files[MAX_FRAMES];
-    int nsets, nframe_files, use_default, orbit, cull, write_leaves, progress, help;
+    int nsets, nframe_files, use_default, orbit, cull, write_leaves, check, progress, help;
 } args;
 
 static int parse_args(int argc, char **argv, args *a, sf_err *err)
@@ -95,6 +98,8 @@ static int parse_args(int argc, char **argv, args *a, sf_err *err)
             a->fault = argv[++i];
         } else if (!strcmp(s, "--no-cull")) {
             a->cull = 0;
+        } else if (!strcmp(s, "--check")) {
+            a->check = 1;
         } else if (!strcmp(s, "--write-leaves")) {
             a->write_leaves = 1;
         } else if (!strcmp(s, "--progress")) {
@@ -118,6 +123,7 @@ static int parse_args(int argc, char **argv, args *a, sf_err *err)
 static int any_failed(int failed, int rank, const sf_err *err)
 {
     int any = 0;
+    failed = failed != 0; /* fallible calls return -1: MAX over ranks needs a positive flag */
     if (failed)
     {
         if (rank)
@@ -523,6 +529,36 @@ int main(int argc, char **argv)
         st[ST_CHIPS] = cs.chips;
         st[ST_CHIP_CPU] = cs.chip_cpu_ms;
         st[ST_CODEC_CPU] = cs.codec_cpu_ms;
+        int check_bad = 0;
+        if (a.check) {
+            /* the distributed schedule against the one-process C model of the tree */
+            sf_frame *all = calloc((size_t)nb, sizeof *all);
+            const sf_frame **leaves = calloc((size_t)kd.nleaves, sizeof *leaves);
+            long long gb = 0;
+            if (!all || !leaves || sf_mpi_gather_leaves(MPI_COMM_WORLD, &kd, rs.owner, rs.q, mode, cfg, sc.width,
+                                                        sc.height, 0, all, &gb, &err)) {
+                fprintf(stderr, "rank %d: %s\n", rs.rank, all && leaves ? err.msg : "mpi: out of memory");
+                MPI_Abort(MPI_COMM_WORLD, 1);
+            }
+            if (!rs.rank) {
+                for (int i = 0; i < kd.nleaves; i++)
+                    leaves[i] = &all[kd.node[kd.leaf_node[i]].block];
+                sf_frame ref = {0};
+                int rsat = 0;
+                if (sf_tree_composite(&kd, leaves, rs.front, mode, cfg, &ref, NULL, &rsat, &err)) {
+                    fprintf(stderr, "%s\n", err.msg);
+                    MPI_Abort(MPI_COMM_WORLD, 1);
+                }
+                check_bad = memcmp(ref.px, root.px, sf_frame_pixels(&ref) * SF_LANES * sizeof *ref.px) != 0;
+                printf("check frame %d: distributed root %s the C model tree over the gathered leaves\n", k,
+                       check_bad ? "DIFFERS FROM" : "==");
+                sf_frame_free(&ref);
+            }
+            for (int b = 0; b < nb; b++)
+                sf_frame_free(&all[b]);
+            free(all);
+            free(leaves);
+        }
         rs.total_read += (long long)st[ST_BYTES_READ];
         rs.total_expected += (long long)st[ST_BYTES_EXPECTED];
 
@@ -530,6 +566,8 @@ int main(int argc, char **argv)
         MPI_Gather(st, ST_N, MPI_DOUBLE, all, ST_N, MPI_DOUBLE, 0, MPI_COMM_WORLD);
         if (!rs.rank) {
             fail = write_frame_outputs(fdir, &sc, &root, &err);
+            if (!fail && check_bad)
+                fail = sf_err_set(&err, "frame %d: --check: the distributed root differs from the C model tree", k);
             double rmax = 0, cmax = 0, moved = 0, nmoved = 0;
             for (int r = 0; r < rs.nranks && all; r++) {
                 const double *s = all + (size_t)r * ST_N;

@@ -134,7 +134,11 @@ mpi ct5_map 3 "$ct" --set "blocks.grid=5 1 1" --assign 2,0,1,0,2 && {
   bytes_check ct5_map 5 1 1 64 64 93 2 1 2
   check "ct5_map (blocks 2,0,1,0,2) bytes read == blocks + ghosts" $?
 }
-mpi ct_rr4 4 "$ct" --assign roundrobin && same_frame ct_rr4 0 ct
+mpi ct_rr4 4 "$ct" --assign roundrobin --check && {
+  same_frame ct_rr4 0 ct
+  grep -q '^check frame 0: distributed root == the C model tree' "$D/ct_rr4.log"
+  check "ct_rr4 --check: rank 0's C model tree over the gathered leaves == the distributed root" $?
+}
 
 # ---- MR head: isosurface (chip Z mode), perspective, uint8 MetaImage, uneven map
 ref mr scenes/mr_head.ini
@@ -154,6 +158,11 @@ mpi ml_fault_order 2 default --fault order && {
   cmp -s "$D/ml_fault_order/frame_0000/render.png" "$D/ref/ml_a35/render.png"
   check "canary: a flipped root front bit changes the image" $((! $?))
 }
+timeout 120 $MPIRUN -n 2 "$BIN/semiframe-mpi" --default "${SETS[@]}" --check --fault order --out "$D/ml_fault_check" \
+  >"$D/ml_fault_check.log" 2>&1
+rc=$?
+[[ $rc != 0 ]] && grep -q 'DIFFERS FROM' "$D/ml_fault_check.log"
+check "canary: --check fails (non-zero exit) on a flipped root front bit" $?
 mpi ct_fault_ghost 3 "$ct" --fault ghost && {
   bytes_check ct_fault_ghost 2 2 3 64 64 93 2 1 2
   check "canary: reading one voxel more than the ghosts fails the byte check" $((! $?))
