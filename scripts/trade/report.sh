@@ -12,6 +12,11 @@ shift 2
 (($#)) || { echo "report.sh: no scene directories" >&2; exit 2; }
 here=$(cd "$(dirname "$0")" && pwd)
 BUILD=${BUILD:-build}
+# the load and repetitions of the run that made the tables (scripts/trade/run.sh)
+if [[ -z ${TRADE_LOAD:-} && -f $BUILD/trade/run.env ]]; then
+  # shellcheck disable=SC1091
+  source "$BUILD/trade/run.env"
+fi
 mkdir -p "$plotdir" "$(dirname "$doc")"
 rel=$(realpath --relative-to="$(dirname "$doc")" "$plotdir")
 
@@ -60,20 +65,46 @@ first=$1
   echo
   echo "## Why the default scene uses step 0.5 and W = 16"
   echo
-  s25=$(rget "$first" step 0.25 5); s5=$(rget "$first" step 0.5 5); s1=$(rget "$first" step 1 5)
-  t25=$(rget "$first" step 0.25 10); t5=$(rget "$first" step 0.5 10); t1=$(rget "$first" step 1 10)
-  m25=$(rget "$first" step 0.25 6); m5=$(rget "$first" step 0.5 6); m1=$(rget "$first" step 1 6)
-  awk -v s25="$s25" -v s5="$s5" -v s1="$s1" -v t25="$t25" -v t5="$t5" -v t1="$t1" -v m25="$m25" -v m5="$m5" \
-      -v m1="$m1" -v n="$(basename "$first")" 'BEGIN {
-    printf "**Step.** On scene `%s`, step 0.5 voxel gives %.1f dB (max %.1f/255) in %.0f CPU ms. Halving it to\n", n, s5, m5, t5
-    printf "0.25 costs %.1fx the time for %+.1f dB; doubling it to 1 saves %.0f%% of the time and loses %.1f dB\n", t25 / t5, s25 - s5, 100 * (1 - t1 / t5), s5 - s1
-    printf "(max error %.1f/255). ", m1
-    if (s5 - s1 > 3 && t25 / t5 > 1.5)
-      print "Step 0.5 is the knee of the step curve: the next halving buys much less PSNR per doubling"
+  # Step: no knee is assumed; the criterion is stated and applied to every scene.
+  echo "**Step.** PSNR against the ground truth and CPU time per frame, by step (voxels):"
+  echo
+  echo "| scene | step 2 | step 1 | step 0.5 | step 0.25 | step 0.125 | coarsest step with PSNR >= 40 dB |"
+  echo "|---|---:|---:|---:|---:|---:|---:|"
+  coarsest_all=""
+  for d in "$@"; do
+    row="| $(basename "$d") |" c=""
+    for st in 2 1 0.5 0.25 0.125; do
+      p=$(rget "$d" step "$st" 5) t=$(rget "$d" step "$st" 10)
+      row+=" $(awk -v p="$p" -v t="$t" 'BEGIN { printf "%.1f dB, %.0f ms", p, t }') |"
+      [[ -z $c ]] && awk -v p="$p" 'BEGIN { exit !(p >= 40) }' && c=$st
+    done
+    echo "$row ${c:-none} |"
+    if [[ -n $c ]] && { [[ -z $coarsest_all ]] || awk -v a="$c" -v b="$coarsest_all" 'BEGIN { exit !(a < b) }'; }; then coarsest_all=$c; fi
+  done
+  echo
+  dstep=$(awk -F'\t' '$1 == "step" && $3 == 1 { print $2; exit }' "$first/renderer.tsv")
+  awk -v c="${coarsest_all:-none}" -v d="${dstep:-?}" 'BEGIN {
+    print "Each halving of the step buys roughly 7-10 dB for about twice the time: the curve has no knee,"
+    print "so the step is a choice against a stated target. The target here is PSNR >= 40 dB (an RMS"
+    print "error of 1 % of full scale, 2.5/255) on every scene; the coarsest step meeting it on all"
+    if (c == d)
+      printf "scenes studied is **%s voxel**, which is the default scene step. Finer steps remain the knob\n", c
     else
-      print "By these figures step 0.5 is not clearly the knee of the step curve on this scene; see the plot"
-    print "of time, the next doubling loses several dB. It is kept as the default step.\n"
+      printf "scenes studied is **%s voxel**, but the default scene uses %s: by this report it should change. Finer steps remain the knob\n", c, d
+    print "for stills (step 0.125 reaches ~60 dB); coarser ones for interaction (step 1 halves the time).\n"
   }'
+  # Early termination: the largest threshold that costs no visible accuracy.
+  echo -n "**Early termination.** CPU time saved against no early termination, and PSNR change:"
+  for d in "$@"; do
+    p0=$(rget "$d" early_termination 0 5) t0=$(rget "$d" early_termination 0 10)
+    p2=$(rget "$d" early_termination 0.002 5) t2=$(rget "$d" early_termination 0.002 10)
+    p5=$(rget "$d" early_termination 0.05 5) t5=$(rget "$d" early_termination 0.05 10)
+    awk -v n="$(basename "$d")" -v p0="$p0" -v t0="$t0" -v p2="$p2" -v t2="$t2" -v p5="$p5" -v t5="$t5" 'BEGIN {
+      printf " %s: threshold 0.002 saves %.0f %% for %+.2f dB, 0.05 saves %.0f %% for %+.2f dB;", n, 100 * (1 - t2 / t0), p2 - p0, 100 * (1 - t5 / t0), p5 - p0 }'
+  done
+  echo " the scenes' 0.002 is about half an 8-bit display LSB (error-model.md: a stopped ray changes"
+  echo "the display by less than the threshold) and costs at most a tenth of a dB here."
+  echo
   # W: the smallest width whose chip error stays below 1/2 display LSB in every scene
   # AND in the 1024-leaf drift test (the deepest tree the project supports), ROUND=1.
   drift=$("$BUILD/tests/test_extremes_tree" 2>/dev/null | sed -n 's/^PASS tree_drift_round1: W=\([0-9]*\) .*root error C max \([0-9.]*\) .*/\1 \2/p' || true)

@@ -18,6 +18,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 scenes=("$@")
 ((${#scenes[@]})) || scenes=(default scenes/ct_head.ini scenes/iron_protein.ini)
 export TRADE_LOAD="$(cut -d' ' -f1-3 /proc/loadavg)"
+mkdir -p "$BUILD/trade"
+printf 'TRADE_LOAD="%s"\nREPS=%s\n' "$TRADE_LOAD" "$REPS" >"$BUILD/trade/run.env"  # report.sh reads it on a rerun
 read -r -a sets <<<"${TRADE_SETS:-}"
 dirs=()
 for s in "${scenes[@]}"; do
