@@ -4,7 +4,8 @@
 #   1. the default scene through the RTL tree: exit 0, mismatches 0 in report.json;
 #      and the same check made to fail: a flipped bit in the C model's root must give
 #      mismatches 1 and exit 1;
-#   2. every scene in scenes/ at a small image (64x48) through the RTL tree;
+#   2. every scene in scenes/ at a small image (64x48) through the RTL tree, and the
+#      default one under random stalls and backpressure;
 #   3. culling: the empty-block scene models fewer blocks than it has, and its culled
 #      RTL root stream is bit-identical to the full tree's under ROUND=1; under
 #      ROUND=0 (T = 1.0 is no identity there) the two differ, and by how much is reported;
@@ -44,19 +45,49 @@ else
   fail sim-detects-fault "flipped bit -> exit $rc, mismatches '$m', first '$fp' (want 1, 1, 1234)"
 fi
 
-# 2. every scene, small image
-for scene in scenes/*.ini; do
+# 2. every scene, small image; two at a time (the builds dominate). The default
+# scene's tree (shared with mr_head's) was built by step 1, so no two runs build the
+# same cache entry at once.
+run_scene() {
+  local scene=$1 name rc rep m
   name=$(basename "$scene" .ini)
   "$SIM" "$scene" --out "$OUT/$name" --set image.width=64 --set image.height=48 >"$OUT/$name.log" 2>&1
   rc=$?
   rep=$OUT/$name/report.json
   m=$( [[ -f $rep ]] && jnum "$rep" mismatches)
   if ((rc == 0)) && [[ $m == 0 && -s $OUT/$name/image.png ]]; then
-    pass "sim-scene-$name" "exit 0, mismatches 0, blocks $(jnum "$rep" blocks_modelled)/$(jnum "$rep" blocks_total), $(jnum "$rep" chips) chips, max $(jnum "$rep" max_err_lsb) LSB"
+    echo "PASS sim-scene-$name: exit 0, mismatches 0, blocks $(jnum "$rep" blocks_modelled)/$(jnum "$rep" blocks_total), $(jnum "$rep" chips) chips, max $(jnum "$rep" max_err_lsb) LSB"
   else
-    fail "sim-scene-$name" "exit $rc, mismatches '$m' (log $OUT/$name.log)"; tail -5 "$OUT/$name.log"
+    echo "FAIL sim-scene-$name: exit $rc, mismatches '$m' (log $OUT/$name.log)"
+    tail -5 "$OUT/$name.log" | sed 's/^/    /'
+  fi >"$OUT/$name.result"
+}
+scenes=(scenes/*.ini)
+for ((i = 0; i < ${#scenes[@]}; i += 2)); do
+  run_scene "${scenes[i]}" &
+  ((i + 1 < ${#scenes[@]})) && run_scene "${scenes[i + 1]}" &
+  wait
+done
+for scene in "${scenes[@]}"; do
+  r=$OUT/$(basename "$scene" .ini).result
+  if [[ -f $r ]]; then
+    cat "$r"
+    grep -q '^FAIL' "$r" && fails=$((fails + 1))
+  else
+    fail "sim-scene-$(basename "$scene" .ini)" "no result"
   fi
 done
+
+# the same path under random leaf gaps and root backpressure: nothing lost, same root
+"$SIM" --default --stalls --seed 3 --out "$OUT/stalls" --set image.width=64 --set image.height=48 >"$OUT/stalls.log" 2>&1
+rc=$?
+rep=$OUT/stalls/report.json
+if ((rc == 0)) && [[ $(jnum "$rep" mismatches) == 0 && $(jnum "$rep" lost_beats) == 0 && $(jnum "$rep" duplicated_beats) == 0 ]] &&
+   cmp -s "$OUT/stalls/root.sfs" "$OUT/fault/model_root.sfs"; then
+  pass sim-stalls "random stalls: mismatches 0, lost 0, duplicated 0, $(jnum "$rep" pixels_per_cycle) px/cycle, root == the unstalled model root"
+else
+  fail sim-stalls "exit $rc (log $OUT/stalls.log)"
+fi
 
 # 3. culling is lossless under ROUND=1 (the scene's own), and not under ROUND=0
 E=scenes/empty_blocks.ini
