@@ -6,6 +6,29 @@
 
 #include "sf_mpi.h"
 
+/* "subtree": ranks [r0, r1) share node i's leaves; split them between the two
+ * children in proportion to their leaf counts (each side at least one rank while
+ * it has a leaf), so every rank owns whole subtrees and exactly the chips where the
+ * rank range splits join two ranks: P-1 semiframes cross ranks per frame. */
+static void assign_subtree(const sf_kd *kd, int i, int r0, int r1, int *owner, const int *nleaves)
+{
+    const sf_kd_node *n = &kd->node[i];
+    if (n->leaf) {
+        owner[n->block] = r0;
+        return;
+    }
+    if (r1 - r0 <= 1) {
+        assign_subtree(kd, n->low, r0, r1, owner, nleaves);
+        assign_subtree(kd, n->high, r0, r1, owner, nleaves);
+        return;
+    }
+    int p = r1 - r0, nl = nleaves[n->low], nt = nleaves[i];
+    int pl = (int)(((long long)p * nl * 2 + nt) / (2LL * nt)); /* round(p * nl / nt) */
+    pl = pl < 1 ? 1 : pl > p - 1 ? p - 1 : pl;
+    assign_subtree(kd, n->low, r0, r0 + pl, owner, nleaves);
+    assign_subtree(kd, n->high, r0 + pl, r1, owner, nleaves);
+}
+
 int sf_mpi_assign(const char *spec, const sf_kd *full, int nranks, int *owner, sf_err *err)
 {
     int nb = full->nblocks;
@@ -19,6 +42,16 @@ int sf_mpi_assign(const char *spec, const sf_kd *full, int nranks, int *owner, s
                 r++;
             owner[b] = r;
         }
+        return 0;
+    }
+    if (!strcmp(spec, "subtree")) {
+        int *nl = calloc((size_t)full->nnodes, sizeof *nl);
+        if (!nl)
+            return sf_err_set(err, "--assign %s: out of memory", spec);
+        for (int i = full->nnodes - 1; i >= 0; i--) /* children have larger indices */
+            nl[i] = full->node[i].leaf ? 1 : nl[full->node[i].low] + nl[full->node[i].high];
+        assign_subtree(full, 0, 0, nranks, owner, nl);
+        free(nl);
         return 0;
     }
     if (!strcmp(spec, "roundrobin")) {

@@ -22,6 +22,9 @@
  *   "contiguous" (default): the full tree's leaves in leaf order (low to high) cut
  *       into nranks runs as even as possible (rank r gets leaves
  *       [floor(r*N/P), floor((r+1)*N/P))), so a rank holds whole subtrees where it can;
+ *   "subtree": the ranks split between each chip's two subtrees in proportion to
+ *       their leaf counts: every rank owns whole subtrees, exactly P-1 semiframes
+ *       cross ranks per frame, at the price of a less even load;
  *   "roundrobin": block id b -> b mod P (scattered: most chips join two ranks);
  *   "R0,R1,...": one rank per block id, e.g. "0,0,1,2,2" (any uneven map).
  * Fails naming the spec. */

@@ -23,6 +23,7 @@ configs=(
   "ML 128^3, 2x2x2, 256x256|--default|--set render.threads=1"
   "ML 128^3, 4x4x4, 256x256|--default|--set render.threads=1 --set blocks.grid=4_4_4"
   "CT head 64x64x93 u16, 2x2x3, 256x256|scenes/ct_head.ini|--set render.threads=1"
+  "CT head, 2x2x3, 256x256, --assign subtree|scenes/ct_head.ini|--set render.threads=1 --assign subtree"
 )
 {
   echo "| volume, grid, image | ranks | blocks/rank | render wall ms | render CPU ms (slowest rank) | render CPU ms (all ranks) | composite wall ms | chip CPU ms (slowest) | codec CPU ms (slowest) | semiframes moved/frame | bytes moved/frame | bytes read per rank (min..max) | volume data bytes |"

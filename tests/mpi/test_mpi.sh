@@ -134,6 +134,13 @@ mpi ct5_map 3 "$ct" --set "blocks.grid=5 1 1" --assign 2,0,1,0,2 && {
   bytes_check ct5_map 5 1 1 64 64 93 2 1 2
   check "ct5_map (blocks 2,0,1,0,2) bytes read == blocks + ghosts" $?
 }
+mpi ct_st4 4 "$ct" --assign subtree && {
+  same_frame ct_st4 0 ct
+  awk -F'\t' 'NR > 1 { n += $15 } END { exit n == 3 ? 0 : 1 }' "$D/ct_st4/mpi_report.tsv"
+  check "ct_st4 (--assign subtree): exactly P-1 = 3 semiframes cross ranks" $?
+  bytes_check ct_st4 2 2 3 64 64 93 2 1 2
+  check "ct_st4 bytes read == blocks + ghosts" $?
+}
 mpi ct_rr4 4 "$ct" --assign roundrobin --check && {
   same_frame ct_rr4 0 ct
   grep -q '^check frame 0: distributed root == the C model tree' "$D/ct_rr4.log"
