@@ -145,7 +145,11 @@ reg sat_reg = 1'b0;
 
 wire a_join_ok = a_valid && (in_frame_a_reg || a_user);
 wire b_join_ok = b_valid && (in_frame_b_reg || b_user);
-wire credit = {{(32-OCC_W){1'b0}}, occ_reg} < CAP;
+// credit == (occ_reg < CAP), kept as a register computed from occ_next a cycle early,
+// so that the compare is not in the join -> pop -> skid-enable path (the HX8K critical
+// path once the datapath was pipelined).
+reg credit_reg = 1'b1;
+wire credit = credit_reg;
 wire join_fire = a_join_ok && b_join_ok && credit;
 
 assign a_pop = join_fire || (a_valid && !in_frame_a_reg && !a_user);
@@ -336,6 +340,7 @@ end
 // ---------------------------------------------------------------- join control state
 always @(posedge clk) begin
     occ_reg <= occ_next;
+    credit_reg <= {{(32-OCC_W){1'b0}}, occ_next} < CAP;
     if (join_fire && a_user) begin
         cfg_zmode_reg <= cfg_zmode;
         cfg_b_front_reg <= cfg_b_front;
@@ -350,6 +355,7 @@ always @(posedge clk) begin
 
     if (rst) begin
         occ_reg <= {OCC_W{1'b0}};
+        credit_reg <= 1'b1;
         in_frame_a_reg <= 1'b0;
         in_frame_b_reg <= 1'b0;
         cfg_zmode_reg <= 1'b0;

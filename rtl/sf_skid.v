@@ -39,7 +39,6 @@ reg [DATA_WIDTH-1:0] temp_data_reg;
 reg                  temp_valid_reg = 1'b0, temp_valid_next;
 
 reg store_input_to_output;
-reg store_input_to_temp;
 reg store_temp_to_output;
 
 // Ready next cycle if the output drains, or nothing would be left stranded in temp.
@@ -49,7 +48,6 @@ always @* begin
     m_valid_next = m_valid_reg;
     temp_valid_next = temp_valid_reg;
     store_input_to_output = 1'b0;
-    store_input_to_temp = 1'b0;
     store_temp_to_output = 1'b0;
 
     if (s_ready_reg) begin
@@ -60,7 +58,6 @@ always @* begin
         end else begin
             // Output held: park the input in temp.
             temp_valid_next = s_valid;
-            store_input_to_temp = 1'b1;
         end
     end else if (m_ready) begin
         // Not accepting: drain temp into the output.
@@ -81,7 +78,11 @@ always @(posedge clk) begin
     end else if (store_temp_to_output) begin
         m_data_reg <= temp_data_reg;
     end
-    if (store_input_to_temp) begin
+    // temp is loaded whenever the input side is open, not only when it is chosen: when
+    // the input goes straight to the output, temp_valid stays 0 and the copy is never
+    // used. The enable is then a flip-flop instead of a function of m_ready, which
+    // keeps the consumer's ready off DATA_WIDTH enables.
+    if (s_ready_reg) begin
         temp_data_reg <= s_data;
     end
 
