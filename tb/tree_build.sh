@@ -2,18 +2,18 @@
 # tree_build.sh — generate and Verilate the chip tree for one topology, cached.
 #
 #   tb/tree_build.sh --grid GXxGYxGZ [--keep MASK|@FILE] [--w W] [--round R]
-#                    [--mul-levels L] [--opt test|fast] [--trace] [--quiet]
+#                    [--mul-levels L] [--mul-dsp 0|1] [--opt test|fast] [--trace] [--quiet]
 #
 # Prints the harness binary's path (build/tree/<key>/Vtree) on standard output; its
 # options are in `Vtree --help` and docs/tree.md. <key> names the topology and the
-# build: g<grid>[-k<mask hash>]-w<W>-r<ROUND>[-m<L>]-<opt>[-trace]. A build is redone only
+# build: g<grid>[-k<mask hash>]-w<W>-r<ROUND>[-m<L>][-dsp]-<opt>[-trace]. A build is redone only
 # when the netlist, the RTL, the harness or the C model changed; a fresh one prints
 # its wall time on stderr. --opt test (default) compiles the C++ at -O1 for the
 # tests' many small builds; --opt fast at -O3 -march=native for the benchmark.
 # Run from the repository root (the Makefile does).
 set -euo pipefail
 
-grid= keep=all w=16 round=1 opt=test trace=0 quiet=0 mul=1
+grid= keep=all w=16 round=1 opt=test trace=0 quiet=0 mul=1 dsp=0
 while (($#)); do
   case $1 in
     --grid) grid=$2; shift 2 ;;
@@ -21,6 +21,7 @@ while (($#)); do
     --w) w=$2; shift 2 ;;
     --round) round=$2; shift 2 ;;
     --mul-levels) mul=$2; shift 2 ;;
+    --mul-dsp) dsp=$2; shift 2 ;;
     --opt) opt=$2; shift 2 ;;
     --trace) trace=1; shift ;;
     --quiet) quiet=1; shift ;;
@@ -43,7 +44,7 @@ fi
 treegen=$BUILD/tree/tools/treegen
 lib=$BUILD/tree/libtree-$opt.a
 
-base=$("$treegen" --grid "$grid" --keep "$keep" --w "$w" --round "$round" --mul-levels "$mul" --key)
+base=$("$treegen" --grid "$grid" --keep "$keep" --w "$w" --round "$round" --mul-levels "$mul" --mul-dsp "$dsp" --key)
 key=$base-$opt
 ((trace)) && key=$key-trace
 dir=$BUILD/tree/$key
@@ -53,7 +54,7 @@ exec 9>"$dir/.lock"
 flock 9
 
 # Netlist: rewrite only when it changes, so the cache survives re-generation.
-"$treegen" --grid "$grid" --keep "$keep" --w "$w" --round "$round" --mul-levels "$mul" --out "$dir/sf_tree.v.new"
+"$treegen" --grid "$grid" --keep "$keep" --w "$w" --round "$round" --mul-levels "$mul" --mul-dsp "$dsp" --out "$dir/sf_tree.v.new"
 if cmp -s "$dir/sf_tree.v.new" "$dir/sf_tree.v"; then rm "$dir/sf_tree.v.new"; else mv "$dir/sf_tree.v.new" "$dir/sf_tree.v"; fi
 info=$("$treegen" --grid "$grid" --keep "$keep" --info)
 nleaves=$(awk '$1=="leaves"{print $2}' <<<"$info")
@@ -84,6 +85,8 @@ if [[ ! -x $bin ]]; then stale=1; else
 fi
 if ((stale)); then
   start=$(date +%s.%N)
+  # progress: a 64-leaf build takes a minute or more
+  if [[ -t 2 ]] && ((!quiet)); then echo "tree_build.sh: Verilating $key ($nleaves leaves, $nchips chips) ..." >&2; fi
   tr_flags=()
   ((trace)) && tr_flags=(--trace-fst --trace-structs)
   top=$(pwd)

@@ -379,7 +379,7 @@ static int parse_opts(int argc, char **argv, opts *o, const tree_tb_build *b)
             NEED();
             if (parse_long(a, argv[++i], 0, 0x7fffffffL, &v))
                 return -1;
-            if (a[9] == 'r')
+            if (!strcmp(a, "--inject-drop"))
                 o->inject_drop = v;
             else
                 o->inject_dup = v;
@@ -893,12 +893,17 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
 
     const int lane_bits = 4 * w;
     /* decide(i): present leaf i's next beat this cycle, or a gap */
+    /* Each leaf's position as frame, pixel and column, advanced by increments: the
+     * divisions a global index would need cost more than the rest of a cycle. */
+    int *lfr = calloc((size_t)n, sizeof *lfr), *lx = calloc((size_t)n, sizeof *lx);
+    size_t *lpx = calloc((size_t)n, sizeof *lpx);
+    if (!lfr || !lx || !lpx)
+        return -1;
 #define DECIDE(i)                                                                    \
     do {                                                                             \
-        size_t p_ = pos[(i)];                                                        \
-        int ok_ = p_ < total;                                                        \
-        size_t px_ = ok_ ? p_ % t->P : 0;                                            \
-        int f_ = ok_ ? (int)(p_ / t->P) : 0;                                         \
+        int f_ = lfr[(i)];                                                           \
+        size_t px_ = lpx[(i)];                                                       \
+        int ok_ = f_ < t->nframes;                                                   \
         if (ok_ && px_ == 0 && f_ > cfg_frame)                                       \
             ok_ = 0;                                                                 \
         if (ok_ && gap_th && (uint32_t)(sf_rand_next(&rng) >> 32) < gap_th)          \
@@ -907,10 +912,9 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
         put_bit(io->s_tvalid, (i), ok_);                                             \
         if (ok_) {                                                                   \
             const sf_frame *lf_ = t->leaf[(size_t)f_ * (size_t)n + (size_t)(i)];    \
-            const uint32_t *q_ = lf_->px + px_ * SF_LANES;                           \
-            pack_pixel(io->s_tdata, (i), w, lane_bits, q_);                           \
+            pack_pixel(io->s_tdata, (i), w, lane_bits, lf_->px + px_ * SF_LANES);   \
             put_bit(io->s_tuser, (i), px_ == 0);                                     \
-            put_bit(io->s_tlast, (i), (int)(px_ % (size_t)t->width) == t->width - 1); \
+            put_bit(io->s_tlast, (i), lx[(i)] == t->width - 1);                      \
         }                                                                            \
     } while (0)
     for (int i = 0; i < n; i++)
@@ -919,7 +923,9 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
     double t0 = now_ms(), last_prog = t0;
     long long cycle = 0, idle = 0, drain = -1;
     size_t got = 0;
-    int printed = 0, prev_ok = 1;
+    int printed = 0, ok_run = 4, rfr = 0, rx = 0, leaves_done = 0;
+    size_t rpx = 0;
+    const uint32_t *rbase = expect_px(t, 0);
     uint32_t mask = sf_max(w);
     for (;;) {
         int bp = drain < 0 && bp_th && (uint32_t)(sf_rand_next(&rng) >> 32) < bp_th;
@@ -952,28 +958,30 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
             if (got >= total) {
                 rs->extra++;
             } else {
-                size_t px = got % t->P;
-                const uint32_t *e = expect_px(t, got);
+                size_t px = rpx; /* = got % P, kept by increments like the leaves' */
+                const uint32_t *e = rbase + px * SF_LANES;
                 uint32_t g[4];
                 for (int l = 0; l < 4; l++)
                     g[l] = get_bits(io->m_tdata, (unsigned)(l * w), (unsigned)w) & mask;
                 int user = (int)io->m_tuser, last = (int)io->m_tlast;
-                int eu = px == 0, el = (int)(px % (size_t)t->width) == t->width - 1;
+                int eu = px == 0, el = rx == t->width - 1;
                 int data_ok = !memcmp(g, e, sizeof g);
                 if (!data_ok || user != eu || last != el) {
                     rs->mismatches++;
                     if (data_ok)
                         rs->bad_user_last++;
-                    /* the onset of a misalignment: the stream repeats or skips a beat */
+                    /* the onset of a misalignment (after at least 4 good beats, so that
+                     * pixels equal by chance inside a shifted run do not count twice):
+                     * the stream repeats or skips a beat */
                     const char *why = "";
                     if (!data_ok && got > 0 && !memcmp(g, expect_px(t, got - 1), sizeof g)) {
-                        rs->dup += prev_ok;
+                        rs->dup += ok_run >= 4;
                         why = " (equals the previous beat: duplicated?)";
                     } else if (!data_ok && got + 1 < total && !memcmp(g, expect_px(t, got + 1), sizeof g)) {
-                        rs->skip += prev_ok;
+                        rs->skip += ok_run >= 4;
                         why = " (equals the next beat: one lost?)";
                     }
-                    prev_ok = 0;
+                    ok_run = 0;
                     if (printed < o->print_pixels) {
                         printed++;
                         fprintf(stderr,
@@ -985,14 +993,21 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
                     }
                 }
                 else
-                    prev_ok = 1;
+                    ok_run++;
                 if (root_out && got < t->P)
                     memcpy(root_out->px + px * SF_LANES, g, sizeof g);
                 /* every chip has captured this frame's configuration: the next may go */
                 if (px == 0) {
-                    int f = (int)(got / t->P);
+                    int f = rfr;
                     if (f + 1 < t->nframes && cfg_frame < f + 1)
                         APPLY_CFG(f + 1);
+                }
+                if (++rx == t->width)
+                    rx = 0;
+                if (++rpx == t->P) {
+                    rpx = 0;
+                    if (++rfr < t->nframes)
+                        rbase = expect_px(t, (size_t)rfr * t->P);
                 }
                 if (tracing && o->trace_last >= 0 && trace_on && (long)got >= o->trace_last) {
                     trace_on = 0;
@@ -1009,6 +1024,13 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
                     first_fire[i] = cycle;
                 pos[i]++;
                 valid[i] = 0;
+                if (++lx[i] == t->width)
+                    lx[i] = 0;
+                if (++lpx[i] == t->P) {
+                    lpx[i] = 0;
+                    if (++lfr[i] == t->nframes)
+                        leaves_done++;
+                }
             }
         m->tick(m->ctx);
         cycle++;
@@ -1019,6 +1041,9 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
         if (drain < 0 && got >= total)
             drain = 64 + 32LL * t->kd.depth; /* time for any extra beat to surface */
         if (drain >= 0 && drain-- == 0)
+            break;
+        /* every leaf has delivered everything: what has not come out by now is lost */
+        if (leaves_done == n && idle > 1000 + 100LL * t->kd.depth)
             break;
         if (idle > o->max_idle) {
             rs->hang = 1;
@@ -1056,6 +1081,9 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
     free(pos);
     free(valid);
     free(first_fire);
+    free(lfr);
+    free(lx);
+    free(lpx);
     return 0;
 }
 

@@ -31,16 +31,19 @@ build() { # build GRID KEEP W -> path of Vtree (empty on failure)
   }
 }
 
-# The latency of one chip, measured where it is alone: the 2-leaf tree.
-bin2=$(build 2x1x1 all 16) || exit 1
-line=$("$bin2" --random 16x8 --no-stall --quiet)
-L1=$(field "$line" latency)
-if [[ $L1 =~ ^[0-9]+$ ]] && ((L1 > 0)); then
-  pass "chip latency" "one chip (2-leaf tree, W=16): $L1 cycles from the leaves' first beat to the root's"
-else
-  fail "chip latency" "could not measure: $line"
-  L1=0
-fi
+# The latency of one chip, measured where it is alone: the 2-leaf tree, at each W.
+declare -A L1
+for w in 16 8; do
+  bin2=$(build 2x1x1 all $w) || exit 1
+  line=$("$bin2" --random 16x8 --no-stall --quiet)
+  L1[$w]=$(field "$line" latency)
+  if [[ ${L1[$w]} =~ ^[0-9]+$ ]] && ((L1[$w] > 0)); then
+    pass "chip latency W=$w" "one chip (2-leaf tree): ${L1[$w]} cycles from the leaves' first beat to the root's"
+  else
+    fail "chip latency W=$w" "could not measure: $line"
+    L1[$w]=0
+  fi
+done
 
 # name grid keep W  (the leaf count follows from grid and keep)
 cases=(
@@ -82,11 +85,12 @@ for c in "${cases[@]}"; do
   line=$("$bin" --sweep --no-stall --quiet 2>"$tmp/err")
   rc=$?
   d=$(field "$line" depth) cyc=$(field "$line" cycles) lat=$(field "$line" latency) px=$(field "$line" pixels)
-  limit=$((px + d * L1 + 2))
-  if ((rc == 0)) && ((lat == d * L1)) && ((cyc <= limit)); then
-    pass "$key full rate" "$px pixels in $cyc cycles <= P + depth x latency + 2 = $limit; latency $lat = depth $d x $L1"
+  l1=${L1[$w]}
+  limit=$((px + d * l1 + 2))
+  if ((rc == 0)) && ((lat == d * l1)) && ((cyc <= limit)); then
+    pass "$key full rate" "$px pixels in $cyc cycles <= P + depth x latency + 2 = $limit; latency $lat = depth $d x $l1"
   else
-    fail "$key full rate" "rc $rc, cycles $cyc (limit $limit), latency $lat (want $d x $L1): $line"
+    fail "$key full rate" "rc $rc, cycles $cyc (limit $limit), latency $lat (want $d x $l1): $line"
   fi
 
   # 3. the comparison can fail: a wrong front bit on the root and on the last chip
