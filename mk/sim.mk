@@ -19,7 +19,7 @@ RENDER_BIN := $(BIN)/semiframe-render
 SIM_SCENE_ARG = $(if $(SCENE),$(SCENE),--default)
 SIM_TOOLS := $(SIM_BIN) $(RENDER_BIN) $(BIN)/semiframe-stream $(BIN)/semiframe
 
-.PHONY: sim render waves vectors test-scene test-sim test-scene-errors test-waves test-vectors
+.PHONY: sim render waves vectors test-scene test-sim-metrics test-sim test-scene-errors test-waves test-vectors
 
 HELP_LINES += "make sim SCENE=scenes/x.ini        one scene end to end (SIM_ARGS='--set image.width=64 --stalls ...')"
 HELP_LINES += "make render SCENE=scenes/x.ini     render only: block streams + C-model PNG, no RTL"
@@ -31,9 +31,12 @@ render: $(RENDER_BIN) | deps-c
 	@$(RENDER_BIN) $(SIM_SCENE_ARG) $(SIM_ARGS)
 
 # --- tests -----------------------------------------------------------------
-TESTS += test-scene test-scene-errors test-sim
+TESTS += test-scene test-sim-metrics test-scene-errors test-sim
 
 test-scene: $(BUILD)/tests/test_scene
+	@$<
+
+test-sim-metrics: $(BUILD)/tests/test_sim_metrics
 	@$<
 
 test-scene-errors: $(RENDER_BIN) $(SIM_BIN) | deps-c
