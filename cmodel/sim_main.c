@@ -210,6 +210,9 @@ static int run_rtl(const sim_opts *o, const sf_scene_run *r, char (*leaf_paths)[
     const char *script = getenv("SF_TREE_BUILD");
     if (!script || !*script)
         script = "tb/tree_build.sh";
+    if (access(script, X_OK))
+        return sf_err_set(err, "%s: not found (run semiframe sim from the repository root, or set SF_TREE_BUILD)",
+                          script);
     char *bargv[16];
     int bn = 0;
     bargv[bn++] = (char *)script;
