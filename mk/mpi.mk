@@ -30,10 +30,33 @@ HELP_LINES += "make test-mpi                   1..4 ranks (uneven maps too) bit-
 LINT_TARGETS += lint-mpi
 lint-mpi: | deps-mpi
 	@for f in $(MPI_SRCS); do $(MPICC) $(CFLAGS) -Impi -Wpedantic -fsyntax-only $$f || exit 1; done
-	@bash -n tests/mpi/test_mpi.sh && bash -n tests/mpi/scaling.sh
+	@bash -n tests/mpi/test_mpi.sh && bash -n tests/mpi/scaling.sh && bash -n mpi/mpi_rtl.sh
 	@echo "lint-mpi: $(words $(MPI_SRCS)) files clean"
 
 # The scaling table of docs/mpi.md (render/composite time against ranks).
 bench-mpi: mpi
 	@MPIRUN="$(MPIRUN)" BIN=$(BIN) SHARED_DATA=$(SHARED_DATA) nice tests/mpi/scaling.sh
 HELP_LINES += "make bench-mpi                  scaling table: render/composite ms, bytes read/moved against 1..4 ranks"
+
+# Optional RTL stage: the ranks' leaves through the Verilator tree (cached builds of
+# tb/tree_build.sh), root compared with the distributed root. make mpi-sim [SCENE=x.ini]
+# [MPI_RANKS=3] [MPI_ARGS=...]
+MPI_RANKS ?= 3
+MPI_ARGS  ?=
+.PHONY: mpi-sim test-mpi-rtl
+mpi-sim: mpi | deps-hdl
+	@out=sim/out/mpi-sim; rm -rf $$out; \
+	$(MPIRUN) -n $(MPI_RANKS) $(MPI_BIN) $(if $(SCENE),$(SCENE),--default) $(MPI_ARGS) --write-leaves --out $$out && \
+	mpi/mpi_rtl.sh $$out
+HELP_LINES += "make mpi-sim [SCENE=x.ini]      semiframe-mpi on MPI_RANKS ranks, then its leaves through the Verilator tree"
+
+TESTS += test-mpi-rtl
+test-mpi-rtl: mpi | deps-hdl
+	@set -e; d=build/mpi-test-rtl; rm -rf $$d; \
+	for s in default:--default mr:scenes/mr_head.ini; do \
+	  $(MPIRUN) -n 3 $(MPI_BIN) $${s#*:} --set image.width=64 --set image.height=64 --set render.threads=1 \
+	    --orbit 2 --assign roundrobin --write-leaves --out $$d/$${s%%:*} >$$d.$${s%%:*}.log 2>&1 || \
+	    { echo "FAIL test-mpi-rtl: semiframe-mpi $${s#*:}"; exit 1; }; \
+	  mpi/mpi_rtl.sh $$d/$${s%%:*} --canary; \
+	done
+HELP_LINES += "make test-mpi-rtl               the ranks' leaves (volume + Z mode) through the Verilator tree == distributed root"

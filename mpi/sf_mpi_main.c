@@ -253,6 +253,47 @@ static int ghost_of(const sf_volume_info *info, const sf_tf *tf, const sf_render
     return 0;
 }
 
+/* tree.txt in `semiframe render`'s format: what the RTL tree for this frame needs
+ * to be told (mpi/mpi_rtl.sh streams the leaves through it). The RTL feeds chip c
+ * persp_en ? node_front[c] : view_sign[axis]; check that mux gives our bits. */
+static int write_tree_txt(const char *dir, const sf_scene *sc, const rank_state *rs, const sf_kd *kd,
+                          const sf_camera *cam, sf_err *err)
+{
+    int persp_en = cam->perspective, vs[3];
+    double vd[3];
+    for (int a = 0; a < 3; a++)
+        vd[a] = (cam->target[a] - cam->eye[a]) / rs->info.spacing[a];
+    sf_kd_view_signs(vd, vs);
+    unsigned char mux[SF_KD_MAX_BLOCKS];
+    sf_tree_fronts(kd, vs, persp_en, rs->front, mux);
+    for (int c = 0; c < kd->nchips; c++)
+        if (mux[c] != rs->front[c])
+            return sf_err_set(err, "%s: chip %d: the tree's front-bit mux disagrees with the camera's order",
+                              sc->source, c);
+    char path[4400];
+    snprintf(path, sizeof path, "%s/tree.txt", dir);
+    FILE *fp = fopen(path, "w");
+    if (!fp)
+        return sf_err_set(err, "%s: cannot create: %s", path, strerror(errno));
+    fprintf(fp, "# tree.txt — written by semiframe mpi for scene %s\n", sc->name);
+    fprintf(fp, "grid %dx%dx%d\nkeep ", sc->grid[0], sc->grid[1], sc->grid[2]);
+    for (int b = 0; b < rs->full.nblocks; b++)
+        fputc(rs->keep[b] ? '1' : '0', fp);
+    fprintf(fp, "\nmode %s\nW %d\nround %d\nleaves %d\nchips %d\ndepth %d\n",
+            sc->mode == SF_SCENE_ISO ? "z" : "volume", sc->w, sc->round, kd->nleaves, kd->nchips, kd->depth);
+    fprintf(fp, "persp_en %d\nview_sign %d%d%d\nnode_front ", persp_en, vs[0], vs[1], vs[2]);
+    for (int c = 0; c < kd->nchips; c++)
+        fputc('0' + rs->front[c], fp);
+    fputc('\n', fp);
+    for (int i = 0; i < kd->nleaves; i++) {
+        int b = kd->node[kd->leaf_node[i]].block;
+        fprintf(fp, "leaf %d block %d semiframes/block_%04d.sfs\n", i, b, b);
+    }
+    if (fclose(fp))
+        return sf_err_set(err, "%s: write failed", path);
+    return 0;
+}
+
 static int write_frame_outputs(const char *dir, const sf_scene *sc, const sf_frame *root, sf_err *err)
 {
     char path[4400];
@@ -566,7 +607,7 @@ int main(int argc, char **argv)
         double *all = rs.rank ? NULL : calloc((size_t)rs.nranks * ST_N, sizeof *all);
         MPI_Gather(st, ST_N, MPI_DOUBLE, all, ST_N, MPI_DOUBLE, 0, MPI_COMM_WORLD);
         if (!rs.rank) {
-            fail = write_frame_outputs(fdir, &sc, &root, &err);
+            fail = write_frame_outputs(fdir, &sc, &root, &err) || write_tree_txt(fdir, &sc, &rs, &kd, &cam, &err);
             if (!fail && check_bad)
                 fail = sf_err_set(&err, "frame %d: --check: the distributed root differs from the C model tree", k);
             double rmax = 0, cmax = 0, moved = 0, nmoved = 0;
