@@ -19,10 +19,9 @@ void sf_block_data_free(sf_block_data *b)
     for (int a = 0; a < 3; a++)
         free(b->off[a]);
     free(b->bempty);
-    for (int a = 0; a < 3; a++) {
-        free(b->blo[a]);
-        free(b->bhi[a]);
-    }
+    for (int a = 0; a < 3; a++)
+        free(b->bix[a]);
+    free(b->bdist);
     free(b->bx);
     free(b->by);
     free(b->bz);
@@ -93,6 +92,61 @@ static void make_gradients(sf_block_data *b, const grad_tabs *t, const int q0[3]
                 dst[3] = (float)(((double)v[ox + zh] - (double)v[ox + zl]) * iz);
             }
         }
+}
+
+/* Chebyshev (L-infinity) distance transform of the brick grid: bdist = distance
+ * in bricks to the nearest non-empty brick, capped at 255. Separable: the 1-D
+ * distance along x, then d2 = min over y' of max(|y - y'|, d1(y')), then the same
+ * along z (O(n^2) per line; a block has at most a few thousand bricks a side^2). */
+static int brick_distance(sf_block_data *b)
+{
+    int nx = b->bdims[0], ny = b->bdims[1], nz = b->bdims[2];
+    size_t n = (size_t)nx * ny * nz;
+    int *d = malloc(n * sizeof *d), *e = malloc(n * sizeof *e);
+    if (!d || !e) {
+        free(d);
+        free(e);
+        return -1;
+    }
+    const int INF = 1 << 20;
+#define BI(x, y, z) ((size_t)(x) + (size_t)nx * ((size_t)(y) + (size_t)ny * (size_t)(z)))
+    for (int z = 0; z < nz; z++)
+        for (int y = 0; y < ny; y++)
+            for (int x = 0; x < nx; x++) {
+                int best = INF;
+                for (int x2 = 0; x2 < nx; x2++)
+                    if (!b->bempty[BI(x2, y, z)]) {
+                        int dd = x > x2 ? x - x2 : x2 - x;
+                        best = dd < best ? dd : best;
+                    }
+                d[BI(x, y, z)] = best;
+            }
+    for (int z = 0; z < nz; z++)
+        for (int x = 0; x < nx; x++)
+            for (int y = 0; y < ny; y++) {
+                int best = INF;
+                for (int y2 = 0; y2 < ny; y2++) {
+                    int dd = y > y2 ? y - y2 : y2 - y, v = d[BI(x, y2, z)];
+                    int m = dd > v ? dd : v;
+                    best = m < best ? m : best;
+                }
+                e[BI(x, y, z)] = best;
+            }
+    for (int y = 0; y < ny; y++)
+        for (int x = 0; x < nx; x++)
+            for (int z = 0; z < nz; z++) {
+                int best = INF;
+                for (int z2 = 0; z2 < nz; z2++) {
+                    int dd = z > z2 ? z - z2 : z2 - z, v = e[BI(x, y, z2)];
+                    int m = dd > v ? dd : v;
+                    best = m < best ? m : best;
+                }
+                b->bdist[BI(x, y, z)] = (unsigned char)(best > 255 ? 255 : best);
+            }
+#undef BI
+    free(d);
+    free(e);
+    return 0;
 }
 
 static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *err)
@@ -184,19 +238,17 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
         int cells = b->hi[a] - b->lo[a] > 0 ? b->hi[a] - b->lo[a] : 1;
         tab[a] = malloc((size_t)cells * sizeof *tab[a]);
         int mulb = a == 0 ? 1 : a == 1 ? b->bdims[0] : b->bdims[0] * b->bdims[1];
-        b->blo[a] = malloc((size_t)cells * sizeof *b->blo[a]);
-        b->bhi[a] = malloc((size_t)cells * sizeof *b->bhi[a]);
-        for (int c = 0; tab[a] && b->blo[a] && b->bhi[a] && c < cells; c++) {
+        b->bix[a] = malloc((size_t)cells * sizeof *b->bix[a]);
+        for (int c = 0; tab[a] && b->bix[a] && c < cells; c++) {
             tab[a][c] = (c / B) * mulb;
-            b->blo[a][c] = b->lo[a] + (c / B) * B;
-            b->bhi[a][c] = b->blo[a][c] + B < b->hi[a] ? b->blo[a][c] + B : b->hi[a];
+            b->bix[a][c] = c / B;
         }
     }
     b->bx = tab[0];
     b->by = tab[1];
     b->bz = tab[2];
-    if (!b->bempty || !b->bx || !b->by || !b->bz || !b->blo[0] || !b->blo[1] || !b->blo[2] || !b->bhi[0] ||
-        !b->bhi[1] || !b->bhi[2]) {
+    b->bdist = malloc(nb);
+    if (!b->bempty || !b->bdist || !b->bx || !b->by || !b->bz || !b->bix[0] || !b->bix[1] || !b->bix[2]) {
         sf_block_data_free(b);
         return sf_err_set(err, "block %d: out of memory for %zu bricks", block, nb);
     }
@@ -244,6 +296,11 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
                 if (mx > b->fmax)
                     b->fmax = mx;
             }
+    if (brick_distance(b)) {
+        grad_tabs_free(&gt);
+        sf_block_data_free(b);
+        return sf_err_set(err, "block %d: out of memory for %zu bricks", block, nb);
+    }
     if (r->need_grad && r->o.mode == SF_RENDER_ISO) {
         /* The isosurface reads gradients wherever it hits, also between the block
          * and the sample before it, in the ghosts. */

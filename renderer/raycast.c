@@ -117,17 +117,26 @@ static int clip_box(const sf_block_data *b, const double ov[3], const double dv[
     return lo <= hi;
 }
 
-/* Ray parameter where the ray leaves the brick holding cell c (idv = 1/dv, 0 for
- * an axis the ray does not move along). */
-static inline double brick_exit(const sf_block_data *b, const int c[3], const double ov[3], const double dv[3],
-                                const double idv[3])
+/* Ray parameter where the ray leaves the cube of empty bricks around the brick
+ * holding cell c (the brick itself and every brick within bdist-1 of it, clipped to
+ * the block; idv = 1/dv, 0 for an axis the ray does not move along). */
+static inline double brick_exit(const sf_block_data *b, const int c[3], size_t brick, const double ov[3],
+                                const double dv[3], const double idv[3], int extra)
 {
     double te = INFINITY;
+    int reach = b->bdist[brick] - 1 + extra, B = b->bsize;
     for (int a = 0; a < 3; a++) {
         if (dv[a] == 0.0)
             continue;
-        int k = c[a] - b->lo[a];
-        double t = ((double)(dv[a] > 0.0 ? b->bhi[a][k] : b->blo[a][k]) - ov[a]) * idv[a];
+        int bi = b->bix[a][c[a] - b->lo[a]], plane;
+        if (dv[a] > 0.0) {
+            plane = b->lo[a] + (bi + reach + 1) * B;
+            plane = plane < b->hi[a] ? plane : b->hi[a];
+        } else {
+            plane = b->lo[a] + (bi - reach) * B;
+            plane = plane > b->lo[a] ? plane : b->lo[a];
+        }
+        double t = ((double)plane - ov[a]) * idv[a];
         te = t < te ? t : te;
     }
     return te;
@@ -243,12 +252,14 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
         st->samples++;
         if (skip) {
             int c[3] = {(int)p[0], (int)p[1], (int)p[2]}; /* floor: p >= 0 */
-            if (b->bempty[b->bx[c[0] - b->lo[0]] + b->by[c[1] - b->lo[1]] + b->bz[c[2] - b->lo[2]]]) {
-                /* Jump to the first lattice point at or after the brick's exit,
-                 * less a margin far above rounding (1e-6 step): every point skipped
-                 * lies inside this empty brick, and the point at the exit is tested
-                 * again, so skipping never changes the result. */
-                double te = brick_exit(b, c, ov, dv, idv);
+            size_t brick = (size_t)(b->bx[c[0] - b->lo[0]] + b->by[c[1] - b->lo[1]] + b->bz[c[2] - b->lo[2]]);
+            if (b->bempty[brick]) {
+                /* Jump to the first lattice point at or after the exit from the
+                 * cube of empty bricks around this one, less a margin far above
+                 * rounding (1e-6 step): every point skipped lies in an empty brick,
+                 * and the point at the exit is tested again, so skipping never
+                 * changes the result. */
+                double te = brick_exit(b, c, brick, ov, dv, idv, r->test_skip_extra);
                 st->skipped++;
                 double u = (te - tb) * inv_step - 1e-6;
                 if (!(u < (double)k1)) /* the brick reaches past the box */

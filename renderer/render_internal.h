@@ -92,8 +92,11 @@ typedef struct sf_block_data {
     int *bx, *by, *bz;      /* per cell (from lo) along each axis: brick index part of
                                bempty (already times the brick strides), so the ray
                                loop never divides */
-    int *blo[3], *bhi[3];   /* per cell (from lo): first cell of its brick, and one past
-                               its last (the planes a ray leaves the brick through) */
+    int *bix[3];            /* per cell (from lo): its brick index along the axis */
+    unsigned char *bdist;   /* per brick: Chebyshev distance (in bricks, capped at 255) to
+                               the nearest non-empty brick; 0 = non-empty. An empty brick at
+                               distance d sits in a cube of 2d-1 bricks a side that are all
+                               empty, which a ray may leap across in one jump */
     double fmin, fmax;      /* value range of the footprint of the whole block */
     int empty;              /* sf_render_block_is_empty */
 } sf_block_data;
@@ -120,6 +123,7 @@ struct sf_renderer {
     double test_lattice_offset; /* tests only: with more than one block, shifts block
                                    b's lattice by (b+1) times this,
                                    the deliberately wrong variant of the decomposition test */
+    int test_skip_extra;        /* tests only: leap this many bricks too far (wrong skipping) */
 };
 
 /* Make (or return the cached) copy of block b. Thread-safe. */

@@ -22,6 +22,9 @@
 
 #define IMG 48
 
+/* The deliberately wrong skipping of the skip test's negative control. */
+static int g_skip_extra;
+
 /* ------------------------------------------------------------------ volumes */
 
 typedef double (*field_fn)(const int dims[3], double x, double y, double z);
@@ -135,6 +138,7 @@ static int render_composite(const scene *s, const int grid[3], const sf_camera *
         return -1;
     }
     r->test_lattice_offset = lattice_offset;
+    r->test_skip_extra = g_skip_extra;
     int nb = sf_renderer_nblocks(r);
     sf_fframe *frames = calloc((size_t)nb, sizeof *frames);
     if (sf_render_blocks(r, c, NULL, frames, &err)) {
@@ -279,7 +283,7 @@ static void test_threads(const scene *s)
 }
 
 /* Empty-space skipping is exact, and early termination stays within its threshold. */
-static void test_skip_and_et(const scene *s0)
+static void test_skip_and_et(const scene *s0, int negative)
 {
     scene s = *s0;
     sf_camera c;
@@ -297,6 +301,16 @@ static void test_skip_and_et(const scene *s0)
         return;
     check(same_bits(&noskip, &skip), "skip-exact", "%s: empty-space skipping gives the same bits (%lld of %lld samples skipped)",
           s.name, st1.skipped, st1.samples);
+    /* The comparison can fail: leaping two bricks too far changes the image (shown
+     * on scenes with room to leap: several bricks per block along each axis). */
+    sf_fframe wrong;
+    g_skip_extra = 2;
+    if (negative && render_composite(&s, grid, &c, 0, 0.0, 2, &wrong, NULL) == 0) {
+        check(!same_bits(&noskip, &wrong), "skip-exact-negative", "%s: skipping two bricks too far: max change %.3g",
+              s.name, max_diff(&noskip, &wrong));
+        sf_fframe_free(&wrong);
+    }
+    g_skip_extra = 0;
     check(st1.skipped > 0 && st1.classified < st0.classified, "skip-effective",
           "%s: %lld skipped, classified %lld -> %lld", s.name, st1.skipped, st0.classified, st1.classified);
     double thr = 0.2;
@@ -469,13 +483,16 @@ int main(void)
         test_decomposition(&s[i]);
     test_threads(&s[0]);
     test_threads(&s[2]);
-    test_skip_and_et(&s[1]);
+    test_skip_and_et(&s[1], 1);
     /* Mostly empty space: a small ball in one corner, so most bricks are skipped. */
     scene sparse = s[0];
     sparse.name = "corner-ball-sparse";
     make_vol(&sparse.vol, dims, sp1, f_corner);
     tf_ramp(&sparse.tf, 0.1, 1.0, 0.6);
-    test_skip_and_et(&sparse);
+    test_skip_and_et(&sparse, 0);
+    sparse.name = "corner-ball-sparse-brick2"; /* 16^3 bricks: long leaps across empty cubes */
+    sparse.o.brick = 2;
+    test_skip_and_et(&sparse, 1);
     free(sparse.vol.data);
     test_empty_blocks();
     test_subbox(&s[1]);
