@@ -318,25 +318,25 @@ static int run_rtl(const sim_opts *o, const sf_scene_run *r, char (*leaf_paths)[
     if (!js)
         return sf_err_set(err, "%s: harness wrote no report", json);
     double v;
-#define GET(key, dst)                                                                                              \
+#define GET(key, dst, type)                                                                                        \
     do {                                                                                                           \
         if (json_num(js, key, &v))                                                                                 \
             return sf_err_set(err, "%s: no \"%s\"", json, key);                                                    \
-        dst = v;                                                                                                   \
+        dst = (type)v;                                                                                             \
     } while (0)
-    GET("pixels", rr->pixels);
-    GET("cycles", rr->cycles);
-    GET("pixels_per_cycle", rr->pixels_per_cycle);
-    GET("latency_cycles", rr->latency);
-    GET("mismatches", rr->harness_mismatches);
-    GET("lost", rr->lost);
-    GET("duplicated", rr->duplicated);
-    GET("stat_sat", rr->stat_sat);
-    GET("stat_sync_err", rr->stat_sync_err);
-    GET("sim_ms", rr->sim_ms);
+    GET("pixels", rr->pixels, long long);
+    GET("cycles", rr->cycles, long long);
+    GET("pixels_per_cycle", rr->pixels_per_cycle, double);
+    GET("latency_cycles", rr->latency, long long);
+    GET("mismatches", rr->harness_mismatches, long long);
+    GET("lost", rr->lost, long long);
+    GET("duplicated", rr->duplicated, long long);
+    GET("stat_sat", rr->stat_sat, int);
+    GET("stat_sync_err", rr->stat_sync_err, int);
+    GET("sim_ms", rr->sim_ms, double);
     double extra = 0, flags_bad = 0;
-    GET("extra", extra);
-    GET("flags_bad", flags_bad);
+    GET("extra", extra, double);
+    GET("flags_bad", flags_bad, double);
 #undef GET
     rr->extra = (long long)extra;
     rr->flags_bad = (int)flags_bad;

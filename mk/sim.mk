@@ -70,3 +70,14 @@ vectors: $(CHIP_VECGEN) $(SIM_BIN) | deps-c deps-hdl
 TESTS += test-vectors
 test-vectors: $(CHIP_VECGEN) $(SIM_BIN) | deps-c deps-hdl
 	@VEC_SCALE=1 VEC_SIZE=48x32 sim/vectors.sh $(CHIP_VECGEN) $(SIM_BIN) $(BUILD)/sim-test-vectors --no-cover
+
+# --- lint ------------------------------------------------------------------
+SIM_C_SRCS := renderer/sf_scene.c renderer/sf_scene_run.c renderer/render_main.c cmodel/sf_sim.c \
+              cmodel/sf_gtkw.c cmodel/sim_main.c tests/test_scene.c tests/test_sim_metrics.c
+SIM_SH_SRCS := sim/vectors.sh tests/sim_e2e.sh tests/sim_badscene.sh tests/sim_waves.sh
+LINT_TARGETS += lint-sim
+.PHONY: lint-sim
+lint-sim: | deps-c
+	@for f in $(SIM_C_SRCS); do $(CC) $(CFLAGS) -Itests -Wpedantic -Wconversion -Wno-sign-conversion -fsyntax-only $$f || exit 1; done
+	@for f in $(SIM_SH_SRCS); do bash -n $$f || exit 1; done
+	@echo "lint-sim: $(words $(SIM_C_SRCS)) C files clean (-Wall -Wextra -Wpedantic -Wconversion), $(words $(SIM_SH_SRCS)) scripts parse"
