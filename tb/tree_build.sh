@@ -78,33 +78,45 @@ EOC
 if cmp -s "$dir/tree_config.h.new" "$dir/tree_config.h"; then rm "$dir/tree_config.h.new"; else mv "$dir/tree_config.h.new" "$dir/tree_config.h"; fi
 
 bin=$dir/Vtree
-srcs=("$dir/sf_tree.v" "$dir/tree_config.h" rtl/*.v tb/tree_main.cpp tb/tree_tb.h "$lib" "$0")
-stale=0
-if [[ ! -x $bin ]]; then stale=1; else
-  for s in "${srcs[@]}"; do [[ $s -nt $bin ]] && { stale=1; break; }; done
+stamp=$dir/obj/verilated.stamp
+# Re-Verilate when the netlist or the RTL changed; otherwise make only recompiles what
+# changed on the C++ side (it tracks headers itself) and relinks for a new C archive.
+verilate=0 stale=0
+if [[ ! -f $stamp ]]; then verilate=1; else
+  for s in "$dir/sf_tree.v" rtl/*.v "$0"; do [[ $s -nt $stamp ]] && { verilate=1; break; }; done
+fi
+if [[ ! -x $bin ]] || ((verilate)); then stale=1; else
+  for s in "$dir/tree_config.h" tb/tree_main.cpp tb/tree_tb.h "$lib"; do [[ $s -nt $bin ]] && { stale=1; break; }; done
 fi
 if ((stale)); then
   start=$(date +%s.%N)
   # progress: a 64-leaf build takes a minute or more
-  if [[ -t 2 ]] && ((!quiet)); then echo "tree_build.sh: Verilating $key ($nleaves leaves, $nchips chips) ..." >&2; fi
+  if [[ -t 2 ]] && ((!quiet)); then echo "tree_build.sh: building $key ($nleaves leaves, $nchips chips) ..." >&2; fi
   tr_flags=()
   ((trace)) && tr_flags=(--trace-fst --trace-structs)
   top=$(pwd)
   rm -f "$bin"
   # Verilator's runtime (verilated*.o) is the same for every topology of one flavour:
-  # compile it once and seed each new build folder with it (make sees it up to date).
+  # compile it once, and seed each build folder with it after Verilating (make rebuilds
+  # it whenever Vtree.mk is newer, and Verilating rewrites Vtree.mk).
   rt=$BUILD/tree/vlrt-$opt
   ((trace)) && rt=$rt-trace
   mkdir -p "$dir/obj"
-  if [[ -d $rt ]]; then cp -p "$rt"/*.o "$dir/obj/" 2>/dev/null || true; fi
-  nice verilator --cc --exe --build -j 2 -Wall -Wno-fatal $vl_opt \
-    --x-assign fast --x-initial fast --no-timing ${TREE_VFLAGS:-} "${tr_flags[@]}" \
-    --top-module sf_tree --prefix Vtree -Irtl \
-    --Mdir "$dir/obj" -o "$top/$bin" \
-    -CFLAGS "$opt_c $arch -std=c++14 -I$top/tb -I$top/$dir" \
-    -MAKEFLAGS "OPT_FAST=$opt_c OPT_SLOW=-O1 OPT_GLOBAL=$opt_c" \
-    "$dir/sf_tree.v" "$top/tb/tree_main.cpp" "$top/$lib" -LDFLAGS "-lm" \
-    >"$dir/build.log" 2>&1 || { echo "tree_build.sh: Verilator build failed, see $dir/build.log:" >&2; tail -20 "$dir/build.log" >&2; exit 1; }
+  fail_build() { echo "tree_build.sh: Verilator build failed, see $dir/build.log:" >&2; tail -20 "$dir/build.log" >&2; exit 1; }
+  : >"$dir/build.log"
+  if ((verilate)); then
+    nice verilator --cc --exe -Wall -Wno-fatal $vl_opt \
+      --x-assign fast --x-initial fast --no-timing ${TREE_VFLAGS:-} "${tr_flags[@]}" \
+      --top-module sf_tree --prefix Vtree -Irtl \
+      --Mdir "$dir/obj" -o "$top/$bin" \
+      -CFLAGS "$opt_c $arch -std=c++14 -I$top/tb -I$top/$dir" \
+      "$dir/sf_tree.v" "$top/tb/tree_main.cpp" "$top/$lib" -LDFLAGS "-lm" \
+      >>"$dir/build.log" 2>&1 || fail_build
+    if [[ -d $rt ]]; then cp "$rt"/*.o "$dir/obj/" 2>/dev/null || true; fi
+    touch "$stamp"
+  fi
+  nice make -C "$dir/obj" -f Vtree.mk -j 2 OPT_FAST="$opt_c" OPT_SLOW=-O1 OPT_GLOBAL="$opt_c" \
+    >>"$dir/build.log" 2>&1 || fail_build
   if [[ ! -d $rt ]]; then
     mkdir -p "$rt.tmp" && cp -p "$dir"/obj/verilated*.o "$rt.tmp/" && mv "$rt.tmp" "$rt" 2>/dev/null || rm -rf "$rt.tmp"
   fi
