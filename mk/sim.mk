@@ -63,17 +63,18 @@ test-waves: $(SIM_TOOLS) | deps-c deps-hdl
 # docs/vectors.md); sim/vectors.sh adds the scene's beats, the Icarus replay with a
 # flipped-bit canary, and the toggle coverage of the chip (Verilator).
 VEC_OUT ?= sim/out/vectors
-HELP_LINES += "make vectors                       gate-array test vectors of one chip (+ scene beats), Icarus replay, toggle coverage"
-vectors: $(CHIP_VECGEN) $(SIM_BIN) | deps-c deps-hdl
+HELP_LINES += "make vectors                       gate-array test vectors: one chip (+ scene beats) and a small tree, Icarus replay, toggle coverage"
+VEC_TOOLS = $(CHIP_VECGEN) $(SIM_BIN) $(RENDER_BIN) $(BIN)/semiframe-treegen $(BUILD)/sim/treevec
+vectors: $(VEC_TOOLS) | deps-c deps-hdl
 	@sim/vectors.sh $(CHIP_VECGEN) $(SIM_BIN) $(VEC_OUT)
 
 TESTS += test-vectors
-test-vectors: $(CHIP_VECGEN) $(SIM_BIN) | deps-c deps-hdl
+test-vectors: $(VEC_TOOLS) | deps-c deps-hdl
 	@VEC_SCALE=1 VEC_SIZE=48x32 sim/vectors.sh $(CHIP_VECGEN) $(SIM_BIN) $(BUILD)/sim-test-vectors --no-cover
 
 # --- lint ------------------------------------------------------------------
 SIM_C_SRCS := renderer/sf_scene.c renderer/sf_scene_run.c renderer/render_main.c cmodel/sf_sim.c \
-              cmodel/sf_gtkw.c cmodel/sim_main.c tests/test_scene.c tests/test_sim_metrics.c
+              cmodel/sf_gtkw.c cmodel/sim_main.c tests/test_scene.c tests/test_sim_metrics.c sim/treevec.c
 SIM_SH_SRCS := sim/vectors.sh tests/sim_e2e.sh tests/sim_badscene.sh tests/sim_waves.sh
 LINT_TARGETS += lint-sim
 .PHONY: lint-sim
@@ -81,3 +82,8 @@ lint-sim: | deps-c
 	@for f in $(SIM_C_SRCS); do $(CC) $(CFLAGS) -Itests -Wpedantic -Wconversion -Wno-sign-conversion -fsyntax-only $$f || exit 1; done
 	@for f in $(SIM_SH_SRCS); do bash -n $$f || exit 1; done
 	@echo "lint-sim: $(words $(SIM_C_SRCS)) C files clean (-Wall -Wextra -Wpedantic -Wconversion), $(words $(SIM_SH_SRCS)) scripts parse"
+
+# The small-tree vector writer (sim/treevec.c) links the library like a program.
+$(BUILD)/sim/treevec: sim/treevec.c $(LIB) $(HDRS) | deps-c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -o $@ sim/treevec.c $(LIB) $(LDLIBS)

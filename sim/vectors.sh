@@ -15,6 +15,8 @@
 #                      C-model composites of its low and high subtrees, semiframe-sim
 #                      --root-inputs) with the scene's front bit, under random stalls
 #   all_w<W>r<R>/      the two back to back, each after its own reset
+#   tree_3x1x1/        a small tree (3 leaves, 2 chips; the default scene's blocks at
+#                      32x24): sim/treevec.c's format, replayed by sim/tree_replay_tb.v
 # Each set is replayed four-state under Icarus (tb/icarus/chip_replay_tb.v: an X on a
 # checked output fails), a copy with one expected bit flipped must fail, and (unless
 # --no-cover) the sets' toggle coverage of the chip is measured with Verilator
@@ -119,7 +121,49 @@ if ((${#sets[@]} == 2)); then
   fi
 fi
 
-# 4. toggle coverage of the chip by these sets (Verilator, same bench)
+# 4. a small tree: the default scene cut into 3x1x1 blocks (leaves 1 | 2: an uneven
+# split, 2 chips), the netlist from semiframe treegen, vectors from sim/treevec.c,
+# replayed by sim/tree_replay_tb.v; and its own flipped-bit canary
+TREEVEC=${TREEVEC:-$BUILD/sim/treevec} TREEGEN=${TREEGEN:-$BUILD/bin/semiframe-treegen}
+RENDER=${RENDER:-$BUILD/bin/semiframe-render}
+tg=${VEC_TREE_GRID:-3x1x1} td=$out/tree_$tg
+progress "small tree $tg: render, netlist, vectors, Icarus replay"
+if "$RENDER" --default --set "blocks.grid=${tg//x/,}" --set "chip.W=$W" --set "chip.round=$R" \
+     --set image.width=32 --set image.height=24 --out "$td.inputs" >/dev/null; then
+  tv() { awk -v k="$1" '$1 == k { print $2 }' "$td.inputs/tree.txt"; }
+  fargs=(--view-sign "$(tv view_sign)")
+  [[ $(tv persp_en) == 1 ]] && fargs+=(--persp-en 1 --front-bits "$(tv node_front)")
+  mkdir -p "$td"
+  if "$TREEGEN" --grid "$tg" --keep "$(tv keep)" --w "$W" --round "$R" --out "$td/sf_tree.v" &&
+     "$TREEVEC" --grid "$tg" --keep "$(tv keep)" --round "$R" --leaves "$td.inputs/semiframes" "${fargs[@]}" \
+       --seed 9 --out "$td" >/dev/null &&
+     "$TREEVEC" --grid "$tg" --keep "$(tv keep)" --round "$R" --leaves "$td.inputs/semiframes" "${fargs[@]}" \
+       --seed 9 --flip-beat 100 --out "$td.flipped" >/dev/null; then
+    tvvp=$td/replay.vvp
+    log=$(iverilog -g2005 -Wall -P tree_replay_tb.W="$W" -P tree_replay_tb.ROUND="$R" \
+          -P tree_replay_tb.N="$(meta "$td" N)" -P tree_replay_tb.NC="$(meta "$td" NC)" -o "$tvvp" \
+          sim/tree_replay_tb.v "$td/sf_tree.v" "${rtl[@]}" 2>&1)
+    if [[ $? -ne 0 || -n $log ]]; then
+      fail vectors-tree-build "iverilog: ${log:-failed}"
+    else
+      res=$(vvp -n "$tvvp" +vec="$td" +cycles="$(meta "$td" CYCLES)" +name="vectors-icarus tree_$tg")
+      grep -E '^(PASS|FAIL|    )' <<<"$res"
+      grep -q '^FAIL' <<<"$res" && fails=$((fails + 1))
+      res=$(vvp -n "$tvvp" +vec="$td.flipped" +cycles="$(meta "$td.flipped" CYCLES)" +name="tree flipped")
+      if grep -q '^FAIL tree flipped' <<<"$res" && [[ $(grep -c 'm_axis_tdata' <<<"$res") == 1 ]]; then
+        pass vectors-tree-flipped-bit-fails "tree $tg: one flipped expected bit (root beat 100) -> replay FAILs with exactly that mismatch"
+      else
+        fail vectors-tree-flipped-bit-fails "tree $tg: a flipped expected bit was not reported exactly once: $(head -3 <<<"$res")"
+      fi
+    fi
+  else
+    fail vectors-tree-gen "treegen/treevec for $tg failed"
+  fi
+else
+  fail vectors-tree-gen "semiframe-render of the default scene at grid $tg failed"
+fi
+
+# 5. toggle coverage of the chip by the chip sets (Verilator, same bench)
 if ((cover)); then
   cdir=$BUILD/sim-vectors/cov-w${W}r$R
   bin=$cdir/Vreplay

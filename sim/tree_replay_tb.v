@@ -1,0 +1,183 @@
+/*
+ * tree_replay_tb.v — four-state self-checking replay of a tree vector set
+ * (sim/treevec.c; docs/sim.md "Vectors").
+ *
+ * Language: Verilog-2005 (Icarus Verilog, iverilog -g2005).
+ *
+ * The tree of chips is the netlist `semiframe treegen` writes (module sf_tree),
+ * compiled in beside this bench. Reads +vec=DIR/in.hex and DIR/exp.hex ($readmemh:
+ * one cycle a line, one hex digit per 1-bit port, x = don't care in exp.hex),
+ * applies each cycle's inputs while clk is low, compares every output half a period
+ * later with !== (so X or Z on a checked output fails), then raises clk. Prints the
+ * first mismatches and one line "PASS <name>: ..." or "FAIL <name>: ...".
+ *
+ * Plusargs: +vec=DIR, +cycles=N (meta.txt CYCLES), +name=TEXT.
+ * Parameters: W, ROUND, N (leaves), NC (chips), as in meta.txt (-P...).
+ */
+
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module tree_replay_tb;
+
+// lane width, rounding, leaves and chips of the tree (meta.txt)
+parameter W = 16;
+parameter ROUND = 1;
+parameter N = 3;
+parameter NC = 2;
+// largest vector set the bench holds, in cycles
+parameter MAXCYC = 262144;
+
+// digits of an input / expected line (see sim/treevec.c)
+localparam IN_D = 7 + NC + 3 * N + N * W;
+localparam EXP_D = N + 5 + 2 * NC + W;
+
+reg [4*IN_D-1:0]  in_mem  [0:MAXCYC-1];
+reg [4*EXP_D-1:0] exp_mem [0:MAXCYC-1];
+
+reg              clk = 1'b0;
+reg              rst = 1'b1;
+reg              cfg_zmode = 1'b0, persp_en = 1'b0;
+reg  [2:0]       view_sign = 3'b000;
+reg  [NC-1:0]    node_front = {NC{1'b0}};
+reg  [N*4*W-1:0] s_tdata = {N*4*W{1'b0}};
+reg  [N-1:0]     s_tvalid = {N{1'b0}}, s_tuser = {N{1'b0}}, s_tlast = {N{1'b0}};
+reg              m_tready = 1'b0;
+wire [N-1:0]     s_tready;
+wire [4*W-1:0]   m_tdata;
+wire             m_tvalid, m_tuser, m_tlast, stat_sat, stat_sync_err;
+wire [NC-1:0]    node_stat_sat, node_stat_sync_err;
+
+sf_tree #(.W(W), .ROUND(ROUND)) dut (
+    .clk(clk), .rst(rst), .cfg_zmode(cfg_zmode), .view_sign(view_sign), .persp_en(persp_en),
+    .node_front(node_front),
+    .s_axis_tdata(s_tdata), .s_axis_tvalid(s_tvalid), .s_axis_tready(s_tready),
+    .s_axis_tuser(s_tuser), .s_axis_tlast(s_tlast),
+    .m_axis_tdata(m_tdata), .m_axis_tvalid(m_tvalid), .m_axis_tready(m_tready),
+    .m_axis_tuser(m_tuser), .m_axis_tlast(m_tlast),
+    .stat_sat(stat_sat), .stat_sync_err(stat_sync_err),
+    .node_stat_sat(node_stat_sat), .node_stat_sync_err(node_stat_sync_err)
+);
+
+// digit k (0 = leftmost) of a line, as its nibble
+function [3:0] in_digit;
+    input [4*IN_D-1:0] v;
+    input integer k;
+    in_digit = v[4*(IN_D-1-k) +: 4];
+endfunction
+
+function [3:0] exp_digit;
+    input [4*EXP_D-1:0] v;
+    input integer k;
+    exp_digit = v[4*(EXP_D-1-k) +: 4];
+endfunction
+
+integer ncyc, c, i, errors, compared, beats, d;
+reg [8*1024-1:0] dir, fname;
+reg [8*64-1:0]   name;
+reg [4*IN_D-1:0]  iv;
+reg [4*EXP_D-1:0] ev;
+
+task report;
+    input [8*24-1:0] sig;
+    input [4*W-1:0]  got;
+    input [4*W-1:0]  want;
+    begin
+        errors = errors + 1;
+        if (errors <= 10)
+            $display("    cycle %0d: %0s = %h, expected %h", c, sig, got, want);
+    end
+endtask
+
+// one 1-bit output against its expected digit: x = don't care, else 0/1 exactly
+task check_bit;
+    input [3:0]      e;
+    input            got;
+    input [8*24-1:0] sig;
+    begin
+        if (e !== 4'bxxxx) begin
+            compared = compared + 1;
+            if (e[3:1] !== 3'b000 || got !== e[0])
+                report(sig, {{(4*W-1){1'b0}}, got}, {{(4*W-4){1'b0}}, e});
+        end
+    end
+endtask
+
+initial begin
+    errors = 0;
+    compared = 0;
+    beats = 0;
+    if (!$value$plusargs("vec=%s", dir)) begin
+        $display("FAIL tree-replay: +vec=DIR missing");
+        $finish;
+    end
+    if (!$value$plusargs("cycles=%d", ncyc) || ncyc < 1 || ncyc > MAXCYC) begin
+        $display("FAIL tree-replay: +cycles=N missing or above MAXCYC=%0d", MAXCYC);
+        $finish;
+    end
+    if (!$value$plusargs("name=%s", name))
+        name = "tree-replay";
+    $sformat(fname, "%0s/in.hex", dir);
+    $readmemh(fname, in_mem, 0, ncyc - 1);
+    $sformat(fname, "%0s/exp.hex", dir);
+    $readmemh(fname, exp_mem, 0, ncyc - 1);
+
+    for (c = 0; c < ncyc; c = c + 1) begin
+        // clk is low: this cycle's inputs
+        iv = in_mem[c];
+        rst = in_digit(iv, 0);
+        cfg_zmode = in_digit(iv, 1);
+        persp_en = in_digit(iv, 2);
+        view_sign = {in_digit(iv, 3) == 4'd1, in_digit(iv, 4) == 4'd1, in_digit(iv, 5) == 4'd1};
+        for (i = 0; i < NC; i = i + 1)
+            node_front[NC-1-i] = in_digit(iv, 6 + i);
+        for (i = 0; i < N; i = i + 1) begin
+            s_tvalid[N-1-i] = in_digit(iv, 6 + NC + 3*i);
+            s_tuser[N-1-i] = in_digit(iv, 6 + NC + 3*i + 1);
+            s_tlast[N-1-i] = in_digit(iv, 6 + NC + 3*i + 2);
+        end
+        m_tready = in_digit(iv, 6 + NC + 3*N);
+        s_tdata = iv[N*4*W-1:0];
+        #5;
+        // outputs have settled: compare
+        ev = exp_mem[c];
+        for (i = 0; i < N; i = i + 1)
+            check_bit(exp_digit(ev, i), s_tready[N-1-i], "s_axis_tready");
+        check_bit(exp_digit(ev, N), m_tvalid, "m_axis_tvalid");
+        check_bit(exp_digit(ev, N + 1), m_tuser, "m_axis_tuser");
+        check_bit(exp_digit(ev, N + 2), m_tlast, "m_axis_tlast");
+        check_bit(exp_digit(ev, N + 3), stat_sat, "stat_sat");
+        check_bit(exp_digit(ev, N + 4), stat_sync_err, "stat_sync_err");
+        for (i = 0; i < NC; i = i + 1) begin
+            check_bit(exp_digit(ev, N + 5 + i), node_stat_sat[NC-1-i], "node_stat_sat");
+            check_bit(exp_digit(ev, N + 5 + NC + i), node_stat_sync_err[NC-1-i], "node_stat_sync_err");
+        end
+        if (exp_digit(ev, N) === 4'd1)
+            beats = beats + 1;
+        for (d = 0; d < W; d = d + 1) begin
+            if (ev[4*d +: 4] !== 4'bxxxx) begin
+                compared = compared + 4;
+                if (m_tdata[4*d +: 4] !== ev[4*d +: 4]) begin
+                    report("m_axis_tdata", m_tdata, ev[4*W-1:0]);
+                    d = W; // one report per cycle
+                end
+            end
+        end
+        clk = 1'b1;
+        #5;
+        clk = 1'b0;
+    end
+
+    if (errors == 0 && beats > 0)
+        $display("PASS %0s: %0d cycles, %0d root beats, %0d bits compared, 0 mismatches", name, ncyc, beats,
+                 compared);
+    else
+        $display("FAIL %0s: %0d cycles, %0d root beats, %0d bits compared, %0d mismatches", name, ncyc, beats,
+                 compared, errors);
+    $finish;
+end
+
+endmodule
+
+`default_nettype wire
