@@ -100,7 +100,7 @@ done
 
 # 3. one flipped expected bit must fail: bit 0 of m_tdata on the line of the 100th
 # output beat of the scene set (a line whose m_tvalid digit is 1: tdata is checked)
-if ((${#sets[@]} == 2)); then
+if ((${#sets[@]} >= 2)); then
   src=${sets[1]} fl=$out/flipped
   rm -rf "$fl" && mkdir -p "$fl" && cp "$src/in.hex" "$src/meta.txt" "$fl/"
   awk 'BEGIN { n = 0 }
