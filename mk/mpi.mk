@@ -22,8 +22,13 @@ $(MPI_BIN): $(MPI_SRCS) $(MPI_HDRS) $(LIB) | deps-mpi
 	@mkdir -p $(BIN)
 	$(MPICC) $(CFLAGS) -Impi -o $@ $(MPI_SRCS) $(LIB) $(LDLIBS)
 
+# Sanitized twin (ASan+UBSan over libsf-san.a), used by some of test-mpi's runs.
+$(MPI_BIN)-san: $(MPI_SRCS) $(MPI_HDRS) $(LIB_SAN) | deps-mpi
+	@mkdir -p $(BIN)
+	$(MPICC) $(CFLAGS_SAN) -Impi -o $@ $(MPI_SRCS) $(LIB_SAN) $(LDLIBS)
+
 TESTS += test-mpi
-test-mpi: mpi $(BIN)/semiframe-volume_info
+test-mpi: mpi $(MPI_BIN)-san $(BIN)/semiframe-volume_info
 	@MPIRUN="$(MPIRUN)" BIN=$(BIN) SHARED_DATA=$(SHARED_DATA) tests/mpi/test_mpi.sh
 HELP_LINES += "make test-mpi                   1..4 ranks (uneven maps too) bit-identical to one process; bytes read per rank"
 

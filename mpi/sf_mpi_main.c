@@ -206,7 +206,7 @@ static int stage_synthetic(sf_scene *frames, int n, const char *out, sf_err *err
     if (sf_synth_make(&syn, s->size, &v, err))
         return -1;
     char path[4096];
-    snprintf(path, sizeof path, "%s/volume.nrrd", out);
+    snprintf(path, sizeof path, "%.4000s/volume.nrrd", out);
     int rc = sf_volume_write_nrrd(path, &v, 0, err);
     sf_volume_free(&v);
     if (rc)

@@ -11,7 +11,7 @@
 # wrong front bit) must change the root and PNG, --fault ghost (a wider read) and
 # --fault reload (voxels read again per frame) must be caught by the byte checks,
 # and the stream-size check must reject a doctored report row.
-# Budget: < 90 s on 2 cores.
+# Three of the runs use the sanitized build (ASan+UBSan). Budget: < 90 s on 2 cores.
 set -uo pipefail
 MPIRUN=${MPIRUN:-mpirun --oversubscribe}
 BIN=${BIN:-build/bin}
@@ -34,11 +34,13 @@ ref() {
   "$BIN/semiframe-render" "${src[@]}" "${SETS[@]}" "$@" --out "$D/ref/$name" >"$D/ref_$name.log" 2>&1 ||
     { fail "reference $name" "$(tail -1 "$D/ref_$name.log")"; return 1; }
 }
-# mpi NAME NRANKS SCENE [semiframe-mpi options]
+# mpi NAME NRANKS SCENE [semiframe-mpi options]; SAN=1 runs the sanitized twin
+# (Open MPI's own allocations are not ours to leak-check: detect_leaks=0)
 mpi() {
-  local name=$1 n=$2 scene=$3; shift 3
+  local name=$1 n=$2 scene=$3 prog=$BIN/semiframe-mpi; shift 3
+  [[ ${SAN:-0} == 1 ]] && prog=$BIN/semiframe-mpi-san
   local src=(--default); [[ $scene != default ]] && src=("$scene")
-  timeout 120 $MPIRUN -n "$n" "$BIN/semiframe-mpi" "${src[@]}" "${SETS[@]}" "$@" --out "$D/$name" \
+  ASAN_OPTIONS=detect_leaks=0 timeout 120 $MPIRUN -n "$n" "$prog" "${src[@]}" "${SETS[@]}" "$@" --out "$D/$name" \
     >"$D/$name.log" 2>&1 || { fail "mpi $name runs" "$(tail -2 "$D/$name.log" | tr '\n' ' ')"; return 1; }
 }
 # same_frame MPI_RUN FRAME REF: root stream and PNG bit-identical
@@ -105,7 +107,7 @@ for n in 1 2 3 4; do
   check "ml_p$n bytes moved = semiframes sent x $STREAM_BYTES" $?
 done
 # the leaves too (each rank writes its own blocks' streams)
-mpi ml_leaves 3 default --assign roundrobin --write-leaves && {
+SAN=1 mpi ml_leaves 3 default --assign roundrobin --write-leaves && {
   bad=0
   for f in "$D"/ref/ml_a35/semiframes/block_*.sfs; do
     cmp -s "$f" "$D/ml_leaves/frame_0000/semiframes/$(basename "$f")" || bad=$((bad + 1))
@@ -141,7 +143,7 @@ mpi ct_st4 4 "$ct" --assign subtree && {
   bytes_check ct_st4 2 2 3 64 64 93 2 1 2
   check "ct_st4 bytes read == blocks + ghosts" $?
 }
-mpi ct_rr4 4 "$ct" --assign roundrobin --check && {
+SAN=1 mpi ct_rr4 4 "$ct" --assign roundrobin --check && {
   same_frame ct_rr4 0 ct
   grep -q '^check frame 0: distributed root == the C model tree' "$D/ct_rr4.log"
   check "ct_rr4 --check: rank 0's C model tree over the gathered leaves == the distributed root" $?
@@ -150,7 +152,7 @@ mpi ct_rr4 4 "$ct" --assign roundrobin --check && {
 # ---- MR head: isosurface (chip Z mode), perspective, uint8 MetaImage, uneven map
 ref mr scenes/mr_head.ini
 mpi mr_p2 2 scenes/mr_head.ini --assign 1,1,1,1,1,1,1,0 && same_frame mr_p2 0 mr
-mpi mr_p3 3 scenes/mr_head.ini && {
+SAN=1 mpi mr_p3 3 scenes/mr_head.ini && {
   same_frame mr_p3 0 mr
   # 48x62x42 uint8; isosurface ghosts: gradients (1 below, 2 above) plus the step back
   # to the previous sample, ceil(step/spacing) + 1 = 2, on both sides (sf_render.h)
