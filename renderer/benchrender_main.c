@@ -33,6 +33,7 @@ static void usage(FILE *f)
             "  --threads T     worker threads (1: the per-core figure)\n"
             "  --brick B       empty-space brick edge in voxels (the default, 8)\n"
             "  --out DIR       write a PNG of each default frame there (build/bench)\n"
+            "  --progress      progress line on stderr (default: when stderr is a terminal)\n"
             "  --only NAME     run one volume: ml, shells, ct, ct256\n"
             "  --config NAME   run one configuration: default, no-early-termination,\n"
             "                  no-empty-skip, brute-force\n"
@@ -199,12 +200,16 @@ static void tf_ct(sf_tf *tf)
 int main(int argc, char **argv)
 {
     const char *data = "../shared/data", *outdir = "build/bench", *only = NULL, *config = NULL;
-    int size = 256, image = 512, repeats = 3, threads = 1, brick = 0;
+    int size = 256, image = 512, repeats = 3, threads = 1, brick = 0, progress = isatty(2);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             usage(stdout);
             return 0;
+        }
+        if (!strcmp(a, "--progress")) {
+            progress = 1;
+            continue;
         }
         if (i + 1 >= argc) {
             fprintf(stderr, "benchrender: %s: unknown option or missing value (see --help)\n", a);
@@ -325,6 +330,7 @@ int main(int argc, char **argv)
             sf_render_opts_default(&o);
             o.width = o.height = image;
             o.threads = threads;
+            o.progress = progress;
             if (brick)
                 o.brick = brick;
             const char *label = "default";
