@@ -40,7 +40,9 @@ int sf_mpi_assign(const char *spec, const sf_kd *full, int nranks, int *owner, s
             int r = 0;
             while (r + 1 < nranks && (long long)(r + 1) * full->nleaves / nranks <= i)
                 r++;
-            owner[b] = r;
+            /* fewer leaves than ranks: one leaf each on the lowest ranks (rank 0 keeps
+             * the root), the others idle */
+            owner[b] = full->nleaves <= nranks ? i : r;
         }
         return 0;
     }

@@ -22,6 +22,7 @@
  *   "contiguous" (default): the full tree's leaves in leaf order (low to high) cut
  *       into nranks runs as even as possible (rank r gets leaves
  *       [floor(r*N/P), floor((r+1)*N/P))), so a rank holds whole subtrees where it can;
+ *       with N <= P, leaf i goes to rank i;
  *   "subtree": the ranks split between each chip's two subtrees in proportion to
  *       their leaf counts: every rank owns whole subtrees, exactly P-1 semiframes
  *       cross ranks per frame, at the price of a less even load;

@@ -137,9 +137,21 @@ static int any_failed(int failed, int rank, const sf_err *err)
 }
 
 /* Fields a frame may not change: they decide which voxels each rank holds. */
+static int same_file(const char *a, const char *b)
+{
+    if (!strcmp(a, b))
+        return 1;
+    /* the same file named by two scene files in different folders */
+    char *ra = realpath(a, NULL), *rb = realpath(b, NULL);
+    int same = ra && rb && !strcmp(ra, rb);
+    free(ra);
+    free(rb);
+    return same;
+}
+
 static int same_volume(const sf_scene *a, const sf_scene *b)
 {
-    return !strcmp(a->file, b->file) && a->synth == b->synth && !memcmp(a->size, b->size, sizeof a->size) &&
+    return same_file(a->file, b->file) && a->synth == b->synth && !memcmp(a->size, b->size, sizeof a->size) &&
            a->raw == b->raw && !memcmp(a->raw_dims, b->raw_dims, sizeof a->raw_dims) && a->raw_type == b->raw_type &&
            a->raw_big_endian == b->raw_big_endian && !memcmp(a->spacing, b->spacing, sizeof a->spacing) &&
            !memcmp(a->grid, b->grid, sizeof a->grid);
