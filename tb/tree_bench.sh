@@ -5,41 +5,48 @@
 # build time of the benchmark flavour (tb/tree_build.sh --opt fast: -O3, -march=native,
 # one thread), then REPEATS full-rate runs (no stalls, random valid leaves, every beat
 # still checked against the C model); prints the median simulated root pixels per
-# second, chip-pixels per second and the seconds for one 1024x1024 frame. The C
-# model's own time (computing the expected root) is reported apart, not counted.
+# second, chip-pixels per second and the seconds for one 1024x1024 frame, from wall
+# time and from the process's CPU time (the figure that holds on a shared machine).
+# The C model's own time (computing the expected root) is reported apart, not counted.
 #
 # Environment: REPEATS (default 3), SIZE (default 1024x1024), GRIDS (default
-# "2x2x2 4x4x4"), MUL_LEVELS (default 1, the chip's default pipeline).
+# "2x2x2 4x4x4"), MUL_LEVELS (default 1, the chip's default pipeline), MUL_DSP (default
+# 0; 1 = the chip's x*y multiplier for hard-multiplier FPGAs, same bits and latency).
 set -euo pipefail
 BUILD=${BUILD:-build}
 REPEATS=${REPEATS:-3}
 SIZE=${SIZE:-1024x1024}
 GRIDS=${GRIDS:-2x2x2 4x4x4}
 MUL_LEVELS=${MUL_LEVELS:-1}
+MUL_DSP=${MUL_DSP:-0}
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
 field() { awk -v k="$2" '{for (i = 1; i < NF; i++) if ($i == k) {print $(i + 1); exit}}' <<<"$1"; }
 
-printf '%-8s %7s %6s %10s %12s %14s %10s %9s\n' grid leaves chips "build s" "root px/s" "chip-px/s" "s/frame" "model s"
+printf '%-8s %6s %5s %9s %11s %12s %9s %9s %12s %9s\n' grid leaves chips "build s" "root px/s" "chip-px/s" "s/frame" \
+  "cpu px/s" "cpu s/frame" "model s"
 for g in $GRIDS; do
   mkdir -p "$BUILD/tree"
-  bin=$(tb/tree_build.sh --grid "$g" --opt fast --mul-levels "$MUL_LEVELS" 2>"$BUILD/tree/bench-build.err") ||
+  bin=$(tb/tree_build.sh --grid "$g" --opt fast --mul-levels "$MUL_LEVELS" --mul-dsp "$MUL_DSP" 2>"$BUILD/tree/bench-build.err") ||
     { cat "$BUILD/tree/bench-build.err" >&2; exit 1; }
   dir=$(dirname "$bin")
   bsec=$(cat "$dir/build_seconds" 2>/dev/null || echo "?")
   grep -q "built" "$BUILD/tree/bench-build.err" || bsec="$bsec*"
-  sims=() models=() line=
+  sims=() cpus=() models=() line=
   for ((r = 0; r < REPEATS; r++)); do
     line=$("$bin" --random "$SIZE" --no-stall --seed $((r + 1)) --quiet)
     [[ $(field "$line" mismatches) == 0 ]] || { echo "tree_bench: mismatch: $line" >&2; exit 1; }
     sims+=("$(field "$line" sim_ms)")
+    cpus+=("$(field "$line" sim_cpu_ms)")
     models+=("$(field "$line" model_ms)")
   done
   sim=$(printf '%s\n' "${sims[@]}" | median)
+  cpu=$(printf '%s\n' "${cpus[@]}" | median)
   model=$(printf '%s\n' "${models[@]}" | median)
   px=$(field "$line" pixels) chips=$(field "$line" chips) leaves=$(field "$line" leaves)
-  awk -v g="$g" -v l="$leaves" -v c="$chips" -v b="$bsec" -v px="$px" -v ms="$sim" -v mm="$model" 'BEGIN {
-    pps = px / (ms / 1000); printf "%-8s %7d %6d %10s %12.0f %14.0f %10.3f %9.3f\n", g, l, c, b, pps, pps * c, ms / 1000, mm / 1000 }'
+  awk -v g="$g" -v l="$leaves" -v c="$chips" -v b="$bsec" -v px="$px" -v ms="$sim" -v cm="$cpu" -v mm="$model" 'BEGIN {
+    pps = px / (ms / 1000); cps = px / (cm / 1000); f = 1024 * 1024
+    printf "%-8s %6d %5d %9s %11.0f %12.0f %9.3f %9.0f %12.3f %9.3f\n", g, l, c, b, pps, pps * c, f / pps, cps, f / cps, mm / 1000 }'
 done
-echo "(median of $REPEATS runs, $SIZE, W=16, MUL_LEVELS=$MUL_LEVELS, no stalls; * = build time of the cached"
+echo "(median of $REPEATS runs, $SIZE, W=16, MUL_LEVELS=$MUL_LEVELS, MUL_DSP=$MUL_DSP, no stalls; * = build time of the cached"
 echo " build, not redone; $(nproc) cores, load average $(cut -d' ' -f1 /proc/loadavg))"

@@ -37,6 +37,8 @@ case $opt in
 esac
 
 BUILD=${BUILD:-build}
+# The chip's RTL (TREE_RTL_DIR lets an experiment point elsewhere, with its own BUILD).
+RTL=${TREE_RTL_DIR:-rtl}
 # The tree's tools and its C archive (cmodel + harness logic), built by mk/tree.mk.
 if [[ -z ${TREE_NO_MAKE:-} ]]; then
   ${MAKE:-make} -s --no-print-directory tree-tools >&2
@@ -83,7 +85,7 @@ stamp=$dir/obj/verilated.stamp
 # changed on the C++ side (it tracks headers itself) and relinks for a new C archive.
 verilate=0 stale=0
 if [[ ! -f $stamp ]]; then verilate=1; else
-  for s in "$dir/sf_tree.v" rtl/*.v "$0"; do [[ $s -nt $stamp ]] && { verilate=1; break; }; done
+  for s in "$dir/sf_tree.v" "$RTL"/*.v "$0"; do [[ $s -nt $stamp ]] && { verilate=1; break; }; done
 fi
 if [[ ! -x $bin ]] || ((verilate)); then stale=1; else
   for s in "$dir/tree_config.h" tb/tree_main.cpp tb/tree_tb.h "$lib"; do [[ $s -nt $bin ]] && { stale=1; break; }; done
@@ -95,6 +97,8 @@ if ((stale)); then
   tr_flags=()
   ((trace)) && tr_flags=(--trace-fst --trace-structs)
   top=$(pwd)
+  adir=$(cd "$dir" && pwd)               # BUILD may be relative or absolute
+  alib=$(cd "$(dirname "$lib")" && pwd)/$(basename "$lib")
   rm -f "$bin"
   # Verilator's runtime (verilated*.o) is the same for every topology of one flavour:
   # compile it once, and seed each build folder with it after Verilating (make rebuilds
@@ -107,10 +111,10 @@ if ((stale)); then
   if ((verilate)); then
     nice verilator --cc --exe -Wall -Wno-fatal $vl_opt \
       --x-assign fast --x-initial fast --no-timing ${TREE_VFLAGS:-} "${tr_flags[@]}" \
-      --top-module sf_tree --prefix Vtree -Irtl \
-      --Mdir "$dir/obj" -o "$top/$bin" \
-      -CFLAGS "$opt_c $arch -std=c++14 -I$top/tb -I$top/$dir" \
-      "$dir/sf_tree.v" "$top/tb/tree_main.cpp" "$top/$lib" -LDFLAGS "-lm" \
+      --top-module sf_tree --prefix Vtree -I"$RTL" \
+      --Mdir "$adir/obj" -o "$adir/Vtree" \
+      -CFLAGS "$opt_c $arch -std=c++14 -I$top/tb -I$adir" \
+      "$adir/sf_tree.v" "$top/tb/tree_main.cpp" "$alib" -LDFLAGS "-lm" \
       >>"$dir/build.log" 2>&1 || fail_build
     if [[ -d $rt ]]; then cp "$rt"/*.o "$dir/obj/" 2>/dev/null || true; fi
     touch "$stamp"
@@ -122,7 +126,8 @@ if ((stale)); then
   fi
   end=$(date +%s.%N)
   secs=$(awk -v a="$start" -v b="$end" 'BEGIN{printf "%.1f", b-a}')
-  echo "$secs" >"$dir/build_seconds"
+  # the time of a full build (Verilating and compiling), not of a relink
+  ((verilate)) && echo "$secs" >"$dir/build_seconds"
   ((quiet)) || echo "tree_build.sh: built $key in ${secs} s" >&2
 fi
 echo "$bin"

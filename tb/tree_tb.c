@@ -470,6 +470,15 @@ static double now_ms(void)
     return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
 }
 
+/* CPU time of this process: on a shared machine, the figure that does not depend on
+ * what else is running. */
+static double cpu_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
 static void cfg_parallel(frame_cfg *c, int nchips, const int sign[3], sf_mode mode, const char *label)
 {
     c->mode = mode;
@@ -828,7 +837,7 @@ typedef struct run_stats {
     long long latency, first_in, first_out, last_out;
     long long leaf_short;
     int flags_bad;
-    double sim_ms;
+    double sim_ms, sim_cpu_ms;
     int hang;
 } run_stats;
 
@@ -920,7 +929,7 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
     for (int i = 0; i < n; i++)
         DECIDE(i);
 
-    double t0 = now_ms(), last_prog = t0;
+    double t0 = now_ms(), last_prog = t0, c0 = cpu_ms();
     long long cycle = 0, idle = 0, drain = -1;
     size_t got = 0;
     int printed = 0, ok_run = 4, rfr = 0, rx = 0, leaves_done = 0;
@@ -1055,6 +1064,7 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
         }
     }
     rs->sim_ms = now_ms() - t0;
+    rs->sim_cpu_ms = cpu_ms() - c0;
     if (o->progress && rs->sim_ms > 500)
         fprintf(stderr, "\n");
 #undef DECIDE
@@ -1117,10 +1127,11 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *build, tree_tb_io *
         for (int f = 0; f < t.nframes && t.o.sweep; f++)
             fprintf(stderr, "tree: frame %d: %s\n", f, t.cfg[f].label);
     printf("tree %s: leaves %d chips %d depth %d frames %d pixels %zu cycles %lld pixels/cycle %.4f latency %lld "
-           "mismatches %lld lost %lld skipped %lld duplicated %lld extra %lld flags_bad %d sim_ms %.1f model_ms %.1f "
+           "mismatches %lld lost %lld skipped %lld duplicated %lld extra %lld flags_bad %d sim_ms %.1f sim_cpu_ms %.1f "
+           "model_ms %.1f "
            "pixels/s %.0f chip-pixels/s %.0f stall %.2f backpressure %.2f%s -> %s\n",
            build->key, t.n, t.nchips, t.kd.depth, t.nframes, total, rs.cycles, ppc, rs.latency, rs.mismatches,
-           rs.lost, rs.skip, rs.dup, rs.extra, rs.flags_bad, rs.sim_ms, t.model_ms, pps, pps * t.nchips, t.o.p_gap,
+           rs.lost, rs.skip, rs.dup, rs.extra, rs.flags_bad, rs.sim_ms, rs.sim_cpu_ms, t.model_ms, pps, pps * t.nchips, t.o.p_gap,
            t.o.p_bp, rs.hang ? " HANG" : "", ok ? "ok" : "MISMATCH");
     if (t.o.json) {
         FILE *fp = fopen(t.o.json, "w");
@@ -1134,11 +1145,11 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *build, tree_tb_io *
                 "\"pixels_per_cycle\": %.6f, \"latency_cycles\": %lld, \"mismatches\": %lld, \"lost\": %lld, "
                 "\"skipped\": %lld, "
                 "\"duplicated\": %lld, \"extra\": %lld, \"flags_bad\": %d, \"stat_sat\": %u, "
-                "\"stat_sync_err\": %u, \"hang\": %d, \"sim_ms\": %.3f, \"model_ms\": %.3f, "
+                "\"stat_sync_err\": %u, \"hang\": %d, \"sim_ms\": %.3f, \"sim_cpu_ms\": %.3f, \"model_ms\": %.3f, "
                 "\"pixels_per_s\": %.1f, \"chip_pixels_per_s\": %.1f, \"ok\": %s}\n",
                 build->key, build->grid, t.n, t.nchips, t.kd.depth, t.nframes, t.width, t.height, t.w, t.round,
                 total, rs.cycles, ppc, rs.latency, rs.mismatches, rs.lost, rs.skip, rs.dup, rs.extra, rs.flags_bad,
-                io->stat_sat, io->stat_sync_err, rs.hang, rs.sim_ms, t.model_ms, pps, pps * t.nchips,
+                io->stat_sat, io->stat_sync_err, rs.hang, rs.sim_ms, rs.sim_cpu_ms, t.model_ms, pps, pps * t.nchips,
                 ok ? "true" : "false");
         if (fclose(fp) != 0) {
             fprintf(stderr, "tree: %s: write failed\n", t.o.json);
