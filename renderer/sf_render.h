@@ -128,7 +128,9 @@ typedef struct sf_render_opts {
     double znear, zfar;       /* isosurface mode: ray distance mapped to Z = 0 and 1;
                                  both 0 = auto from the volume's bounding sphere (0 0) */
     int empty_skip;           /* skip bricks whose value range has zero opacity (1) */
-    int brick;                /* brick edge in voxels for empty-space skipping (8) */
+    int brick;                /* brick edge in voxels for empty-space skipping (8); the
+                                 brick grid's distance transform lets rays leap across
+                                 cubes of empty bricks */
     int threads;              /* worker threads; 0 = number of online CPUs (0) */
     int volume_dims[3];       /* the full volume's dims when the sf_volume passed in is a
                                  sub-box (v->lo != 0); zeros = the volume is whole */
@@ -186,6 +188,9 @@ int sf_fframe_background(const sf_fframe *root, const double bg[3], sf_fframe *o
 
 /* ---------------------------------------------------------------- rendering */
 
+/* A renderer holds the volume reference, the tables and the block copies (made on
+ * first use, kept for later frames). One render call at a time per renderer (the
+ * call itself is multi-threaded); sf_render_block_is_empty may be called any time. */
 typedef struct sf_renderer sf_renderer;
 
 /* Prepare a renderer: checks the options, transfer function and volume, builds the
@@ -198,8 +203,9 @@ const sf_render_opts *sf_renderer_opts(const sf_renderer *r); /* with 0 = auto r
 int sf_renderer_nblocks(const sf_renderer *r);
 /* Ghost layers a block copy carries below and above its box (clipped at the volume
  * edge): trilinear/nearest only, 0 below and 1 above; with gradients (shading or
- * gradient opacity) 1 below and 2 above; isosurface mode adds ceil(step/spacing)
- * on both sides for the sample before the block. */
+ * gradient opacity) 1 below and 2 above; isosurface mode adds ceil(step/spacing)+1
+ * on both sides for the sample before the block. A sub-box volume handed to
+ * sf_renderer_new must hold a block's box plus these to render that block. */
 void sf_render_ghost(const sf_renderer *r, int below[3], int above[3]);
 
 /* 1 when block b's voxels, ghosts included, all classify to zero opacity (volume
