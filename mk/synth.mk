@@ -24,18 +24,25 @@ SYN_ALL_WR := $(foreach w,$(SYN_WS),$(foreach r,$(SYN_ROUNDS),W$(w)-R$(r)))
 SYN_PIPE   := $(foreach l,$(SYN_MUL_LEVELS),W16-R1-MUL_LEVELS+$(l))
 SYN_GENERIC := $(SYN_ALL_WR:%=$(SYN_OUT)/generic-%.txt) $(SYN_PIPE:%=$(SYN_OUT)/generic-%.txt)
 SYN_LATENCY := $(SYN_ALL_WR:%=$(SYN_OUT)/latency-%.txt) $(SYN_PIPE:%=$(SYN_OUT)/latency-%.txt)
-# Place and route: W=16 both roundings on both devices, the other widths rounded, and the
-# pipelining points. UP5K runs use its SB_MAC16 multipliers (sf_comp MUL_DSP=1), plus the
-# LUT-only build at W=16 for comparison (and for the pipelining points).
-SYN_PNR_HX8K := W16-R0 W16-R1 W8-R1 W12-R1 W24-R1 $(SYN_PIPE)
-SYN_PNR_UP5K := $(foreach c,W16-R0 W16-R1 W8-R1 W12-R1 W24-R1,$(c)-MUL_DSP+1) W16-R1 $(SYN_PIPE)
-SYN_PNR     := $(SYN_PNR_HX8K:%=$(SYN_OUT)/hx8k-%.txt) $(SYN_PNR_UP5K:%=$(SYN_OUT)/up5k-%.txt)
+# Place and route, in priority order (make -j2 starts them in this order): the W=16 headline
+# builds and the pipelining points first, then the other roundings and widths. UP5K builds use
+# its SB_MAC16 multipliers (sf_comp MUL_DSP=1), plus the LUT-only build at W=16 for comparison
+# and for the pipelining points.
+SYN_PNR_CFG := hx8k-W16-R1 hx8k-W16-R1-MUL_LEVELS+4 up5k-W16-R1-MUL_DSP+1 hx8k-W16-R0 \
+               up5k-W16-R0-MUL_DSP+1 up5k-W16-R1 hx8k-W16-R1-MUL_LEVELS+2 up5k-W16-R1-MUL_LEVELS+4 \
+               hx8k-W8-R1 up5k-W8-R1-MUL_DSP+1 hx8k-W12-R1 up5k-W12-R1-MUL_DSP+1 \
+               up5k-W24-R1-MUL_DSP+1 hx8k-W24-R1
+SYN_PNR     := $(SYN_PNR_CFG:%=$(SYN_OUT)/%.txt)
 SYN_RESULTS := $(SYN_GENERIC) $(SYN_LATENCY) $(SYN_PNR)
-# nextpnr seeds: several at W=16 (the headline and pipelining figures: placement is random,
-# best kept, spread reported), one elsewhere (W=24 fills the HX8K and routes slowly). On
-# UP5K only the two W=16 ROUND=1 headline builds (DSP and LUT-only) get several.
-SYN_SEEDS_MAIN ?= 1 2 3
-syn_seeds = $(if $(filter 16,$(call syn_w,$(1))),$(SYN_SEEDS_MAIN),1)
+# nextpnr seeds (placement is random; the best is kept, the spread reported). One by default
+# so that `make synth` stays within half an hour on a shared 2-core machine; e.g.
+# `make synth SYN_SEEDS="1 2 3"` for a fuller picture.
+SYN_SEEDS ?= 1
+# The headline HX8K build and its before-pipelining twin get two seeds each, so that the
+# before/after comparison is less at the mercy of one placement.
+$(SYN_OUT)/hx8k-W16-R1.txt $(SYN_OUT)/hx8k-W16-R1-MUL_LEVELS+4.txt: SYN_SEEDS = 1 2
+# W=24 fills 98% of the HX8K; routing it can take very long on a loaded machine.
+$(SYN_OUT)/hx8k-W24-R1.txt: export SF_PNR_TIMEOUT = 900
 
 # Formal proofs (formal/run_formal.sh): every proof, then the summary docs/synth.md shows.
 FORMAL_DEPS := $(SYN_RTL) $(wildcard formal/*.v formal/mut/*.v) formal/run_formal.sh
@@ -53,13 +60,13 @@ $(SYN_OUT)/latency-%.txt: $(SYN_DEPS) syn/sf_latency_tb.v | deps-hdl
 	syn/sf_synth.sh latency $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
 $(SYN_OUT)/hx8k-%.txt: $(SYN_DEPS) syn/sf_ice40_top.v syn/hx8k_ct256.pcf | deps-synth
 	@mkdir -p $(dir $@)
-	SF_SEEDS="$(call syn_seeds,$*)" syn/sf_synth.sh ice40 hx8k $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
+	SF_SEEDS="$(SYN_SEEDS)" syn/sf_synth.sh ice40 hx8k $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
 $(SYN_OUT)/up5k-%.txt: $(SYN_DEPS) syn/sf_ice40_top.v syn/up5k_sg48.pcf | deps-synth
 	@mkdir -p $(dir $@)
-	SF_SEEDS="$(if $(filter W16-R1 W16-R1-MUL_DSP+1,$*),$(SYN_SEEDS_MAIN),1)" syn/sf_synth.sh ice40 up5k $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
+	SF_SEEDS="$(SYN_SEEDS)" syn/sf_synth.sh ice40 up5k $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
 
-# The report pastes in the full formal summary, so `make synth` also runs `make formal`.
-docs/synth.md: $(SYN_RESULTS) $(FORMAL_SUMMARY) syn/synth_report.sh
+# The report pastes in the latest formal summary (`make formal`, else `make test-formal`).
+docs/synth.md: $(SYN_RESULTS) syn/synth_report.sh
 	syn/synth_report.sh $(SYN_OUT) $@
 
 synth: docs/synth.md
@@ -96,5 +103,5 @@ lint-synth: | deps-hdl
 
 LINT_TARGETS += lint-synth
 TESTS += test-synth test-formal
-HELP_LINES += "make -j2 synth               Yosys + nextpnr-ice40 for every W/ROUND and pipelining point + make formal -> docs/synth.md (~20 min)"
+HELP_LINES += "make -j2 synth               Yosys + nextpnr-ice40 for every W/ROUND and pipelining point -> docs/synth.md (~15 min idle)"
 HELP_LINES += "make formal                  Yosys sat proofs of the chip's arithmetic and stream protocol, each with a broken variant that must fail"

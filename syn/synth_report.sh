@@ -180,8 +180,10 @@ if [[ -f $f ]]; then
   echo "$(($(sum_cells "$f" top '^SB_DFF') - $(sum_cells "$f" chip '^SB_DFF'))) flip-flops on HX8K (abc optimises chip and wrapper together, so the LUT difference need not equal the MISR's 4W+7 XORs)."
 fi
 echo
-if [[ -f $R/../formal/full/summary.md ]]; then
-  cat "$R/../formal/full/summary.md"
+# The newest formal summary: the full `make formal` run, or the quick `make test-formal` one.
+fs=$(ls -t "$R"/../formal/full/summary.md "$R"/../formal/quick/summary.md 2>/dev/null | head -n 1 || true)
+if [[ -n $fs ]]; then
+  cat "$fs"
   echo
 fi
 } >"$OUT.tmp"
