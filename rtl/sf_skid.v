@@ -1,13 +1,19 @@
 /*
- * sf_skid.v — two-entry skid buffer with a registered s_ready (docs/chip.md, "Stream").
+ * sf_skid.v — two-entry input buffer with a registered s_ready (docs/chip.md, "Stream").
  *
  * Language: Verilog-2005.
  *
- * Cuts every combinational path through a stream handshake: s_ready is a flip-flop and
- * m_valid/m_data come straight from flip-flops, yet a beat can pass every clock (the
- * second entry absorbs the beat that arrives in the cycle the consumer stops taking).
- * Same scheme as the SKID mode of alexforencich/verilog-axis axis_register.v:
+ * Cuts every combinational path through a stream handshake: s_ready and m_valid are
+ * flip-flops, yet a beat can pass every clock (the second entry absorbs the beat that
+ * arrives in the cycle the consumer stops taking). Its ports behave exactly like the
+ * SKID mode of alexforencich/verilog-axis axis_register.v
  *   s_ready_next = m_ready || (!temp_valid && (!m_valid || !s_valid))
+ * (equivalently: ready next cycle unless both entries will be full), but it is built
+ * as a two-entry FIFO with pointers instead of an output register plus a temp
+ * register: the consumer's m_ready then only moves the read pointer and the counters,
+ * instead of being the enable of DATA_WIDTH output flip-flops. That wide, late enable
+ * (join -> pop -> 66 enables, far apart) was the chip's critical path on iCE40 HX8K.
+ * The price is one 2:1 mux (select = a flip-flop) after the entries on m_data.
  */
 
 `resetall
@@ -32,64 +38,53 @@ module sf_skid #
     input  wire                  m_ready
 );
 
+reg [DATA_WIDTH-1:0] mem0_reg, mem1_reg;
+reg                  wr_ptr_reg = 1'b0;
+reg                  rd_ptr_reg = 1'b0;
+reg [1:0]            count_reg = 2'd0;
 reg                  s_ready_reg = 1'b0;
-reg [DATA_WIDTH-1:0] m_data_reg;
-reg                  m_valid_reg = 1'b0, m_valid_next;
-reg [DATA_WIDTH-1:0] temp_data_reg;
-reg                  temp_valid_reg = 1'b0, temp_valid_next;
+reg                  m_valid_reg = 1'b0;
 
-reg store_input_to_output;
-reg store_temp_to_output;
+wire push = s_valid && s_ready_reg;
+wire pop = m_ready && m_valid_reg;
 
-// Ready next cycle if the output drains, or nothing would be left stranded in temp.
-wire s_ready_early = m_ready || (!temp_valid_reg && (!m_valid_reg || !s_valid));
-
+reg [1:0] count_next;
 always @* begin
-    m_valid_next = m_valid_reg;
-    temp_valid_next = temp_valid_reg;
-    store_input_to_output = 1'b0;
-    store_temp_to_output = 1'b0;
-
-    if (s_ready_reg) begin
-        if (m_ready || !m_valid_reg) begin
-            // Output free (or freeing): input goes straight to it.
-            m_valid_next = s_valid;
-            store_input_to_output = 1'b1;
-        end else begin
-            // Output held: park the input in temp.
-            temp_valid_next = s_valid;
-        end
-    end else if (m_ready) begin
-        // Not accepting: drain temp into the output.
-        m_valid_next = temp_valid_reg;
-        temp_valid_next = 1'b0;
-        store_temp_to_output = 1'b1;
+    count_next = count_reg;
+    if (push && !pop) begin
+        count_next = count_reg + 2'd1;
+    end else if (pop && !push) begin
+        count_next = count_reg - 2'd1;
     end
 end
 
 always @(posedge clk) begin
-    s_ready_reg <= s_ready_early;
-    m_valid_reg <= m_valid_next;
-    temp_valid_reg <= temp_valid_next;
+    // Datapath: written only by push (an input-side signal), no reset.
+    if (push && !wr_ptr_reg) begin
+        mem0_reg <= s_data;
+    end
+    if (push && wr_ptr_reg) begin
+        mem1_reg <= s_data;
+    end
+end
 
-    // Datapath: no reset.
-    if (store_input_to_output) begin
-        m_data_reg <= s_data;
-    end else if (store_temp_to_output) begin
-        m_data_reg <= temp_data_reg;
+always @(posedge clk) begin
+    if (push) begin
+        wr_ptr_reg <= !wr_ptr_reg;
     end
-    // temp is loaded whenever the input side is open, not only when it is chosen: when
-    // the input goes straight to the output, temp_valid stays 0 and the copy is never
-    // used. The enable is then a flip-flop instead of a function of m_ready, which
-    // keeps the consumer's ready off DATA_WIDTH enables.
-    if (s_ready_reg) begin
-        temp_data_reg <= s_data;
+    if (pop) begin
+        rd_ptr_reg <= !rd_ptr_reg;
     end
+    count_reg <= count_next;
+    s_ready_reg <= count_next != 2'd2;
+    m_valid_reg <= count_next != 2'd0;
 
     if (rst) begin
+        wr_ptr_reg <= 1'b0;
+        rd_ptr_reg <= 1'b0;
+        count_reg <= 2'd0;
         s_ready_reg <= 1'b0;
         m_valid_reg <= 1'b0;
-        temp_valid_reg <= 1'b0;
     end
 end
 
@@ -98,7 +93,7 @@ end
 // and if it was a start of frame the whole next frame with it (a source that is not
 // itself reset keeps going). Found by tb/reliab/reset_tb.v (docs/reliability.md).
 assign s_ready = s_ready_reg && !rst;
-assign m_data = m_data_reg;
+assign m_data = rd_ptr_reg ? mem1_reg : mem0_reg;
 assign m_valid = m_valid_reg;
 
 endmodule
