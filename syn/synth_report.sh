@@ -68,6 +68,26 @@ echo "do not edit by hand. Machine: $(uname -srm), $(nproc) cores, $(date -u '+%
 echo
 echo "Tools: $ver_yosys; nextpnr-ice40 $ver_pnr; fpga-icestorm (icetime) $ver_ice; $ver_iv."
 echo
+echo "## Summary"
+echo
+h=$R/hx8k-W16-R1.txt u=$R/up5k-W16-R1-MUL_DSP+1.txt hb=$R/hx8k-W16-R1-MUL_LEVELS+4.txt
+if [[ -f $h ]]; then
+  hf=$(get "$h" fmax)
+  met=$(awk -v f="$hf" 'BEGIN { print (f >= 100 ? "meets" : "misses") }')
+  echo "- HX8K, W=16, ROUND=1 (default pipeline): **$(fmt "$hf" 1) MHz** post-route, which $met issue 7's"
+  echo "  100 MHz target; $(fps "$hf") frames/s at 1024x1024 and 1 pixel per clock, $(ratio "$hf") the paper's"
+  echo "  20 Mpixel/s (50 ns per pixel); $(sum_cells "$h" chip '^SB_LUT4$') LUT4 + $(sum_cells "$h" chip '^SB_DFF') flip-flops for one chip;"
+  echo "  latency $(get "$R/latency-W16-R1.txt" latency) clocks."
+fi
+if [[ -f $hb ]]; then
+  echo "- The same build with the whole 16x16 product in one stage (MUL_LEVELS=4):"
+  echo "  $(fmt "$(get "$hb" fmax)" 1) MHz, $(sum_cells "$hb" chip '^SB_LUT4$') LUT4, latency $(get "$R/latency-W16-R1-MUL_LEVELS+4.txt" latency) clocks (see \"Pipelining\")."
+fi
+if [[ -f $u && $(get "$u" fit) != no ]]; then
+  echo "- UP5K, W=16, ROUND=1 with its multipliers (MUL_DSP=1): **$(fmt "$(get "$u" fmax)" 1) MHz**, $(sum_cells "$u" chip '^SB_MAC16$') SB_MAC16,"
+  echo "  $(sum_cells "$u" chip '^SB_LUT4$') LUT4; $(fps "$(get "$u" fmax)") frames/s at 1024x1024."
+fi
+echo
 echo "## Commands"
 echo
 echo "Each configuration is one run of \`syn/sf_synth.sh\` (OUT.d is its log directory):"
@@ -122,7 +142,7 @@ echo "IceStorm's independent timing analysis of the best routed bitstream. Throu
 echo "per clock: frames/s of 1024x1024 = Fmax / 2^20; the paper's chip took 50 ns per pixel"
 echo "(20 Mpixel/s, 19.1 frames/s at 1024x1024)."
 echo
-echo "| device | W | ROUND | params | chip LUT4 | chip carry | chip FF | DSP | BRAM | LCs used | Fmax MHz (seeds) | icetime MHz | 1024² fps | vs paper |"
+echo "| device | W | ROUND | params | chip LUT4 | chip carry | chip FF | DSP | BRAM | LCs used (chip + wrapper) | Fmax MHz (seeds) | icetime MHz | 1024² fps | vs paper |"
 echo "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|"
 for d in hx8k up5k; do
   for f in "$R/$d"-W*.txt; do
