@@ -494,7 +494,11 @@ int main(int argc, char **argv)
     }
     if (!fail)
         fail = sf_mpi_assign(a.assign, &rs.full, rs.nranks, rs.owner, &err);
-    if (any_failed(fail && !rs.rank, rs.rank, &err) || fail)
+    /* the tree and the map are computed alike on every rank: they fail alike, and
+     * only rank 0 says so */
+    if (fail && !rs.rank)
+        fprintf(stderr, "%s\n", err.msg);
+    if (fail)
         goto finish;
 
     if (!rs.rank) {
