@@ -73,7 +73,7 @@ deps-c:
 deps-hdl:
 	@scripts/deps.sh hdl
 
-DEPS_ALL := c hdl synth
+DEPS_ALL := c hdl synth fuzz mpi plot
 
 # Verilator: one thin C++ main over C; the C library is linked in as an archive.
 VERILATOR   := verilator
