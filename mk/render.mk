@@ -24,3 +24,8 @@ LINT_TARGETS += lint-render
 lint-render: | deps-c
 	@for f in $(RENDER_SRCS); do $(CC) $(CFLAGS) -Wpedantic -Wconversion -Wno-sign-conversion -fsyntax-only $$f || exit 1; done
 	@echo "lint-render: $(words $(RENDER_SRCS)) files clean (-Wall -Wextra -Wpedantic -Wconversion)"
+
+# The ray loop and the block copy are the renderer's hot code: -O3 (later flags win)
+# buys ~10 % per frame there (docs/renderer.md, "Performance"). Same results: no
+# -ffast-math, IEEE double throughout.
+$(addprefix $(BUILD)/obj/renderer/,raycast.o block.o render_blocks.o camera.o tf.o): CFLAGS += -O3

@@ -273,10 +273,10 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
                 continue;
             }
         }
-        sf_cellq q;
+        sf_cellq q = {{0.0, 0.0, 0.0}, {{0, 0}, {0, 0}, {0, 0}}}; /* unused in nearest mode */
         if (!nearest)
             sf_cellq_make(b, r->dims, p, &q);
-        double rgb[3];
+        double rgb[3] = {0.0, 0.0, 0.0};
         double alpha = classify(r, b, &q, p, rgb);
         st->classified++;
         if (!(alpha > 0.0))
