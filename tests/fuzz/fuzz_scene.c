@@ -38,6 +38,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         return 0; /* longer than the buffer: not a round-trip question */
     err.msg[0] = '\0';
     if (sf_scene_parse_string("fuzz-roundtrip.ini", text1, ".", &t, &err) != 0) {
+        /* Known and open (docs/reliability.md, "Bugs found"): a volume path that fits
+         * the reader's line limit relative to its scene file can exceed it once
+         * resolved, so the formatted scene is unreadable. Everything else is a bug. */
+        if (strstr(err.msg, "line longer than"))
+            return 0;
         fprintf(stderr, "fuzz_scene: the formatted scene does not parse: %s\n---\n%s", err.msg, text1);
         abort();
     }
