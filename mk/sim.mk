@@ -18,6 +18,8 @@ SIM_BIN  := $(BIN)/semiframe-sim
 RENDER_BIN := $(BIN)/semiframe-render
 SIM_SCENE_ARG = $(if $(SCENE),$(SCENE),--default)
 SIM_TOOLS := $(SIM_BIN) $(RENDER_BIN) $(BIN)/semiframe-stream $(BIN)/semiframe
+# Scenes name shared volumes as $SHARED_DATA/...: the programs read it from the environment.
+SIM_ENV = SHARED_DATA=$(SHARED_DATA)
 
 .PHONY: sim render waves vectors test-scene test-sim-metrics test-sim test-scene-errors test-waves test-vectors
 
@@ -25,10 +27,10 @@ HELP_LINES += "make sim SCENE=scenes/x.ini        one scene end to end (SIM_ARGS
 HELP_LINES += "make render SCENE=scenes/x.ini     render only: block streams + C-model PNG, no RTL"
 
 sim: $(SIM_TOOLS) | deps-c deps-hdl
-	@$(SIM_BIN) $(SIM_SCENE_ARG) $(SIM_ARGS)
+	@$(SIM_ENV) $(SIM_BIN) $(SIM_SCENE_ARG) $(SIM_ARGS)
 
 render: $(RENDER_BIN) | deps-c
-	@$(RENDER_BIN) $(SIM_SCENE_ARG) $(SIM_ARGS)
+	@$(SIM_ENV) $(RENDER_BIN) $(SIM_SCENE_ARG) $(SIM_ARGS)
 
 # --- tests -----------------------------------------------------------------
 TESTS += test-scene test-sim-metrics test-scene-errors test-sim
@@ -43,14 +45,14 @@ test-scene-errors: $(RENDER_BIN) $(SIM_BIN) | deps-c
 	@BIN=$(BIN) tests/sim_badscene.sh
 
 test-sim: $(SIM_TOOLS) $(SIM_BIN)-san | deps-c deps-hdl
-	@BIN=$(BIN) nice tests/sim_e2e.sh
+	@$(SIM_ENV) BIN=$(BIN) nice tests/sim_e2e.sh
 
 # --- waves -----------------------------------------------------------------
 WINDOW ?=
 WAVES_FORMAT ?= fst
 HELP_LINES += "make waves SCENE=.. WINDOW=x0,y0,x1,y1  FST (WAVES_FORMAT=vcd: VCD) of a pixel window + sim/<scene>.gtkw"
 waves: $(SIM_TOOLS) | deps-c deps-hdl
-	@$(SIM_BIN) $(SIM_SCENE_ARG) --waves $(if $(WINDOW),--window $(WINDOW)) \
+	@$(SIM_ENV) $(SIM_BIN) $(SIM_SCENE_ARG) --waves $(if $(WINDOW),--window $(WINDOW)) \
 	  $(if $(filter vcd,$(WAVES_FORMAT)),--vcd) $(SIM_ARGS)
 	@echo "open with: gtkwave sim/<scene>.gtkw   (e.g. gtkwave sim/default.gtkw)"
 
@@ -66,7 +68,7 @@ VEC_OUT ?= sim/out/vectors
 HELP_LINES += "make vectors                       gate-array test vectors: one chip (+ scene beats) and a small tree, Icarus replay, toggle coverage"
 VEC_TOOLS = $(CHIP_VECGEN) $(SIM_BIN) $(RENDER_BIN) $(BIN)/semiframe-treegen $(BUILD)/sim/treevec
 vectors: $(VEC_TOOLS) | deps-c deps-hdl
-	@sim/vectors.sh $(CHIP_VECGEN) $(SIM_BIN) $(VEC_OUT)
+	@$(SIM_ENV) sim/vectors.sh $(CHIP_VECGEN) $(SIM_BIN) $(VEC_OUT)
 
 TESTS += test-vectors
 test-vectors: $(VEC_TOOLS) | deps-c deps-hdl
