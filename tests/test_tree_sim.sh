@@ -12,7 +12,9 @@
 #     tree) and cycles <= pixels + depth x latency + 2, i.e. 1 pixel per clock;
 #   - with a wrong front bit on one chip, a wrong ROUND, a dropped or a duplicated
 #     root beat injected into the C side: the same comparison must fail.
-# Leaf counts N = 1, 2, 3, 5, 7 (a culled 2x2x2), 8, 27, 30, 64 (4x4x4 and 8x4x2).
+# Leaf counts N = 1, 2, 3, 5, 7 (a culled 2x2x2), 8, 27, 30, 64 (4x4x4 at W=16, 8x4x2 at
+# W=8; a 64-leaf build is most of this test's time); one small tree also with the
+# chip's MUL_DSP=1 multiplier (same bits, same latency).
 set -uo pipefail
 BUILD=${BUILD:-build}
 fails=0
@@ -24,8 +26,8 @@ trap 'rm -rf "$tmp"' EXIT
 # field LINE NAME: the value after NAME in a harness summary line
 field() { awk -v k="$2" '{for (i = 1; i < NF; i++) if ($i == k) {print $(i + 1); exit}}' <<<"$1"; }
 
-build() { # build GRID KEEP W -> path of Vtree (empty on failure)
-  tb/tree_build.sh --grid "$1" --keep "$2" --w "$3" --quiet 2>"$tmp/build.err" || {
+build() { # build GRID KEEP W [MUL_DSP] -> path of Vtree (empty on failure)
+  tb/tree_build.sh --grid "$1" --keep "$2" --w "$3" --mul-dsp "${4:-0}" --quiet 2>"$tmp/build.err" || {
     fail "build $1 keep $2 W=$3" "$(tail -5 "$tmp/build.err")"
     return 1
   }
@@ -51,6 +53,7 @@ cases=(
   "N2 2x1x1 all 16"
   "N3 3x1x1 all 16"
   "N3 3x1x1 all 8"
+  "N3 3x1x1 all 16 1"
   "N5 5x1x1 all 16"
   "N7 2x2x2 11110111 16"
   "N8 2x2x2 all 16"
@@ -59,13 +62,13 @@ cases=(
   "N30 2x3x5 all 8"
   "N64 4x4x4 all 16"
   "N64 8x4x2 all 8"
-  "N64 8x4x2 all 16"
 )
 for c in "${cases[@]}"; do
-  read -r name grid keep w <<<"$c"
-  bin=$(build "$grid" "$keep" "$w") || continue
+  read -r name grid keep w dsp <<<"$c"
+  bin=$(build "$grid" "$keep" "$w" "${dsp:-0}") || continue
   key="$name $grid${keep/all/} W=$w"
   [[ $keep != all ]] && key="$name $grid keep $keep W=$w"
+  [[ ${dsp:-0} == 1 ]] && key="$key MUL_DSP=1"
 
   # 1. the sweep under random stalls, two seeds
   for seed in 1 2; do
