@@ -48,7 +48,7 @@ static void usage(FILE *fp)
             "  --stalls          random leaf gaps and root backpressure in the harness\n"
             "  --seed N          harness random seed (with --stalls)\n"
             "  --waves           dump waves of --window only to OUT/waves.fst, and write the GTKWave\n"
-            "                    save files OUT/waves.gtkw and sim/<scene>.gtkw (see docs/sim.md)\n"
+            "                    save file OUT/waves.gtkw (and sim/<scene>.gtkw without --out)\n"
             "  --vcd             with --waves: VCD (OUT/waves.vcd) instead of FST\n"
             "  --window X0,Y0,X1,Y1  pixel window for --waves (half-open; default the middle line)\n"
             "  --root-inputs DIR write the root chip's two input streams (the composites of its\n"
@@ -554,6 +554,10 @@ int main(int argc, char **argv)
         return 2;
     }
 
+    if (o.fault_pixel >= (long long)sc.width * sc.height) {
+        fprintf(stderr, "sim: --inject-fault %lld: outside the %dx%d image\n", o.fault_pixel, sc.width, sc.height);
+        return 2;
+    }
     if (!o.have_window) { /* the middle line: the first is usually all background */
         o.window[0] = 0, o.window[1] = sc.height / 2, o.window[2] = sc.width, o.window[3] = sc.height / 2 + 1;
     }
