@@ -99,11 +99,15 @@ if [[ -n $bm && -n $bt ]] && ((bm < bt)); then
 else
   fail cull-models-fewer "blocks_modelled '$bm', blocks_total '$bt'"
 fi
-"$SIM" "$E" --out "$OUT/eb-full" --no-cull --model-only "${small[@]}" >"$OUT/eb-full.log" 2>&1
-if cmp -s "$OUT/empty_blocks/root.sfs" "$OUT/eb-full/root.sfs"; then
-  pass cull-lossless-round1 "culled RTL root stream == full-tree root stream, byte for byte"
+# the full tree through the RTL too (its own build: 16 leaves, 15 chips)
+"$SIM" "$E" --out "$OUT/eb-full" --no-cull "${small[@]}" >"$OUT/eb-full.log" 2>&1
+rc=$?
+fr=$OUT/eb-full/report.json
+if ((rc == 0)) && [[ $(jnum "$fr" mismatches) == 0 && $(jnum "$fr" chips) == 15 ]] &&
+   cmp -s "$OUT/empty_blocks/root.sfs" "$OUT/eb-full/root.sfs"; then
+  pass cull-lossless-round1 "culled tree (7 chips) RTL root stream == full tree (15 chips) RTL root stream, byte for byte"
 else
-  fail cull-lossless-round1 "culled and full-tree root streams differ"
+  fail cull-lossless-round1 "culled and full-tree root streams differ (full run exit $rc, log $OUT/eb-full.log)"
 fi
 if cmp -s "$OUT/empty_blocks/image.png" "$OUT/eb-full/image.png"; then
   pass cull-same-image "culled and full-tree images identical"
