@@ -9,7 +9,8 @@
 #   3. culling: the empty-block scene models fewer blocks than it has, and its culled
 #      RTL root stream is bit-identical to the full tree's under ROUND=1; under
 #      ROUND=0 (T = 1.0 is no identity there) the two differ, and by how much is reported;
-#   4. the renderer and driver under ASan/UBSan on a small default scene.
+#   4. the renderer and driver under ASan/UBSan (C model only) on the default scene, a
+#      file volume in Z mode with a perspective camera, and a culled tree.
 # Prints one PASS/FAIL line per check (tests/run_all.sh counts them).
 set -uo pipefail
 BIN=${BIN:-build/bin}
@@ -124,9 +125,13 @@ else
 fi
 
 # 4. sanitized driver on a small default scene (C model only; the harness is not ours)
-if "$SIM-san" --default --model-only --out "$OUT/san" --set image.width=40 --set image.height=24 >"$OUT/san.log" 2>&1; then
-  pass sim-sanitized "semiframe-sim-san --default --model-only at 40x24: clean"
-else
-  fail sim-sanitized "see $OUT/san.log"; tail -5 "$OUT/san.log"
-fi
+for s in --default scenes/mr_head.ini scenes/empty_blocks.ini; do
+  n=$(basename "${s#--}" .ini)
+  if "$SIM-san" "$s" --model-only --root-inputs "$OUT/san-$n/ri" --out "$OUT/san-$n" --set image.width=40 \
+       --set image.height=24 >"$OUT/san-$n.log" 2>&1; then
+    pass "sim-sanitized-$n" "semiframe-sim-san $s --model-only --root-inputs at 40x24: clean"
+  else
+    fail "sim-sanitized-$n" "see $OUT/san-$n.log"; tail -5 "$OUT/san-$n.log"
+  fi
+done
 ((fails == 0))
