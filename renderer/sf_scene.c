@@ -351,10 +351,14 @@ static char *reader(char *str, int num, void *stream)
     int complete = len > 0 && str[len - 1] == '\n';
     if (c->at_line_start) {
         c->line++;
-        check_header(c, str);
+        if (!complete && (int)len == num - 1)
+            fail(c, "line longer than %d characters", num - 2);
+        /* a UTF-8 byte-order mark on the first line (inih skips it too) */
+        const char *p = str;
+        if (c->line == 1 && !strncmp(p, "\xef\xbb\xbf", 3))
+            p += 3;
+        check_header(c, p);
     }
-    if (!complete && (int)len == num - 1)
-        fail(c, "line longer than %d characters", num - 2);
     c->at_line_start = complete;
     return r;
 }

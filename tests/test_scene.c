@@ -132,6 +132,28 @@ int main(void)
         check(rc == -1 && strstr(err.msg, "more blocks than voxels"), "grid-exceeds-volume", "%s", err.msg);
     }
 
+    /* Text forms: CRLF line ends and a UTF-8 byte-order mark parse like the plain
+     * text; an overlong line is an error of its own (not a silent split). */
+    {
+        char crlf[4096] = "\xef\xbb\xbf", *p = crlf + 3;
+        for (const char *q = mutate(0, NULL); *q; q++) {
+            if (*q == '\n')
+                *p++ = '\r';
+            *p++ = *q;
+        }
+        *p = 0;
+        rc = sf_scene_parse_string("crlf.ini", crlf, ".", &t, &err);
+        sf_scene_parse_string("t.ini", mutate(0, NULL), ".", &s, &err);
+        sf_scene_format(&s, a, sizeof a);
+        if (rc == 0)
+            sf_scene_format(&t, b, sizeof b);
+        check(rc == 0 && !strcmp(a, b), "crlf-bom", "%s", rc ? err.msg : (strcmp(a, b) ? "differs" : "same scene"));
+        char longl[600];
+        memset(longl, 'x', 300);
+        strcpy(longl + 300, " = 1");
+        bad_case("overlong-line", 12, longl, "line longer than");
+    }
+
     /* Paths: relative to the scene's directory, $SHARED_DATA from the environment. */
     {
         const char *f = "[volume]\nfile = vol/x.nrrd\n[transfer]\ncolor = 0 1 1 1\nalpha = 0 0\n";
