@@ -108,7 +108,16 @@ static void camera_of(const scene *s, int which, sf_camera *c, const char **name
         sf_camera_fit(s->vol.dims, s->vol.spacing, diag, up, 1, c);
         *name = "perspective-diagonal";
         break;
-    default:
+    case 4:
+        /* Perspective along +y with the eye exactly on the x and z split planes of the
+         * even grids (voxel 16 of 32): rays in those planes sample points on them, and
+         * either order is right (the k-d front bit says low-in-front). */
+        sf_camera_fit(s->vol.dims, s->vol.spacing, axis, up, 1, c);
+        c->eye[0] = c->target[0] = 16.0 * s->vol.spacing[0];
+        c->eye[2] = c->target[2] = 16.0 * s->vol.spacing[2];
+        *name = "perspective-axis-eye-on-planes";
+        break;
+    default: /* 3 */
         /* Eye inside the volume, looking across it. */
         sf_camera_fit(s->vol.dims, s->vol.spacing, diag, up, 1, c);
         for (int a = 0; a < 3; a++) {
@@ -206,7 +215,7 @@ static const int grids[][3] = {{2, 1, 1}, {2, 2, 2}, {3, 3, 3}, {4, 4, 4}, {3, 2
 
 static void test_decomposition(const scene *s)
 {
-    for (int cam = 0; cam < 4; cam++) {
+    for (int cam = 0; cam < 5; cam++) {
         sf_camera c;
         const char *cname;
         camera_of(s, cam, &c, &cname);
