@@ -111,7 +111,8 @@ typedef struct sf_render_opts {
     double step;              /* world units between samples along a ray; 0 = the
                                  volume's smallest spacing (one voxel) (0) */
     double et_threshold;      /* early termination: stop a ray when T < this; 0 = never
-                                 (1/1024: below the 8-bit LSB of a 10-bit display) */
+                                 (1/1024: what is left behind weighs less than
+                                 a quarter of an 8-bit display LSB) */
     sf_interp interp;         /* trilinear */
     sf_classify classify;     /* post: classify the interpolated value (default);
                                  pre: classify the 8 corner voxels, interpolate
