@@ -16,6 +16,18 @@ CHIP_RTL   := rtl/sf_comp.v rtl/sf_mul.v rtl/sf_skid.v
 # model it calls is also covered by the sanitized tests).
 CHIP_TB_CFLAGS := $(CSTD) $(WARN) -O2 -g $(INCLUDES) -Itests -Itb
 
+# The chip's benches link only the C they use (the chip model, errors, stream files),
+# as their own archive: an edit elsewhere in the library (the renderer, say) neither
+# rebuilds the Verilator models nor, if it does not compile, breaks the chip's tests.
+CHIP_MODEL_SRCS := cmodel/sf_chip.c cmodel/sf_err.c cmodel/sf_frame.c
+CHIP_MODEL_OBJS := $(CHIP_MODEL_SRCS:cmodel/%.c=$(CHIP_BUILD)/obj/%.o)
+CHIP_LIB := $(CHIP_BUILD)/libsfchip.a
+$(CHIP_BUILD)/obj/%.o: cmodel/%.c cmodel/sf_chip.h cmodel/sf_arith.h cmodel/sf_err.h cmodel/sf_frame.h | deps-c
+	@mkdir -p $(dir $@)
+	$(CC) $(CSTD) $(WARN) -O2 -g $(INCLUDES) -c $< -o $@
+$(CHIP_LIB): $(CHIP_MODEL_OBJS)
+	rm -f $@ && ar rcs $@ $^
+
 # Verilator models: the C++ layer at -O1 keeps each build short (budget: make test-chip
 # under 3 minutes on 2 cores including the build); the benchmark build is -O2.
 CHIP_VMAKE_TEST  := OPT_FAST=-O1 OPT_SLOW=-O0 OPT_GLOBAL=-O1
@@ -33,14 +45,14 @@ define CHIP_VERILATE
 	$(VERILATOR) $(VFLAGS) --cc --exe --build -j 2 --x-assign unique --x-initial unique \
 	  --top-module chip_top --Mdir $(1) -o Vchip_top $(2) \
 	  -CFLAGS "$(VERILATOR_CFLAGS) -I$(CURDIR)/tb" -MAKEFLAGS "$(3)" \
-	  tb/chip_top.v $(CURDIR)/tb/chip_main.cpp $(CURDIR)/$(CHIP_BUILD)/chip_tb.o $(CURDIR)/$(LIB) \
+	  tb/chip_top.v $(CURDIR)/tb/chip_main.cpp $(CURDIR)/$(CHIP_BUILD)/chip_tb.o $(CURDIR)/$(CHIP_LIB) \
 	  >$(1)/build.log 2>&1 || { tail -n 30 $(1)/build.log; exit 1; }
 endef
 
-$(CHIP_BUILD)/test/Vchip_top: tb/chip_top.v tb/chip_main.cpp $(CHIP_RTL) $(CHIP_BUILD)/chip_tb.o $(LIB) | deps-hdl
+$(CHIP_BUILD)/test/Vchip_top: tb/chip_top.v tb/chip_main.cpp tb/chip_tb.h $(CHIP_RTL) $(CHIP_BUILD)/chip_tb.o $(CHIP_LIB) | deps-hdl
 	$(call CHIP_VERILATE,$(CHIP_BUILD)/test,,$(CHIP_VMAKE_TEST))
 
-$(CHIP_BUILD)/bench/Vchip_top: tb/chip_top.v tb/chip_main.cpp $(CHIP_RTL) $(CHIP_BUILD)/chip_tb.o $(LIB) | deps-hdl
+$(CHIP_BUILD)/bench/Vchip_top: tb/chip_top.v tb/chip_main.cpp tb/chip_tb.h $(CHIP_RTL) $(CHIP_BUILD)/chip_tb.o $(CHIP_LIB) | deps-hdl
 	$(call CHIP_VERILATE,$(CHIP_BUILD)/bench,-GNINST=1 -GFIRST=5,$(CHIP_VMAKE_BENCH))
 
 .PHONY: test-chip bench-chip lint-rtl chip-tb
@@ -93,9 +105,9 @@ HELP_LINES += "make test-arith-long    the same at W=16 (4.3e9 pairs a rounding 
 # Icarus: vectors from the cycle-accurate C model (tb/icarus/chip_vecgen.c, format in
 # docs/vectors.md), replayed four-state by tb/icarus/chip_replay_tb.v.
 CHIP_VECGEN := $(CHIP_BUILD)/chip_vecgen
-$(CHIP_VECGEN): tb/icarus/chip_vecgen.c tb/icarus/chip_vec.c tb/icarus/chip_vec.h $(LIB) | deps-c
+$(CHIP_VECGEN): tb/icarus/chip_vecgen.c tb/icarus/chip_vec.c tb/icarus/chip_vec.h $(CHIP_LIB) | deps-c
 	@mkdir -p $(dir $@)
-	$(CC) $(CHIP_TB_CFLAGS) -Itb/icarus -o $@ tb/icarus/chip_vecgen.c tb/icarus/chip_vec.c $(LIB) $(LDLIBS)
+	$(CC) $(CHIP_TB_CFLAGS) -Itb/icarus -o $@ tb/icarus/chip_vecgen.c tb/icarus/chip_vec.c $(CHIP_LIB) -lm
 
 TESTS += test-chip-icarus
 .PHONY: test-chip-icarus chip-vectors
@@ -103,3 +115,13 @@ test-chip-icarus: $(CHIP_VECGEN) | deps-hdl
 	@tb/icarus/chip_icarus.sh $(CHIP_VECGEN) $(CHIP_BUILD)/icarus
 
 HELP_LINES += "make test-chip-icarus   Icarus four-state replay of C-model vectors, every W/ROUND + canaries"
+
+# The two C models of the chip against each other, sanitized (own rule: only the chip's
+# sources, so the test does not depend on the rest of the library compiling).
+TESTS += test-chip-model
+.PHONY: test-chip-model
+$(BUILD)/chip/test_chip_model: tests/test_chip_model.c $(CHIP_MODEL_SRCS) cmodel/sf_chip.h cmodel/sf_arith.h tests/check.h | deps-c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_SAN) -Itests -o $@ tests/test_chip_model.c $(CHIP_MODEL_SRCS) -lm
+test-chip-model: $(BUILD)/chip/test_chip_model
+	@$<

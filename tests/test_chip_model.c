@@ -1,0 +1,286 @@
+/* test_chip_model.c — the chip's two C models agree, under ASan/UBSan, without Verilator
+ * (cmodel/sf_chip.h; docs/chip.md).
+ *
+ * The cycle-accurate model (sf_chip_cyc) is what vectors are made from; the
+ * stream-level model (sf_chip_join / sf_chip_drops) is what the benches predict beats
+ * with. Here random traffic — gaps on both inputs, backpressure, resets in mid-frame,
+ * framing mismatches, every W 8..24, both ROUND, MUL_LEVELS 1..3, several OUT_DEPTHs —
+ * goes through the cycle model, and its output beats and flags must equal what the
+ * stream-level model makes of the beats the cycle model accepted. Also: the cycle
+ * model's latency and full-rate throughput equal sf_chip_latency() and 1 pixel per
+ * clock, and sf_chip_cyc_init rejects bad parameters naming them. The RTL itself is
+ * checked against both models by `make test-chip`.
+ *
+ * Can fail: the same comparison against a stream model with the other rounding, and
+ * the latency check against LATENCY + 1, must report differences.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "sf_arith.h"
+#include "sf_chip.h"
+
+static uint64_t rng_next(uint64_t *s)
+{
+    uint64_t x = (*s += 0x9e3779b97f4a7c15ull);
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+}
+static int chance(uint64_t *s, unsigned pct) { return rng_next(s) % 100 < pct; }
+
+#define QN 64
+
+typedef struct q {
+    sf_chip_beat b[QN];
+    int head, n;
+} q;
+
+static void q_push(q *x, const sf_chip_beat *b)
+{
+    if (x->n < QN)
+        x->b[(x->head + x->n++) % QN] = *b;
+}
+
+typedef struct result {
+    long out, mism, flags_bad;
+} result;
+
+/* One run: the cycle model under random traffic against the stream model. */
+static result run(int w, int round, int ml, int od, int model_round, int zmode, uint64_t seed, long cycles)
+{
+    result r = {0, 0, 0};
+    sf_chip_cyc c;
+    sf_err err;
+    if (sf_chip_cyc_init(&c, (sf_chip_cfg){w, round}, ml, od, &err)) {
+        r.mism = -1;
+        return r;
+    }
+    sf_chip_state st;
+    sf_chip_reset(&st, (sf_chip_cfg){w, model_round});
+    q qa = {0}, qb = {0}, qe = {0};
+    uint32_t m = sf_max(w);
+    uint64_t s = seed;
+    int cz = (int)(rng_next(&s) & 1), cbf = (int)(rng_next(&s) & 1);
+    if (zmode >= 0)
+        cz = zmode; /* the rounding canary needs volume mode: Z mode does not multiply */
+    sf_chip_in in;
+    memset(&in, 0, sizeof in);
+    int xpos[2] = {0, 0}, ypos[2] = {0, 0};
+    const int fw = 5, fh = 3;
+    for (long t = 0; t < cycles; t++) {
+        in.rst = t < 2 || chance(&s, 0) || (t % 997) == 500;
+        in.cfg_zmode = cz;
+        in.cfg_b_front = cbf;
+        for (int i = 0; i < 2; i++) {
+            int *v = i ? &in.b_valid : &in.a_valid;
+            sf_chip_beat *b = i ? &in.b : &in.a;
+            if (!*v && !chance(&s, 30)) {
+                *v = 1;
+                for (int l = 0; l < SF_LANES; l++) {
+                    uint32_t k = (uint32_t)(rng_next(&s) % 8);
+                    b->px[l] = k == 0 ? 0 : k == 1 ? m : (uint32_t)(rng_next(&s) % ((uint64_t)m + 1));
+                }
+                /* b's lines are one pixel longer every few thousand cycles: sync errors */
+                int wi = fw + (i == 1 && (t / 3000) % 3 == 2);
+                b->user = xpos[i] == 0 && ypos[i] == 0;
+                b->last = xpos[i] == wi - 1;
+                if (++xpos[i] == wi) {
+                    xpos[i] = 0;
+                    if (++ypos[i] == fh)
+                        ypos[i] = 0;
+                }
+            }
+        }
+        in.m_ready = !chance(&s, 30);
+        sf_chip_out o;
+        sf_chip_cyc_eval(&c, &in, &o);
+        if (o.m_valid && in.m_ready) {
+            r.out++;
+            if (!qe.n) {
+                r.mism++;
+            } else {
+                const sf_chip_beat *e = &qe.b[qe.head];
+                int bad = e->user != o.m.user || e->last != o.m.last;
+                for (int l = 0; l < SF_LANES; l++)
+                    bad |= e->px[l] != o.m.px[l];
+                r.mism += bad;
+                qe.head = (qe.head + 1) % QN;
+                qe.n--;
+            }
+        }
+        int a_hs = in.a_valid && o.a_ready, b_hs = in.b_valid && o.b_ready;
+        if (a_hs)
+            q_push(&qa, &in.a);
+        if (b_hs)
+            q_push(&qb, &in.b);
+        if ((o.stat_sat && !st.sat) || (o.stat_sync_err && !st.sync_err))
+            r.flags_bad++;
+        sf_chip_cyc_step(&c, &in); /* the edge sees this cycle's inputs */
+        if (a_hs)
+            in.a_valid = 0;
+        if (b_hs)
+            in.b_valid = 0;
+        if (in.rst) {
+            qa.n = qb.n = qe.n = 0;
+            sf_chip_reset(&st, st.cfg);
+            continue;
+        }
+        for (;;) {
+            if (qa.n && sf_chip_drops(&st, 0, &qa.b[qa.head])) {
+                qa.head = (qa.head + 1) % QN;
+                qa.n--;
+            } else if (qb.n && sf_chip_drops(&st, 1, &qb.b[qb.head])) {
+                qb.head = (qb.head + 1) % QN;
+                qb.n--;
+            } else if (qa.n && qb.n) {
+                sf_chip_beat e;
+                sf_chip_join(&st, &qa.b[qa.head], &qb.b[qb.head], cz, cbf, &e);
+                q_push(&qe, &e);
+                qa.head = (qa.head + 1) % QN;
+                qa.n--;
+                qb.head = (qb.head + 1) % QN;
+                qb.n--;
+            } else {
+                break;
+            }
+        }
+    }
+    /* Drain (a throttled chip needs many cycles a beat), then the flags must agree. */
+    memset(&in, 0, sizeof in);
+    in.m_ready = 1;
+    in.cfg_zmode = cz; /* a SOF may still join while draining */
+    in.cfg_b_front = cbf;
+    for (int k = 0; k < 64 || (qe.n && k < 20000); k++) {
+        sf_chip_out o;
+        sf_chip_cyc_eval(&c, &in, &o);
+        if (o.m_valid) {
+            r.out++;
+            if (qe.n) {
+                const sf_chip_beat *e = &qe.b[qe.head];
+                int bad = e->user != o.m.user || e->last != o.m.last;
+                for (int l = 0; l < SF_LANES; l++)
+                    bad |= e->px[l] != o.m.px[l];
+                r.mism += bad;
+                qe.head = (qe.head + 1) % QN;
+                qe.n--;
+            } else {
+                r.mism++;
+            }
+        }
+        sf_chip_cyc_step(&c, &in);
+    }
+    sf_chip_out o;
+    sf_chip_cyc_eval(&c, &in, &o);
+    r.mism += qe.n;
+    if (o.stat_sat != st.sat || o.stat_sync_err != st.sync_err)
+        r.flags_bad++;
+    return r;
+}
+
+/* Cycles from a pair accepted on both inputs to its output, and the output rate of a
+ * long unstalled stream. */
+static void measure(int w, int ml, int od, int *latency, double *rate)
+{
+    sf_chip_cyc c;
+    sf_err err;
+    sf_chip_cyc_init(&c, (sf_chip_cfg){w, 1}, ml, od, &err);
+    sf_chip_in in;
+    memset(&in, 0, sizeof in);
+    in.rst = 1;
+    sf_chip_cyc_step(&c, &in);
+    in.rst = 0;
+    in.a_valid = in.b_valid = in.m_ready = 1;
+    in.a.user = in.b.user = 1;
+    long first_in = -1, first_out = -1, last_out = -1, outs = 0;
+    const long n = 4000;
+    for (long t = 0; t < n + 100; t++) {
+        sf_chip_out o;
+        sf_chip_cyc_eval(&c, &in, &o);
+        if (o.m_valid) {
+            if (first_out < 0)
+                first_out = t;
+            last_out = t;
+            outs++;
+        }
+        if (o.a_ready && first_in < 0)
+            first_in = t;
+        sf_chip_cyc_step(&c, &in);
+        if (o.a_ready)
+            in.a.user = in.b.user = 0;
+    }
+    *latency = (int)(first_out - first_in);
+    *rate = (double)outs / (double)(last_out - first_out + 1);
+}
+
+int main(void)
+{
+    /* Parameter errors name the parameter; good parameters pass. */
+    sf_chip_cyc c;
+    sf_err err;
+    struct {
+        int w, ml, od;
+        const char *name;
+    } bad[] = {{7, 1, 0, "W=7"}, {25, 1, 0, "W=25"}, {16, 0, 0, "MUL_LEVELS=0"},
+               {16, 1, -1, "OUT_DEPTH=-1"}, {16, 1, SF_CHIP_CYC_MAX + 1, "OUT_DEPTH="}};
+    int nbad = 0;
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        err.msg[0] = 0;
+        int rc = sf_chip_cyc_init(&c, (sf_chip_cfg){bad[i].w, 1}, bad[i].ml, bad[i].od, &err);
+        nbad += rc == -1 && strstr(err.msg, bad[i].name) == err.msg;
+    }
+    int good = sf_chip_cyc_init(&c, (sf_chip_cfg){16, 1}, 1, 0, &err) == 0 &&
+               sf_chip_cyc_init(&c, (sf_chip_cfg){8, 0}, 3, SF_CHIP_CYC_MAX, &err) == 0;
+    check(nbad == 5 && good, "chip model init", "%d of 5 bad parameter sets rejected naming the parameter; "
+                                                "good ones accepted: %d", nbad, good);
+
+    /* Latency and rate, every W, MUL_LEVELS 1..3. */
+    int lat_bad = 0, rate_bad = 0, canary = 0, n = 0;
+    for (int w = 8; w <= 24; w++)
+        for (int ml = 1; ml <= 3; ml++) {
+            int lat;
+            double rate;
+            measure(w, ml, 0, &lat, &rate);
+            lat_bad += lat != sf_chip_latency(w, ml);
+            canary += lat != sf_chip_latency(w, ml) + 1;
+            rate_bad += rate != 1.0;
+            n++;
+        }
+    check(lat_bad == 0 && rate_bad == 0, "chip model latency",
+          "%d configurations: %d with latency != sf_chip_latency(), %d below 1 pixel/clock", n, lat_bad,
+          rate_bad);
+    check(canary == n, "chip model latency canary", "LATENCY+1 rejected in %d of %d configurations", canary, n);
+    int lat;
+    double rate;
+    measure(16, 1, 3, &lat, &rate);
+    check(rate < 0.9, "chip model throttle", "OUT_DEPTH=3 below full-rate depth: %.3f pixels/clock (< 0.9)",
+          rate);
+
+    /* The two models agree on random traffic. */
+    long runs = 0, beats = 0, mism = 0, flags = 0, wrong = 0, wrong_runs = 0;
+    const int ods[] = {0, 1, 3, 12};
+    for (int w = 8; w <= 24; w += 4)
+        for (int round = 0; round <= 1; round++)
+            for (int ml = 1; ml <= 3; ml++)
+                for (int k = 0; k < 4; k++) {
+                    uint64_t seed = (uint64_t)(w * 1000 + round * 100 + ml * 10 + k);
+                    result r = run(w, round, ml, ods[k], round, -1, seed, 12000);
+                    runs++;
+                    beats += r.out;
+                    mism += r.mism;
+                    flags += r.flags_bad;
+                    if (k == 0) {
+                        result x = run(w, round, ml, ods[k], !round, 0, seed, 4000);
+                        wrong += x.mism > 0;
+                        wrong_runs++;
+                    }
+                }
+    check(mism == 0 && flags == 0 && beats > 100000, "chip models agree",
+          "%ld runs, %ld output beats of the cycle model: %ld differ from the stream model, %ld flag errors",
+          runs, beats, mism, flags);
+    check(wrong == wrong_runs, "chip models canary",
+          "a stream model with the other rounding differs in %ld of %ld runs (must be all)", wrong, wrong_runs);
+    return check_exit();
+}
