@@ -60,8 +60,10 @@ test-fuzz-smoke: $(FUZZ_BINS) $(BUILD)/fuzz/canary_stream
 	@tests/fuzz/run_fuzz.sh canary 30 stream
 
 # Minutes per target; figures appended to build/fuzz/report.txt (docs/reliability.md).
-fuzz: $(FUZZ_BINS)
-	@FUZZ_RUNS=$(FUZZ_RUNS) tests/fuzz/run_fuzz.sh long $(FUZZ_SECS) $(FUZZ_NAMES)
+# FUZZ_TARGETS picks a subset, e.g. make fuzz FUZZ_TARGETS="nrrd mhd".
+FUZZ_TARGETS ?= $(FUZZ_NAMES)
+fuzz: $(FUZZ_TARGETS:%=$(BUILD)/fuzz/fuzz_%)
+	@FUZZ_RUNS=$(FUZZ_RUNS) tests/fuzz/run_fuzz.sh long $(FUZZ_SECS) $(FUZZ_TARGETS)
 
 TESTS += test-fuzz-smoke
 HELP_LINES += "make fuzz                      every parser under libFuzzer, FUZZ_SECS each (FUZZ_RUNS=1e7 cap)"
