@@ -110,27 +110,32 @@ end
 
 // ---------------------------------------------------------------- input skids
 wire [PW-1:0] a_data, b_data;
+wire [1:0]    a_side, b_side;
 wire          a_valid, b_valid;
 wire          a_pop, b_pop;
 
-sf_skid #(.DATA_WIDTH(PW)) u_skid_a (
+sf_skid #(.DATA_WIDTH(PW), .SIDE_WIDTH(2)) u_skid_a (
     .clk(clk), .rst(rst),
     .s_data({s_axis_a_tlast, s_axis_a_tuser, s_axis_a_tdata}),
     .s_valid(s_axis_a_tvalid), .s_ready(s_axis_a_tready),
-    .m_data(a_data), .m_valid(a_valid), .m_ready(a_pop)
+    .m_data(a_data), .m_side(a_side), .m_valid(a_valid), .m_ready(a_pop)
 );
 
-sf_skid #(.DATA_WIDTH(PW)) u_skid_b (
+sf_skid #(.DATA_WIDTH(PW), .SIDE_WIDTH(2)) u_skid_b (
     .clk(clk), .rst(rst),
     .s_data({s_axis_b_tlast, s_axis_b_tuser, s_axis_b_tdata}),
     .s_valid(s_axis_b_tvalid), .s_ready(s_axis_b_tready),
-    .m_data(b_data), .m_valid(b_valid), .m_ready(b_pop)
+    .m_data(b_data), .m_side(b_side), .m_valid(b_valid), .m_ready(b_pop)
 );
 
-wire a_user = a_data[4*W];
-wire a_last = a_data[4*W+1];
-wire b_user = b_data[4*W];
-wire b_last = b_data[4*W+1];
+// tuser/tlast of the heads from the skids' register copies (m_side), not through the
+// entry mux: they decide the join and the F/K order, the chip's control paths.
+wire a_user = a_side[0];
+wire a_last = a_side[1];
+wire b_user = b_side[0];
+wire b_last = b_side[1];
+// (the same two bits through the mux are therefore not read)
+wire unused_side = &{1'b0, a_data[PW-1 -: 2], b_data[PW-1 -: 2]};
 
 // ---------------------------------------------------------------- join
 // An input is "in frame" once it has presented a SOF since reset; before that its
@@ -145,11 +150,16 @@ reg sat_reg = 1'b0;
 
 wire a_join_ok = a_valid && (in_frame_a_reg || a_user);
 wire b_join_ok = b_valid && (in_frame_b_reg || b_user);
-// credit == (occ_reg < CAP), kept as a register computed from occ_next a cycle early,
-// so that the compare is not in the join -> pop -> skid-enable path (the HX8K critical
-// path once the datapath was pipelined).
+// credit == (occ_reg < CAP), kept as a register computed a cycle early, so that the
+// compare is not in the join path. Its next value is chosen among three compares of
+// occ_reg (same / one more / one less), so join_fire and the output handshake only
+// drive the final select, not an increment followed by a compare.
 reg credit_reg = 1'b1;
 wire credit = credit_reg;
+wire [31:0] occ_32 = {{(32-OCC_W){1'b0}}, occ_reg};
+wire credit_same = occ_32 < CAP;
+wire credit_inc = occ_32 + 1 < CAP;
+wire credit_dec = occ_32 < CAP + 1;
 wire join_fire = a_join_ok && b_join_ok && credit;
 
 assign a_pop = join_fire || (a_valid && !in_frame_a_reg && !a_user);
@@ -340,7 +350,13 @@ end
 // ---------------------------------------------------------------- join control state
 always @(posedge clk) begin
     occ_reg <= occ_next;
-    credit_reg <= {{(32-OCC_W){1'b0}}, occ_next} < CAP;
+    if (join_fire && !m_handshake) begin
+        credit_reg <= credit_inc;
+    end else if (!join_fire && m_handshake) begin
+        credit_reg <= credit_dec;
+    end else begin
+        credit_reg <= credit_same;
+    end
     if (join_fire && a_user) begin
         cfg_zmode_reg <= cfg_zmode;
         cfg_b_front_reg <= cfg_b_front;

@@ -23,7 +23,11 @@
 module sf_skid #
 (
     // Width of the payload (tdata + sideband) in bits
-    parameter DATA_WIDTH = 66
+    parameter DATA_WIDTH = 66,
+    // Top payload bits also kept as a register copy of the head entry (m_side): control
+    // bits the consumer decides with (tuser, tlast) then come from a flip-flop, not
+    // through the entry mux
+    parameter SIDE_WIDTH = 2
 )
 (
     input  wire                  clk,
@@ -34,6 +38,7 @@ module sf_skid #
     output wire                  s_ready,
 
     output wire [DATA_WIDTH-1:0] m_data,
+    output wire [SIDE_WIDTH-1:0] m_side,   // = m_data[DATA_WIDTH-1 -: SIDE_WIDTH]
     output wire                  m_valid,
     input  wire                  m_ready
 );
@@ -44,6 +49,7 @@ reg                  rd_ptr_reg = 1'b0;
 reg [1:0]            count_reg = 2'd0;
 reg                  s_ready_reg = 1'b0;
 reg                  m_valid_reg = 1'b0;
+reg [SIDE_WIDTH-1:0] side_reg;
 
 wire push = s_valid && s_ready_reg;
 wire pop = m_ready && m_valid_reg;
@@ -65,6 +71,20 @@ always @(posedge clk) begin
     end
     if (push && wr_ptr_reg) begin
         mem1_reg <= s_data;
+    end
+end
+
+// The head's side bits after this edge: the input beat if it lands in an empty buffer
+// (or replaces the only entry as it leaves), the other entry if the head leaves a full
+// buffer (no push then: s_ready_reg is low when both entries are full), else unchanged.
+wire [SIDE_WIDTH-1:0] s_side = s_data[DATA_WIDTH-1 -: SIDE_WIDTH];
+wire [SIDE_WIDTH-1:0] other_side = rd_ptr_reg ? mem0_reg[DATA_WIDTH-1 -: SIDE_WIDTH]
+                                              : mem1_reg[DATA_WIDTH-1 -: SIDE_WIDTH];
+always @(posedge clk) begin
+    if (count_reg == 2'd0 || (pop && count_reg == 2'd1)) begin
+        side_reg <= s_side;
+    end else if (pop) begin
+        side_reg <= other_side;
     end
 end
 
@@ -94,6 +114,7 @@ end
 // itself reset keeps going). Found by tb/reliab/reset_tb.v (docs/reliability.md).
 assign s_ready = s_ready_reg && !rst;
 assign m_data = rd_ptr_reg ? mem1_reg : mem0_reg;
+assign m_side = side_reg;
 assign m_valid = m_valid_reg;
 
 endmodule
