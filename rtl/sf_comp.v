@@ -9,8 +9,8 @@
  * where F is the input in front (b when cfg_b_front, else a) and K the one behind. The
  * arithmetic is sf_chip_pixel() of cmodel/sf_arith.h, bit for bit.
  *
- * Structure (why): every s_axis_*_tready is a flip-flop (sf_skid on each input) and the
- * datapath is a free-running pipeline with no stall enable, so m_axis_tready fans out to
+ * Structure (why): every s_axis_*_tready is a flip-flop (sf_skid on each input; forced
+ * low during reset) and the datapath is a free-running pipeline with no stall enable, so m_axis_tready fans out to
  * nothing but the output FIFO's read logic. Instead of stalling, the join only fires
  * while the output FIFO has room for everything already in flight (credit counter
  * occ_reg), so a stalled output can never overflow it. Clock rate therefore does not
