@@ -74,6 +74,7 @@ ice40)
     *) die "$dev: device must be hx8k or up5k" ;;
   esac
   emit dev "$dev"
+  rm -f "$D"/pnr-seed*.log "$D"/top-seed*.asc   # no stale seeds from an earlier run
   # 1) the chip alone: what one compositing node costs in this fabric.
   s1="$read_rtl; $chp sf_comp; synth_ice40 $dsp -top sf_comp; tee -o $D/chip_stat.txt stat"
   yosys -q -l "$D/chip.log" -p "$s1" >/dev/null 2>&1 || die "synth_ice40 of sf_comp failed (log $D/chip.log)"
