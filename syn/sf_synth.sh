@@ -48,6 +48,10 @@ mkdir -p "$D"
 : >"$OUT.tmp"
 emit() { echo "$1=$2" >>"$OUT.tmp"; }
 emit mode "$mode"; emit W "$W"; emit ROUND "$ROUND"; emit params "${extra# }"
+# Which chip was measured: the last commit touching the RTL, "+" if the tree differs from it.
+rev=$(git log -1 --format=%h -- "$RTL" 2>/dev/null || true)
+git diff --quiet HEAD -- "$RTL" 2>/dev/null || rev="$rev+"
+emit rtl_rev "${rev:-unknown}"
 
 # Yosys stat lines "     $_AND_    123" -> "cell.$_AND_=123"
 stat_cells() { awk '/Number of cells:/{on=1; next} on && NF==2 && $1 ~ /^[$A-Za-z]/ {print "cell." $1 "=" $2} on && NF==0 {on=0}' "$1"; }
@@ -77,7 +81,15 @@ ice40)
   rm -f "$D"/pnr-seed*.log "$D"/top-seed*.asc   # no stale seeds from an earlier run
   # 1) the chip alone: what one compositing node costs in this fabric.
   s1="$read_rtl; $chp sf_comp; synth_ice40 $dsp -top sf_comp; tee -o $D/chip_stat.txt stat"
-  yosys -q -l "$D/chip.log" -p "$s1" >/dev/null 2>&1 || die "synth_ice40 of sf_comp failed (log $D/chip.log)"
+  rc=0; yosys -q -l "$D/chip.log" -p "$s1" >/dev/null 2>&1 || rc=$?
+  if ((rc >= 128)); then
+    # A crash of the tool (Yosys 0.23's ice40_dsp segfaults on some small multipliers) is
+    # recorded as the result of this configuration rather than stopping the whole flow.
+    emit fit no; emit fit_error "Yosys crashed (signal $((rc - 128))) in synth_ice40 $dsp; see $D/chip.log"
+    emit yosys_cmd "yosys -p '${s1//$D/OUT.d}'"
+    mv "$OUT.tmp" "$OUT"; exit 0
+  fi
+  ((rc == 0)) || die "synth_ice40 of sf_comp failed (log $D/chip.log)"
   stat_cells "$D/chip_stat.txt" | sed 's/^cell\./chip./' >>"$OUT.tmp"
   # 2) the wrapper, placed and routed.
   s2="$read_rtl; read_verilog $SYN/sf_ice40_top.v; $chp sf_comp; chparam -set W $W -set ROUND $ROUND sf_ice40_top; \
