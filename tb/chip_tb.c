@@ -178,6 +178,7 @@ typedef struct inst {
     int id, w, round, ml, od, dsp;
     uint32_t max;
     int active;
+    long beats; /* per input this phase: a throttled instance (small OUT_DEPTH) takes fewer */
     src sa, sb;
     recq qa, qb;
     expq qe;
@@ -320,7 +321,7 @@ static void gen_px(const phase *ph, inst *it, src *s, long k, int front, uint32_
 /* Make the next beat of a source, if it may: returns 0 to idle this cycle. */
 static int src_make(const phase *ph, inst *it, src *s, int in)
 {
-    if (s->made >= ph->beats)
+    if (s->made >= it->beats)
         return 0;
     int sof = s->x == 0 && s->y == 0;
     if (sof && ph->cfg == CFG_WINDOW) {
@@ -356,6 +357,11 @@ static void inst_start(bench *b, inst *it, const phase *ph, int pidx)
     it->id = id; it->w = w; it->round = round; it->ml = ml; it->od = od; it->dsp = dsp;
     it->max = sf_max(w);
     it->active = !(ph->w8_only && w != 8);
+    /* An instance whose FIFO is below full-rate depth runs at a fraction of a pixel per
+     * clock; a quarter of the beats keeps it from setting the length of every phase. */
+    it->beats = ph->beats;
+    if (od > 0 && od < sf_chip_out_depth_min(w, ml) && ph->beats >= 4000)
+        it->beats = ph->beats / 4;
     it->seed = mix64(b->seed ^ ((uint64_t)pidx << 40) ^ ((uint64_t)id << 32));
     it->r.s = it->seed ^ 0x1111;
     it->sa.r.s = it->seed ^ 0x2222;
@@ -631,7 +637,7 @@ static int inst_drained(const inst *it, const phase *ph)
 {
     if (!it->active)
         return 1;
-    if (it->sa.made < ph->beats || it->sb.made < ph->beats || it->sa.offering || it->sb.offering)
+    if (it->sa.made < it->beats || it->sb.made < it->beats || it->sa.offering || it->sb.offering)
         return 0;
     return it->qe.n == 0 && (!ph->resets || it->resets_done == 3);
 }
@@ -765,7 +771,7 @@ static int run_phase(bench *b, const phase *ph, int pidx, int report)
             int full = it->od == 0 || it->od >= sf_chip_out_depth_min(it->w, it->ml);
             int no_bubble = span == it->out && it->in_both == it->last_in - it->first_in + 1;
             double ppc = (double)it->out / (double)(it->last_out - it->first_in + 1 - lat);
-            ok = lat == want && it->out == ph->beats && (full ? no_bubble : !no_bubble);
+            ok = lat == want && it->out == it->beats && (full ? no_bubble : !no_bubble);
             ok_all &= check(ok, fn,
                             "latency %d (LATENCY %d), %ld beats in %ld output cycles: %.4f pixels/clock%s",
                             lat, want, it->out, span, ppc,

@@ -17,7 +17,7 @@
 extern "C" {
 #endif
 
-#define CHIP_TB_NINST 12  /* NINST of tb/chip_top.v */
+#define CHIP_TB_NINST 13  /* NINST of tb/chip_top.v */
 #define CHIP_TB_SLOT 96   /* SLOT of tb/chip_top.v: tdata bits per instance */
 #define CHIP_TB_WORDS (CHIP_TB_NINST * CHIP_TB_SLOT / 32)
 

@@ -22,6 +22,7 @@
  *   9  16   1     4          3           output FIFO below full-rate depth (credit throttles)
  *  10  16   1     1          0           MUL_DSP=1: sf_mul as x * y (hard-multiplier form)
  *  11  24   0     2          0           MUL_DSP=1
+ *  12   8   1     3          1           one-entry output FIFO (slowest legal credit loop)
  */
 
 `resetall
@@ -31,7 +32,7 @@
 module chip_top #
 (
     // Number of chip instances
-    parameter NINST = 12,
+    parameter NINST = 13,
     // Table row of instance 0 (the benchmark build takes a single row: NINST=1, FIRST=5)
     parameter FIRST = 0,
     // tdata slot width per instance (4 lanes at the largest W)
@@ -75,7 +76,7 @@ module chip_top #
 // The instance table (see the header comment).
 function integer p_w;
     input integer i;
-    p_w = (i < 2) ? 8 : (i < 4) ? 12 : (i < 6 || i == 8 || i == 9 || i == 10) ? 16 : 24;
+    p_w = (i < 2 || i == 12) ? 8 : (i < 4) ? 12 : (i < 6 || i == 8 || i == 9 || i == 10) ? 16 : 24;
 endfunction
 function integer p_round;
     input integer i;
@@ -83,15 +84,15 @@ function integer p_round;
 endfunction
 function integer p_mul_levels;
     input integer i;
-    p_mul_levels = (i == 8 || i == 11) ? 2 : (i == 9) ? 4 : 1;
+    p_mul_levels = (i == 8 || i == 11) ? 2 : (i == 9) ? 4 : (i == 12) ? 3 : 1;
 endfunction
 function integer p_mul_dsp;
     input integer i;
-    p_mul_dsp = (i >= 10) ? 1 : 0;
+    p_mul_dsp = (i == 10 || i == 11) ? 1 : 0;
 endfunction
 function integer p_out_depth;
     input integer i;
-    p_out_depth = (i == 9) ? 3 : 0;
+    p_out_depth = (i == 9) ? 3 : (i == 12) ? 1 : 0;
 endfunction
 
 genvar i;
