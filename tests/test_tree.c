@@ -96,7 +96,7 @@ static void test_shape(void)
         bad_rule += walk(&kd, 0, lo, grid, order, &no, 0) + (no != kd.nblocks);
         bad_count += kd.nchips != kd.nleaves - 1 || kd.nleaves != kd.nblocks || kd.nnodes != 2 * kd.nleaves - 1;
         int formula = clog2(grid[0]) + clog2(grid[1]) + clog2(grid[2]);
-        bad_depth += kd.depth != formula || kd.depth < clog2(kd.nleaves);
+        bad_depth += kd.depth != formula || kd.depth < clog2(kd.nleaves) || kd.depth > clog2(kd.nleaves) + 2;
         if (kd.depth > clog2(kd.nleaves)) {
             deeper++;
             if (g < NGRIDS) {
@@ -112,7 +112,7 @@ static void test_shape(void)
     check(bad_rule == 0, "tree shape split rule", "%d grids, every node's region, axis and split match DESIGN.md's "
           "rule (independent walk), %d problems", checked, bad_rule);
     check(bad_count == 0, "tree shape chip count", "chips = leaves - 1 on %d grids, %d problems", checked, bad_count);
-    check(bad_depth == 0, "tree shape depth", "depth = sum_a ceil(log2 g_a) >= ceil(log2 N) on %d grids; deeper than "
+    check(bad_depth == 0, "tree shape depth", "depth = sum_a ceil(log2 g_a), within ceil(log2 N) .. ceil(log2 N)+2, on %d grids; deeper than "
           "ceil(log2 N) on %d of them, e.g.%s", checked, deeper, deeper_list);
     /* the claim "depth = ceil(log2 N)" (paper, issue text) is false for 2x3x5: the
      * check above would report it */
