@@ -14,7 +14,8 @@
 #     root beat injected into the C side: the same comparison must fail.
 # Leaf counts N = 1, 2, 3, 5, 7 (a culled 2x2x2), 8, 27, 30, 64 (4x4x4 at W=16, 8x4x2 at
 # W=8; a 64-leaf build is most of this test's time); one small tree also with the
-# chip's MUL_DSP=1 multiplier (same bits, same latency).
+# chip's MUL_DSP=1 multiplier (same bits, same latency), and one at W=24 (lanes that
+# straddle 32-bit words in the harness's bus packing).
 set -uo pipefail
 BUILD=${BUILD:-build}
 fails=0
@@ -35,7 +36,7 @@ build() { # build GRID KEEP W [MUL_DSP] -> path of Vtree (empty on failure)
 
 # The latency of one chip, measured where it is alone: the 2-leaf tree, at each W.
 declare -A L1
-for w in 16 8; do
+for w in 16 8 24; do
   bin2=$(build 2x1x1 all $w) || exit 1
   line=$("$bin2" --random 16x8 --no-stall --quiet)
   L1[$w]=$(field "$line" latency)
@@ -54,6 +55,7 @@ cases=(
   "N3 3x1x1 all 16"
   "N3 3x1x1 all 8"
   "N3 3x1x1 all 16 1"
+  "N4 2x2x1 all 24"
   "N5 5x1x1 all 16"
   "N7 2x2x2 11110111 16"
   "N8 2x2x2 all 16"
