@@ -6,9 +6,10 @@
 #
 # Prints the harness binary's path (build/tree/<key>/Vtree) on standard output; its
 # options are in `Vtree --help` and docs/tree.md. <key> names the topology and the
-# build: g<grid>[-k<mask hash>]-w<W>-r<ROUND>[-m<L>][-dsp]-<opt>[-trace]. A build is redone only
-# when the netlist, the RTL, the harness or the C model changed; a fresh one prints
-# its wall time on stderr. --opt test (default) compiles the C++ at -O1 for the
+# build: g<grid>[-k<mask hash>]-w<W>-r<ROUND>[-m<L>][-dsp]-<opt>[-trace]. A build is
+# redone only when the netlist, the RTL, the harness or the C model changed (only
+# relinked when just the C changed); a fresh one prints its wall time on stderr.
+# --opt test (default) compiles the C++ at -O1 for the
 # tests' many small builds; --opt fast at -O3 -march=native for the benchmark.
 # Run from the repository root (the Makefile does).
 set -euo pipefail
@@ -25,7 +26,7 @@ while (($#)); do
     --opt) opt=$2; shift 2 ;;
     --trace) trace=1; shift ;;
     --quiet) quiet=1; shift ;;
-    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,/^set -e/p' "$0" | grep '^#' | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "tree_build.sh: $1: unknown option (--help)" >&2; exit 2 ;;
   esac
 done
