@@ -138,7 +138,7 @@ done
   echo "RTL and then on a deliberately broken variant, which must yield a counterexample. *pipe*:"
   echo "sf_mul alone, from a free state over its whole latency (complete); *bmc*: the whole chip"
   echo "from reset, every step up to the bound checked, with a check that an output beat is reached;"
-  echo "*induct*: temporal induction on free inputs (unbounded). Logs in build/formal/."
+  echo "*induct*: temporal induction on free inputs (unbounded). Logs in $OUT/."
   echo
   echo "| proof | what it shows | method (steps) | result | s | broken variant | variant result | s |"
   echo "|---|---|---|---|---:|---|---|---:|"

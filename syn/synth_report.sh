@@ -50,7 +50,7 @@ generic_sums() {
 }
 # chip_sum FILE PREFIX REGEX -> sum of PREFIX.<cell> counts whose cell matches REGEX
 sum_cells() { [[ -f $1 ]] || { echo; return; }; awk -F= -v p="$2." -v re="$3" 'index($1, p) == 1 { c = substr($1, length(p) + 1); if (c ~ re) s += $2 } END { print s + 0 }' "$1"; }
-fmt() { awk -v x="$1" -v d="$2" 'BEGIN { if (x == "" || x == "?") print "?"; else printf "%." d "f", x }'; }
+fmt() { awk -v x="$1" -v d="$2" 'BEGIN { if (x == "" || x == "?") print "-"; else printf "%." d "f", x }'; }
 fps() { awk -v f="$1" -v n="$FRAME" 'BEGIN { if (f == "" ) print "?"; else printf "%.1f", f * 1e6 / n }'; }
 ratio() { awk -v f="$1" -v p="$PAPER_MHZ" 'BEGIN { if (f == "") print "?"; else printf "%.1fx", f / p }'; }
 
@@ -178,15 +178,20 @@ echo "share one pipeline stage (W=16 has 4 levels). MUL_LEVELS=4 puts the whole 
 echo "one stage (the rounding adds and the saturating add already have their own stages);"
 echo "MUL_LEVELS=1 (the chip's default${mul_default:+, MUL_LEVELS=$mul_default in rtl/sf_comp.v}) gives every stage exactly one adder. W=16, ROUND=1."
 echo
-echo "| MUL_LEVELS | latency (clk) | generic depth | flip-flops | HX8K LUT4 | HX8K FF | HX8K Fmax MHz | UP5K LUT4 | UP5K Fmax MHz |"
-echo "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+echo "| MUL_LEVELS | latency (clk) | generic depth | generic flip-flops | HX8K LUT4 | HX8K FF | HX8K LCs | HX8K Fmax MHz | UP5K LUT4 | UP5K Fmax MHz |"
+echo "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 for l in 4 2 1; do
   sfx="-MUL_LEVELS+$l"; [[ $l == "$mul_default" ]] && sfx=""
   g=$R/generic-W16-R1$sfx.txt h=$R/hx8k-W16-R1$sfx.txt u=$R/up5k-W16-R1$sfx.txt lt=$R/latency-W16-R1$sfx.txt
   [[ -f $g || -f $h ]] || continue
   ffs=$( [[ -f $g ]] && generic_sums "$g" | awk '{print $2}' || echo "?")
-  echo "| $l | $(get "$lt" latency) | $(get "$g" depth) | $ffs | $(sum_cells "$h" chip '^SB_LUT4$') | $(sum_cells "$h" chip '^SB_DFF') | $(fmt "$(get "$h" fmax)" 1) | $(sum_cells "$u" chip '^SB_LUT4$') | $(fmt "$(get "$u" fmax)" 1) |"
+  echo "| $l | $(get "$lt" latency) | $(get "$g" depth) | $ffs | $(sum_cells "$h" chip '^SB_LUT4$') | $(sum_cells "$h" chip '^SB_DFF') | $(get "$h" util.ICESTORM_LC | cut -d/ -f1) | $(fmt "$(get "$h" fmax)" 1) | $(sum_cells "$u" chip '^SB_LUT4$') | $(fmt "$(get "$u" fmax)" 1) |"
 done
+echo
+echo "Pipelining costs flip-flops and latency, not LUTs: an iCE40 logic cell holds a LUT and a"
+echo "flip-flop, and each new register sits in the cell of the adder bit that feeds it, so the LUT"
+echo "count stays put while the logic cells used (LCs, with the wrapper) grow a little. UP5K's"
+echo "LUT-only figures (no MUL_DSP) show the same trend on the slower fabric."
 echo
 echo "## The wrapper, and why it does not distort the figures"
 echo
