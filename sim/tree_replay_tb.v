@@ -79,49 +79,10 @@ reg [8*64-1:0]   name;
 reg [4*IN_D-1:0]  iv;
 reg [4*EXP_D-1:0] ev;
 
-task report;
-    input [8*24-1:0] sig;
-    input [4*W-1:0]  got;
-    input [4*W-1:0]  want;
-    begin
-        errors = errors + 1;
-        if (errors <= 10)
-            $display("    cycle %0d: %0s = %h, expected %h", c, sig, got, want);
-    end
-endtask
-
-// one 1-bit output against its expected digit: x = don't care, else 0/1 exactly
-task check_bit;
-    input [3:0]      e;
-    input            got;
-    input [8*24-1:0] sig;
-    begin
-        if (e !== 4'bxxxx) begin
-            compared = compared + 1;
-            if (e[3:1] !== 3'b000 || got !== e[0])
-                report(sig, {{(4*W-1){1'b0}}, got}, {{(4*W-4){1'b0}}, e});
-        end
-    end
-endtask
+`include "tb/icarus/vec_check.vh" // path from the repository root, where every build runs
 
 initial begin
-    errors = 0;
-    compared = 0;
-    beats = 0;
-    if (!$value$plusargs("vec=%s", dir)) begin
-        $display("FAIL tree-replay: +vec=DIR missing");
-        $finish;
-    end
-    if (!$value$plusargs("cycles=%d", ncyc) || ncyc < 1 || ncyc > MAXCYC) begin
-        $display("FAIL tree-replay: +cycles=N missing or above MAXCYC=%0d", MAXCYC);
-        $finish;
-    end
-    if (!$value$plusargs("name=%s", name))
-        name = "tree-replay";
-    $sformat(fname, "%0s/in.hex", dir);
-    $readmemh(fname, in_mem, 0, ncyc - 1);
-    $sformat(fname, "%0s/exp.hex", dir);
-    $readmemh(fname, exp_mem, 0, ncyc - 1);
+    load_vectors("tree-replay");
 
     for (c = 0; c < ncyc; c = c + 1) begin
         // clk is low: this cycle's inputs
@@ -155,27 +116,13 @@ initial begin
         end
         if (exp_digit(ev, N) === 4'd1)
             beats = beats + 1;
-        for (d = 0; d < W; d = d + 1) begin
-            if (ev[4*d +: 4] !== 4'bxxxx) begin
-                compared = compared + 4;
-                if (m_tdata[4*d +: 4] !== ev[4*d +: 4]) begin
-                    report("m_axis_tdata", m_tdata, ev[4*W-1:0]);
-                    d = W; // one report per cycle
-                end
-            end
-        end
+        check_tdata;
         clk = 1'b1;
         #5;
         clk = 1'b0;
     end
 
-    if (errors == 0 && beats > 0)
-        $display("PASS %0s: %0d cycles, %0d root beats, %0d bits compared, 0 mismatches", name, ncyc, beats,
-                 compared);
-    else
-        $display("FAIL %0s: %0d cycles, %0d root beats, %0d bits compared, %0d mismatches", name, ncyc, beats,
-                 compared, errors);
-    $finish;
+    finish_run("root");
 end
 
 endmodule

@@ -169,7 +169,7 @@ if ((cover)); then
   bin=$cdir/Vreplay
   stale=0
   [[ -x $bin ]] || stale=1
-  for s in "${rtl[@]}" tb/icarus/chip_replay_tb.v sim/vec_cov_main.cpp "$0"; do [[ $s -nt $bin ]] && stale=1; done
+  for s in "${rtl[@]}" tb/icarus/chip_replay_tb.v tb/icarus/vec_check.vh sim/vec_cov_main.cpp "$0"; do [[ $s -nt $bin ]] && stale=1; done
   if ((stale)); then
     progress "Verilator coverage build of the replay bench (W=$W ROUND=$R), once"
     mkdir -p "$cdir"
