@@ -44,6 +44,18 @@ static int pipe_stages(int w, int mul_levels)
     return (nl + mul_levels - 1) / mul_levels + 2 + 2;
 }
 
+void sf_chip_directed_px(uint32_t max, long k, int front, uint32_t px[SF_LANES])
+{
+    const uint32_t e[5] = {0, 1, max / 2, max - 1, max};
+    long c = k % 625;
+    uint32_t fc = e[c % 5], ft = e[(c / 5) % 5], kc = e[(c / 25) % 5], kt = e[(c / 125) % 5];
+    if (front) {
+        px[0] = fc; px[1] = kc; px[2] = max - ft; px[3] = ft;
+    } else {
+        px[0] = kc; px[1] = fc; px[2] = max - kt; px[3] = kt;
+    }
+}
+
 int sf_chip_latency(int w, int mul_levels) { return pipe_stages(w, mul_levels) + 3; }
 
 int sf_chip_out_depth_min(int w, int mul_levels) { return pipe_stages(w, mul_levels) + 2; }

@@ -60,6 +60,12 @@ void sf_chip_join(sf_chip_state *s, const sf_chip_beat *a, const sf_chip_beat *b
 int sf_chip_latency(int w, int mul_levels);
 int sf_chip_out_depth_min(int w, int mul_levels);
 
+/* Directed stimulus shared by the chip benches (tb/chip_tb.c, tb/icarus/chip_vecgen.c):
+ * beat k's lanes on one input, max = 2^W - 1, front = this input is F this frame.
+ * k mod 625 walks the 5^4 combinations of the extremes {0, 1, max/2, max-1, max} for
+ * (F.C, F.T, K.C, K.T); lane 1 swaps the colours, lane 2 sits exactly on C = 1 - T. */
+void sf_chip_directed_px(uint32_t max, long k, int front, uint32_t px[SF_LANES]);
+
 /* ---- cycle-accurate model -------------------------------------------------- */
 
 #define SF_CHIP_CYC_MAX 64 /* largest PIPE_STAGES and OUT_DEPTH the model holds */

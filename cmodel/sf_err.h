@@ -19,4 +19,9 @@ __attribute__((format(printf, 2, 3)))
 #endif
 int sf_err_set(sf_err *err, const char *fmt, ...); /* always returns -1 */
 
+/* An integer option value: s (strtol base 0: decimal, 0x hex, leading 0 octal) for the
+ * option opt, whole and in [lo, hi], into *out; else -1 with
+ * "<opt>: expected an integer in [lo, hi], got '<s>'" in err and *out untouched. */
+int sf_parse_long(const char *opt, const char *s, long lo, long hi, long *out, sf_err *err);
+
 #endif

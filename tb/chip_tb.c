@@ -27,7 +27,6 @@
  */
 #include "chip_tb.h"
 
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -291,19 +290,9 @@ static void gen_px(const phase *ph, inst *it, src *s, long k, int front, uint32_
         for (int c = 0; c < SF_LANES; c++)
             px[c] = pick(&s->r, m);
         break;
-    case GEN_DIRECTED: {
-        /* 5^4 combinations of the extremes for (F.C, F.T, K.C, K.T); lane 1 swaps the
-         * colours, lane 2 sits exactly on C = 1 - T. */
-        const uint32_t e[5] = {0, 1, m / 2, m - 1, m};
-        long c = k % 625;
-        uint32_t fc = e[c % 5], ft = e[(c / 5) % 5], kc = e[(c / 25) % 5], kt = e[(c / 125) % 5];
-        if (front) {
-            px[0] = fc; px[1] = kc; px[2] = m - ft; px[3] = ft;
-        } else {
-            px[0] = kc; px[1] = fc; px[2] = m - kt; px[3] = kt;
-        }
+    case GEN_DIRECTED: /* 5^4 combinations of the extremes (sf_chip.h) */
+        sf_chip_directed_px(m, k, front, px);
         break;
-    }
     case GEN_EXH8: {
         /* Pair k: lane 0 is sf_mul(K.C = j, F.T = i) alone (F.C = 0), lane 3 is
          * sf_mul(F.T = i, K.T = j): every (C, T) pair at W=8 once a frame. */
@@ -912,19 +901,6 @@ static void usage(FILE *f)
             "  --bench     no checks: time full-rate runs, print beats/s (median) and latency\n");
 }
 
-static int parse_long(const char *opt, const char *s, long lo, long hi, long *out)
-{
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 0);
-    if (errno || end == s || *end || v < lo || v > hi) {
-        fprintf(stderr, "%s: expected an integer in [%ld, %ld], got '%s'\n", opt, lo, hi, s);
-        return -1;
-    }
-    *out = v;
-    return 0;
-}
-
 int chip_tb_run(int argc, char **argv, chip_tb_bus *bus, const chip_tb_model *model)
 {
     static bench b; /* large; one per process */
@@ -935,6 +911,7 @@ int chip_tb_run(int argc, char **argv, chip_tb_bus *bus, const chip_tb_model *mo
     int quick = 0, do_bench = 0, list = 0, progress = isatty(2);
     long beats = 1L << 20, reps = 5;
     const char *only = NULL;
+    sf_err err;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         long v;
@@ -950,15 +927,21 @@ int chip_tb_run(int argc, char **argv, chip_tb_bus *bus, const chip_tb_model *mo
         } else if (!strcmp(a, "--progress")) {
             progress = 1;
         } else if (!strcmp(a, "--seed") && i + 1 < argc) {
-            if (parse_long(a, argv[++i], 0, 0x7fffffffL, &v))
+            if (sf_parse_long(a, argv[++i], 0, 0x7fffffffL, &v, &err)) {
+                fprintf(stderr, "%s\n", err.msg);
                 return 2;
+            }
             b.seed = (uint64_t)v;
         } else if (!strcmp(a, "--beats") && i + 1 < argc) {
-            if (parse_long(a, argv[++i], 1, 1L << 30, &beats))
+            if (sf_parse_long(a, argv[++i], 1, 1L << 30, &beats, &err)) {
+                fprintf(stderr, "%s\n", err.msg);
                 return 2;
+            }
         } else if (!strcmp(a, "--reps") && i + 1 < argc) {
-            if (parse_long(a, argv[++i], 1, 32, &reps))
+            if (sf_parse_long(a, argv[++i], 1, 32, &reps, &err)) {
+                fprintf(stderr, "%s\n", err.msg);
                 return 2;
+            }
         } else if (!strcmp(a, "--only") && i + 1 < argc) {
             only = argv[++i];
         } else if (a[0] == '+') {

@@ -13,7 +13,6 @@
  * test "captured with the start of frame". With --a/--b the two inputs are instead the
  * pixels of two stream files (e.g. rendered blocks), one frame, random stalls.
  */
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -146,17 +145,9 @@ static int source_make(gen *g, const segment *sg, source *s, int in)
     uint32_t m = g->max, *px = s->cur.px;
     long k = (long)s->y * s->fw + s->x;
     switch (sg->kind) {
-    case SEG_DIRECTED: {
-        const uint32_t e[5] = {0, 1, m / 2, m - 1, m};
-        long c = k % 625;
-        uint32_t fc = e[c % 5], ft = e[(c / 5) % 5], kc = e[(c / 25) % 5], kt = e[(c / 125) % 5];
-        if (front) {
-            px[0] = fc; px[1] = kc; px[2] = m - ft; px[3] = ft;
-        } else {
-            px[0] = kc; px[1] = fc; px[2] = m - kt; px[3] = kt;
-        }
+    case SEG_DIRECTED:
+        sf_chip_directed_px(m, k, front, px);
         break;
-    }
     case SEG_VALID:
         px[3] = pick(&s->rng, m);
         for (int c = 0; c < 3; c++)
@@ -302,23 +293,11 @@ static void usage(FILE *f)
             "  --inject-x N   canary: input a's beat N carries an x digit (its output must be X)\n");
 }
 
-static int parse_int(const char *opt, const char *s, long lo, long hi, long *out)
-{
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 0);
-    if (errno || end == s || *end || v < lo || v > hi) {
-        fprintf(stderr, "%s: expected an integer in [%ld, %ld], got '%s'\n", opt, lo, hi, s);
-        return -1;
-    }
-    *out = v;
-    return 0;
-}
-
 int main(int argc, char **argv)
 {
     long w = 16, round = 1, ml = 1, od = 0, seed = 1, scale = 1, flip = -1, xinj = -1, bfront = 0;
     const char *out = NULL, *pa = NULL, *pb = NULL;
+    sf_err err;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -336,29 +315,31 @@ int main(int argc, char **argv)
         } else if (!strcmp(a, "--b")) {
             pb = v;
         } else if (!strcmp(a, "--w")) {
-            bad = parse_int(a, v, SF_W_MIN, SF_W_MAX, &w);
+            bad = sf_parse_long(a, v, SF_W_MIN, SF_W_MAX, &w, &err);
         } else if (!strcmp(a, "--round")) {
-            bad = parse_int(a, v, 0, 1, &round);
+            bad = sf_parse_long(a, v, 0, 1, &round, &err);
         } else if (!strcmp(a, "--mul-levels")) {
-            bad = parse_int(a, v, 1, 8, &ml);
+            bad = sf_parse_long(a, v, 1, 8, &ml, &err);
         } else if (!strcmp(a, "--out-depth")) {
-            bad = parse_int(a, v, 0, SF_CHIP_CYC_MAX, &od);
+            bad = sf_parse_long(a, v, 0, SF_CHIP_CYC_MAX, &od, &err);
         } else if (!strcmp(a, "--seed")) {
-            bad = parse_int(a, v, 0, 0x7fffffff, &seed);
+            bad = sf_parse_long(a, v, 0, 0x7fffffff, &seed, &err);
         } else if (!strcmp(a, "--scale")) {
-            bad = parse_int(a, v, 1, 1000, &scale);
+            bad = sf_parse_long(a, v, 1, 1000, &scale, &err);
         } else if (!strcmp(a, "--flip-beat")) {
-            bad = parse_int(a, v, 0, 1L << 30, &flip);
+            bad = sf_parse_long(a, v, 0, 1L << 30, &flip, &err);
         } else if (!strcmp(a, "--inject-x")) {
-            bad = parse_int(a, v, 0, 1L << 30, &xinj);
+            bad = sf_parse_long(a, v, 0, 1L << 30, &xinj, &err);
         } else if (!strcmp(a, "--b-front")) {
-            bad = parse_int(a, v, 0, 1, &bfront);
+            bad = sf_parse_long(a, v, 0, 1, &bfront, &err);
         } else {
             fprintf(stderr, "%s: unknown option (try --help)\n", a);
             return 2;
         }
-        if (bad)
+        if (bad) {
+            fprintf(stderr, "%s\n", err.msg);
             return 2;
+        }
         i++;
     }
     if (!out) {
@@ -371,7 +352,6 @@ int main(int argc, char **argv)
     }
 
     static gen g;
-    sf_err err;
     sf_frame fa, fb;
     memset(&fa, 0, sizeof fa);
     memset(&fb, 0, sizeof fb);
