@@ -457,48 +457,39 @@ static int range_fail(parse_ctx *c, const key_def *k, const char *value)
     return fail(c, "%s = '%s': %s must be in [%g, %g]", k->name, value, k->what, k->min, k->max);
 }
 
+/* A number key: one or three integers or numbers, each within [k->min, k->max]. */
+static int set_numbers(parse_ctx *c, const key_def *k, const char *value)
+{
+    static const char *const not_parsed[2][2] = {{"not a number", "expected three numbers"},
+                                                 {"not an integer", "expected three integers"}};
+    int is_int = k->kind == K_INT || k->kind == K_INT3;
+    int n = k->kind == K_INT3 || k->kind == K_DOUBLE3 ? 3 : 1;
+    int iv[3];
+    double dv[3];
+    if (is_int ? parse_ints(value, iv, n) : parse_doubles(value, dv, n))
+        return fail(c, "%s = '%s': %s", k->name, value, not_parsed[is_int][n == 3]);
+    for (int a = 0; a < n; a++) {
+        double v = is_int ? iv[a] : dv[a];
+        if (v < k->min || v > k->max)
+            return range_fail(c, k, value);
+    }
+    char *dst = (char *)c->s + k->off;
+    if (is_int)
+        memcpy(dst, iv, (size_t)n * sizeof *iv);
+    else
+        memcpy(dst, dv, (size_t)n * sizeof *dv);
+    return 1;
+}
+
 static int set_key(parse_ctx *c, const key_def *k, const char *value)
 {
     char *base = (char *)c->s;
     switch (k->kind) {
-    case K_INT: {
-        int v;
-        if (parse_ints(value, &v, 1))
-            return fail(c, "%s = '%s': not an integer", k->name, value);
-        if (v < k->min || v > k->max)
-            return range_fail(c, k, value);
-        *(int *)(base + k->off) = v;
-        return 1;
-    }
-    case K_INT3: {
-        int v[3];
-        if (parse_ints(value, v, 3))
-            return fail(c, "%s = '%s': expected three integers", k->name, value);
-        for (int a = 0; a < 3; a++)
-            if (v[a] < k->min || v[a] > k->max)
-                return range_fail(c, k, value);
-        memcpy(base + k->off, v, sizeof v);
-        return 1;
-    }
-    case K_DOUBLE: {
-        double v;
-        if (parse_doubles(value, &v, 1))
-            return fail(c, "%s = '%s': not a number", k->name, value);
-        if (v < k->min || v > k->max)
-            return range_fail(c, k, value);
-        *(double *)(base + k->off) = v;
-        return 1;
-    }
-    case K_DOUBLE3: {
-        double v[3];
-        if (parse_doubles(value, v, 3))
-            return fail(c, "%s = '%s': expected three numbers", k->name, value);
-        for (int a = 0; a < 3; a++)
-            if (v[a] < k->min || v[a] > k->max)
-                return range_fail(c, k, value);
-        memcpy(base + k->off, v, sizeof v);
-        return 1;
-    }
+    case K_INT:
+    case K_INT3:
+    case K_DOUBLE:
+    case K_DOUBLE3:
+        return set_numbers(c, k, value);
     case K_BOOL: {
         int v;
         if (parse_bool(value, &v))
