@@ -163,46 +163,24 @@ static int locate(const sf_volume_info *info, int fd, long long size, long long 
     return 0;
 }
 
-int sf_volume_load_info(const sf_volume_info *info, sf_volume *v, sf_err *err)
+/* Open a data file and locate() its voxels; on failure nothing is left open. */
+static int open_located(const sf_volume_info *info, int *fd, long long *size, long long *off,
+                        sf_err *err)
 {
-    memset(v, 0, sizeof *v);
-    const char *path = info->data_path;
-    int fd;
-    long long size, off;
-    if (open_sized(path, "data file", &fd, &size, err))
+    if (open_sized(info->data_path, "data file", fd, size, err))
         return -1;
-    if (locate(info, fd, size, &off, err)) {
-        close(fd);
+    if (locate(info, *fd, *size, off, err)) {
+        close(*fd);
         return -1;
     }
-    if (info->encoding == SF_ENC_RAW) {
-        /* Read and convert 1 MiB at a time: peak memory is the floats alone. The size
-         * was checked by locate(), so only read errors and NaN/Inf remain. */
-        size_t nv = voxels(info->dims), ts = sf_voxel_size(info->type);
-        size_t chunk = ((size_t)1 << 20) / ts;
-        unsigned char *buf = malloc(chunk * ts);
-        if (!buf || sf_volume_alloc(v, info->dims, path, err)) {
-            free(buf);
-            close(fd);
-            return buf ? -1 : sf_err_set(err, "%s: out of memory", path);
-        }
-        for (size_t i = 0; i < nv; i += chunk) {
-            size_t m = nv - i < chunk ? nv - i : chunk;
-            if (read_at(fd, buf, m * ts, off + (long long)(i * ts), path, err) ||
-                sf_convert_raw(path, info->type, info->big_endian, buf, m, v->data + i, info->dims, i,
-                               err)) {
-                free(buf);
-                close(fd);
-                sf_volume_free(v);
-                return -1;
-            }
-        }
-        free(buf);
-        close(fd);
-        memcpy(v->spacing, info->spacing, sizeof v->spacing);
-        sf_volume_set_range(v);
-        return 0;
-    }
+    return 0;
+}
+
+/* Everything of an open data file from byte off on (compressed or text data cannot be
+ * seeked into) into a new buffer *buf_out of *n_out bytes. Closes fd either way. */
+static int read_rest(const char *path, int fd, long long size, long long off, unsigned char **buf_out,
+                     size_t *n_out, sf_err *err)
+{
     size_t n = (size_t)(size - off);
     unsigned char *buf = malloc(n ? n : 1);
     if (!buf) {
@@ -211,8 +189,79 @@ int sf_volume_load_info(const sf_volume_info *info, sf_volume *v, sf_err *err)
     }
     int rc = read_at(fd, buf, n, off, path, err);
     close(fd);
-    if (!rc)
-        rc = sf_volume_decode_data(info, path, buf, n, v, err);
+    if (rc) {
+        free(buf);
+        return -1;
+    }
+    *buf_out = buf;
+    *n_out = n;
+    return 0;
+}
+
+/* For raw data read piecewise: a read buffer of `bytes` and the volume v of dims.
+ * On failure neither is kept and fd is closed. */
+static int alloc_raw_read(const char *path, int fd, size_t bytes, const int dims[3], sf_volume *v,
+                          unsigned char **buf_out, sf_err *err)
+{
+    unsigned char *buf = malloc(bytes);
+    if (!buf || sf_volume_alloc(v, dims, path, err)) {
+        free(buf);
+        close(fd);
+        return buf ? -1 : sf_err_set(err, "%s: out of memory", path);
+    }
+    *buf_out = buf;
+    return 0;
+}
+
+/* Raw voxels first .. first+m-1 of the file (data at byte off) into dst as floats,
+ * through buf. On failure frees buf and v and closes fd. */
+static int read_raw_run(const sf_volume_info *info, int fd, long long off, unsigned char *buf,
+                        size_t first, size_t m, float *dst, sf_volume *v, sf_err *err)
+{
+    const char *path = info->data_path;
+    size_t ts = sf_voxel_size(info->type);
+    if (read_at(fd, buf, m * ts, off + (long long)(first * ts), path, err) ||
+        sf_convert_raw(path, info->type, info->big_endian, buf, m, dst, info->dims, first, err)) {
+        free(buf);
+        close(fd);
+        sf_volume_free(v);
+        return -1;
+    }
+    return 0;
+}
+
+int sf_volume_load_info(const sf_volume_info *info, sf_volume *v, sf_err *err)
+{
+    memset(v, 0, sizeof *v);
+    const char *path = info->data_path;
+    int fd;
+    long long size, off;
+    if (open_located(info, &fd, &size, &off, err))
+        return -1;
+    if (info->encoding == SF_ENC_RAW) {
+        /* Read and convert 1 MiB at a time: peak memory is the floats alone. The size
+         * was checked by locate(), so only read errors and NaN/Inf remain. */
+        size_t nv = voxels(info->dims), ts = sf_voxel_size(info->type);
+        size_t chunk = ((size_t)1 << 20) / ts;
+        unsigned char *buf;
+        if (alloc_raw_read(path, fd, chunk * ts, info->dims, v, &buf, err))
+            return -1;
+        for (size_t i = 0; i < nv; i += chunk) {
+            size_t m = nv - i < chunk ? nv - i : chunk;
+            if (read_raw_run(info, fd, off, buf, i, m, v->data + i, v, err))
+                return -1;
+        }
+        free(buf);
+        close(fd);
+        memcpy(v->spacing, info->spacing, sizeof v->spacing);
+        sf_volume_set_range(v);
+        return 0;
+    }
+    unsigned char *buf;
+    size_t n;
+    if (read_rest(path, fd, size, off, &buf, &n, err))
+        return -1;
+    int rc = sf_volume_decode_data(info, path, buf, n, v, err);
     free(buf);
     return rc;
 }
@@ -273,22 +322,11 @@ int sf_volume_load_box_info(const sf_volume_info *info, const int lo_in[3], cons
          * and keep only the box's voxels. */
         int fd;
         long long size, off;
-        if (open_sized(path, "data file", &fd, &size, err))
+        unsigned char *buf;
+        size_t n;
+        if (open_located(info, &fd, &size, &off, err) || read_rest(path, fd, size, off, &buf, &n, err))
             return -1;
-        if (locate(info, fd, size, &off, err)) {
-            close(fd);
-            return -1;
-        }
-        size_t n = (size_t)(size - off);
-        unsigned char *buf = malloc(n ? n : 1);
-        if (!buf) {
-            close(fd);
-            return sf_err_set(err, "%s: out of memory for %zu bytes", path, n);
-        }
-        int rc = read_at(fd, buf, n, off, path, err);
-        close(fd);
-        if (!rc)
-            rc = sf_decode_gzip_box(info, path, buf, n, lo, hi, v, err);
+        int rc = sf_decode_gzip_box(info, path, buf, n, lo, hi, v, err);
         free(buf);
         if (rc)
             return -1;
@@ -301,11 +339,10 @@ int sf_volume_load_box_info(const sf_volume_info *info, const int lo_in[3], cons
         sf_volume full;
         int fd;
         long long size, off;
-        if (open_sized(path, "data file", &fd, &size, err))
+        if (open_located(info, &fd, &size, &off, err))
             return -1;
-        int rc = locate(info, fd, size, &off, err);
         close(fd);
-        if (rc || sf_volume_load_info(info, &full, err))
+        if (sf_volume_load_info(info, &full, err))
             return -1;
         if (sf_volume_alloc(v, bd, path, err)) {
             sf_volume_free(&full);
@@ -324,19 +361,12 @@ int sf_volume_load_box_info(const sf_volume_info *info, const int lo_in[3], cons
     } else {
         int fd;
         long long size, off;
-        if (open_sized(path, "data file", &fd, &size, err))
+        if (open_located(info, &fd, &size, &off, err))
             return -1;
-        if (locate(info, fd, size, &off, err)) {
-            close(fd);
+        size_t row = (size_t)bd[0] * sf_voxel_size(info->type);
+        unsigned char *buf;
+        if (alloc_raw_read(path, fd, row, bd, v, &buf, err))
             return -1;
-        }
-        size_t ts = sf_voxel_size(info->type), row = (size_t)bd[0] * ts;
-        unsigned char *buf = malloc(row);
-        if (!buf || sf_volume_alloc(v, bd, path, err)) {
-            free(buf);
-            close(fd);
-            return buf ? -1 : sf_err_set(err, "%s: out of memory", path);
-        }
         long long got = 0;
         for (int z = 0; z < bd[2]; z++)
             for (int y = 0; y < bd[1]; y++) {
@@ -344,14 +374,8 @@ int sf_volume_load_box_info(const sf_volume_info *info, const int lo_in[3], cons
                                (size_t)info->dims[0] *
                                    ((size_t)(lo[1] + y) + (size_t)info->dims[1] * (size_t)(lo[2] + z));
                 float *dst = v->data + (size_t)bd[0] * ((size_t)y + (size_t)bd[1] * (size_t)z);
-                if (read_at(fd, buf, row, off + (long long)(first * ts), path, err) ||
-                    sf_convert_raw(path, info->type, info->big_endian, buf, (size_t)bd[0], dst,
-                                   info->dims, first, err)) {
-                    free(buf);
-                    close(fd);
-                    sf_volume_free(v);
+                if (read_raw_run(info, fd, off, buf, first, (size_t)bd[0], dst, v, err))
                     return -1;
-                }
                 got += (long long)row;
             }
         free(buf);
