@@ -5,6 +5,7 @@
 #
 #   --quick   only the proofs marked quick (the `make test` subset, ~1-2 min on 2 cores)
 #   --list    print the proof table and exit
+#   --summary-only   rewrite summary.md from an earlier run's results.txt
 #
 # Prints one "PASS name: ..." / "FAIL name: ..." line per proof and per broken variant, and
 # writes results.txt and summary.md (a docs section that
@@ -22,10 +23,11 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 OUT=${SF_FORMAL_OUT:-build/formal}
-quick=0 list=0
+quick=0 list=0 summary_only=0
 for a in "$@"; do
   case $a in
     --quick) quick=1 ;;
+    --summary-only) summary_only=1 ;;
     --list) list=1 ;;
     -h|--help) sed -n '2,/^set -uo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     *) echo "run_formal.sh: $a: unknown option (try --help)" >&2; exit 2 ;;
@@ -62,7 +64,7 @@ PROOFS=(
 
 if ((list)); then printf '%s\n' "${PROOFS[@]}" | column -t -s'|'; exit 0; fi
 mkdir -p "$OUT"
-: >"$OUT/results.txt"
+((summary_only)) || : >"$OUT/results.txt"
 npass=0 nfail=0
 # sf_mul's latency: ceil(log2 W) tree stages (MUL_LEVELS=1) + 2 rounding stages
 mul_lat() { local w=$1 nl=0; while (((1 << nl) < w)); do nl=$((nl + 1)); done; echo $((nl + 2)); }
@@ -104,6 +106,7 @@ run_sat() {
 
 for row in "${PROOFS[@]}"; do
   IFS='|' read -r name q top params method steps brk what <<<"$row"
+  ((summary_only)) && break
   ((quick)) && [[ $q != q ]] && continue
   tmo=${SF_FORMAL_TIMEOUT:-1800}; [[ $q == l ]] && tmo=${SF_FORMAL_LONG_TIMEOUT:-600}
   read -r r dt < <(run_sat "$name" "$top" rtl/sf_mul.v "$params" "$method" "$steps" prove)
@@ -140,12 +143,18 @@ done
   echo "from reset, every step up to the bound checked, with a check that an output beat is reached;"
   echo "*induct*: temporal induction on free inputs (unbounded). Logs in $OUT/."
   echo
-  echo "| proof | what it shows | method (steps) | result | s | broken variant | variant result | s |"
+  echo "| proof | what it shows | method (steps) | result | s | broken variant (how) | variant result | s |"
   echo "|---|---|---|---|---:|---|---|---:|"
   while IFS='|' read -r n m s r dt vac bv br bdt what; do
-    [[ $m == pipe ]] && s=- 
-    echo "| $n | ${what% (*} | $m ($s) | $r$( [[ $vac != - ]] && echo ", beat $vac") | $dt | $bv | $br | $bdt |"
+    [[ $m == pipe ]] && s=-
+    how=${what##* (}; how=${how%)}
+    [[ $how == "$what" ]] && how=$bv
+    echo "| $n | ${what% (*} | $m ($s) | $r$( [[ $vac != - ]] && echo ", beat $vac") | $dt | $how (\`$bv\`) | $br | $bdt |"
   done <"$OUT/results.txt"
+  echo
+  echo "*cex*: the solver found a counterexample, as it must for a broken variant. *timeout*: a long"
+  echo "proof (the whole chip at W=16, or the chip-level invariant) that did not finish within its"
+  echo "time box; the arithmetic it rests on is covered by the sf_mul and lane proofs above."
   echo
   echo "Proof scripts: formal/*.v (property wrappers), formal/mut/ (mutants), formal/run_formal.sh."
 } >"$OUT/summary.md"

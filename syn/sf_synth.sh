@@ -114,7 +114,8 @@ synth_ice40 $dsp -top sf_ice40_top -json $D/top.json; tee -o $D/top_stat.txt sta
         mv "$OUT.tmp" "$OUT"
         exit 0
       fi
-      if grep -qE 'Unable to place|no BELs remaining|too many|exceeds' "$log"; then
+      if grep -qE 'Unable to place|no BELs remaining|too many|exceeds|Failed to expand region' "$log"; then
+        grep -E "^Info:[[:space:]]+ICESTORM_LC:" "$log" | tail -n 1 | awk '{print "util.ICESTORM_LC=" $3 $4}' >>"$OUT.tmp"
         emit fit no
         emit fit_error "$(grep -m1 -E '^ERROR' "$log" | cut -c1-160)"
         emit pnr_cmd "${cmd//$D/OUT.d}"

@@ -100,7 +100,7 @@ for f in "$R/generic-W16-R1.txt" "$R/hx8k-W16-R1.txt"; do
   [[ -f $f ]] || continue
   echo "# $(basename "$f" .txt)"
   get "$f" yosys_cmd
-  c=$(get "$f" pnr_cmd); [[ -n $c ]] && echo "$c   # for each seed in SF_SEEDS (default 1 2 3), best kept"
+  c=$(get "$f" pnr_cmd); [[ -n $c ]] && echo "$c   # for each seed (make SYN_SEEDS=...), best kept"
 done
 echo '```'
 echo
