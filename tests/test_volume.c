@@ -18,6 +18,7 @@
 #include <zlib.h>
 
 #include "check.h"
+#include "deflate_buf.h"
 #include "sf_volume.h"
 
 static char tmpdir[256];
@@ -120,23 +121,6 @@ static size_t ascii_values(sf_voxel_type t, const float *v, char *out, size_t ca
         p += (size_t)n;
     }
     return p;
-}
-
-/* gzip (wrapper 16+15) for NRRD, zlib (15) for MetaImage. */
-static size_t deflate_buf(const unsigned char *in, size_t n, unsigned char *out, size_t cap, int gzip)
-{
-    z_stream zs;
-    memset(&zs, 0, sizeof zs);
-    if (deflateInit2(&zs, 9, Z_DEFLATED, gzip ? 31 : 15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
-        return 0;
-    zs.next_in = (unsigned char *)in;
-    zs.avail_in = (uInt)n;
-    zs.next_out = out;
-    zs.avail_out = (uInt)cap;
-    int rc = deflate(&zs, Z_FINISH);
-    size_t got = cap - zs.avail_out;
-    deflateEnd(&zs);
-    return rc == Z_STREAM_END ? got : 0;
 }
 
 static const char *nrrd_type(sf_voxel_type t)

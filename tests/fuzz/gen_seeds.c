@@ -14,6 +14,7 @@
 #include <sys/stat.h>
 #include <zlib.h>
 
+#include "../deflate_buf.h" /* tests/, shared with test_volume.c */
 #include "sf_frame.h"
 
 static int write_bytes(const char *dir, const char *name, const unsigned char *buf, size_t n)
@@ -80,23 +81,6 @@ static int header_seed(const char *dir, const char *name, const char *header, co
     int rc = write_bytes(dir, name, buf, h + n);
     free(buf);
     return rc;
-}
-
-/* zlib (gzip=0, MetaImage) or gzip (gzip=1, NRRD) compression of n bytes. */
-static size_t deflate_buf(const unsigned char *in, size_t n, unsigned char *out, size_t cap, int gzip)
-{
-    z_stream zs;
-    memset(&zs, 0, sizeof zs);
-    if (deflateInit2(&zs, 9, Z_DEFLATED, gzip ? 31 : 15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
-        return 0;
-    zs.next_in = (unsigned char *)in;
-    zs.avail_in = (uInt)n;
-    zs.next_out = out;
-    zs.avail_out = (uInt)cap;
-    int rc = deflate(&zs, Z_FINISH);
-    size_t got = cap - zs.avail_out;
-    deflateEnd(&zs);
-    return rc == Z_STREAM_END ? got : 0;
 }
 
 static const char *subdir(const char *dir, const char *target, char *buf, size_t len)
