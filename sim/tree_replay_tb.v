@@ -73,9 +73,7 @@ function [3:0] exp_digit;
     exp_digit = v[4*(EXP_D-1-k) +: 4];
 endfunction
 
-integer ncyc, c, i, errors, compared, beats, d;
-reg [8*1024-1:0] dir, fname;
-reg [8*64-1:0]   name;
+integer i;
 reg [4*IN_D-1:0]  iv;
 reg [4*EXP_D-1:0] ev;
 
@@ -114,12 +112,7 @@ initial begin
             check_bit(exp_digit(ev, N + 5 + i), node_stat_sat[NC-1-i], "node_stat_sat");
             check_bit(exp_digit(ev, N + 5 + NC + i), node_stat_sync_err[NC-1-i], "node_stat_sync_err");
         end
-        if (exp_digit(ev, N) === 4'd1)
-            beats = beats + 1;
-        check_tdata;
-        clk = 1'b1;
-        #5;
-        clk = 1'b0;
+        end_cycle(exp_digit(ev, N));
     end
 
     finish_run("root");

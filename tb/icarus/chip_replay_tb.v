@@ -78,9 +78,6 @@ function [3:0] exp_digit;
     exp_digit = v[4*W + 4*(6-i) +: 4];
 endfunction
 
-integer ncyc, c, errors, compared, beats, d;
-reg [8*1024-1:0] dir, fname;
-reg [8*64-1:0]   name;
 reg [IN_W-1:0]   iv;
 reg [EXP_W-1:0]  ev;
 
@@ -114,12 +111,7 @@ initial begin
         check_bit(exp_digit(ev, 4), m_tlast, "m_axis_tlast");
         check_bit(exp_digit(ev, 5), stat_sat, "stat_sat");
         check_bit(exp_digit(ev, 6), stat_sync_err, "stat_sync_err");
-        if (exp_digit(ev, 2) === 4'd1)
-            beats = beats + 1;
-        check_tdata;
-        clk = 1'b1;
-        #5;
-        clk = 1'b0;
+        end_cycle(exp_digit(ev, 2));
     end
 
     finish_run("output");

@@ -5,10 +5,13 @@
  *
  * Language: Verilog-2005, `include'd INSIDE the bench module, after its declarations.
  * The including module must declare: parameter W, MAXCYC; memories in_mem, exp_mem
- * (MAXCYC lines); wire [4*W-1:0] m_tdata; reg ev (an expected line, tdata digits in
- * ev[4*W-1:0]); integer ncyc, c, errors, compared, beats, d; reg [8*1024-1:0] dir,
- * fname; reg [8*64-1:0] name.
+ * (MAXCYC lines); reg clk; wire [4*W-1:0] m_tdata; reg ev (an expected line, tdata
+ * digits in ev[4*W-1:0]). The run's state and counters are declared here.
  */
+
+integer ncyc, c, errors, compared, beats, d; // cycles, this cycle, mismatches, bits, valid beats
+reg [8*1024-1:0] dir, fname;
+reg [8*64-1:0]   name;
 
 // One mismatch: counted always, printed for the first ten only.
 task report;
@@ -49,6 +52,20 @@ task check_tdata;
                 end
             end
         end
+    end
+endtask
+
+// End of a cycle whose control outputs are checked: count the beat if the expected
+// m_axis_tvalid digit is 1, check tdata, then the rising edge and back low.
+task end_cycle;
+    input [3:0] tvalid_digit;
+    begin
+        if (tvalid_digit === 4'd1)
+            beats = beats + 1;
+        check_tdata;
+        clk = 1'b1;
+        #5;
+        clk = 1'b0;
     end
 endtask
 
