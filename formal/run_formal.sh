@@ -42,7 +42,7 @@ PROOFS=(
 "mul-exact-W8-R0|-|sf_mul_props|W=8 ROUND=0 PROP=1|pipe|0|P=BREAK=1|ROUND=0 sf_mul is floor(x*y/256) for every pair (rounding sf_mul fails)"
 "mul-one-W8|q|sf_mul_props|W=8 ROUND=1 PROP=2|pipe|0|P=BREAK=1|mul(x,1.0)=x, mul(1.0,y)=y (truncating sf_mul fails)"
 "mul-one-W16|q|sf_mul_props|W=16 ROUND=1 PROP=2|pipe|0|P=BREAK=1|mul(x,1.0)=x, mul(1.0,y)=y (truncating sf_mul fails)"
-"mul-one-W24|-|sf_mul_props|W=24 ROUND=1 PROP=2|pipe|0|P=BREAK=1|mul(x,1.0)=x, mul(1.0,y)=y (truncating sf_mul fails)"
+"mul-one-W24|l|sf_mul_props|W=24 ROUND=1 PROP=2|pipe|0|P=BREAK=1|mul(x,1.0)=x, mul(1.0,y)=y (truncating sf_mul fails)"
 "mul-exact-W8-dsp|-|sf_mul_props|W=8 ROUND=1 PROP=1 MUL_DSP=1|pipe|0|P=BREAK=1|MUL_DSP=1 build: round(x*y/255) for every pair (truncating fails)"
 "mul-one-W16-dsp|-|sf_mul_props|W=16 ROUND=1 PROP=2 MUL_DSP=1|pipe|0|P=BREAK=1|MUL_DSP=1 build: mul(x,1.0)=x, mul(1.0,y)=y (truncating fails)"
 "mul-zero-W8|q|sf_mul_props|W=8 ROUND=1 PROP=3|pipe|0|P=BREAK=1|mul(x,0)=0, mul(0,y)=0 (the same check with 1 in place of 0 fails)"
