@@ -16,7 +16,9 @@ module sf_mul #(
     // 1 = rounded (wrongly, here), 0 = truncating
     parameter ROUND = 1,
     // adder-tree levels per stage of the real sf_mul: sets the same latency
-    parameter MUL_LEVELS = 1
+    parameter MUL_LEVELS = 1,
+    // accepted because sf_comp passes it; this mutant has one implementation only
+    parameter MUL_DSP = 0
 ) (
     input  wire         clk,
     input  wire [W-1:0] x,
@@ -29,7 +31,7 @@ module sf_mul #(
     wire [2*W+1:0] t = x * y + (ROUND != 0 ? (1 << W) : 0);
     wire [2*W+1:0] r = ROUND != 0 ? (t + (t >> W)) >> W : t >> W;
 
-    wire unused_r = &{1'b0, r[2*W+1:W]};
+    wire unused_r = &{1'b0, r[2*W+1:W], MUL_DSP != 0};
 
     reg [W-1:0] d [1:LAT];
     integer i;
