@@ -9,6 +9,10 @@ CSTD     := -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE
 WARN     := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror
 OPT      := -O2 -g
 PKGS     := libpng zlib inih
+# The flags below are read from pkg-config while make parses this file, so the C
+# libraries must be there first: on a fresh machine this installs them (as root) or
+# prints the apt-get line, before any flag is computed. A no-op when they are present.
+DEPS_C_STATUS := $(shell scripts/deps.sh c 1>&2; echo $$?)
 PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 INCLUDES := -Icmodel -Irenderer
