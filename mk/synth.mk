@@ -66,7 +66,7 @@ $(SYN_OUT)/up5k-%.txt: $(SYN_DEPS) syn/sf_ice40_top.v syn/up5k_sg48.pcf | deps-s
 	SF_SEEDS="$(SYN_SEEDS)" syn/sf_synth.sh ice40 up5k $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
 
 # The report pastes in the latest formal summary (`make formal`, else `make test-formal`).
-docs/synth.md: $(SYN_RESULTS) syn/synth_report.sh
+docs/synth.md: $(SYN_RESULTS) syn/synth_report.sh $(wildcard $(BUILD)/formal/*/summary.md)
 	syn/synth_report.sh $(SYN_OUT) $@
 
 synth: docs/synth.md
