@@ -69,10 +69,9 @@ static int build(sf_kd *kd, const unsigned char *keep, const int lo[3], const in
     nd->depth = depth;
     memcpy(nd->glo, lo, sizeof nd->glo);
     memcpy(nd->ghi, hi, sizeof nd->ghi);
-    int low = build(kd, keep, llo, lhi, id, depth + 1);
-    int high = build(kd, keep, hlo, hhi, id, depth + 1);
-    kd->node[id].low = low; /* re-index: kd->node may not move, but be explicit */
-    kd->node[id].high = high;
+    /* node[] is allocated for the whole tree up front, so nd stays valid here */
+    nd->low = build(kd, keep, llo, lhi, id, depth + 1);
+    nd->high = build(kd, keep, hlo, hhi, id, depth + 1);
     return id;
 }
 
