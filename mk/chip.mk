@@ -2,7 +2,8 @@
 # tests, RTL lint, benchmark (docs/chip.md).
 #
 #   make test-chip          every chip instance (W 8/12/16/24 x ROUND 0/1 + pipeline
-#                           variants, tb/chip_top.v) against the C model, one Verilator build
+#                           variants, tb/chip_top.v) against the C model, one Verilator build;
+#                           every instance sf_comp_checked (protocol monitors on its ports)
 #   make test-arith         sf_mul against exact integer division, every pair, W = 8..12
 #   make test-arith-long    the same at W = 16 (4.3e9 pairs a rounding mode; minutes)
 #   make test-chip-icarus   four-state replay of C-model vectors with iverilog -g2005
@@ -12,6 +13,9 @@
 CHIP_BUILD := $(BUILD)/chip
 RTL_SRCS   := $(wildcard rtl/*.v)
 CHIP_RTL   := rtl/sf_comp.v rtl/sf_mul.v rtl/sf_skid.v
+# The test build's chips are sf_comp_checked (docs/reliability.md, "Protocol checkers");
+# the benchmark build times plain sf_comp (tb/chip_top.v, CHIP_TOP_PLAIN).
+CHIP_CHECKED_RTL := rtl/sf_comp_checked.v rtl/sf_axis_check.v rtl/sf_axis_pair_check.v
 # The bench's C logic: optimised, not sanitized (it runs millions of cycles; the C
 # model it calls is also covered by the sanitized tests).
 CHIP_TB_CFLAGS := $(CSTD) $(WARN) -O2 -g $(INCLUDES) -Itests -Itb
@@ -49,11 +53,11 @@ define CHIP_VERILATE
 	  >$(1)/build.log 2>&1 || { tail -n 30 $(1)/build.log; exit 1; }
 endef
 
-$(CHIP_BUILD)/test/Vchip_top: tb/chip_top.v tb/chip_main.cpp tb/chip_tb.h $(CHIP_RTL) $(CHIP_BUILD)/chip_tb.o $(CHIP_LIB) | deps-hdl
+$(CHIP_BUILD)/test/Vchip_top: tb/chip_top.v tb/chip_main.cpp tb/chip_tb.h $(CHIP_RTL) $(CHIP_CHECKED_RTL) $(CHIP_BUILD)/chip_tb.o $(CHIP_LIB) | deps-hdl
 	$(call CHIP_VERILATE,$(CHIP_BUILD)/test,,$(CHIP_VMAKE_TEST))
 
 $(CHIP_BUILD)/bench/Vchip_top: tb/chip_top.v tb/chip_main.cpp tb/chip_tb.h $(CHIP_RTL) $(CHIP_BUILD)/chip_tb.o $(CHIP_LIB) | deps-hdl
-	$(call CHIP_VERILATE,$(CHIP_BUILD)/bench,-GNINST=1 -GFIRST=5,$(CHIP_VMAKE_BENCH))
+	$(call CHIP_VERILATE,$(CHIP_BUILD)/bench,-GNINST=1 -GFIRST=5 -DCHIP_TOP_PLAIN,$(CHIP_VMAKE_BENCH))
 
 .PHONY: test-chip bench-chip lint-rtl chip-tb
 chip-tb: $(CHIP_BUILD)/test/Vchip_top
@@ -76,6 +80,7 @@ lint-rtl: | deps-hdl
 	  $(VERILATOR) --lint-only -Wall -Irtl -GW=$$w -GROUND=$$r -GMUL_DSP=1 rtl/sf_comp.v; \
 	  $(VERILATOR) --lint-only -Wall -Irtl -GW=$$w -GROUND=$$r -GMUL_LEVELS=2 rtl/sf_mul.v; done; done; \
 	$(VERILATOR) --lint-only -Wall -Irtl tb/chip_top.v; \
+	$(VERILATOR) --lint-only -Wall -Irtl -DCHIP_TOP_PLAIN tb/chip_top.v; \
 	out=$$($(IVERILOG) -o /dev/null $(RTL_SRCS) 2>&1); \
 	if [ -n "$$out" ]; then echo "$$out"; echo "lint-rtl: iverilog warnings"; exit 1; fi; \
 	echo "lint-rtl: verilator -Wall and iverilog -g2005 -Wall clean on $(words $(RTL_SRCS)) files"

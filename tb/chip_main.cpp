@@ -45,6 +45,10 @@ void pull(Vchip_top *t, chip_tb_bus *b)
     b->m_tlast = t->m_tlast;
     b->stat_sat = t->stat_sat;
     b->stat_sync_err = t->stat_sync_err;
+    b->mon_err_a = t->mon_err_a;
+    b->mon_err_b = t->mon_err_b;
+    b->mon_err_m = t->mon_err_m;
+    b->mon_err_ab = t->mon_err_ab;
     get(b->info_w, t->info_w);
     get(b->info_round, t->info_round);
     get(b->info_mul_levels, t->info_mul_levels);

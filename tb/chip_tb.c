@@ -24,6 +24,15 @@
  * configuration, one expected beat skipped) and must report mismatches; the identity
  * property must fail on the truncating instances; the full-rate check must fail on
  * the instance whose output FIFO is below full-rate depth.
+ *
+ * Protocol monitors: every instance is sf_comp_checked (tb/chip_top.v), its monitors
+ * non-fatal. The bench watches their sticky err outputs every cycle: a monitor that
+ * fires on the correct traffic of a phase stops that phase and gives a FAIL line
+ * naming the instance, the monitor and the cycle (the monitor's own line above it
+ * names the signal). The last phase, "monitors", shows they can fire: each instance's
+ * sources break the protocol once (tvalid dropped or tdata changed while stalled, a
+ * frame with one line too many on b) and exactly the expected monitor must report it,
+ * while the models still agree with the chip.
  */
 #include "chip_tb.h"
 
@@ -136,7 +145,29 @@ typedef struct phase {
     wrong_kind wrong;    /* the model is deliberately wrong: expect mismatches */
     int rate;            /* measure latency and bubbles (needs no gaps, no bp) */
     int props;           /* check identity / absorption / Z-min on the outputs */
+    int faults;          /* each source breaks the protocol once: its monitor must fire */
 } phase;
+
+/* ------------------------------------------------------------------ protocol monitors */
+
+/* The monitors of each sf_comp_checked instance, in the order of the mon_err_* buses. */
+enum { MON_A, MON_B, MON_M, MON_AB, NMON };
+static const char *const mon_name[NMON] = {"chk_a", "chk_b", "chk_m", "g_pair.chk_ab"};
+
+static uint32_t mon_mask(const chip_tb_bus *bus, int k)
+{
+    return k == MON_A ? bus->mon_err_a : k == MON_B ? bus->mon_err_b : k == MON_M ? bus->mon_err_m : bus->mon_err_ab;
+}
+
+/* The faults of the "monitors" phase: instance i breaks the protocol in way i % NFAULT,
+ * once, and exactly the monitor fault_mon[] must fire. */
+enum { FAULT_A_DROP_VALID, FAULT_B_DROP_VALID, FAULT_A_DATA, FAULT_B_DATA, FAULT_B_EXTRA_LINE, NFAULT };
+static const char *const fault_what[NFAULT] = {
+    "source a drops tvalid while stalled", "source b drops tvalid while stalled",
+    "source a changes tdata while stalled", "source b changes tdata while stalled",
+    "source b sends frame 1 with one line more than a"};
+static const int fault_mon[NFAULT] = {MON_A, MON_B, MON_A, MON_B, MON_AB};
+static const int fault_input[NFAULT] = {0, 1, 0, 1, 1};
 
 /* ------------------------------------------------------------------ per instance */
 
@@ -198,6 +229,8 @@ typedef struct inst {
     sf_chip_cyc cm;  /* cycle-accurate model, compared on every port every cycle */
     long cyc_cmp, cyc_diff;
     char cyc_err[200];
+    int fault;         /* faults phases: this instance's FAULT_* */
+    long fault_cycle;  /* bench cycle it was injected, -1 not yet */
 } inst;
 
 typedef struct bench {
@@ -209,6 +242,11 @@ typedef struct bench {
     long total_cycles;
     uint64_t seed;
     int verbose;
+    /* Monitors: the mon_err_* masks when the phase began (sticky from time 0), and the
+     * bench cycle each instance's monitor first fired in this phase (-1 silent). */
+    uint32_t mon_before[NMON];
+    long mon_cycle[CHIP_TB_NINST][NMON];
+    int mon_fired;      /* some monitor fired in this phase */
 } bench;
 
 static void q_push(recq *q, const rec *r, long *overflow)
@@ -245,8 +283,8 @@ static exp_rec e_pop(expq *q)
     return r;
 }
 
-/* Frame geometry of frame `f` on input `in` (a=0, b=1). */
-static void frame_geom(const phase *ph, const inst *it, long f, int in, int *fw, int *fh)
+/* The phase's frame size, or a random one (the same on both inputs). */
+static void frame_size(const phase *ph, const inst *it, long f, int *fw, int *fh)
 {
     if (ph->fw) {
         *fw = ph->fw;
@@ -256,8 +294,27 @@ static void frame_geom(const phase *ph, const inst *it, long f, int in, int *fw,
         *fw = 1 + (int)(h % 40);
         *fh = 1 + (int)((h >> 16) % 5);
     }
+}
+
+/* Frame geometry of frame `f` on input `in` (a=0, b=1). */
+static void frame_geom(const phase *ph, const inst *it, long f, int in, int *fw, int *fh)
+{
+    frame_size(ph, it, f, fw, fh);
     if (ph->sync_mismatch && in == 1 && f % 3 == 2)
         *fw += 1; /* b's lines one pixel longer: tlast and then tuser disagree */
+    if (ph->sync_mismatch && f % 3 == 0 && f > 0) {
+        /* The next frame has as many lines, and b's are one pixel shorter: b gives
+         * back the beats it took, and the inputs realign at the frame after. (Left
+         * to drift, b would fall whole frames behind a, which the pair check of
+         * sf_comp_checked rightly reports.) */
+        int pw;
+        frame_size(ph, it, f - 1, &pw, fh);
+        if (*fw < 2)
+            *fw = 2;
+        *fw -= in;
+    }
+    if (ph->faults && it->fault == FAULT_B_EXTRA_LINE && in == 1 && f == 1)
+        *fh += 1; /* b's frame 1 one line longer: the pair check must see it */
 }
 
 /* The configuration of frame f. */
@@ -358,6 +415,8 @@ static void inst_start(bench *b, inst *it, const phase *ph, int pidx)
     it->cz = (int)(mix64(it->seed) & 1);
     it->cbf = (int)((mix64(it->seed) >> 1) & 1);
     it->window = -1;
+    it->fault = id % NFAULT;
+    it->fault_cycle = -1;
     frame_geom(ph, it, 0, 0, &it->sa.fw, &it->sa.fh);
     frame_geom(ph, it, 0, 1, &it->sb.fw, &it->sb.fh);
     sf_chip_cfg cfg = {w, round};
@@ -399,11 +458,30 @@ static void inst_drive(bench *b, inst *it, const phase *ph)
     double gap[2] = {ph->gap_a, ph->gap_b};
     for (int in = 0; in < 2; in++) {
         src *s = ss[in];
+        int stalled = s->offering; /* offered last cycle and not taken */
         if (it->active && !s->offering && !rng_chance(&s->r, gap[in]))
             s->offering = src_make(ph, it, s, in);
+        int valid = s->offering;
+        if (ph->faults && it->fault_cycle < 0 && fault_input[it->fault] == in) {
+            /* Break the protocol once, on purpose (the "monitors" phase). A dropped
+             * beat is offered again next cycle; a changed one is what the sink takes,
+             * so the models still agree with the chip: only the monitor may notice. */
+            int now = 0;
+            if (it->fault == FAULT_B_EXTRA_LINE)
+                now = s->offering && s->cur.frame == 1 && s->cur.beat.user;
+            else if (stalled && b->cycle >= 200) {
+                now = 1;
+                if (it->fault == FAULT_A_DROP_VALID || it->fault == FAULT_B_DROP_VALID)
+                    valid = 0;
+                else
+                    s->cur.beat.px[0] ^= 1u;
+            }
+            if (now)
+                it->fault_cycle = b->total_cycles;
+        }
         uint32_t *td = in ? bus->b_tdata : bus->a_tdata;
         put_px(td, i, it->w, s->cur.beat.px);
-        set_bit(in ? &bus->b_tvalid : &bus->a_tvalid, i, s->offering);
+        set_bit(in ? &bus->b_tvalid : &bus->a_tvalid, i, valid);
         set_bit(in ? &bus->b_tuser : &bus->a_tuser, i, s->cur.beat.user);
         set_bit(in ? &bus->b_tlast : &bus->a_tlast, i, s->cur.beat.last);
     }
@@ -631,12 +709,36 @@ static int inst_drained(const inst *it, const phase *ph)
     return it->qe.n == 0 && (!ph->resets || it->resets_done == 3);
 }
 
-static void cycle(bench *b)
+/* Note the bench cycle of every monitor that fired since the phase began. The masks
+ * are sticky, so only bits that were clear at the start of the phase are news. */
+static void mon_poll(bench *b)
 {
-    b->model->settle(b->model->ctx, b->bus);
+    for (int k = 0; k < NMON; k++) {
+        uint32_t fresh = mon_mask(b->bus, k) & ~b->mon_before[k];
+        if (!fresh)
+            continue;
+        for (int i = 0; i < b->ninst; i++)
+            if (bit_of(fresh, i) && b->mon_cycle[i][k] < 0) {
+                /* the edge just evaluated: the monitor's own "cycle N" */
+                b->mon_cycle[i][k] = b->total_cycles - 1;
+                b->mon_fired = 1;
+            }
+    }
+}
+
+/* The rising edge (inputs already settled): evaluate, count, watch the monitors. */
+static void clock_edge(bench *b)
+{
     b->model->tick(b->model->ctx, b->bus);
     b->cycle++;
     b->total_cycles++;
+    mon_poll(b);
+}
+
+static void cycle(bench *b)
+{
+    b->model->settle(b->model->ctx, b->bus);
+    clock_edge(b);
 }
 
 /* Reset every instance for a few cycles with all sources idle. */
@@ -651,23 +753,68 @@ static void reset_all(bench *b)
     bus->rst = 0;
 }
 
+static void inst_name(const inst *it, const phase *ph, char *nm, size_t n)
+{
+    snprintf(nm, n, "chip %s W=%d R=%d ML=%d D=%d%s", ph->name, it->w, it->round, it->ml, it->od,
+             it->dsp ? " DSP" : "");
+}
+
+/* Correct traffic: no monitor of any instance fired in this phase. One PASS line, or
+ * a FAIL line per instance with the monitor and the cycle (the monitor's own line
+ * above it gives the signal and the problem). */
+static int mon_report(const bench *b, const phase *ph, int stopped)
+{
+    int fired = 0, stale = 0;
+    for (int i = 0; i < b->ninst; i++) {
+        char nm[120];
+        inst_name(&b->in[i], ph, nm, sizeof nm - 9);
+        strcat(nm, " monitors");
+        for (int k = 0; k < NMON; k++) {
+            stale += bit_of(b->mon_before[k], i);
+            if (b->mon_cycle[i][k] < 0)
+                continue;
+            fired = 1;
+            check(0, nm, "chip_top.g_inst[%d].dut.%s fired at cycle %ld (its line above names the signal)%s", i,
+                  mon_name[k], b->mon_cycle[i][k], stopped ? "; phase stopped there" : "");
+        }
+    }
+    if (!fired) {
+        char nm[64];
+        snprintf(nm, sizeof nm, "chip %s monitors", ph->name);
+        check(1, nm, "%d instances x (3 stream ports + pair check), no protocol violation in %ld cycles%s", b->ninst,
+              b->cycle, stale ? " (some had fired in an earlier phase: sticky, not watched)" : "");
+    }
+    return !fired;
+}
+
 static int run_phase(bench *b, const phase *ph, int pidx, int report)
 {
+    for (int k = 0; k < NMON; k++)
+        b->mon_before[k] = mon_mask(b->bus, k);
+    for (int i = 0; i < CHIP_TB_NINST; i++)
+        for (int k = 0; k < NMON; k++)
+            b->mon_cycle[i][k] = -1;
+    b->mon_fired = 0;
+    if (ph->faults && report)
+        printf("chip %s: every instance's sources break the protocol once, on purpose: the "
+               "sf_axis_check lines up to the next PASS/FAIL line are expected\n", ph->name);
     reset_all(b);
     for (int i = 0; i < b->ninst; i++)
         inst_start(b, &b->in[i], ph, pidx);
     b->cycle = 0;
     long limit = 40 * ph->beats + 20000, tail = -1;
-    int timeout = 0;
+    int timeout = 0, stopped = 0;
     for (;;) {
         for (int i = 0; i < b->ninst; i++)
             inst_drive(b, &b->in[i], ph);
         b->model->settle(b->model->ctx, b->bus);
         for (int i = 0; i < b->ninst; i++)
             inst_sample(b, &b->in[i], ph);
-        b->model->tick(b->model->ctx, b->bus);
-        b->cycle++;
-        b->total_cycles++;
+        clock_edge(b);
+        if (b->mon_fired && !ph->faults) {
+            stopped = 1; /* a protocol violation on correct traffic: report it, go on */
+            break;
+        }
         if (tail < 0) {
             int all = 1;
             for (int i = 0; i < b->ninst; i++) {
@@ -687,6 +834,8 @@ static int run_phase(bench *b, const phase *ph, int pidx, int report)
     }
     if (!report)
         return 0;
+    if (!ph->faults && !mon_report(b, ph, stopped))
+        return 0; /* the phase did not run to its end: its other checks would only add noise */
 
     int ok_all = 1;
     for (int i = 0; i < b->ninst; i++) {
@@ -694,9 +843,36 @@ static int run_phase(bench *b, const phase *ph, int pidx, int report)
         if (!it->active)
             continue;
         char nm[96];
-        snprintf(nm, sizeof nm, "chip %s W=%d R=%d ML=%d D=%d%s", ph->name, it->w, it->round, it->ml,
-                 it->od, it->dsp ? " DSP" : "");
+        inst_name(it, ph, nm, sizeof nm);
         int rtl_sat = bit_of(b->bus->stat_sat, i), rtl_sync = bit_of(b->bus->stat_sync_err, i);
+        if (ph->faults) {
+            /* The injected fault, and only it, is reported; the models still agree. */
+            int want = fault_mon[it->fault];
+            int ok = it->fault_cycle >= 0 && b->mon_cycle[i][want] >= it->fault_cycle;
+            char seen[96];
+            if (b->mon_cycle[i][want] >= 0)
+                snprintf(seen, sizeof seen, "fired at cycle %ld", b->mon_cycle[i][want]);
+            else
+                snprintf(seen, sizeof seen, "%s", bit_of(b->mon_before[want], i)
+                                                      ? "had fired in an earlier phase (sticky): cannot tell"
+                                                      : "silent");
+            char others[80] = "";
+            for (int k = 0; k < NMON; k++)
+                if (k != want && b->mon_cycle[i][k] >= 0) {
+                    ok = 0;
+                    snprintf(others + strlen(others), sizeof others - strlen(others), " %s", mon_name[k]);
+                }
+            ok &= !timeout && it->mism == 0 && it->extra == 0 && it->overflow == 0 &&
+                  it->out + it->lost_exp == it->joined && it->qe.n == 0 && it->cyc_diff == 0 &&
+                  rtl_sync == it->st.sync_err;
+            ok_all &= check(ok, nm,
+                            "%s (cycle %ld): %s %s, other monitors: %s; %ld beats out, %ld "
+                            "mismatches, %ld cycles differ from the cycle model%s",
+                            fault_what[it->fault], it->fault_cycle, mon_name[want], seen,
+                            others[0] ? others + 1 : "silent", it->out, it->mism, it->cyc_diff,
+                            timeout ? ", TIMEOUT" : "");
+            continue;
+        }
         if (ph->wrong != WRONG_NONE) {
             const char *what = ph->wrong == WRONG_ROUND    ? "a model with the other rounding"
                                : ph->wrong == WRONG_LIVE_CFG ? "a model that ignores SOF capture"
@@ -847,7 +1023,7 @@ static double bench_raw(bench *b, long beats, long *cycles)
 
 static int run_bench(bench *b, long beats, int reps)
 {
-    phase ph = {"bench", GEN_ANY, CFG_CONST, beats, 0, 0, 0, 256, 256, 0, 0, 0, WRONG_NONE, 1, 0};
+    phase ph = {"bench", GEN_ANY, CFG_CONST, beats, 0, 0, 0, 256, 256, 0, 0, 0, WRONG_NONE, 1, 0, 0};
     double rate[32];
     if (reps > 32)
         reps = 32;
@@ -972,19 +1148,21 @@ int chip_tb_run(int argc, char **argv, chip_tb_bus *bus, const chip_tb_model *mo
         return run_bench(&b, beats, (int)reps);
 
     long k = quick ? 10 : 1;
-    /*   name         gen           cfg         beats/input    gap_a gap_b bp   fw  fh sync rst w8 wrong rate props */
+    /*   name         gen           cfg         beats/input    gap_a gap_b bp   fw  fh sync rst w8 wrong rate props faults
+     * ("monitors" last: the monitors' err is sticky, so a fault would hide later firings) */
     const phase phases[] = {
-        {"valid", GEN_VALID, CFG_WINDOW, 600000 / k, 0.3, 0.3, 0.3, 0, 0, 0, 0, 0, WRONG_NONE, 0, 0},
-        {"any", GEN_ANY, CFG_WINDOW, 400000 / k, 0.5, 0.1, 0.5, 0, 0, 0, 0, 0, WRONG_NONE, 0, 0},
-        {"directed", GEN_DIRECTED, CFG_WINDOW, 4 * 625, 0.2, 0.2, 0.2, 25, 25, 0, 0, 0, WRONG_NONE, 0, 1},
-        {"exhaustive8", GEN_EXH8, CFG_WINDOW, 4 * 65536, 0.1, 0.1, 0.1, 256, 256, 0, 0, 1, WRONG_NONE, 0, 1},
-        {"fullrate", GEN_ANY, CFG_CONST, 65536, 0, 0, 0, 256, 256, 0, 0, 0, WRONG_NONE, 1, 0},
-        {"fullrate-frames", GEN_ANY, CFG_CONST, 8192, 0, 0, 0, 16, 4, 0, 0, 0, WRONG_NONE, 1, 0},
-        {"reset", GEN_VALID, CFG_CONST, 12000, 0.2, 0.2, 0.2, 37, 3, 0, 1, 0, WRONG_NONE, 0, 0},
-        {"sync", GEN_ANY, CFG_CONST, 20000, 0.2, 0.3, 0.2, 0, 0, 1, 0, 0, WRONG_NONE, 0, 0},
-        {"wrong-round", GEN_ANY, CFG_WINDOW, 20000, 0.2, 0.2, 0.2, 0, 0, 0, 0, 0, WRONG_ROUND, 0, 0},
-        {"wrong-cfg", GEN_ANY, CFG_WINDOW, 20000, 0.2, 0.2, 0.2, 0, 0, 0, 0, 0, WRONG_LIVE_CFG, 0, 0},
-        {"wrong-skip", GEN_ANY, CFG_WINDOW, 20000, 0.2, 0.2, 0.2, 0, 0, 0, 0, 0, WRONG_SKIP, 0, 0},
+        {"valid", GEN_VALID, CFG_WINDOW, 600000 / k, 0.3, 0.3, 0.3, 0, 0, 0, 0, 0, WRONG_NONE, 0, 0, 0},
+        {"any", GEN_ANY, CFG_WINDOW, 400000 / k, 0.5, 0.1, 0.5, 0, 0, 0, 0, 0, WRONG_NONE, 0, 0, 0},
+        {"directed", GEN_DIRECTED, CFG_WINDOW, 4 * 625, 0.2, 0.2, 0.2, 25, 25, 0, 0, 0, WRONG_NONE, 0, 1, 0},
+        {"exhaustive8", GEN_EXH8, CFG_WINDOW, 4 * 65536, 0.1, 0.1, 0.1, 256, 256, 0, 0, 1, WRONG_NONE, 0, 1, 0},
+        {"fullrate", GEN_ANY, CFG_CONST, 65536, 0, 0, 0, 256, 256, 0, 0, 0, WRONG_NONE, 1, 0, 0},
+        {"fullrate-frames", GEN_ANY, CFG_CONST, 8192, 0, 0, 0, 16, 4, 0, 0, 0, WRONG_NONE, 1, 0, 0},
+        {"reset", GEN_VALID, CFG_CONST, 12000, 0.2, 0.2, 0.2, 37, 3, 0, 1, 0, WRONG_NONE, 0, 0, 0},
+        {"sync", GEN_ANY, CFG_CONST, 20000, 0.2, 0.3, 0.2, 0, 0, 1, 0, 0, WRONG_NONE, 0, 0, 0},
+        {"wrong-round", GEN_ANY, CFG_WINDOW, 20000, 0.2, 0.2, 0.2, 0, 0, 0, 0, 0, WRONG_ROUND, 0, 0, 0},
+        {"wrong-cfg", GEN_ANY, CFG_WINDOW, 20000, 0.2, 0.2, 0.2, 0, 0, 0, 0, 0, WRONG_LIVE_CFG, 0, 0, 0},
+        {"wrong-skip", GEN_ANY, CFG_WINDOW, 20000, 0.2, 0.2, 0.2, 0, 0, 0, 0, 0, WRONG_SKIP, 0, 0, 0},
+        {"monitors", GEN_ANY, CFG_CONST, 3000, 0.3, 0.3, 0.4, 0, 0, 0, 0, 0, WRONG_NONE, 0, 0, 1},
     };
     int nph = (int)(sizeof phases / sizeof phases[0]);
     if (list) {

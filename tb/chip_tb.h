@@ -3,8 +3,8 @@
  *
  * The C side owns everything: options, sources with random gaps, sinks with random
  * backpressure, the C model's expected beats, the checks and the report. The C++
- * side only copies chip_tb_bus into the model (tb/chip_top.v: CHIP_TB_NINST sf_comp
- * instances side by side) and back, and toggles the clock. Buses are little-endian
+ * side only copies chip_tb_bus into the model (tb/chip_top.v: CHIP_TB_NINST
+ * sf_comp_checked instances side by side, plain sf_comp in the bench-chip build) and back, and toggles the clock. Buses are little-endian
  * arrays of 32-bit words (bit i is bit i%32 of word i/32), Verilator's wide layout;
  * 1-bit-per-instance buses are plain bit masks (bit i = instance i).
  */
@@ -33,6 +33,9 @@ typedef struct chip_tb_bus {
     uint32_t m_tdata[CHIP_TB_WORDS];
     uint32_t m_tvalid, m_tuser, m_tlast;
     uint32_t stat_sat, stat_sync_err;
+    /* Sticky "protocol monitor fired" per instance (sf_comp_checked's chk_a, chk_b,
+     * chk_m, chk_ab); 0 in the plain build. */
+    uint32_t mon_err_a, mon_err_b, mon_err_m, mon_err_ab;
     uint32_t info_w[CHIP_TB_NINST], info_round[CHIP_TB_NINST];
     uint32_t info_mul_levels[CHIP_TB_NINST], info_out_depth[CHIP_TB_NINST], info_mul_dsp[CHIP_TB_NINST];
 } chip_tb_bus;

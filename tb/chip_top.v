@@ -1,13 +1,22 @@
 /*
- * chip_top.v — Verilator top for the chip bench: ten sf_comp instances side by side.
+ * chip_top.v — Verilator top for the chip bench: NINST chips side by side, each
+ * sf_comp_checked (the chip with AXI4-Stream protocol monitors on its three ports and
+ * the pair check, rtl/sf_comp_checked.v), or plain sf_comp with CHIP_TOP_PLAIN defined
+ * (the bench-chip build, which times the chip alone).
  *
  * Language: Verilog-2005.
  *
  * One Verilator build covers every configuration the bench checks (one build instead
- * of ten keeps `make test-chip` inside its time budget). Instance i owns a 96-bit slot
- * of each tdata bus (lanes at its own W, packed R,G,B,A from the slot's bit 0) and bit i
- * of every 1-bit bus. Instance i is row FIRST+i of the table. The instance table lives here only: the bench reads each
- * instance's parameters back from the info_* outputs instead of repeating them.
+ * of thirteen keeps `make test-chip` inside its time budget). Instance i owns a 96-bit
+ * slot of each tdata bus (lanes at its own W, packed R,G,B,A from the slot's bit 0) and
+ * bit i of every 1-bit bus. Instance i is row FIRST+i of the table. The instance table
+ * lives here only: the bench reads each instance's parameters back from the info_*
+ * outputs instead of repeating them.
+ *
+ * Monitors: non-fatal (CHECK_FATAL=0), framing checked (CHECK_FRAME=1). A violation
+ * prints its "sf_axis_check: chip_top.g_inst[i].dut.chk_a: cycle N ..." line and sets
+ * the monitor's sticky err (from time 0, not cleared by rst), which mon_err_a/b/m/ab
+ * bring out (bit i = instance i) for the bench to turn into a FAIL line.
  *
  *   i   W   ROUND MUL_LEVELS OUT_DEPTH   why (MUL_DSP = 0 unless noted)
  *   0   8   0     1          0 (min)     every W x ROUND
@@ -65,6 +74,13 @@ module chip_top #
     output wire [NINST-1:0]    stat_sat,
     output wire [NINST-1:0]    stat_sync_err,
 
+    // Protocol monitors fired (sticky from time 0; all 0 under CHIP_TOP_PLAIN):
+    // on input a, input b, the output, and the pair check (EOL count per frame, a vs b)
+    output wire [NINST-1:0]    mon_err_a,
+    output wire [NINST-1:0]    mon_err_b,
+    output wire [NINST-1:0]    mon_err_m,
+    output wire [NINST-1:0]    mon_err_ab,
+
     // Instance parameters, 32 bits each, read by the bench
     output wire [NINST*32-1:0] info_w,
     output wire [NINST*32-1:0] info_round,
@@ -101,7 +117,13 @@ generate
         localparam R = FIRST + i;
         localparam WI = p_w(R);
 
+`ifdef CHIP_TOP_PLAIN
         sf_comp #(
+`else
+        sf_comp_checked #(
+            .CHECK_FATAL(0),
+            .CHECK_FRAME(1),
+`endif
             .W(WI),
             .ROUND(p_round(R)),
             .MUL_LEVELS(p_mul_levels(R)),
@@ -118,6 +140,21 @@ generate
             .m_axis_tready(m_tready[i]), .m_axis_tuser(m_tuser[i]), .m_axis_tlast(m_tlast[i]),
             .stat_sat(stat_sat[i]), .stat_sync_err(stat_sync_err[i])
         );
+
+`ifdef CHIP_TOP_PLAIN
+        assign mon_err_a[i] = 1'b0;
+        assign mon_err_b[i] = 1'b0;
+        assign mon_err_m[i] = 1'b0;
+        assign mon_err_ab[i] = 1'b0;
+`else
+        // The monitors' sticky err, by hierarchical reference: sf_comp_checked keeps
+        // exactly sf_comp's ports (so that it can replace sf_comp in any netlist) and
+        // has none for them. Instance names as in rtl/sf_comp_checked.v.
+        assign mon_err_a[i] = dut.chk_a.err;
+        assign mon_err_b[i] = dut.chk_b.err;
+        assign mon_err_m[i] = dut.chk_m.err;
+        assign mon_err_ab[i] = dut.g_pair.chk_ab.err;
+`endif
 
         if (4*WI < SLOT) begin : g_pad
             assign m_tdata[i*SLOT+4*WI +: SLOT-4*WI] = {(SLOT-4*WI){1'b0}};
