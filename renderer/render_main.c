@@ -95,7 +95,10 @@ int main(int argc, char **argv)
         }
     if (print_scene) {
         static char text[65536];
-        sf_scene_format(&sc, text, sizeof text);
+        if (sf_scene_format(&sc, text, sizeof text, &err)) {
+            fprintf(stderr, "%s\n", err.msg);
+            return 1;
+        }
         fputs(text, stdout);
         return 0;
     }

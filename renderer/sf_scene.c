@@ -5,8 +5,16 @@
  * number in the Debian build (INI_HANDLER_LINENO 0), so the text is fed through
  * our own line reader, which counts lines and also catches section headers that
  * have no keys (inih would never tell us about an empty unknown section).
+ *
+ * Long lines: inih reads into a fixed buffer (INI_MAX_LINE = 200 bytes in Debian's
+ * libinih 55) and silently parses the rest of a longer line as a line of its own
+ * (a long comment ending in "width = 9" would set the width). The reader refuses a
+ * line that does not fit ("FILE:LINE: line longer than 198 characters") and ends the
+ * stream at the first error; sf_scene_format refuses to write such a line.
  */
 #include "sf_scene.h"
+
+#include <sys/stat.h>
 
 #include <ctype.h>
 #include <errno.h>
@@ -325,13 +333,44 @@ static void check_header(parse_ctx *c, const char *line)
         fail(c, "unknown section [%s] (sections: scene volume transfer camera image render blocks chip)", sec);
 }
 
-/* inih line reader: counts lines, checks headers, refuses overlong lines. */
+/* The longest line inih reads whole, without its line end: its buffer of num bytes
+ * less the newline and the terminating 0. */
+static int line_max(int num) { return num - 2; }
+
+/* The buffer size is fixed when the library is built, so it is asked of the library:
+ * the size it offers a reader. */
+static char *probe_reader(char *str, int num, void *stream)
+{
+    (void)str;
+    *(int *)stream = num;
+    return NULL;
+}
+
+static int probe_handler(void *user, const char *section, const char *name, const char *value)
+{
+    (void)user, (void)section, (void)name, (void)value;
+    return 1;
+}
+
+int sf_scene_max_line(void)
+{
+    int num = 0;
+    ini_parse_stream(probe_reader, &num, probe_handler, NULL);
+    return line_max(num > 2 ? num : INI_MAX_LINE); /* (no reader call: out of memory) */
+}
+
+/* inih line reader: counts lines, checks headers, refuses overlong lines; after the
+ * first error it ends the stream, so that inih parses nothing more. */
 static char *reader(char *str, int num, void *stream)
 {
     parse_ctx *c = stream;
     char *r;
+    if (c->failed)
+        return NULL;
     if (c->fp) {
         r = fgets(str, num, c->fp);
+        if (!r && ferror(c->fp))
+            fail(c, "cannot read: %s", strerror(errno));
     } else {
         if (!*c->text)
             return NULL;
@@ -352,7 +391,7 @@ static char *reader(char *str, int num, void *stream)
     if (c->at_line_start) {
         c->line++;
         if (!complete && (int)len == num - 1)
-            fail(c, "line longer than %d characters", num - 2);
+            fail(c, "line longer than %d characters", line_max(num));
         /* a UTF-8 byte-order mark on the first line (inih skips it too) */
         const char *p = str;
         if (c->line == 1 && !strncmp(p, "\xef\xbb\xbf", 3))
@@ -360,7 +399,7 @@ static char *reader(char *str, int num, void *stream)
         check_header(c, p);
     }
     c->at_line_start = complete;
-    return r;
+    return c->failed ? NULL : r;
 }
 
 static int set_path(parse_ctx *c, const char *value)
@@ -608,6 +647,12 @@ int sf_scene_load(const char *path, sf_scene *s, sf_err *err)
     FILE *fp = fopen(path, "r");
     if (!fp)
         return sf_err_set(err, "%s: cannot open scene: %s", path, strerror(errno));
+    /* fopen takes a directory, and reading it fails like an empty file would */
+    struct stat st;
+    if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode)) {
+        fclose(fp);
+        return sf_err_set(err, "%s: scene is not a regular file", path);
+    }
     char dir[4096];
     snprintf(dir, sizeof dir, "%s", path);
     char *slash = strrchr(dir, '/');
@@ -682,7 +727,7 @@ int sf_scene_validate(const sf_scene *s, sf_err *err)
     return 0;
 }
 
-int sf_scene_format(const sf_scene *s, char *buf, unsigned long len)
+int sf_scene_format(const sf_scene *s, char *buf, unsigned long len, sf_err *err)
 {
     size_t used = 0;
 #define PUT(...)                                                                                                   \
@@ -722,5 +767,17 @@ int sf_scene_format(const sf_scene *s, char *buf, unsigned long len)
     PUT("\n[blocks]\ngrid = %d %d %d\n\n[chip]\nW = %d\nround = %d\n", s->grid[0], s->grid[1], s->grid[2], s->w,
         s->round);
 #undef PUT
-    return used < len ? 0 : -1;
+    if (used >= len)
+        return sf_err_set(err, "%s: the scene's text is %zu bytes, more than the %lu of the buffer", s->source, used,
+                          len);
+    /* Only what the reader can read back (a resolved volume path can be long). */
+    int max = sf_scene_max_line();
+    for (const char *p = buf; *p;) {
+        size_t n = strcspn(p, "\n");
+        if (n > (size_t)max)
+            return sf_err_set(err, "%s: cannot write the scene as text: its line '%.20s...' would be %zu characters, "
+                              "longer than the %d a scene file line may have", s->source, p, n, max);
+        p += n + (p[n] == '\n');
+    }
+    return 0;
 }

@@ -101,8 +101,16 @@ int sf_scene_override(sf_scene *s, const char *assignment, sf_err *err);
  * control points sorted, ...). */
 int sf_scene_validate(const sf_scene *s, sf_err *err);
 
-/* Text form of the scene (every key, INI syntax), for reports and --print. */
-int sf_scene_format(const sf_scene *s, char *buf, unsigned long len);
+/* Text form of the scene (every key, INI syntax), for reports and --print-scene:
+ * text that sf_scene_parse_string reads back to the same scene. Fails naming the
+ * scene's source when the text does not fit in len bytes, or when a line would be
+ * longer than the reader accepts (sf_scene_max_line; a long resolved volume path). */
+int sf_scene_format(const sf_scene *s, char *buf, unsigned long len, sf_err *err);
+
+/* The longest scene file line the reader accepts, in characters without the line
+ * end (inih's line buffer less two: 198 with Debian's libinih). A longer line is an
+ * error "FILE:LINE: line longer than N characters", not two lines. */
+int sf_scene_max_line(void);
 
 const char *sf_scene_synth_name(sf_scene_synth k);
 

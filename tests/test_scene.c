@@ -64,6 +64,7 @@ int main(void)
     sf_scene s, t;
     sf_err err = {{0}};
     static char a[16384], b[16384];
+    char want[96];
 
     /* The base scene parses, with the values it says. */
     int rc = sf_scene_parse_string("t.ini", mutate(0, NULL), ".", &s, &err);
@@ -78,20 +79,20 @@ int main(void)
     int rc2 = sf_scene_load("scenes/default.ini", &t, &err);
     check(rc2 == 0, "default-file-parses", "%s", rc2 ? err.msg : "ok");
     if (rc == 0 && rc2 == 0) {
-        sf_scene_format(&s, a, sizeof a);
-        sf_scene_format(&t, b, sizeof b);
+        sf_scene_format(&s, a, sizeof a, NULL);
+        sf_scene_format(&t, b, sizeof b, NULL);
         check(!strcmp(a, b), "default-file-equals-builtin", "%s", strcmp(a, b) ? "differ" : "identical");
         /* ... and the comparison can tell two scenes apart */
         t.w = s.w == 16 ? 12 : 16;
-        sf_scene_format(&t, b, sizeof b);
+        sf_scene_format(&t, b, sizeof b, NULL);
         check(strcmp(a, b) != 0, "format-detects-difference", "W changed -> %s", strcmp(a, b) ? "differ" : "same");
     }
 
     /* The formatted text parses back to the same scene. */
     if (rc == 0) {
-        sf_scene_format(&s, a, sizeof a);
+        sf_scene_format(&s, a, sizeof a, NULL);
         rc = sf_scene_parse_string("fmt", a, ".", &t, &err);
-        sf_scene_format(&t, b, sizeof b);
+        sf_scene_format(&t, b, sizeof b, NULL);
         check(rc == 0 && !strcmp(a, b), "format-roundtrip", "%s", rc ? err.msg : (strcmp(a, b) ? "differ" : "ok"));
     }
 
@@ -144,14 +145,64 @@ int main(void)
         *p = 0;
         rc = sf_scene_parse_string("crlf.ini", crlf, ".", &t, &err);
         sf_scene_parse_string("t.ini", mutate(0, NULL), ".", &s, &err);
-        sf_scene_format(&s, a, sizeof a);
+        sf_scene_format(&s, a, sizeof a, NULL);
         if (rc == 0)
-            sf_scene_format(&t, b, sizeof b);
+            sf_scene_format(&t, b, sizeof b, NULL);
         check(rc == 0 && !strcmp(a, b), "crlf-bom", "%s", rc ? err.msg : (strcmp(a, b) ? "differs" : "same scene"));
         char longl[600];
         memset(longl, 'x', 300);
         strcpy(longl + 300, " = 1");
         bad_case("overlong-line", 12, longl, "line longer than");
+
+        /* The limit is the library's (inih reads a longer line as two: the tail of a
+         * long comment would become a key); the message gives it, and the boundary
+         * is exact: a line of max characters is read, one more is refused. */
+        int max = sf_scene_max_line();
+        snprintf(want, sizeof want, "line longer than %d characters", max);
+        memset(longl, 'x', sizeof longl);
+        longl[0] = ';';
+        strcpy(longl + max + 1, "width = 9"); /* past inih's buffer: read alone, a key */
+        bad_case("overlong-comment-with-key", 11, longl, want);
+        longl[max] = 0;
+        memset(longl + 1, 'x', (size_t)max - 1);
+        rc = sf_scene_parse_string("t.ini", mutate(2, longl), ".", &t, &err);
+        check(rc == 0 && (int)strlen(longl) == max, "line-at-limit", "a %zu-character comment line: %s", strlen(longl),
+              rc ? err.msg : "read");
+        strcat(longl, "x");
+        rc = sf_scene_parse_string("t.ini", mutate(2, longl), ".", &t, &err);
+        check(rc == -1 && strstr(err.msg, "t.ini:2: ") && strstr(err.msg, want), "line-over-limit",
+              "a %zu-character comment line: %s", strlen(longl), err.msg);
+    }
+
+    /* A directory is no scene file (fopen takes one; it would read as empty). */
+    rc = sf_scene_load("scenes", &s, &err);
+    check(rc == -1 && !strcmp(err.msg, "scenes: scene is not a regular file"), "scene-is-directory", "%s", err.msg);
+
+    /* The writer writes only what the reader reads: a volume path that outgrows a
+     * line once resolved against the scene's directory is refused, naming the scene;
+     * a path whose line is exactly at the limit is written and reads back the same. */
+    {
+        int max = sf_scene_max_line();
+        char dir[512], txt[512];
+        const char *tail = "[transfer]\ncolor = 0 1 1 1\nalpha = 0 0\n";
+        /* "file = " + dir + "/v.nrrd" = max + 1 characters */
+        size_t dl = (size_t)max + 1 - strlen("file = ") - strlen("/v.nrrd");
+        memset(dir, 'd', dl);
+        dir[dl] = 0;
+        snprintf(txt, sizeof txt, "[volume]\nfile = v.nrrd\n%s", tail);
+        rc = sf_scene_parse_string("lp.ini", txt, dir, &s, &err);
+        int rf = rc == 0 ? sf_scene_format(&s, a, sizeof a, &err) : 0;
+        snprintf(want, sizeof want, "would be %d characters, longer than the %d", max + 1, max);
+        check(rc == 0 && rf == -1 && !strncmp(err.msg, "lp.ini: ", 8) && strstr(err.msg, want), "format-refuses-long-line",
+              "parse %d, format %d: %s", rc, rf, err.msg);
+        dir[dl - 1] = 0;
+        rc = sf_scene_parse_string("lp.ini", txt, dir, &s, &err);
+        rf = rc == 0 ? sf_scene_format(&s, a, sizeof a, &err) : -1;
+        int rt = rf == 0 ? sf_scene_parse_string("lp-roundtrip.ini", a, ".", &t, &err) : -1;
+        if (rt == 0)
+            sf_scene_format(&t, b, sizeof b, NULL);
+        check(rf == 0 && rt == 0 && !strcmp(a, b), "format-line-at-limit", "file line of %zu characters: %s",
+              strlen("file = ") + strlen(s.file), rt ? err.msg : (strcmp(a, b) ? "round trip differs" : "round trip"));
     }
 
     /* Paths: relative to the scene's directory, $SHARED_DATA from the environment. */

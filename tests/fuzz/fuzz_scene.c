@@ -4,7 +4,10 @@
  * input ("fuzz.ini:<line>: ..."); success = the scene validates or fails
  * validation with such a line, and a scene that parses and validates survives a
  * round trip through its text form (sf_scene_format, parsed again, formats to the
- * same text): what the program writes in a report it can read back.
+ * same text): what the program writes it can read back. sf_scene_format may refuse
+ * only a scene it could not write readably (a resolved volume path that makes the
+ * "file = " line longer than sf_scene_max_line), and then with one line naming
+ * the input.
  * The parser never opens the volume file; base_dir is a directory that does not
  * exist all the same. The formatted text holds paths already resolved (relative to
  * the working directory), so the round trip re-parses it with base_dir ".".
@@ -34,19 +37,22 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fuzz_require(err.msg[0] != '\0' && strchr(err.msg, '\n') == NULL, "validation failure without a one-line message");
         return 0;
     }
-    if (sf_scene_format(&s, text1, sizeof text1) != 0)
-        return 0; /* longer than the buffer: not a round-trip question */
+    err.msg[0] = '\0';
+    if (sf_scene_format(&s, text1, sizeof text1, &err) != 0) {
+        /* Every other line is bounded (name: 63 characters, numbers: %.17g); a
+         * relative path that fits its line can outgrow it once resolved. */
+        fuzz_check_message(&err, "fuzz.ini");
+        fuzz_require(s.synth == SF_SCENE_SYNTH_NONE &&
+                         strlen("file = ") + strlen(s.file) > (size_t)sf_scene_max_line(),
+                     "sf_scene_format refused a scene whose every line fits the reader");
+        return 0;
+    }
     err.msg[0] = '\0';
     if (sf_scene_parse_string("fuzz-roundtrip.ini", text1, ".", &t, &err) != 0) {
-        /* Known and open (docs/reliability.md, "Bugs found"): a volume path that fits
-         * the reader's line limit relative to its scene file can exceed it once
-         * resolved, so the formatted scene is unreadable. Everything else is a bug. */
-        if (strstr(err.msg, "line longer than"))
-            return 0;
         fprintf(stderr, "fuzz_scene: the formatted scene does not parse: %s\n---\n%s", err.msg, text1);
         abort();
     }
-    fuzz_require(sf_scene_format(&t, text2, sizeof text2) == 0, "formatting the re-parsed scene failed");
+    fuzz_require(sf_scene_format(&t, text2, sizeof text2, &err) == 0, "formatting the re-parsed scene failed");
     if (strcmp(text1, text2) != 0) {
         fprintf(stderr, "fuzz_scene: round trip changed the scene:\n---\n%s---\n%s", text1, text2);
         abort();

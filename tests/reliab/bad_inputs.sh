@@ -151,6 +151,11 @@ scene $'[image]\nwidth = 32' >"$C/dup.ini";        case_ "scene: section and key
 printf '[scene]\nname = bad\n[image]\nwidth = abc\n' >"$C/num.ini"; case_ "scene: value not a number" "$C/num.ini" "$render" "$C/num.ini" --out "$C/out"
 printf '[scene]\nname = bad\n[volume]\nfile = nothere.nrrd\n[transfer]\ncolor = 0 1 1 1\ncolor = 1 1 1 1\nalpha = 0 0\nalpha = 1 0.5\n[image]\nwidth = 16\nheight = 16\n' >"$C/vol.ini"; case_ "scene: volume file missing" "nothere.nrrd" "$render" "$C/vol.ini" --out "$C/out"
 printf '[scene\nname = bad\n' >"$C/syntax.ini";    case_ "scene: INI syntax error" "$C/syntax.ini" "$render" "$C/syntax.ini" --out "$C/out"
+# inih reads a line past its 200-byte buffer as two: the tail here would set the width
+scene "; $(printf 'x%.0s' {1..197})width = 9" >"$C/long.ini"; case_ "scene: line longer than inih's buffer (a comment whose tail reads as a key)" "$C/long.ini" "$render" "$C/long.ini" --out "$C/out"
+# a relative volume path that fits its line but not once resolved: nothing is written
+deep=$C/$(printf 'd%.0s' {1..40}) && mkdir -p "$deep"
+printf '[volume]\nfile = %s.nrrd\n[transfer]\ncolor = 0 1 1 1\nalpha = 0 0\n' "$(printf 'v%.0s' {1..150})" >"$deep/s.ini"; case_ "scene: --print-scene whose resolved volume path outgrows a line" "$deep/s.ini" "$render" "$deep/s.ini" --print-scene
 
 echo "(table of $n cases written to $table)"
 exit $status
