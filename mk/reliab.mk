@@ -75,22 +75,24 @@ HELP_LINES += "make test-fuzz-smoke           a few seconds of each fuzz target 
 # and Verilator (--binary --timing), each fault once and correct traffic.
 CHECK_RTL := rtl/sf_axis_check.v rtl/sf_axis_pair_check.v
 RB        := $(BUILD)/reliab
+# The bench and what it includes (compiled: the .v files only)
+CHECK_TB  := tb/reliab/axis_check_tb.v $(CHECK_RTL) tb/reliab/xorshift.vh
 
 .PHONY: test-checkers lint-reliab
-$(RB)/axis_check_tb.vvp: tb/reliab/axis_check_tb.v $(CHECK_RTL) | deps-hdl
+$(RB)/axis_check_tb.vvp: $(CHECK_TB) | deps-hdl
 	@mkdir -p $(dir $@)
-	$(IVERILOG) -o $@ $^
-$(RB)/axis_check_tb_fatal.vvp: tb/reliab/axis_check_tb.v $(CHECK_RTL) | deps-hdl
+	$(IVERILOG) -o $@ $(filter %.v,$^)
+$(RB)/axis_check_tb_fatal.vvp: $(CHECK_TB) | deps-hdl
 	@mkdir -p $(dir $@)
-	$(IVERILOG) -DFATAL_MONITORS -o $@ $^
-$(RB)/vchk/axis_check_tb: tb/reliab/axis_check_tb.v $(CHECK_RTL) | deps-hdl
+	$(IVERILOG) -DFATAL_MONITORS -o $@ $(filter %.v,$^)
+$(RB)/vchk/axis_check_tb: $(CHECK_TB) | deps-hdl
 	@mkdir -p $(dir $@)
 	$(VERILATOR) --binary --timing -Wall -Mdir $(dir $@) --top-module axis_check_tb -j 2 \
-	  -CFLAGS -O1 -o axis_check_tb $^ >$(RB)/vchk.log 2>&1 || { cat $(RB)/vchk.log; exit 1; }
-$(RB)/vchk-fatal/axis_check_tb: tb/reliab/axis_check_tb.v $(CHECK_RTL) | deps-hdl
+	  -CFLAGS -O1 -o axis_check_tb $(filter %.v,$^) >$(RB)/vchk.log 2>&1 || { cat $(RB)/vchk.log; exit 1; }
+$(RB)/vchk-fatal/axis_check_tb: $(CHECK_TB) | deps-hdl
 	@mkdir -p $(dir $@)
 	$(VERILATOR) --binary --timing -Wall -DFATAL_MONITORS -Mdir $(dir $@) --top-module axis_check_tb -j 2 \
-	  -CFLAGS -O1 -o axis_check_tb $^ >$(RB)/vchk-fatal.log 2>&1 || { cat $(RB)/vchk-fatal.log; exit 1; }
+	  -CFLAGS -O1 -o axis_check_tb $(filter %.v,$^) >$(RB)/vchk-fatal.log 2>&1 || { cat $(RB)/vchk-fatal.log; exit 1; }
 
 test-checkers: $(RB)/axis_check_tb.vvp $(RB)/axis_check_tb_fatal.vvp $(RB)/vchk/axis_check_tb $(RB)/vchk-fatal/axis_check_tb
 	@tb/reliab/run_axis_check.sh $^

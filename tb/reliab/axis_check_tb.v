@@ -51,15 +51,7 @@ integer cycle = 0;
 
 // Random streams: one xorshift32 per consumer (the sink, source a, source b), so
 // the bench is the same under Icarus and Verilator and needs no $random(seed).
-function [31:0] xorshift;
-    input [31:0] x;
-    reg   [31:0] y;
-    begin
-        y = x ^ (x << 13);
-        y = y ^ (y >> 17);
-        xorshift = y ^ (y << 5);
-    end
-endfunction
+`include "tb/reliab/xorshift.vh" // path from the repository root, where every build runs
 reg [31:0] rnd_sink = 32'h1234_5678, rnd_a = 32'h9abc_def1, rnd_b = 32'h0fed_cba9;
 
 // ---- sink: random backpressure (and the reset_accept fault) ----

@@ -64,15 +64,8 @@ reg [1031:0] path;
 reg [31:0]   seed;
 reg          expect_stale;
 
-function [31:0] xorshift;
-    input [31:0] x;
-    reg   [31:0] y;
-    begin
-        y = x ^ (x << 13);
-        y = y ^ (y >> 17);
-        xorshift = y ^ (y << 5);
-    end
-endfunction
+// Random streams (gaps of a and b, the sink's stalls): xorshift32, one state each.
+`include "tb/reliab/xorshift.vh" // path from the repository root, where every build runs
 reg [31:0] rnd_a = 32'h2545_f491, rnd_b = 32'h9e37_79b9, rnd_m = 32'h7f4a_7c15;
 
 initial begin
