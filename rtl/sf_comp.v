@@ -88,8 +88,9 @@ localparam PTR_W = $clog2(OUT_DEPTH_EFF) > 0 ? $clog2(OUT_DEPTH_EFF) : 1;
 // Credit: joined beats not yet handed out on m_axis (pipeline + FIFO + output reg)
 localparam CAP = OUT_DEPTH_EFF + 1;
 localparam OCC_W = $clog2(CAP + 1);
-// Payload through the skids and the FIFO: {tlast, tuser, tdata}
-localparam PW = 4 * W + 2;
+// Payload through the skids and the FIFO: tdata, with its sideband {tlast, tuser}
+// stored beside it (machine words in a Verilated model: 64 bits at W=16, not 66)
+localparam DW = 4 * W;
 // Clocks from a beat accepted on both s_axis (skids empty, output never stalled) to the
 // same pixel's beat valid on m_axis: skid 1, join->S0 1, pipeline PIPE_STAGES-1,
 // FIFO write 1, FIFO->output register 1
@@ -109,21 +110,21 @@ end
 `endif
 
 // ---------------------------------------------------------------- input skids
-wire [PW-1:0] a_data, b_data;
+wire [DW-1:0] a_data, b_data;
 wire [1:0]    a_side, b_side;
 wire          a_valid, b_valid;
 wire          a_pop, b_pop;
 
-sf_skid #(.DATA_WIDTH(PW), .SIDE_WIDTH(2)) u_skid_a (
+sf_skid #(.DATA_WIDTH(DW), .SIDE_WIDTH(2)) u_skid_a (
     .clk(clk), .rst(rst),
-    .s_data({s_axis_a_tlast, s_axis_a_tuser, s_axis_a_tdata}),
+    .s_data(s_axis_a_tdata), .s_side({s_axis_a_tlast, s_axis_a_tuser}),
     .s_valid(s_axis_a_tvalid), .s_ready(s_axis_a_tready),
     .m_data(a_data), .m_side(a_side), .m_valid(a_valid), .m_ready(a_pop)
 );
 
-sf_skid #(.DATA_WIDTH(PW), .SIDE_WIDTH(2)) u_skid_b (
+sf_skid #(.DATA_WIDTH(DW), .SIDE_WIDTH(2)) u_skid_b (
     .clk(clk), .rst(rst),
-    .s_data({s_axis_b_tlast, s_axis_b_tuser, s_axis_b_tdata}),
+    .s_data(s_axis_b_tdata), .s_side({s_axis_b_tlast, s_axis_b_tuser}),
     .s_valid(s_axis_b_tvalid), .s_ready(s_axis_b_tready),
     .m_data(b_data), .m_side(b_side), .m_valid(b_valid), .m_ready(b_pop)
 );
@@ -134,8 +135,6 @@ wire a_user = a_side[0];
 wire a_last = a_side[1];
 wire b_user = b_side[0];
 wire b_last = b_side[1];
-// (the same two bits through the mux are therefore not read)
-wire unused_side = &{1'b0, a_data[PW-1 -: 2], b_data[PW-1 -: 2]};
 
 // ---------------------------------------------------------------- join
 // An input is "in frame" once it has presented a SOF since reset; before that its
@@ -200,8 +199,8 @@ always @(posedge clk) begin
     take_k0_reg <= zmode_j && (b_front_j ? a_nearer : b_nearer);
     user0_reg <= a_user;
     last0_reg <= a_last;
-    f0_reg <= b_front_j ? b_data[4*W-1:0] : a_data[4*W-1:0];
-    k0_reg <= b_front_j ? a_data[4*W-1:0] : b_data[4*W-1:0];
+    f0_reg <= b_front_j ? b_data : a_data;
+    k0_reg <= b_front_j ? a_data : b_data;
 
     if (rst) begin
         v0_reg <= 1'b0;
@@ -233,6 +232,8 @@ sf_mul #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .MUL_DSP(MUL_DSP)) u_tmu
 // pixel, in volume mode F (its colour lanes are the add's other operand), so one
 // 4W-wide delay line serves both modes.
 
+// The one-bit delay lines are vectors shifted as a whole (bit 1 = the stage after S0),
+// one statement each in a Verilated model instead of one per stage and bit.
 reg [4*W-1:0] p_pipe [1:MUL_LATENCY];
 reg [MUL_LATENCY:1] v_pipe = {MUL_LATENCY{1'b0}};
 reg [MUL_LATENCY:1] z_pipe, user_pipe, last_pipe;
@@ -240,17 +241,13 @@ reg [MUL_LATENCY:1] z_pipe, user_pipe, last_pipe;
 integer i;
 always @(posedge clk) begin
     p_pipe[1] <= take_k0_reg ? k0_reg : f0_reg;
-    v_pipe[1] <= v0_reg;
-    z_pipe[1] <= z0_reg;
-    user_pipe[1] <= user0_reg;
-    last_pipe[1] <= last0_reg;
     for (i = 2; i <= MUL_LATENCY; i = i + 1) begin
         p_pipe[i] <= p_pipe[i-1];
-        v_pipe[i] <= v_pipe[i-1];
-        z_pipe[i] <= z_pipe[i-1];
-        user_pipe[i] <= user_pipe[i-1];
-        last_pipe[i] <= last_pipe[i-1];
     end
+    v_pipe <= {v_pipe[MUL_LATENCY-1:1], v0_reg};
+    z_pipe <= {z_pipe[MUL_LATENCY-1:1], z0_reg};
+    user_pipe <= {user_pipe[MUL_LATENCY-1:1], user0_reg};
+    last_pipe <= {last_pipe[MUL_LATENCY-1:1], last0_reg};
 
     if (rst) begin
         v_pipe <= {MUL_LATENCY{1'b0}};
@@ -276,7 +273,8 @@ always @* begin
 end
 
 reg           vl_reg = 1'b0;
-reg [PW-1:0]  out_pix_reg;
+reg [DW-1:0]  out_data_reg;
+reg [1:0]     out_side_reg;
 // Which lanes of the last beat clipped (volume mode, valid beats only). Registered
 // first and ORed into the sticky flag a cycle later, so that the flag's enable is not
 // at the end of the add's carry chain (the critical path on iCE40 HX8K otherwise).
@@ -284,7 +282,8 @@ reg [2:0]     sat_lanes_reg = 3'b000;
 
 always @(posedge clk) begin
     vl_reg <= v_end;
-    out_pix_reg <= {last_pipe[MUL_LATENCY], user_pipe[MUL_LATENCY], z_end ? p_end : res};
+    out_data_reg <= z_end ? p_end : res;
+    out_side_reg <= {last_pipe[MUL_LATENCY], user_pipe[MUL_LATENCY]};
     sat_lanes_reg <= lane_sat & {3{v_end && !z_end}};
 
     if (|sat_lanes_reg) begin
@@ -302,11 +301,13 @@ end
 // Memory written from the last stage, read synchronously into the output register
 // (maps onto block RAM where there is one). The credit counter guarantees a write
 // never finds it full, so there is no write-side ready.
-reg [PW-1:0]    mem [0:OUT_DEPTH_EFF-1];
+reg [DW-1:0]    mem_data [0:OUT_DEPTH_EFF-1];
+reg [1:0]       mem_side [0:OUT_DEPTH_EFF-1];
 reg [PTR_W-1:0] wr_ptr_reg = {PTR_W{1'b0}};
 reg [PTR_W-1:0] rd_ptr_reg = {PTR_W{1'b0}};
 reg [PTR_W:0]   fifo_count_reg = {(PTR_W+1){1'b0}};
-reg [PW-1:0]    m_data_reg;
+reg [DW-1:0]    m_data_reg;
+reg [1:0]       m_side_reg;
 reg             m_valid_reg = 1'b0;
 
 wire fifo_wr = vl_reg;
@@ -314,10 +315,12 @@ wire fifo_rd = (fifo_count_reg != 0) && (!m_valid_reg || m_axis_tready);
 
 always @(posedge clk) begin
     if (fifo_wr) begin
-        mem[wr_ptr_reg] <= out_pix_reg;
+        mem_data[wr_ptr_reg] <= out_data_reg;
+        mem_side[wr_ptr_reg] <= out_side_reg;
     end
     if (fifo_rd) begin
-        m_data_reg <= mem[rd_ptr_reg];
+        m_data_reg <= mem_data[rd_ptr_reg];
+        m_side_reg <= mem_side[rd_ptr_reg];
     end
 end
 
@@ -380,9 +383,9 @@ always @(posedge clk) begin
     end
 end
 
-assign m_axis_tdata = m_data_reg[4*W-1:0];
-assign m_axis_tuser = m_data_reg[4*W];
-assign m_axis_tlast = m_data_reg[4*W+1];
+assign m_axis_tdata = m_data_reg;
+assign m_axis_tuser = m_side_reg[0];
+assign m_axis_tlast = m_side_reg[1];
 // Low while rst is high (AXI: "during reset, TVALID must be driven LOW"), also in
 // the first reset cycle, before m_valid_reg has cleared (docs/reliability.md).
 assign m_axis_tvalid = m_valid_reg && !rst;

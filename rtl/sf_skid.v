@@ -14,6 +14,10 @@
  * instead of being the enable of DATA_WIDTH output flip-flops. That wide, late enable
  * (join -> pop -> 66 enables, far apart) was the chip's critical path on iCE40 HX8K.
  * The price is one 2:1 mux (select = a flip-flop) after the entries on m_data.
+ *
+ * The sideband (tuser, tlast) is stored beside the payload, not in it: m_data is then
+ * exactly the payload (a 64-bit word for W=16, not a 66-bit one), which keeps the
+ * Verilated model in machine words (docs/tree.md, "Performance").
  */
 
 `resetall
@@ -22,11 +26,10 @@
 
 module sf_skid #
 (
-    // Width of the payload (tdata + sideband) in bits
-    parameter DATA_WIDTH = 66,
-    // Top payload bits also kept as a register copy of the head entry (m_side): control
-    // bits the consumer decides with (tuser, tlast) then come from a flip-flop, not
-    // through the entry mux
+    // Width of the payload (tdata) in bits
+    parameter DATA_WIDTH = 64,
+    // Width of the sideband (tuser, tlast): the consumer decides with these bits, so the
+    // head entry's are presented from a register copy (m_side), not through the entry mux
     parameter SIDE_WIDTH = 2
 )
 (
@@ -34,16 +37,18 @@ module sf_skid #
     input  wire                  rst,
 
     input  wire [DATA_WIDTH-1:0] s_data,
+    input  wire [SIDE_WIDTH-1:0] s_side,
     input  wire                  s_valid,
     output wire                  s_ready,
 
     output wire [DATA_WIDTH-1:0] m_data,
-    output wire [SIDE_WIDTH-1:0] m_side,   // = m_data[DATA_WIDTH-1 -: SIDE_WIDTH]
+    output wire [SIDE_WIDTH-1:0] m_side,   // the head entry's s_side, from a register
     output wire                  m_valid,
     input  wire                  m_ready
 );
 
 reg [DATA_WIDTH-1:0] mem0_reg, mem1_reg;
+reg [SIDE_WIDTH-1:0] side0_reg, side1_reg;
 reg                  wr_ptr_reg = 1'b0;
 reg                  rd_ptr_reg = 1'b0;
 reg [1:0]            count_reg = 2'd0;
@@ -68,18 +73,18 @@ always @(posedge clk) begin
     // Datapath: written only by push (an input-side signal), no reset.
     if (push && !wr_ptr_reg) begin
         mem0_reg <= s_data;
+        side0_reg <= s_side;
     end
     if (push && wr_ptr_reg) begin
         mem1_reg <= s_data;
+        side1_reg <= s_side;
     end
 end
 
 // The head's side bits after this edge: the input beat if it lands in an empty buffer
 // (or replaces the only entry as it leaves), the other entry if the head leaves a full
 // buffer (no push then: s_ready_reg is low when both entries are full), else unchanged.
-wire [SIDE_WIDTH-1:0] s_side = s_data[DATA_WIDTH-1 -: SIDE_WIDTH];
-wire [SIDE_WIDTH-1:0] other_side = rd_ptr_reg ? mem0_reg[DATA_WIDTH-1 -: SIDE_WIDTH]
-                                              : mem1_reg[DATA_WIDTH-1 -: SIDE_WIDTH];
+wire [SIDE_WIDTH-1:0] other_side = rd_ptr_reg ? side0_reg : side1_reg;
 always @(posedge clk) begin
     if (count_reg == 2'd0 || (pop && count_reg == 2'd1)) begin
         side_reg <= s_side;

@@ -2,11 +2,16 @@
 # tree_build.sh — generate and Verilate the chip tree for one topology, cached.
 #
 #   tb/tree_build.sh --grid GXxGYxGZ [--keep MASK|@FILE] [--w W] [--round R]
-#                    [--mul-levels L] [--mul-dsp 0|1] [--opt test|fast] [--trace] [--quiet]
+#                    [--mul-levels L] [--mul-dsp 0|1] [--checked [--check-frame 0]]
+#                    [--opt test|fast] [--trace] [--quiet]
 #
 # Prints the harness binary's path (build/tree/<key>/Vtree) on standard output; its
 # options are in `Vtree --help` and docs/tree.md. <key> names the topology and the
-# build: g<grid>[-k<mask hash>]-w<W>-r<ROUND>[-m<L>][-dsp]-<opt>[-trace]. A build is
+# build: g<grid>[-k<mask hash>]-w<W>-r<ROUND>[-m<L>][-dsp][-chk[-noframe]]-<opt>[-trace].
+# --checked builds every chip as sf_comp_checked (AXI4-Stream monitors on its three
+# ports; a violation prints the cycle, instance and signal and ends the run with $fatal);
+# --check-frame 0 leaves out the framing checks, for runs that break framing on purpose.
+# A build is
 # redone only when the netlist, the RTL, the harness or the C model changed (only
 # relinked when just the C changed); a fresh one prints its wall time on stderr.
 # --opt test (default) compiles the C++ at -O1 for the
@@ -14,7 +19,7 @@
 # Run from the repository root (the Makefile does).
 set -euo pipefail
 
-grid= keep=all w=16 round=1 opt=test trace=0 quiet=0 mul=1 dsp=0
+grid= keep=all w=16 round=1 opt=test trace=0 quiet=0 mul=1 dsp=0 chk=()
 while (($#)); do
   case $1 in
     --grid) grid=$2; shift 2 ;;
@@ -23,6 +28,8 @@ while (($#)); do
     --round) round=$2; shift 2 ;;
     --mul-levels) mul=$2; shift 2 ;;
     --mul-dsp) dsp=$2; shift 2 ;;
+    --checked) chk+=(--checked); shift ;;
+    --check-frame) chk+=(--check-frame "$2"); shift 2 ;;
     --opt) opt=$2; shift 2 ;;
     --trace) trace=1; shift ;;
     --quiet) quiet=1; shift ;;
@@ -47,7 +54,7 @@ fi
 treegen=$BUILD/tree/tools/treegen
 lib=$BUILD/tree/libtree-$opt.a
 
-base=$("$treegen" --grid "$grid" --keep "$keep" --w "$w" --round "$round" --mul-levels "$mul" --mul-dsp "$dsp" --key)
+base=$("$treegen" --grid "$grid" --keep "$keep" --w "$w" --round "$round" --mul-levels "$mul" --mul-dsp "$dsp" "${chk[@]}" --key)
 key=$base-$opt
 ((trace)) && key=$key-trace
 dir=$BUILD/tree/$key
@@ -57,7 +64,7 @@ exec 9>"$dir/.lock"
 flock 9
 
 # Netlist: rewrite only when it changes, so the cache survives re-generation.
-"$treegen" --grid "$grid" --keep "$keep" --w "$w" --round "$round" --mul-levels "$mul" --mul-dsp "$dsp" --out "$dir/sf_tree.v.new"
+"$treegen" --grid "$grid" --keep "$keep" --w "$w" --round "$round" --mul-levels "$mul" --mul-dsp "$dsp" "${chk[@]}" --out "$dir/sf_tree.v.new"
 if cmp -s "$dir/sf_tree.v.new" "$dir/sf_tree.v"; then rm "$dir/sf_tree.v.new"; else mv "$dir/sf_tree.v.new" "$dir/sf_tree.v"; fi
 info=$("$treegen" --grid "$grid" --keep "$keep" --info)
 nleaves=$(awk '$1=="leaves"{print $2}' <<<"$info")
@@ -86,7 +93,7 @@ stamp=$dir/obj/verilated.stamp
 # changed on the C++ side (it tracks headers itself) and relinks for a new C archive.
 verilate=0 stale=0
 if [[ ! -f $stamp ]]; then verilate=1; else
-  for s in "$dir/sf_tree.v" "$RTL"/*.v "$0"; do [[ $s -nt $stamp ]] && { verilate=1; break; }; done
+  for s in "$dir/sf_tree.v" "$RTL"/*.v "$0" tb/tree_sim.vlt; do [[ $s -nt $stamp ]] && { verilate=1; break; }; done
 fi
 if [[ ! -x $bin ]] || ((verilate)); then stale=1; else
   for s in "$dir/tree_config.h" tb/tree_main.cpp tb/tree_tb.h "$lib"; do [[ $s -nt $bin ]] && { stale=1; break; }; done
@@ -112,7 +119,7 @@ if ((stale)); then
   if ((verilate)); then
     nice verilator --cc --exe -Wall -Wno-fatal $vl_opt \
       --x-assign fast --x-initial fast --no-timing ${TREE_VFLAGS:-} "${tr_flags[@]}" \
-      --top-module sf_tree --prefix Vtree -I"$RTL" \
+      --top-module sf_tree --prefix Vtree -I"$RTL" "$top/tb/tree_sim.vlt" \
       --Mdir "$adir/obj" -o "$adir/Vtree" \
       -CFLAGS "$opt_c $arch -std=c++14 -I$top/tb -I$adir" \
       "$adir/sf_tree.v" "$top/tb/tree_main.cpp" "$alib" -LDFLAGS "-lm" \

@@ -144,6 +144,7 @@ typedef struct opts {
     int wrong_front; /* -1 none */
     int wrong_round;
     long long inject_drop, inject_dup; /* -1 none */
+    int inject_valid_drop, inject_data_change; /* leaf, -1 none */
     const char *out, *json, *trace;
     long trace_first, trace_last;
     int print_pixels;
@@ -183,6 +184,9 @@ static void usage(FILE *fp, const tree_tb_build *b)
             "  --wrong-round       use the other ROUND in the C model only (must then mismatch)\n"
             "  --inject-drop K     discard the K-th root beat before checking (must count one lost)\n"
             "  --inject-dup K      check the K-th root beat twice (must count one duplicated)\n"
+            "  --inject-valid-drop L  leaf L lowers tvalid once while stalled, before its handshake\n"
+            "                      (an AXI4-Stream violation: a --checked build must stop with it)\n"
+            "  --inject-data-change L  leaf L changes tdata once while stalled (likewise)\n"
             "Output:\n"
             "  --out FILE          write the root stream of frame 0 as received from the RTL\n"
             "  --json FILE         write the figures as JSON\n"
@@ -266,6 +270,7 @@ static int parse_opts(int argc, char **argv, opts *o, const tree_tb_build *b)
     o->seed = 1;
     o->wrong_front = -1;
     o->inject_drop = o->inject_dup = -1;
+    o->inject_valid_drop = o->inject_data_change = -1;
     o->trace_first = 0;
     o->trace_last = -1;
     o->print_pixels = 8;
@@ -383,6 +388,14 @@ static int parse_opts(int argc, char **argv, opts *o, const tree_tb_build *b)
                 o->inject_drop = v;
             else
                 o->inject_dup = v;
+        } else if (!strcmp(a, "--inject-valid-drop") || !strcmp(a, "--inject-data-change")) {
+            NEED();
+            if (parse_long(a, argv[++i], 0, 0x7fffffffL, &v))
+                return -1;
+            if (!strcmp(a, "--inject-valid-drop"))
+                o->inject_valid_drop = (int)v;
+            else
+                o->inject_data_change = (int)v;
         } else if (!strcmp(a, "--out")) {
             NEED();
             o->out = argv[++i];
@@ -616,6 +629,12 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
     opts *o = &t->o;
     if (o->wrong_front >= 0 && o->wrong_front >= t->nchips) {
         fprintf(stderr, "tree: --wrong-front %d: this tree has %d chips\n", o->wrong_front, t->nchips);
+        return -1;
+    }
+    if (o->inject_valid_drop >= t->n || o->inject_data_change >= t->n) {
+        fprintf(stderr, "tree: --inject-%s %d: this tree has %d leaves\n",
+                o->inject_valid_drop >= t->n ? "valid-drop" : "data-change",
+                o->inject_valid_drop >= t->n ? o->inject_valid_drop : o->inject_data_change, t->n);
         return -1;
     }
     /* a one-leaf tree has no chips; its node_front port is one unused bit, so "0" is fine too */
@@ -1043,8 +1062,24 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
             }
         m->tick(m->ctx);
         cycle++;
+        /* protocol faults, once each, on a leaf whose beat was not taken at this edge */
+        int held_low = -1;
+        if (o->inject_valid_drop >= 0 && valid[o->inject_valid_drop]) {
+            held_low = o->inject_valid_drop;
+            valid[held_low] = 0;
+            put_bit(io->s_tvalid, held_low, 0);
+            fprintf(stderr, "tree: injected: leaf %d lowers tvalid before its handshake at cycle %lld\n", held_low,
+                    cycle);
+            o->inject_valid_drop = -1;
+        }
+        if (o->inject_data_change >= 0 && valid[o->inject_data_change]) {
+            int L = o->inject_data_change;
+            put_bit(io->s_tdata, L * lane_bits, !get_bit(io->s_tdata, L * lane_bits));
+            fprintf(stderr, "tree: injected: leaf %d changes tdata while stalled at cycle %lld\n", L, cycle);
+            o->inject_data_change = -1;
+        }
         for (int i = 0; i < n; i++)
-            if (!valid[i])
+            if (!valid[i] && i != held_low)
                 DECIDE(i);
 
         if (drain < 0 && got >= total)

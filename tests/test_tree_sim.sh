@@ -16,6 +16,10 @@
 # W=8; a 64-leaf build is most of this test's time); one small tree also with the
 # chip's MUL_DSP=1 multiplier (same bits, same latency), and one at W=24 (lanes that
 # straddle 32-bit words in the harness's bus packing).
+# Every build is --checked: each chip is sf_comp_checked, AXI4-Stream monitors on all
+# its ports, so a protocol violation anywhere in a tree stops the run ($fatal) with the
+# cycle, instance and signal; 6. shows that it does, for a leaf that drops tvalid
+# before its handshake and one that changes tdata under a stall.
 set -uo pipefail
 BUILD=${BUILD:-build}
 fails=0
@@ -27,8 +31,8 @@ trap 'rm -rf "$tmp"' EXIT
 # field LINE NAME: the value after NAME in a harness summary line
 field() { awk -v k="$2" '{for (i = 1; i < NF; i++) if ($i == k) {print $(i + 1); exit}}' <<<"$1"; }
 
-build() { # build GRID KEEP W [MUL_DSP] -> path of Vtree (empty on failure)
-  tb/tree_build.sh --grid "$1" --keep "$2" --w "$3" --mul-dsp "${4:-0}" --quiet 2>"$tmp/build.err" || {
+build() { # build GRID KEEP W [MUL_DSP [extra tree_build.sh options]] -> path of Vtree (empty on failure)
+  tb/tree_build.sh --grid "$1" --keep "$2" --w "$3" --mul-dsp "${4:-0}" ${5---checked} --quiet 2>"$tmp/build.err" || {
     fail "build $1 keep $2 W=$3" "$(tail -5 "$tmp/build.err")"
     return 1
   }
@@ -150,5 +154,28 @@ bin=$(build 3x1x1 all 16) && {
   if ((rc == 2)) && grep -q "2 files, but this tree has 3 leaves" "$tmp/e"; then
     pass "harness rejects wrong leaf count" "$(cat "$tmp/e")"
   else fail "harness rejects wrong leaf count" "rc $rc $(cat "$tmp/e")"; fi
+}
+
+# 6. the monitors in the tree fire: a leaf source breaking the handshake stops a checked
+#    tree with the instance and the signal; the plain tree (no monitors) runs on.
+chk=$(build 2x2x2 all 16) && plain=$(build 2x2x2 all 16 0 "") && {
+  for f in "valid-drop 5:tvalid: dropped before the handshake" "data-change 2:tdata: changed while tvalid && !tready"; do
+    inj=${f%%:*} want=${f#*:}
+    # (the monitor's report is on standard output, the harness's on standard error)
+    # ($fatal aborts the process: the subshell keeps the shell's "Aborted" note quiet)
+    ("$chk" --sweep --seed 3 --inject-$inj --quiet >"$tmp/o" 2>&1; exit $?) 2>/dev/null; rc=$?
+    hit=$(grep -m1 "^sf_axis_check: TOP.sf_tree.u_chip[0-9]*.chk_[ab]: cycle [0-9]* .*: $want" "$tmp/o")
+    if ((rc != 0)) && [[ -n $hit ]] && ! grep -q -- "-> ok" "$tmp/o"; then
+      pass "monitors catch --inject-$inj" "exit $rc: $hit"
+    else
+      fail "monitors catch --inject-$inj" "rc $rc, expected a '$want' report: $(head -3 "$tmp/o")"
+    fi
+    "$plain" --sweep --seed 3 --inject-$inj --quiet >"$tmp/o" 2>&1; rc=$?
+    if ! grep -q "^sf_axis_check" "$tmp/o" && grep -q "frames 46" "$tmp/o"; then
+      pass "plain tree has no monitors (--inject-$inj)" "the same fault runs to the end without them (exit $rc)"
+    else
+      fail "plain tree has no monitors (--inject-$inj)" "rc $rc: $(head -3 "$tmp/o")"
+    fi
+  done
 }
 ((fails == 0))

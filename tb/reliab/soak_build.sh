@@ -2,8 +2,8 @@
 # soak_build.sh --grid G [--w W] [--round R] [--plain] — build the soak binary for one tree.
 #
 # The tree's netlist comes from the tree generator (semiframe treegen, the one
-# topology source) with every sf_comp instance switched to sf_comp_checked (same
-# ports and parameters, plus protocol monitors on all three stream ports), so the
+# topology source) with --checked: every chip is sf_comp_checked (same ports and
+# parameters, plus protocol monitors on all three stream ports), so the
 # whole soak runs under the monitors. --plain keeps sf_comp (about 1.5x faster:
 # the monitors cost a third of the simulation time of a 64-leaf tree).
 # The harness is tb/tree_main.cpp (the tree's thin Verilator layer, unchanged) over
@@ -26,24 +26,22 @@ done
 BUILD=${BUILD:-build}
 T=$BUILD/tree
 treegen=$T/tools/treegen
-key=$("$treegen" --grid "$grid" --w "$w" --round "$round" --key)-checked
-((plain)) && key=${key%-checked}-plain
+chk=(--checked)
+((plain)) && chk=()
+key=$("$treegen" --grid "$grid" --w "$w" --round "$round" "${chk[@]}" --key)
+((plain)) && key=$key-plain
 dir=$BUILD/soak/$key
 mkdir -p "$dir"
 
-"$treegen" --grid "$grid" --w "$w" --round "$round" --out "$dir/sf_tree.v.gen"
+"$treegen" --grid "$grid" --w "$w" --round "$round" "${chk[@]}" --out "$dir/sf_tree.v.new"
 nchips=$("$treegen" --grid "$grid" --info | awk '$1=="chips"{print $2}')
 nleaves=$("$treegen" --grid "$grid" --info | awk '$1=="leaves"{print $2}')
 grid_n=$("$treegen" --grid "$grid" --info | awk '$1=="grid"{print $2}')
-if ((plain)); then
-  cp "$dir/sf_tree.v.gen" "$dir/sf_tree.v.new"
-  swapped=$(grep -c '^sf_comp #(' "$dir/sf_tree.v.new" || true)
-else
-  sed -E 's/^sf_comp #\(/sf_comp_checked #(/' "$dir/sf_tree.v.gen" >"$dir/sf_tree.v.new"
-  swapped=$(grep -c '^sf_comp_checked #(' "$dir/sf_tree.v.new" || true)
-fi
+want='^sf_comp_checked #\('
+((plain)) && want='^sf_comp #\('
+swapped=$(grep -cE "$want" "$dir/sf_tree.v.new" || true)
 if [[ $swapped != "$nchips" ]]; then
-  echo "soak_build.sh: expected $nchips 'sf_comp #(' instances in the generated netlist, switched $swapped" >&2
+  echo "soak_build.sh: expected $nchips chip instances ($want) in the generated netlist, found $swapped" >&2
   exit 1
 fi
 if cmp -s "$dir/sf_tree.v.new" "$dir/sf_tree.v"; then rm "$dir/sf_tree.v.new"; else mv "$dir/sf_tree.v.new" "$dir/sf_tree.v"; fi
@@ -72,7 +70,7 @@ for c in sf_err sf_kd sf_kd_text sf_frame sf_tree sf_randframe; do cobjs+=("$T/o
 bin=$dir/Vsoak
 stale=0
 if [[ ! -x $bin ]]; then stale=1; else
-  for s in "$dir/sf_tree.v" "$dir/tree_config.h" rtl/*.v tb/tree_main.cpp tb/tree_tb.h "${cobjs[@]}" "$0"; do
+  for s in "$dir/sf_tree.v" "$dir/tree_config.h" rtl/*.v tb/tree_main.cpp tb/tree_tb.h tb/tree_sim.vlt "${cobjs[@]}" "$0"; do
     [[ $s -nt $bin ]] && { stale=1; break; }
   done
 fi
@@ -83,7 +81,7 @@ if ((stale)); then
   abs=()
   for o in "${cobjs[@]}"; do abs+=("$top/$o"); done
   nice verilator --cc --exe --build -j 2 -Wall -Wno-fatal -O3 --x-assign fast --x-initial fast --no-timing \
-    --top-module sf_tree --prefix Vtree -Irtl --Mdir "$dir/obj" -o "$top/$bin" \
+    --top-module sf_tree --prefix Vtree -Irtl "$top/tb/tree_sim.vlt" --Mdir "$dir/obj" -o "$top/$bin" \
     -CFLAGS "-O3 -march=native -std=c++14 -I$top/tb -I$top/$dir" \
     -MAKEFLAGS "OPT_FAST=-O3 OPT_SLOW=-O1 OPT_GLOBAL=-O3" \
     "$dir/sf_tree.v" "$top/tb/tree_main.cpp" "${abs[@]}" -LDFLAGS "-lm" \
