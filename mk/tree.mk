@@ -11,7 +11,7 @@ TREE_CORE  := cmodel/sf_err.c cmodel/sf_kd.c cmodel/sf_kd_text.c cmodel/sf_frame
               cmodel/sf_tree.c cmodel/sf_randframe.c
 TREE_OBJS     := $(TREE_CORE:%.c=$(BUILD)/obj/%.o)
 TREE_OBJS_SAN := $(TREE_CORE:%.c=$(BUILD)/obj-san/%.o)
-TREE_HDRS  := $(wildcard cmodel/*.h tb/tree_tb.h tests/*.h)
+TREE_HDRS  := $(wildcard cmodel/*.h tb/tree_tb.h tb/tree_bus.h tests/*.h)
 
 # Harness logic (C, compiled by gcc), two flavours: -O2 for the tests' builds,
 # -O3 -march=native for the benchmark's.

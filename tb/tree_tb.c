@@ -32,6 +32,7 @@
 #include "sf_kd.h"
 #include "sf_randframe.h"
 #include "sf_tree.h"
+#include "tree_bus.h"
 
 /* ------------------------------------------------------------------ io buffers */
 
@@ -75,23 +76,6 @@ void tree_tb_io_free(tree_tb_io *io)
     memset(io, 0, sizeof *io);
 }
 
-static inline void put_bits(uint32_t *v, unsigned off, unsigned n, uint32_t x)
-{
-    unsigned wi = off >> 5, bi = off & 31;
-    uint64_t cur = (uint64_t)v[wi] | ((uint64_t)v[wi + 1] << 32);
-    uint64_t mask = (((uint64_t)1 << n) - 1) << bi;
-    cur = (cur & ~mask) | (((uint64_t)x << bi) & mask);
-    v[wi] = (uint32_t)cur;
-    v[wi + 1] = (uint32_t)(cur >> 32);
-}
-
-static inline uint32_t get_bits(const uint32_t *v, unsigned off, unsigned n)
-{
-    unsigned wi = off >> 5, bi = off & 31;
-    uint64_t cur = (uint64_t)v[wi] | ((uint64_t)v[wi + 1] << 32);
-    return (uint32_t)((cur >> bi) & (((uint64_t)1 << n) - 1));
-}
-
 /* Leaf i's pixel into the tdata bus; W = 8 and 16 fill whole words. */
 static inline void pack_pixel(uint32_t *v, int i, int w, int lane_bits, const uint32_t *q)
 {
@@ -107,15 +91,6 @@ static inline void pack_pixel(uint32_t *v, int i, int w, int lane_bits, const ui
     }
 }
 
-static inline void put_bit(uint32_t *v, int i, int b)
-{
-    if (b)
-        v[i >> 5] |= 1u << (i & 31);
-    else
-        v[i >> 5] &= ~(1u << (i & 31));
-}
-
-static inline int get_bit(const uint32_t *v, int i) { return (int)((v[i >> 5] >> (i & 31)) & 1u); }
 
 /* ------------------------------------------------------------------ options */
 
@@ -215,13 +190,13 @@ static int parse_vec3(const char *opt, const char *s, double v[3])
     return 0;
 }
 
-static int parse_prob(const char *opt, const char *s, double *p)
+int tree_tb_parse_prob(const char *prog, const char *opt, const char *s, double *p)
 {
     char *end;
     errno = 0;
     *p = strtod(s, &end);
     if (errno || *end || end == s || !(*p >= 0.0 && *p < 1.0)) {
-        fprintf(stderr, "tree: %s '%s': expected a probability in [0, 1)\n", opt, s);
+        fprintf(stderr, "%s: %s '%s': expected a probability in [0, 1)\n", prog, opt, s);
         return -1;
     }
     return 0;
@@ -360,11 +335,11 @@ static int parse_opts(int argc, char **argv, opts *o, const tree_tb_build *b)
             o->frames = (int)v;
         } else if (!strcmp(a, "--stall")) {
             NEED();
-            if (parse_prob(a, argv[++i], &o->p_gap))
+            if (tree_tb_parse_prob("tree", a, argv[++i], &o->p_gap))
                 return -1;
         } else if (!strcmp(a, "--backpressure")) {
             NEED();
-            if (parse_prob(a, argv[++i], &o->p_bp))
+            if (tree_tb_parse_prob("tree", a, argv[++i], &o->p_bp))
                 return -1;
         } else if (!strcmp(a, "--no-stall")) {
             o->p_gap = o->p_bp = 0.0;
@@ -867,6 +842,17 @@ static void progress_line(const tb *t, long long cycle, long long got, size_t to
     (void)t;
 }
 
+void tree_tb_reset(tree_tb_io *io, tree_tb_model *m)
+{
+    io->rst = 1;
+    io->m_tready = 1;
+    for (int k = 0; k < 4; k++) {
+        m->settle(m->ctx, io);
+        m->tick(m->ctx);
+    }
+    io->rst = 0;
+}
+
 static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame *root_out)
 {
     opts *o = &t->o;
@@ -897,14 +883,7 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
         m->trace_enable(m->ctx, trace_on);
     }
 
-    /* reset: a few clocks with nothing valid */
-    io->rst = 1;
-    io->m_tready = 1;
-    for (int k = 0; k < 4; k++) {
-        m->settle(m->ctx, io);
-        m->tick(m->ctx);
-    }
-    io->rst = 0;
+    tree_tb_reset(io, m);
 
     int cfg_frame = -1;
 #define APPLY_CFG(f)                                                                 \

@@ -70,7 +70,7 @@ for c in sf_err sf_kd sf_kd_text sf_frame sf_tree sf_randframe; do cobjs+=("$T/o
 bin=$dir/Vsoak
 stale=0
 if [[ ! -x $bin ]]; then stale=1; else
-  for s in "$dir/sf_tree.v" "$dir/tree_config.h" rtl/*.v tb/tree_main.cpp tb/tree_tb.h tb/tree_sim.vlt "${cobjs[@]}" "$0"; do
+  for s in "$dir/sf_tree.v" "$dir/tree_config.h" rtl/*.v tb/tree_main.cpp tb/tree_tb.h tb/tree_bus.h tb/tree_sim.vlt "${cobjs[@]}" "$0"; do
     [[ $s -nt $bin ]] && { stale=1; break; }
   done
 fi

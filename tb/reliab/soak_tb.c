@@ -30,6 +30,7 @@
 #include "sf_kd.h"
 #include "sf_randframe.h"
 #include "sf_tree.h"
+#include "tree_bus.h"
 #include "tree_tb.h"
 
 #define NSETS 3  /* leaf sets: two in volume mode, one in Z mode */
@@ -87,18 +88,6 @@ static int parse_count(const char *opt, const char *s, long long lo, long long *
     return 0;
 }
 
-static int parse_prob(const char *opt, const char *s, double *p)
-{
-    char *end;
-    errno = 0;
-    *p = strtod(s, &end);
-    if (errno || *end || end == s || !(*p >= 0.0 && *p < 1.0)) {
-        fprintf(stderr, "soak: %s '%s': expected a probability in [0, 1)\n", opt, s);
-        return -1;
-    }
-    return 0;
-}
-
 /* 0 ok, 1 help printed, -1 bad usage */
 static int parse_opts(int argc, char **argv, soak_opts *o, const tree_tb_build *b)
 {
@@ -141,10 +130,10 @@ static int parse_opts(int argc, char **argv, soak_opts *o, const tree_tb_build *
             o->width = (int)w;
             o->height = (int)h;
         } else if (!strcmp(a, "--stall")) {
-            if (parse_prob(a, v, &o->p_gap))
+            if (tree_tb_parse_prob("soak", a, v, &o->p_gap))
                 return -1;
         } else if (!strcmp(a, "--backpressure")) {
-            if (parse_prob(a, v, &o->p_bp))
+            if (tree_tb_parse_prob("soak", a, v, &o->p_bp))
                 return -1;
         } else if (!strcmp(a, "--seed")) {
             if (parse_count(a, v, 0, &n))
@@ -164,36 +153,6 @@ static int parse_opts(int argc, char **argv, soak_opts *o, const tree_tb_build *
         }
     }
     return 0;
-}
-
-static inline void put_bit(uint32_t *v, int i, int b)
-{
-    if (b)
-        v[i >> 5] |= 1u << (i & 31);
-    else
-        v[i >> 5] &= ~(1u << (i & 31));
-}
-static inline int get_bit(const uint32_t *v, int i) { return (int)((v[i >> 5] >> (i & 31)) & 1u); }
-/* n <= 32 bits at bit offset off of a little-endian word array (io's bus layout),
- * word at a time: the soak writes 4 lanes a leaf beat, ~40 leaf beats a cycle. The
- * second word is touched only when the field crosses into it (m_tdata has exactly
- * the words it needs). */
-static inline void put_bits(uint32_t *v, unsigned off, unsigned n, uint32_t x)
-{
-    unsigned k = off >> 5, b = off & 31;
-    uint64_t m = (n == 32 ? 0xffffffffull : ((1ull << n) - 1)) << b;
-    uint64_t y = (uint64_t)x << b;
-    v[k] = (v[k] & ~(uint32_t)m) | ((uint32_t)y & (uint32_t)m);
-    if (b + n > 32)
-        v[k + 1] = (v[k + 1] & ~(uint32_t)(m >> 32)) | ((uint32_t)(y >> 32) & (uint32_t)(m >> 32));
-}
-static inline uint32_t get_bits(const uint32_t *v, unsigned off, unsigned n)
-{
-    unsigned k = off >> 5, b = off & 31;
-    uint64_t cur = v[k];
-    if (b + n > 32)
-        cur |= (uint64_t)v[k + 1] << 32;
-    return (uint32_t)((cur >> b) & (n == 32 ? 0xffffffffull : ((1ull << n) - 1)));
 }
 
 /* One view configuration of the tree's inputs. */
@@ -322,13 +281,7 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *b, tree_tb_io *io, 
     uint32_t gap_th = (uint32_t)(o->p_gap * 4294967296.0), bp_th = (uint32_t)(o->p_bp * 4294967296.0);
     uint32_t mask = sf_max(w);
 
-    io->rst = 1;
-    io->m_tready = 1;
-    for (int k = 0; k < 4; k++) {
-        m->settle(m->ctx, io);
-        m->tick(m->ctx);
-    }
-    io->rst = 0;
+    tree_tb_reset(io, m);
     long long cfg_frame = 0;
     apply_cfg(&s, io, 0);
 
