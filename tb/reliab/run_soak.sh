@@ -21,6 +21,7 @@ if [[ $mode == long ]]; then
   per=$(awk -v b="$beats" -v c="$chunks" 'BEGIN{printf "%.0f", (b + c - 1) / c}')
   : >"$log"
   pids=()
+  rm -f build/soak/soak-*.out build/soak/soak-*.json build/soak/soak-*.rc build/soak/soak-*.err
   for ((k = 1; k <= chunks; k++)); do
     ( nice "$bin" --beats "$per" --seed $k --json build/soak/soak-$k.json ${SOAK_ARGS:-} \
         >build/soak/soak-$k.out 2>build/soak/soak-$k.err; echo $? >build/soak/soak-$k.rc ) &
@@ -38,7 +39,7 @@ if [[ $mode == long ]]; then
          split(substr($0, RSTART, RLENGTH), b, " "); mm += b[2]; lo += b[4]; du += b[6]; ex += b[8] }
        match($0, /sim_s [0-9.]+/) { split(substr($0, RSTART, RLENGTH), c, " "); s += c[2] }
        END { printf "soak total: %d runs, %d root beats, mismatches %d lost %d duplicated %d extra %d, %.0f s of simulation, %.0f beats/s per run\n", NR, got, mm, lo, du, ex, s, got / (s > 0 ? s : 1) }' \
-    build/soak/soak-*.out | tee -a "$log"
+    $(for ((k = 1; k <= chunks; k++)); do echo build/soak/soak-$k.out; done) | tee -a "$log"
   exit $rc
 fi
 status=0
