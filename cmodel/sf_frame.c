@@ -1,11 +1,11 @@
 /* sf_frame.c — semiframes in memory and the stream file format (see sf_frame.h). */
 #include "sf_frame.h"
+#include "sf_file.h"
 
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 static int check_shape(const char *name, int width, int height, int w, int mode, sf_err *err)
 {
@@ -168,33 +168,11 @@ int sf_stream_write(const char *path, const sf_frame *f, sf_err *err)
 int sf_stream_read(const char *path, sf_frame *f, sf_err *err)
 {
     memset(f, 0, sizeof *f);
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return sf_err_set(err, "%s: cannot open: %s", path, strerror(errno));
-    /* A directory opens and seeks on Linux, and ftell then says LONG_MAX: check the
-     * file type first (found by tests/reliab/bad_inputs.sh). */
-    struct stat st;
-    if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode) || fseek(fp, 0, SEEK_END) != 0) {
-        fclose(fp);
-        return sf_err_set(err, "%s: not a regular file", path);
-    }
-    long sz = ftell(fp);
-    if (sz < 0 || fseek(fp, 0, SEEK_SET) != 0) {
-        fclose(fp);
-        return sf_err_set(err, "%s: cannot determine its size", path);
-    }
-    unsigned char *buf = malloc((size_t)sz + 1);
-    if (!buf) {
-        fclose(fp);
-        return sf_err_set(err, "%s: out of memory for %ld bytes", path, sz);
-    }
-    size_t got = fread(buf, 1, (size_t)sz, fp);
-    fclose(fp);
-    if (got != (size_t)sz) {
-        free(buf);
-        return sf_err_set(err, "%s: read failed", path);
-    }
-    int rc = sf_stream_decode(path, buf, got, f, err);
+    unsigned char *buf;
+    size_t len;
+    if (sf_file_read(path, &buf, &len, err))
+        return -1;
+    int rc = sf_stream_decode(path, buf, len, f, err);
     free(buf);
     return rc;
 }

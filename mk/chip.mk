@@ -23,10 +23,10 @@ CHIP_TB_CFLAGS := $(CSTD) $(WARN) -O2 -g $(INCLUDES) -Itests -Itb
 # The chip's benches link only the C they use (the chip model, errors, stream files),
 # as their own archive: an edit elsewhere in the library (the renderer, say) neither
 # rebuilds the Verilator models nor, if it does not compile, breaks the chip's tests.
-CHIP_MODEL_SRCS := cmodel/sf_chip.c cmodel/sf_err.c cmodel/sf_frame.c
+CHIP_MODEL_SRCS := cmodel/sf_chip.c cmodel/sf_err.c cmodel/sf_frame.c cmodel/sf_file.c
 CHIP_MODEL_OBJS := $(CHIP_MODEL_SRCS:cmodel/%.c=$(CHIP_BUILD)/obj/%.o)
 CHIP_LIB := $(CHIP_BUILD)/libsfchip.a
-$(CHIP_BUILD)/obj/%.o: cmodel/%.c cmodel/sf_chip.h cmodel/sf_arith.h cmodel/sf_err.h cmodel/sf_frame.h | deps-c
+$(CHIP_BUILD)/obj/%.o: cmodel/%.c cmodel/sf_chip.h cmodel/sf_arith.h cmodel/sf_err.h cmodel/sf_frame.h cmodel/sf_file.h | deps-c
 	@mkdir -p $(dir $@)
 	$(CC) $(CSTD) $(WARN) -O2 -g $(INCLUDES) -c $< -o $@
 $(CHIP_LIB): $(CHIP_MODEL_OBJS)
@@ -116,8 +116,8 @@ $(CHIP_VECGEN): tb/icarus/chip_vecgen.c tb/icarus/chip_vec.c tb/icarus/chip_vec.
 
 TESTS += test-chip-icarus
 .PHONY: test-chip-icarus chip-vectors
-test-chip-icarus: $(CHIP_VECGEN) | deps-hdl
-	@tb/icarus/chip_icarus.sh $(CHIP_VECGEN) $(CHIP_BUILD)/icarus
+test-chip-icarus: $(CHIP_VECGEN) $(BIN)/semiframe-vec | deps-hdl
+	@tb/icarus/chip_icarus.sh $(CHIP_VECGEN) $(CHIP_BUILD)/icarus $(BIN)/semiframe-vec
 
 HELP_LINES += "make test-chip-icarus   Icarus four-state replay of C-model vectors, every W/ROUND + canaries"
 

@@ -16,12 +16,13 @@ FUZZ_BINS    := $(FUZZ_NAMES:%=$(BUILD)/fuzz/fuzz_%)
 # Each target links only the sources of the parser it drives (not all of libsf), so
 # that a half-finished file elsewhere in the library cannot stop the fuzzers.
 FUZZ_VOLUME_SRCS := $(filter-out %_main.c,$(wildcard renderer/volume_*.c)) cmodel/sf_err.c
-FUZZ_DEPS_stream := cmodel/sf_frame.c cmodel/sf_err.c
+FUZZ_DEPS_stream := cmodel/sf_frame.c cmodel/sf_file.c cmodel/sf_err.c
 FUZZ_DEPS_nrrd   := $(FUZZ_VOLUME_SRCS)
 FUZZ_DEPS_mhd    := $(FUZZ_VOLUME_SRCS)
 FUZZ_DEPS_vtk    := $(FUZZ_VOLUME_SRCS)
 FUZZ_DEPS_raw    := $(FUZZ_VOLUME_SRCS)
 FUZZ_DEPS_scene  := renderer/sf_scene.c cmodel/sf_kd.c cmodel/sf_err.c
+FUZZ_DEPS_vectors := cmodel/sf_vec.c cmodel/sf_file.c cmodel/sf_err.c
 fuzz_objs = $(patsubst %.c,$(BUILD)/fuzz/obj/%.o,$(FUZZ_DEPS_$(1)))
 # make test: seconds per target; make fuzz: seconds per target (capped at FUZZ_RUNS execs).
 FUZZ_SMOKE_SECS ?= 4
@@ -128,7 +129,8 @@ HELP_LINES += "make test-reset-fourstate      Icarus: reset mid-frame recovers a
 # Every bad-input class of docs/reliability.md against the sanitized programs: exit
 # 1 or 2, one line on stderr naming the input, no sanitizer report. Writes the
 # doc's table to build/reliab/bad_inputs.md.
-BAD_PROGS := $(BIN)/semiframe-stream-san $(BIN)/semiframe-volume_info-san $(BIN)/semiframe-render-san
+BAD_PROGS := $(BIN)/semiframe-stream-san $(BIN)/semiframe-volume_info-san $(BIN)/semiframe-render-san \
+             $(BIN)/semiframe-vec-san
 .PHONY: test-bad-inputs
 test-bad-inputs: $(BAD_PROGS)
 	@tests/reliab/bad_inputs.sh $(BAD_PROGS)

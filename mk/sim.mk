@@ -66,7 +66,8 @@ test-waves: $(SIM_TOOLS) | deps-c deps-hdl
 # flipped-bit canary, and the toggle coverage of the chip (Verilator).
 VEC_OUT ?= sim/out/vectors
 HELP_LINES += "make vectors                       gate-array test vectors: one chip (+ scene beats) and a small tree, Icarus replay, toggle coverage"
-VEC_TOOLS = $(CHIP_VECGEN) $(SIM_BIN) $(RENDER_BIN) $(BIN)/semiframe-treegen $(BUILD)/sim/treevec
+VEC_TOOLS = $(CHIP_VECGEN) $(SIM_BIN) $(RENDER_BIN) $(BIN)/semiframe-treegen $(BUILD)/sim/treevec \
+            $(BIN)/semiframe-vec
 vectors: $(VEC_TOOLS) | deps-c deps-hdl
 	@$(SIM_ENV) sim/vectors.sh $(CHIP_VECGEN) $(SIM_BIN) $(VEC_OUT)
 

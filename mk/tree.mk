@@ -7,7 +7,7 @@
 # not stop the tree from building; the same sources also go into libsf.a as usual.
 
 TREE_DIR   := $(BUILD)/tree
-TREE_CORE  := cmodel/sf_err.c cmodel/sf_kd.c cmodel/sf_kd_text.c cmodel/sf_frame.c \
+TREE_CORE  := cmodel/sf_err.c cmodel/sf_kd.c cmodel/sf_kd_text.c cmodel/sf_frame.c cmodel/sf_file.c \
               cmodel/sf_tree.c cmodel/sf_randframe.c
 TREE_OBJS     := $(TREE_CORE:%.c=$(BUILD)/obj/%.o)
 TREE_OBJS_SAN := $(TREE_CORE:%.c=$(BUILD)/obj-san/%.o)

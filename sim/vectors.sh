@@ -17,8 +17,10 @@
 #   all_w<W>r<R>/      the two back to back, each after its own reset
 #   tree_3x1x1/        a small tree (3 leaves, 2 chips; the default scene's blocks at
 #                      32x24): sim/treevec.c's format, replayed by sim/tree_replay_tb.v
-# Each set is replayed four-state under Icarus (tb/icarus/chip_replay_tb.v: an X on a
-# checked output fails), a copy with one expected bit flipped must fail, and (unless
+# Each set is first checked by `semiframe vec` (the format: fields, digits, cycle and
+# beat counts; cmodel/sf_vec.h), then replayed four-state under Icarus
+# (tb/icarus/chip_replay_tb.v: an X on a checked output fails), a copy with one expected
+# bit flipped must fail, and (unless
 # --no-cover) the sets' toggle coverage of the chip is measured with Verilator
 # (--coverage-toggle over the same bench, sim/vec_cov_main.cpp) into OUTDIR/coverage.txt.
 #
@@ -82,6 +84,14 @@ if ((${#sets[@]} == 2)); then
   sets+=("$all")
 fi
 
+# vec_check DIR: the set is well-formed (semiframe vec), as a PASS/FAIL line
+VECCHECK=${VECCHECK:-$BUILD/bin/semiframe-vec}
+vec_check() {
+  local msg
+  if msg=$("$VECCHECK" "$1" 2>&1); then pass "vectors-format $(basename "$1")" "${msg#"$1": }"
+  else fail "vectors-format $(basename "$1")" "$msg"; fi
+}
+
 # 2. four-state replay under Icarus
 vvp=$out/replay_w${W}r$R.vvp
 log=$(iverilog -g2005 -Wall -P chip_replay_tb.W="$W" -P chip_replay_tb.ROUND="$R" -o "$vvp" \
@@ -92,6 +102,7 @@ if [[ $? -ne 0 || -n $log ]]; then
 fi
 replay() { vvp -n "$vvp" +vec="$1" +cycles="$(meta "$1" CYCLES)" +name="$2"; }
 for d in "${sets[@]}"; do
+  vec_check "$d"
   progress "Icarus replay of $d ($(meta "$d" CYCLES) cycles)"
   res=$(replay "$d" "vectors-icarus $(basename "$d")")
   grep -E '^(PASS|FAIL|    )' <<<"$res"
@@ -146,6 +157,7 @@ if "$RENDER" --default --set "blocks.grid=${tg//x/,}" --set "chip.W=$W" --set "c
     if [[ $? -ne 0 || -n $log ]]; then
       fail vectors-tree-build "iverilog: ${log:-failed}"
     else
+      vec_check "$td"
       res=$(vvp -n "$tvvp" +vec="$td" +cycles="$(meta "$td" CYCLES)" +name="vectors-icarus tree_$tg")
       grep -E '^(PASS|FAIL|    )' <<<"$res"
       grep -q '^FAIL' <<<"$res" && fails=$((fails + 1))

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
-# chip_icarus.sh VECGEN OUTDIR — the Icarus (four-state) replay of C-model vectors for
+# chip_icarus.sh VECGEN OUTDIR [VECCHECK] — the Icarus (four-state) replay of C-model vectors for
 # the chip, every W x ROUND, plus the canaries that show the replay can fail
 # (docs/vectors.md). Prints PASS/FAIL lines (tests/run_all.sh format).
 #
-#   for W in 8 12 16 24, ROUND in 0 1: chip_vecgen -> iverilog -g2005 -Wall -> vvp
+#   for W in 8 12 16 24, ROUND in 0 1: chip_vecgen -> (VECCHECK: semiframe vec, the
+#   set's format) -> iverilog -g2005 -Wall -> vvp
 #   W=16 with -DSF_CHECKED: the same vectors with the protocol monitors on every port
 #   canary: one expected tdata bit flipped -> the bench must report exactly that beat
 #   canary: an x digit on one input beat -> the bench must report X on m_axis_tdata
 set -uo pipefail
-vecgen=$1 out=$2
+vecgen=$1 out=$2 veccheck=${3:-}
 rtl="rtl/sf_comp.v rtl/sf_mul.v rtl/sf_skid.v"
 mkdir -p "$out"
 fails=0
@@ -36,6 +37,9 @@ for w in 8 12 16 24; do
     dir=$out/w${w}r$r
     "$vecgen" --w "$w" --round "$r" --seed $((w * 10 + r)) --out "$dir" >/dev/null || {
       echo "FAIL chip-icarus W=$w ROUND=$r: chip_vecgen failed"; fails=$((fails + 1)); continue; }
+    if [[ -n $veccheck ]] && ! msg=$("$veccheck" --quiet "$dir" 2>&1); then
+      echo "FAIL chip-icarus W=$w ROUND=$r: the vector set is malformed: $msg"; fails=$((fails + 1)); continue
+    fi
     build "$w" "$r" "$dir/tb.vvp" || { fails=$((fails + 1)); continue; }
     replay "$dir" "$dir/tb.vvp" "chip-icarus W=$w ROUND=$r" | grep -E '^(PASS|FAIL|    )'
   done

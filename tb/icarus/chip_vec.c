@@ -112,10 +112,11 @@ int chip_vec_cycle(chip_vec *v, const sf_chip_in *in, int x_a_lane0, sf_chip_out
     fputc('_', f);
     if (out->m_valid) {
         sf_chip_beat m = out->m;
-        if (v->beats_out == v->flip_beat)
+        if (v->offers == v->flip_beat)
             m.px[0] ^= 1u; /* the canary: one wrong expected bit */
         put_tdata(f, m.px, v->w, 0);
-        v->beats_out++;
+        v->offers++;
+        v->beats_out += in->m_ready != 0;
     } else {
         for (int d = 0; d < v->w; d++)
             fputc('x', f);

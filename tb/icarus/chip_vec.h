@@ -22,9 +22,11 @@ typedef struct chip_vec {
     int w, round, mul_levels, out_depth;
     FILE *fin, *fexp;
     char dir[3072];
-    long cycles, beats_out, checked_lines;
+    long cycles, checked_lines;
+    long offers;      /* exp.hex lines expecting m_tvalid = 1 so far */
+    long beats_out;   /* output handshakes (m_tvalid and m_tready) so far: meta.txt's BEATS_OUT */
     int reset_seen;   /* a reset edge has happened: the status flags are defined */
-    long flip_beat;   /* canary: flip m_tdata bit 0 of this output beat's line (-1: none) */
+    long flip_beat;   /* canary: flip m_tdata bit 0 of the line with this offer count (-1: none) */
 } chip_vec;
 
 /* Create dir (if needed) and its in.hex / exp.hex for a chip with these parameters. */

@@ -289,7 +289,7 @@ static void usage(FILE *f)
             "chip, one cycle a line, from the cycle-accurate C model (docs/vectors.md).\n"
             "  --scale K      random segments K times longer (default 1: ~10^4 cycles)\n"
             "  --a/--b        the two input streams from stream files instead of the built-in scenario\n"
-            "  --flip-beat N  canary: flip bit 0 of output beat N's expected tdata\n"
+            "  --flip-beat N  canary: flip bit 0 of the expected tdata of the N-th line expecting m_tvalid\n"
             "  --inject-x N   canary: input a's beat N carries an x digit (its output must be X)\n");
 }
 

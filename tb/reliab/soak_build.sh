@@ -65,7 +65,7 @@ if cmp -s "$dir/soak_tb.o.new" "$dir/soak_tb.o"; then rm "$dir/soak_tb.o.new"; e
 objcopy --weaken-symbol=tree_tb_main "$T/obj-fast/tree_tb.o" "$dir/tree_tb_weak.o.new"
 if cmp -s "$dir/tree_tb_weak.o.new" "$dir/tree_tb_weak.o"; then rm "$dir/tree_tb_weak.o.new"; else mv "$dir/tree_tb_weak.o.new" "$dir/tree_tb_weak.o"; fi
 cobjs=("$dir/soak_tb.o" "$dir/tree_tb_weak.o")
-for c in sf_err sf_kd sf_kd_text sf_frame sf_tree sf_randframe; do cobjs+=("$T/obj-fast/cmodel/$c.o"); done
+for c in sf_err sf_kd sf_kd_text sf_frame sf_file sf_tree sf_randframe; do cobjs+=("$T/obj-fast/cmodel/$c.o"); done
 
 bin=$dir/Vsoak
 stale=0

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# bad_inputs.sh STREAM VOLUME_INFO RENDER — every bad-input class of
+# bad_inputs.sh STREAM VOLUME_INFO RENDER VEC — every bad-input class of
 # docs/reliability.md, fed to the sanitized programs (ASan+UBSan builds).
 #
 # Each case makes its input under build/reliab/bad/, runs the program and requires:
@@ -10,7 +10,7 @@
 # A self-check first shows the judge rejects a crash, a silent success, a
 # two-line message and a message that does not name the input.
 set -uo pipefail
-stream=$1 volinfo=$2 render=$3
+stream=$1 volinfo=$2 render=$3 vec=$4
 D=build/reliab/bad
 rm -rf "$D" && mkdir -p "$D"
 table=build/reliab/bad_inputs.md
@@ -156,6 +156,40 @@ scene "; $(printf 'x%.0s' {1..197})width = 9" >"$C/long.ini"; case_ "scene: line
 # a relative volume path that fits its line but not once resolved: nothing is written
 deep=$C/$(printf 'd%.0s' {1..40}) && mkdir -p "$deep"
 printf '[volume]\nfile = %s.nrrd\n[transfer]\ncolor = 0 1 1 1\nalpha = 0 0\n' "$(printf 'v%.0s' {1..150})" >"$deep/s.ini"; case_ "scene: --print-scene whose resolved volume path outgrows a line" "$deep/s.ini" "$render" "$deep/s.ini" --print-scene
+
+# ---- vector sets: semiframe vec ----
+# a good chip set of 3 cycles (W=8): reset, then a beat offered and taken
+G=$D/g
+good() { # good DIR: write the set
+  mkdir -p "$1"
+  printf 'W 8\nROUND 1\nMUL_LEVELS 1\nOUT_DEPTH 0\nCYCLES 3\nBEATS_OUT 1\n' >"$1/meta.txt"
+  printf '// in\n1000000001_00000000_00000000\n0001101101_0000ffff_0000ffff\n0000000001_00000000_00000000\n' >"$1/in.hex"
+  printf '// exp\n00000xx_xxxxxxxx\n1100000_xxxxxxxx\n1111100_0000ffff\n' >"$1/exp.hex"
+}
+# vcase CLASS FILE-IN-MESSAGE EDIT: a good set, edited by EDIT (run in the set's folder)
+vcase() {
+  local d=$G/$n; rm -rf "$d"; good "$d"
+  (cd "$d" && eval "$3")
+  case_ "vectors: $1" "$d${2:+/$2}" "$vec" "$d"
+}
+good "$G/ok"
+if out=$("$vec" "$G/ok" 2>&1); then echo "PASS bad-input-vectors-good: the unedited set passes: $out"
+else echo "FAIL bad-input-vectors-good: the good set is refused: $out"; status=1; fi
+case_ "vectors: set missing" "$G/none/meta.txt" "$vec" "$G/none"
+vcase "exp.hex missing" "exp.hex" "rm exp.hex"
+vcase "meta.txt: unknown key" "meta.txt" "echo 'SPEED 3' >>meta.txt"
+vcase "meta.txt: W out of range" "meta.txt" "sed -i 's/^W 8/W 40/' meta.txt"
+vcase "meta.txt: key missing" "meta.txt" "sed -i '/^ROUND/d' meta.txt"
+vcase "meta.txt: CYCLES disagrees with the files" "in.hex" "sed -i 's/^CYCLES 3/CYCLES 4/' meta.txt"
+vcase "meta.txt: BEATS_OUT disagrees with the handshakes" "" "sed -i 's/^BEATS_OUT 1/BEATS_OUT 2/' meta.txt"
+vcase "in.hex: a line one digit short" "in.hex" "sed -i '3s/_0000ffff\$/_000ffff/' in.hex"
+vcase "in.hex: a one-bit port given 2" "in.hex" "sed -i '3s/^0001/0002/' in.hex"
+vcase "exp.hex: a non-hex digit" "exp.hex" "sed -i '4s/ffff\$/fffg/' exp.hex"
+vcase "exp.hex: a field separator missing" "exp.hex" "sed -i '4s/_/-/' exp.hex"
+vcase "in.hex: a comment between vector lines" "in.hex" "sed -i '3i // late comment' in.hex"
+vcase "exp.hex: a blank line" "exp.hex" "sed -i '3i \\' exp.hex && sed -i '3s/.*//' exp.hex"
+vcase "meta.txt: a tree key in a chip set" "meta.txt" "echo 'N 3' >>meta.txt"
+vcase "in.hex: Windows line ends are fine, a NUL byte is not" "in.hex" "sed -i 's/\$/\\r/' exp.hex meta.txt && printf '// in\\r\\n1000000001_00000000_00000000\\r\\n000\\000101101_0000ffff_0000ffff\\r\\n0000000001_00000000_00000000\\r\\n' >in.hex"
 
 echo "(table of $n cases written to $table)"
 exit $status
