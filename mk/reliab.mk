@@ -144,9 +144,9 @@ HELP_LINES += "make test-bad-inputs           every bad-input class: non-zero ex
 # make test runs a 4-leaf smoke of the same machinery plus its two self-checks.
 SOAK_GRID  ?= 4x4x4
 SOAK_BEATS ?= 1e8
-# SOAK_PLAIN=1 (default): plain sf_comp chips, as for the recorded figures; 0: every
-# chip sf_comp_checked (monitors on all ports), about 1.5x slower.
-SOAK_PLAIN ?= 1
+# SOAK_PLAIN=0 (default): every chip sf_comp_checked (monitors on all ports); 1: plain
+# sf_comp chips, about 1.5x faster.
+SOAK_PLAIN ?= 0
 # Split into SOAK_CHUNKS complete runs (seeds 1..), SOAK_JOBS at a time.
 SOAK_CHUNKS ?= 4
 SOAK_JOBS ?= 1
