@@ -224,13 +224,21 @@ static int run_rtl(const sim_opts *o, const sf_scene_run *r, char (*leaf_paths)[
     bargv[bn++] = w;
     bargv[bn++] = "--round";
     bargv[bn++] = round;
+    /* every chip under the AXI4-Stream protocol monitors (rtl/sf_comp_checked.v): a
+     * violation stops the harness with the monitor's line. Not in a wave build: its
+     * hierarchy is the plain chips' one, which the GTKWave save file names. */
     if (o->trace)
         bargv[bn++] = "--trace";
+    else
+        bargv[bn++] = "--checked";
     bargv[bn] = NULL;
 
-    step("Verilator tree for %d leaves (%d chips), grid %s%s, W=%d ROUND=%d (cached in build/tree/)", kd->nleaves,
-         kd->nchips, grid, kd->nleaves < r->full.nblocks ? " culled" : "", r->cfg.w, r->cfg.round);
+    step("Verilator tree for %d leaves (%d chips%s), grid %s%s, W=%d ROUND=%d (cached in build/tree/)", kd->nleaves,
+         kd->nchips, o->trace ? "" : ", protocol monitors on", grid, kd->nleaves < r->full.nblocks ? " culled" : "",
+         r->cfg.w, r->cfg.round);
     double t0 = sf_sim_now_ms();
+    struct timespec start;
+    clock_gettime(CLOCK_REALTIME, &start);
     char out[8192];
     int st = run_cmd(bargv, out, sizeof out);
     rr->build_ms = sf_sim_now_ms() - t0;
@@ -253,7 +261,9 @@ static int run_rtl(const sim_opts *o, const sf_scene_run *r, char (*leaf_paths)[
     }
     /* fresh or cached: a fresh build leaves the binary newer than our start */
     struct stat sb;
-    rr->build_cached = stat(rr->binary, &sb) == 0 && (double)sb.st_mtime < (double)time(NULL) - rr->build_ms / 1e3 - 1;
+    rr->build_cached = stat(rr->binary, &sb) == 0 &&
+                       (sb.st_mtim.tv_sec < start.tv_sec ||
+                        (sb.st_mtim.tv_sec == start.tv_sec && sb.st_mtim.tv_nsec < start.tv_nsec));
 
     /* the harness */
     char json[4400], seed[32], vs[8], window[64];

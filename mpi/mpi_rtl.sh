@@ -4,7 +4,8 @@
 #
 # For every DIR/frame_NNNN/: reads tree.txt (the grid, keep-mask, W, ROUND and front
 # inputs rank 0 wrote), builds (or takes from the cache) that tree with
-# tb/tree_build.sh, feeds the leaves the ranks wrote to the harness, which also
+# tb/tree_build.sh --checked (every chip under the protocol monitors), feeds the
+# leaves the ranks wrote to the harness, which also
 # checks every root beat against its own C model, and requires the RTL's root stream
 # == the root the ranks composited (root.sfs), byte for byte. Prints PASS/FAIL lines.
 # --canary also runs frame 0 with one front bit flipped in the harness's tree inputs,
@@ -27,7 +28,7 @@ for f in "$dir"/frame_*/; do
     [[ -f $p ]] || { echo "FAIL rtl $f: leaf $p missing (run semiframe mpi with --write-leaves)"; exit 1; }
   done
   [[ $keep == *0* ]] || keep=all
-  bin=$(tb/tree_build.sh --grid "$grid" --keep "$keep" --w "$w" --round "$round" --quiet) ||
+  bin=$(tb/tree_build.sh --grid "$grid" --keep "$keep" --w "$w" --round "$round" --checked --quiet) ||
     { echo "FAIL rtl $f: tree build failed"; fails=$((fails + 1)); continue; }
   front=(--view-sign "$vs")
   ((persp)) && front=(--front-bits "${nf:-0}")
