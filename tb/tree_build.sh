@@ -3,7 +3,7 @@
 #
 #   tb/tree_build.sh --grid GXxGYxGZ [--keep MASK|@FILE] [--w W] [--round R]
 #                    [--mul-levels L] [--mul-dsp 0|1] [--checked [--check-frame 0]]
-#                    [--opt test|fast] [--trace] [--quiet]
+#                    [--opt test|fast] [--trace] [--harness LIB --tag NAME] [--quiet]
 #
 # Prints the harness binary's path (build/tree/<key>/Vtree) on standard output; its
 # options are in `Vtree --help` and docs/tree.md. <key> names the topology and the
@@ -11,6 +11,8 @@
 # --checked builds every chip as sf_comp_checked (AXI4-Stream monitors on its three
 # ports; a violation prints the cycle, instance and signal and ends the run with $fatal);
 # --check-frame 0 leaves out the framing checks, for runs that break framing on purpose.
+# --harness LIB links the C archive LIB (which defines tree_tb_main) instead of the
+# tree harness's own; --tag NAME adds -NAME to the key (the soak: tb/reliab/soak_build.sh).
 # A build is
 # redone only when the netlist, the RTL, the harness or the C model changed (only
 # relinked when just the C changed); a fresh one prints its wall time on stderr.
@@ -19,7 +21,7 @@
 # Run from the repository root (the Makefile does).
 set -euo pipefail
 
-grid= keep=all w=16 round=1 opt=test trace=0 quiet=0 mul=1 dsp=0 chk=()
+grid= keep=all w=16 round=1 opt=test trace=0 quiet=0 mul=1 dsp=0 chk=() harness= tag=
 while (($#)); do
   case $1 in
     --grid) grid=$2; shift 2 ;;
@@ -32,6 +34,8 @@ while (($#)); do
     --check-frame) chk+=(--check-frame "$2"); shift 2 ;;
     --opt) opt=$2; shift 2 ;;
     --trace) trace=1; shift ;;
+    --harness) harness=$2; shift 2 ;;
+    --tag) tag=$2; shift 2 ;;
     --quiet) quiet=1; shift ;;
     -h|--help) sed -n '2,/^set -e/p' "$0" | grep '^#' | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "tree_build.sh: $1: unknown option (--help)" >&2; exit 2 ;;
@@ -52,10 +56,10 @@ if [[ -z ${TREE_NO_MAKE:-} ]]; then
   ${MAKE:-make} -s --no-print-directory tree-tools >&2
 fi
 treegen=$BUILD/tree/tools/treegen
-lib=$BUILD/tree/libtree-$opt.a
+lib=${harness:-$BUILD/tree/libtree-$opt.a}
 
 base=$("$treegen" --grid "$grid" --keep "$keep" --w "$w" --round "$round" --mul-levels "$mul" --mul-dsp "$dsp" "${chk[@]}" --key)
-key=$base-$opt
+key=$base${tag:+-$tag}-$opt
 ((trace)) && key=$key-trace
 dir=$BUILD/tree/$key
 mkdir -p "$dir"

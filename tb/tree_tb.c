@@ -861,7 +861,9 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
     size_t *pos = calloc((size_t)n, sizeof *pos);
     unsigned char *valid = calloc((size_t)n, 1);
     long long *first_fire = malloc((size_t)n * sizeof *first_fire);
-    if (!pos || !valid || !first_fire)
+    int *lfr = calloc((size_t)n, sizeof *lfr), *lx = calloc((size_t)n, sizeof *lx);
+    size_t *lpx = calloc((size_t)n, sizeof *lpx);
+    if (!pos || !valid || !first_fire || !lfr || !lx || !lpx)
         return -1;
     for (int i = 0; i < n; i++)
         first_fire[i] = -1;
@@ -900,12 +902,9 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
 
     const int lane_bits = 4 * w;
     /* decide(i): present leaf i's next beat this cycle, or a gap */
-    /* Each leaf's position as frame, pixel and column, advanced by increments: the
-     * divisions a global index would need cost more than the rest of a cycle. */
-    int *lfr = calloc((size_t)n, sizeof *lfr), *lx = calloc((size_t)n, sizeof *lx);
-    size_t *lpx = calloc((size_t)n, sizeof *lpx);
-    if (!lfr || !lx || !lpx)
-        return -1;
+    /* Each leaf's position as frame (lfr), pixel (lpx) and column (lx), advanced by
+     * increments: the divisions a global index would need cost more than the rest of a
+     * cycle. */
 #define DECIDE(i)                                                                    \
     do {                                                                             \
         int f_ = lfr[(i)];                                                           \

@@ -57,9 +57,9 @@ static double now_s(void)
 static void usage(FILE *fp, const tree_tb_build *b)
 {
     fprintf(fp,
-            "usage: Vsoak [options]   (this build: grid %s, key %s)\n"
-            "Stream frames through the Verilated chip tree (sf_comp_checked: protocol monitors on\n"
-            "every port) under random stalls; check every root beat against the C model.\n"
+            "usage: build/tree/<key>/Vtree [options]   (this soak build: grid %s, key %s)\n"
+            "Stream frames through the Verilated chip tree (with --checked builds, protocol\n"
+            "monitors on every port) under random stalls; check every root beat against the C model.\n"
             "  --beats N          root beats to run (default 100000000; 1e8 style accepted)\n"
             "  --size WxH         frame size (default 128x64)\n"
             "  --stall P          probability a leaf inserts a gap before a beat (default 0.25)\n"
