@@ -23,10 +23,10 @@ CHIP_TB_CFLAGS := $(CSTD) $(WARN) -O2 -g $(INCLUDES) -Itests -Itb
 # The chip's benches link only the C they use (the chip model, errors, stream files),
 # as their own archive: an edit elsewhere in the library (the renderer, say) neither
 # rebuilds the Verilator models nor, if it does not compile, breaks the chip's tests.
-CHIP_MODEL_SRCS := cmodel/sf_chip.c cmodel/sf_err.c cmodel/sf_frame.c cmodel/sf_file.c
+CHIP_MODEL_SRCS := cmodel/sf_chip.c cmodel/sf_err.c cmodel/sf_frame.c cmodel/sf_file.c cmodel/sf_randframe.c
 CHIP_MODEL_OBJS := $(CHIP_MODEL_SRCS:cmodel/%.c=$(CHIP_BUILD)/obj/%.o)
 CHIP_LIB := $(CHIP_BUILD)/libsfchip.a
-$(CHIP_BUILD)/obj/%.o: cmodel/%.c cmodel/sf_chip.h cmodel/sf_arith.h cmodel/sf_err.h cmodel/sf_frame.h cmodel/sf_file.h | deps-c
+$(CHIP_BUILD)/obj/%.o: cmodel/%.c cmodel/sf_chip.h cmodel/sf_arith.h cmodel/sf_err.h cmodel/sf_frame.h cmodel/sf_file.h cmodel/sf_randframe.h | deps-c
 	@mkdir -p $(dir $@)
 	$(CC) $(CSTD) $(WARN) -O2 -g $(INCLUDES) -c $< -o $@
 $(CHIP_LIB): $(CHIP_MODEL_OBJS)
@@ -37,7 +37,7 @@ $(CHIP_LIB): $(CHIP_MODEL_OBJS)
 CHIP_VMAKE_TEST  := OPT_FAST=-O1 OPT_SLOW=-O0 OPT_GLOBAL=-O1
 CHIP_VMAKE_BENCH := OPT_FAST=-O2 OPT_SLOW=-O1 OPT_GLOBAL=-O2
 
-$(CHIP_BUILD)/chip_tb.o: tb/chip_tb.c tb/chip_tb.h cmodel/sf_chip.h cmodel/sf_arith.h tests/check.h | deps-c
+$(CHIP_BUILD)/chip_tb.o: tb/chip_tb.c tb/chip_tb.h cmodel/sf_chip.h cmodel/sf_arith.h cmodel/sf_randframe.h tests/check.h | deps-c
 	@mkdir -p $(dir $@)
 	$(CC) $(CHIP_TB_CFLAGS) -c $< -o $@
 

@@ -32,15 +32,11 @@
 #include "sf_err.h"
 #include "sf_frame.h"
 #include "sf_kd.h"
+#include "sf_randframe.h"
 #include "sf_tree.h"
 
-static uint64_t rng_next(uint64_t *s)
-{
-    uint64_t x = (*s += 0x9e3779b97f4a7c15ull);
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-    return x ^ (x >> 31);
-}
+/* the project's generator (splitmix64, cmodel/sf_randframe.c) */
+static uint64_t rng_next(uint64_t *s) { return sf_rand_next(s); }
 static int chance(uint64_t *s, double p) { return p > 0 && (double)(rng_next(s) >> 11) * 0x1p-53 < p; }
 
 static void usage(FILE *f)

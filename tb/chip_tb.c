@@ -45,29 +45,18 @@
 #include "check.h"
 #include "sf_arith.h"
 #include "sf_chip.h"
+#include "sf_randframe.h"
 
 /* ------------------------------------------------------------------ random */
 
-static uint64_t mix64(uint64_t x)
-{
-    x += 0x9e3779b97f4a7c15ull;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-    return x ^ (x >> 31);
-}
+/* the project's generator (splitmix64, cmodel/sf_randframe.c): one output for state x */
+static uint64_t mix64(uint64_t x) { return sf_rand_next(&x); }
 
 typedef struct rng {
     uint64_t s;
 } rng;
 
-static uint64_t rng_next(rng *r)
-{
-    r->s += 0x9e3779b97f4a7c15ull;
-    uint64_t x = r->s;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-    return x ^ (x >> 31);
-}
+static uint64_t rng_next(rng *r) { return sf_rand_next(&r->s); }
 
 /* Uniform in [0, n], n < 2^32. */
 static uint32_t rng_upto(rng *r, uint32_t n) { return (uint32_t)(rng_next(r) % ((uint64_t)n + 1)); }

@@ -21,14 +21,10 @@
 #include "check.h"
 #include "sf_arith.h"
 #include "sf_chip.h"
+#include "sf_randframe.h"
 
-static uint64_t rng_next(uint64_t *s)
-{
-    uint64_t x = (*s += 0x9e3779b97f4a7c15ull);
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-    return x ^ (x >> 31);
-}
+/* the project's generator (splitmix64, cmodel/sf_randframe.c) */
+static uint64_t rng_next(uint64_t *s) { return sf_rand_next(s); }
 static int chance(uint64_t *s, unsigned pct) { return rng_next(s) % 100 < pct; }
 
 #define QN 64

@@ -21,14 +21,10 @@
 #include "sf_arith.h"
 #include "sf_chip.h"
 #include "sf_frame.h"
+#include "sf_randframe.h"
 
-static uint64_t rng_next(uint64_t *s)
-{
-    uint64_t x = (*s += 0x9e3779b97f4a7c15ull);
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-    return x ^ (x >> 31);
-}
+/* the project's generator (splitmix64, cmodel/sf_randframe.c) */
+static uint64_t rng_next(uint64_t *s) { return sf_rand_next(s); }
 static uint32_t rng_upto(uint64_t *s, uint32_t n) { return (uint32_t)(rng_next(s) % ((uint64_t)n + 1)); }
 static int chance(uint64_t *s, double p) { return p > 0 && (double)(rng_next(s) >> 11) * 0x1p-53 < p; }
 
