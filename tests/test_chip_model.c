@@ -44,6 +44,23 @@ typedef struct result {
     long out, mism, flags_bad;
 } result;
 
+/* The chip's output beat m against the next expected one (the head of qe, which it
+ * then drops): a difference, or a beat when none is expected, is one mismatch. */
+static void check_beat(q *qe, const sf_chip_beat *m, result *r)
+{
+    if (!qe->n) {
+        r->mism++;
+        return;
+    }
+    const sf_chip_beat *e = &qe->b[qe->head];
+    int bad = e->user != m->user || e->last != m->last;
+    for (int l = 0; l < SF_LANES; l++)
+        bad |= e->px[l] != m->px[l];
+    r->mism += bad;
+    qe->head = (qe->head + 1) % QN;
+    qe->n--;
+}
+
 /* One run: the cycle model under random traffic against the stream model. */
 static result run(int w, int round, int ml, int od, int model_round, int zmode, uint64_t seed, long cycles)
 {
@@ -95,17 +112,7 @@ static result run(int w, int round, int ml, int od, int model_round, int zmode, 
         sf_chip_cyc_eval(&c, &in, &o);
         if (o.m_valid && in.m_ready) {
             r.out++;
-            if (!qe.n) {
-                r.mism++;
-            } else {
-                const sf_chip_beat *e = &qe.b[qe.head];
-                int bad = e->user != o.m.user || e->last != o.m.last;
-                for (int l = 0; l < SF_LANES; l++)
-                    bad |= e->px[l] != o.m.px[l];
-                r.mism += bad;
-                qe.head = (qe.head + 1) % QN;
-                qe.n--;
-            }
+            check_beat(&qe, &o.m, &r);
         }
         int a_hs = in.a_valid && o.a_ready, b_hs = in.b_valid && o.b_ready;
         if (a_hs)
@@ -154,17 +161,7 @@ static result run(int w, int round, int ml, int od, int model_round, int zmode, 
         sf_chip_cyc_eval(&c, &in, &o);
         if (o.m_valid) {
             r.out++;
-            if (qe.n) {
-                const sf_chip_beat *e = &qe.b[qe.head];
-                int bad = e->user != o.m.user || e->last != o.m.last;
-                for (int l = 0; l < SF_LANES; l++)
-                    bad |= e->px[l] != o.m.px[l];
-                r.mism += bad;
-                qe.head = (qe.head + 1) % QN;
-                qe.n--;
-            } else {
-                r.mism++;
-            }
+            check_beat(&qe, &o.m, &r);
         }
         sf_chip_cyc_step(&c, &in);
     }
