@@ -853,20 +853,100 @@ void tree_tb_reset(tree_tb_io *io, tree_tb_model *m)
     io->rst = 0;
 }
 
+/* One leaf's place in its streams. Kept by increments: the divisions a global pixel
+ * index would need cost more than the rest of a cycle. */
+typedef struct leaf_state {
+    const uint32_t *base; /* the current frame's pixels */
+    size_t pos;           /* beats delivered */
+    size_t px;            /* pixel of the current frame */
+    int fr, x;            /* frame, column */
+    long long first_fire; /* cycle of the first handshake, -1 before */
+} leaf_state;
+
+typedef struct decide_ctx {
+    const tb *t;
+    tree_tb_io *io;
+    const leaf_state *ls;
+    int lane_bits;
+    uint32_t gap_th;
+    uint64_t *rng;
+} decide_ctx;
+
+/* Every leaf without a beat on offer (except `skip`, -1 for none) presents its next beat
+ * this cycle, or a gap: none is left, its next frame waits for the configuration
+ * (cfg_frame), or the gap draw says stall. Leaves in ascending order, one draw per leaf
+ * that could go, so a seed gives the same run as ever. A word of 32 leaves at a time:
+ * tvalid, tuser and tlast are set as masks. */
+static void decide_leaves(const decide_ctx *c, int cfg_frame, int skip)
+{
+    const tb *t = c->t;
+    tree_tb_io *io = c->io;
+    for (int k = 0; k < io->words_leaf; k++) {
+        int left = t->n - 32 * k;
+        uint32_t todo = ~io->s_tvalid[k] & (left >= 32 ? 0xffffffffu : (1u << left) - 1u);
+        if (skip >= 0 && skip >> 5 == k)
+            todo &= ~(1u << (skip & 31));
+        uint32_t v = 0, u = 0, l = 0;
+        while (todo) {
+            int b = __builtin_ctz(todo), i = 32 * k + b;
+            todo &= todo - 1;
+            const leaf_state *L = &c->ls[i];
+            if (L->fr >= t->nframes || (L->px == 0 && L->fr > cfg_frame))
+                continue;
+            if (c->gap_th && (uint32_t)(sf_rand_next(c->rng) >> 32) < c->gap_th)
+                continue;
+            pack_pixel(io->s_tdata, i, t->w, c->lane_bits, L->base + L->px * SF_LANES);
+            v |= 1u << b;
+            u |= (uint32_t)(L->px == 0) << b;
+            l |= (uint32_t)(L->x == t->width - 1) << b;
+        }
+        io->s_tvalid[k] |= v;
+        io->s_tuser[k] = (io->s_tuser[k] & ~v) | u;
+        io->s_tlast[k] = (io->s_tlast[k] & ~v) | l;
+    }
+}
+
+/* The leaf handshakes of the coming edge (tvalid and tready both high): advance those
+ * leaves and clear their tvalid for decide_leaves. Returns how many finished their
+ * last frame. */
+static int take_leaves(const tb *t, tree_tb_io *io, leaf_state *ls, long long cycle)
+{
+    int done = 0;
+    for (int k = 0; k < io->words_leaf; k++) {
+        uint32_t taken = io->s_tvalid[k] & io->s_tready[k];
+        io->s_tvalid[k] &= ~taken;
+        while (taken) {
+            int i = 32 * k + __builtin_ctz(taken);
+            taken &= taken - 1;
+            leaf_state *L = &ls[i];
+            if (L->pos++ == 0)
+                L->first_fire = cycle;
+            if (++L->x == t->width)
+                L->x = 0;
+            if (++L->px == t->P) {
+                L->px = 0;
+                if (++L->fr == t->nframes)
+                    done++;
+                else
+                    L->base = t->leaf[(size_t)L->fr * (size_t)t->n + (size_t)i]->px;
+            }
+        }
+    }
+    return done;
+}
+
 static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame *root_out)
 {
     opts *o = &t->o;
     int n = t->n, w = t->w;
     size_t total = (size_t)t->nframes * t->P;
-    size_t *pos = calloc((size_t)n, sizeof *pos);
-    unsigned char *valid = calloc((size_t)n, 1);
-    long long *first_fire = malloc((size_t)n * sizeof *first_fire);
-    int *lfr = calloc((size_t)n, sizeof *lfr), *lx = calloc((size_t)n, sizeof *lx);
-    size_t *lpx = calloc((size_t)n, sizeof *lpx);
-    if (!pos || !valid || !first_fire || !lfr || !lx || !lpx)
+    leaf_state *ls = calloc((size_t)n, sizeof *ls);
+    if (!ls)
         return -1;
-    for (int i = 0; i < n; i++)
-        first_fire[i] = -1;
+    for (int i = 0; i < n; i++) {
+        ls[i].first_fire = -1;
+        ls[i].base = t->leaf[i]->px;
+    }
     memset(rs, 0, sizeof *rs);
     rs->first_out = rs->last_out = -1;
     uint64_t rng = o->seed * 0xA24BAED4963EE407ull + 12345u;
@@ -901,30 +981,8 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
     APPLY_CFG(0);
 
     const int lane_bits = 4 * w;
-    /* decide(i): present leaf i's next beat this cycle, or a gap */
-    /* Each leaf's position as frame (lfr), pixel (lpx) and column (lx), advanced by
-     * increments: the divisions a global index would need cost more than the rest of a
-     * cycle. */
-#define DECIDE(i)                                                                    \
-    do {                                                                             \
-        int f_ = lfr[(i)];                                                           \
-        size_t px_ = lpx[(i)];                                                       \
-        int ok_ = f_ < t->nframes;                                                   \
-        if (ok_ && px_ == 0 && f_ > cfg_frame)                                       \
-            ok_ = 0;                                                                 \
-        if (ok_ && gap_th && (uint32_t)(sf_rand_next(&rng) >> 32) < gap_th)          \
-            ok_ = 0;                                                                 \
-        valid[(i)] = (unsigned char)ok_;                                             \
-        put_bit(io->s_tvalid, (i), ok_);                                             \
-        if (ok_) {                                                                   \
-            const sf_frame *lf_ = t->leaf[(size_t)f_ * (size_t)n + (size_t)(i)];    \
-            pack_pixel(io->s_tdata, (i), w, lane_bits, lf_->px + px_ * SF_LANES);   \
-            put_bit(io->s_tuser, (i), px_ == 0);                                     \
-            put_bit(io->s_tlast, (i), lx[(i)] == t->width - 1);                      \
-        }                                                                            \
-    } while (0)
-    for (int i = 0; i < n; i++)
-        DECIDE(i);
+    decide_ctx dc = {t, io, ls, lane_bits, gap_th, &rng};
+    decide_leaves(&dc, cfg_frame, -1);
 
     double t0 = now_ms(), last_prog = t0, c0 = cpu_ms();
     long long cycle = 0, idle = 0, drain = -1;
@@ -938,7 +996,7 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
         io->m_tready = !bp;
         if (tracing && !trace_on && o->trace_last >= 0) {
             for (int i = 0; i < n && !trace_on; i++)
-                trace_on = valid[i] && pos[i] >= (size_t)o->trace_first;
+                trace_on = get_bit(io->s_tvalid, i) && ls[i].pos >= (size_t)o->trace_first;
             if (trace_on)
                 m->trace_enable(m->ctx, 1);
         }
@@ -1024,41 +1082,25 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
             got++;
         }
         /* the leaves' beats at this edge */
-        for (int i = 0; i < n; i++)
-            if (valid[i] && get_bit(io->s_tready, i)) {
-                if (pos[i] == 0)
-                    first_fire[i] = cycle;
-                pos[i]++;
-                valid[i] = 0;
-                if (++lx[i] == t->width)
-                    lx[i] = 0;
-                if (++lpx[i] == t->P) {
-                    lpx[i] = 0;
-                    if (++lfr[i] == t->nframes)
-                        leaves_done++;
-                }
-            }
+        leaves_done += take_leaves(t, io, ls, cycle);
         m->tick(m->ctx);
         cycle++;
         /* protocol faults, once each, on a leaf whose beat was not taken at this edge */
         int held_low = -1;
-        if (o->inject_valid_drop >= 0 && valid[o->inject_valid_drop]) {
+        if (o->inject_valid_drop >= 0 && get_bit(io->s_tvalid, o->inject_valid_drop)) {
             held_low = o->inject_valid_drop;
-            valid[held_low] = 0;
             put_bit(io->s_tvalid, held_low, 0);
             fprintf(stderr, "tree: injected: leaf %d lowers tvalid before its handshake at cycle %lld\n", held_low,
                     cycle);
             o->inject_valid_drop = -1;
         }
-        if (o->inject_data_change >= 0 && valid[o->inject_data_change]) {
+        if (o->inject_data_change >= 0 && get_bit(io->s_tvalid, o->inject_data_change)) {
             int L = o->inject_data_change;
             put_bit(io->s_tdata, L * lane_bits, !get_bit(io->s_tdata, L * lane_bits));
             fprintf(stderr, "tree: injected: leaf %d changes tdata while stalled at cycle %lld\n", L, cycle);
             o->inject_data_change = -1;
         }
-        for (int i = 0; i < n; i++)
-            if (!valid[i] && i != held_low)
-                DECIDE(i);
+        decide_leaves(&dc, cfg_frame, held_low);
 
         if (drain < 0 && got >= total)
             drain = 64 + 32LL * t->kd.depth; /* time for any extra beat to surface */
@@ -1080,14 +1122,13 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
     rs->sim_cpu_ms = cpu_ms() - c0;
     if (o->progress && rs->sim_ms > 500)
         fprintf(stderr, "\n");
-#undef DECIDE
 #undef APPLY_CFG
     rs->cycles = rs->last_out + 1;
     long long in0 = -1;
     for (int i = 0; i < n; i++) {
-        if (first_fire[i] > in0)
-            in0 = first_fire[i];
-        if (pos[i] != total)
+        if (ls[i].first_fire > in0)
+            in0 = ls[i].first_fire;
+        if (ls[i].pos != total)
             rs->leaf_short++;
     }
     rs->first_in = in0;
@@ -1101,12 +1142,7 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
             rs->flags_bad++;
     if (tracing || o->trace)
         m->trace_enable(m->ctx, 0);
-    free(pos);
-    free(valid);
-    free(first_fire);
-    free(lfr);
-    free(lx);
-    free(lpx);
+    free(ls);
     return 0;
 }
 
