@@ -72,6 +72,8 @@ bench-chip: $(CHIP_BUILD)/bench/Vchip_top
 # Lint: every rtl/*.v with itself as the top, sf_comp/sf_mul at every W and ROUND,
 # and the bench top; then Icarus over all of rtl/ (any warning fails).
 LINT_TARGETS += lint-rtl
+# The tree benchmark's floor chips (FLOOR=null|minimal make bench-tree; not the chip)
+FLOOR_SRCS := $(wildcard tb/floor/*/sf_comp.v)
 lint-rtl: | deps-hdl
 	@set -e; for f in $(RTL_SRCS); do \
 	  $(VERILATOR) --lint-only -Wall -Irtl --top-module $$(basename $$f .v) $$f; done; \
@@ -81,9 +83,12 @@ lint-rtl: | deps-hdl
 	  $(VERILATOR) --lint-only -Wall -Irtl -GW=$$w -GROUND=$$r -GMUL_LEVELS=2 rtl/sf_mul.v; done; done; \
 	$(VERILATOR) --lint-only -Wall -Irtl tb/chip_top.v; \
 	$(VERILATOR) --lint-only -Wall -Irtl -DCHIP_TOP_PLAIN tb/chip_top.v; \
+	for f in $(FLOOR_SRCS); do $(VERILATOR) --lint-only -Wall -Irtl $$f rtl/sf_skid.v --top-module sf_comp; \
+	  out=$$($(IVERILOG) -o /dev/null -s sf_comp $$f rtl/sf_skid.v 2>&1); \
+	  if [ -n "$$out" ]; then echo "$$out"; echo "lint-rtl: iverilog warnings ($$f)"; exit 1; fi; done; \
 	out=$$($(IVERILOG) -o /dev/null $(RTL_SRCS) 2>&1); \
 	if [ -n "$$out" ]; then echo "$$out"; echo "lint-rtl: iverilog warnings"; exit 1; fi; \
-	echo "lint-rtl: verilator -Wall and iverilog -g2005 -Wall clean on $(words $(RTL_SRCS)) files"
+	echo "lint-rtl: verilator -Wall and iverilog -g2005 -Wall clean on $(words $(RTL_SRCS)) files and the $(words $(FLOOR_SRCS)) benchmark floor chips"
 
 HELP_LINES += "make test-chip          chip RTL vs C model: every W/ROUND, random stalls, extremes, resets"
 HELP_LINES += "make bench-chip         Verilator throughput (beats/s) and latency of one chip"

@@ -3,7 +3,8 @@
 #
 #   tb/tree_build.sh --grid GXxGYxGZ [--keep MASK|@FILE] [--w W] [--round R]
 #                    [--mul-levels L] [--mul-dsp 0|1] [--checked [--check-frame 0]]
-#                    [--opt test|fast] [--trace] [--harness LIB --tag NAME] [--quiet]
+#                    [--opt test|fast] [--trace] [--harness LIB --tag NAME]
+#                    [--rtl DIR --tag NAME] [--quiet]
 #
 # Prints the harness binary's path (build/tree/<key>/Vtree) on standard output; its
 # options are in `Vtree --help` and docs/tree.md. <key> names the topology and the
@@ -13,6 +14,8 @@
 # --check-frame 0 leaves out the framing checks, for runs that break framing on purpose.
 # --harness LIB links the C archive LIB (which defines tree_tb_main) instead of the
 # tree harness's own; --tag NAME adds -NAME to the key (the soak: tb/reliab/soak_build.sh).
+# --rtl DIR: modules in DIR replace rtl/'s of the same name (the benchmark's floor
+# chips, tb/floor/*; docs/tree.md, "Performance").
 # A build is
 # redone only when the netlist, the RTL, the harness or the C model changed (only
 # relinked when just the C changed); a fresh one prints its wall time on stderr.
@@ -21,7 +24,7 @@
 # Run from the repository root (the Makefile does).
 set -euo pipefail
 
-grid= keep=all w=16 round=1 opt=test trace=0 quiet=0 mul=1 dsp=0 chk=() harness= tag=
+grid= keep=all w=16 round=1 opt=test trace=0 quiet=0 mul=1 dsp=0 chk=() harness= tag= rtl_over=
 while (($#)); do
   case $1 in
     --grid) grid=$2; shift 2 ;;
@@ -36,12 +39,17 @@ while (($#)); do
     --trace) trace=1; shift ;;
     --harness) harness=$2; shift 2 ;;
     --tag) tag=$2; shift 2 ;;
+    --rtl) rtl_over=$2; shift 2 ;;
     --quiet) quiet=1; shift ;;
     -h|--help) sed -n '2,/^set -e/p' "$0" | grep '^#' | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "tree_build.sh: $1: unknown option (--help)" >&2; exit 2 ;;
   esac
 done
 [[ -n $grid ]] || { echo "tree_build.sh: --grid is required (--help)" >&2; exit 2; }
+if [[ -n $rtl_over ]]; then
+  [[ -d $rtl_over ]] || { echo "tree_build.sh: --rtl $rtl_over: not a directory" >&2; exit 2; }
+  [[ -n $tag ]] || { echo "tree_build.sh: --rtl needs --tag (the build must not share the real chip's key)" >&2; exit 2; }
+fi
 case $opt in
   test) opt_c="-O1"; arch=""; vl_opt="" ;;
   fast) opt_c="-O3"; arch="-march=native"; vl_opt="-O3" ;;
@@ -49,8 +57,11 @@ case $opt in
 esac
 
 BUILD=${BUILD:-build}
-# The chip's RTL (TREE_RTL_DIR lets an experiment point elsewhere, with its own BUILD).
-RTL=${TREE_RTL_DIR:-rtl}
+# The chip's RTL, searched after --rtl's directory when there is one.
+RTL=rtl
+rtl_dirs=(${rtl_over:+"$rtl_over"} "$RTL")
+rtl_files=()
+for d in "${rtl_dirs[@]}"; do rtl_files+=("$d"/*.v); done
 # The tree's tools and its C archive (cmodel + harness logic), built by mk/tree.mk.
 if [[ -z ${TREE_NO_MAKE:-} ]]; then
   ${MAKE:-make} -s --no-print-directory tree-tools >&2
@@ -97,7 +108,7 @@ stamp=$dir/obj/verilated.stamp
 # changed on the C++ side (it tracks headers itself) and relinks for a new C archive.
 verilate=0 stale=0
 if [[ ! -f $stamp ]]; then verilate=1; else
-  for s in "$dir/sf_tree.v" "$RTL"/*.v "$0" tb/tree_sim.vlt; do [[ $s -nt $stamp ]] && { verilate=1; break; }; done
+  for s in "$dir/sf_tree.v" "${rtl_files[@]}" "$0" tb/tree_sim.vlt; do [[ $s -nt $stamp ]] && { verilate=1; break; }; done
 fi
 if [[ ! -x $bin ]] || ((verilate)); then stale=1; else
   for s in "$dir/tree_config.h" tb/tree_main.cpp tb/tree_tb.h "$lib"; do [[ $s -nt $bin ]] && { stale=1; break; }; done
@@ -123,7 +134,7 @@ if ((stale)); then
   if ((verilate)); then
     nice verilator --cc --exe -Wall -Wno-fatal $vl_opt \
       --x-assign fast --x-initial fast --no-timing ${TREE_VFLAGS:-} "${tr_flags[@]}" \
-      --top-module sf_tree --prefix Vtree -I"$RTL" "$top/tb/tree_sim.vlt" \
+      --top-module sf_tree --prefix Vtree "${rtl_dirs[@]/#/-I}" "$top/tb/tree_sim.vlt" \
       --Mdir "$adir/obj" -o "$adir/Vtree" \
       -CFLAGS "$opt_c $arch -std=c++14 -I$top/tb -I$adir" \
       "$adir/sf_tree.v" "$top/tb/tree_main.cpp" "$alib" -LDFLAGS "-lm" \
