@@ -100,7 +100,7 @@ if [[ $? -ne 0 || -n $log ]]; then
   fail vectors-icarus-build "iverilog: ${log:-failed}"
   exit 1
 fi
-replay() { vvp -n "$vvp" +vec="$1" +cycles="$(meta "$1" CYCLES)" +name="$2"; }
+replay() { vvp -n "$vvp" +vec="$1" +cycles="$(meta "$1" CYCLES)" +beats="$(meta "$1" BEATS_OUT)" +name="$2"; }
 for d in "${sets[@]}"; do
   vec_check "$d"
   progress "Icarus replay of $d ($(meta "$d" CYCLES) cycles)"
@@ -158,10 +158,10 @@ if "$RENDER" --default --set "blocks.grid=${tg//x/,}" --set "chip.W=$W" --set "c
       fail vectors-tree-build "iverilog: ${log:-failed}"
     else
       vec_check "$td"
-      res=$(vvp -n "$tvvp" +vec="$td" +cycles="$(meta "$td" CYCLES)" +name="vectors-icarus tree_$tg")
+      res=$(vvp -n "$tvvp" +vec="$td" +cycles="$(meta "$td" CYCLES)" +beats="$(meta "$td" BEATS_OUT)" +name="vectors-icarus tree_$tg")
       grep -E '^(PASS|FAIL|    )' <<<"$res"
       grep -q '^FAIL' <<<"$res" && fails=$((fails + 1))
-      res=$(vvp -n "$tvvp" +vec="$td.flipped" +cycles="$(meta "$td.flipped" CYCLES)" +name="tree flipped")
+      res=$(vvp -n "$tvvp" +vec="$td.flipped" +cycles="$(meta "$td.flipped" CYCLES)" +beats="$(meta "$td.flipped" BEATS_OUT)" +name="tree flipped")
       if grep -q '^FAIL tree flipped' <<<"$res" && [[ $(grep -c 'm_axis_tdata' <<<"$res") == 1 ]]; then
         pass vectors-tree-flipped-bit-fails "tree $tg: one flipped expected bit (root beat 100) -> replay FAILs with exactly that mismatch"
       else

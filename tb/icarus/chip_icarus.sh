@@ -27,9 +27,10 @@ build() {
   fi
 }
 
-# replay DIR VVP NAME: run the bench, print its output.
+# replay DIR VVP NAME [BEATS]: run the bench, print its output; it counts the output
+# handshakes and fails unless they are BEATS (default: the set's BEATS_OUT).
 replay() {
-  vvp -n "$2" +vec="$1" +cycles="$(meta "$1" CYCLES)" +name="$3"
+  vvp -n "$2" +vec="$1" +cycles="$(meta "$1" CYCLES)" +beats="${4:-$(meta "$1" BEATS_OUT)}" +name="$3"
 }
 
 for w in 8 12 16 24; do
@@ -79,6 +80,15 @@ if grep -q '^FAIL chip-icarus x-injected' <<<"$res" && grep -q 'm_axis_tdata = [
   echo "PASS chip-icarus canary X: an x input digit -> X on m_axis_tdata -> bench FAILs"
 else
   echo "FAIL chip-icarus canary X: the bench did not report X on m_axis_tdata:"
+  head -5 <<<"$res" | sed 's/^/    /'
+fi
+# Canary 3: the bench counts the handshakes: told one more than the set has, it fails.
+want=$(( $(meta "$dir" BEATS_OUT) + 1 ))
+res=$(replay "$dir" "$out/w16r1/tb.vvp" "chip-icarus count" "$want")
+if grep -q "^FAIL chip-icarus count: $((want - 1)) output beats handed over, the set's meta.txt promises $want" <<<"$res"; then
+  echo "PASS chip-icarus canary count: +beats=BEATS_OUT+1 -> bench FAILs with the handshake count"
+else
+  echo "FAIL chip-icarus canary count: a wrong handshake count was not caught:"
   head -5 <<<"$res" | sed 's/^/    /'
 fi
 exit 0

@@ -5,11 +5,13 @@
  *
  * Language: Verilog-2005, `include'd INSIDE the bench module, after its declarations.
  * The including module must declare: parameter W, MAXCYC; memories in_mem, exp_mem
- * (MAXCYC lines); reg clk; wire [4*W-1:0] m_tdata; reg ev (an expected line, tdata
- * digits in ev[4*W-1:0]). The run's state and counters are declared here.
+ * (MAXCYC lines); reg clk; reg m_tready (the bench's m_axis_tready, driven from the
+ * input line); wire [4*W-1:0] m_tdata; reg ev (an expected line, tdata digits in
+ * ev[4*W-1:0]). The run's state and counters are declared here.
  */
 
-integer ncyc, c, errors, compared, beats, d; // cycles, this cycle, mismatches, bits, valid beats
+integer ncyc, c, errors, compared, beats, d; // cycles, this cycle, mismatches, bits, output handshakes
+integer want_beats;                           // +beats=N (meta.txt's BEATS_OUT), -1 when not given
 reg [8*1024-1:0] dir, fname;
 reg [8*64-1:0]   name;
 
@@ -55,12 +57,13 @@ task check_tdata;
     end
 endtask
 
-// End of a cycle whose control outputs are checked: count the beat if the expected
-// m_axis_tvalid digit is 1, check tdata, then the rising edge and back low.
+// End of a cycle whose control outputs are checked: count an output handshake (the
+// expected m_axis_tvalid digit is 1 and the bench drives m_axis_tready high: what
+// meta.txt's BEATS_OUT counts), check tdata, then the rising edge and back low.
 task end_cycle;
     input [3:0] tvalid_digit;
     begin
-        if (tvalid_digit === 4'd1)
+        if (tvalid_digit === 4'd1 && m_tready === 1'b1)
             beats = beats + 1;
         check_tdata;
         clk = 1'b1;
@@ -69,7 +72,8 @@ task end_cycle;
     end
 endtask
 
-// Plusargs +vec=DIR, +cycles=N, +name=TEXT (default: label), then DIR/in.hex and
+// Plusargs +vec=DIR, +cycles=N, +name=TEXT (default: label), +beats=N (optional: the
+// output handshakes the set promises, meta.txt's BEATS_OUT), then DIR/in.hex and
 // DIR/exp.hex into in_mem / exp_mem. A missing plusarg ends the run with a FAIL line.
 task load_vectors;
     input [8*16-1:0] label;
@@ -85,6 +89,8 @@ task load_vectors;
             $display("FAIL %0s: +cycles=N missing or above MAXCYC=%0d", label, MAXCYC);
             $finish;
         end
+        if (!$value$plusargs("beats=%d", want_beats))
+            want_beats = -1;
         if (!$value$plusargs("name=%s", name))
             name = {{(8*48){1'b0}}, label};
         $sformat(fname, "%0s/in.hex", dir);
@@ -95,11 +101,15 @@ task load_vectors;
 endtask
 
 // The one result line (tests/run_all.sh format); beat_kind names the counted beats.
-// A run without a single beat fails: it checked nothing of the data path.
+// A run without a single beat fails: it checked nothing of the data path. So does one
+// whose handshake count differs from +beats.
 task finish_run;
     input [8*16-1:0] beat_kind;
     begin
-        if (errors == 0 && beats > 0)
+        if (want_beats >= 0 && beats != want_beats)
+            $display("FAIL %0s: %0d %0s beats handed over, the set's meta.txt promises %0d (BEATS_OUT)", name,
+                     beats, beat_kind, want_beats);
+        else if (errors == 0 && beats > 0)
             $display("PASS %0s: %0d cycles, %0d %0s beats, %0d bits compared, 0 mismatches", name, ncyc,
                      beats, beat_kind, compared);
         else
