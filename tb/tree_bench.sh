@@ -13,8 +13,9 @@
 # "2x2x2 4x4x4"), MUL_LEVELS (default 1, the chip's default pipeline), MUL_DSP (default
 # 0; 1 = the chip's x*y multiplier for hard-multiplier FPGAs, same bits and latency),
 # FLOOR (unset: the chip of rtl/; "minimal": tb/floor/minimal, the least chip with the
-# same results and a registered ready; "null": tb/floor/null, a register per chip, whose
-# beats mismatch by design, so that for it mismatches are counted but not an error).
+# same results and a registered ready; "comb": tb/floor/comb, the same without the skids,
+# i.e. a combinational ready; "null": tb/floor/null, a register per chip, whose beats
+# mismatch by design, so that for it mismatches are counted but not an error).
 set -euo pipefail
 BUILD=${BUILD:-build}
 REPEATS=${REPEATS:-3}
@@ -26,8 +27,8 @@ FLOOR=${FLOOR:-}
 floor=()
 case $FLOOR in
   '') ;;
-  null|minimal) floor=(--rtl "tb/floor/$FLOOR" --tag "floor-$FLOOR") ;;
-  *) echo "tree_bench: FLOOR=$FLOOR: expected null or minimal" >&2; exit 2 ;;
+  null|minimal|comb) floor=(--rtl "tb/floor/$FLOOR" --tag "floor-$FLOOR") ;;
+  *) echo "tree_bench: FLOOR=$FLOOR: expected minimal, comb or null" >&2; exit 2 ;;
 esac
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }

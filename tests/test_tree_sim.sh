@@ -179,17 +179,20 @@ chk=$(build 2x2x2 all 16) && plain=$(build 2x2x2 all 16 0 "") && {
   done
 }
 # 7. the benchmark's floor chips (tb/floor, FLOOR=... make bench-tree) are what the
-#    benchmark says: the minimal chip composites bit-exactly under stalls and monitors
-#    (and a wrong front bit is caught on it too), the null chip's beats all mismatch.
-mini=$(build 2x2x2 all 16 0 "--checked --rtl tb/floor/minimal --tag floor-minimal") &&
-  null=$(build 2x2x2 all 16 0 "--rtl tb/floor/null --tag floor-null") && {
-  line=$("$mini" --sweep --seed 4 --quiet 2>&1); rc=$?
+#    benchmark says: the minimal and comb chips composite bit-exactly under stalls and
+#    monitors (and a wrong front bit is caught on them too), the null chip's beats all
+#    mismatch.
+for fl in minimal comb; do
+  fbin=$(build 2x2x2 all 16 0 "--checked --rtl tb/floor/$fl --tag floor-$fl") || continue
+  line=$("$fbin" --sweep --seed 4 --quiet 2>&1); rc=$?
   if ((rc == 0)) && [[ $(field "$line" mismatches) == 0 && $(field "$line" frames) == 46 ]]; then
-    pass "floor chip minimal" "46 frames under stalls and monitors equal to the C model, latency $(field "$line" latency)"
-  else fail "floor chip minimal" "rc $rc: $line"; fi
-  "$mini" --sweep --seed 4 --wrong-front 0 --quiet >/dev/null 2>&1; rc=$?
-  if ((rc == 1)); then pass "floor chip minimal, wrong front bit caught" "exit 1"
-  else fail "floor chip minimal, wrong front bit caught" "rc $rc"; fi
+    pass "floor chip $fl" "46 frames under stalls and monitors equal to the C model, latency $(field "$line" latency)"
+  else fail "floor chip $fl" "rc $rc: $line"; fi
+  "$fbin" --sweep --seed 4 --wrong-front 0 --quiet >/dev/null 2>&1; rc=$?
+  if ((rc == 1)); then pass "floor chip $fl, wrong front bit caught" "exit 1"
+  else fail "floor chip $fl, wrong front bit caught" "rc $rc"; fi
+done
+null=$(build 2x2x2 all 16 0 "--rtl tb/floor/null --tag floor-null") && {
   line=$("$null" --random 16x8 --no-stall --quiet --print-pixels 0 2>&1); rc=$?
   if ((rc == 1)) && [[ $(field "$line" mismatches) == 128 ]]; then
     pass "floor chip null mismatches" "all 128 root beats differ from the model (exit 1), as documented"

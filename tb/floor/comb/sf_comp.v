@@ -1,0 +1,161 @@
+/*
+ * tb/floor/comb/sf_comp.v — the straightforward chip, for `FLOOR=comb make bench-tree`
+ * only (docs/tree.md, "Performance").
+ *
+ * Language: Verilog-2005.
+ *
+ * tb/floor/minimal/sf_comp.v without its input skids: the join reads the inputs
+ * directly and s_axis_*_tready is combinational (the join fires when both inputs are
+ * valid and the output register is free or being read), so a stall at the root
+ * reaches every leaf in the same clock through the whole tree. Same results, checked
+ * beat by beat; latency 1. It breaks the tree's "registered ready at every node"
+ * (Fmax would fall with depth): a reference point for what the skids cost in
+ * simulation, not a candidate.
+ */
+
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module sf_comp #
+(
+    parameter W = 16,
+    parameter ROUND = 1,
+    // the tree netlist passes all of rtl/sf_comp.v's parameters; unused here
+    /* verilator lint_off UNUSEDPARAM */
+    parameter MUL_LEVELS = 1,
+    parameter OUT_DEPTH = 0,
+    parameter MUL_DSP = 0
+    /* verilator lint_on UNUSEDPARAM */
+)
+(
+    input  wire           clk,
+    input  wire           rst,
+    input  wire           cfg_zmode,
+    input  wire           cfg_b_front,
+    input  wire [4*W-1:0] s_axis_a_tdata,
+    input  wire           s_axis_a_tvalid,
+    output wire           s_axis_a_tready,
+    input  wire           s_axis_a_tuser,
+    input  wire           s_axis_a_tlast,
+    input  wire [4*W-1:0] s_axis_b_tdata,
+    input  wire           s_axis_b_tvalid,
+    output wire           s_axis_b_tready,
+    input  wire           s_axis_b_tuser,
+    input  wire           s_axis_b_tlast,
+    output wire [4*W-1:0] m_axis_tdata,
+    output wire           m_axis_tvalid,
+    input  wire           m_axis_tready,
+    output wire           m_axis_tuser,
+    output wire           m_axis_tlast,
+    output wire           stat_sat,
+    output wire           stat_sync_err
+);
+
+localparam DW = 4 * W;
+/* verilator lint_off UNUSEDPARAM */
+// output register only
+localparam LATENCY /*verilator public*/ = 1;
+/* verilator lint_on UNUSEDPARAM */
+
+// the inputs themselves, no skids
+wire [DW-1:0] a_data = s_axis_a_tdata;
+wire [DW-1:0] b_data = s_axis_b_tdata;
+wire [1:0]    a_side = {s_axis_a_tlast, s_axis_a_tuser};
+wire [1:0]    b_side = {s_axis_b_tlast, s_axis_b_tuser};
+wire          a_valid = s_axis_a_tvalid;
+wire          b_valid = s_axis_b_tvalid;
+wire          a_pop, b_pop;
+assign s_axis_a_tready = a_pop && !rst;
+assign s_axis_b_tready = b_pop && !rst;
+
+reg in_frame_a_reg = 1'b0, in_frame_b_reg = 1'b0;
+reg cfg_zmode_reg = 1'b0, cfg_b_front_reg = 1'b0;
+reg sync_err_reg = 1'b0, sat_reg = 1'b0;
+reg           out_valid_reg = 1'b0;
+reg [DW-1:0]  out_data_reg;
+reg [1:0]     out_side_reg;
+
+wire room = !out_valid_reg || m_axis_tready;
+wire a_join_ok = a_valid && (in_frame_a_reg || a_side[0]);
+wire b_join_ok = b_valid && (in_frame_b_reg || b_side[0]);
+wire join_fire = a_join_ok && b_join_ok && room;
+assign a_pop = join_fire || (a_valid && !in_frame_a_reg && !a_side[0]);
+assign b_pop = join_fire || (b_valid && !in_frame_b_reg && !b_side[0]);
+
+wire zmode_j = a_side[0] ? cfg_zmode : cfg_zmode_reg;
+wire b_front_j = a_side[0] ? cfg_b_front : cfg_b_front_reg;
+wire [DW-1:0] f = b_front_j ? b_data : a_data;
+wire [DW-1:0] k = b_front_j ? a_data : b_data;
+
+// sf_mul() of cmodel/sf_arith.h in one expression
+function [W-1:0] mul;
+    input [W-1:0] x, y;
+    reg [2*W:0] t;
+    begin
+        t = {{(W+1){1'b0}}, x} * {{(W+1){1'b0}}, y};
+        if (ROUND != 0) begin
+            t = t + {{(W+1){1'b0}}, 1'b1, {(W-1){1'b0}}};
+            t = t + {{W{1'b0}}, t[2*W:W]};
+        end
+        mul = t[2*W-1:W];
+    end
+endfunction
+
+reg [DW-1:0] res;
+reg [2:0]    lane_sat;
+reg [W:0]    csum;
+integer n;
+always @* begin
+    for (n = 0; n < 3; n = n + 1) begin
+        csum = {1'b0, f[n*W +: W]} + {1'b0, mul(k[n*W +: W], f[3*W +: W])};
+        lane_sat[n] = csum[W];
+        res[n*W +: W] = csum[W] ? {W{1'b1}} : csum[W-1:0];
+    end
+    res[3*W +: W] = mul(f[3*W +: W], k[3*W +: W]);
+end
+
+// Z mode: K wins only when strictly nearer
+wire k_nearer = k[3*W +: W] < f[3*W +: W];
+
+always @(posedge clk) begin
+    if (room) begin
+        out_valid_reg <= join_fire;
+        out_data_reg <= zmode_j ? (k_nearer ? k : f) : res;
+        out_side_reg <= a_side;
+    end
+    if (join_fire && !zmode_j && |lane_sat) begin
+        sat_reg <= 1'b1;
+    end
+    if (join_fire && a_side[0]) begin
+        cfg_zmode_reg <= cfg_zmode;
+        cfg_b_front_reg <= cfg_b_front;
+    end
+    if (join_fire) begin
+        in_frame_a_reg <= 1'b1;
+        in_frame_b_reg <= 1'b1;
+        if (a_side != b_side) begin
+            sync_err_reg <= 1'b1;
+        end
+    end
+    if (rst) begin
+        out_valid_reg <= 1'b0;
+        in_frame_a_reg <= 1'b0;
+        in_frame_b_reg <= 1'b0;
+        cfg_zmode_reg <= 1'b0;
+        cfg_b_front_reg <= 1'b0;
+        sync_err_reg <= 1'b0;
+        sat_reg <= 1'b0;
+    end
+end
+
+assign m_axis_tdata = out_data_reg;
+assign m_axis_tuser = out_side_reg[0];
+assign m_axis_tlast = out_side_reg[1];
+assign m_axis_tvalid = out_valid_reg && !rst;
+assign stat_sat = sat_reg;
+assign stat_sync_err = sync_err_reg;
+
+endmodule
+
+`default_nettype wire
