@@ -21,6 +21,8 @@
 # relinked when just the C changed); a fresh one prints its wall time on stderr.
 # --opt test (default) compiles the C++ at -O1 for the
 # tests' many small builds; --opt fast at -O3 -march=native for the benchmark.
+# Environment: TREE_VFLAGS, extra Verilator options for an experiment (e.g. "--threads
+# 2"); they are not part of the cache key, so give such a build its own BUILD folder.
 # Run from the repository root (the Makefile does).
 set -euo pipefail
 
