@@ -72,7 +72,7 @@ bench-chip: $(CHIP_BUILD)/bench/Vchip_top
 # Lint: every rtl/*.v with itself as the top, sf_comp/sf_mul at every W and ROUND,
 # and the bench top; then Icarus over all of rtl/ (any warning fails).
 LINT_TARGETS += lint-rtl
-# The tree benchmark's floor chips (FLOOR=null|minimal make bench-tree; not the chip)
+# The tree benchmark's floor chips (CHIPS=... make bench-tree; not the chip)
 FLOOR_SRCS := $(wildcard tb/floor/*/sf_comp.v)
 lint-rtl: | deps-hdl
 	@set -e; for f in $(RTL_SRCS); do \

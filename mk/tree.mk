@@ -69,4 +69,4 @@ TESTS += test-tree test-tree-tools test-tree-sim
 LINT_TARGETS += lint-tree
 HELP_LINES += "make test-tree-sim            the RTL tree against the C model (Verilator), every topology and view"
 HELP_LINES += "make bench-tree               tree simulation speed, 8 and 64 leaves at 1024x1024"
-HELP_LINES += "FLOOR=minimal|comb|null make bench-tree  the same on the floor chips of tb/floor"
+HELP_LINES += "CHIPS=\"rtl minimal comb null\" make bench-tree  the same, the chip against the floor chips of tb/floor"

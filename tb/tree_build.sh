@@ -18,7 +18,8 @@
 # chips, tb/floor/*; docs/tree.md, "Performance").
 # A build is
 # redone only when the netlist, the RTL, the harness or the C model changed (only
-# relinked when just the C changed); a fresh one prints its wall time on stderr.
+# relinked when just the C changed); a fresh one prints its wall time on stderr ("built",
+# or "relinked" when Verilator had nothing new to write).
 # --opt test (default) compiles the C++ at -O1 for the
 # tests' many small builds; --opt fast at -O3 -march=native for the benchmark.
 # Environment: TREE_VFLAGS, extra Verilator options for an experiment (e.g. "--threads
@@ -134,6 +135,7 @@ if ((stale)); then
   fail_build() { echo "tree_build.sh: Verilator build failed, see $dir/build.log:" >&2; tail -20 "$dir/build.log" >&2; exit 1; }
   : >"$dir/build.log"
   if ((verilate)); then
+    touch "$dir/.verilate-start"
     nice verilator --cc --exe -Wall -Wno-fatal $vl_opt \
       --x-assign fast --x-initial fast --no-timing ${TREE_VFLAGS:-} "${tr_flags[@]}" \
       --top-module sf_tree --prefix Vtree "${rtl_dirs[@]/#/-I}" "$top/tb/tree_sim.vlt" \
@@ -141,6 +143,9 @@ if ((stale)); then
       -CFLAGS "$opt_c $arch -std=c++14 -I$top/tb -I$adir" \
       "$adir/sf_tree.v" "$top/tb/tree_main.cpp" "$alib" -LDFLAGS "-lm" \
       >>"$dir/build.log" 2>&1 || fail_build
+    # Verilator skips a run whose inputs and outputs are unchanged (its
+    # --skip-identical): then nothing is rebuilt and this is no full build's time
+    [[ $dir/obj/Vtree.mk -nt $dir/.verilate-start ]] || verilate=0
     if [[ -d $rt ]]; then cp "$rt"/*.o "$dir/obj/" 2>/dev/null || true; fi
     touch "$stamp"
   fi
@@ -152,7 +157,11 @@ if ((stale)); then
   end=$(date +%s.%N)
   secs=$(awk -v a="$start" -v b="$end" 'BEGIN{printf "%.1f", b-a}')
   # the time of a full build (Verilating and compiling), not of a relink
-  ((verilate)) && echo "$secs" >"$dir/build_seconds"
-  ((quiet)) || echo "tree_build.sh: built $key in ${secs} s" >&2
+  if ((verilate)); then
+    echo "$secs" >"$dir/build_seconds"
+    ((quiet)) || echo "tree_build.sh: built $key in ${secs} s" >&2
+  else
+    ((quiet)) || echo "tree_build.sh: relinked $key in ${secs} s" >&2
+  fi
 fi
 echo "$bin"

@@ -178,7 +178,7 @@ chk=$(build 2x2x2 all 16) && plain=$(build 2x2x2 all 16 0 "") && {
     fi
   done
 }
-# 7. the benchmark's floor chips (tb/floor, FLOOR=... make bench-tree) are what the
+# 7. the benchmark's floor chips (tb/floor, CHIPS=... make bench-tree) are what the
 #    benchmark says: the minimal and comb chips composite bit-exactly under stalls and
 #    monitors (and a wrong front bit is caught on them too), the null chip's beats all
 #    mismatch.

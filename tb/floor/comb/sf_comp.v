@@ -1,5 +1,5 @@
 /*
- * tb/floor/comb/sf_comp.v — the straightforward chip, for `FLOOR=comb make bench-tree`
+ * tb/floor/comb/sf_comp.v — the straightforward chip, for `CHIPS=comb make bench-tree`
  * only (docs/tree.md, "Performance").
  *
  * Language: Verilog-2005.

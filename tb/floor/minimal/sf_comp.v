@@ -1,6 +1,6 @@
 /*
  * tb/floor/minimal/sf_comp.v — the least chip that still meets the tree's contract, for
- * `FLOOR=minimal make bench-tree` only (docs/tree.md, "Performance: the floor").
+ * `CHIPS=minimal make bench-tree` only (docs/tree.md, "Performance").
  *
  * Language: Verilog-2005.
  *

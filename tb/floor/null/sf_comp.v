@@ -1,5 +1,5 @@
 /*
- * tb/floor/null/sf_comp.v — a chip that does nothing, for `FLOOR=null make bench-tree`
+ * tb/floor/null/sf_comp.v — a chip that does nothing, for `CHIPS=null make bench-tree`
  * only (docs/tree.md, "Performance: the floor").
  *
  * Language: Verilog-2005.
