@@ -63,8 +63,6 @@ BUILD=${BUILD:-build}
 # The chip's RTL, searched after --rtl's directory when there is one.
 RTL=rtl
 rtl_dirs=(${rtl_over:+"$rtl_over"} "$RTL")
-rtl_files=()
-for d in "${rtl_dirs[@]}"; do rtl_files+=("$d"/*.v); done
 # The tree's tools and its C archive (cmodel + harness logic), built by mk/tree.mk.
 if [[ -z ${TREE_NO_MAKE:-} ]]; then
   ${MAKE:-make} -s --no-print-directory tree-tools >&2
@@ -110,8 +108,15 @@ stamp=$dir/obj/verilated.stamp
 # Re-Verilate when the netlist or the RTL changed; otherwise make only recompiles what
 # changed on the C++ side (it tracks headers itself) and relinks for a new C archive.
 verilate=0 stale=0
-if [[ ! -f $stamp ]]; then verilate=1; else
-  for s in "$dir/sf_tree.v" "${rtl_files[@]}" "$0" tb/tree_sim.vlt; do [[ $s -nt $stamp ]] && { verilate=1; break; }; done
+vfiles=$dir/obj/Vtree__verFiles.dat
+if [[ ! -f $stamp || ! -f $vfiles ]]; then verilate=1; else
+  # the sources the last run read, as Verilator recorded them for --skip-identical (its
+  # "S" lines: the netlist, the .vlt, every module and include it opened), this script,
+  # and any module file that may now shadow one read from a later directory
+  srcs=("$0")
+  for d in "${rtl_dirs[@]}"; do srcs+=("$d"/*.v); done
+  while IFS= read -r s; do srcs+=("$s"); done < <(sed -n 's/^S .*"\(.*\)"$/\1/p' "$vfiles")
+  for s in "${srcs[@]}"; do [[ $s -nt $stamp ]] && { verilate=1; break; }; done
 fi
 if [[ ! -x $bin ]] || ((verilate)); then stale=1; else
   for s in "$dir/tree_config.h" tb/tree_main.cpp tb/tree_tb.h "$lib"; do [[ $s -nt $bin ]] && { stale=1; break; }; done
