@@ -83,8 +83,8 @@ lint-rtl: | deps-hdl
 	  $(VERILATOR) --lint-only -Wall -Irtl -GW=$$w -GROUND=$$r -GMUL_LEVELS=2 rtl/sf_mul.v; done; done; \
 	$(VERILATOR) --lint-only -Wall -Irtl tb/chip_top.v; \
 	$(VERILATOR) --lint-only -Wall -Irtl -DCHIP_TOP_PLAIN tb/chip_top.v; \
-	for f in $(FLOOR_SRCS); do $(VERILATOR) --lint-only -Wall -Irtl $$f rtl/sf_skid.v --top-module sf_comp; \
-	  out=$$($(IVERILOG) -o /dev/null -s sf_comp $$f rtl/sf_skid.v 2>&1); \
+	for f in $(FLOOR_SRCS); do $(VERILATOR) --lint-only -Wall -Irtl -I$$(dirname $$f) $$f rtl/sf_skid.v --top-module sf_comp; \
+	  out=$$($(IVERILOG) -o /dev/null -I$$(dirname $$f) -s sf_comp $$f rtl/sf_skid.v 2>&1); \
 	  if [ -n "$$out" ]; then echo "$$out"; echo "lint-rtl: iverilog warnings ($$f)"; exit 1; fi; done; \
 	out=$$($(IVERILOG) -o /dev/null $(RTL_SRCS) 2>&1); \
 	if [ -n "$$out" ]; then echo "$$out"; echo "lint-rtl: iverilog warnings"; exit 1; fi; \

@@ -14,6 +14,10 @@
  * pop through the join (no credit counter, no output FIFO). Latency 2. Not for
  * synthesis: it answers "how fast can Verilator simulate a 64-leaf tree of any
  * compositing chip with a registered ready", not "what should the chip be".
+ *
+ * With SF_FLOOR_NO_SKIDS defined (tb/floor/comb/sf_comp.v, which includes this file)
+ * the skids are left out: the join reads the inputs directly and s_axis_*_tready is
+ * combinational. Latency 1.
  */
 
 `resetall
@@ -57,10 +61,27 @@ module sf_comp #
 
 localparam DW = 4 * W;
 /* verilator lint_off UNUSEDPARAM */
+`ifdef SF_FLOOR_NO_SKIDS
+// output register only
+localparam LATENCY /*verilator public*/ = 1;
+`else
 // skid 1 + output register 1
 localparam LATENCY /*verilator public*/ = 2;
+`endif
 /* verilator lint_on UNUSEDPARAM */
 
+`ifdef SF_FLOOR_NO_SKIDS
+// the inputs themselves, no skids
+wire [DW-1:0] a_data = s_axis_a_tdata;
+wire [DW-1:0] b_data = s_axis_b_tdata;
+wire [1:0]    a_side = {s_axis_a_tlast, s_axis_a_tuser};
+wire [1:0]    b_side = {s_axis_b_tlast, s_axis_b_tuser};
+wire          a_valid = s_axis_a_tvalid;
+wire          b_valid = s_axis_b_tvalid;
+wire          a_pop, b_pop;
+assign s_axis_a_tready = a_pop && !rst;
+assign s_axis_b_tready = b_pop && !rst;
+`else
 wire [DW-1:0] a_data, b_data;
 wire [1:0]    a_side, b_side;
 wire          a_valid, b_valid, a_pop, b_pop;
@@ -78,6 +99,7 @@ sf_skid #(.DATA_WIDTH(DW), .SIDE_WIDTH(2)) u_skid_b (
     .s_valid(s_axis_b_tvalid), .s_ready(s_axis_b_tready),
     .m_data(b_data), .m_side(b_side), .m_valid(b_valid), .m_ready(b_pop)
 );
+`endif
 
 reg in_frame_a_reg = 1'b0, in_frame_b_reg = 1'b0;
 reg cfg_zmode_reg = 1'b0, cfg_b_front_reg = 1'b0;
