@@ -1,13 +1,15 @@
 # semiframe — root Makefile.
-# Each part of the project owns one fragment in mk/ (chip, tree, renderer, ...);
-# this file only holds what every fragment shares and the top-level targets.
+# Each layer and each bench or flow owns one fragment in mk/; this file only holds the
+# top-level targets.
 # `make help` lists the targets.
 
 .DEFAULT_GOAL := help
 SHELL := /bin/bash
 
-include mk/common.mk
-include $(sort $(filter-out mk/common.mk,$(wildcard mk/*.mk)))
+# Fragments bottom-up, as the layers are: a fragment may use what an earlier one defines.
+MK_ORDER := layers common rtl cmodel volume renderer scene app tb sim syn formal fuzz mpi trade house
+include $(MK_ORDER:%=mk/%.mk)
+include $(sort $(filter-out $(MK_ORDER:%=mk/%.mk),$(wildcard mk/*.mk)))
 
 .PHONY: help deps test lint clean
 help:

@@ -52,4 +52,12 @@ int sf_tree_composite_ref(const sf_kd *kd, const double *const *leaves, size_t n
 /* A frame's lanes as doubles in [0,1] (x / (2^W-1)); out holds pixels * SF_LANES. */
 void sf_frame_to_double(const sf_frame *f, double *out);
 
+/* The display image: the background is one more semiframe, opaque, behind
+ * everything. Volume mode: display = sf_over(root, bg) (C_root + mul(C_bg, T_root),
+ * T = 0). Z mode: sf_zmin(bg, root) with the background in front at Z = max, so a
+ * pixel without a hit shows the background. bg is RGB in [0,1]; out is allocated.
+ * *sat reports a saturated add (never on valid semiframes). */
+int sf_frame_background(const sf_frame *root, const double bg[3], int round, sf_frame *out, int *sat,
+                        sf_err *err);
+
 #endif

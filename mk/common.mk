@@ -1,11 +1,16 @@
-# Shared build settings: compilers, flags, the C library every program links.
-# Library sources are every .c in cmodel/ and renderer/ except *_main.c,
-# which are programs: renderer/render_main.c becomes build/bin/semiframe-render.
+# mk/common.mk — what every fragment shares: tools, flags, one static library per C
+# layer (mk/layers.mk), the programs of app/, and the C-test rule.
+#
+# A layer L is compiled with -I for L and the layers it may use, and nothing else, so
+# an include of a higher layer does not compile. build/lib/libsf_L.a is its library,
+# build/lib-san/libsf_L.a the same under ASan and UBSan (every C test links those).
+# app/NAME.c becomes build/bin/semiframe-NAME (and a -san twin for the tests).
 
 BUILD    := build
 BIN      := $(BUILD)/bin
 CC       := gcc
-CSTD     := -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE
+VERSION  := $(shell cat VERSION)
+CSTD     := -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -DSF_VERSION='"$(VERSION)"'
 WARN     := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror
 OPT      := -O2 -g
 PKGS     := libpng zlib inih
@@ -15,47 +20,61 @@ PKGS     := libpng zlib inih
 DEPS_C_STATUS := $(shell scripts/deps.sh c 1>&2; echo $$?)
 PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
-INCLUDES := -Icmodel -Irenderer
-CFLAGS   := $(CSTD) $(WARN) $(OPT) $(INCLUDES) $(PKG_CFLAGS) -pthread
 LDLIBS   := $(PKG_LIBS) -lm -pthread
 # Sanitized flavour, for every C test in `make test`.
 SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-CFLAGS_SAN := $(CSTD) $(WARN) -O1 -g $(INCLUDES) $(PKG_CFLAGS) -pthread $(SAN)
+CFLAGS     = $(CSTD) $(WARN) $(OPT) $(LAYER_INC) $(PKG_CFLAGS) -pthread
+CFLAGS_SAN = $(CSTD) $(WARN) -O1 -g $(LAYER_INC) $(PKG_CFLAGS) -pthread $(SAN)
+# Every object's header dependencies, read back below.
+DEPFLAGS   := -MMD -MP
 
-LIB_SRCS := $(filter-out %_main.c,$(wildcard cmodel/*.c renderer/*.c))
-PROG_SRCS := $(wildcard cmodel/*_main.c renderer/*_main.c)
-LIB      := $(BUILD)/libsf.a
-LIB_SAN  := $(BUILD)/libsf-san.a
-LIB_OBJS := $(LIB_SRCS:%.c=$(BUILD)/obj/%.o)
-LIB_OBJS_SAN := $(LIB_SRCS:%.c=$(BUILD)/obj-san/%.o)
-HDRS     := $(wildcard cmodel/*.h renderer/*.h tests/*.h)
+# The include path of a folder: itself and the layers it may use.
+layer_inc = $(foreach d,$(1) $(LAYER_DEPS_$(1)),-I$(d))
+# All layers' include path (the test programs and fuzz targets).
+ALL_INC := $(foreach d,$(LAYERS) tb,-I$(d))
+$(foreach d,$(LAYERS) app tb mpi tests,\
+  $(eval $(BUILD)/obj/$(d)/%.o $(BUILD)/obj-san/$(d)/%.o: LAYER_INC := $(call layer_inc,$(d))))
 
-# Programs: <dir>/<name>_main.c -> build/bin/semiframe-<name> (plus a -san twin for tests).
-PROGS     := $(foreach s,$(PROG_SRCS),$(BIN)/semiframe-$(patsubst %_main.c,%,$(notdir $(s))))
-PROGS_SAN := $(PROGS:%=%-san)
+$(BUILD)/obj/%.o: %.c | deps-c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(DEPFLAGS) -c $< -o $@
+$(BUILD)/obj-san/%.o: %.c | deps-c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_SAN) $(DEPFLAGS) -c $< -o $@
 
-$(BUILD)/obj/%.o: %.c $(HDRS) | deps-c
-	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -c $< -o $@
-$(BUILD)/obj-san/%.o: %.c $(HDRS) | deps-c
-	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_SAN) -c $< -o $@
-$(LIB): $(LIB_OBJS)
-	@mkdir -p $(dir $@)
-	rm -f $@ && ar rcs $@ $^
-$(LIB_SAN): $(LIB_OBJS_SAN)
-	@mkdir -p $(dir $@)
-	rm -f $@ && ar rcs $@ $^
-
-define PROG_RULE
-$(BIN)/semiframe-$(patsubst %_main.c,%,$(notdir $(1))): $(BUILD)/obj/$(1:.c=.o) $(LIB)
-	@mkdir -p $(BIN)
-	$(CC) $(CFLAGS) -o $$@ $$^ $(LDLIBS)
-$(BIN)/semiframe-$(patsubst %_main.c,%,$(notdir $(1)))-san: $(BUILD)/obj-san/$(1:.c=.o) $(LIB_SAN)
-	@mkdir -p $(BIN)
-	$(CC) $(CFLAGS_SAN) -o $$@ $$^ $(LDLIBS)
+# One library per layer.
+layer_srcs = $(wildcard $(1)/*.c)
+define LAYER_LIB
+$(BUILD)/lib/libsf_$(1).a: $(patsubst %.c,$(BUILD)/obj/%.o,$(call layer_srcs,$(1)))
+	@mkdir -p $$(dir $$@)
+	rm -f $$@ && ar rcs $$@ $$^
+$(BUILD)/lib-san/libsf_$(1).a: $(patsubst %.c,$(BUILD)/obj-san/%.o,$(call layer_srcs,$(1)))
+	@mkdir -p $$(dir $$@)
+	rm -f $$@ && ar rcs $$@ $$^
 endef
-$(foreach s,$(PROG_SRCS),$(eval $(call PROG_RULE,$(s))))
+$(foreach l,$(LAYERS),$(eval $(call LAYER_LIB,$(l))))
+# Link order: higher layers first.
+LAYERS_REV := $(shell echo $(LAYERS) | tr ' ' '\n' | tac)
+# libs L...: the archives of layers L and everything below them, in link order.
+LIBS     := $(foreach l,$(LAYERS_REV),$(BUILD)/lib/libsf_$(l).a)
+LIBS_SAN := $(foreach l,$(LAYERS_REV),$(BUILD)/lib-san/libsf_$(l).a)
+libs_of     = $(foreach l,$(LAYERS_REV),$(if $(filter $(l),$(1) $(foreach m,$(1),$(LAYER_DEPS_$(m)))),$(BUILD)/lib/libsf_$(l).a))
+libs_san_of = $(foreach l,$(LAYERS_REV),$(if $(filter $(l),$(1) $(foreach m,$(1),$(LAYER_DEPS_$(m)))),$(BUILD)/lib-san/libsf_$(l).a))
+
+# The version is one file (VERSION, compiled in through CSTD); what prints it depends on it.
+$(BUILD)/obj/util/sf_version.o $(BUILD)/obj-san/util/sf_version.o: VERSION
+
+# Programs: app/NAME.c -> build/bin/semiframe-NAME (plus a -san twin for tests).
+APP_SRCS  := $(filter-out app/semiframe.c,$(wildcard app/*.c))
+APP_NAMES := $(patsubst app/%.c,%,$(APP_SRCS))
+PROGS     := $(APP_NAMES:%=$(BIN)/semiframe-%)
+PROGS_SAN := $(PROGS:%=%-san)
+$(BIN)/semiframe-%: $(BUILD)/obj/app/%.o $(LIBS)
+	@mkdir -p $(BIN)
+	$(CC) $(CFLAGS) -o $@ $^ $(LDLIBS)
+$(BIN)/semiframe-%-san: $(BUILD)/obj-san/app/%.o $(LIBS_SAN)
+	@mkdir -p $(BIN)
+	$(CC) $(CFLAGS_SAN) -o $@ $^ $(LDLIBS)
 
 .PHONY: progs
 progs: $(PROGS) $(BIN)/semiframe
@@ -65,10 +84,14 @@ $(BIN)/semiframe: scripts/semiframe
 	@mkdir -p $(BIN)
 	cp $< $@ && chmod +x $@
 
-# A C test: tests/test_<name>.c -> build/tests/test_<name>, sanitized, linked with libsf-san.
-$(BUILD)/tests/%: tests/%.c $(LIB_SAN) $(HDRS) | deps-c
+# A C test: tests/NAME.c -> build/tests/NAME, sanitized, linked with every layer.
+$(BUILD)/tests/%: $(BUILD)/obj-san/tests/%.o $(LIBS_SAN) | deps-c
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_SAN) -Itests -o $@ $< $(LIB_SAN) $(LDLIBS)
+	$(CC) $(CFLAGS_SAN) -o $@ $^ $(LDLIBS)
+$(BUILD)/obj-san/tests/%.o: LAYER_INC := $(ALL_INC) -Itests
+$(BUILD)/obj/tests/%.o: LAYER_INC := $(ALL_INC) -Itests
+
+-include $(shell find $(BUILD)/obj $(BUILD)/obj-san -name '*.d' 2>/dev/null)
 
 # Tool groups checked by scripts/deps.sh (name:package pairs live there).
 .PHONY: deps-c deps-hdl
@@ -77,7 +100,7 @@ deps-c:
 deps-hdl:
 	@scripts/deps.sh hdl
 
-DEPS_ALL := c hdl synth fuzz mpi plot
+DEPS_ALL := c hdl synth fuzz mpi plot waves valgrind
 
 # Verilator: one thin C++ main over C; the C library is linked in as an archive.
 VERILATOR   := verilator
@@ -87,3 +110,11 @@ IVERILOG    := iverilog -g2005 -Wall
 
 # The read-only sample volumes laid beside the clone (never copied into the repo).
 SHARED_DATA ?= ../shared/data
+
+# A C test that links only some layers (so that a file that does not build in a higher
+# layer cannot stop a lower layer's tests): $(call C_TEST,NAME,LAYER...).
+define C_TEST
+$(BUILD)/tests/$(1): $(BUILD)/obj-san/tests/$(1).o $(call libs_san_of,$(2)) | deps-c
+	@mkdir -p $$(dir $$@)
+	$$(CC) $$(CFLAGS_SAN) -o $$@ $$^ $$(LDLIBS)
+endef

@@ -1,5 +1,5 @@
 # mpi.mk — `semiframe mpi`: the renderer and the chip tree over MPI ranks (docs/mpi.md).
-# Built with mpicc from mpi/*.c against build/libsf.a; nothing else in the build
+# Built with mpicc from mpi/*.c against the layers' libraries; nothing else in the build
 # needs MPI, so every other target works on a machine without it.
 
 MPI_SRCS := $(wildcard mpi/*.c)
@@ -12,20 +12,21 @@ MPIRUN   := mpirun $(if $(filter 0,$(shell id -u)),--allow-run-as-root) --oversu
 export OMPI_MCA_btl_vader_single_copy_mechanism := none
 
 .PHONY: mpi deps-mpi test-mpi lint-mpi bench-mpi
+$(MPI_BIN) $(MPI_BIN)-san lint-mpi: LAYER_INC := $(call layer_inc,mpi)
 deps-mpi:
 	@scripts/deps.sh mpi
 
 mpi: $(MPI_BIN) $(BIN)/semiframe-render $(BIN)/semiframe
 HELP_LINES += "make mpi                        build semiframe-mpi (Open MPI): blocks per rank, tree composite across ranks"
 
-$(MPI_BIN): $(MPI_SRCS) $(MPI_HDRS) $(LIB) | deps-mpi
+$(MPI_BIN): $(MPI_SRCS) $(MPI_HDRS) $(LIBS) | deps-mpi
 	@mkdir -p $(BIN)
-	$(MPICC) $(CFLAGS) -Impi -o $@ $(MPI_SRCS) $(LIB) $(LDLIBS)
+	$(MPICC) $(CFLAGS) -o $@ $(MPI_SRCS) $(LIBS) $(LDLIBS)
 
 # Sanitized twin (ASan+UBSan over libsf-san.a), used by some of test-mpi's runs.
-$(MPI_BIN)-san: $(MPI_SRCS) $(MPI_HDRS) $(LIB_SAN) | deps-mpi
+$(MPI_BIN)-san: $(MPI_SRCS) $(MPI_HDRS) $(LIBS_SAN) | deps-mpi
 	@mkdir -p $(BIN)
-	$(MPICC) $(CFLAGS_SAN) -Impi -o $@ $(MPI_SRCS) $(LIB_SAN) $(LDLIBS)
+	$(MPICC) $(CFLAGS_SAN) -o $@ $(MPI_SRCS) $(LIBS_SAN) $(LDLIBS)
 
 TESTS += test-mpi
 test-mpi: mpi $(MPI_BIN)-san $(BIN)/semiframe-volume_info
@@ -34,7 +35,7 @@ HELP_LINES += "make test-mpi                   1..4 ranks (uneven maps too) bit-
 
 LINT_TARGETS += lint-mpi
 lint-mpi: | deps-mpi
-	@for f in $(MPI_SRCS); do $(MPICC) $(CFLAGS) -Impi -Wpedantic -fsyntax-only $$f || exit 1; done
+	@for f in $(MPI_SRCS); do $(MPICC) $(CFLAGS) -Wpedantic -fsyntax-only $$f || exit 1; done
 	@bash -n tests/mpi/test_mpi.sh && bash -n tests/mpi/scaling.sh && bash -n mpi/mpi_rtl.sh
 	@echo "lint-mpi: $(words $(MPI_SRCS)) files clean"
 

@@ -21,7 +21,7 @@ SIM_TOOLS := $(SIM_BIN) $(RENDER_BIN) $(BIN)/semiframe-stream $(BIN)/semiframe
 # Scenes name shared volumes as $SHARED_DATA/...: the programs read it from the environment.
 SIM_ENV = SHARED_DATA=$(SHARED_DATA)
 
-.PHONY: sim render waves vectors test-scene test-sim-metrics test-sim test-scene-errors test-waves test-vectors
+.PHONY: sim render waves vectors test-sim test-scene-errors test-waves test-vectors
 
 HELP_LINES += "make sim SCENE=scenes/x.ini        one scene end to end (SIM_ARGS='--set image.width=64 --stalls ...')"
 HELP_LINES += "make render SCENE=scenes/x.ini     render only: block streams + C-model PNG, no RTL"
@@ -33,13 +33,7 @@ render: $(RENDER_BIN) | deps-c
 	@$(SIM_ENV) $(RENDER_BIN) $(SIM_SCENE_ARG) $(SIM_ARGS)
 
 # --- tests -----------------------------------------------------------------
-TESTS += test-scene test-sim-metrics test-scene-errors test-sim
-
-test-scene: $(BUILD)/tests/test_scene
-	@$<
-
-test-sim-metrics: $(BUILD)/tests/test_sim_metrics
-	@$<
+TESTS += test-scene-errors test-sim
 
 test-scene-errors: $(RENDER_BIN) $(SIM_BIN) | deps-c
 	@BIN=$(BIN) tests/sim_badscene.sh
@@ -66,7 +60,7 @@ test-waves: $(SIM_TOOLS) | deps-c deps-hdl
 # flipped-bit canary, and the toggle coverage of the chip (Verilator).
 VEC_OUT ?= sim/out/vectors
 HELP_LINES += "make vectors                       gate-array test vectors: one chip (+ scene beats) and a small tree, Icarus replay, toggle coverage"
-VEC_TOOLS = $(CHIP_VECGEN) $(SIM_BIN) $(RENDER_BIN) $(BIN)/semiframe-treegen $(BUILD)/sim/treevec \
+VEC_TOOLS = $(CHIP_VECGEN) $(SIM_BIN) $(RENDER_BIN) $(BIN)/semiframe-treegen $(BUILD)/chip/treevec \
             $(BIN)/semiframe-vec
 vectors: $(VEC_TOOLS) | deps-c deps-hdl
 	@$(SIM_ENV) sim/vectors.sh $(CHIP_VECGEN) $(SIM_BIN) $(VEC_OUT)
@@ -75,18 +69,17 @@ TESTS += test-vectors
 test-vectors: $(VEC_TOOLS) | deps-c deps-hdl
 	@VEC_SCALE=1 VEC_SIZE=48x32 sim/vectors.sh $(CHIP_VECGEN) $(SIM_BIN) $(BUILD)/sim-test-vectors --no-cover
 
-# --- lint ------------------------------------------------------------------
-SIM_C_SRCS := renderer/sf_scene.c renderer/sf_scene_run.c renderer/render_main.c cmodel/sf_sim.c \
-              cmodel/sf_gtkw.c cmodel/sim_main.c tests/test_scene.c tests/test_sim_metrics.c sim/treevec.c
+# The small-tree vector writer (tb/icarus/treevec.c) links the layers like bench C.
+$(BUILD)/chip/treevec: $(BUILD)/obj/tb/icarus/treevec.o $(call libs_of,tb)
+	@mkdir -p $(dir $@)
+	$(CC) -o $@ $^ -lm
+
+# Lint: the scene and pipeline C also pass -Wpedantic -Wconversion; the scripts parse.
+SIM_C_SRCS := $(wildcard scene/*.c) app/sim.c app/render.c tests/test_scene.c tests/test_sim_metrics.c tb/icarus/treevec.c
 SIM_SH_SRCS := sim/vectors.sh tests/sim_e2e.sh tests/sim_badscene.sh tests/sim_waves.sh
 LINT_TARGETS += lint-sim
 .PHONY: lint-sim
 lint-sim: | deps-c
-	@for f in $(SIM_C_SRCS); do $(CC) $(CFLAGS) -Itests -Wpedantic -Wconversion -Wno-sign-conversion -fsyntax-only $$f || exit 1; done
+	@for f in $(SIM_C_SRCS); do $(CC) $(CSTD) $(WARN) $(ALL_INC) -Itests $(PKG_CFLAGS) -Wpedantic -Wconversion -Wno-sign-conversion -fsyntax-only $$f || exit 1; done
 	@for f in $(SIM_SH_SRCS); do bash -n $$f || exit 1; done
 	@echo "lint-sim: $(words $(SIM_C_SRCS)) C files clean (-Wall -Wextra -Wpedantic -Wconversion), $(words $(SIM_SH_SRCS)) scripts parse"
-
-# The small-tree vector writer (sim/treevec.c) links the library like a program.
-$(BUILD)/sim/treevec: sim/treevec.c $(LIB) $(HDRS) | deps-c
-	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -o $@ sim/treevec.c $(LIB) $(LDLIBS)

@@ -1,34 +1,5 @@
-# trade.mk — the speed-for-accuracy part (issue 6): the numerical-extremes tests
-# (in `make test`) and `make trade`, the trade study that writes docs/trade.md.
-
-# ---- numerical extremes, in `make test` -------------------------------------------
-# The arithmetic and tree tests need only cmodel/: they link the sanitized cmodel
-# objects directly (not libsf-san.a), so a renderer file that does not build yet cannot
-# stop them. Explicit rules win over the pattern rule in mk/common.mk.
-TRADE_CMODEL_OBJS_SAN := $(filter $(BUILD)/obj-san/cmodel/%,$(LIB_OBJS_SAN))
-$(BUILD)/tests/test_extremes_arith $(BUILD)/tests/test_extremes_tree: $(BUILD)/tests/%: tests/%.c \
-		$(TRADE_CMODEL_OBJS_SAN) $(HDRS) | deps-c
-	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_SAN) -Itests -o $@ $< $(TRADE_CMODEL_OBJS_SAN) -lm -pthread
-
-.PHONY: test-extremes-arith
-TESTS += test-extremes-arith
-test-extremes-arith: $(BUILD)/tests/test_extremes_arith
-	$<
-
-HELP_LINES += "make test-extremes-arith       rounding, C<=1-T invariant (10^7 inputs), quantization"
-
-.PHONY: test-extremes-tree
-TESTS += test-extremes-tree
-test-extremes-tree: $(BUILD)/tests/test_extremes_tree
-	$<
-HELP_LINES += "make test-extremes-tree        identity, absorption, invariant, drift at every node of 1024-leaf trees"
-
-.PHONY: test-extremes-render
-TESTS += test-extremes-render
-test-extremes-render: $(BUILD)/tests/test_extremes_render
-	$<
-HELP_LINES += "make test-extremes-render      ray caster at the extremes: opacity 1, alpha 1e-7 x 10^5, steps 1/64..8, corners"
+# mk/trade.mk — the speed-for-accuracy study (`make trade`, docs/trade.md) and its
+# reproducibility test.
 
 # The study's figures reproduce (two runs of a tiny scene agree once timings are blanked),
 # run with the sanitized build of semiframe trade so its memory handling is checked too.
@@ -38,7 +9,7 @@ test-trade-repro: $(BIN)/semiframe-trade-san
 	TRADE_BIN=$< tests/test_trade_repro.sh
 HELP_LINES += "make test-trade-repro          semiframe trade figures reproduce run to run (and a changed knob shows)"
 
-# ---- the trade study (NOT in make test: it takes many minutes) ---------------------
+# ---- the study (NOT in make test: it takes many minutes) ----------------------------
 # make trade [SCENE=scenes/x.ini] [REPS=3] [TRADE_SETS='--set image.width=128 ...']
 .PHONY: trade deps-plot
 deps-plot:
@@ -48,12 +19,12 @@ trade: $(BIN)/semiframe-trade $(BIN)/semiframe-sim $(BIN)/semiframe-treegen | de
 HELP_LINES += "make trade [SCENE=..]          speed-for-accuracy study -> docs/trade.md + docs/trade/*.png (minutes)"
 
 # ---- lint: the trade study's C under clang too, its shell scripts, its Icarus bench ----
-TRADE_C := renderer/trade_main.c $(wildcard tests/test_extremes_*.c)
+TRADE_C := app/trade.c $(wildcard tests/test_extremes_*.c)
 .PHONY: lint-trade
 LINT_TARGETS += lint-trade
 lint-trade: $(BIN)/semiframe-treegen | deps-c
 	@set -e; if command -v clang >/dev/null; then for f in $(TRADE_C); do \
-	  clang $(CSTD) $(WARN) -Itests $(INCLUDES) $(PKG_CFLAGS) -fsyntax-only $$f; done; fi; \
+	  clang $(CSTD) $(WARN) -Itests $(ALL_INC) $(PKG_CFLAGS) -fsyntax-only $$f; done; fi; \
 	for f in scripts/trade/*.sh; do bash -n $$f; done; \
 	mkdir -p $(BUILD)/trade/lint; $(BIN)/semiframe-treegen --grid 2x1x1 --out $(BUILD)/trade/lint/sf_tree.v; \
 	out=$$($(IVERILOG) -o $(BUILD)/trade/lint/tb.vvp -s icarus_tree_tb -Irtl rtl/*.v \

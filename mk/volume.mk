@@ -1,31 +1,29 @@
-# Volume readers, synthetic volumes and PNG output (renderer/volume_*.c, sf_synth.c,
-# sf_png.c): their tests and lint. The library rules live in mk/common.mk.
+# mk/volume.mk — the volume layer (volume/: readers, writer, synthetic volumes;
+# docs/volumes.md): its tests, lint and reader benchmark.
 
-VOLUME_TESTS := $(BUILD)/tests/test_volume $(BUILD)/tests/test_volume_synth $(BUILD)/tests/test_volume_png
+VOLUME_TESTS := test_volume test_volume_synth
+$(foreach t,$(VOLUME_TESTS),$(eval $(call C_TEST,$(t),volume)))
 
-.PHONY: test-volume lint-volume
+.PHONY: test-volume lint-volume bench-volume
 # Budget: < 60 s. The real files come from $(SHARED_DATA); missing files FAIL.
-test-volume: $(VOLUME_TESTS) $(BIN)/semiframe-volume_info-san
-	@rc=0; for t in $(VOLUME_TESTS); do SF_SHARED_DATA=$(SHARED_DATA) $$t || rc=1; done; \
+TESTS += test-volume
+test-volume: $(VOLUME_TESTS:%=$(BUILD)/tests/%) $(BIN)/semiframe-volume_info-san
+	@rc=0; for t in $(VOLUME_TESTS); do SHARED_DATA=$(SHARED_DATA) $(BUILD)/tests/$$t || rc=1; done; \
 	tests/test_volume_cli.sh $(BIN)/semiframe-volume_info-san $(SHARED_DATA) || rc=1; exit $$rc
+HELP_LINES += "make test-volume              volume readers, synthetic volumes: real files, generated files, every bad input"
 
-VOLUME_SRCS := $(wildcard renderer/volume_*.c) renderer/sf_synth.c renderer/sf_png.c
 # gcc builds them with -Werror for the library; clang (when present) gets a second look.
-lint-volume: $(LIB)
+LINT_TARGETS += lint-volume
+lint-volume: | deps-c
 	@if command -v clang >/dev/null; then \
-	  for f in $(VOLUME_SRCS) $(wildcard tests/test_volume*.c); do \
-	    clang $(CSTD) $(WARN) -Itests $(INCLUDES) $(PKG_CFLAGS) -fsyntax-only $$f || exit 1; done; \
+	  for f in $(wildcard volume/*.c) $(wildcard tests/test_volume*.c); do \
+	    clang $(CSTD) $(WARN) $(ALL_INC) -Itests $(PKG_CFLAGS) -fsyntax-only $$f || exit 1; done; \
 	  echo "lint-volume: gcc and clang -Wall -Wextra -Werror clean"; \
 	else echo "lint-volume: gcc -Wall -Wextra -Werror clean (clang not installed)"; fi
-
-TESTS += test-volume
-LINT_TARGETS += lint-volume
-HELP_LINES += "make test-volume              volume readers, synthetic volumes, PNG: real files, generated files, every bad input"
 
 # Reader throughput on a 256^3 float32 Marschner-Lobb volume (not a test): generate,
 # write raw and gzip NRRD, load each, read a 128^3 box of the raw one. Figures: docs/volumes.md.
 BENCH_VOL_DIR := $(BUILD)/bench-volume
-.PHONY: bench-volume
 bench-volume: $(BIN)/semiframe-volume_info
 	@mkdir -p $(BENCH_VOL_DIR); b=$(BIN)/semiframe-volume_info; d=$(BENCH_VOL_DIR); \
 	TIMEFORMAT='%3R s'; \

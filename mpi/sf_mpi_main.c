@@ -14,12 +14,13 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "sf_file.h"
 #include "sf_mpi.h"
 #include "sf_png.h"
 #include "sf_render.h"
 #include "sf_scene.h"
-#include "sf_scene_run.h"
-#include "sf_sim.h"
+#include "sf_pipeline.h"
+#include "sf_metrics.h"
 #include "sf_synth.h"
 #include "sf_tree.h"
 
@@ -321,7 +322,7 @@ static int write_frame_outputs(const char *dir, const sf_scene *sc, const sf_fra
     if (!rgb) {
         sf_err_set(err, "mpi: out of memory");
     } else {
-        sf_sim_rgb8(&disp, rgb);
+        sf_frame_rgb8(&disp, rgb);
         snprintf(path, sizeof path, "%s/render.png", dir);
         rc = sf_png_write_rgb8(path, disp.width, disp.height, rgb, err);
     }
@@ -339,7 +340,7 @@ static int render_frame(rank_state *rs, const args *a, const sf_scene *sc, const
     sf_tf tf;
     sf_camera cam;
     sf_render_opts o;
-    if (sf_scene_run_setup(sc, rs->info.dims, rs->info.spacing, &tf, &cam, &o, err))
+    if (sf_pipeline_setup(sc, rs->info.dims, rs->info.spacing, &tf, &cam, &o, err))
         return -1;
     memcpy(o.volume_dims, rs->info.dims, sizeof o.volume_dims);
     int below[3], above[3];
@@ -388,7 +389,7 @@ static int render_frame(rank_state *rs, const args *a, const sf_scene *sc, const
         nkeep += rs->keep[b];
     }
     if (!nkeep)
-        rs->keep[0] = 1; /* as sf_scene_run_render: an all-empty grid keeps block 0 */
+        rs->keep[0] = 1; /* as sf_pipeline_render: an all-empty grid keeps block 0 */
     sf_mode mode = sc->mode == SF_SCENE_ISO ? SF_MODE_Z : SF_MODE_VOLUME;
     for (int b = 0; b < nb; b++) {
         if (rs->owner[b] != rs->rank)
@@ -459,12 +460,12 @@ int main(int argc, char **argv)
                 snprintf(out, sizeof out, "%s", a.out);
             else
                 snprintf(out, sizeof out, "sim/out/%s-mpi", frames[0].name);
-            fail = sf_sim_mkdir_p(out, &err);
+            fail = sf_mkdir_p(out, &err);
         }
         if (!fail && frames[0].synth != SF_SCENE_SYNTH_NONE)
             fail = stage_synthetic(frames, nframes, out, &err);
         if (!fail)
-            fail = sf_scene_run_probe(&frames[0], &rs.info, &err);
+            fail = sf_pipeline_probe(&frames[0], &rs.info, &err);
         if (!fail && rs.info.encoding != SF_ENC_RAW)
             fprintf(stderr, "mpi: %s: %s data cannot be seeked: every rank reads the whole data region\n",
                     rs.info.data_path, rs.info.encoding == SF_ENC_GZIP ? "gzip" : "ascii");
@@ -542,7 +543,7 @@ int main(int argc, char **argv)
         if (!rs.rank) {
             char sdir[4300];
             snprintf(sdir, sizeof sdir, "%s/semiframes", fdir);
-            fail = sf_sim_mkdir_p(a.write_leaves ? sdir : fdir, &err);
+            fail = sf_mkdir_p(a.write_leaves ? sdir : fdir, &err);
         }
         if (any_failed(fail, rs.rank, &err))
             goto finish;
@@ -564,7 +565,7 @@ int main(int argc, char **argv)
         sf_tf tf;
         sf_camera cam;
         sf_render_opts o;
-        sf_scene_run_setup(&sc, rs.info.dims, rs.info.spacing, &tf, &cam, &o, &err);
+        sf_pipeline_setup(&sc, rs.info.dims, rs.info.spacing, &tf, &cam, &o, &err);
         sf_camera_kd_fronts(&cam, &kd, rs.info.dims, rs.info.spacing, rs.front);
         sf_mode mode = sc.mode == SF_SCENE_ISO ? SF_MODE_Z : SF_MODE_VOLUME;
         sf_chip_cfg cfg = {sc.w, sc.round};

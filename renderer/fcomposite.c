@@ -88,3 +88,25 @@ int sf_fframe_composite(const sf_kd *kd, const unsigned char *front, sf_fframe *
     out->rect[3] = out->height;
     return 0;
 }
+
+int sf_fframe_background(const sf_fframe *root, const double bg[3], sf_fframe *out, sf_err *err)
+{
+    for (int c = 0; c < 3; c++)
+        if (!(bg[c] >= 0.0 && bg[c] <= 1.0))
+            return sf_err_set(err, "background colour %g %g %g: components must be in [0,1]", bg[0], bg[1], bg[2]);
+    if (sf_fframe_init(out, root->width, root->height, root->mode, err))
+        return -1;
+    double b[SF_LANES] = {bg[0], bg[1], bg[2], root->mode == SF_MODE_Z ? 1.0 : 0.0};
+    size_t n = (size_t)root->width * (size_t)root->height;
+    for (size_t i = 0; i < n; i++) {
+        const double *p = root->px + i * SF_LANES;
+        double *o = out->px + i * SF_LANES;
+        if (root->mode == SF_MODE_Z) {
+            const double *src = p[SF_LANE_Z] < b[SF_LANE_Z] ? p : b;
+            memcpy(o, src, SF_LANES * sizeof *o);
+        } else {
+            sf_over_ref(p, b, o);
+        }
+    }
+    return 0;
+}

@@ -1,5 +1,4 @@
-/* quantize.c — float semiframes to W-bit unorm frames (sf_quant.h), and the
- * background composite of the display image with the chip's own operators. */
+/* quantize.c — float semiframes to W-bit unorm frames (sf_quant.h). */
 #include <math.h>
 #include <string.h>
 
@@ -44,53 +43,5 @@ int sf_fframe_quantize(const sf_fframe *f, int w, sf_frame *out, sf_err *err)
                 return sf_err_set(err, "block %d pixel (%d,%d): not a finite value (%g %g %g %g)", f->block, x, y,
                                   p[0], p[1], p[2], p[3]);
             }
-    return 0;
-}
-
-int sf_frame_background(const sf_frame *root, const double bg[3], int round, sf_frame *out, int *sat, sf_err *err)
-{
-    for (int c = 0; c < 3; c++)
-        if (!(bg[c] >= 0.0 && bg[c] <= 1.0))
-            return sf_err_set(err, "background colour %g %g %g: components must be in [0,1]", bg[0], bg[1], bg[2]);
-    if (sf_frame_init(out, root->width, root->height, root->w, root->mode, err))
-        return -1;
-    sf_chip_cfg cfg = {root->w, round};
-    uint32_t b[SF_LANES];
-    for (int c = 0; c < 3; c++)
-        b[c] = sf_unorm(bg[c], root->w);
-    /* Volume: an opaque semiframe (T = 0) behind the root. Z mode: the farthest
-     * depth, in front so that a tie (no hit) shows the background. */
-    b[SF_LANE_T] = root->mode == SF_MODE_Z ? sf_max(root->w) : 0;
-    size_t n = sf_frame_pixels(root);
-    for (size_t i = 0; i < n; i++) {
-        const uint32_t *p = root->px + i * SF_LANES;
-        uint32_t *o = out->px + i * SF_LANES;
-        if (root->mode == SF_MODE_Z)
-            sf_zmin(b, p, o);
-        else
-            sf_over(p, b, o, cfg, sat);
-    }
-    return 0;
-}
-
-int sf_fframe_background(const sf_fframe *root, const double bg[3], sf_fframe *out, sf_err *err)
-{
-    for (int c = 0; c < 3; c++)
-        if (!(bg[c] >= 0.0 && bg[c] <= 1.0))
-            return sf_err_set(err, "background colour %g %g %g: components must be in [0,1]", bg[0], bg[1], bg[2]);
-    if (sf_fframe_init(out, root->width, root->height, root->mode, err))
-        return -1;
-    double b[SF_LANES] = {bg[0], bg[1], bg[2], root->mode == SF_MODE_Z ? 1.0 : 0.0};
-    size_t n = (size_t)root->width * (size_t)root->height;
-    for (size_t i = 0; i < n; i++) {
-        const double *p = root->px + i * SF_LANES;
-        double *o = out->px + i * SF_LANES;
-        if (root->mode == SF_MODE_Z) {
-            const double *src = p[SF_LANE_Z] < b[SF_LANE_Z] ? p : b;
-            memcpy(o, src, SF_LANES * sizeof *o);
-        } else {
-            sf_over_ref(p, b, o);
-        }
-    }
     return 0;
 }

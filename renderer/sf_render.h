@@ -177,14 +177,8 @@ int sf_fframe_quantize(const sf_fframe *f, int w, sf_frame *out, sf_err *err);
 int sf_fframe_composite(const sf_kd *kd, const unsigned char *front, sf_fframe *const *leaves, sf_fframe *out,
                         sf_err *err);
 
-/* The display image: the background is one more semiframe, opaque, behind
- * everything. Volume mode: display = sf_over(root, bg) (C_root + mul(C_bg, T_root),
- * T = 0). Z mode: sf_zmin(bg, root) with the background in front at Z = max, so a
- * pixel without a hit shows the background. bg is RGB in [0,1]; out is allocated.
- * *sat reports a saturated add (never on valid semiframes). */
-int sf_frame_background(const sf_frame *root, const double bg[3], int round, sf_frame *out, int *sat,
-                        sf_err *err);
-/* The same in double with sf_over_ref, for reference images. */
+/* The display image in double (the reference of sf_frame_background in sf_tree.h):
+ * the background behind the root with sf_over_ref, or the Z-min rule. */
 int sf_fframe_background(const sf_fframe *root, const double bg[3], sf_fframe *out, sf_err *err);
 
 /* ---------------------------------------------------------------- rendering */

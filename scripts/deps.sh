@@ -5,7 +5,8 @@
 #
 # Groups: c (C model, renderer, tests), hdl (Verilator, Icarus), synth (Yosys,
 # nextpnr-ice40, icestorm), fuzz (clang + libFuzzer runtime), mpi (Open MPI),
-# plot (gnuplot), waves (GTKWave, only for viewing).
+# plot (gnuplot), waves (GTKWave: fst2vcd for VCD output, and the headless check of the
+# save files under Xvfb), valgrind.
 set -euo pipefail
 
 # check kind:probe:package — kind is cmd (on PATH), pc (pkg-config module) or file.
@@ -16,7 +17,8 @@ declare -A GROUP=(
   [fuzz]="cmd:clang:clang file:/usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a:libclang-rt-14-dev"
   [mpi]="cmd:mpicc:libopenmpi-dev cmd:mpirun:openmpi-bin"
   [plot]="cmd:gnuplot:gnuplot-nox"
-  [waves]="cmd:gtkwave:gtkwave"
+  [waves]="cmd:gtkwave:gtkwave cmd:fst2vcd:gtkwave cmd:xvfb-run:xvfb"
+  [valgrind]="cmd:valgrind:valgrind"
 )
 
 missing=()

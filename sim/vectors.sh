@@ -16,13 +16,13 @@
 #                      --root-inputs) with the scene's front bit, under random stalls
 #   all_w<W>r<R>/      the two back to back, each after its own reset
 #   tree_3x1x1/        a small tree (3 leaves, 2 chips; the default scene's blocks at
-#                      32x24): sim/treevec.c's format, replayed by sim/tree_replay_tb.v
+#                      32x24): tb/icarus/treevec.c's format, replayed by tb/icarus/tree_replay_tb.v
 # Each set is first checked by `semiframe vec` (the format: fields, digits, cycle and
-# beat counts; cmodel/sf_vec.h), then replayed four-state under Icarus
+# beat counts; vectors/sf_vec.h), then replayed four-state under Icarus
 # (tb/icarus/chip_replay_tb.v: an X on a checked output fails), a copy with one expected
 # bit flipped must fail, and (unless
 # --no-cover) the sets' toggle coverage of the chip is measured with Verilator
-# (--coverage-toggle over the same bench, sim/vec_cov_main.cpp) into OUTDIR/coverage.txt.
+# (--coverage-toggle over the same bench, tb/icarus/vec_cov_main.cpp) into OUTDIR/coverage.txt.
 #
 # Environment: VEC_W (16), VEC_ROUND (1), VEC_SCALE (4: length of the random segments),
 # VEC_SCENE (scene file; default the built-in scene), VEC_SIZE (96x64: its image).
@@ -133,9 +133,9 @@ if ((${#sets[@]} >= 2)); then
 fi
 
 # 4. a small tree: the default scene cut into 3x1x1 blocks (leaves 1 | 2: an uneven
-# split, 2 chips), the netlist from semiframe treegen, vectors from sim/treevec.c,
-# replayed by sim/tree_replay_tb.v; and its own flipped-bit canary
-TREEVEC=${TREEVEC:-$BUILD/sim/treevec} TREEGEN=${TREEGEN:-$BUILD/bin/semiframe-treegen}
+# split, 2 chips), the netlist from semiframe treegen, vectors from tb/icarus/treevec.c,
+# replayed by tb/icarus/tree_replay_tb.v; and its own flipped-bit canary
+TREEVEC=${TREEVEC:-$BUILD/chip/treevec} TREEGEN=${TREEGEN:-$BUILD/bin/semiframe-treegen}
 RENDER=${RENDER:-$BUILD/bin/semiframe-render}
 tg=${VEC_TREE_GRID:-3x1x1} td=$out/tree_$tg
 progress "small tree $tg: render, netlist, vectors, Icarus replay"
@@ -153,7 +153,7 @@ if "$RENDER" --default --set "blocks.grid=${tg//x/,}" --set "chip.W=$W" --set "c
     tvvp=$td/replay.vvp
     log=$(iverilog -g2005 -Wall -P tree_replay_tb.W="$W" -P tree_replay_tb.ROUND="$R" \
           -P tree_replay_tb.N="$(meta "$td" N)" -P tree_replay_tb.NC="$(meta "$td" NC)" -o "$tvvp" \
-          sim/tree_replay_tb.v "$td/sf_tree.v" "${rtl[@]}" 2>&1)
+          tb/icarus/tree_replay_tb.v "$td/sf_tree.v" "${rtl[@]}" 2>&1)
     if [[ $? -ne 0 || -n $log ]]; then
       fail vectors-tree-build "iverilog: ${log:-failed}"
     else
@@ -181,7 +181,7 @@ if ((cover)); then
   bin=$cdir/Vreplay
   stale=0
   [[ -x $bin ]] || stale=1
-  for s in "${rtl[@]}" tb/icarus/chip_replay_tb.v tb/icarus/vec_check.vh sim/vec_cov_main.cpp "$0"; do [[ $s -nt $bin ]] && stale=1; done
+  for s in "${rtl[@]}" tb/icarus/chip_replay_tb.v tb/icarus/vec_check.vh tb/icarus/vec_cov_main.cpp "$0"; do [[ $s -nt $bin ]] && stale=1; done
   if ((stale)); then
     progress "Verilator coverage build of the replay bench (W=$W ROUND=$R), once"
     mkdir -p "$cdir"
@@ -189,7 +189,7 @@ if ((cover)); then
     if ! nice verilator --cc --exe --build --timing --coverage-toggle -j 2 -Wno-fatal -Wno-lint -Wno-style \
          --top-module chip_replay_tb -GW="$W" -GROUND="$R" -Irtl --Mdir "$cdir/obj" -o "$top/$bin" \
          -MAKEFLAGS "OPT_FAST=-O1 OPT_SLOW=-O1 OPT_GLOBAL=-O1" \
-         tb/icarus/chip_replay_tb.v "${rtl[@]}" "$top/sim/vec_cov_main.cpp" >"$cdir/build.log" 2>&1; then
+         tb/icarus/chip_replay_tb.v "${rtl[@]}" "$top/tb/icarus/vec_cov_main.cpp" >"$cdir/build.log" 2>&1; then
       fail vectors-coverage "Verilator build failed, see $cdir/build.log"
       exit 1
     fi

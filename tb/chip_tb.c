@@ -42,7 +42,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "check.h"
+#include "sf_check.h"
 #include "sf_arith.h"
 #include "sf_chip.h"
 #include "sf_randframe.h"

@@ -63,11 +63,13 @@ BUILD=${BUILD:-build}
 # The chip's RTL, searched after --rtl's directory when there is one.
 RTL=rtl
 rtl_dirs=(${rtl_over:+"$rtl_over"} "$RTL")
-# The tree's tools and its C archive (cmodel + harness logic), built by mk/tree.mk.
+BIN=${BIN:-$BUILD/bin}
+# The tree's tools and its C archive (the harness logic and the layers it uses), built
+# by mk/tb.mk.
 if [[ -z ${TREE_NO_MAKE:-} ]]; then
   ${MAKE:-make} -s --no-print-directory tree-tools >&2
 fi
-treegen=$BUILD/tree/tools/treegen
+treegen=$BIN/semiframe-treegen
 lib=${harness:-$BUILD/tree/libtree-$opt.a}
 
 base=$("$treegen" --grid "$grid" --keep "$keep" --w "$w" --round "$round" --mul-levels "$mul" --mul-dsp "$dsp" "${chk[@]}" --key)

@@ -23,7 +23,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "check.h"
+#include "sf_check.h"
 #include "sf_arith.h"
 
 typedef uint32_t (*mul_fn)(uint32_t x, uint32_t y, int w, int round);

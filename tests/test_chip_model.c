@@ -18,7 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "check.h"
+#include "sf_check.h"
 #include "sf_arith.h"
 #include "sf_chip.h"
 #include "sf_randframe.h"

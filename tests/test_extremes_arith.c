@@ -23,7 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "check.h"
+#include "sf_check.h"
 #include "extremes.h"
 #include "sf_arith.h"
 

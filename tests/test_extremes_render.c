@@ -25,7 +25,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "check.h"
+#include "sf_check.h"
 #include "sf_quant.h"
 #include "sf_render.h"
 #include "sf_synth.h"

@@ -31,7 +31,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "check.h"
+#include "sf_check.h"
 #include "extremes.h"
 #include "sf_kd.h"
 #include "sf_tree.h"

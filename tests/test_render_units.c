@@ -11,12 +11,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "check.h"
+#include "sf_check.h"
 #include "render_internal.h"
 #include "sf_quant.h"
 #include "sf_render.h"
 #include "sf_sample.h"
 #include "sf_shade.h"
+#include "sf_tree.h"
 
 static unsigned long long rng_state = 0x9e3779b97f4a7c15ull;
 static double urand(void)

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "check.h"
+#include "sf_check.h"
 #include "sf_scene.h"
 
 /* A minimal good scene; line numbers below refer to it. */

@@ -20,7 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "check.h"
+#include "sf_check.h"
 #include "sf_arith.h"
 #include "sf_frame.h"
 #include "sf_kd.h"

@@ -6,7 +6,8 @@
 # tests/test_tree_sim.sh with -Wall).
 set -uo pipefail
 BUILD=${BUILD:-build}
-treegen=$BUILD/tree/tools/treegen
+BIN=${BIN:-$BUILD/bin}
+treegen=$BIN/semiframe-treegen
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fails=0 i=0

@@ -22,6 +22,7 @@
 # before its handshake and one that changes tdata under a stall.
 set -uo pipefail
 BUILD=${BUILD:-build}
+BIN=${BIN:-$BUILD/bin}
 fails=0
 pass() { echo "PASS tree sim $1: $2"; }
 fail() { echo "FAIL tree sim $1: $2"; fails=$((fails + 1)); }
@@ -138,13 +139,13 @@ bin=$(build 2x3x5 all 16) && {
 #    reverse order); the root stream written by the RTL is the same under different
 #    stall patterns, and different with a wrong front bit
 bin=$(build 3x1x1 all 16) && {
-  "$BUILD/tree/tools/stream" gen --size 32x4 --grid 3x1x1 --prefix "$tmp/leaf" --seed 5
+  "$BIN/semiframe-stream" gen --size 32x4 --grid 3x1x1 --prefix "$tmp/leaf" --seed 5
   ok=1
   "$bin" --leaves "$tmp/leaf2.sfs" "$tmp/leaf1.sfs" "$tmp/leaf0.sfs" --view-dir -1,0.5,0.2 --seed 1 --out "$tmp/r1.sfs" --quiet >"$tmp/l1" || ok=0
   "$bin" --leaves "$tmp/leaf0.sfs" "$tmp/leaf1.sfs" "$tmp/leaf2.sfs" --view-dir -1,0.5,0.2 --seed 9 --stall 0.6 --out "$tmp/r2.sfs" --quiet >"$tmp/l2" || ok=0
-  "$BUILD/tree/tools/stream" diff "$tmp/r1.sfs" "$tmp/r2.sfs" >"$tmp/d" || ok=0
+  "$BIN/semiframe-stream" diff "$tmp/r1.sfs" "$tmp/r2.sfs" >"$tmp/d" || ok=0
   "$bin" --leaves "$tmp/leaf0.sfs" "$tmp/leaf1.sfs" "$tmp/leaf2.sfs" --view-dir 1,0.5,0.2 --out "$tmp/r3.sfs" --quiet >/dev/null || ok=0
-  "$BUILD/tree/tools/stream" diff "$tmp/r1.sfs" "$tmp/r3.sfs" >/dev/null && ok=0
+  "$BIN/semiframe-stream" diff "$tmp/r1.sfs" "$tmp/r3.sfs" >/dev/null && ok=0
   if ((ok)); then
     pass "stream files" "leaves from files (any order, by block id), root streams equal across stall patterns, differ with the view"
   else

@@ -5,8 +5,9 @@
 # that passes first, so each check is shown able to tell the two apart.
 set -uo pipefail
 BUILD=${BUILD:-build}
-stream=$BUILD/tree/tools/stream-san
-treegen=$BUILD/tree/tools/treegen-san
+BIN=${BIN:-$BUILD/bin}
+stream=$BIN/semiframe-stream-san
+treegen=$BIN/semiframe-treegen-san
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fails=0

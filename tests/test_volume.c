@@ -1,4 +1,4 @@
-/* test_volume.c — the volume readers against the real files in $SF_SHARED_DATA
+/* test_volume.c — the volume readers against the real files in $SHARED_DATA
  * (default ../shared/data), small generated files of every type, byte order,
  * encoding and format, box reads, and every class of bad input.
  *
@@ -17,7 +17,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
-#include "check.h"
+#include "sf_check.h"
 #include "deflate_buf.h"
 #include "sf_volume.h"
 
@@ -439,7 +439,7 @@ static void test_real(void)
     for (int i = 0; i < 3; i++) {
         char hp[512], dp[512];
         if (shared_path(hp, sizeof hp, r[i].file) || shared_path(dp, sizeof dp, r[i].data)) {
-            check(0, "volume_real_file", "%s: not found (SF_SHARED_DATA=%s)", hp, shared);
+            check(0, "volume_real_file", "%s: not found (SHARED_DATA=%s)", hp, shared);
             continue;
         }
         sf_volume v;
@@ -1076,7 +1076,7 @@ static void test_write(void)
 
 int main(void)
 {
-    shared = getenv("SF_SHARED_DATA");
+    shared = getenv("SHARED_DATA");
     if (!shared || !*shared)
         shared = "../shared/data";
     snprintf(tmpdir, sizeof tmpdir, "build/tests/tmp-volume-XXXXXX");

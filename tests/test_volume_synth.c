@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "check.h"
+#include "sf_check.h"
 #include "sf_synth.h"
 
 /* Largest |voxel - f(voxel centre)| with the lattice mapping x = -1 + 2 i / (n - 1 + skew). */

@@ -1,7 +1,7 @@
 /* fuzz_common.h — contract checks shared by every semiframe fuzz target.
  *
  * A parser under fuzzing must never crash (the sanitizers catch that) and must
- * fail the project's way (cmodel/sf_err.h): exactly one non-empty line that begins
+ * fail the project's way (util/sf_err.h): exactly one non-empty line that begins
  * with the name of the input. These helpers abort on a violation so that libFuzzer
  * saves the input as a crash; regression inputs live in tests/fuzz/regress/<target>/.
  */

@@ -1,4 +1,4 @@
-/* fuzz_mhd.c — libFuzzer target for the MetaImage reader (renderer/volume_mhd.c):
+/* fuzz_mhd.c — libFuzzer target for the MetaImage reader (volume/volume_mhd.c):
  * .mha with LOCAL data (raw or zlib CompressedData) decoded from memory, and the
  * same bytes parsed as a detached .mhd header. Contract in fuzz_volume.h. */
 #include "fuzz_volume.h"

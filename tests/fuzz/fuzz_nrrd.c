@@ -1,4 +1,4 @@
-/* fuzz_nrrd.c — libFuzzer target for the NRRD reader (renderer/volume_nrrd.c):
+/* fuzz_nrrd.c — libFuzzer target for the NRRD reader (volume/volume_nrrd.c):
  * attached .nrrd (raw, gzip, ascii encodings) decoded from memory, and the same
  * bytes parsed as a detached .nhdr header. Contract in fuzz_volume.h. */
 #include "fuzz_volume.h"

@@ -1,4 +1,4 @@
-/* fuzz_raw.c — libFuzzer target for raw volumes (renderer/volume_raw.c): the
+/* fuzz_raw.c — libFuzzer target for raw volumes (volume/volume_raw.c): the
  * command-line spec "PATH:NXxNYxNZ:TYPE[be][:SXxSYxSZ]" (sf_volume_parse_raw_spec)
  * is the input's first line; when it parses, the rest of the input is decoded as
  * raw voxels of those dims and type (sf_volume_decode_raw). Contract as for the

@@ -1,4 +1,4 @@
-/* fuzz_scene.c — libFuzzer target for the scene parser (renderer/sf_scene.c, inih).
+/* fuzz_scene.c — libFuzzer target for the scene parser (scene/sf_scene.c, inih).
  *
  * The input is the text of a scene file. Contract: failure = one line naming the
  * input ("fuzz.ini:<line>: ..."); success = the scene validates or fails

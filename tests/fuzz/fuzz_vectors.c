@@ -1,4 +1,4 @@
-/* fuzz_vectors.c — libFuzzer target for the vector-set reader (cmodel/sf_vec.c).
+/* fuzz_vectors.c — libFuzzer target for the vector-set reader (vectors/sf_vec.c).
  *
  * The input is the three files of a set, meta.txt, in.hex and exp.hex, separated by a
  * 0xff byte (which no file of a set may contain). Beyond "no crash, no leak, no UB",

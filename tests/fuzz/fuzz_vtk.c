@@ -1,5 +1,5 @@
 /* fuzz_vtk.c — libFuzzer target for the VTK legacy STRUCTURED_POINTS reader
- * (renderer/volume_vtk.c), BINARY and ASCII, decoded from memory. Contract in
+ * (volume/volume_vtk.c), BINARY and ASCII, decoded from memory. Contract in
  * fuzz_volume.h. */
 #include "fuzz_volume.h"
 

@@ -1,0 +1,13 @@
+# mk/scene.mk — the scene layer (scene/: scene files, the pipeline, its outputs): its
+# tests (docs/sim.md).
+
+SCENE_TESTS := test_scene test_sim_metrics test_png
+$(foreach t,$(SCENE_TESTS),$(eval $(call C_TEST,$(t),scene)))
+
+.PHONY: test-scene test-sim-metrics
+TESTS += test-scene test-sim-metrics
+test-scene: $(BUILD)/tests/test_scene $(BUILD)/tests/test_png
+	@rc=0; for t in $^; do $$t || rc=1; done; exit $$rc
+test-sim-metrics: $(BUILD)/tests/test_sim_metrics
+	@$<
+HELP_LINES += "make test-scene              scene files: every key, defaults, errors, round trip; PNG writer"
