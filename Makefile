@@ -7,7 +7,7 @@
 SHELL := /bin/bash
 
 # Fragments bottom-up, as the layers are: a fragment may use what an earlier one defines.
-MK_ORDER := layers common rtl cmodel volume renderer scene app tb sim syn formal fuzz mpi trade house
+MK_ORDER := layers common rtl cmodel volume renderer scene app tb sim syn formal fuzz mpi trade install house
 include $(MK_ORDER:%=mk/%.mk)
 include $(sort $(filter-out $(MK_ORDER:%=mk/%.mk),$(wildcard mk/*.mk)))
 

@@ -16,29 +16,37 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "sf_file.h"
+#include "sf_opt.h"
 #include "sf_png.h"
 #include "sf_render.h"
 #include "sf_synth.h"
 #include "sf_volume.h"
 
-static void usage(FILE *f)
-{
-    fprintf(f,
-            "usage: semiframe benchrender [options]\n"
-            "  Benchmark the ray caster: 256^3 synthetic volumes and the CT head into 512x512.\n"
-            "  --data DIR      sample volumes (headsq.nhdr); default ../shared/data\n"
-            "  --size N        synthetic volume edge (256)\n"
-            "  --image N       image edge in pixels (512)\n"
-            "  --repeats R     frames timed per configuration, median reported (3)\n"
-            "  --threads T     worker threads (1: the per-core figure)\n"
-            "  --brick B       empty-space brick edge in voxels (the default, 8)\n"
-            "  --out DIR       write a PNG of each default frame there (build/bench)\n"
-            "  --progress      progress line on stderr (default: when stderr is a terminal)\n"
-            "  --only NAME     run one volume: ml, shells, ct, ct256\n"
-            "  --config NAME   run one configuration: default, no-early-termination,\n"
-            "                  no-empty-skip, brute-force\n"
-            "  --help          this text\n");
-}
+static struct {
+    const char *data, *outdir, *only, *config;
+    int size, image, repeats, threads, brick, progress;
+} bo = {"../shared/data", "build/bench", NULL, NULL, 256, 512, 3, 1, 0, 0};
+
+static const sf_opt opts[] = {
+    {"data", 0, SF_OPT_STR, &bo.data, "DIR", "sample volumes (headsq.nhdr); default ../shared/data", 0, 0, NULL},
+    {"size", 0, SF_OPT_INT, &bo.size, "N", "synthetic volume edge (256)", 2, 1024, NULL},
+    {"image", 0, SF_OPT_INT, &bo.image, "N", "image edge in pixels (512)", 1, 8192, NULL},
+    {"repeats", 0, SF_OPT_INT, &bo.repeats, "R", "frames timed per configuration, median reported (3)", 1, 100, NULL},
+    {"threads", 0, SF_OPT_INT, &bo.threads, "T", "worker threads (1: the per-core figure)", 0, 1024, NULL},
+    {"brick", 0, SF_OPT_INT, &bo.brick, "B", "empty-space brick edge in voxels (the default, 8)", 1, 1024, NULL},
+    {"out", 'o', SF_OPT_STR, &bo.outdir, "DIR", "write a PNG of each default frame there (build/bench)", 0, 0, NULL},
+    {"progress", 0, SF_OPT_FLAG, &bo.progress, NULL, "progress line on stderr (default: when it is a terminal)", 0, 0,
+     NULL},
+    {"only", 0, SF_OPT_STR, &bo.only, "NAME", "run one volume: ml, shells, ct, ct256", 0, 0, NULL},
+    {"config", 0, SF_OPT_STR, &bo.config, "NAME",
+     "run one configuration: default, no-early-termination, no-empty-skip,\nbrute-force", 0, 0, NULL},
+    {0},
+};
+
+static const sf_cmd cmd = {"benchrender", "[options]",
+                           "Benchmark the ray caster: 256^3 synthetic volumes and the CT head into 512x512.\n", opts,
+                           0, 0, NULL, NULL};
 
 static double now_ms(void)
 {
@@ -199,52 +207,16 @@ static void tf_ct(sf_tf *tf)
 
 int main(int argc, char **argv)
 {
-    const char *data = "../shared/data", *outdir = "build/bench", *only = NULL, *config = NULL;
-    int size = 256, image = 512, repeats = 3, threads = 1, brick = 0, progress = isatty(2);
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout);
-            return 0;
-        }
-        if (!strcmp(a, "--progress")) {
-            progress = 1;
-            continue;
-        }
-        if (i + 1 >= argc) {
-            fprintf(stderr, "benchrender: %s: unknown option or missing value (see --help)\n", a);
-            return 2;
-        }
-        const char *val = argv[++i];
-        char *end;
-        long n = strtol(val, &end, 10);
-        int isnum = *val && !*end;
-        if (!strcmp(a, "--data"))
-            data = val;
-        else if (!strcmp(a, "--out"))
-            outdir = val;
-        else if (!strcmp(a, "--only"))
-            only = val;
-        else if (!strcmp(a, "--config"))
-            config = val;
-        else if (!strcmp(a, "--size") && isnum && n >= 2 && n <= 1024)
-            size = (int)n;
-        else if (!strcmp(a, "--image") && isnum && n >= 1 && n <= 8192)
-            image = (int)n;
-        else if (!strcmp(a, "--repeats") && isnum && n >= 1 && n <= 100)
-            repeats = (int)n;
-        else if (!strcmp(a, "--threads") && isnum && n >= 0 && n <= 1024)
-            threads = (int)n;
-        else if (!strcmp(a, "--brick") && isnum && n >= 1 && n <= 1024)
-            brick = (int)n;
-        else {
-            fprintf(stderr, "benchrender: %s %s: unknown option or bad value (see --help)\n", a, val);
-            return 2;
-        }
-    }
-    char cmd[4300];
-    snprintf(cmd, sizeof cmd, "mkdir -p '%s'", outdir);
-    if (system(cmd) != 0)
+    bo.progress = isatty(2);
+    const char *args[argc > 0 ? argc : 1];
+    int nargs, prc = sf_opt_parse(&cmd, argc, argv, args, &nargs);
+    if (prc)
+        return sf_opt_exit(prc);
+    const char *data = bo.data, *outdir = bo.outdir, *only = bo.only, *config = bo.config;
+    int size = bo.size, image = bo.image, repeats = bo.repeats, threads = bo.threads, brick = bo.brick,
+        progress = bo.progress;
+    sf_err merr;
+    if (sf_mkdir_p(outdir, &merr))
         outdir = NULL;
 
     bench_vol vols[4];

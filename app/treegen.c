@@ -1,395 +1,140 @@
-/* treegen.c — `semiframe treegen`: write the Verilog-2005 netlist of the chip tree
- * for a block grid (and optional keep-mask), with the topology from sf_kd_build, the
- * one k-d hierarchy function of the project (docs/tree.md, "The RTL tree").
- *
- * The netlist is flat and explicit (one sf_comp instance per chip, named u_chip<c>
- * after its preorder chip number) rather than a recursive generate: the topology of a
- * non-power-of-two or culled grid is irregular, and one source of truth (sf_kd.c)
- * is better than a second implementation of the split rule in Verilog. */
+/* treegen.c — `semiframe treegen`: write the Verilog-2005 netlist of the chip tree for
+ * a block grid and keep-mask (cmodel/sf_netlist.h; docs/tree.md, "The RTL tree"). */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "sf_err.h"
+#include "sf_arith.h"
 #include "sf_kd.h"
+#include "sf_netlist.h"
+#include "sf_opt.h"
 
-static const char *const AXIS = "xyz";
+static struct {
+    const char *grid, *keep, *module, *out;
+    int w, round, mul_levels, mul_dsp, checked, check_frame, info, key;
+} o = {.module = "sf_tree", .w = SF_W_DEFAULT, .round = SF_ROUND_DEFAULT, .mul_levels = 1, .check_frame = 1};
 
-static void usage(FILE *fp)
+static const sf_opt opts[] = {
+    {"grid", 0, SF_OPT_STR, &o.grid, "G", "block grid, e.g. 2x3x5 (a lone N means Nx1x1); required", 0, 0, NULL},
+    {"keep", 0, SF_OPT_STR, &o.keep, "MASK", "culled tree: one 0/1 per block in block-id order, or @FILE (all)", 0, 0,
+     NULL},
+    {"module", 0, SF_OPT_STR, &o.module, "NAME", "module name (sf_tree)", 0, 0, NULL},
+    {"w", 0, SF_OPT_INT, &o.w, "W", "default of parameter W (the chip's, 16)", SF_W_MIN, SF_W_MAX, NULL},
+    {"round", 0, SF_OPT_INT, &o.round, "R", "default of parameter ROUND (1)", 0, 1, NULL},
+    {"mul-levels", 0, SF_OPT_INT, &o.mul_levels, "L", "default of parameter MUL_LEVELS of every sf_comp (1)", 1, 8,
+     NULL},
+    {"mul-dsp", 0, SF_OPT_INT, &o.mul_dsp, "D", "default of parameter MUL_DSP of every sf_comp (0)", 0, 1, NULL},
+    {"checked", 0, SF_OPT_FLAG, &o.checked, NULL,
+     "every chip as sf_comp_checked: the chip with AXI4-Stream protocol monitors\n"
+     "on its three ports (rtl/sf_comp_checked.v), for test benches", 0, 0, NULL},
+    {"check-frame", 0, SF_OPT_INT, &o.check_frame, "F",
+     "with --checked: 1 = also check framing (default), 0 = not (for benches\nthat break framing on purpose)", 0, 1,
+     NULL},
+    {"out", 'o', SF_OPT_STR, &o.out, "FILE", "write there instead of standard output", 0, 0, NULL},
+    {"info", 0, SF_OPT_FLAG, &o.info, NULL, "print the topology (leaves, chips, depth, per-chip axis) instead", 0, 0,
+     NULL},
+    {"key", 0, SF_OPT_FLAG, &o.key, NULL, "print the build key (grid, mask hash, W, ROUND, options) and exit", 0, 0,
+     NULL},
+    {0},
+};
+
+static const sf_cmd cmd = {"treegen", "--grid GXxGYxGZ [options]",
+                           "Write the Verilog-2005 netlist of the compositing tree for a block grid.\n", opts, 0, 0,
+                           "Ports: clk rst, the leaf streams s_axis_{tdata,tvalid,tready,tuser,tlast} (leaf i at\n"
+                           "lane or bit i), the root stream m_axis_*, the status flags (OR over the chips and\n"
+                           "per chip). See docs/tree.md.\n", NULL};
+
+static int is_identifier(const char *s)
 {
-    fprintf(fp,
-            "usage: semiframe treegen --grid GXxGYxGZ [options]\n"
-            "Write the Verilog-2005 netlist of the compositing tree for a block grid.\n"
-            "\n"
-            "  --grid G        block grid, e.g. 2x3x5 (a lone N means Nx1x1)\n"
-            "  --keep MASK     culled tree: one 0/1 per block in block-id order, or @FILE; default all\n"
-            "  --module NAME   module name (default sf_tree)\n"
-            "  --w W           default of parameter W (default 16)\n"
-            "  --round R       default of parameter ROUND (default 1)\n"
-            "  --mul-levels L  default of parameter MUL_LEVELS, passed to every sf_comp (default 1)\n"
-            "  --mul-dsp D     default of parameter MUL_DSP, passed to every sf_comp (default 0)\n"
-            "  --checked       every chip as sf_comp_checked: the chip with AXI4-Stream protocol\n"
-            "                  monitors on its three ports (rtl/sf_comp_checked.v), for test benches\n"
-            "  --check-frame F with --checked: 1 = also check framing (default), 0 = not (for\n"
-            "                  benches that break framing on purpose)\n"
-            "  --out FILE      write there instead of standard output\n"
-            "  --info          print the topology (leaves, chips, depth, per-chip axis) instead\n"
-            "  --key           print the build key (grid, mask hash, W, ROUND, options) and exit\n"
-            "  --help          this text\n"
-            "Ports: clk rst cfg_zmode view_sign[2:0] persp_en node_front[NC-1:0],\n"
-            "s_axis_{tdata[N*4W-1:0],tvalid,tready,tuser,tlast}[N-1:0] (leaf i at bit i),\n"
-            "m_axis_* (root), stat_sat stat_sync_err (OR of all chips),\n"
-            "node_stat_sat[NC-1:0] node_stat_sync_err[NC-1:0]. See docs/tree.md.\n");
+    for (const char *p = s; *p; p++)
+        if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') || *p == '_' || (p != s && *p >= '0' && *p <= '9')))
+            return 0;
+    return *s != 0;
 }
 
-static int parse_int(const char *opt, const char *v, int lo, int hi, int *out)
+/* The build key: topology, parameters, options (tb/tree_build.sh's cache key). */
+static void make_key(const int grid[3], const unsigned char *keep, char *buf, size_t len)
 {
-    char *end;
-    errno = 0;
-    long x = strtol(v, &end, 10);
-    if (errno || *end || end == v || x < lo || x > hi) {
-        fprintf(stderr, "treegen: %s '%s': expected an integer %d..%d\n", opt, v, lo, hi);
-        return -1;
-    }
-    *out = (int)x;
-    return 0;
+    char kbuf[64];
+    sf_kd_key(grid, keep, kbuf, sizeof kbuf);
+    int n = snprintf(buf, len, "%s-w%d-r%d", kbuf, o.w, o.round);
+    if (o.mul_levels != 1)
+        n += snprintf(buf + n, len - (size_t)n, "-m%d", o.mul_levels);
+    if (o.mul_dsp)
+        n += snprintf(buf + n, len - (size_t)n, "-dsp");
+    if (o.checked)
+        snprintf(buf + n, len - (size_t)n, o.check_frame ? "-chk" : "-chk-noframe");
 }
 
-static void block_xyz(const sf_kd *kd, int block, int xyz[3])
+static int write_output(const sf_kd *kd, const char *key, const char *kbuf, int have_mask)
 {
-    xyz[0] = block % kd->grid[0];
-    xyz[1] = (block / kd->grid[0]) % kd->grid[1];
-    xyz[2] = block / (kd->grid[0] * kd->grid[1]);
-}
-
-static void write_info(FILE *fp, const sf_kd *kd, const char *key)
-{
-    fprintf(fp, "grid %dx%dx%d\nkey %s\nblocks %d\nleaves %d\nchips %d\ndepth %d\n", kd->grid[0], kd->grid[1],
-            kd->grid[2], key, kd->nblocks, kd->nleaves, kd->nchips, kd->depth);
-    for (int i = 0; i < kd->nleaves; i++) {
-        const sf_kd_node *n = &kd->node[kd->leaf_node[i]];
-        int b[3];
-        block_xyz(kd, n->block, b);
-        fprintf(fp, "leaf %d block %d at %d,%d,%d depth %d\n", i, n->block, b[0], b[1], b[2], n->depth);
+    /* The command line that regenerates this file, without machine paths; a mask (maybe
+     * thousands of characters) is named by its key. */
+    char cmdline[512], keep_s[128] = "";
+    if (have_mask)
+        snprintf(keep_s, sizeof keep_s, " --keep <mask of key %s>", kbuf);
+    snprintf(cmdline, sizeof cmdline,
+             "semiframe treegen --grid %dx%dx%d%s --module %s --w %d --round %d --mul-levels %d --mul-dsp %d%s",
+             kd->grid[0], kd->grid[1], kd->grid[2], keep_s, o.module, o.w, o.round, o.mul_levels, o.mul_dsp,
+             o.checked ? (o.check_frame ? " --checked" : " --checked --check-frame 0") : "");
+    FILE *fp = o.out ? fopen(o.out, "w") : stdout;
+    sf_err err;
+    if (!fp) {
+        sf_err_set(&err, "%s: cannot create: %s", o.out, strerror(errno));
+        return sf_opt_fail(&cmd, &err);
     }
-    for (int c = 0; c < kd->nchips; c++) {
-        const sf_kd_node *n = &kd->node[kd->chip_node[c]];
-        fprintf(fp, "chip %d axis %c split %d region %d..%d,%d..%d,%d..%d depth %d\n", c, AXIS[n->axis],
-                n->split_block, n->glo[0], n->ghi[0], n->glo[1], n->ghi[1], n->glo[2], n->ghi[2], n->depth);
+    sf_netlist_opts no = {o.module, o.w, o.round, o.mul_levels, o.mul_dsp, o.checked ? (o.check_frame ? 1 : 2) : 0,
+                          cmdline};
+    if (o.info)
+        sf_netlist_info(fp, kd, key);
+    else
+        sf_netlist_write(fp, kd, &no);
+    int bad = ferror(fp) | (o.out ? fclose(fp) != 0 : fflush(fp) != 0);
+    if (bad) {
+        sf_err_set(&err, "%s: write failed", o.out ? o.out : "standard output");
+        return sf_opt_fail(&cmd, &err);
     }
-}
-
-/* The stream wires of node k are n<k>_{tdata,tvalid,tready,tuser,tlast}. */
-/* checked: 0 = plain sf_comp chips; 1 = sf_comp_checked; 2 = sf_comp_checked without
- * the framing checks (CHECK_FRAME=0). */
-static void write_netlist(FILE *fp, const sf_kd *kd, const char *module, int w, int round, int mul_levels,
-                          int mul_dsp, int checked, const char *cmdline)
-{
-    int n = kd->nleaves, nc = kd->nchips, ncw = nc > 0 ? nc : 1;
-    fprintf(fp, "// %s.v — GENERATED by `%s`; do not edit.\n", module, cmdline);
-    fprintf(fp,
-            "// Language: Verilog 2005\n"
-            "//\n"
-            "// The compositing tree for block grid %dx%dx%d: %d leaves, %d chips (sf_comp), depth %d.\n"
-            "// Topology, split axes and leaf order come from sf_kd_build (cmodel/sf_kd.c), the one\n"
-            "// k-d hierarchy function; the C model (cmodel/sf_tree.c) composites in the same shape.\n"
-            "// Chip c's input a is its low-coordinate child, input b its high one, and its front\n"
-            "// select is persp_en ? node_front[c] : view_sign[its split axis] (docs/tree.md), taken\n"
-            "// through one register: the configuration inputs must hold their new value from at\n"
-            "// least one clock before a frame's first beat is offered on any leaf.\n"
-            "//\n",
-            kd->grid[0], kd->grid[1], kd->grid[2], n, nc, kd->depth);
-    for (int i = 0; i < n; i++) {
-        const sf_kd_node *nd = &kd->node[kd->leaf_node[i]];
-        int b[3];
-        block_xyz(kd, nd->block, b);
-        fprintf(fp, "// leaf %d = block %d (%d,%d,%d)\n", i, nd->block, b[0], b[1], b[2]);
-    }
-    fprintf(fp, "\n`resetall\n`timescale 1ns / 1ps\n`default_nettype none\n\n");
-    fprintf(fp,
-            "module %s #(\n"
-            "    // lane width in bits (8..24)\n"
-            "    parameter W = %d,\n"
-            "    // 1 = correctly rounded multiply, 0 = truncating\n"
-            "    parameter ROUND = %d,\n"
-            "    // sf_comp's sf_mul adder-tree levels per pipeline stage (changes latency, not results)\n"
-            "    parameter MUL_LEVELS = %d,\n"
-            "    // 1 = sf_comp's sf_mul as x*y for hard multipliers (same latency and results)\n"
-            "    parameter MUL_DSP = %d\n"
-            ") (\n"
-            "    input  wire                 clk,\n"
-            "    input  wire                 rst,\n"
-            "    // configuration, registered once here; every chip captures it with its SOF beat\n"
-            "    input  wire                 cfg_zmode,\n"
-            "    input  wire [2:0]           view_sign,\n"
-            "    input  wire                 persp_en,\n"
-            "    input  wire [%d:0]           node_front,\n"
-            "    // leaf streams: leaf i is s_axis_tdata[i*4*W +: 4*W] and bit i of the others\n"
-            "    input  wire [%d*4*W-1:0]     s_axis_tdata,\n"
-            "    input  wire [%d:0]           s_axis_tvalid,\n"
-            "    output wire [%d:0]           s_axis_tready,\n"
-            "    input  wire [%d:0]           s_axis_tuser,\n"
-            "    input  wire [%d:0]           s_axis_tlast,\n"
-            "    // root stream\n"
-            "    output wire [4*W-1:0]       m_axis_tdata,\n"
-            "    output wire                 m_axis_tvalid,\n"
-            "    input  wire                 m_axis_tready,\n"
-            "    output wire                 m_axis_tuser,\n"
-            "    output wire                 m_axis_tlast,\n"
-            "    // sticky status: OR over the chips, and per chip (bit c = chip c)\n"
-            "    output wire                 stat_sat,\n"
-            "    output wire                 stat_sync_err,\n"
-            "    output wire [%d:0]           node_stat_sat,\n"
-            "    output wire [%d:0]           node_stat_sync_err\n"
-            ");\n\n",
-            module, w, round, mul_levels, mul_dsp, ncw - 1, n, n - 1, n - 1, n - 1, n - 1, ncw - 1, ncw - 1);
-    /* Axes the grid never splits leave their view sign bit unread: say so to the lint
-     * (Verilator ignores signals named *unused*). */
-    int axis_used[3] = {0, 0, 0};
-    for (int c = 0; c < nc; c++)
-        axis_used[kd->node[kd->chip_node[c]].axis] = 1;
-
-    if (nc == 0) {
-        fprintf(fp,
-                "// One leaf and no chip: the root is the leaf; the clock, reset and configuration\n"
-                "// inputs exist only so that every tree has the same ports.\n"
-                "wire unused_inputs = &{1'b0, clk, rst, cfg_zmode, view_sign, persp_en, node_front};\n"
-                "localparam unused_round = ROUND;\nlocalparam unused_mul_levels = MUL_LEVELS;\n"
-                "localparam unused_mul_dsp = MUL_DSP;\n\n"
-                "assign m_axis_tdata = s_axis_tdata;\n"
-                "assign m_axis_tvalid = s_axis_tvalid[0];\n"
-                "assign s_axis_tready[0] = m_axis_tready;\n"
-                "assign m_axis_tuser = s_axis_tuser[0];\n"
-                "assign m_axis_tlast = s_axis_tlast[0];\n"
-                "assign stat_sat = 1'b0;\n"
-                "assign stat_sync_err = 1'b0;\n"
-                "assign node_stat_sat = 1'b0;\n"
-                "assign node_stat_sync_err = 1'b0;\n\n"
-                "endmodule\n\n`resetall\n");
-        return;
-    }
-    if (!axis_used[0] || !axis_used[1] || !axis_used[2]) {
-        fprintf(fp, "// view sign bits of axes this grid never splits\nwire unused_view_sign = &{1'b0");
-        for (int a = 0; a < 3; a++)
-            if (!axis_used[a])
-                fprintf(fp, ", view_sign[%d]", a);
-        fprintf(fp, "};\n\n");
-    }
-    /* The configuration fans out to every chip: one register per chip at the root of the
-     * broadcast keeps that fan-out off the chips' paths (and, in Verilator, keeps the
-     * chips' front muxes out of the logic re-evaluated on every input change). */
-    fprintf(fp,
-            "// configuration register: the front select of every chip, and the mode\n"
-            "reg [%d:0] b_front_q;\n"
-            "reg cfg_zmode_q;\n"
-            "always @(posedge clk) begin\n"
-            "    cfg_zmode_q <= cfg_zmode;\n",
-            nc - 1);
-    for (int c = 0; c < nc; c++)
-        fprintf(fp, "    b_front_q[%d] <= persp_en ? node_front[%d] : view_sign[%d];\n", c, c,
-                kd->node[kd->chip_node[c]].axis);
-    fprintf(fp, "end\n\n");
-    for (int k = 0; k < kd->nnodes; k++)
-        fprintf(fp, "wire [4*W-1:0] n%d_tdata;\nwire n%d_tvalid, n%d_tready, n%d_tuser, n%d_tlast;\n", k, k, k, k,
-                k);
-    fprintf(fp, "\n// leaves\n");
-    for (int i = 0; i < n; i++) {
-        int k = kd->leaf_node[i];
-        fprintf(fp,
-                "assign n%d_tdata = s_axis_tdata[%d*4*W +: 4*W];\n"
-                "assign n%d_tvalid = s_axis_tvalid[%d];\n"
-                "assign s_axis_tready[%d] = n%d_tready;\n"
-                "assign n%d_tuser = s_axis_tuser[%d];\n"
-                "assign n%d_tlast = s_axis_tlast[%d];\n",
-                k, i, k, i, i, k, k, i, k, i);
-    }
-    fprintf(fp,
-            "\n// root (node 0)\n"
-            "assign m_axis_tdata = n0_tdata;\n"
-            "assign m_axis_tvalid = n0_tvalid;\n"
-            "assign n0_tready = m_axis_tready;\n"
-            "assign m_axis_tuser = n0_tuser;\n"
-            "assign m_axis_tlast = n0_tlast;\n"
-            "assign stat_sat = |node_stat_sat;\n"
-            "assign stat_sync_err = |node_stat_sync_err;\n");
-    for (int c = 0; c < nc; c++) {
-        int k = kd->chip_node[c];
-        const sf_kd_node *nd = &kd->node[k];
-        fprintf(fp,
-                "\n// chip %d (node %d, depth %d): blocks x%d..%d y%d..%d z%d..%d split on %c at block %d;\n"
-                "// a = node %d (low), b = node %d (high)\n",
-                c, k, nd->depth, nd->glo[0], nd->ghi[0] - 1, nd->glo[1], nd->ghi[1] - 1, nd->glo[2],
-                nd->ghi[2] - 1, AXIS[nd->axis], nd->split_block, nd->low, nd->high);
-        fprintf(fp,
-                "%s #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .MUL_DSP(MUL_DSP)%s) u_chip%d (\n"
-                "    .clk(clk), .rst(rst),\n"
-                "    .cfg_zmode(cfg_zmode_q),\n"
-                "    .cfg_b_front(b_front_q[%d]),\n",
-                checked ? "sf_comp_checked" : "sf_comp", checked == 2 ? ", .CHECK_FRAME(0)" : "", c, c);
-        const char *side[2] = {"a", "b"};
-        int child[2] = {nd->low, nd->high};
-        for (int s = 0; s < 2; s++)
-            fprintf(fp,
-                    "    .s_axis_%s_tdata(n%d_tdata), .s_axis_%s_tvalid(n%d_tvalid), .s_axis_%s_tready(n%d_tready),\n"
-                    "    .s_axis_%s_tuser(n%d_tuser), .s_axis_%s_tlast(n%d_tlast),\n",
-                    side[s], child[s], side[s], child[s], side[s], child[s], side[s], child[s], side[s],
-                    child[s]);
-        fprintf(fp,
-                "    .m_axis_tdata(n%d_tdata), .m_axis_tvalid(n%d_tvalid), .m_axis_tready(n%d_tready),\n"
-                "    .m_axis_tuser(n%d_tuser), .m_axis_tlast(n%d_tlast),\n"
-                "    .stat_sat(node_stat_sat[%d]), .stat_sync_err(node_stat_sync_err[%d])\n"
-                ");\n",
-                k, k, k, k, k, c, c);
-    }
-    fprintf(fp, "\nendmodule\n\n`resetall\n");
+    return SF_EXIT_OK;
 }
 
 int main(int argc, char **argv)
 {
-    const char *grid_s = NULL, *keep_s = NULL, *module = "sf_tree", *out = NULL;
-    int w = 16, round = 1, info = 0, key = 0, mul_levels = 1, mul_dsp = 0, checked = 0, check_frame = 1;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout);
-            return 0;
-        }
-        if (!strcmp(a, "--info")) {
-            info = 1;
-            continue;
-        }
-        if (!strcmp(a, "--key")) {
-            key = 1;
-            continue;
-        }
-        if (!strcmp(a, "--checked")) {
-            checked = 1;
-            continue;
-        }
-        if (i + 1 >= argc) {
-            fprintf(stderr, "treegen: %s: unknown option or missing value (--help lists them)\n", a);
-            return 2;
-        }
-        const char *v = argv[++i];
-        if (!strcmp(a, "--grid"))
-            grid_s = v;
-        else if (!strcmp(a, "--keep"))
-            keep_s = v;
-        else if (!strcmp(a, "--module"))
-            module = v;
-        else if (!strcmp(a, "--out"))
-            out = v;
-        else if (!strcmp(a, "--w")) {
-            if (parse_int(a, v, 8, 24, &w))
-                return 2;
-        } else if (!strcmp(a, "--mul-levels")) {
-            if (parse_int(a, v, 1, 8, &mul_levels))
-                return 2;
-        } else if (!strcmp(a, "--mul-dsp")) {
-            if (parse_int(a, v, 0, 1, &mul_dsp))
-                return 2;
-        } else if (!strcmp(a, "--check-frame")) {
-            if (parse_int(a, v, 0, 1, &check_frame))
-                return 2;
-        } else if (!strcmp(a, "--round")) {
-            if (parse_int(a, v, 0, 1, &round))
-                return 2;
-        } else {
-            fprintf(stderr, "treegen: %s: unknown option (--help lists them)\n", a);
-            return 2;
-        }
-    }
-    if (!grid_s) {
-        fprintf(stderr, "treegen: --grid is required (--help)\n");
-        return 2;
-    }
-    if (!check_frame && !checked) {
-        fprintf(stderr, "treegen: --check-frame 0 needs --checked (plain chips have no monitors)\n");
-        return 2;
-    }
-    if (checked && !check_frame)
-        checked = 2;
-    for (const char *p = module; *p; p++)
-        if (!((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') || *p == '_' ||
-              (p != module && *p >= '0' && *p <= '9'))) {
-            fprintf(stderr, "treegen: --module '%s': not a Verilog identifier\n", module);
-            return 2;
-        }
+    const char *args[argc > 0 ? argc : 1];
+    int nargs, rc = sf_opt_parse(&cmd, argc, argv, args, &nargs);
+    if (rc)
+        return sf_opt_exit(rc);
+    if (!o.grid)
+        return sf_opt_usage_error(&cmd, "--grid is required (--help)");
+    if (!o.check_frame && !o.checked)
+        return sf_opt_usage_error(&cmd, "--check-frame 0 needs --checked (plain chips have no monitors)");
+    if (!is_identifier(o.module))
+        return sf_opt_usage_error(&cmd, "--module '%s': not a Verilog identifier", o.module);
     sf_err err;
     int grid[3], have_mask;
-    if (sf_kd_parse_grid(grid_s, grid, &err)) {
-        fprintf(stderr, "treegen: %s\n", err.msg);
-        return 1;
-    }
+    if (sf_kd_parse_grid(o.grid, grid, &err))
+        return sf_opt_usage_error(&cmd, "--grid: %s", err.msg);
     int nb = grid[0] * grid[1] * grid[2];
     unsigned char *keep = malloc((size_t)nb);
-    if (!keep || sf_kd_parse_keep(keep_s, nb, keep, &have_mask, &err)) {
-        fprintf(stderr, "treegen: %s\n", keep ? err.msg : "out of memory");
+    if (!keep || sf_kd_parse_keep(o.keep, nb, keep, &have_mask, &err)) {
+        if (!keep)
+            sf_err_set(&err, "--keep: out of memory");
         free(keep);
-        return 1;
+        return sf_opt_fail(&cmd, &err);
     }
     sf_kd kd;
     if (sf_kd_build(&kd, grid, have_mask ? keep : NULL, &err)) {
-        fprintf(stderr, "treegen: %s\n", err.msg);
         free(keep);
-        return 1;
+        return sf_opt_fail(&cmd, &err);
     }
-    char kbuf[64], keybuf[96];
+    char key[128], kbuf[64];
+    make_key(grid, have_mask ? keep : NULL, key, sizeof key);
     sf_kd_key(grid, have_mask ? keep : NULL, kbuf, sizeof kbuf);
-    snprintf(keybuf, sizeof keybuf, "%s-w%d-r%d", kbuf, w, round);
-    if (mul_levels != 1) {
-        size_t L = strlen(keybuf);
-        snprintf(keybuf + L, sizeof keybuf - L, "-m%d", mul_levels);
-    }
-    if (mul_dsp) {
-        size_t L = strlen(keybuf);
-        snprintf(keybuf + L, sizeof keybuf - L, "-dsp");
-    }
-    if (checked) {
-        size_t L = strlen(keybuf);
-        snprintf(keybuf + L, sizeof keybuf - L, checked == 2 ? "-chk-noframe" : "-chk");
-    }
-    if (key) {
-        printf("%s\n", keybuf);
-        sf_kd_free(&kd);
-        free(keep);
-        return 0;
-    }
-    /* The command line that regenerates this file, without machine paths. */
-    char cmdline[512];
-    if (have_mask) /* the mask itself may be thousands of characters: name it by its key */
-        snprintf(cmdline, sizeof cmdline,
-                 "semiframe treegen --grid %dx%dx%d --keep <mask of key %s> --module %s --w %d --round %d "
-                 "--mul-levels %d --mul-dsp %d%s",
-                 grid[0], grid[1], grid[2], kbuf, module, w, round, mul_levels, mul_dsp,
-                 checked == 2 ? " --checked --check-frame 0" : checked ? " --checked" : "");
+    if (o.key)
+        printf("%s\n", key);
     else
-        snprintf(cmdline, sizeof cmdline,
-                 "semiframe treegen --grid %dx%dx%d --module %s --w %d --round %d --mul-levels %d --mul-dsp %d%s",
-                 grid[0], grid[1], grid[2], module, w, round, mul_levels, mul_dsp,
-                 checked == 2 ? " --checked --check-frame 0" : checked ? " --checked" : "");
-    FILE *fp = out ? fopen(out, "w") : stdout;
-    if (!fp) {
-        fprintf(stderr, "treegen: %s: cannot create: %s\n", out, strerror(errno));
-        sf_kd_free(&kd);
-        free(keep);
-        return 1;
-    }
-    if (info)
-        write_info(fp, &kd, keybuf);
-    else
-        write_netlist(fp, &kd, module, w, round, mul_levels, mul_dsp, checked, cmdline);
-    int bad = ferror(fp);
-    if (out)
-        bad |= fclose(fp) != 0;
-    else
-        bad |= fflush(fp) != 0;
+        rc = write_output(&kd, key, kbuf, have_mask);
     sf_kd_free(&kd);
     free(keep);
-    if (bad) {
-        fprintf(stderr, "treegen: %s: write failed\n", out ? out : "standard output");
-        return 1;
-    }
-    return 0;
+    return rc;
 }

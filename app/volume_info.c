@@ -11,186 +11,146 @@
 #include <unistd.h>
 
 #include "sf_err.h"
+#include "sf_opt.h"
 #include "sf_png.h"
 #include "sf_synth.h"
 #include "sf_volume.h"
 
-static void usage(FILE *fp)
-{
-    fprintf(fp,
-            "usage: semiframe volume_info [options] VOLUME\n"
-            "       semiframe volume_info [options] --synth KIND[:k=v,...] --size NXxNYxNZ\n"
-            "Print a volume's header and voxel statistics (formats: docs/volumes.md).\n"
-            "\n"
-            "VOLUME is a .nrrd .nhdr .mhd .mha .vtk file, or raw data as\n"
-            "PATH:NXxNYxNZ:TYPE[:SXxSYxSZ], TYPE uint8 uint16 int16 float32 (+be for big-endian).\n"
-            "KIND is marschner-lobb (fm, alpha), shepp-logan, shells (n) or ramp (a, b, c, d).\n"
-            "\n"
-            "  --box X0,Y0,Z0,X1,Y1,Z1  read only voxels [X0,X1)x[Y0,Y1)x[Z0,Z1) and report the\n"
-            "                           bytes read\n"
-            "  --slice-png Z:OUT.png    write slice Z as a 16-bit grey PNG, value range -> 0..65535\n"
-            "  --write-nrrd OUT.nrrd    write the (box of the) volume as float32 NRRD\n"
-            "  --gzip                   with --write-nrrd: gzip encoding\n"
-            "  --progress               phase lines on stderr even when it is not a terminal\n"
-            "  --help                   this text\n"
-            "Exit status 0 on success, 1 on a bad volume or option (one line on stderr).\n");
-}
+static struct {
+    const char *synth, *size, *slice, *out, *box;
+    int gzip, progress;
+} o;
 
-static int progress;
+static const sf_opt opts[] = {
+    {"synth", 0, SF_OPT_STR, &o.synth, "KIND[:k=v,...]",
+     "a synthetic volume: marschner-lobb (fm, alpha), shepp-logan, shells (n)\nor ramp (a, b, c, d)", 0, 0, NULL},
+    {"size", 0, SF_OPT_STR, &o.size, "NXxNYxNZ", "with --synth: its voxels", 0, 0, NULL},
+    {"box", 0, SF_OPT_STR, &o.box, "X0,Y0,Z0,X1,Y1,Z1",
+     "read only voxels [X0,X1)x[Y0,Y1)x[Z0,Z1) and report the bytes read", 0, 0, NULL},
+    {"slice-png", 0, SF_OPT_STR, &o.slice, "Z:OUT.png", "write slice Z as a 16-bit grey PNG, value range -> 0..65535",
+     0, 0, NULL},
+    {"write-nrrd", 0, SF_OPT_STR, &o.out, "OUT.nrrd", "write the (box of the) volume as float32 NRRD", 0, 0, NULL},
+    {"gzip", 0, SF_OPT_FLAG, &o.gzip, NULL, "with --write-nrrd: gzip encoding", 0, 0, NULL},
+    {"progress", 0, SF_OPT_FLAG, &o.progress, NULL, "phase lines on stderr even when it is not a terminal", 0, 0,
+     NULL},
+    {0},
+};
+
+static const sf_cmd cmd = {"volume_info", "[options] VOLUME | --synth KIND --size NXxNYxNZ",
+                           "Print a volume's header and voxel statistics (formats: docs/volumes.md).\n"
+                           "VOLUME is a .nrrd .nhdr .mhd .mha .vtk file, or raw data as\n"
+                           "PATH:NXxNYxNZ:TYPE[:SXxSYxSZ], TYPE uint8 uint16 int16 float32 (+be for big-endian).\n",
+                           opts, 0, 1, NULL, NULL};
 
 static void phase(const char *what, const char *name)
 {
-    if (progress)
-        fprintf(stderr, "volume_info: %s %s\n", what, name);
+    if (o.progress)
+        fprintf(stderr, "semiframe volume_info: %s %s\n", what, name);
+}
+
+/* The volume: generated, or read (whole or a box); the header into *info when read. */
+static int load(const char *vol, sf_volume *v, sf_volume_info *info, int *have_info, long long *bytes, sf_err *err)
+{
+    int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    char tail;
+    if (o.box && sscanf(o.box, "%d,%d,%d,%d,%d,%d%c", &lo[0], &lo[1], &lo[2], &hi[0], &hi[1], &hi[2], &tail) != 6)
+        return sf_err_set(err, "--box '%s': expected X0,Y0,Z0,X1,Y1,Z1", o.box);
+    if (o.synth) {
+        sf_synth s;
+        int d[3];
+        if (!o.size || sscanf(o.size, "%dx%dx%d%c", &d[0], &d[1], &d[2], &tail) != 3)
+            return sf_err_set(err, "--size '%s': expected NXxNYxNZ", o.size ? o.size : "");
+        if (o.box)
+            return sf_err_set(err, "--box applies to files, not synthetic volumes");
+        phase("generating", o.synth);
+        return sf_synth_parse(o.synth, &s, err) || sf_synth_make(&s, d, v, err) ? -1 : 0;
+    }
+    const char *slash = strrchr(vol, '/');
+    int raw = strchr(slash ? slash : vol, ':') != NULL;
+    if (raw ? sf_volume_parse_raw_spec(vol, info, err) : sf_volume_probe(vol, info, err))
+        return -1;
+    *have_info = 1;
+    phase("reading", vol);
+    if (o.box ? sf_volume_load_box_info(info, lo, hi, v, bytes, err) : sf_volume_load_info(info, v, err))
+        return -1;
+    snprintf(v->name, sizeof v->name, "%s", vol);
+    return 0;
+}
+
+static void report(const sf_volume *v, const sf_volume_info *info, int have_info, long long bytes)
+{
+    static const char *const fmt[] = {"NRRD", "MetaImage", "VTK legacy", "raw"};
+    static const char *const enc[] = {"raw", "gzip", "ascii"};
+    printf("volume   %s\n", v->name);
+    if (have_info) {
+        printf("format   %s, %s, %s%s\n", fmt[info->format], sf_voxel_type_name(info->type), enc[info->encoding],
+               sf_voxel_size(info->type) > 1 && info->encoding != SF_ENC_ASCII
+                   ? (info->big_endian ? ", big-endian" : ", little-endian")
+                   : "");
+        printf("file     %s (%s, voxels at byte %lld)\n", info->data_path, info->attached ? "attached" : "detached",
+               info->data_offset);
+        printf("dims     %d x %d x %d\n", info->dims[0], info->dims[1], info->dims[2]);
+        printf("origin   %g %g %g (informational)\n", info->origin[0], info->origin[1], info->origin[2]);
+    }
+    size_t n = (size_t)v->dims[0] * v->dims[1] * v->dims[2];
+    double sum = 0;
+    for (size_t i = 0; i < n; i++)
+        sum += v->data[i];
+    if (o.box)
+        printf("box      [%d,%d) x [%d,%d) x [%d,%d), %lld bytes read\n", v->lo[0], v->lo[0] + v->dims[0],
+               v->lo[1], v->lo[1] + v->dims[1], v->lo[2], v->lo[2] + v->dims[2], bytes);
+    printf("voxels   %d x %d x %d = %zu\n", v->dims[0], v->dims[1], v->dims[2], n);
+    printf("spacing  %g %g %g\n", v->spacing[0], v->spacing[1], v->spacing[2]);
+    printf("range    %.9g .. %.9g, mean %.9g\n", v->vmin, v->vmax, sum / (double)n);
+}
+
+static int write_slice(const sf_volume *v, sf_err *err)
+{
+    char path[4096];
+    int z;
+    if (sscanf(o.slice, "%d:%4095s", &z, path) != 2 || z < 0 || z >= v->dims[2])
+        return sf_err_set(err, "--slice-png '%s': expected Z:OUT.png with Z in 0..%d", o.slice, v->dims[2] - 1);
+    size_t w = (size_t)v->dims[0], h = (size_t)v->dims[1];
+    uint16_t *px = malloc(w * h * sizeof *px);
+    if (!px)
+        return sf_err_set(err, "--slice-png: out of memory");
+    double span = v->vmax > v->vmin ? v->vmax - v->vmin : 1;
+    for (size_t y = 0; y < h; y++)
+        for (size_t x = 0; x < w; x++) {
+            double t = (sf_volume_at(v, (int)x, (int)y, z) - v->vmin) / span;
+            /* Row 0 of the PNG is the top: put voxel row y = max there, so +y is up. */
+            px[(h - 1 - y) * w + x] = (uint16_t)(t * 65535.0 + 0.5);
+        }
+    phase("writing", path);
+    int rc = sf_png_write(path, (int)w, (int)h, 1, 16, px, err);
+    free(px);
+    return rc;
 }
 
 int main(int argc, char **argv)
 {
-    const char *vol = NULL, *synth = NULL, *size = NULL, *slice = NULL, *out = NULL, *box = NULL;
-    int gzip = 0;
-    progress = isatty(2);
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int need = !strcmp(a, "--box") || !strcmp(a, "--slice-png") || !strcmp(a, "--write-nrrd") ||
-                   !strcmp(a, "--synth") || !strcmp(a, "--size");
-        if (need && i + 1 >= argc) {
-            fprintf(stderr, "volume_info: %s: needs a value\n", a);
-            return 1;
-        }
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout);
-            return 0;
-        } else if (!strcmp(a, "--box"))
-            box = argv[++i];
-        else if (!strcmp(a, "--slice-png"))
-            slice = argv[++i];
-        else if (!strcmp(a, "--write-nrrd"))
-            out = argv[++i];
-        else if (!strcmp(a, "--synth"))
-            synth = argv[++i];
-        else if (!strcmp(a, "--size"))
-            size = argv[++i];
-        else if (!strcmp(a, "--gzip"))
-            gzip = 1;
-        else if (!strcmp(a, "--progress"))
-            progress = 1;
-        else if (a[0] == '-' && a[1]) {
-            fprintf(stderr, "volume_info: %s: unknown option (see --help)\n", a);
-            return 1;
-        } else if (vol) {
-            fprintf(stderr, "volume_info: %s: only one volume may be given\n", a);
-            return 1;
-        } else
-            vol = a;
-    }
-    if (!vol == !synth) {
-        fprintf(stderr, "volume_info: give one VOLUME or --synth (see --help)\n");
-        return 1;
-    }
-
+    const char *args[argc > 0 ? argc : 1];
+    int nargs, rc = sf_opt_parse(&cmd, argc, argv, args, &nargs);
+    if (rc)
+        return sf_opt_exit(rc);
+    if ((nargs == 1) == !!o.synth)
+        return sf_opt_usage_error(&cmd, "give one VOLUME or --synth (--help)");
+    o.progress = o.progress || isatty(2);
     sf_volume v;
     sf_err err = {""};
     sf_volume_info info;
     int have_info = 0;
     long long bytes = -1;
-    int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-    if (box && sscanf(box, "%d,%d,%d,%d,%d,%d", &lo[0], &lo[1], &lo[2], &hi[0], &hi[1], &hi[2]) != 6) {
-        fprintf(stderr, "volume_info: --box '%s': expected X0,Y0,Z0,X1,Y1,Z1\n", box);
-        return 1;
-    }
-    if (synth) {
-        sf_synth s;
-        int d[3];
-        char tail;
-        if (!size || sscanf(size, "%dx%dx%d%c", &d[0], &d[1], &d[2], &tail) != 3) {
-            fprintf(stderr, "volume_info: --size '%s': expected NXxNYxNZ\n", size ? size : "");
-            return 1;
-        }
-        if (box) {
-            fprintf(stderr, "volume_info: --box applies to files, not synthetic volumes\n");
-            return 1;
-        }
-        phase("generating", synth);
-        if (sf_synth_parse(synth, &s, &err) || sf_synth_make(&s, d, &v, &err)) {
-            fprintf(stderr, "%s\n", err.msg);
-            return 1;
-        }
-    } else {
-        const char *slash = strrchr(vol, '/');
-        int raw = strchr(slash ? slash : vol, ':') != NULL;
-        int rc = raw ? sf_volume_parse_raw_spec(vol, &info, &err) : sf_volume_probe(vol, &info, &err);
-        if (rc) {
-            fprintf(stderr, "%s\n", err.msg);
-            return 1;
-        }
-        have_info = 1;
-        phase("reading", vol);
-        rc = box ? sf_volume_load_box_info(&info, lo, hi, &v, &bytes, &err)
-                 : sf_volume_load_info(&info, &v, &err);
-        if (rc) {
-            fprintf(stderr, "%s\n", err.msg);
-            return 1;
-        }
-        snprintf(v.name, sizeof v.name, "%s", vol);
-    }
-
-    static const char *const fmt[] = {"NRRD", "MetaImage", "VTK legacy", "raw"};
-    static const char *const enc[] = {"raw", "gzip", "ascii"};
-    printf("volume   %s\n", v.name);
-    if (have_info) {
-        printf("format   %s, %s, %s%s\n", fmt[info.format], sf_voxel_type_name(info.type), enc[info.encoding],
-               sf_voxel_size(info.type) > 1 && info.encoding != SF_ENC_ASCII
-                   ? (info.big_endian ? ", big-endian" : ", little-endian")
-                   : "");
-        printf("file     %s (%s, voxels at byte %lld)\n", info.data_path, info.attached ? "attached" : "detached",
-               info.data_offset);
-        printf("dims     %d x %d x %d\n", info.dims[0], info.dims[1], info.dims[2]);
-        printf("origin   %g %g %g (informational)\n", info.origin[0], info.origin[1], info.origin[2]);
-    }
-    size_t n = (size_t)v.dims[0] * v.dims[1] * v.dims[2];
-    double sum = 0;
-    for (size_t i = 0; i < n; i++)
-        sum += v.data[i];
-    if (box)
-        printf("box      [%d,%d) x [%d,%d) x [%d,%d), %lld bytes read\n", v.lo[0], v.lo[0] + v.dims[0],
-               v.lo[1], v.lo[1] + v.dims[1], v.lo[2], v.lo[2] + v.dims[2], bytes);
-    printf("voxels   %d x %d x %d = %zu\n", v.dims[0], v.dims[1], v.dims[2], n);
-    printf("spacing  %g %g %g\n", v.spacing[0], v.spacing[1], v.spacing[2]);
-    printf("range    %.9g .. %.9g, mean %.9g\n", v.vmin, v.vmax, sum / (double)n);
-
-    int status = 0;
-    if (slice) {
-        char path[4096];
-        int z;
-        if (sscanf(slice, "%d:%4095s", &z, path) != 2 || z < 0 || z >= v.dims[2]) {
-            fprintf(stderr, "volume_info: --slice-png '%s': expected Z:OUT.png with Z in 0..%d\n", slice,
-                    v.dims[2] - 1);
-            status = 1;
-        } else {
-            size_t w = (size_t)v.dims[0], h = (size_t)v.dims[1];
-            uint16_t *px = malloc(w * h * sizeof *px);
-            double span = v.vmax > v.vmin ? v.vmax - v.vmin : 1;
-            for (size_t y = 0; px && y < h; y++)
-                for (size_t x = 0; x < w; x++) {
-                    double t = (sf_volume_at(&v, (int)x, (int)y, z) - v.vmin) / span;
-                    /* Row 0 of the PNG is the top: put voxel row y = max there, so +y is up. */
-                    px[(h - 1 - y) * w + x] = (uint16_t)(t * 65535.0 + 0.5);
-                }
-            phase("writing", path);
-            if (!px || sf_png_write(path, (int)w, (int)h, 1, 16, px, &err)) {
-                fprintf(stderr, "%s\n", px ? err.msg : "volume_info: out of memory");
-                status = 1;
-            }
-            free(px);
-        }
-    }
-    if (out) {
-        phase("writing", out);
-        if (sf_volume_write_nrrd(out, &v, gzip, &err)) {
-            fprintf(stderr, "%s\n", err.msg);
-            status = 1;
-        }
+    if (load(nargs ? args[0] : NULL, &v, &info, &have_info, &bytes, &err))
+        return sf_opt_fail(&cmd, &err);
+    report(&v, &info, have_info, bytes);
+    if (o.slice && write_slice(&v, &err))
+        rc = sf_opt_fail(&cmd, &err);
+    if (o.out) {
+        phase("writing", o.out);
+        if (sf_volume_write_nrrd(o.out, &v, o.gzip, &err))
+            rc = sf_opt_fail(&cmd, &err);
     }
     sf_volume_free(&v);
-    return status;
+    return rc;
 }

@@ -16,6 +16,10 @@
 
 #define SF_W_MIN 8
 #define SF_W_MAX 24
+/* The chip's parameter defaults, as rtl/sf_comp.v declares them (W, ROUND): what a scene,
+ * a tool or a bench uses when it is not told (test-params checks the two agree). */
+#define SF_W_DEFAULT 16
+#define SF_ROUND_DEFAULT 1
 #define SF_LANES 4
 #define SF_LANE_T 3 /* volume mode: transparency lane */
 #define SF_LANE_Z 3 /* Z mode: depth lane */

@@ -163,3 +163,16 @@ void sf_kd_fronts(const sf_kd *kd, const int dims[3], const double view_dir[3], 
         front[c] = (unsigned char)(eye ? sf_kd_front_perspective(kd, n, dims, eye) : sign[n->axis]);
     }
 }
+
+int sf_kd_keep_mask(int nblocks, const unsigned char *empty, int cull, unsigned char *keep)
+{
+    int nempty = 0, nkeep = 0;
+    for (int b = 0; b < nblocks; b++) {
+        nempty += empty[b] != 0;
+        keep[b] = (unsigned char)(!cull || !empty[b]);
+        nkeep += keep[b];
+    }
+    if (!nkeep && nblocks > 0)
+        keep[0] = 1;
+    return nempty;
+}

@@ -61,6 +61,11 @@ typedef struct sf_kd {
 int sf_kd_build(sf_kd *kd, const int grid[3], const unsigned char *keep, sf_err *err);
 void sf_kd_free(sf_kd *kd);
 
+/* The keep-mask of a scene's blocks: with cull, the blocks that are not empty, else
+ * all; and, like sf_kd_build, block 0 when that would be none. Returns the number of
+ * blocks empty[] marks (the caller's warning when that is all of them). */
+int sf_kd_keep_mask(int nblocks, const unsigned char *empty, int cull, unsigned char *keep);
+
 /* Voxel range of block index i along an axis of n voxels cut into b blocks. */
 static inline int sf_kd_block_start(int i, int n, int b) { return (int)(((long long)i * n) / b); }
 

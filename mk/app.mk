@@ -14,3 +14,10 @@ test-bad-inputs: $(BAD_PROGS)
 TESTS += test-bad-inputs
 HELP_LINES += "make test-bad-inputs           every bad-input class: non-zero exit, one line naming the input, no crash"
 
+# ---- the command line -------------------------------------------------------------
+# A table of invocations of every program: exit codes, --help, --version, --opt=value.
+.PHONY: test-cli
+TESTS += test-cli
+test-cli: $(PROGS) $(BIN)/semiframe
+	@BIN=$(BIN) tests/test_cli.sh
+HELP_LINES += "make test-cli                  every program: exit codes 0/1/2, --help, --version, --opt=value, --"

@@ -79,10 +79,10 @@ $(BIN)/semiframe-%-san: $(BUILD)/obj-san/app/%.o $(LIBS_SAN)
 .PHONY: progs
 progs: $(PROGS) $(BIN)/semiframe
 
-# `semiframe CMD ...` runs build/bin/semiframe-CMD (git-style dispatch).
-$(BIN)/semiframe: scripts/semiframe
+# `semiframe CMD ...` runs build/bin/semiframe-CMD (git-style dispatch, app/semiframe.c).
+$(BIN)/semiframe: $(BUILD)/obj/app/semiframe.o $(call libs_of,util)
 	@mkdir -p $(BIN)
-	cp $< $@ && chmod +x $@
+	$(CC) $(CFLAGS) -o $@ $^ $(LDLIBS)
 
 # A C test: tests/NAME.c -> build/tests/NAME, sanitized, linked with every layer.
 $(BUILD)/tests/%: $(BUILD)/obj-san/tests/%.o $(LIBS_SAN) | deps-c
@@ -100,7 +100,7 @@ deps-c:
 deps-hdl:
 	@scripts/deps.sh hdl
 
-DEPS_ALL := c hdl synth fuzz mpi plot waves valgrind
+DEPS_ALL := c hdl synth fuzz mpi plot waves valgrind install
 
 # Verilator: one thin C++ main over C; the C library is linked in as an archive.
 VERILATOR   := verilator

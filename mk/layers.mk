@@ -8,10 +8,11 @@
 #   volume    volume files in (NRRD, MetaImage, VTK, raw) and out, synthetic volumes
 #   renderer  the ray caster: blocks, cameras, transfer functions, quantization
 #   scene     scene files and the one pipeline every program runs, its outputs
+#   study     measurements over the pipeline: the speed-for-accuracy study, the renderer benchmark
 #
 # Beside the layers (programs and benches, not libraries): app (one file per program),
 # tb (bench logic), mpi (the MPI program), tests (may include anything).
-LAYERS := util cmodel vectors volume renderer scene
+LAYERS := util cmodel vectors volume renderer scene study
 
 LAYER_DEPS_util     :=
 LAYER_DEPS_cmodel   := util
@@ -19,7 +20,8 @@ LAYER_DEPS_vectors  := util cmodel
 LAYER_DEPS_volume   := util
 LAYER_DEPS_renderer := util cmodel volume
 LAYER_DEPS_scene    := util cmodel vectors volume renderer
-LAYER_DEPS_app      := util cmodel vectors volume renderer scene
+LAYER_DEPS_study    := util cmodel vectors volume renderer scene
+LAYER_DEPS_app      := util cmodel vectors volume renderer scene study
 LAYER_DEPS_tb       := util cmodel vectors
 LAYER_DEPS_mpi      := util cmodel vectors volume renderer scene
-LAYER_DEPS_tests    := util cmodel vectors volume renderer scene tb
+LAYER_DEPS_tests    := util cmodel vectors volume renderer scene study tb

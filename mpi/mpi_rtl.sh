@@ -32,7 +32,7 @@ for f in "$dir"/frame_*/; do
     { echo "FAIL rtl $f: tree build failed"; fails=$((fails + 1)); continue; }
   front=(--view-sign "$vs")
   ((persp)) && front=(--front-bits "${nf:-0}")
-  if "$bin" --leaves "${leaves[@]}" "${front[@]}" --no-stall --out "$f/rtl_root.sfs" --quiet >"$f/rtl.log" 2>&1 &&
+  if "$bin" "${front[@]}" --no-stall --out "$f/rtl_root.sfs" --quiet -- "${leaves[@]}" >"$f/rtl.log" 2>&1 &&
     cmp -s "$f/rtl_root.sfs" "$f/root.sfs"; then
     echo "PASS rtl $(basename "$f"): Verilator tree root == the ranks' distributed root ($grid, $(wc -w <<<"${leaves[*]}") leaves)"
   else
@@ -48,7 +48,7 @@ for f in "$dir"/frame_*/; do
     else
       wrong=(--view-sign "$(tr 01 10 <<<"$vs")")
     fi
-    "$bin" --leaves "${leaves[@]}" "${wrong[@]}" --no-stall --out "$f/rtl_wrong.sfs" --quiet >/dev/null 2>&1
+    "$bin" "${wrong[@]}" --no-stall --out "$f/rtl_wrong.sfs" --quiet -- "${leaves[@]}" >/dev/null 2>&1
     if [[ -f $f/rtl_wrong.sfs ]] && ! cmp -s "$f/rtl_wrong.sfs" "$f/root.sfs"; then
       echo "PASS rtl canary: inverted front inputs give a root that differs from root.sfs"
     else

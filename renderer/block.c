@@ -289,7 +289,7 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
                 /* Gradients are read only where the opacity is not zero, i.e. at the
                  * corners of cells in non-empty bricks (volume mode): compute just
                  * those (the rest stay 0 and are never read). */
-                if (r->need_grad && !be && r->o.mode == SF_RENDER_VOLUME)
+                if (r->need_grad && !be && r->o.mode == SF_MODE_VOLUME)
                     make_gradients(b, &gt, v0, v1);
                 if (mn < b->fmin)
                     b->fmin = mn;
@@ -301,7 +301,7 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
         sf_block_data_free(b);
         return sf_err_set(err, "block %d: out of memory for %zu bricks", block, nb);
     }
-    if (r->need_grad && r->o.mode == SF_RENDER_ISO) {
+    if (r->need_grad && r->o.mode == SF_MODE_Z) {
         /* The isosurface reads gradients wherever it hits, also between the block
          * and the sample before it, in the ghosts. */
         int q0[3] = {0, 0, 0}, q1[3] = {b->cdims[0] - 1, b->cdims[1] - 1, b->cdims[2] - 1};
@@ -310,7 +310,7 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
     grad_tabs_free(&gt);
     if (!b->nonempty_box) {
         b->empty = 1;
-    } else if (r->o.mode == SF_RENDER_ISO) {
+    } else if (r->o.mode == SF_MODE_Z) {
         /* A crossing needs values on both sides of the isovalue somewhere in the
          * copy (which holds the sample before the block too). */
         float mn = FLT_MAX, mx = -FLT_MAX;

@@ -152,7 +152,7 @@ static inline double fast_floor(double x)
 void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, double out[4],
                  sf_render_stats *st)
 {
-    int iso = r->o.mode == SF_RENDER_ISO;
+    int iso = r->o.mode == SF_MODE_Z;
     out[0] = out[1] = out[2] = 0.0;
     out[3] = 1.0; /* volume: T = 1; Z mode: Z = 1 (no hit) */
     if (!b->nonempty_box)

@@ -27,9 +27,9 @@ void sf_render_opts_default(sf_render_opts *o)
     o->width = 256;
     o->height = 256;
     o->grid[0] = o->grid[1] = o->grid[2] = 1;
-    o->mode = SF_RENDER_VOLUME;
+    o->mode = SF_MODE_VOLUME;
     o->step = 0.0;
-    o->et_threshold = 1.0 / 1024.0;
+    o->et_threshold = 0.002;
     o->interp = SF_INTERP_TRILINEAR;
     o->classify = SF_CLASSIFY_POST;
     o->lut_size = 4096;
@@ -37,9 +37,9 @@ void sf_render_opts_default(sf_render_opts *o)
     o->gradient_ref = 0.0;
     o->shading = 1;
     o->ka = 0.3;
-    o->kd = 0.7;
-    o->ks = 0.2;
-    o->shininess = 20.0;
+    o->kd = 0.6;
+    o->ks = 0.3;
+    o->shininess = 24.0;
     o->empty_skip = 1;
     o->brick = 8;
     o->threads = 0;
@@ -88,7 +88,7 @@ static int check_opts(const sf_render_opts *o, sf_err *err)
     if (nb > SF_KD_MAX_BLOCKS)
         return sf_err_set(err, "block grid %dx%dx%d: more than %d blocks", o->grid[0], o->grid[1], o->grid[2],
                           SF_KD_MAX_BLOCKS);
-    if (o->mode != SF_RENDER_VOLUME && o->mode != SF_RENDER_ISO)
+    if (o->mode != SF_MODE_VOLUME && o->mode != SF_MODE_Z)
         return sf_err_set(err, "mode %d: must be volume (0) or isosurface (1)", (int)o->mode);
     if (!isfinite(o->step) || o->step < 0.0)
         return sf_err_set(err, "step %g: must be > 0 (or 0 for one voxel)", o->step);
@@ -179,11 +179,11 @@ int sf_renderer_new(const sf_volume *v, const sf_tf *tf, const sf_render_opts *o
         r->shade.light[a] = ln > 0.0 ? o->light[a] / ln : 0.0;
     /* Ghosts (sf_render.h): the +1 voxel of trilinear above; gradients need one more
      * each side; isosurface mode reaches back one step for the sample before. */
-    int need_grad = r->need_grad || (r->o.mode == SF_RENDER_ISO && r->o.shading);
+    int need_grad = r->need_grad || (r->o.mode == SF_MODE_Z && r->o.shading);
     for (int a = 0; a < 3; a++) {
         r->ghost_lo[a] = need_grad ? 1 : 0;
         r->ghost_hi[a] = need_grad ? 2 : 1;
-        if (r->o.mode == SF_RENDER_ISO) {
+        if (r->o.mode == SF_MODE_Z) {
             int s = (int)ceil(r->o.step / r->sp[a]);
             r->ghost_lo[a] += s + 1;
             r->ghost_hi[a] += s + 1;
@@ -348,7 +348,7 @@ int sf_render_blocks(sf_renderer *r, const sf_camera *c, const unsigned char *ke
     memset(&r->stats, 0, sizeof r->stats);
     if (sf_view_make(c, r, &view, err))
         return -1;
-    sf_mode mode = r->o.mode == SF_RENDER_ISO ? SF_MODE_Z : SF_MODE_VOLUME;
+    sf_mode mode = r->o.mode;
     job j;
     memset(&j, 0, sizeof j);
     j.r = r;

@@ -101,18 +101,18 @@ void sf_camera_kd_fronts(const sf_camera *c, const sf_kd *kd, const int dims[3],
 
 typedef enum { SF_INTERP_TRILINEAR = 0, SF_INTERP_NEAREST = 1 } sf_interp;
 typedef enum { SF_CLASSIFY_POST = 0, SF_CLASSIFY_PRE = 1 } sf_classify;
-typedef enum { SF_RENDER_VOLUME = 0, SF_RENDER_ISO = 1 } sf_render_mode;
 
-/* Every knob of the renderer. sf_render_opts_default() fills the defaults given here. */
+/* Every knob of the renderer. sf_render_opts_default() fills the defaults given here;
+ * a scene's keys default to them (scene/sf_scene.c). */
 typedef struct sf_render_opts {
     int width, height;        /* image size in pixels (256 x 256) */
     int grid[3];              /* block grid gx, gy, gz (1 1 1) */
-    sf_render_mode mode;      /* volume (semiframes C,T) or isosurface (colour, Z) */
+    sf_mode mode;             /* volume (semiframes C,T) or isosurface (colour, Z) */
     double step;              /* world units between samples along a ray; 0 = the
                                  volume's smallest spacing (one voxel) (0) */
     double et_threshold;      /* early termination: stop a ray when T < this; 0 = never
-                                 (1/1024: what is left behind weighs less than
-                                 a quarter of an 8-bit display LSB) */
+                                 (0.002: what is left behind weighs about half an
+                                 8-bit display LSB) */
     sf_interp interp;         /* trilinear */
     sf_classify classify;     /* post: classify the interpolated value (default);
                                  pre: classify the 8 corner voxels, interpolate
@@ -124,7 +124,7 @@ typedef struct sf_render_opts {
     int shading;              /* Blinn-Phong on (1) */
     double light[3];          /* direction towards the light, world; all zero = headlight
                                  (light from the eye along each ray) (0 0 0) */
-    double ka, kd, ks, shininess; /* ambient, diffuse, specular, exponent (0.3 0.7 0.2 20) */
+    double ka, kd, ks, shininess; /* ambient, diffuse, specular, exponent (0.3 0.6 0.3 24) */
     double isovalue;          /* isosurface mode: the surface value (0) */
     double znear, zfar;       /* isosurface mode: ray distance mapped to Z = 0 and 1;
                                  both 0 = auto from the volume's bounding sphere (0 0) */

@@ -1,7 +1,6 @@
 /* sf_pipeline.c — from a scene to block semiframes, keep-mask and front bits
  * (see sf_pipeline.h). The only place a scene's keys are turned into renderer
  * options, so `semiframe render` and `semiframe sim` render identically. */
-#include "sf_clock.h"
 #include "sf_pipeline.h"
 
 #include <math.h>
@@ -9,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sf_clock.h"
 #include "sf_metrics.h"
 #include "sf_synth.h"
 #include "sf_tree.h"
@@ -95,7 +95,7 @@ static void make_opts(const sf_scene *s, const sf_volume *v, const sf_camera *ca
     o->width = s->width;
     o->height = s->height;
     memcpy(o->grid, s->grid, sizeof o->grid);
-    o->mode = s->mode == SF_SCENE_ISO ? SF_RENDER_ISO : SF_RENDER_VOLUME;
+    o->mode = s->mode;
     double smin = v->spacing[0];
     for (int a = 1; a < 3; a++)
         if (v->spacing[a] < smin)
@@ -120,7 +120,7 @@ static void make_opts(const sf_scene *s, const sf_volume *v, const sf_camera *ca
     o->kd = s->diffuse;
     o->ks = s->specular;
     o->shininess = s->shininess;
-    o->isovalue = s->isovalue;
+    o->isovalue = s->mode == SF_MODE_Z ? s->isovalue : 0.0;
     o->threads = s->threads;
 }
 
@@ -137,29 +137,26 @@ static int make_tf(const sf_scene *s, sf_tf *tf, sf_err *err)
     return sf_tf_check(tf, err);
 }
 
-/* The RTL tree's front inputs. Parallel: the three broadcast view signs, taken
- * from the view direction in voxel coordinates (spacing > 0 keeps the signs);
- * perspective: one bit per chip. Checked against the renderer's bits, so the
- * tree netlist's mux (sf_tree_fronts) gives exactly the order the renderer used. */
-static int front_inputs(sf_pipeline *r, sf_err *err)
+int sf_pipeline_front_inputs(const sf_camera *cam, const double spacing[3], const sf_kd *kd,
+                             const unsigned char *front, const char *source, sf_tree_desc *t, sf_err *err)
 {
-    r->persp_en = r->cam.perspective;
-    double vd[3];
+    t->persp_en = cam->perspective;
     for (int a = 0; a < 3; a++)
-        vd[a] = (r->cam.target[a] - r->cam.eye[a]) / r->vol.spacing[a];
-    sf_kd_view_signs(vd, r->view_sign);
-    unsigned char *mux = calloc((size_t)r->kd.nchips + 1, 1);
+        t->view_dir[a] = (cam->target[a] - cam->eye[a]) / spacing[a];
+    sf_kd_view_signs(t->view_dir, t->view_sign);
+    t->kd = kd;
+    t->front = front;
+    unsigned char *mux = calloc((size_t)kd->nchips + 1, 1);
     if (!mux)
-        return sf_err_set(err, "%s: out of memory", r->sc.source);
-    sf_tree_fronts(&r->kd, r->view_sign, r->persp_en, r->front, mux);
+        return sf_err_set(err, "%s: out of memory", source);
+    sf_tree_fronts(kd, t->view_sign, t->persp_en, front, mux);
     int bad = -1;
-    for (int c = 0; c < r->kd.nchips && bad < 0; c++)
-        if (mux[c] != r->front[c])
+    for (int c = 0; c < kd->nchips && bad < 0; c++)
+        if (mux[c] != front[c])
             bad = c;
     free(mux);
     if (bad >= 0)
-        return sf_err_set(err, "%s: chip %d: the tree's front-bit mux disagrees with the camera's order", r->sc.source,
-                          bad);
+        return sf_err_set(err, "%s: chip %d: the tree's front-bit mux disagrees with the camera's order", source, bad);
     return 0;
 }
 
@@ -167,7 +164,7 @@ int sf_pipeline_render(const sf_scene *s, int cull, int progress, sf_pipeline *r
 {
     memset(r, 0, sizeof *r);
     r->sc = *s;
-    r->mode = s->mode == SF_SCENE_ISO ? SF_MODE_Z : SF_MODE_VOLUME;
+    r->mode = s->mode;
     r->cfg.w = s->w;
     r->cfg.round = s->round;
     sf_renderer *rd = NULL;
@@ -196,7 +193,6 @@ int sf_pipeline_render(const sf_scene *s, int cull, int progress, sf_pipeline *r
         sf_err_set(err, "%s: out of memory", s->source);
         goto fail;
     }
-    int nkeep = 0;
     for (int b = 0; b < nb; b++) {
         int e = sf_render_block_is_empty(rd, b);
         if (e < 0) {
@@ -204,11 +200,8 @@ int sf_pipeline_render(const sf_scene *s, int cull, int progress, sf_pipeline *r
             goto fail;
         }
         r->empty[b] = (unsigned char)e;
-        r->keep[b] = (unsigned char)(!cull || !e);
-        nkeep += r->keep[b];
     }
-    if (!nkeep)
-        r->keep[0] = 1; /* sf_kd_build keeps block 0 of an all-empty grid: say so here too */
+    r->nempty = sf_kd_keep_mask(nb, r->empty, cull, r->keep);
     if (sf_kd_build(&r->kd, s->grid, cull ? r->keep : NULL, err))
         goto fail;
     if (sf_render_blocks(rd, &r->cam, r->keep, r->ff, err))
@@ -233,7 +226,8 @@ int sf_pipeline_render(const sf_scene *s, int cull, int progress, sf_pipeline *r
 
     sf_camera_kd_fronts(&r->cam, &r->full, r->vol.dims, r->vol.spacing, r->front_full);
     sf_camera_kd_fronts(&r->cam, &r->kd, r->vol.dims, r->vol.spacing, r->front);
-    if (front_inputs(r, err))
+    r->tree = (sf_tree_desc){.sc = &r->sc, .nblocks = nb, .keep = r->keep, .mode = r->mode};
+    if (sf_pipeline_front_inputs(&r->cam, r->vol.spacing, &r->kd, r->front, s->source, &r->tree, err))
         goto fail;
     sf_renderer_free(rd);
     return 0;
@@ -315,4 +309,95 @@ int sf_pipeline_setup(const sf_scene *s, const int dims[3], const double spacing
         return -1;
     make_opts(s, &v, cam, o);
     return 0;
+}
+
+int sf_pipeline_model(const sf_pipeline *r, sf_frame *root, int *sat, sf_err *err)
+{
+    const sf_frame **leaves = calloc((size_t)r->kd.nleaves, sizeof *leaves);
+    if (!leaves)
+        return sf_err_set(err, "%s: out of memory", r->sc.source);
+    sf_pipeline_leaves(r, &r->kd, leaves);
+    *sat = 0;
+    int rc = sf_tree_composite(&r->kd, leaves, r->front, r->mode, r->cfg, root, NULL, sat, err);
+    free(leaves);
+    return rc;
+}
+
+int sf_pipeline_reference(const sf_pipeline *r, const sf_frame *display, double *max_err_lsb, double *psnr_db,
+                          sf_err *err)
+{
+    sf_fframe **fleaves = calloc((size_t)r->full.nleaves, sizeof *fleaves);
+    sf_fframe ref = {0}, ref_disp = {0};
+    if (!fleaves)
+        return sf_err_set(err, "%s: out of memory", r->sc.source);
+    sf_pipeline_fleaves(r, &r->full, fleaves);
+    int rc = -1;
+    if (!sf_fframe_composite(&r->full, r->front_full, fleaves, &ref, err) &&
+        !sf_fframe_background(&ref, r->sc.background, &ref_disp, err)) {
+        sf_metrics_error(display, ref_disp.px, max_err_lsb, psnr_db);
+        rc = 0;
+    }
+    free(fleaves);
+    sf_fframe_free(&ref);
+    sf_fframe_free(&ref_disp);
+    return rc;
+}
+
+/* The root chip's two inputs: the culled tree of the blocks on each side of the
+ * root's split is exactly the root's low (high) subtree, since every node keeps its
+ * split from the full hierarchy. Checked: one sf_chip_pixel of the two gives the
+ * model's root. */
+int sf_pipeline_root_inputs(const sf_pipeline *r, const sf_frame *model, sf_frame side[2], sf_err *err)
+{
+    const sf_kd *kd = &r->kd;
+    memset(side, 0, 2 * sizeof *side);
+    if (kd->nchips < 1)
+        return sf_err_set(err, "%s: the scene's tree has no chip (one block)", r->sc.source);
+    const sf_kd_node *root = &kd->node[kd->chip_node[0]];
+    int nb = r->full.nblocks, rc = -1;
+    unsigned char *keep = calloc((size_t)nb, 1), *front = calloc((size_t)nb, 1);
+    const sf_frame **leaves = calloc((size_t)nb, sizeof *leaves);
+    if (!keep || !front || !leaves) {
+        sf_err_set(err, "%s: out of memory", r->sc.source);
+        goto out;
+    }
+    for (int s = 0; s < 2; s++) {
+        const sf_kd_node *ch = &kd->node[s ? root->high : root->low];
+        for (int b = 0; b < nb; b++) {
+            int x = b % r->sc.grid[0], y = (b / r->sc.grid[0]) % r->sc.grid[1], z = b / (r->sc.grid[0] * r->sc.grid[1]);
+            keep[b] = (unsigned char)(r->keep[b] && x >= ch->glo[0] && x < ch->ghi[0] && y >= ch->glo[1] &&
+                                      y < ch->ghi[1] && z >= ch->glo[2] && z < ch->ghi[2]);
+        }
+        sf_kd sub;
+        if (sf_kd_build(&sub, r->sc.grid, keep, err))
+            goto out;
+        sf_pipeline_leaves(r, &sub, leaves);
+        sf_camera_kd_fronts(&r->cam, &sub, r->vol.dims, r->vol.spacing, front);
+        int sat = 0;
+        int crc = sf_tree_composite(&sub, leaves, front, r->mode, r->cfg, &side[s], NULL, &sat, err);
+        sf_kd_free(&sub);
+        if (crc)
+            goto out;
+    }
+    size_t n = sf_frame_pixels(model);
+    for (size_t i = 0; i < n; i++) {
+        uint32_t o[SF_LANES];
+        int sat = 0;
+        sf_chip_pixel(side[0].px + i * SF_LANES, side[1].px + i * SF_LANES, r->front[0], r->mode, r->cfg, o, &sat);
+        if (memcmp(o, model->px + i * SF_LANES, sizeof o)) {
+            sf_err_set(err, "%s: pixel %zu: the root chip of the two subtree composites differs from the tree model",
+                       r->sc.source, i);
+            goto out;
+        }
+    }
+    rc = 0;
+out:
+    if (rc) {
+        sf_frame_free(&side[0]);
+        sf_frame_free(&side[1]);
+    }
+    free(keep);
+    free(front);
+    free(leaves);
+    return rc;
 }

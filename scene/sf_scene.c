@@ -25,9 +25,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "sf_arith.h"
 #include "sf_kd.h"
+#include "sf_paths.h"
+#include "sf_render.h"
 
 /* The default scene. scenes/default.ini holds the same text (tests/test_scene.c
  * checks that they parse to the same scene). */
@@ -91,9 +94,14 @@ const char sf_scene_default_text[] =
     "round = 1\n";
 
 /* Built-in values for keys a file leaves out (the volume and transfer function
- * have none: a file must give them). */
+ * have none: a file must give them; an isosurface scene must give its isovalue). The
+ * renderer's keys default to the renderer's own defaults (sf_render_opts_default), the
+ * chip's to the chip's (sf_arith.h): one source each, and docs/sim.md's key table is
+ * generated from this (sf_scene_keys_markdown). */
 static void scene_builtin(sf_scene *s)
 {
+    sf_render_opts o;
+    sf_render_opts_default(&o);
     memset(s, 0, sizeof *s);
     snprintf(s->name, sizeof s->name, "scene");
     s->proj = SF_SCENE_PARALLEL;
@@ -101,19 +109,22 @@ static void scene_builtin(sf_scene *s)
     s->fov = 30.0;
     s->zoom = 1.0;
     s->up[2] = 1.0;
-    s->width = s->height = 256;
-    s->mode = SF_SCENE_VOLUME;
-    s->isovalue = 0.5;
-    s->step = 0.5;
-    s->early_termination = 0.002;
-    s->trilinear = 1;
-    s->shading = 1;
-    s->light[0] = 0.4, s->light[1] = 0.6, s->light[2] = 1.0;
-    s->ambient = 0.3, s->diffuse = 0.6, s->specular = 0.3, s->shininess = 24.0;
-    s->threads = 2;
-    s->grid[0] = s->grid[1] = s->grid[2] = 1;
-    s->w = 16;
-    s->round = 1;
+    s->width = o.width;
+    s->height = o.height;
+    s->mode = o.mode;
+    s->isovalue = NAN; /* required in isosurface mode */
+    s->step = 1.0;     /* the renderer's step 0: one voxel of the smallest spacing */
+    s->early_termination = o.et_threshold;
+    s->trilinear = o.interp == SF_INTERP_TRILINEAR;
+    s->classify_pre = o.classify == SF_CLASSIFY_PRE;
+    s->gradient_opacity = o.gradient_opacity;
+    s->shading = o.shading;
+    memcpy(s->light, o.light, sizeof s->light);
+    s->ambient = o.ka, s->diffuse = o.kd, s->specular = o.ks, s->shininess = o.shininess;
+    s->threads = o.threads;
+    memcpy(s->grid, o.grid, sizeof s->grid);
+    s->w = SF_W_DEFAULT;
+    s->round = SF_ROUND_DEFAULT;
 }
 
 /* ------------------------------------------------------------------------ */
@@ -190,6 +201,7 @@ typedef struct key_def {
     double min, max;         /* range for numbers (each component for vectors) */
     const char *const *enums; /* K_ENUM: names, NULL-terminated; value = index */
     const char *what;        /* shown in range errors */
+    const char *doc;         /* docs/sim.md's key table (sf_scene_keys_markdown) */
 } key_def;
 
 static const char *const synth_names[] = {"none", "marschner-lobb", "shepp-logan", "shells", "ramp", NULL};
@@ -202,44 +214,81 @@ static const char *const endian_names[] = {"little", "big", NULL};
 
 #define OFF(f) offsetof(sf_scene, f)
 static const key_def keys[] = {
-    {"scene", "name", K_NAME, OFF(name), 0, 0, NULL, "scene name"},
-    {"volume", "file", K_SPECIAL, 0, 0, 0, NULL, "volume file"},
-    {"volume", "synthetic", K_SPECIAL, 0, 0, 0, NULL, "synthetic volume"},
-    {"volume", "size", K_INT3, OFF(size), 2, SF_SCENE_MAX_DIM, NULL, "synthetic volume size"},
-    {"volume", "raw_dims", K_SPECIAL, 0, 1, SF_SCENE_MAX_DIM, NULL, "raw dims"},
-    {"volume", "raw_type", K_ENUM, OFF(raw_type), 0, 0, raw_type_names, "raw voxel type"},
-    {"volume", "raw_endian", K_ENUM, OFF(raw_big_endian), 0, 0, endian_names, "raw byte order"},
-    {"volume", "spacing", K_DOUBLE3, OFF(spacing), 1e-6, 1e6, NULL, "voxel spacing"},
-    {"transfer", "color", K_SPECIAL, 0, 0, 0, NULL, "colour control point"},
-    {"transfer", "alpha", K_SPECIAL, 0, 0, 0, NULL, "opacity control point"},
-    {"transfer", "gradient_opacity", K_BOOL, OFF(gradient_opacity), 0, 0, NULL, NULL},
-    {"transfer", "classify", K_ENUM, OFF(classify_pre), 0, 0, classify_names, "classification order"},
-    {"camera", "projection", K_ENUM, OFF(proj), 0, 0, proj_names, "projection"},
-    {"camera", "azimuth", K_DOUBLE, OFF(azimuth), -3600, 3600, NULL, "azimuth (degrees)"},
-    {"camera", "elevation", K_DOUBLE, OFF(elevation), -90, 90, NULL, "elevation (degrees)"},
-    {"camera", "distance", K_DOUBLE, OFF(distance), 0.01, 1000, NULL, "eye distance (volume diagonals)"},
-    {"camera", "fov", K_DOUBLE, OFF(fov), 1, 170, NULL, "field of view (degrees)"},
-    {"camera", "zoom", K_DOUBLE, OFF(zoom), 0.01, 100, NULL, "zoom"},
-    {"camera", "up", K_DOUBLE3, OFF(up), -1e6, 1e6, NULL, "up vector"},
-    {"image", "width", K_INT, OFF(width), 1, SF_SCENE_MAX_IMAGE, NULL, "image width"},
-    {"image", "height", K_INT, OFF(height), 1, SF_SCENE_MAX_IMAGE, NULL, "image height"},
-    {"image", "background", K_DOUBLE3, OFF(background), 0, 1, NULL, "background colour"},
-    {"render", "mode", K_ENUM, OFF(mode), 0, 0, mode_names, "mode"},
-    {"render", "isovalue", K_DOUBLE, OFF(isovalue), -1e30, 1e30, NULL, "isovalue"},
-    {"render", "step", K_DOUBLE, OFF(step), 0.001, 16, NULL, "step (voxels)"},
+    {"scene", "name", K_NAME, OFF(name), 0, 0, NULL, "scene name",
+     "output folder name: letters, digits, `-_.` (default: the file's base name)"},
+    {"volume", "file", K_SPECIAL, 0, 0, 0, NULL, "volume file",
+     "a volume file (.nrrd .nhdr .mhd .mha .vtk, or raw with `raw_dims`/`raw_type`), relative to the scene file's folder; `$SHARED_DATA/x` reads from the `SHARED_DATA` environment variable (docs/install.md)"},
+    {"volume", "synthetic", K_SPECIAL, 0, 0, 0, NULL, "synthetic volume",
+     "`marschner-lobb`, `shepp-logan`, `shells`, `ramp` (volume/sf_synth.h), with `size`"},
+    {"volume", "size", K_INT3, OFF(size), 2, SF_SCENE_MAX_DIM, NULL, "synthetic volume size",
+     "synthetic volume voxels X Y Z"},
+    {"volume", "raw_dims", K_SPECIAL, 0, 1, SF_SCENE_MAX_DIM, NULL, "raw dims",
+     "raw files: voxels X Y Z"},
+    {"volume", "raw_type", K_ENUM, OFF(raw_type), 0, 0, raw_type_names, "raw voxel type",
+     "raw files: `uint8`, `uint16`, `int16`, `float32`"},
+    {"volume", "raw_endian", K_ENUM, OFF(raw_big_endian), 0, 0, endian_names, "raw byte order",
+     "raw files: `little` or `big`"},
+    {"volume", "spacing", K_DOUBLE3, OFF(spacing), 1e-6, 1e6, NULL, "voxel spacing",
+     "override the file's voxel spacing X Y Z"},
+    {"transfer", "color", K_SPECIAL, 0, 0, 0, NULL, "colour control point",
+     "`value r g b`: a colour control point (repeat; values increasing; r g b in [0,1])"},
+    {"transfer", "alpha", K_SPECIAL, 0, 0, 0, NULL, "opacity control point",
+     "`value opacity`: an opacity control point, opacity per voxel step (repeat)"},
+    {"transfer", "gradient_opacity", K_BOOL, OFF(gradient_opacity), 0, 0, NULL, NULL,
+     "`on`/`off`: Levoy's gradient-magnitude opacity modulation"},
+    {"transfer", "classify", K_ENUM, OFF(classify_pre), 0, 0, classify_names, "classification order",
+     "`post` (interpolate, then classify) or `pre`"},
+    {"camera", "projection", K_ENUM, OFF(proj), 0, 0, proj_names, "projection",
+     "`parallel` or `perspective`"},
+    {"camera", "azimuth", K_DOUBLE, OFF(azimuth), -3600, 3600, NULL, "azimuth (degrees)",
+     "degrees: the eye orbits the volume centre; 0 is on the -y side, positive turns counter-clockwise seen from +z"},
+    {"camera", "elevation", K_DOUBLE, OFF(elevation), -90, 90, NULL, "elevation (degrees)",
+     "degrees above the xy plane"},
+    {"camera", "distance", K_DOUBLE, OFF(distance), 0.01, 1000, NULL, "eye distance (volume diagonals)",
+     "perspective: eye distance from the centre in volume diagonals"},
+    {"camera", "fov", K_DOUBLE, OFF(fov), 1, 170, NULL, "field of view (degrees)",
+     "perspective: vertical field of view, degrees"},
+    {"camera", "zoom", K_DOUBLE, OFF(zoom), 0.01, 100, NULL, "zoom",
+     "> 1 magnifies (1: the bounding sphere fills the image)"},
+    {"camera", "up", K_DOUBLE3, OFF(up), -1e6, 1e6, NULL, "up vector",
+     "up vector, world coordinates"},
+    {"image", "width", K_INT, OFF(width), 1, SF_SCENE_MAX_IMAGE, NULL, "image width",
+     "pixels"},
+    {"image", "height", K_INT, OFF(height), 1, SF_SCENE_MAX_IMAGE, NULL, "image height",
+     "pixels"},
+    {"image", "background", K_DOUBLE3, OFF(background), 0, 1, NULL, "background colour",
+     "display background r g b in [0,1]"},
+    {"render", "mode", K_ENUM, OFF(mode), 0, 0, mode_names, "mode",
+     "`volume` (the chip's volume mode) or `isosurface` (its Z mode, needs `isovalue`)"},
+    {"render", "isovalue", K_DOUBLE, OFF(isovalue), -1e30, 1e30, NULL, "isovalue",
+     "isosurface mode: the surface's value, in the volume's units (required there)"},
+    {"render", "step", K_DOUBLE, OFF(step), 0.001, 16, NULL, "step (voxels)",
+     "sample spacing along a ray, in voxels of the smallest spacing"},
     {"render", "early_termination", K_DOUBLE, OFF(early_termination), 0, 1, NULL,
-     "early-termination threshold"},
-    {"render", "interpolation", K_ENUM, OFF(trilinear), 0, 0, interp_names, "interpolation"},
-    {"render", "shading", K_BOOL, OFF(shading), 0, 0, NULL, NULL},
-    {"render", "light", K_DOUBLE3, OFF(light), -1e6, 1e6, NULL, "light direction"},
-    {"render", "ambient", K_DOUBLE, OFF(ambient), 0, 1, NULL, "ambient coefficient"},
-    {"render", "diffuse", K_DOUBLE, OFF(diffuse), 0, 1, NULL, "diffuse coefficient"},
-    {"render", "specular", K_DOUBLE, OFF(specular), 0, 1, NULL, "specular coefficient"},
-    {"render", "shininess", K_DOUBLE, OFF(shininess), 1, 1000, NULL, "shininess"},
-    {"render", "threads", K_INT, OFF(threads), 1, SF_SCENE_MAX_THREADS, NULL, "thread count"},
-    {"blocks", "grid", K_INT3, OFF(grid), 1, 64, NULL, "block grid count"},
-    {"chip", "W", K_INT, OFF(w), SF_W_MIN, SF_W_MAX, NULL, "lane width W"},
-    {"chip", "round", K_INT, OFF(round), 0, 1, NULL, "round (0 truncating, 1 rounded)"},
+     "early-termination threshold",
+     "stop a ray when T falls below this; 0 = never"},
+    {"render", "interpolation", K_ENUM, OFF(trilinear), 0, 0, interp_names, "interpolation",
+     "`trilinear` or `nearest`"},
+    {"render", "shading", K_BOOL, OFF(shading), 0, 0, NULL, NULL,
+     "`on`/`off`: Blinn-Phong shading"},
+    {"render", "light", K_DOUBLE3, OFF(light), -1e6, 1e6, NULL, "light direction",
+     "light direction, camera-relative (x right, y up, z towards the viewer); `0 0 0` = headlight"},
+    {"render", "ambient", K_DOUBLE, OFF(ambient), 0, 1, NULL, "ambient coefficient",
+     "Blinn-Phong ambient coefficient"},
+    {"render", "diffuse", K_DOUBLE, OFF(diffuse), 0, 1, NULL, "diffuse coefficient",
+     "Blinn-Phong diffuse coefficient"},
+    {"render", "specular", K_DOUBLE, OFF(specular), 0, 1, NULL, "specular coefficient",
+     "Blinn-Phong specular coefficient"},
+    {"render", "shininess", K_DOUBLE, OFF(shininess), 1, 1000, NULL, "shininess",
+     "Blinn-Phong exponent"},
+    {"render", "threads", K_INT, OFF(threads), 0, SF_SCENE_MAX_THREADS, NULL, "thread count (0: one per CPU)",
+     "render threads, 0 = one per CPU; the output does not depend on it"},
+    {"blocks", "grid", K_INT3, OFF(grid), 1, 64, NULL, "block grid count",
+     "blocks along x y z (at most 4096 in all)"},
+    {"chip", "W", K_INT, OFF(w), SF_W_MIN, SF_W_MAX, NULL, "lane width W",
+     "lane width"},
+    {"chip", "round", K_INT, OFF(round), 0, 1, NULL, "round (0 truncating, 1 rounded)",
+     "1 = correctly rounded `sf_mul`, 0 = truncating"},
 };
 #undef OFF
 #define NKEYS (int)(sizeof keys / sizeof keys[0])
@@ -402,21 +451,56 @@ static char *reader(char *str, int num, void *stream)
     return c->failed ? NULL : r;
 }
 
+/* Where "$SHARED_DATA/" points when the environment does not say: the folder of
+ * sample volumes laid beside a source tree (its ../shared/data), else the installed
+ * share directory's data/. */
+static void shared_data_default(char *buf, size_t len)
+{
+    char share[4096];
+    sf_err e;
+    buf[0] = 0;
+    if (sf_paths_share(share, sizeof share, &e))
+        return;
+    if (sf_paths_in_tree(share))
+        snprintf(buf, len, "%.4000s/../shared/data", share);
+    else
+        snprintf(buf, len, "%.4000s/data", share);
+}
+
+/* A volume path as the scene gives it, made absolute: relative to the scene file's
+ * folder, or to $SHARED_DATA. Absolute paths keep a printed scene (--print-scene)
+ * readable from wherever it is saved. */
 static int set_path(parse_ctx *c, const char *value)
 {
     sf_scene *s = c->s;
     const char *prefix = "$SHARED_DATA/";
-    int n;
+    char dir[4096], joined[8300];
+    const char *rel = value;
     if (!strncmp(value, prefix, strlen(prefix))) {
         const char *sd = getenv("SHARED_DATA");
-        if (!sd || !*sd)
-            sd = "../shared/data";
-        n = snprintf(s->file, sizeof s->file, "%s/%s", sd, value + strlen(prefix));
-    } else if (value[0] == '/' || !c->base_dir || !*c->base_dir || !strcmp(c->base_dir, ".")) {
-        n = snprintf(s->file, sizeof s->file, "%s", value);
+        if (sd && *sd)
+            snprintf(dir, sizeof dir, "%s", sd);
+        else
+            shared_data_default(dir, sizeof dir);
+        if (!dir[0])
+            return fail(c, "file = '%s': SHARED_DATA is not set and there is no default", value);
+        rel = value + strlen(prefix);
+    } else if (value[0] == '/') {
+        dir[0] = 0;
     } else {
-        n = snprintf(s->file, sizeof s->file, "%s/%s", c->base_dir, value);
+        snprintf(dir, sizeof dir, "%s", c->base_dir && *c->base_dir ? c->base_dir : ".");
     }
+    if (dir[0]) {
+        char real[4096], cwd[4096];
+        if (realpath(dir, real))
+            snprintf(dir, sizeof dir, "%s", real);
+        else if (dir[0] != '/' && getcwd(cwd, sizeof cwd))
+            snprintf(real, sizeof real, "%.2000s/%.2000s", cwd, dir), snprintf(dir, sizeof dir, "%s", real);
+        snprintf(joined, sizeof joined, "%s/%s", dir, rel);
+    } else {
+        snprintf(joined, sizeof joined, "%s", rel);
+    }
+    int n = snprintf(s->file, sizeof s->file, "%s", joined);
     if (n < 0 || (size_t)n >= sizeof s->file)
         return fail(c, "volume file path too long");
     return 1;
@@ -702,6 +786,16 @@ int sf_scene_override(sf_scene *s, const char *assignment, sf_err *err)
             memmove(p, p + 2, strlen(p + 2) + 1);
         return -1;
     }
+    return 0;
+}
+
+int sf_scene_open(const char *path, const char *const *sets, int nsets, sf_scene *s, sf_err *err)
+{
+    if (path ? sf_scene_load(path, s, err) : sf_scene_default(s, err))
+        return -1;
+    for (int i = 0; i < nsets; i++)
+        if (sf_scene_override(s, sets[i], err))
+            return -1;
     return sf_scene_validate(s, err);
 }
 
@@ -724,6 +818,9 @@ int sf_scene_validate(const sf_scene *s, sf_err *err)
         return sf_err_set(err, "%s: camera up vector is zero", n);
     if (s->synth == SF_SCENE_SYNTH_NONE && !s->file[0])
         return sf_err_set(err, "%s: no volume", n);
+    if (s->mode == SF_MODE_Z && !isfinite(s->isovalue))
+        return sf_err_set(err, "%s: [render] mode = isosurface needs an isovalue (the surface's value in the "
+                          "volume's units)", n);
     return 0;
 }
 
@@ -758,10 +855,13 @@ int sf_scene_format(const sf_scene *s, char *buf, unsigned long len, sf_err *err
         proj_names[s->proj], s->azimuth, s->elevation, s->distance, s->fov, s->zoom, s->up[0], s->up[1], s->up[2]);
     PUT("\n[image]\nwidth = %d\nheight = %d\nbackground = %.17g %.17g %.17g\n", s->width, s->height,
         s->background[0], s->background[1], s->background[2]);
-    PUT("\n[render]\nmode = %s\nisovalue = %.17g\nstep = %.17g\nearly_termination = %.17g\ninterpolation = %s\n"
+    PUT("\n[render]\nmode = %s\n", mode_names[s->mode]);
+    if (isfinite(s->isovalue))
+        PUT("isovalue = %.17g\n", s->isovalue);
+    PUT("step = %.17g\nearly_termination = %.17g\ninterpolation = %s\n"
         "shading = %s\nlight = %.17g %.17g %.17g\nambient = %.17g\ndiffuse = %.17g\nspecular = %.17g\n"
         "shininess = %.17g\nthreads = %d\n",
-        mode_names[s->mode], s->isovalue, s->step, s->early_termination, interp_names[s->trilinear],
+        s->step, s->early_termination, interp_names[s->trilinear],
         s->shading ? "on" : "off", s->light[0], s->light[1], s->light[2], s->ambient, s->diffuse, s->specular,
         s->shininess, s->threads);
     PUT("\n[blocks]\ngrid = %d %d %d\n\n[chip]\nW = %d\nround = %d\n", s->grid[0], s->grid[1], s->grid[2], s->w,
@@ -779,5 +879,81 @@ int sf_scene_format(const sf_scene *s, char *buf, unsigned long len, sf_err *err
                               "longer than the %d a scene file line may have", s->source, p, n, max);
         p += n + (p[n] == '\n');
     }
+    return 0;
+}
+
+/* ------------------------------------------------------------------------ */
+/* The key table as documentation. */
+
+/* The built-in value of key k, as a scene file would spell it ("" when there is none). */
+static void default_text(const sf_scene *b, const key_def *k, char *out, size_t len)
+{
+    const char *base = (const char *)b + k->off;
+    out[0] = 0;
+    switch (k->kind) {
+    case K_INT:
+        snprintf(out, len, "%d", *(const int *)base);
+        break;
+    case K_INT3: {
+        const int *v = (const int *)base;
+        if (strcmp(k->section, "volume"))
+            snprintf(out, len, "%d %d %d", v[0], v[1], v[2]);
+        break;
+    }
+    case K_DOUBLE:
+        if (isfinite(*(const double *)base))
+            snprintf(out, len, "%g", *(const double *)base);
+        break;
+    case K_DOUBLE3: {
+        const double *v = (const double *)base;
+        if (strcmp(k->section, "volume"))
+            snprintf(out, len, "%g %g %g", v[0], v[1], v[2]);
+        break;
+    }
+    case K_BOOL:
+        snprintf(out, len, "%s", *(const int *)base ? "on" : "off");
+        break;
+    case K_ENUM:
+        snprintf(out, len, "%s", k->enums[*(const int *)base]);
+        break;
+    case K_NAME:
+    case K_SPECIAL:
+        break;
+    }
+}
+
+static void range_text(const key_def *k, char *out, size_t len)
+{
+    out[0] = 0;
+    if (k->kind == K_INT || k->kind == K_INT3)
+        snprintf(out, len, "%d..%d", (int)k->min, (int)k->max);
+    else if ((k->kind == K_DOUBLE || k->kind == K_DOUBLE3) && k->max < 1e29)
+        snprintf(out, len, "%g..%g", k->min, k->max);
+}
+
+int sf_scene_keys_markdown(char *buf, size_t len, sf_err *err)
+{
+    sf_scene b;
+    scene_builtin(&b);
+    size_t used = 0;
+    int n = snprintf(buf, len, "| section | key | range | default | meaning |\n|---|---|---|---|---|\n");
+    used = n > 0 ? (size_t)n : 0;
+    const char *last = "";
+    for (int i = 0; i < NKEYS && used < len; i++) {
+        const key_def *k = &keys[i];
+        char def[128], range[64], sec[32] = "";
+        default_text(&b, k, def, sizeof def);
+        range_text(k, range, sizeof range);
+        if (strcmp(last, k->section))
+            snprintf(sec, sizeof sec, "`[%s]`", k->section);
+        last = k->section;
+        n = snprintf(buf + used, len - used, "| %s | `%s` | %s | %s%s%s | %s |\n", sec, k->name, range,
+                     def[0] ? "`" : "", def, def[0] ? "`" : "", k->doc);
+        if (n < 0)
+            break;
+        used += (size_t)n;
+    }
+    if (used >= len)
+        return sf_err_set(err, "scene keys: the table does not fit in %zu bytes", len);
     return 0;
 }

@@ -13,6 +13,9 @@
 #ifndef SF_SCENE_H
 #define SF_SCENE_H
 
+#include <stddef.h>
+
+#include "sf_arith.h"
 #include "sf_err.h"
 
 #define SF_SCENE_MAX_POINTS 64
@@ -22,7 +25,7 @@
 
 typedef enum { SF_SCENE_SYNTH_NONE = 0, SF_SCENE_SYNTH_ML, SF_SCENE_SYNTH_SHEPP, SF_SCENE_SYNTH_SHELLS,
                SF_SCENE_SYNTH_RAMP } sf_scene_synth;
-typedef enum { SF_SCENE_VOLUME = 0, SF_SCENE_ISO = 1 } sf_scene_mode; /* chip: volume / Z mode */
+
 typedef enum { SF_SCENE_PARALLEL = 0, SF_SCENE_PERSPECTIVE = 1 } sf_scene_proj;
 typedef enum { SF_SCENE_RAW_U8, SF_SCENE_RAW_U16, SF_SCENE_RAW_I16, SF_SCENE_RAW_F32 } sf_scene_raw_type;
 
@@ -61,7 +64,7 @@ typedef struct sf_scene {
     int width, height;    /* [image] */
 
     /* [render] */
-    sf_scene_mode mode;
+    sf_mode mode;
     double isovalue;      /* isosurface mode */
     double step;          /* sample spacing along a ray, voxels */
     double early_termination; /* stop a ray when T falls below this (0 = never) */
@@ -93,9 +96,14 @@ int sf_scene_parse_string(const char *name, const char *text, const char *base_d
 /* The default scene. */
 int sf_scene_default(sf_scene *s, sf_err *err);
 
-/* Overrides from a command line ("--width 64"), checked like a file value.
- * section.key=value, e.g. "image.width=64"; fails naming the override. */
+/* Overrides from a command line ("--set image.width=64"), checked like a file value.
+ * section.key=value; fails naming the override. The cross-field checks
+ * (sf_scene_validate) are the caller's, after the last override. */
 int sf_scene_override(sf_scene *s, const char *assignment, sf_err *err);
+
+/* What every program does with its scene arguments: the file at path (NULL: the
+ * built-in scene), then the overrides in order, then sf_scene_validate. */
+int sf_scene_open(const char *path, const char *const *sets, int nsets, sf_scene *s, sf_err *err);
 
 /* Cross-field checks run after loading and after overrides (volume given once,
  * control points sorted, ...). */
@@ -113,5 +121,9 @@ int sf_scene_format(const sf_scene *s, char *buf, unsigned long len, sf_err *err
 int sf_scene_max_line(void);
 
 const char *sf_scene_synth_name(sf_scene_synth k);
+
+/* Every key of a scene file as a Markdown table (section, key, range, built-in default,
+ * meaning): the table of docs/sim.md, which test-scene checks against this. */
+int sf_scene_keys_markdown(char *buf, size_t len, sf_err *err);
 
 #endif

@@ -6,7 +6,7 @@
 # Groups: c (C model, renderer, tests), hdl (Verilator, Icarus), synth (Yosys,
 # nextpnr-ice40, icestorm), fuzz (clang + libFuzzer runtime), mpi (Open MPI),
 # plot (gnuplot), waves (GTKWave: fst2vcd for VCD output, and the headless check of the
-# save files under Xvfb), valgrind.
+# save files under Xvfb), valgrind, install (help2man: the man pages from --help).
 set -euo pipefail
 
 # check kind:probe:package — kind is cmd (on PATH), pc (pkg-config module) or file.
@@ -19,6 +19,7 @@ declare -A GROUP=(
   [plot]="cmd:gnuplot:gnuplot-nox"
   [waves]="cmd:gtkwave:gtkwave cmd:fst2vcd:gtkwave cmd:xvfb-run:xvfb"
   [valgrind]="cmd:valgrind:valgrind"
+  [install]="cmd:help2man:help2man cmd:install:coreutils"
 )
 
 missing=()

@@ -35,9 +35,7 @@ W=${VEC_W:-16} R=${VEC_ROUND:-1} SCALE=${VEC_SCALE:-4} SIZE=${VEC_SIZE:-96x64}
 BUILD=${BUILD:-build}
 rtl=(rtl/sf_comp.v rtl/sf_mul.v rtl/sf_skid.v)
 mkdir -p "$out"
-fails=0
-pass() { echo "PASS $1: $2"; }
-fail() { echo "FAIL $1: $2"; fails=$((fails + 1)); }
+. "$(dirname "$0")/../scripts/lib.sh"
 meta() { awk -v k="$2" '$1 == k { print $2 }' "$1/meta.txt"; }
 progress() { [[ -t 2 || -n ${VEC_PROGRESS:-} ]] && echo "vectors: $*" >&2; return 0; }
 

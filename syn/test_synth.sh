@@ -7,8 +7,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 out=build/synth-test
 rm -rf "$out"; mkdir -p "$out"
-ok() { echo "PASS $1"; }
-ko() { echo "FAIL $1: $2"; }
+. scripts/lib.sh
 
 for w in 8 16; do
   f=$out/generic-W$w-R1.txt
@@ -16,10 +15,10 @@ for w in 8 16; do
     cells=$(awk -F= '/^cell\./{s+=$2} END{print s+0}' "$f")
     ffs=$(awk -F= '/^cell\.\$_(S?DFF|DFFE|SDFFC?E|DFFSR|ALDFF)/{s+=$2} END{print s+0}' "$f")
     lat=$(awk -F= '/^cell\.\$_DLATCH/{s+=$2} END{print s+0}' "$f")
-    if ((cells > 0 && ffs > 0 && lat == 0)); then ok "synth-generic-W$w: $cells cells, $ffs flip-flops, no latch"
-    else ko "synth-generic-W$w" "cells=$cells ffs=$ffs latches=$lat"; fi
+    if ((cells > 0 && ffs > 0 && lat == 0)); then pass "synth-generic-W$w: $cells cells, $ffs flip-flops, no latch"
+    else fail "synth-generic-W$w" "cells=$cells ffs=$ffs latches=$lat"; fi
   else
-    ko "synth-generic-W$w" "$(tail -n 1 "$out/W$w.log")"
+    fail "synth-generic-W$w" "$(tail -n 1 "$out/W$w.log")"
   fi
 done
 
@@ -31,9 +30,10 @@ module sf_comp #(parameter W = 8, parameter ROUND = 1) (input wire en, input wir
 endmodule
 V
 if SF_RTL=$out/latch syn/sf_synth.sh generic 8 1 "$out/latch.txt" >"$out/latch.log" 2>&1; then
-  ko "synth-latch-check-fires" "a module with a latch passed the latch check"
+  fail "synth-latch-check-fires" "a module with a latch passed the latch check"
 elif grep -q 'Assertion failed: selection is not empty' "$out/latch.log"; then
-  ok "synth-latch-check-fires: a latchy module is rejected by the latch check"
+  pass "synth-latch-check-fires: a latchy module is rejected by the latch check"
 else
-  ko "synth-latch-check-fires" "failed, but not by the latch check: $(head -n 1 "$out/latch.log")"
+  fail "synth-latch-check-fires" "failed, but not by the latch check: $(head -n 1 "$out/latch.log")"
 fi
+finish

@@ -43,6 +43,7 @@
 #include <unistd.h>
 
 #include "sf_check.h"
+#include "sf_opt.h"
 #include "sf_arith.h"
 #include "sf_chip.h"
 #include "sf_randframe.h"
@@ -1052,19 +1053,30 @@ static int run_bench(bench *b, long beats, int reps)
 
 /* ------------------------------------------------------------------ main */
 
-static void usage(FILE *f)
-{
-    fprintf(f,
-            "usage: Vchip_top [--quick] [--seed N] [--only NAME] [--list]\n"
-            "       Vchip_top --bench [--beats N] [--reps N]\n"
-            "Runs every chip instance of tb/chip_top.v against the C model (cmodel/sf_chip.h)\n"
-            "and prints one PASS/FAIL line per check (docs/chip.md, \"Verification\").\n"
-            "  --quick     a tenth of the random beats\n"
-            "  --seed N    random seed (default 1)\n"
-            "  --only NAME run only the phase NAME (see --list)\n"
-            "  --progress  progress line on stderr (default: when stderr is a terminal)\n"
-            "  --bench     no checks: time full-rate runs, print beats/s (median) and latency\n");
-}
+static struct {
+    int quick, bench, list, progress;
+    long seed, beats, reps;
+    const char *only;
+} co = {.seed = 1, .beats = 1L << 20, .reps = 5};
+
+static const sf_opt chip_opts[] = {
+    {"quick", 0, SF_OPT_FLAG, &co.quick, NULL, "a tenth of the random beats", 0, 0, NULL},
+    {"seed", 0, SF_OPT_LONG, &co.seed, "N", "random seed (1)", 0, 2147483647.0, NULL},
+    {"only", 0, SF_OPT_STR, &co.only, "NAME", "run only the phase NAME (see --list)", 0, 0, NULL},
+    {"list", 0, SF_OPT_FLAG, &co.list, NULL, "print the phases' names", 0, 0, NULL},
+    {"progress", 0, SF_OPT_FLAG, &co.progress, NULL, "progress line on stderr (default: when it is a terminal)", 0,
+     0, NULL},
+    {"bench", 0, SF_OPT_FLAG, &co.bench, NULL, "no checks: time full-rate runs, print beats/s (median) and latency",
+     0, 0, NULL},
+    {"beats", 0, SF_OPT_LONG, &co.beats, "N", "with --bench: beats a run (2^20)", 1, 1073741824.0, NULL},
+    {"reps", 0, SF_OPT_LONG, &co.reps, "N", "with --bench: runs, the median reported (5)", 1, 32, NULL},
+    {0},
+};
+
+static const sf_cmd chip_cmd = {"chip bench", "[options] [+verilator+...]",
+                                "Runs every chip instance of tb/chip_top.v against the C model (cmodel/sf_chip.h)\n"
+                                "and prints one PASS/FAIL line per check (docs/chip.md, \"Verification\").\n",
+                                chip_opts, 0, -1, NULL, "Vchip_top"};
 
 int chip_tb_run(int argc, char **argv, chip_tb_bus *bus, const chip_tb_model *model)
 {
@@ -1072,50 +1084,18 @@ int chip_tb_run(int argc, char **argv, chip_tb_bus *bus, const chip_tb_model *mo
     memset(&b, 0, sizeof b);
     b.bus = bus;
     b.model = model;
-    b.seed = 1;
-    int quick = 0, do_bench = 0, list = 0, progress = isatty(2);
-    long beats = 1L << 20, reps = 5;
-    const char *only = NULL;
-    sf_err err;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        long v;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout);
-            return 0;
-        } else if (!strcmp(a, "--quick")) {
-            quick = 1;
-        } else if (!strcmp(a, "--bench")) {
-            do_bench = 1;
-        } else if (!strcmp(a, "--list")) {
-            list = 1;
-        } else if (!strcmp(a, "--progress")) {
-            progress = 1;
-        } else if (!strcmp(a, "--seed") && i + 1 < argc) {
-            if (sf_parse_long(a, argv[++i], 0, 0x7fffffffL, &v, &err)) {
-                fprintf(stderr, "%s\n", err.msg);
-                return 2;
-            }
-            b.seed = (uint64_t)v;
-        } else if (!strcmp(a, "--beats") && i + 1 < argc) {
-            if (sf_parse_long(a, argv[++i], 1, 1L << 30, &beats, &err)) {
-                fprintf(stderr, "%s\n", err.msg);
-                return 2;
-            }
-        } else if (!strcmp(a, "--reps") && i + 1 < argc) {
-            if (sf_parse_long(a, argv[++i], 1, 32, &reps, &err)) {
-                fprintf(stderr, "%s\n", err.msg);
-                return 2;
-            }
-        } else if (!strcmp(a, "--only") && i + 1 < argc) {
-            only = argv[++i];
-        } else if (a[0] == '+') {
-            continue; /* +verilator+... plusargs are Verilator's */
-        } else {
-            fprintf(stderr, "%s: unknown option (try --help)\n", a);
-            return 2;
-        }
-    }
+    co.progress = isatty(2);
+    const char *args[argc > 0 ? argc : 1];
+    int nargs, rc = sf_opt_parse(&chip_cmd, argc, argv, args, &nargs);
+    if (rc)
+        return sf_opt_exit(rc);
+    for (int i = 0; i < nargs; i++)
+        if (args[i][0] != '+') /* +verilator+... plusargs are Verilator's */
+            return sf_opt_usage_error(&chip_cmd, "unexpected argument '%s'", args[i]);
+    b.seed = (uint64_t)co.seed;
+    int quick = co.quick, do_bench = co.bench, list = co.list, progress = co.progress;
+    long beats = co.beats, reps = co.reps;
+    const char *only = co.only;
 
     /* How many instances the model holds, and their parameters, from chip_top. */
     model->settle(model->ctx, bus);
@@ -1130,8 +1110,8 @@ int chip_tb_run(int argc, char **argv, chip_tb_bus *bus, const chip_tb_model *mo
         b.ninst = i + 1;
     }
     if (b.ninst == 0 || b.ninst > 31) {
-        fprintf(stderr, "chip_top: the model reports %d instances\n", b.ninst);
-        return 2;
+        fprintf(stderr, "Vchip_top: the model reports %d instances\n", b.ninst);
+        return SF_EXIT_FAIL;
     }
     if (do_bench)
         return run_bench(&b, beats, (int)reps);
@@ -1172,10 +1152,8 @@ int chip_tb_run(int argc, char **argv, chip_tb_bus *bus, const chip_tb_model *mo
     }
     if (progress)
         fprintf(stderr, "\n");
-    if (!ran) {
-        fprintf(stderr, "--only %s: no such phase (try --list)\n", only);
-        return 2;
-    }
+    if (!ran)
+        return sf_opt_usage_error(&chip_cmd, "--only %s: no such phase (try --list)", only);
     printf("chip bench: %d instances, %d phases, %ld cycles, %.1f s\n", b.ninst, ran, b.total_cycles,
            now_s() - t0);
     return check_exit();

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # tree_bench.sh — `make bench-tree`: how fast Verilator simulates the chip tree.
 #
-# For 8 leaves (2x2x2) and 64 leaves (4x4x4) at 1024x1024 pixels, W=16: the Verilator
+# For 8 leaves (2x2x2) and 64 leaves (4x4x4) at 1024x1024 pixels, the chip's default W and
+# ROUND (or W=, ROUND=): the Verilator
 # build time of the benchmark flavour (tb/tree_build.sh --opt fast: -O3, -march=native,
 # one thread), then REPEATS full-rate runs (no stalls, random valid leaves, every beat
 # still checked against the C model); prints the median simulated root pixels per
@@ -21,13 +22,14 @@
 # change in the machine's load falls on all of them, and "x rtl" is each one's CPU time
 # per frame over the rtl chip's on the same grid.
 set -euo pipefail
-BUILD=${BUILD:-build}
+. "$(dirname "$0")/../scripts/lib.sh"
 REPEATS=${REPEATS:-3}
 SIZE=${SIZE:-1024x1024}
 GRIDS=${GRIDS:-2x2x2 4x4x4}
 MUL_LEVELS=${MUL_LEVELS:-1}
 MUL_DSP=${MUL_DSP:-0}
 CHIPS=${CHIPS:-rtl}
+W=${W:-$(chip_default W)} ROUND=${ROUND:-$(chip_default round)}
 for c in $CHIPS; do
   case $c in
     rtl|minimal|comb|null) ;;
@@ -46,7 +48,7 @@ for g in $GRIDS; do
   for c in $CHIPS; do
     extra=()
     [[ $c == rtl ]] || extra=(--rtl "tb/floor/$c" --tag "floor-$c")
-    bin[$c]=$(tb/tree_build.sh --grid "$g" --opt fast --mul-levels "$MUL_LEVELS" --mul-dsp "$MUL_DSP" "${extra[@]}" \
+    bin[$c]=$(tb/tree_build.sh --grid "$g" --w "$W" --round "$ROUND" --opt fast --mul-levels "$MUL_LEVELS" --mul-dsp "$MUL_DSP" "${extra[@]}" \
       2>"$BUILD/tree/bench-build.err") || { cat "$BUILD/tree/bench-build.err" >&2; exit 1; }
     b=$(cat "$(dirname "${bin[$c]}")/build_seconds" 2>/dev/null || echo "?")
     grep -q "built" "$BUILD/tree/bench-build.err" || b="$b*"
@@ -83,5 +85,5 @@ for g in $GRIDS; do
   done
   unset bin bsec sims cpus models line
 done
-echo "(median of $REPEATS runs, $SIZE, W=16, MUL_LEVELS=$MUL_LEVELS, MUL_DSP=$MUL_DSP, no stalls; * = build time of the cached"
+echo "(median of $REPEATS runs, $SIZE, W=$W ROUND=$ROUND, MUL_LEVELS=$MUL_LEVELS, MUL_DSP=$MUL_DSP, no stalls; * = build time of the cached"
 echo " build, not redone; $(nproc) cores, load average $(cut -d' ' -f1 /proc/loadavg))"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # tree_build.sh — generate and Verilate the chip tree for one topology, cached.
 #
-#   tb/tree_build.sh --grid GXxGYxGZ [--keep MASK|@FILE] [--w W] [--round R]
+#   tb/tree_build.sh --grid GXxGYxGZ [--keep MASK|@FILE] --w W --round R
 #                    [--mul-levels L] [--mul-dsp 0|1] [--checked [--check-frame 0]]
 #                    [--opt test|fast] [--trace] [--harness LIB --tag NAME]
 #                    [--rtl DIR --tag NAME] [--quiet]
@@ -24,10 +24,14 @@
 # tests' many small builds; --opt fast at -O3 -march=native for the benchmark.
 # Environment: TREE_VFLAGS, extra Verilator options for an experiment (e.g. "--threads
 # 2"); they are not part of the cache key, so give such a build its own BUILD folder.
-# Run from the repository root (the Makefile does).
+# Environment: BUILD, the cache folder (default the source tree's build/; an installed
+# semiframe sim passes its cache directory); BIN, where semiframe-treegen is (default
+# $BUILD/bin); TREE_LIB_DIR, where the harness archives libtree-OPT.a are (default
+# $BUILD/tree; installed: the share directory's lib/). Runs from any directory: the
+# chip and the harness sources are found beside this script.
 set -euo pipefail
 
-grid= keep=all w=16 round=1 opt=test trace=0 quiet=0 mul=1 dsp=0 chk=() harness= tag= rtl_over=
+grid= keep=all w= round= opt=test trace=0 quiet=0 mul=1 dsp=0 chk=() harness= tag= rtl_over=
 while (($#)); do
   case $1 in
     --grid) grid=$2; shift 2 ;;
@@ -49,6 +53,7 @@ while (($#)); do
   esac
 done
 [[ -n $grid ]] || { echo "tree_build.sh: --grid is required (--help)" >&2; exit 2; }
+[[ -n $w && -n $round ]] || { echo "tree_build.sh: --w and --round are required (the scene's W and ROUND; --help)" >&2; exit 2; }
 if [[ -n $rtl_over ]]; then
   [[ -d $rtl_over ]] || { echo "tree_build.sh: --rtl $rtl_over: not a directory" >&2; exit 2; }
   [[ -n $tag ]] || { echo "tree_build.sh: --rtl needs --tag (the build must not share the real chip's key)" >&2; exit 2; }
@@ -59,18 +64,26 @@ case $opt in
   *) echo "tree_build.sh: --opt '$opt': expected test or fast" >&2; exit 2 ;;
 esac
 
-BUILD=${BUILD:-build}
-# The chip's RTL, searched after --rtl's directory when there is one.
-RTL=rtl
-rtl_dirs=(${rtl_over:+"$rtl_over"} "$RTL")
+top=$(cd "$(dirname "$0")/.." && pwd)   # the source tree, or the installed share folder
+in_tree=0
+[[ -f $top/Makefile && -f $top/mk/layers.mk ]] && in_tree=1
+if [[ -n $rtl_over ]]; then rtl_over=$(cd "$rtl_over" && pwd); fi
+if [[ -n $harness ]]; then harness=$(cd "$(dirname "$harness")" && pwd)/$(basename "$harness"); fi
+BUILD=${BUILD:-$top/build}
+mkdir -p "$BUILD"
+BUILD=$(cd "$BUILD" && pwd)
 BIN=${BIN:-$BUILD/bin}
+TREE_LIB_DIR=${TREE_LIB_DIR:-$BUILD/tree}
+# The chip's RTL, searched after --rtl's directory when there is one.
+RTL=$top/rtl
+rtl_dirs=(${rtl_over:+"$rtl_over"} "$RTL")
 # The tree's tools and its C archive (the harness logic and the layers it uses), built
-# by mk/tb.mk.
-if [[ -z ${TREE_NO_MAKE:-} ]]; then
-  ${MAKE:-make} -s --no-print-directory tree-tools >&2
+# by mk/tb.mk in a source tree.
+if ((in_tree)) && [[ -z ${TREE_NO_MAKE:-} ]]; then
+  ${MAKE:-make} -C "$top" -s --no-print-directory tree-tools >&2
 fi
 treegen=$BIN/semiframe-treegen
-lib=${harness:-$BUILD/tree/libtree-$opt.a}
+lib=${harness:-$TREE_LIB_DIR/libtree-$opt.a}
 
 base=$("$treegen" --grid "$grid" --keep "$keep" --w "$w" --round "$round" --mul-levels "$mul" --mul-dsp "$dsp" "${chk[@]}" --key)
 key=$base${tag:+-$tag}-$opt
@@ -121,7 +134,7 @@ if [[ ! -f $stamp || ! -f $vfiles ]]; then verilate=1; else
   for s in "${srcs[@]}"; do [[ $s -nt $stamp ]] && { verilate=1; break; }; done
 fi
 if [[ ! -x $bin ]] || ((verilate)); then stale=1; else
-  for s in "$dir/tree_config.h" tb/tree_main.cpp tb/tree_tb.h "$lib"; do [[ $s -nt $bin ]] && { stale=1; break; }; done
+  for s in "$dir/tree_config.h" "$top/tb/tree_main.cpp" "$top/tb/tree_tb.h" "$lib"; do [[ $s -nt $bin ]] && { stale=1; break; }; done
 fi
 if ((stale)); then
   start=$(date +%s.%N)
@@ -129,8 +142,7 @@ if ((stale)); then
   if [[ -t 2 ]] && ((!quiet)); then echo "tree_build.sh: building $key ($nleaves leaves, $nchips chips) ..." >&2; fi
   tr_flags=()
   ((trace)) && tr_flags=(--trace-fst --trace-structs)
-  top=$(pwd)
-  adir=$(cd "$dir" && pwd)               # BUILD may be relative or absolute
+  adir=$dir
   alib=$(cd "$(dirname "$lib")" && pwd)/$(basename "$lib")
   rm -f "$bin"
   # Verilator's runtime (verilated*.o) is the same for every topology of one flavour:

@@ -2,7 +2,7 @@
  *
  * Feeds N leaf streams into a Verilated chip tree (tb/tree_main.cpp) and checks the
  * root stream, beat by beat, against the C model of the same tree (cmodel/sf_tree.c):
- *   - leaves come from stream files (--leaves) or are random valid semiframes made
+ *   - leaves come from stream files (the arguments) or are random valid semiframes made
  *     in-process (--random WxH), one or more frames back to back;
  *   - every leaf has its own random gaps and the root its own random backpressure
  *     (--stall, --backpressure; --no-stall for the full-rate cycle count);
@@ -30,6 +30,7 @@
 #include "sf_err.h"
 #include "sf_frame.h"
 #include "sf_kd.h"
+#include "sf_opt.h"
 #include "sf_randframe.h"
 #include "sf_tree.h"
 #include "tree_bus.h"
@@ -103,7 +104,7 @@ typedef struct frame_cfg {
 } frame_cfg;
 
 typedef struct opts {
-    const char **leaf_files;
+    const char **leaf_files; /* the positional arguments */
     int nleaf_files;
     int rand_w, rand_h;
     int frames;
@@ -115,10 +116,10 @@ typedef struct opts {
     const char *front_bits;
     int dims[3], have_dims;
     double p_gap, p_bp;
-    uint64_t seed;
+    long seed;
     int wrong_front; /* -1 none */
     int wrong_round;
-    long long inject_drop, inject_dup; /* -1 none */
+    long inject_drop, inject_dup; /* -1 none */
     int inject_valid_drop, inject_data_change; /* leaf, -1 none */
     const char *out, *json, *trace;
     long trace_first, trace_last;
@@ -127,117 +128,168 @@ typedef struct opts {
     long long max_idle;
 } opts;
 
-static void usage(FILE *fp, const tree_tb_build *b)
-{
-    fprintf(fp,
-            "usage: Vtree [options]   (this build: grid %s, keep %s, key %s, %s)\n"
-            "Run the Verilated chip tree on leaf streams; compare every root beat with the C model.\n"
-            "\n"
-            "Leaves (one of):\n"
-            "  --leaves F...       one stream file per leaf (matched to leaves by the block id in\n"
-            "                      each header, or taken in leaf order when the ids are -1)\n"
-            "  --random WxH        random valid semiframes made in-process\n"
-            "  --sweep             random leaves, one frame per configuration: the 8 view octants,\n"
-            "                      the 6 axis views, perspective eyes outside, inside and on split\n"
-            "                      planes, each in volume and Z mode (implies --random 16x8 unless given)\n"
-            "Configuration (default: view sign bits 000, parallel):\n"
-            "  --view-dir X,Y,Z    parallel view direction (voxel coordinates)\n"
-            "  --view-sign BITS    the 3 broadcast bits, x first, e.g. 101\n"
-            "  --eye X,Y,Z         perspective eye (voxel coordinates; needs the volume --dims)\n"
-            "  --front-bits BITS   perspective with explicit node_front bits, chip 0 first\n"
-            "  --dims X,Y,Z        volume size in voxels (default: from the leaves' block boxes,\n"
-            "                      else 8 voxels per block)\n"
-            "  --mode volume|z     (default: the leaves' mode; volume for random leaves)\n"
-            "  --frames K          repeat the frame K times back to back (default 1)\n"
-            "Traffic:\n"
-            "  --stall P           probability a leaf inserts a gap before a beat (default 0.25)\n"
-            "  --backpressure P    probability the root's tready is low in a cycle (default 0.25)\n"
-            "  --no-stall          both 0: full rate, for cycle counts\n"
-            "  --seed S            random seed (default 1)\n"
-            "Checking the check:\n"
-            "  --wrong-front C     flip chip C's front bit in the C model only (must then mismatch)\n"
-            "  --wrong-round       use the other ROUND in the C model only (must then mismatch)\n"
-            "  --inject-drop K     discard the K-th root beat before checking (must count one lost)\n"
-            "  --inject-dup K      check the K-th root beat twice (must count one duplicated)\n"
-            "  --inject-valid-drop L  leaf L lowers tvalid once while stalled, before its handshake\n"
-            "                      (an AXI4-Stream violation: a --checked build must stop with it)\n"
-            "  --inject-data-change L  leaf L changes tdata once while stalled (likewise)\n"
-            "Output:\n"
-            "  --out FILE          write the root stream of frame 0 as received from the RTL\n"
-            "  --json FILE         write the figures as JSON\n"
-            "  --trace FILE        dump waves (FST; needs a build with --trace)\n"
-            "  --trace-window A:B  dump only from the first leaf beat of root pixel A to root pixel B\n"
-            "  --print-pixels N    print the first N mismatching beats (default 8)\n"
-            "  --progress          progress line on stderr even when it is not a terminal\n"
-            "  --quiet             only the summary line\n"
-            "Exit status: 0 all beats matched, 1 a mismatch or a lost/extra beat, 2 bad usage.\n",
-            b->grid, b->keep, b->key, b->opt);
-}
-
-static int parse_vec3(const char *opt, const char *s, double v[3])
+/* Value parsers of the options (SF_OPT_CALL): each fills its field of opts. */
+static int parse_vec3(const char *s, double v[3], sf_err *err)
 {
     char *end;
     const char *p = s;
     for (int i = 0; i < 3; i++) {
         errno = 0;
         v[i] = strtod(p, &end);
-        if (errno || end == p || !isfinite(v[i]) || (i < 2 && *end != ',') || (i == 2 && *end)) {
-            fprintf(stderr, "tree: %s '%s': expected X,Y,Z\n", opt, s);
-            return -1;
-        }
+        if (errno || end == p || !isfinite(v[i]) || (i < 2 && *end != ',') || (i == 2 && *end))
+            return sf_err_set(err, "'%s': expected X,Y,Z", s);
         p = end + 1;
     }
     return 0;
 }
 
-int tree_tb_parse_prob(const char *prog, const char *opt, const char *s, double *p)
+static opts *O; /* the options being parsed (the callbacks' destination) */
+
+static int opt_random(void *dst, const char *s, sf_err *err)
 {
-    char *end;
-    errno = 0;
-    *p = strtod(s, &end);
-    if (errno || *end || end == s || !(*p >= 0.0 && *p < 1.0)) {
-        fprintf(stderr, "%s: %s '%s': expected a probability in [0, 1)\n", prog, opt, s);
+    (void)dst;
+    char tail;
+    if (sscanf(s, "%dx%d%c", &O->rand_w, &O->rand_h, &tail) != 2 || O->rand_w < 1 || O->rand_h < 1 ||
+        O->rand_w > SF_FRAME_MAX_DIM || O->rand_h > SF_FRAME_MAX_DIM)
+        return sf_err_set(err, "'%s': expected WIDTHxHEIGHT, each 1..%d", s, SF_FRAME_MAX_DIM);
+    return 0;
+}
+
+static int opt_view_dir(void *dst, const char *s, sf_err *err)
+{
+    (void)dst;
+    O->have_view_dir = 1;
+    return parse_vec3(s, O->view_dir, err);
+}
+
+static int opt_eye(void *dst, const char *s, sf_err *err)
+{
+    (void)dst;
+    O->have_eye = 1;
+    return parse_vec3(s, O->eye, err);
+}
+
+static int opt_view_sign(void *dst, const char *s, sf_err *err)
+{
+    (void)dst;
+    if (strlen(s) != 3 || strspn(s, "01") != 3)
+        return sf_err_set(err, "'%s': expected 3 bits, x first, e.g. 101", s);
+    for (int k = 0; k < 3; k++)
+        O->view_sign[k] = s[k] == '1';
+    O->have_view_sign = 1;
+    return 0;
+}
+
+static int opt_front_bits(void *dst, const char *s, sf_err *err)
+{
+    (void)dst, (void)err;
+    O->front_bits = s;
+    O->have_front_bits = 1;
+    return 0;
+}
+
+static int opt_dims(void *dst, const char *s, sf_err *err)
+{
+    (void)dst;
+    double d[3];
+    if (parse_vec3(s, d, err))
         return -1;
+    for (int k = 0; k < 3; k++) {
+        if (d[k] < 1 || d[k] > 1e6 || d[k] != floor(d[k]))
+            return sf_err_set(err, "'%s': expected three positive integers", s);
+        O->dims[k] = (int)d[k];
     }
+    O->have_dims = 1;
     return 0;
 }
 
-static int parse_long(const char *opt, const char *s, long lo, long hi, long *out)
+static int opt_mode(void *dst, const char *s, sf_err *err)
 {
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (errno || *end || end == s || v < lo || v > hi) {
-        fprintf(stderr, "tree: %s '%s': expected an integer %ld..%ld\n", opt, s, lo, hi);
-        return -1;
-    }
-    *out = v;
+    (void)dst;
+    if (!strcmp(s, "volume"))
+        O->mode = SF_MODE_VOLUME;
+    else if (!strcmp(s, "z") || !strcmp(s, "Z"))
+        O->mode = SF_MODE_Z;
+    else
+        return sf_err_set(err, "'%s': expected volume or z", s);
     return 0;
 }
 
-static int parse_size(const char *opt, const char *s, int *w, int *h)
+static int opt_no_stall(void *dst, const char *s, sf_err *err)
 {
-    char *end;
-    errno = 0;
-    long a = strtol(s, &end, 10);
-    if (errno || *end != 'x' || a < 1 || a > SF_FRAME_MAX_DIM)
-        goto bad;
-    const char *p = end + 1;
-    long b = strtol(p, &end, 10);
-    if (errno || *end || end == p || b < 1 || b > SF_FRAME_MAX_DIM)
-        goto bad;
-    *w = (int)a;
-    *h = (int)b;
+    (void)dst, (void)s, (void)err;
+    O->p_gap = O->p_bp = 0.0;
     return 0;
-bad:
-    fprintf(stderr, "tree: %s '%s': expected WIDTHxHEIGHT, each 1..%d\n", opt, s, SF_FRAME_MAX_DIM);
-    return -1;
 }
 
-/* Returns 0 ok, 1 --help printed, -1 bad usage. */
-static int parse_opts(int argc, char **argv, opts *o, const tree_tb_build *b)
+static int opt_trace_window(void *dst, const char *s, sf_err *err)
 {
+    (void)dst;
+    char tail;
+    if (sscanf(s, "%ld:%ld%c", &O->trace_first, &O->trace_last, &tail) != 2 || O->trace_first < 0 ||
+        O->trace_last < O->trace_first)
+        return sf_err_set(err, "'%s': expected FIRST:LAST root pixel indices", s);
+    return 0;
+}
+
+static opts tree_opts;
+#define TO(f) (&tree_opts.f)
+static const sf_opt opt_table[] = {
+    {"random", 0, SF_OPT_CALL, NULL, "WxH", "leaves: random valid semiframes made in-process", 0, 0, opt_random},
+    {"sweep", 0, SF_OPT_FLAG, TO(sweep), NULL,
+     "leaves: random, one frame per configuration: the 8 view octants, the 6 axis\n"
+     "views, perspective eyes outside, inside and on split planes, each in volume\n"
+     "and Z mode (implies --random 16x8 unless given)", 0, 0, NULL},
+    {"view-dir", 0, SF_OPT_CALL, NULL, "X,Y,Z", "parallel view direction (voxel coordinates)", 0, 0, opt_view_dir},
+    {"view-sign", 0, SF_OPT_CALL, NULL, "BITS", "the 3 broadcast bits, x first, e.g. 101", 0, 0, opt_view_sign},
+    {"eye", 0, SF_OPT_CALL, NULL, "X,Y,Z", "perspective eye (voxel coordinates; needs the volume --dims)", 0, 0,
+     opt_eye},
+    {"front-bits", 0, SF_OPT_CALL, NULL, "BITS", "perspective with explicit node_front bits, chip 0 first", 0, 0,
+     opt_front_bits},
+    {"dims", 0, SF_OPT_CALL, NULL, "X,Y,Z",
+     "volume size in voxels (default: from the leaves' block boxes, else 8 per block)", 0, 0, opt_dims},
+    {"mode", 0, SF_OPT_CALL, NULL, "volume|z", "(default: the leaves' mode; volume for random leaves)", 0, 0,
+     opt_mode},
+    {"frames", 0, SF_OPT_INT, TO(frames), "K", "repeat the frame K times back to back (1)", 1, 1000000, NULL},
+    {"stall", 0, SF_OPT_DOUBLE, TO(p_gap), "P", "probability a leaf inserts a gap before a beat (0.25)", 0, 0.999999,
+     NULL},
+    {"backpressure", 0, SF_OPT_DOUBLE, TO(p_bp), "P", "probability the root's tready is low in a cycle (0.25)", 0,
+     0.999999, NULL},
+    {"no-stall", 0, SF_OPT_CALL0, NULL, NULL, "both 0: full rate, for cycle counts", 0, 0, opt_no_stall},
+    {"seed", 0, SF_OPT_LONG, TO(seed), "S", "random seed (1)", 0, 2147483647.0, NULL},
+    {"wrong-front", 0, SF_OPT_INT, TO(wrong_front), "C", "flip chip C's front bit in the C model only (must mismatch)",
+     0, SF_KD_MAX_BLOCKS, NULL},
+    {"wrong-round", 0, SF_OPT_FLAG, TO(wrong_round), NULL, "use the other ROUND in the C model only (must mismatch)",
+     0, 0, NULL},
+    {"inject-drop", 0, SF_OPT_LONG, TO(inject_drop), "K", "discard the K-th root beat before checking (one lost)", 0,
+     2147483647.0, NULL},
+    {"inject-dup", 0, SF_OPT_LONG, TO(inject_dup), "K", "check the K-th root beat twice (one duplicated)", 0,
+     2147483647.0, NULL},
+    {"inject-valid-drop", 0, SF_OPT_INT, TO(inject_valid_drop), "L",
+     "leaf L lowers tvalid once while stalled, before its handshake (an\n"
+     "AXI4-Stream violation: a --checked build must stop with it)", 0, 2147483647.0, NULL},
+    {"inject-data-change", 0, SF_OPT_INT, TO(inject_data_change), "L", "leaf L changes tdata once while stalled", 0,
+     2147483647.0, NULL},
+    {"out", 'o', SF_OPT_STR, TO(out), "FILE", "write the root stream of frame 0 as received from the RTL", 0, 0, NULL},
+    {"json", 0, SF_OPT_STR, TO(json), "FILE", "write the figures as JSON", 0, 0, NULL},
+    {"trace", 0, SF_OPT_STR, TO(trace), "FILE", "dump waves (FST; needs a build with --trace)", 0, 0, NULL},
+    {"trace-window", 0, SF_OPT_CALL, NULL, "A:B", "dump only from the first leaf beat of root pixel A to root pixel B",
+     0, 0, opt_trace_window},
+    {"print-pixels", 0, SF_OPT_INT, TO(print_pixels), "N", "print the first N mismatching beats (8)", 0, 1000000,
+     NULL},
+    {"progress", 0, SF_OPT_FLAG, TO(progress), NULL, "progress line on stderr even when it is not a terminal", 0, 0,
+     NULL},
+    {"quiet", 'q', SF_OPT_FLAG, TO(quiet), NULL, "only the summary line", 0, 0, NULL},
+    {0},
+};
+#undef TO
+
+/* Returns 0 to go on, else the exit code + 1. */
+static int parse_opts(int argc, char **argv, const tree_tb_build *b)
+{
+    opts *o = &tree_opts;
     memset(o, 0, sizeof *o);
+    O = o;
     o->frames = 1;
     o->mode = -1;
     o->p_gap = 0.25;
@@ -251,180 +303,32 @@ static int parse_opts(int argc, char **argv, opts *o, const tree_tb_build *b)
     o->print_pixels = 8;
     o->progress = isatty(2);
     o->max_idle = 200000;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        long v;
-#define NEED()                                                                                   \
-    do {                                                                                         \
-        if (i + 1 >= argc) {                                                                     \
-            fprintf(stderr, "tree: %s needs a value (--help)\n", a);                             \
-            return -1;                                                                           \
-        }                                                                                        \
-    } while (0)
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout, b);
-            return 1;
-        } else if (!strcmp(a, "--leaves")) {
-            o->leaf_files = (const char **)&argv[i + 1];
-            while (i + 1 < argc && strncmp(argv[i + 1], "--", 2) != 0) {
-                o->nleaf_files++;
-                i++;
-            }
-            if (!o->nleaf_files) {
-                fprintf(stderr, "tree: --leaves needs at least one stream file\n");
-                return -1;
-            }
-        } else if (!strcmp(a, "--random")) {
-            NEED();
-            if (parse_size(a, argv[++i], &o->rand_w, &o->rand_h))
-                return -1;
-        } else if (!strcmp(a, "--sweep")) {
-            o->sweep = 1;
-        } else if (!strcmp(a, "--view-dir")) {
-            NEED();
-            if (parse_vec3(a, argv[++i], o->view_dir))
-                return -1;
-            o->have_view_dir = 1;
-        } else if (!strcmp(a, "--view-sign")) {
-            NEED();
-            const char *s = argv[++i];
-            if (strlen(s) != 3 || strspn(s, "01") != 3) {
-                fprintf(stderr, "tree: --view-sign '%s': expected 3 bits, x first, e.g. 101\n", s);
-                return -1;
-            }
-            for (int k = 0; k < 3; k++)
-                o->view_sign[k] = s[k] == '1';
-            o->have_view_sign = 1;
-        } else if (!strcmp(a, "--eye")) {
-            NEED();
-            if (parse_vec3(a, argv[++i], o->eye))
-                return -1;
-            o->have_eye = 1;
-        } else if (!strcmp(a, "--front-bits")) {
-            NEED();
-            o->front_bits = argv[++i];
-            o->have_front_bits = 1;
-        } else if (!strcmp(a, "--dims")) {
-            NEED();
-            double d[3];
-            if (parse_vec3(a, argv[++i], d))
-                return -1;
-            for (int k = 0; k < 3; k++) {
-                if (d[k] < 1 || d[k] > 1e6 || d[k] != floor(d[k])) {
-                    fprintf(stderr, "tree: --dims '%s': expected three positive integers\n", argv[i]);
-                    return -1;
-                }
-                o->dims[k] = (int)d[k];
-            }
-            o->have_dims = 1;
-        } else if (!strcmp(a, "--mode")) {
-            NEED();
-            const char *s = argv[++i];
-            if (!strcmp(s, "volume"))
-                o->mode = SF_MODE_VOLUME;
-            else if (!strcmp(s, "z") || !strcmp(s, "Z"))
-                o->mode = SF_MODE_Z;
-            else {
-                fprintf(stderr, "tree: --mode '%s': expected volume or z\n", s);
-                return -1;
-            }
-        } else if (!strcmp(a, "--frames")) {
-            NEED();
-            if (parse_long(a, argv[++i], 1, 1000000, &v))
-                return -1;
-            o->frames = (int)v;
-        } else if (!strcmp(a, "--stall")) {
-            NEED();
-            if (tree_tb_parse_prob("tree", a, argv[++i], &o->p_gap))
-                return -1;
-        } else if (!strcmp(a, "--backpressure")) {
-            NEED();
-            if (tree_tb_parse_prob("tree", a, argv[++i], &o->p_bp))
-                return -1;
-        } else if (!strcmp(a, "--no-stall")) {
-            o->p_gap = o->p_bp = 0.0;
-        } else if (!strcmp(a, "--seed")) {
-            NEED();
-            if (parse_long(a, argv[++i], 0, 0x7fffffffL, &v))
-                return -1;
-            o->seed = (uint64_t)v;
-        } else if (!strcmp(a, "--wrong-front")) {
-            NEED();
-            if (parse_long(a, argv[++i], 0, SF_KD_MAX_BLOCKS, &v))
-                return -1;
-            o->wrong_front = (int)v;
-        } else if (!strcmp(a, "--wrong-round")) {
-            o->wrong_round = 1;
-        } else if (!strcmp(a, "--inject-drop") || !strcmp(a, "--inject-dup")) {
-            NEED();
-            if (parse_long(a, argv[++i], 0, 0x7fffffffL, &v))
-                return -1;
-            if (!strcmp(a, "--inject-drop"))
-                o->inject_drop = v;
-            else
-                o->inject_dup = v;
-        } else if (!strcmp(a, "--inject-valid-drop") || !strcmp(a, "--inject-data-change")) {
-            NEED();
-            if (parse_long(a, argv[++i], 0, 0x7fffffffL, &v))
-                return -1;
-            if (!strcmp(a, "--inject-valid-drop"))
-                o->inject_valid_drop = (int)v;
-            else
-                o->inject_data_change = (int)v;
-        } else if (!strcmp(a, "--out")) {
-            NEED();
-            o->out = argv[++i];
-        } else if (!strcmp(a, "--json")) {
-            NEED();
-            o->json = argv[++i];
-        } else if (!strcmp(a, "--trace")) {
-            NEED();
-            o->trace = argv[++i];
-        } else if (!strcmp(a, "--trace-window")) {
-            NEED();
-            const char *s = argv[++i];
-            char *end;
-            errno = 0;
-            o->trace_first = strtol(s, &end, 10);
-            if (errno || *end != ':' || o->trace_first < 0) {
-                fprintf(stderr, "tree: --trace-window '%s': expected FIRST:LAST root pixel indices\n", s);
-                return -1;
-            }
-            const char *p = end + 1;
-            o->trace_last = strtol(p, &end, 10);
-            if (errno || *end || end == p || o->trace_last < o->trace_first) {
-                fprintf(stderr, "tree: --trace-window '%s': expected FIRST:LAST root pixel indices\n", s);
-                return -1;
-            }
-        } else if (!strcmp(a, "--print-pixels")) {
-            NEED();
-            if (parse_long(a, argv[++i], 0, 1000000, &v))
-                return -1;
-            o->print_pixels = (int)v;
-        } else if (!strcmp(a, "--progress")) {
-            o->progress = 1;
-        } else if (!strcmp(a, "--quiet")) {
-            o->quiet = 1;
-        } else {
-            fprintf(stderr, "tree: %s: unknown option (--help lists them)\n", a);
-            return -1;
-        }
-#undef NEED
-    }
+    char about[512];
+    snprintf(about, sizeof about,
+             "Run the Verilated chip tree of this build (grid %s, keep %s, key %s, %s) on leaf\n"
+             "streams and compare every root beat with the C model. LEAF.sfs: one stream file per\n"
+             "leaf (matched to leaves by the block id in each header, or taken in leaf order when\n"
+             "the ids are -1); or --random / --sweep.\n",
+             b->grid, b->keep, b->key, b->opt);
+    sf_cmd cmd = {"tree harness", "[options] [LEAF.sfs...]", about, opt_table, 0, -1,
+                  "Exit status: 0 all beats matched, 1 a mismatch, a lost or extra beat, or a failed run,\n"
+                  "2 bad usage.\n",
+                  "Vtree"};
+    o->leaf_files = calloc((size_t)(argc > 0 ? argc : 1), sizeof *o->leaf_files);
+    if (!o->leaf_files)
+        return SF_EXIT_FAIL + 1;
+    int rc = sf_opt_parse(&cmd, argc, argv, o->leaf_files, &o->nleaf_files);
+    if (rc)
+        return sf_opt_exit(rc) + 1;
     int nsrc = (o->nleaf_files > 0) + (o->rand_w > 0 && !o->sweep) + o->sweep;
-    if (nsrc == 0) {
-        fprintf(stderr, "tree: no leaves: give --leaves FILE..., --random WxH or --sweep (--help)\n");
-        return -1;
-    }
-    if (o->nleaf_files && (o->rand_w || o->sweep)) {
-        fprintf(stderr, "tree: --leaves cannot be combined with --random or --sweep\n");
-        return -1;
-    }
+    if (nsrc == 0)
+        return sf_opt_usage_error(&cmd, "no leaves: give LEAF.sfs..., --random WxH or --sweep (--help)") + 1;
+    if (o->nleaf_files && (o->rand_w || o->sweep))
+        return sf_opt_usage_error(&cmd, "leaf files cannot be combined with --random or --sweep") + 1;
     int ncfg = o->have_view_dir + o->have_view_sign + o->have_eye + o->have_front_bits;
-    if (ncfg > 1 || (ncfg && o->sweep)) {
-        fprintf(stderr, "tree: give at most one of --view-dir, --view-sign, --eye, --front-bits (none with --sweep)\n");
-        return -1;
-    }
+    if (ncfg > 1 || (ncfg && o->sweep))
+        return sf_opt_usage_error(&cmd, "give at most one of --view-dir, --view-sign, --eye, --front-bits (none "
+                                        "with --sweep)") + 1;
     if (o->sweep && !o->rand_w) {
         o->rand_w = 16;
         o->rand_h = 8;
@@ -624,7 +528,7 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
     /* leaves */
     if (o->nleaf_files) {
         if (o->nleaf_files != t->n) {
-            fprintf(stderr, "tree: --leaves: %d files, but this tree has %d leaves\n", o->nleaf_files, t->n);
+            fprintf(stderr, "tree: %d leaf files, but this tree has %d leaves\n", o->nleaf_files, t->n);
             return -1;
         }
         t->npool = t->n;
@@ -1150,9 +1054,10 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *build, tree_tb_io *
 {
     tb t;
     memset(&t, 0, sizeof t);
-    int pr = parse_opts(argc, argv, &t.o, build);
+    int pr = parse_opts(argc, argv, build);
     if (pr)
-        return pr > 0 ? 0 : 2;
+        return pr - 1;
+    t.o = tree_opts;
     if (setup(&t, build, io))
         return 2;
     sf_frame root;

@@ -60,9 +60,6 @@ typedef struct tree_tb_build {
 /* Reset: four clocks with rst high, nothing valid, the root ready; rst low after. */
 void tree_tb_reset(tree_tb_io *io, tree_tb_model *model);
 
-/* A probability option in [0, 1): 0, or -1 after a one-line message "PROG: OPT 'S': ...". */
-int tree_tb_parse_prob(const char *prog, const char *opt, const char *s, double *p);
-
 /* Parse argv, run, report; returns the process exit status (0 = every beat matched). */
 int tree_tb_main(int argc, char **argv, const tree_tb_build *build, tree_tb_io *io, tree_tb_model *model);
 

@@ -8,9 +8,7 @@ BIN=${BIN:-build/bin}
 D=${OUT:-build/sim-test-bad}
 rm -rf "$D"
 mkdir -p "$D"
-fails=0
-pass() { echo "PASS $1: $2"; }
-fail() { echo "FAIL $1: $2"; fails=$((fails + 1)); }
+. "$(dirname "$0")/../scripts/lib.sh"
 
 good() {
   cat <<'EOF'

@@ -16,9 +16,7 @@ set -uo pipefail
 BIN=${BIN:-build/bin}
 OUT=${OUT:-build/sim-test}
 SIM=$BIN/semiframe-sim
-fails=0
-pass() { echo "PASS $1: $2"; }
-fail() { echo "FAIL $1: $2"; fails=$((fails + 1)); }
+. "$(dirname "$0")/../scripts/lib.sh"
 # number after "key": in a report.json
 jnum() { grep -o "\"$2\": [-0-9.]*" "$1" | head -n1 | awk '{print $2}'; }
 rm -rf "$OUT"

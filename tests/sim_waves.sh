@@ -8,9 +8,7 @@ BIN=${BIN:-build/bin}
 OUT=${OUT:-build/sim-test-waves}
 rm -rf "$OUT"
 mkdir -p "$OUT"
-fails=0
-pass() { echo "PASS $1: $2"; }
-fail() { echo "FAIL $1: $2"; fails=$((fails + 1)); }
+. "$(dirname "$0")/../scripts/lib.sh"
 
 # Signals of a dump, as GTKWave names them (scope.scope.name[range]).
 signals() {

@@ -8,13 +8,17 @@ set -uo pipefail
 root=${1:-.}
 self=$0
 
+# The folders of the table (every LAYER_DEPS_<folder> line of mk/layers.mk).
+folders() { sed -n 's/^LAYER_DEPS_\([a-z]*\) *:=.*/\1/p' "$1/mk/layers.mk" | tr '\n' ' '; }
+
 # check ROOT: prints one line per upward include, exits 1 if there is any.
 check() {
-  local r=$1
+  local r=$1 dirs
+  dirs=$(folders "$r")
   # header -> folder map: every .h in a layer or bench folder (first path component)
   local hdrs
-  hdrs=$(cd "$r" && find util cmodel vectors volume renderer scene app tb mpi tests -name '*.h' 2>/dev/null)
-  (cd "$r" && find util cmodel vectors volume renderer scene app tb mpi tests \( -name '*.c' -o -name '*.h' -o -name '*.cpp' \) 2>/dev/null) |
+  hdrs=$(cd "$r" && find $dirs -name '*.h' 2>/dev/null)
+  (cd "$r" && find $dirs \( -name '*.c' -o -name '*.h' -o -name '*.cpp' \) 2>/dev/null) |
   while read -r f; do
     grep -o '^[[:space:]]*#[[:space:]]*include[[:space:]]*"[^"]*"' "$r/$f" | sed 's/.*"\(.*\)"/\1/' | while read -r inc; do
       echo "$f $inc"
@@ -50,8 +54,9 @@ check() {
 
 out=$(check "$root")
 if [[ $? -eq 0 ]]; then
-  n=$(cd "$root" && grep -rhoE '^[[:space:]]*#[[:space:]]*include[[:space:]]*"' util cmodel vectors volume renderer scene app tb mpi 2>/dev/null | wc -l)
-  echo "PASS layers: $n includes in util/ cmodel/ vectors/ volume/ renderer/ scene/ app/ tb/ mpi/ follow mk/layers.mk"
+  dirs=$(folders "$root")
+  n=$(cd "$root" && grep -rhoE '^[[:space:]]*#[[:space:]]*include[[:space:]]*"' $dirs 2>/dev/null | wc -l)
+  echo "PASS layers: $n includes in $dirs follow mk/layers.mk"
 else
   echo "FAIL layers: upward includes:"; echo "$out" | head -20 | sed 's/^/    /'
   fails=1
@@ -60,7 +65,7 @@ fi
 # Canary: plant an include of the scene layer in the C model; the check must refuse it.
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-(cd "$root" && tar cf - mk/layers.mk util cmodel vectors volume renderer scene app tb mpi tests 2>/dev/null) | (cd "$tmp" && tar xf -)
+(cd "$root" && tar cf - mk/layers.mk $(folders "$root") 2>/dev/null) | (cd "$tmp" && tar xf -)
 sed -i '0,/#include "sf_kd.h"/s//#include "sf_kd.h"\n#include "sf_scene.h"/' "$tmp/cmodel/sf_kd.c"
 if cout=$(check "$tmp"); then
   echo "FAIL layers canary: cmodel/sf_kd.c including scene/sf_scene.h was not reported"

@@ -245,7 +245,7 @@ static void test_decomposition(const scene *s)
         sf_fframe bad;
         int g8[3] = {2, 2, 2};
         /* (Z mode's min is symmetric but for ties, so order cannot show there.) */
-        if (s->o.mode == SF_RENDER_VOLUME && !render_composite(s, g8, &c, 1, 0.0, 2, &bad, NULL)) {
+        if (s->o.mode == SF_MODE_VOLUME && !render_composite(s, g8, &c, 1, 0.0, 2, &bad, NULL)) {
             double d = max_diff(&single, &bad);
             check(d > 1e-5, "decomp-negative-order", "%s %s: reversed front bits differ by %.3g (> 1e-5)", s->name,
                   cname, d);
@@ -485,7 +485,7 @@ int main(void)
     sf_render_opts_default(&s[2].o);
     s[2].o.width = s[2].o.height = IMG;
     s[2].o.step = 0.6;
-    s[2].o.mode = SF_RENDER_ISO;
+    s[2].o.mode = SF_MODE_Z;
     s[2].o.isovalue = 0.5;
 
     for (int i = 0; i < 3; i++)

@@ -241,7 +241,7 @@ static void test_iso(void)
         sf_render_opts o;
         sf_render_opts_default(&o);
         o.width = o.height = 1;
-        o.mode = SF_RENDER_ISO;
+        o.mode = SF_MODE_Z;
         o.isovalue = trial == 0 ? 10.3 : 40.0; /* 40: no crossing */
         o.shading = 0;
         o.step = 0.7;

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "sf_check.h"
 #include "sf_scene.h"
@@ -185,9 +186,14 @@ int main(void)
         int max = sf_scene_max_line();
         char dir[512], txt[512];
         const char *tail = "[transfer]\ncolor = 0 1 1 1\nalpha = 0 0\n";
-        /* "file = " + dir + "/v.nrrd" = max + 1 characters */
+        /* "file = " + dir + "/v.nrrd" = max + 1 characters, dir absolute (paths are
+         * resolved to absolute ones), under the current directory */
         size_t dl = (size_t)max + 1 - strlen("file = ") - strlen("/v.nrrd");
-        memset(dir, 'd', dl);
+        if (!getcwd(dir, sizeof dir))
+            dir[0] = 0;
+        size_t cl = strlen(dir);
+        dir[cl] = '/';
+        memset(dir + cl + 1, 'd', dl - cl - 1);
         dir[dl] = 0;
         snprintf(txt, sizeof txt, "[volume]\nfile = v.nrrd\n%s", tail);
         rc = sf_scene_parse_string("lp.ini", txt, dir, &s, &err);
@@ -209,7 +215,10 @@ int main(void)
     {
         const char *f = "[volume]\nfile = vol/x.nrrd\n[transfer]\ncolor = 0 1 1 1\nalpha = 0 0\n";
         rc = sf_scene_parse_string("p.ini", f, "scenes", &s, &err);
-        check(rc == 0 && !strcmp(s.file, "scenes/vol/x.nrrd"), "relative-path", "%s", rc ? err.msg : s.file);
+        char want_path[4200], real[4096];
+        snprintf(want_path, sizeof want_path, "%s/vol/x.nrrd", realpath("scenes", real) ? real : "?");
+        check(rc == 0 && !strcmp(s.file, want_path), "relative-path", "%s (absolute, from the scene's folder)",
+              rc ? err.msg : s.file);
         setenv("SHARED_DATA", "/data/here", 1);
         const char *g = "[volume]\nfile = $SHARED_DATA/headsq.nhdr\n[transfer]\ncolor = 0 1 1 1\nalpha = 0 0\n";
         rc = sf_scene_parse_string("p.ini", g, "scenes", &s, &err);

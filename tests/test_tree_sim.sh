@@ -23,9 +23,8 @@
 set -uo pipefail
 BUILD=${BUILD:-build}
 BIN=${BIN:-$BUILD/bin}
-fails=0
-pass() { echo "PASS tree sim $1: $2"; }
-fail() { echo "FAIL tree sim $1: $2"; fails=$((fails + 1)); }
+SF_TEST_PREFIX="tree sim "
+. "$(dirname "$0")/../scripts/lib.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
@@ -33,7 +32,7 @@ trap 'rm -rf "$tmp"' EXIT
 field() { awk -v k="$2" '{for (i = 1; i < NF; i++) if ($i == k) {print $(i + 1); exit}}' <<<"$1"; }
 
 build() { # build GRID KEEP W [MUL_DSP [extra tree_build.sh options]] -> path of Vtree (empty on failure)
-  tb/tree_build.sh --grid "$1" --keep "$2" --w "$3" --mul-dsp "${4:-0}" ${5---checked} --quiet 2>"$tmp/build.err" || {
+  tb/tree_build.sh --grid "$1" --keep "$2" --w "$3" --round 1 --mul-dsp "${4:-0}" ${5---checked} --quiet 2>"$tmp/build.err" || {
     fail "build $1 keep $2 W=$3" "$(tail -5 "$tmp/build.err")"
     return 1
   }
@@ -141,18 +140,18 @@ bin=$(build 2x3x5 all 16) && {
 bin=$(build 3x1x1 all 16) && {
   "$BIN/semiframe-stream" gen --size 32x4 --grid 3x1x1 --prefix "$tmp/leaf" --seed 5
   ok=1
-  "$bin" --leaves "$tmp/leaf2.sfs" "$tmp/leaf1.sfs" "$tmp/leaf0.sfs" --view-dir -1,0.5,0.2 --seed 1 --out "$tmp/r1.sfs" --quiet >"$tmp/l1" || ok=0
-  "$bin" --leaves "$tmp/leaf0.sfs" "$tmp/leaf1.sfs" "$tmp/leaf2.sfs" --view-dir -1,0.5,0.2 --seed 9 --stall 0.6 --out "$tmp/r2.sfs" --quiet >"$tmp/l2" || ok=0
+  "$bin" --view-dir -1,0.5,0.2 --seed 1 --out "$tmp/r1.sfs" --quiet "$tmp/leaf2.sfs" "$tmp/leaf1.sfs" "$tmp/leaf0.sfs" >"$tmp/l1" || ok=0
+  "$bin" --view-dir -1,0.5,0.2 --seed 9 --stall 0.6 --out "$tmp/r2.sfs" --quiet "$tmp/leaf0.sfs" "$tmp/leaf1.sfs" "$tmp/leaf2.sfs" >"$tmp/l2" || ok=0
   "$BIN/semiframe-stream" diff "$tmp/r1.sfs" "$tmp/r2.sfs" >"$tmp/d" || ok=0
-  "$bin" --leaves "$tmp/leaf0.sfs" "$tmp/leaf1.sfs" "$tmp/leaf2.sfs" --view-dir 1,0.5,0.2 --out "$tmp/r3.sfs" --quiet >/dev/null || ok=0
+  "$bin" --view-dir 1,0.5,0.2 --out "$tmp/r3.sfs" --quiet "$tmp/leaf0.sfs" "$tmp/leaf1.sfs" "$tmp/leaf2.sfs" >/dev/null || ok=0
   "$BIN/semiframe-stream" diff "$tmp/r1.sfs" "$tmp/r3.sfs" >/dev/null && ok=0
   if ((ok)); then
     pass "stream files" "leaves from files (any order, by block id), root streams equal across stall patterns, differ with the view"
   else
     fail "stream files" "$(cat "$tmp/l1" "$tmp/l2" "$tmp/d")"
   fi
-  "$bin" --leaves "$tmp/leaf0.sfs" "$tmp/leaf1.sfs" >/dev/null 2>"$tmp/e"; rc=$?
-  if ((rc == 2)) && grep -q "2 files, but this tree has 3 leaves" "$tmp/e"; then
+  "$bin" "$tmp/leaf0.sfs" "$tmp/leaf1.sfs" >/dev/null 2>"$tmp/e"; rc=$?
+  if ((rc == 2)) && grep -q "2 leaf files, but this tree has 3 leaves" "$tmp/e"; then
     pass "harness rejects wrong leaf count" "$(cat "$tmp/e")"
   else fail "harness rejects wrong leaf count" "rc $rc $(cat "$tmp/e")"; fi
 }

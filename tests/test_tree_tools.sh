@@ -10,9 +10,8 @@ stream=$BIN/semiframe-stream-san
 treegen=$BIN/semiframe-treegen-san
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-fails=0
-pass() { echo "PASS tree tools $1: $2"; }
-fail() { echo "FAIL tree tools $1: $2"; fails=$((fails + 1)); }
+SF_TEST_PREFIX="tree tools "
+. "$(dirname "$0")/../scripts/lib.sh"
 
 # patch FILE OFFSET HEXBYTES... — overwrite bytes in place
 patch() {
@@ -28,10 +27,10 @@ expect_error() {
   "$stream" info "$f" >"$tmp/out" 2>"$tmp/err"
   local rc=$? lines
   lines=$(wc -l <"$tmp/err")
-  if ((rc != 0)) && ((lines == 1)) && grep -q "^$f: .*$pat" "$tmp/err"; then
+  if ((rc != 0)) && ((lines == 1)) && grep -q "^semiframe stream info: $f: .*$pat" "$tmp/err"; then
     pass "$name" "exit $rc, one line: $(cat "$tmp/err")"
   else
-    fail "$name" "exit $rc, $lines stderr lines (want 1 matching '$f: ...$pat'): $(head -3 "$tmp/err")"
+    fail "$name" "exit $rc, $lines stderr lines (want 1 matching 'semiframe stream info: $f: ...$pat'): $(head -3 "$tmp/err")"
   fi
 }
 
@@ -79,7 +78,8 @@ else
   fail "invariant count" "$(grep violating "$tmp/i0" "$tmp/i1") check rc $rc"
 fi
 
-# diff: identical 0, different 1 with the right first pixel, other shape 2.
+# diff: identical 0, different 1 with the right first pixel, other shape 1 with one line
+# naming the file (an input error), a missing operand 2 (usage).
 cp "$good" "$tmp/same.sfs"
 # pixel 7 (x=2 y=1), lane R: flip its lowest bit
 off=$((64 + 8 * 7))
@@ -88,10 +88,12 @@ cp "$good" "$tmp/diff.sfs" && patch "$tmp/diff.sfs" "$off" "$(printf '%02x' $((c
 "$stream" diff "$good" "$tmp/same.sfs" >/dev/null; r0=$?
 "$stream" diff "$good" "$tmp/diff.sfs" >"$tmp/d1"; r1=$?
 "$stream" diff "$good" "$tmp/inv.sfs" >/dev/null 2>"$tmp/d2"; r2=$?
-if ((r0 == 0 && r1 == 1 && r2 == 2)) && grep -q "first at x=2 y=1" "$tmp/d1" && [[ $(wc -l <"$tmp/d2") == 1 ]]; then
-  pass "diff" "identical 0, different 1 ($(cut -c1-90 "$tmp/d1")...), other shape 2"
+"$stream" diff "$good" >/dev/null 2>&1; r3=$?
+if ((r0 == 0 && r1 == 1 && r2 == 1 && r3 == 2)) && grep -q "first at x=2 y=1" "$tmp/d1" && [[ $(wc -l <"$tmp/d2") == 1 ]] &&
+   grep -q "^semiframe stream diff: $tmp/inv.sfs: " "$tmp/d2"; then
+  pass "diff" "identical 0, different 1 ($(cut -c1-90 "$tmp/d1")...), other shape 1, usage 2"
 else
-  fail "diff" "rc $r0 $r1 $r2: $(cat "$tmp/d1" "$tmp/d2")"
+  fail "diff" "rc $r0 $r1 $r2 $r3: $(cat "$tmp/d1" "$tmp/d2")"
 fi
 
 # gen per block: one file per kept block, carrying its block id and voxel box.

@@ -6,9 +6,7 @@ set -uo pipefail
 bin=$1 data=$2
 tmp=$(mktemp -d build/tests/tmp-volcli-XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
-pass() { echo "PASS $1: $2"; }
-failed=0
-fail() { echo "FAIL $1: $2"; failed=1; }
+. "$(dirname "$0")/../scripts/lib.sh"
 
 "$bin" --help | grep -q '^usage: semiframe volume_info' && pass volume_cli_help "--help prints usage" \
   || fail volume_cli_help "--help gave no usage"
@@ -47,4 +45,4 @@ done
 "$bin" "$data/headsq.nhdr" >/dev/null 2>&1 && ok_good=1 || ok_good=0
 ((bad == 0 && ok_good == 1)) && pass volume_cli_bad "$n bad inputs: exit 1, one stderr line naming the input (a good file exits 0)" \
   || fail volume_cli_bad "$bad of $n bad inputs misbehaved (good file exit ok: $ok_good)"
-exit $failed
+finish

@@ -43,9 +43,20 @@ static void print_opt(FILE *fp, const sf_opt *o)
     }
 }
 
+/* "semiframe NAME", or a bench's own program name. */
+static void prog(const sf_cmd *cmd, char *buf, size_t len)
+{
+    if (cmd->program)
+        snprintf(buf, len, "%s", cmd->program);
+    else
+        snprintf(buf, len, "%s %s", sf_opt_program, cmd->name);
+}
+
 void sf_opt_usage(const sf_cmd *cmd, FILE *fp)
 {
-    fprintf(fp, "usage: %s %s %s\n", sf_opt_program, cmd->name, cmd->synopsis ? cmd->synopsis : "[options]");
+    char p[128];
+    prog(cmd, p, sizeof p);
+    fprintf(fp, "usage: %s %s\n", p, cmd->synopsis ? cmd->synopsis : "[options]");
     if (cmd->about)
         fprintf(fp, "%s", cmd->about);
     fprintf(fp, "\noptions:\n");
@@ -60,8 +71,10 @@ void sf_opt_usage(const sf_cmd *cmd, FILE *fp)
 int sf_opt_usage_error(const sf_cmd *cmd, const char *fmt, ...)
 {
     va_list ap;
+    char p[128];
+    prog(cmd, p, sizeof p);
     va_start(ap, fmt);
-    fprintf(stderr, "%s %s: ", sf_opt_program, cmd->name);
+    fprintf(stderr, "%s: ", p);
     vfprintf(stderr, fmt, ap);
     fputc('\n', stderr);
     va_end(ap);
@@ -70,7 +83,9 @@ int sf_opt_usage_error(const sf_cmd *cmd, const char *fmt, ...)
 
 int sf_opt_fail(const sf_cmd *cmd, const sf_err *err)
 {
-    fprintf(stderr, "%s %s: %s\n", sf_opt_program, cmd->name, err && err->msg[0] ? err->msg : "failed");
+    char p[128];
+    prog(cmd, p, sizeof p);
+    fprintf(stderr, "%s: %s\n", p, err && err->msg[0] ? err->msg : "failed");
     return SF_EXIT_FAIL;
 }
 
@@ -239,10 +254,9 @@ int sf_opt_parse(const sf_cmd *cmd, int argc, char **argv, const char **args, in
             return rc;
     }
     if (*nargs < cmd->min_args)
-        return sf_opt_usage_error(cmd, "missing argument (usage: %s %s %s)", sf_opt_program, cmd->name,
-                                  cmd->synopsis ? cmd->synopsis : "");
+        return sf_opt_usage_error(cmd, "missing argument (usage: %s)", cmd->synopsis ? cmd->synopsis : "");
     if (cmd->max_args >= 0 && *nargs > cmd->max_args)
-        return sf_opt_usage_error(cmd, "unexpected argument '%s' (usage: %s %s %s)", args[cmd->max_args],
-                                  sf_opt_program, cmd->name, cmd->synopsis ? cmd->synopsis : "");
+        return sf_opt_usage_error(cmd, "unexpected argument '%s' (usage: %s)", args[cmd->max_args],
+                                  cmd->synopsis ? cmd->synopsis : "");
     return 0;
 }

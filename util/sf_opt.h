@@ -57,6 +57,7 @@ typedef struct sf_cmd {
     int min_args;         /* positional arguments: at least */
     int max_args;         /* at most, -1 = any number */
     const char *more;     /* text after the options (files written, examples); may be NULL */
+    const char *program;  /* a bench's own binary name instead of "semiframe NAME" (NULL) */
 } sf_cmd;
 
 /* Parse argv[1..argc-1]. Positional arguments are collected in order into args (room

@@ -9,9 +9,7 @@ set -uo pipefail
 ivl=$1 ivl_fatal=$2 vl=$3 vl_fatal=$4
 log=build/reliab/axis_check.log
 : >"$log"
-status=0
-pass() { echo "PASS $1: $2"; }
-fail() { echo "FAIL $1: $2"; status=1; }
+. "$(dirname "$0")/../../scripts/lib.sh"
 
 # fault  monitor-that-must-fire  signal-in-its-message  problem-text
 cases=(
@@ -73,4 +71,4 @@ for sim in icarus verilator; do
     fail "axis-check-$sim-fatal-silent" "with FATAL=1 correct traffic failed (exit $rc); see $log"
   fi
 done
-exit $status
+finish

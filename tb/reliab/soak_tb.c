@@ -28,6 +28,7 @@
 #include "sf_arith.h"
 #include "sf_frame.h"
 #include "sf_kd.h"
+#include "sf_opt.h"
 #include "sf_randframe.h"
 #include "sf_tree.h"
 #include "tree_bus.h"
@@ -40,7 +41,7 @@ typedef struct soak_opts {
     long long beats;      /* root beats to run */
     int width, height;
     double p_gap, p_bp;
-    uint64_t seed;
+    long long seed;
     int progress, quiet;
     long long fault_model; /* root beat whose expected value is wrong, -1: none */
     long long fault_drop;  /* leaf 0 skips its beat with this index, -1: none */
@@ -54,105 +55,71 @@ static double now_s(void)
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
-static void usage(FILE *fp, const tree_tb_build *b)
-{
-    fprintf(fp,
-            "usage: build/tree/<key>/Vtree [options]   (this soak build: grid %s, key %s)\n"
-            "Stream frames through the Verilated chip tree (with --checked builds, protocol\n"
-            "monitors on every port) under random stalls; check every root beat against the C model.\n"
-            "  --beats N          root beats to run (default 100000000; 1e8 style accepted)\n"
-            "  --size WxH         frame size (default 128x64)\n"
-            "  --stall P          probability a leaf inserts a gap before a beat (default 0.25)\n"
-            "  --backpressure P   probability the root's tready is low in a cycle (default 0.25)\n"
-            "  --seed S           random seed (default 1)\n"
-            "  --json FILE        write the figures as JSON\n"
-            "  --progress         progress line on stderr even when it is not a terminal\n"
-            "  --quiet            only the summary line\n"
-            "Checking the check:\n"
-            "  --fault-model K    corrupt the expected value of root beat K (must give 1 mismatch)\n"
-            "  --fault-drop K     leaf 0 silently skips its beat K (the run must fail)\n"
-            "Exit status: 0 no lost, duplicated, extra or mismatched beat; 1 otherwise; 2 bad usage.\n",
-            b->grid, b->key);
-}
+static soak_opts so;
 
-static int parse_count(const char *opt, const char *s, long long lo, long long *out)
+/* A count: a whole number, 1e8 style accepted. */
+static int opt_count(void *dst, const char *s, sf_err *err)
 {
     char *end;
     errno = 0;
-    double d = strtod(s, &end); /* accepts 1e8 as well as 100000000 */
-    if (errno || *end || end == s || d < (double)lo || d > 9e18 || d != (double)(long long)d) {
-        fprintf(stderr, "soak: %s '%s': expected a whole number >= %lld\n", opt, s, lo);
-        return -1;
-    }
-    *out = (long long)d;
+    double d = strtod(s, &end);
+    if (errno || *end || end == s || d < 0 || d > 9e18 || d != (double)(long long)d)
+        return sf_err_set(err, "'%s': expected a whole number", s);
+    *(long long *)dst = (long long)d;
     return 0;
 }
 
-/* 0 ok, 1 help printed, -1 bad usage */
-static int parse_opts(int argc, char **argv, soak_opts *o, const tree_tb_build *b)
+static int opt_size(void *dst, const char *s, sf_err *err)
 {
-    memset(o, 0, sizeof *o);
-    o->beats = 100000000LL;
-    o->width = 128;
-    o->height = 64;
-    o->p_gap = o->p_bp = 0.25;
-    o->seed = 1;
-    o->fault_model = o->fault_drop = -1;
-    o->progress = isatty(2);
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        long long n;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout, b);
-            return 1;
-        } else if (!strcmp(a, "--progress")) {
-            o->progress = 1;
-            continue;
-        } else if (!strcmp(a, "--quiet")) {
-            o->quiet = 1;
-            continue;
-        }
-        if (!v) {
-            fprintf(stderr, "soak: %s: unknown option or missing value (--help)\n", a);
-            return -1;
-        }
-        i++;
-        if (!strcmp(a, "--beats")) {
-            if (parse_count(a, v, 1, &o->beats))
-                return -1;
-        } else if (!strcmp(a, "--size")) {
-            char *end;
-            long w = strtol(v, &end, 10), h = *end == 'x' ? strtol(end + 1, &end, 10) : 0;
-            if (*end || w < 1 || h < 1 || w > 4096 || h > 4096) {
-                fprintf(stderr, "soak: --size '%s': expected WIDTHxHEIGHT, each 1..4096\n", v);
-                return -1;
-            }
-            o->width = (int)w;
-            o->height = (int)h;
-        } else if (!strcmp(a, "--stall")) {
-            if (tree_tb_parse_prob("soak", a, v, &o->p_gap))
-                return -1;
-        } else if (!strcmp(a, "--backpressure")) {
-            if (tree_tb_parse_prob("soak", a, v, &o->p_bp))
-                return -1;
-        } else if (!strcmp(a, "--seed")) {
-            if (parse_count(a, v, 0, &n))
-                return -1;
-            o->seed = (uint64_t)n;
-        } else if (!strcmp(a, "--json")) {
-            o->json = v;
-        } else if (!strcmp(a, "--fault-model")) {
-            if (parse_count(a, v, 0, &o->fault_model))
-                return -1;
-        } else if (!strcmp(a, "--fault-drop")) {
-            if (parse_count(a, v, 0, &o->fault_drop))
-                return -1;
-        } else {
-            fprintf(stderr, "soak: %s: unknown option (--help)\n", a);
-            return -1;
-        }
-    }
+    (void)dst;
+    char tail;
+    if (sscanf(s, "%dx%d%c", &so.width, &so.height, &tail) != 2 || so.width < 1 || so.height < 1 ||
+        so.width > 4096 || so.height > 4096)
+        return sf_err_set(err, "'%s': expected WIDTHxHEIGHT, each 1..4096", s);
     return 0;
+}
+
+static const sf_opt soak_table[] = {
+    {"beats", 0, SF_OPT_CALL, &so.beats, "N", "root beats to run (100000000; 1e8 style accepted)", 0, 0, opt_count},
+    {"size", 0, SF_OPT_CALL, NULL, "WxH", "frame size (128x64)", 0, 0, opt_size},
+    {"stall", 0, SF_OPT_DOUBLE, &so.p_gap, "P", "probability a leaf inserts a gap before a beat (0.25)", 0, 0.999999,
+     NULL},
+    {"backpressure", 0, SF_OPT_DOUBLE, &so.p_bp, "P", "probability the root's tready is low in a cycle (0.25)", 0,
+     0.999999, NULL},
+    {"seed", 0, SF_OPT_CALL, &so.seed, "S", "random seed (1)", 0, 0, opt_count},
+    {"json", 0, SF_OPT_STR, &so.json, "FILE", "write the figures as JSON", 0, 0, NULL},
+    {"progress", 0, SF_OPT_FLAG, &so.progress, NULL, "progress line on stderr even when it is not a terminal", 0, 0,
+     NULL},
+    {"quiet", 'q', SF_OPT_FLAG, &so.quiet, NULL, "only the summary line", 0, 0, NULL},
+    {"fault-model", 0, SF_OPT_CALL, &so.fault_model, "K", "corrupt the expected value of root beat K (1 mismatch)",
+     0, 0, opt_count},
+    {"fault-drop", 0, SF_OPT_CALL, &so.fault_drop, "K", "leaf 0 silently skips its beat K (the run must fail)", 0, 0,
+     opt_count},
+    {0},
+};
+
+/* Returns 0 to go on, else the exit code + 1. */
+static int parse_opts(int argc, char **argv, const tree_tb_build *b)
+{
+    memset(&so, 0, sizeof so);
+    so.beats = 100000000LL;
+    so.width = 128;
+    so.height = 64;
+    so.p_gap = so.p_bp = 0.25;
+    so.seed = 1;
+    so.fault_model = so.fault_drop = -1;
+    so.progress = isatty(2);
+    char about[256];
+    snprintf(about, sizeof about,
+             "Stream frames through the Verilated chip tree of this soak build (grid %s, key %s;\n"
+             "with --checked builds, protocol monitors on every port) under random stalls; check\n"
+             "every root beat against the C model.\n",
+             b->grid, b->key);
+    sf_cmd cmd = {"soak", "[options]", about, soak_table, 0, 0,
+                  "Exit status: 0 no lost, duplicated, extra or mismatched beat; 1 otherwise; 2 bad usage.\n", "Vtree"};
+    const char *args[argc > 0 ? argc : 1];
+    int nargs, rc = sf_opt_parse(&cmd, argc, argv, args, &nargs);
+    return rc ? sf_opt_exit(rc) + 1 : 0;
 }
 
 /* One view configuration of the tree's inputs. */
@@ -261,9 +228,10 @@ static void apply_cfg(const soak *s, tree_tb_io *io, long long f)
 int tree_tb_main(int argc, char **argv, const tree_tb_build *b, tree_tb_io *io, tree_tb_model *m)
 {
     static soak s;
-    int pr = parse_opts(argc, argv, &s.o, b);
+    int pr = parse_opts(argc, argv, b);
     if (pr)
-        return pr > 0 ? 0 : 2;
+        return pr - 1;
+    s.o = so;
     if (setup(&s, b, io))
         return 2;
     const soak_opts *o = &s.o;

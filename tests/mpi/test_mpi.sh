@@ -22,10 +22,7 @@ rm -rf "$D" && mkdir -p "$D"
 W=64 H=64
 SETS=(--set image.width=$W --set image.height=$H --set render.threads=1)
 STREAM_BYTES=$((64 + W * H * 4 * 2)) # header + 4 lanes of 2 bytes (W=16)
-npass=0 nfail=0
-pass() { echo "PASS $1"; npass=$((npass + 1)); }
-fail() { echo "FAIL $1${2:+: $2}"; nfail=$((nfail + 1)); }
-check() { if [[ $2 == 0 ]]; then pass "$1"; else fail "$1" "${3:-}"; fi; }
+. "$(dirname "$0")/../../scripts/lib.sh"
 
 # single-process reference: ref NAME SCENE [extra --set ...]
 ref() {
@@ -191,5 +188,4 @@ rc=$?
 [[ $rc != 0 ]] && grep -q -- '--assign 0,1' "$D/badmap.log"
 check "a block map of the wrong length is refused, naming --assign" $?
 
-echo "mpi: $npass passed, $nfail failed"
-((nfail == 0))
+finish
