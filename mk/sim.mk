@@ -17,7 +17,7 @@ SIM_ARGS ?=
 SIM_BIN  := $(BIN)/semiframe-sim
 RENDER_BIN := $(BIN)/semiframe-render
 SIM_SCENE_ARG = $(if $(SCENE),$(SCENE),--default)
-SIM_TOOLS := $(SIM_BIN) $(RENDER_BIN) $(BIN)/semiframe-stream $(BIN)/semiframe
+SIM_TOOLS := $(PROGS) $(BIN)/semiframe
 # Scenes name shared volumes as $SHARED_DATA/...: the programs read it from the environment.
 SIM_ENV = SHARED_DATA=$(SHARED_DATA)
 

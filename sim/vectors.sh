@@ -33,9 +33,9 @@ cover=1
 [[ ${4:-} == --no-cover ]] && cover=0
 W=${VEC_W:-16} R=${VEC_ROUND:-1} SCALE=${VEC_SCALE:-4} SIZE=${VEC_SIZE:-96x64}
 BUILD=${BUILD:-build}
-rtl=(rtl/sf_comp.v rtl/sf_mul.v rtl/sf_skid.v)
-mkdir -p "$out"
 . "$(dirname "$0")/../scripts/lib.sh"
+mapfile -t rtl < <(rtl_files sf_comp.files)
+mkdir -p "$out"
 meta() { awk -v k="$2" '$1 == k { print $2 }' "$1/meta.txt"; }
 progress() { [[ -t 2 || -n ${VEC_PROGRESS:-} ]] && echo "vectors: $*" >&2; return 0; }
 

@@ -26,9 +26,10 @@ die() { echo "sf_synth.sh: $*" >&2; exit 1; }
 
 RTL=${SF_RTL:-rtl}
 SYN=$(dirname "$0")   # relative, so that the commands recorded in the report carry no machine path
-shopt -s nullglob
-srcs=("$RTL"/*.v)
-((${#srcs[@]})) || die "$RTL: no Verilog sources"
+# the chip's sources: the one file list, rtl/sf_comp.files
+[[ -f $RTL/sf_comp.files ]] || die "$RTL/sf_comp.files: missing (the chip's file list)"
+mapfile -t srcs < <(sed -e '/^#/d' -e '/^$/d' -e "s|^|$RTL/|" "$RTL/sf_comp.files")
+((${#srcs[@]})) || die "$RTL/sf_comp.files: no Verilog sources"
 read_rtl="read_verilog -I$RTL ${srcs[*]}"
 
 mode=$1; shift

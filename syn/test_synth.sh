@@ -15,7 +15,7 @@ for w in 8 16; do
     cells=$(awk -F= '/^cell\./{s+=$2} END{print s+0}' "$f")
     ffs=$(awk -F= '/^cell\.\$_(S?DFF|DFFE|SDFFC?E|DFFSR|ALDFF)/{s+=$2} END{print s+0}' "$f")
     lat=$(awk -F= '/^cell\.\$_DLATCH/{s+=$2} END{print s+0}' "$f")
-    if ((cells > 0 && ffs > 0 && lat == 0)); then pass "synth-generic-W$w: $cells cells, $ffs flip-flops, no latch"
+    if ((cells > 0 && ffs > 0 && lat == 0)); then pass "synth-generic-W$w" "$cells cells, $ffs flip-flops, no latch"
     else fail "synth-generic-W$w" "cells=$cells ffs=$ffs latches=$lat"; fi
   else
     fail "synth-generic-W$w" "$(tail -n 1 "$out/W$w.log")"
@@ -29,10 +29,11 @@ module sf_comp #(parameter W = 8, parameter ROUND = 1) (input wire en, input wir
   always @* if (en) q = d;  // no else: a latch
 endmodule
 V
+echo sf_comp.v >"$out/latch/sf_comp.files"
 if SF_RTL=$out/latch syn/sf_synth.sh generic 8 1 "$out/latch.txt" >"$out/latch.log" 2>&1; then
   fail "synth-latch-check-fires" "a module with a latch passed the latch check"
 elif grep -q 'Assertion failed: selection is not empty' "$out/latch.log"; then
-  pass "synth-latch-check-fires: a latchy module is rejected by the latch check"
+  pass "synth-latch-check-fires" "a latchy module is rejected by the latch check"
 else
   fail "synth-latch-check-fires" "failed, but not by the latch check: $(head -n 1 "$out/latch.log")"
 fi

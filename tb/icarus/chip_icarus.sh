@@ -10,7 +10,8 @@
 #   canary: an x digit on one input beat -> the bench must report X on m_axis_tdata
 set -uo pipefail
 vecgen=$1 out=$2 veccheck=${3:-}
-rtl="rtl/sf_comp.v rtl/sf_mul.v rtl/sf_skid.v"
+. "$(dirname "$0")/../../scripts/lib.sh"
+rtl=$(rtl_files sf_comp.files | tr '\n' ' ')
 mkdir -p "$out"
 fails=0
 
