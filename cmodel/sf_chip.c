@@ -4,31 +4,58 @@
 
 #include <string.h>
 
-void sf_chip_reset(sf_chip_state *s, sf_chip_cfg cfg)
+void sf_chip_reset(sf_chip_state *s, sf_chip_cfg cfg, int tag_w)
 {
     memset(s, 0, sizeof *s);
     s->cfg = cfg;
+    s->tag_w = tag_w;
     s->mode = SF_MODE_VOLUME;
+    s->drop[0] = s->drop[1] = 1;
 }
 
-int sf_chip_drops(const sf_chip_state *s, int in, const sf_chip_beat *b)
+/* The join's decision on two heads (av, bv: present), as rtl/sf_comp.v computes it:
+ * which heads it skips (in their drop state and no SOF), pairs, or drops to realign. */
+typedef struct decision {
+    int a_skip, b_skip, pair, a_resync, b_resync;
+} decision;
+
+static decision decide(const int drop[2], int tag_w, int av, const sf_chip_beat *a, int bv, const sf_chip_beat *b)
 {
-    return !s->in_frame[in ? 1 : 0] && !b->user;
+    decision d;
+    int asof = av && sf_tuser_sof(a->user), bsof = bv && sf_tuser_sof(b->user);
+    d.a_skip = av && drop[0] && !asof;
+    d.b_skip = bv && drop[1] && !bsof;
+    int heads = av && bv && !d.a_skip && !d.b_skip;
+    int teq = heads && sf_tuser_tag(a->user, tag_w) == sf_tuser_tag(b->user, tag_w);
+    int a_newer = heads && sf_tag_newer(sf_tuser_tag(a->user, tag_w), sf_tuser_tag(b->user, tag_w), tag_w);
+    d.pair = heads && asof == bsof && (!asof || teq);
+    d.a_resync = heads && (asof ? (bsof && !teq && !a_newer) : bsof);
+    d.b_resync = heads && (bsof ? (asof && !teq && a_newer) : asof);
+    return d;
 }
 
-void sf_chip_join(sf_chip_state *s, const sf_chip_beat *a, const sf_chip_beat *b, int cfg_zmode,
-                  int cfg_b_front, sf_chip_beat *out)
+int sf_chip_step(sf_chip_state *s, const sf_chip_beat *a, const sf_chip_beat *b, sf_chip_beat *out)
 {
-    if (a->user) {
-        s->mode = cfg_zmode ? SF_MODE_Z : SF_MODE_VOLUME;
-        s->b_front = cfg_b_front ? 1 : 0;
+    decision d = decide(s->drop, s->tag_w, a != NULL, a, b != NULL, b);
+    int act = (d.a_skip || d.a_resync ? SF_CHIP_POP_A : 0) | (d.b_skip || d.b_resync ? SF_CHIP_POP_B : 0);
+    if (d.a_resync)
+        s->drop[0] = 1;
+    if (d.b_resync)
+        s->drop[1] = 1;
+    s->sync_err |= d.a_resync || d.b_resync;
+    s->dropped |= d.a_skip || d.b_skip || d.a_resync || d.b_resync;
+    if (!d.pair)
+        return act;
+    if (sf_tuser_sof(a->user)) {
+        s->mode = sf_tuser_zmode(a->user) ? SF_MODE_Z : SF_MODE_VOLUME;
+        s->b_front = sf_tuser_b_front(a->user);
     }
-    s->in_frame[0] = s->in_frame[1] = 1;
-    if (a->user != b->user || a->last != b->last)
-        s->sync_err = 1;
+    s->drop[0] = s->drop[1] = 0;
+    s->sync_err |= a->last != b->last;
     sf_chip_pixel(a->px, b->px, s->b_front, s->mode, s->cfg, out->px, &s->sat);
     out->user = a->user;
     out->last = a->last;
+    return SF_CHIP_POP_A | SF_CHIP_POP_B | SF_CHIP_JOINED;
 }
 
 /* Mirrors rtl/sf_comp.v: MUL_LATENCY = ceil(ceil(log2 W) / MUL_LEVELS) + 2,
@@ -62,9 +89,11 @@ int sf_chip_out_depth_min(int w, int mul_levels) { return pipe_stages(w, mul_lev
 
 /* ---- cycle-accurate model: one C statement group per always block of the RTL ---- */
 
-int sf_chip_cyc_init(sf_chip_cyc *c, sf_chip_cfg cfg, int mul_levels, int out_depth, sf_err *err)
+int sf_chip_cyc_init(sf_chip_cyc *c, sf_chip_cfg cfg, int mul_levels, int out_depth, int tag_w, sf_err *err)
 {
     memset(c, 0, sizeof *c);
+    if (tag_w < 1 || tag_w > 16)
+        return sf_err_set(err, "TAG_W=%d: must be 1..16", tag_w);
     if (cfg.w < SF_W_MIN || cfg.w > SF_W_MAX)
         return sf_err_set(err, "W=%d: lane width must be %d..%d", cfg.w, SF_W_MIN, SF_W_MAX);
     if (mul_levels < 1)
@@ -72,9 +101,11 @@ int sf_chip_cyc_init(sf_chip_cyc *c, sf_chip_cfg cfg, int mul_levels, int out_de
     if (out_depth < 0 || out_depth > SF_CHIP_CYC_MAX)
         return sf_err_set(err, "OUT_DEPTH=%d: the model holds 0..%d", out_depth, SF_CHIP_CYC_MAX);
     c->cfg = cfg;
+    c->tag_w = tag_w;
     c->pipe_stages = pipe_stages(cfg.w, mul_levels);
     c->out_depth = out_depth ? out_depth : sf_chip_out_depth_min(cfg.w, mul_levels);
     c->cap = c->out_depth + 1;
+    c->drop[0] = c->drop[1] = 1; /* the state a reset leaves */
     return 0;
 }
 
@@ -86,6 +117,7 @@ void sf_chip_cyc_eval(const sf_chip_cyc *c, const sf_chip_in *in, sf_chip_out *o
     out->m = c->m;
     out->stat_sat = c->sat;
     out->stat_sync_err = c->sync_err;
+    out->stat_drop = c->dropped;
 }
 
 /* sf_skid.v: s_ready_next = m_ready || (!temp_valid && (!m_valid || !s_valid)). */
@@ -114,14 +146,14 @@ void sf_chip_cyc_step(sf_chip_cyc *c, const sf_chip_in *in)
     int av = c->skid[0].m_valid, bv = c->skid[1].m_valid;
 
     /* The join and the drops (combinational in the RTL). */
-    int a_ok = av && (c->in_frame[0] || a->user);
-    int b_ok = bv && (c->in_frame[1] || b->user);
-    int join = a_ok && b_ok && c->occ < c->cap;
-    int a_pop = join || (av && !c->in_frame[0] && !a->user);
-    int b_pop = join || (bv && !c->in_frame[1] && !b->user);
+    decision d = decide(c->drop, c->tag_w, av, a, bv, b);
+    int join = d.pair && c->occ < c->cap;
+    int a_pop = join || d.a_skip || d.a_resync;
+    int b_pop = join || d.b_skip || d.b_resync;
     int m_hs = c->m_valid && !in->rst && in->m_ready;
-    int zmode = a->user ? in->cfg_zmode : c->cfg_zmode;
-    int bfront = a->user ? in->cfg_b_front : c->cfg_b_front;
+    int asof = sf_tuser_sof(a->user);
+    int zmode = asof ? sf_tuser_zmode(a->user) : c->cfg_zmode;
+    int bfront = asof ? sf_tuser_b_front(a->user) : c->cfg_b_front;
     int fifo_wr = c->pipe[c->pipe_stages - 1].valid;
     int fifo_rd = c->fifo_count != 0 && (!c->m_valid || in->m_ready);
 
@@ -165,15 +197,14 @@ void sf_chip_cyc_step(sf_chip_cyc *c, const sf_chip_in *in)
 
     /* Join control state. */
     c->occ += join - m_hs;
-    if (join && a->user) {
-        c->cfg_zmode = in->cfg_zmode;
-        c->cfg_b_front = in->cfg_b_front;
+    if (join && asof) {
+        c->cfg_zmode = sf_tuser_zmode(a->user);
+        c->cfg_b_front = sf_tuser_b_front(a->user);
     }
-    if (join) {
-        c->in_frame[0] = c->in_frame[1] = 1;
-        if (a->user != b->user || a->last != b->last)
-            c->sync_err = 1;
-    }
+    c->drop[0] = (c->drop[0] || d.a_resync) && !join;
+    c->drop[1] = (c->drop[1] || d.b_resync) && !join;
+    c->sync_err |= d.a_resync || d.b_resync || (join && a->last != b->last);
+    c->dropped |= d.a_skip || d.b_skip || d.a_resync || d.b_resync;
 
     /* The skids last: a_pop/b_pop above read their registers before this edge. */
     skid_step(&c->skid[0], in->a_valid, &in->a, a_pop);
@@ -189,8 +220,8 @@ void sf_chip_cyc_step(sf_chip_cyc *c, const sf_chip_in *in)
         c->fifo_head = c->fifo_count = 0;
         c->m_valid = 0;
         c->occ = 0;
-        c->in_frame[0] = c->in_frame[1] = 0;
+        c->drop[0] = c->drop[1] = 1;
         c->cfg_zmode = c->cfg_b_front = 0;
-        c->sync_err = 0;
+        c->sync_err = c->dropped = 0;
     }
 }

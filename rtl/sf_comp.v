@@ -21,12 +21,16 @@
  *   s_axis_b -> sf_skid -+  (credit) +-> Z compare -> P ---+   (OUT_DEPTH entries, read
  *                                                              into the output register)
  *
- * Framing: after reset each input drops beats until it presents tuser=1 (start of
- * frame), then joins; a reset in mid-frame thus recovers at the next SOF. The joined
- * pair's tuser/tlast should agree; when they do not, stat_sync_err is set (sticky) and
- * the beat is still emitted with tuser/tlast taken from input a: never a hang, never a
- * lost beat. cfg_zmode and cfg_b_front are sampled with the joined SOF beat (a's tuser)
- * and hold for the frame.
+ * Frames carry their configuration (docs/chip.md, "Stream"): a start-of-frame beat's
+ * tuser holds SOF, the frame's mode and front bit, its frame tag and PASS_W bits passed
+ * on unread (a tree's frame header); the chip takes the configuration from input a's
+ * SOF beat when it joins it, so back-to-back frames may each have their own, at full
+ * rate. Framing: the join pairs a start of frame only with a start of frame of the
+ * same tag, and otherwise resynchronises by dropping beats (after reset each input
+ * drops beats until its first SOF; an input in mid-frame while the other is at a SOF
+ * drops the rest of its frame; of two SOFs with different tags the older frame is
+ * dropped). A resynchronisation sets stat_sync_err, a dropped beat stat_drop (both
+ * sticky): nothing is swallowed silently, and a chip never hangs on a framing error.
  */
 
 `resetall
@@ -44,35 +48,39 @@ module sf_comp #
     // Output FIFO depth in beats; 0 = the minimum that sustains 1 pixel per clock
     parameter OUT_DEPTH = 0,
     // 1 = sf_mul as plain x * y (hard multipliers, e.g. iCE40 UP5K); same latency, same bits
-    parameter MUL_DSP = 0
+    parameter MUL_DSP = 0,
+    // Frame tag bits in tuser (1..16): compared at the join, the older frame dropped on a mismatch
+    parameter TAG_W = 4,
+    // tuser bits above the tag passed from input a to the output unread (a tree's frame header)
+    parameter PASS_W = 0
 )
 (
     input  wire           clk,
     input  wire           rst,
 
-    input  wire           cfg_zmode,
-    input  wire           cfg_b_front,
+    // tuser: [0] start of frame; on a SOF beat [1] Z mode, [2] b in front,
+    // [3 +: TAG_W] frame tag, [3+TAG_W +: PASS_W] passed on (docs/chip.md, "Ports")
+    input  wire [4*W-1:0]          s_axis_a_tdata,
+    input  wire                    s_axis_a_tvalid,
+    output wire                    s_axis_a_tready,
+    input  wire [3+TAG_W+PASS_W-1:0] s_axis_a_tuser,
+    input  wire                    s_axis_a_tlast,
 
-    input  wire [4*W-1:0] s_axis_a_tdata,
-    input  wire           s_axis_a_tvalid,
-    output wire           s_axis_a_tready,
-    input  wire           s_axis_a_tuser,
-    input  wire           s_axis_a_tlast,
+    input  wire [4*W-1:0]          s_axis_b_tdata,
+    input  wire                    s_axis_b_tvalid,
+    output wire                    s_axis_b_tready,
+    input  wire [3+TAG_W+PASS_W-1:0] s_axis_b_tuser,
+    input  wire                    s_axis_b_tlast,
 
-    input  wire [4*W-1:0] s_axis_b_tdata,
-    input  wire           s_axis_b_tvalid,
-    output wire           s_axis_b_tready,
-    input  wire           s_axis_b_tuser,
-    input  wire           s_axis_b_tlast,
+    output wire [4*W-1:0]          m_axis_tdata,
+    output wire                    m_axis_tvalid,
+    input  wire                    m_axis_tready,
+    output wire [3+TAG_W+PASS_W-1:0] m_axis_tuser,
+    output wire                    m_axis_tlast,
 
-    output wire [4*W-1:0] m_axis_tdata,
-    output wire           m_axis_tvalid,
-    input  wire           m_axis_tready,
-    output wire           m_axis_tuser,
-    output wire           m_axis_tlast,
-
-    output wire           stat_sat,
-    output wire           stat_sync_err
+    output wire                    stat_sat,
+    output wire                    stat_sync_err,
+    output wire                    stat_drop
 );
 
 // sf_mul's pipeline: ceil(log2 W / MUL_LEVELS) tree stages + 2 rounding stages
@@ -100,73 +108,107 @@ localparam DW = 4 * W;
 localparam LATENCY /*verilator public*/ = PIPE_STAGES + 3;
 /* verilator lint_on UNUSEDPARAM */
 
-`ifndef SYNTHESIS
-initial begin
-    if (W < 8 || W > 24) begin
-        $display("sf_comp: W must be 8..24 (got %0d)", W);
-        $finish;
+// tuser of a beat, and a beat's whole sideband {tlast, tuser} through the skids, the
+// pipeline and the FIFO
+localparam TU = 3 + TAG_W + PASS_W;
+localparam SW = TU + 1;
+
+// ---------------------------------------------------------------- parameter checks
+// An illegal parameter instantiates a module that does not exist, whose name says what
+// is wrong: elaboration stops with it in Verilator, Icarus and Yosys alike.
+generate
+    if (W < 8 || W > 24) begin : g_bad_w
+        sf_comp_parameter_W_must_be_8_to_24 u_bad();
     end
-end
-`endif
+    if (ROUND != 0 && ROUND != 1) begin : g_bad_round
+        sf_comp_parameter_ROUND_must_be_0_or_1 u_bad();
+    end
+    if (MUL_LEVELS < 1) begin : g_bad_mul_levels
+        sf_comp_parameter_MUL_LEVELS_must_be_at_least_1 u_bad();
+    end
+    if (OUT_DEPTH < 0) begin : g_bad_out_depth
+        sf_comp_parameter_OUT_DEPTH_must_be_0_or_more u_bad();
+    end
+    if (MUL_DSP != 0 && MUL_DSP != 1) begin : g_bad_mul_dsp
+        sf_comp_parameter_MUL_DSP_must_be_0_or_1 u_bad();
+    end
+    if (TAG_W < 1 || TAG_W > 16) begin : g_bad_tag_w
+        sf_comp_parameter_TAG_W_must_be_1_to_16 u_bad();
+    end
+    if (PASS_W < 0) begin : g_bad_pass_w
+        sf_comp_parameter_PASS_W_must_be_0_or_more u_bad();
+    end
+endgenerate
 
 // ---------------------------------------------------------------- input skids
 wire [DW-1:0] a_data, b_data;
-wire [1:0]    a_side, b_side;
+wire [SW-1:0] a_side, b_side;
 wire          a_valid, b_valid;
 wire          a_pop, b_pop;
 
-sf_skid #(.DATA_WIDTH(DW), .SIDE_WIDTH(2)) u_skid_a (
+sf_skid #(.DATA_WIDTH(DW), .SIDE_WIDTH(SW)) u_skid_a (
     .clk(clk), .rst(rst),
     .s_data(s_axis_a_tdata), .s_side({s_axis_a_tlast, s_axis_a_tuser}),
     .s_valid(s_axis_a_tvalid), .s_ready(s_axis_a_tready),
     .m_data(a_data), .m_side(a_side), .m_valid(a_valid), .m_ready(a_pop)
 );
 
-sf_skid #(.DATA_WIDTH(DW), .SIDE_WIDTH(2)) u_skid_b (
+sf_skid #(.DATA_WIDTH(DW), .SIDE_WIDTH(SW)) u_skid_b (
     .clk(clk), .rst(rst),
     .s_data(s_axis_b_tdata), .s_side({s_axis_b_tlast, s_axis_b_tuser}),
     .s_valid(s_axis_b_tvalid), .s_ready(s_axis_b_tready),
     .m_data(b_data), .m_side(b_side), .m_valid(b_valid), .m_ready(b_pop)
 );
 
-// tuser/tlast of the heads from the skids' register copies (m_side), not through the
-// entry mux: they decide the join and the F/K order, the chip's control paths.
-wire a_user = a_side[0];
-wire a_last = a_side[1];
-wire b_user = b_side[0];
-wire b_last = b_side[1];
+// The heads' sideband from the skids' register copies (m_side), not through the entry
+// mux: it decides the join and the F/K order, the chip's control paths.
+wire             a_sof = a_side[0];
+wire             b_sof = b_side[0];
+wire             a_last = a_side[TU];
+wire             b_last = b_side[TU];
+wire [TAG_W-1:0] a_tag = a_side[3 +: TAG_W];
+wire [TAG_W-1:0] b_tag = b_side[3 +: TAG_W];
 
 // ---------------------------------------------------------------- join
-// An input is "in frame" once it has presented a SOF since reset; before that its
-// beats are dropped so that both inputs start joining at their own SOF.
-reg in_frame_a_reg = 1'b0;
-reg in_frame_b_reg = 1'b0;
-reg [OCC_W-1:0] occ_reg = {OCC_W{1'b0}}, occ_next;
-reg cfg_zmode_reg = 1'b0;
-reg cfg_b_front_reg = 1'b0;
-reg sync_err_reg = 1'b0;
-reg sat_reg = 1'b0;
+// drop_*_reg: the input discards beats until its next start of frame (after reset, and
+// after a resynchronisation that dropped its head).
+reg drop_a_reg, drop_b_reg;
+reg [OCC_W-1:0] occ_reg, occ_next;
+reg cfg_zmode_reg, cfg_b_front_reg;
+reg sync_err_reg, drop_seen_reg, sat_reg;
 
-wire a_join_ok = a_valid && (in_frame_a_reg || a_user);
-wire b_join_ok = b_valid && (in_frame_b_reg || b_user);
 // credit == (occ_reg < CAP), kept as a register computed a cycle early, so that the
 // compare is not in the join path. Its next value is chosen among three compares of
 // occ_reg (same / one more / one less), so join_fire and the output handshake only
 // drive the final select, not an increment followed by a compare.
-reg credit_reg = 1'b1;
+reg credit_reg;
 wire credit = credit_reg;
 wire [31:0] occ_32 = {{(32-OCC_W){1'b0}}, occ_reg};
 wire credit_same = occ_32 < CAP;
 wire credit_inc = occ_32 + 1 < CAP;
 wire credit_dec = occ_32 < CAP + 1;
-wire join_fire = a_join_ok && b_join_ok && credit;
 
-assign a_pop = join_fire || (a_valid && !in_frame_a_reg && !a_user);
-assign b_pop = join_fire || (b_valid && !in_frame_b_reg && !b_user);
+// A head in its drop state that is no SOF is discarded.
+wire a_skip = a_valid && drop_a_reg && !a_sof;
+wire b_skip = b_valid && drop_b_reg && !b_sof;
+// Both heads present and not being discarded: they pair, or one is dropped to realign.
+wire heads = a_valid && b_valid && !a_skip && !b_skip;
+wire tags_equal = a_tag == b_tag;
+// Of two SOFs with different tags, a's frame is the newer when (a - b) mod 2^TAG_W is in
+// [1, 2^(TAG_W-1)] (an equal split counts as a newer): the other, older, frame is dropped.
+wire [TAG_W-1:0] tag_diff = a_tag - b_tag;
+wire a_newer = {1'b0, tag_diff} <= (1 << (TAG_W - 1));
+wire pair = heads && (a_sof == b_sof) && (!a_sof || tags_equal);
+wire a_resync = heads && (a_sof ? (b_sof && !tags_equal && !a_newer) : b_sof);
+wire b_resync = heads && (b_sof ? (a_sof && !tags_equal && a_newer) : a_sof);
+wire join_fire = pair && credit;
 
-// Configuration of this beat: the live inputs on a SOF beat, else the captured frame's.
-wire zmode_j = a_user ? cfg_zmode : cfg_zmode_reg;
-wire b_front_j = a_user ? cfg_b_front : cfg_b_front_reg;
+assign a_pop = join_fire || a_skip || a_resync;
+assign b_pop = join_fire || b_skip || b_resync;
+
+// Configuration of this beat: a's SOF beat's own bits, else the captured frame's.
+wire zmode_j = a_sof ? a_side[1] : cfg_zmode_reg;
+wire b_front_j = a_sof ? a_side[2] : cfg_b_front_reg;
 
 wire m_handshake = m_axis_tvalid && m_axis_tready;
 
@@ -180,10 +222,10 @@ always @* begin
 end
 
 // ---------------------------------------------------------------- S0: joined pair, F/K order
-reg           v0_reg = 1'b0;
+reg           v0_reg;
 reg           z0_reg;
 reg           take_k0_reg;
-reg           user0_reg, last0_reg;
+reg [SW-1:0]  side0_reg;
 reg [4*W-1:0] f0_reg, k0_reg;
 
 // Z mode: K wins only when strictly nearer (a tie goes to F). Compared here, on the
@@ -197,8 +239,7 @@ always @(posedge clk) begin
     v0_reg <= join_fire;
     z0_reg <= zmode_j;
     take_k0_reg <= zmode_j && (b_front_j ? a_nearer : b_nearer);
-    user0_reg <= a_user;
-    last0_reg <= a_last;
+    side0_reg <= a_side;
     f0_reg <= b_front_j ? b_data : a_data;
     k0_reg <= b_front_j ? a_data : b_data;
 
@@ -233,21 +274,23 @@ sf_mul #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .MUL_DSP(MUL_DSP)) u_tmu
 // 4W-wide delay line serves both modes.
 
 // The one-bit delay lines are vectors shifted as a whole (bit 1 = the stage after S0),
-// one statement each in a Verilated model instead of one per stage and bit.
+// one statement each in a Verilated model instead of one per stage and bit; the beats'
+// sideband ({tlast, tuser}) travels beside the pixel in side_pipe.
 reg [4*W-1:0] p_pipe [1:MUL_LATENCY];
-reg [MUL_LATENCY:1] v_pipe = {MUL_LATENCY{1'b0}};
-reg [MUL_LATENCY:1] z_pipe, user_pipe, last_pipe;
+reg [SW-1:0]  side_pipe [1:MUL_LATENCY];
+reg [MUL_LATENCY:1] v_pipe;
+reg [MUL_LATENCY:1] z_pipe;
 
 integer i;
 always @(posedge clk) begin
     p_pipe[1] <= take_k0_reg ? k0_reg : f0_reg;
+    side_pipe[1] <= side0_reg;
     for (i = 2; i <= MUL_LATENCY; i = i + 1) begin
         p_pipe[i] <= p_pipe[i-1];
+        side_pipe[i] <= side_pipe[i-1];
     end
     v_pipe <= {v_pipe[MUL_LATENCY-1:1], v0_reg};
     z_pipe <= {z_pipe[MUL_LATENCY-1:1], z0_reg};
-    user_pipe <= {user_pipe[MUL_LATENCY-1:1], user0_reg};
-    last_pipe <= {last_pipe[MUL_LATENCY-1:1], last0_reg};
 
     if (rst) begin
         v_pipe <= {MUL_LATENCY{1'b0}};
@@ -272,23 +315,22 @@ always @* begin
     res[3*W +: W] = mul_out[3*W +: W];
 end
 
-reg           vl_reg = 1'b0;
+reg           vl_reg;
 reg [DW-1:0]  out_data_reg;
-reg [1:0]     out_side_reg;
+reg [SW-1:0]  out_side_reg;
 // Which lanes of the last beat clipped (volume mode, valid beats only). Registered
 // first and ORed into the sticky flag a cycle later, so that the flag's enable is not
 // at the end of the add's carry chain (the critical path on iCE40 HX8K otherwise).
-reg [2:0]     sat_lanes_reg = 3'b000;
+reg [2:0]     sat_lanes_reg;
 
 always @(posedge clk) begin
     vl_reg <= v_end;
     out_data_reg <= z_end ? p_end : res;
-    out_side_reg <= {last_pipe[MUL_LATENCY], user_pipe[MUL_LATENCY]};
+    out_side_reg <= side_pipe[MUL_LATENCY];
     sat_lanes_reg <= lane_sat & {3{v_end && !z_end}};
-
-    if (|sat_lanes_reg) begin
-        sat_reg <= 1'b1;
-    end
+    // An OR, not an if: an unknown clip bit makes the flag unknown in simulation as it
+    // would in gates (an if would silently keep the old value).
+    sat_reg <= sat_reg | (|sat_lanes_reg);
 
     if (rst) begin
         vl_reg <= 1'b0;
@@ -302,13 +344,13 @@ end
 // (maps onto block RAM where there is one). The credit counter guarantees a write
 // never finds it full, so there is no write-side ready.
 reg [DW-1:0]    mem_data [0:OUT_DEPTH_EFF-1];
-reg [1:0]       mem_side [0:OUT_DEPTH_EFF-1];
-reg [PTR_W-1:0] wr_ptr_reg = {PTR_W{1'b0}};
-reg [PTR_W-1:0] rd_ptr_reg = {PTR_W{1'b0}};
-reg [PTR_W:0]   fifo_count_reg = {(PTR_W+1){1'b0}};
+reg [SW-1:0]    mem_side [0:OUT_DEPTH_EFF-1];
+reg [PTR_W-1:0] wr_ptr_reg;
+reg [PTR_W-1:0] rd_ptr_reg;
+reg [PTR_W:0]   fifo_count_reg;
 reg [DW-1:0]    m_data_reg;
-reg [1:0]       m_side_reg;
-reg             m_valid_reg = 1'b0;
+reg [SW-1:0]    m_side_reg;
+reg             m_valid_reg;
 
 wire fifo_wr = vl_reg;
 wire fifo_rd = (fifo_count_reg != 0) && (!m_valid_reg || m_axis_tready);
@@ -360,37 +402,38 @@ always @(posedge clk) begin
     end else begin
         credit_reg <= credit_same;
     end
-    if (join_fire && a_user) begin
-        cfg_zmode_reg <= cfg_zmode;
-        cfg_b_front_reg <= cfg_b_front;
+    if (join_fire && a_sof) begin
+        cfg_zmode_reg <= a_side[1];
+        cfg_b_front_reg <= a_side[2];
     end
-    if (join_fire) begin
-        in_frame_a_reg <= 1'b1;
-        in_frame_b_reg <= 1'b1;
-        if (a_user != b_user || a_last != b_last) begin
-            sync_err_reg <= 1'b1;
-        end
-    end
+    // An input leaves its drop state when its SOF is joined, and enters it when a
+    // resynchronisation drops its head.
+    drop_a_reg <= (drop_a_reg || a_resync) && !join_fire;
+    drop_b_reg <= (drop_b_reg || b_resync) && !join_fire;
+    sync_err_reg <= sync_err_reg || a_resync || b_resync || (join_fire && a_last != b_last);
+    drop_seen_reg <= drop_seen_reg || a_skip || b_skip || a_resync || b_resync;
 
     if (rst) begin
         occ_reg <= {OCC_W{1'b0}};
         credit_reg <= 1'b1;
-        in_frame_a_reg <= 1'b0;
-        in_frame_b_reg <= 1'b0;
+        drop_a_reg <= 1'b1;
+        drop_b_reg <= 1'b1;
         cfg_zmode_reg <= 1'b0;
         cfg_b_front_reg <= 1'b0;
         sync_err_reg <= 1'b0;
+        drop_seen_reg <= 1'b0;
     end
 end
 
 assign m_axis_tdata = m_data_reg;
-assign m_axis_tuser = m_side_reg[0];
-assign m_axis_tlast = m_side_reg[1];
+assign m_axis_tuser = m_side_reg[TU-1:0];
+assign m_axis_tlast = m_side_reg[TU];
 // Low while rst is high (AXI: "during reset, TVALID must be driven LOW"), also in
 // the first reset cycle, before m_valid_reg has cleared (docs/reliability.md).
 assign m_axis_tvalid = m_valid_reg && !rst;
 assign stat_sat = sat_reg;
 assign stat_sync_err = sync_err_reg;
+assign stat_drop = drop_seen_reg;
 
 endmodule
 

@@ -59,18 +59,22 @@ localparam MUL_STAGES = (NL + MUL_LEVELS - 1) / MUL_LEVELS;
 localparam LATENCY = MUL_STAGES + 2;
 /* verilator lint_on UNUSEDPARAM */
 
-`ifndef SYNTHESIS
-initial begin
-    if (W < 8 || W > 24) begin
-        $display("sf_mul: W must be 8..24 (got %0d)", W);
-        $finish;
+// An illegal parameter instantiates a module that does not exist, whose name says what
+// is wrong: elaboration stops with it in Verilator, Icarus and Yosys alike.
+generate
+    if (W < 8 || W > 24) begin : g_bad_w
+        sf_mul_parameter_W_must_be_8_to_24 u_bad();
     end
-    if (MUL_LEVELS < 1) begin
-        $display("sf_mul: MUL_LEVELS must be >= 1 (got %0d)", MUL_LEVELS);
-        $finish;
+    if (MUL_LEVELS < 1) begin : g_bad_mul_levels
+        sf_mul_parameter_MUL_LEVELS_must_be_at_least_1 u_bad();
     end
-end
-`endif
+    if (ROUND != 0 && ROUND != 1) begin : g_bad_round
+        sf_mul_parameter_ROUND_must_be_0_or_1 u_bad();
+    end
+    if (MUL_DSP != 0 && MUL_DSP != 1) begin : g_bad_mul_dsp
+        sf_mul_parameter_MUL_DSP_must_be_0_or_1 u_bad();
+    end
+endgenerate
 
 // The full product x*y, 2W bits, MUL_STAGES clocks after x, y.
 wire [2*W-1:0] p;

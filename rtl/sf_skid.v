@@ -49,11 +49,11 @@ module sf_skid #
 
 reg [DATA_WIDTH-1:0] mem0_reg, mem1_reg;
 reg [SIDE_WIDTH-1:0] side0_reg, side1_reg;
-reg                  wr_ptr_reg = 1'b0;
-reg                  rd_ptr_reg = 1'b0;
-reg [1:0]            count_reg = 2'd0;
-reg                  s_ready_reg = 1'b0;
-reg                  m_valid_reg = 1'b0;
+reg                  wr_ptr_reg;
+reg                  rd_ptr_reg;
+reg [1:0]            count_reg;
+reg                  s_ready_reg;
+reg                  m_valid_reg;
 reg [SIDE_WIDTH-1:0] side_reg;
 
 wire push = s_valid && s_ready_reg;

@@ -13,15 +13,17 @@
  * runs ahead of the RTL; the RTL's sticky flags may therefore lag the model's but
  * never lead them, and must equal them once the phase has drained.
  *
- * Configuration pins: in "window" phases the bench drives a frame's cfg_zmode and
- * cfg_b_front from the cycle its first SOF beat is offered until the output SOF beat
- * comes out, and random garbage at every other cycle, so any sampling other than
- * "captured with the SOF beat" is caught. Sources hold back the next SOF while a
- * window is open.
+ * Configuration travels with the frame: every SOF beat carries its frame's mode, front
+ * bit and tag (and, on the instances with PASS_W > 0, header bits to pass on) in tuser;
+ * the other beats carry random bits there, so any sampling other than "from a's SOF
+ * beat" is caught. Framing phases break the pairing on purpose (tags a frame apart,
+ * mid-frame resets while the sources go on, a source that never sets tuser, frames of
+ * different lengths): the chip must drop exactly the beats the model drops and flag it.
  *
  * Checks that could pass vacuously are shown to fail: the same comparison is run
- * against deliberately wrong models (truncating vs rounding, live instead of captured
- * configuration, one expected beat skipped) and must report mismatches; the identity
+ * against deliberately wrong models (truncating vs rounding, the configuration read from
+ * every beat instead of the SOF, no tag compare, one expected beat skipped) and must
+ * report mismatches; the identity
  * property must fail on the truncating instances; the full-rate check must fail on
  * the instance whose output FIFO is below full-rate depth.
  *
@@ -103,6 +105,16 @@ static uint32_t get_bits(const uint32_t *words, int pos, int n)
     return (uint32_t)((v >> sh) & (((uint64_t)1 << n) - 1));
 }
 
+static void put_user(uint32_t *words, int inst, uint64_t u)
+{
+    put_bits(words, inst * CHIP_TB_USLOT, CHIP_TB_USLOT, (uint32_t)u);
+}
+
+static uint64_t get_user(const uint32_t *words, int inst)
+{
+    return get_bits(words, inst * CHIP_TB_USLOT, CHIP_TB_USLOT);
+}
+
 static void put_px(uint32_t *words, int inst, int w, const uint32_t px[SF_LANES])
 {
     for (int l = 0; l < SF_LANES; l++)
@@ -118,8 +130,12 @@ static void get_px(const uint32_t *words, int inst, int w, uint32_t px[SF_LANES]
 /* ------------------------------------------------------------------ phases */
 
 typedef enum { GEN_VALID, GEN_ANY, GEN_DIRECTED, GEN_EXH8 } gen_kind;
-typedef enum { CFG_CONST, CFG_WINDOW } cfg_kind;
-typedef enum { WRONG_NONE, WRONG_ROUND, WRONG_LIVE_CFG, WRONG_SKIP } wrong_kind;
+typedef enum { CFG_CONST, CFG_FRAME } cfg_kind;
+typedef enum { WRONG_NONE, WRONG_ROUND, WRONG_LIVE_CFG, WRONG_NO_TAG, WRONG_SKIP } wrong_kind;
+/* Framing broken on purpose: b's tags one frame ahead of a's; a reset while a has just
+ * started its third frame and b is one beat short of finishing its second (the sources
+ * go on); a source b that never sets tuser. */
+typedef enum { FRAMING_OK, FRAMING_TAG_SKEW, FRAMING_RESET_SKEW, FRAMING_NO_SOF } framing_kind;
 
 typedef struct phase {
     const char *name;
@@ -136,6 +152,7 @@ typedef struct phase {
     int rate;            /* measure latency and bubbles (needs no gaps, no bp) */
     int props;           /* check identity / absorption / Z-min on the outputs */
     int faults;          /* each source breaks the protocol once: its monitor must fire */
+    framing_kind framing;
 } phase;
 
 /* ------------------------------------------------------------------ protocol monitors */
@@ -164,8 +181,6 @@ static const int fault_input[NFAULT] = {0, 1, 0, 1, 1};
 typedef struct rec {
     sf_chip_beat beat;
     long frame;
-    int zmode, bf;        /* the frame's configuration */
-    int live_z, live_bf;  /* the pins in the cycle of the handshake */
 } rec;
 
 typedef struct exp_rec {
@@ -195,7 +210,7 @@ typedef struct src {
 } src;
 
 typedef struct inst {
-    int id, w, round, ml, od, dsp;
+    int id, w, round, ml, od, dsp, tag_w, pass_w;
     uint32_t max;
     int active;
     long beats; /* per input this phase: a throttled instance (small OUT_DEPTH) takes fewer */
@@ -204,16 +219,19 @@ typedef struct inst {
     expq qe;
     sf_chip_state st;
     rng r;
-    long window; /* frame whose SOF configuration window is open, -1 none */
     uint64_t seed;
     int cz, cbf; /* constant configuration of CFG_CONST phases */
     /* counters */
     long in_a, in_b, out, joined, mism, extra, overflow, flag_early;
-    long prop_checked, prop_viol, lost_exp, lost_in, out_after_reset;
+    long prop_checked, prop_viol, lost_exp, lost_in, out_after_reset, dropped;
     int skipped;
     long first_in, last_in, first_out, last_out, in_both;
     long reset_at[3];
     int reset_len[3], reset_left, resets_done;
+    int skew_reset;    /* FRAMING_RESET_SKEW: 0 before, 1 in, 2 after the reset */
+    long first_tag;    /* tag of the first SOF out (after the reset under FRAMING_RESET_SKEW), -1 none */
+    int extra_frame;   /* FRAMING_TAG_SKEW: the input (0 a, 1 b) that makes one frame more, -1 none */
+    long last_take;    /* cycle of the last input handshake */
     char first_err[320];
     int done_at_cycle;
     sf_chip_cyc cm;  /* cycle-accurate model, compared on every port every cycle */
@@ -237,6 +255,8 @@ typedef struct bench {
     uint32_t mon_before[NMON];
     long mon_cycle[CHIP_TB_NINST][NMON];
     int mon_fired;      /* some monitor fired in this phase */
+    int mon_ignore[NMON]; /* monitors this phase may set: a broken input framing gives a
+                           * truncated output frame, which chk_m rightly reports */
 } bench;
 
 static void q_push(recq *q, const rec *r, long *overflow)
@@ -276,7 +296,9 @@ static exp_rec e_pop(expq *q)
 /* The phase's frame size, or a random one (the same on both inputs). */
 static void frame_size(const phase *ph, const inst *it, long f, int *fw, int *fh)
 {
-    if (ph->fw) {
+    if (ph->fw < 0) {
+        *fw = *fh = 1 + (int)(f & 1);
+    } else if (ph->fw) {
         *fw = ph->fw;
         *fh = ph->fh;
     } else {
@@ -354,25 +376,41 @@ static void gen_px(const phase *ph, inst *it, src *s, long k, int front, uint32_
     }
 }
 
-/* Make the next beat of a source, if it may: returns 0 to idle this cycle. */
+/* Beats a source may make in this phase: FRAMING_RESET_SKEW holds each source at its
+ * point of the reset (a: one beat into its third frame; b: one beat short of the end
+ * of its second) until the reset has been applied. */
+static long src_limit(const phase *ph, const inst *it, int in)
+{
+    long p = (long)ph->fw * ph->fh;
+    if (ph->framing == FRAMING_TAG_SKEW && in == it->extra_frame)
+        return it->beats + p;
+    if (ph->framing != FRAMING_RESET_SKEW || it->skew_reset == 2)
+        return it->beats;
+    return in ? 2 * p - 1 : 2 * p + 1;
+}
+
+/* Make the next beat of a source, if it may: returns 0 to idle this cycle. Its SOF
+ * beats carry their frame's configuration, its tag (the frame number, one ahead on b
+ * under FRAMING_TAG_SKEW) and random header bits; its other beats random bits above
+ * tuser[0]. Under FRAMING_NO_SOF, source b never sets tuser[0]. */
 static int src_make(const phase *ph, inst *it, src *s, int in)
 {
-    if (s->made >= it->beats)
+    if (s->made >= src_limit(ph, it, in))
         return 0;
     int sof = s->x == 0 && s->y == 0;
-    if (sof && ph->cfg == CFG_WINDOW) {
-        if (it->window < 0)
-            it->window = s->frame;
-        else if (it->window != s->frame)
-            return 0; /* another frame's SOF window is open */
-    }
     rec *r = &s->cur;
     memset(r, 0, sizeof *r);
     r->frame = s->frame;
-    frame_cfg(ph, it, s->frame, &r->zmode, &r->bf);
-    int front = (in == 1) == (r->bf != 0);
+    int zmode, bf;
+    frame_cfg(ph, it, s->frame, &zmode, &bf);
+    int front = (in == 1) == (bf != 0);
     gen_px(ph, it, s, s->made, front, r->beat.px);
-    r->beat.user = sof;
+    uint64_t tumask = (1ull << (3 + it->tag_w + it->pass_w)) - 1, h = rng_next(&s->r);
+    long tag = s->frame + (ph->framing == FRAMING_TAG_SKEW && in == 1);
+    if (sof && !(ph->framing == FRAMING_NO_SOF && in == 1))
+        r->beat.user = sf_tuser(1, zmode, bf, (unsigned)tag, it->tag_w, h >> 8) & tumask;
+    else
+        r->beat.user = h & tumask & ~1ull;
     r->beat.last = s->x == s->fw - 1;
     s->made++;
     if (++s->x == s->fw) {
@@ -388,14 +426,19 @@ static int src_make(const phase *ph, inst *it, src *s, int in)
 
 static void inst_start(bench *b, inst *it, const phase *ph, int pidx)
 {
-    int id = it->id, w = it->w, round = it->round, ml = it->ml, od = it->od, dsp = it->dsp;
+    int id = it->id, w = it->w, round = it->round, ml = it->ml, od = it->od, dsp = it->dsp, tag_w = it->tag_w,
+        pass_w = it->pass_w;
     memset(it, 0, sizeof *it);
     it->id = id; it->w = w; it->round = round; it->ml = ml; it->od = od; it->dsp = dsp;
+    it->tag_w = tag_w; it->pass_w = pass_w;
     it->max = sf_max(w);
     it->active = !(ph->w8_only && w != 8);
     /* An instance whose FIFO is below full-rate depth runs at a fraction of a pixel per
      * clock; a quarter of the beats keeps it from setting the length of every phase. */
     it->beats = ph->beats;
+    it->extra_frame = -1;
+    if (ph->framing == FRAMING_TAG_SKEW) /* the input whose first frame is dropped makes one frame more */
+        it->extra_frame = sf_tag_newer(0, 1, tag_w) ? 1 : 0;
     if (od > 0 && od < sf_chip_out_depth_min(w, ml) && ph->beats >= 4000)
         it->beats = ph->beats / 4;
     it->seed = mix64(b->seed ^ ((uint64_t)pidx << 40) ^ ((uint64_t)id << 32));
@@ -404,15 +447,15 @@ static void inst_start(bench *b, inst *it, const phase *ph, int pidx)
     it->sb.r.s = it->seed ^ 0x3333;
     it->cz = (int)(mix64(it->seed) & 1);
     it->cbf = (int)((mix64(it->seed) >> 1) & 1);
-    it->window = -1;
     it->fault = id % NFAULT;
+    it->first_tag = -1;
     it->fault_cycle = -1;
     frame_geom(ph, it, 0, 0, &it->sa.fw, &it->sa.fh);
     frame_geom(ph, it, 0, 1, &it->sb.fw, &it->sb.fh);
     sf_chip_cfg cfg = {w, round};
     if (ph->wrong == WRONG_ROUND)
         cfg.round = !round;
-    sf_chip_reset(&it->st, cfg);
+    sf_chip_reset(&it->st, cfg, ph->wrong == WRONG_NO_TAG ? 0 : tag_w); /* tag_w 0: no tag compare */
     it->first_in = it->first_out = -1;
     if (ph->resets) {
         /* Mid-frame (frames are 37 wide, odd offsets), lengths 1..3 cycles. */
@@ -423,7 +466,7 @@ static void inst_start(bench *b, inst *it, const phase *ph, int pidx)
     }
     it->done_at_cycle = -1;
     sf_err err;
-    if (sf_chip_cyc_init(&it->cm, (sf_chip_cfg){w, round}, ml, od, &err)) {
+    if (sf_chip_cyc_init(&it->cm, (sf_chip_cfg){w, round}, ml, od, tag_w, &err)) {
         fprintf(stderr, "chip_top instance %d: %s\n", id, err.msg);
         exit(2);
     }
@@ -442,6 +485,13 @@ static void inst_drive(bench *b, inst *it, const phase *ph)
             it->reset_left = it->reset_len[it->resets_done];
         rst = 1;
     }
+    if (ph->framing == FRAMING_RESET_SKEW && it->skew_reset == 0 && it->in_a == src_limit(ph, it, 0) &&
+        it->in_b == src_limit(ph, it, 1)) {
+        it->skew_reset = 1; /* both sources at their point: two cycles of reset */
+        it->reset_left = 2;
+    }
+    if (it->skew_reset == 1)
+        rst = 1;
     set_bit(&bus->rst, i, rst);
 
     src *ss[2] = {&it->sa, &it->sb};
@@ -458,7 +508,7 @@ static void inst_drive(bench *b, inst *it, const phase *ph)
              * so the models still agree with the chip: only the monitor may notice. */
             int now = 0;
             if (it->fault == FAULT_B_EXTRA_LINE)
-                now = s->offering && s->cur.frame == 1 && s->cur.beat.user;
+                now = s->offering && s->cur.frame == 1 && sf_tuser_sof(s->cur.beat.user);
             else if (stalled && b->cycle >= 200) {
                 now = 1;
                 if (it->fault == FAULT_A_DROP_VALID || it->fault == FAULT_B_DROP_VALID)
@@ -472,21 +522,10 @@ static void inst_drive(bench *b, inst *it, const phase *ph)
         uint32_t *td = in ? bus->b_tdata : bus->a_tdata;
         put_px(td, i, it->w, s->cur.beat.px);
         set_bit(in ? &bus->b_tvalid : &bus->a_tvalid, i, valid);
-        set_bit(in ? &bus->b_tuser : &bus->a_tuser, i, s->cur.beat.user);
+        put_user(in ? bus->b_tuser : bus->a_tuser, i, s->cur.beat.user);
         set_bit(in ? &bus->b_tlast : &bus->a_tlast, i, s->cur.beat.last);
     }
     set_bit(&bus->m_tready, i, !rng_chance(&it->r, ph->bp));
-
-    int z, bf;
-    if (ph->cfg == CFG_WINDOW && it->window < 0) {
-        uint64_t g = rng_next(&it->r); /* garbage between windows */
-        z = (int)(g & 1);
-        bf = (int)((g >> 1) & 1);
-    } else {
-        frame_cfg(ph, it, it->window < 0 ? 0 : it->window, &z, &bf);
-    }
-    set_bit(&bus->cfg_zmode, i, z);
-    set_bit(&bus->cfg_b_front, i, bf);
 }
 
 static void note_err(inst *it, const char *fmt, long n, const uint32_t *got, const uint32_t *exp)
@@ -528,36 +567,34 @@ static void check_props(inst *it, const exp_rec *e, const uint32_t got[SF_LANES]
         it->prop_viol++;
 }
 
-/* Run the model over what the inputs have delivered: drop, then join. */
+/* Run the model over what the inputs have delivered: drops, resynchronisations, joins. */
 static void model_advance(inst *it, const phase *ph)
 {
     for (;;) {
-        if (it->qa.n && sf_chip_drops(&it->st, 0, &it->qa.r[it->qa.head].beat)) {
-            q_pop(&it->qa);
-            continue;
+        const rec *ra = it->qa.n ? &it->qa.r[it->qa.head] : NULL, *rb = it->qb.n ? &it->qb.r[it->qb.head] : NULL;
+        if (ph->wrong == WRONG_LIVE_CFG && ra && rb && !sf_tuser_sof(ra->beat.user)) {
+            /* Wrong on purpose: a chip that read the configuration bits of every beat. */
+            it->st.mode = sf_tuser_zmode(ra->beat.user) ? SF_MODE_Z : SF_MODE_VOLUME;
+            it->st.b_front = sf_tuser_b_front(ra->beat.user);
         }
-        if (it->qb.n && sf_chip_drops(&it->st, 1, &it->qb.r[it->qb.head].beat)) {
-            q_pop(&it->qb);
-            continue;
-        }
-        if (!it->qa.n || !it->qb.n)
-            return;
-        const rec *ra = &it->qa.r[it->qa.head], *rb = &it->qb.r[it->qb.head];
         exp_rec e;
         memset(&e, 0, sizeof e);
-        if (ph->wrong == WRONG_LIVE_CFG && !ra->beat.user) {
-            /* Wrong on purpose: a chip that used the pins of every beat. */
-            it->st.mode = ra->live_z ? SF_MODE_Z : SF_MODE_VOLUME;
-            it->st.b_front = ra->live_bf;
+        int act = sf_chip_step(&it->st, ra ? &ra->beat : NULL, rb ? &rb->beat : NULL, &e.out);
+        if (!act)
+            return;
+        if (act & SF_CHIP_JOINED) {
+            e.f = it->st.b_front ? rb->beat : ra->beat;
+            e.k = it->st.b_front ? ra->beat : rb->beat;
+            e.mode = it->st.mode;
+            e_push(&it->qe, &e, &it->overflow);
+            it->joined++;
+        } else {
+            it->dropped += ((act & SF_CHIP_POP_A) != 0) + ((act & SF_CHIP_POP_B) != 0);
         }
-        sf_chip_join(&it->st, &ra->beat, &rb->beat, ra->zmode, ra->bf, &e.out);
-        e.f = it->st.b_front ? rb->beat : ra->beat;
-        e.k = it->st.b_front ? ra->beat : rb->beat;
-        e.mode = it->st.mode;
-        e_push(&it->qe, &e, &it->overflow);
-        it->joined++;
-        q_pop(&it->qa);
-        q_pop(&it->qb);
+        if (act & SF_CHIP_POP_A)
+            q_pop(&it->qa);
+        if (act & SF_CHIP_POP_B)
+            q_pop(&it->qb);
     }
 }
 
@@ -568,14 +605,12 @@ static void cyc_compare(inst *it, const chip_tb_bus *bus)
     sf_chip_in in;
     memset(&in, 0, sizeof in);
     in.rst = bit_of(bus->rst, i);
-    in.cfg_zmode = bit_of(bus->cfg_zmode, i);
-    in.cfg_b_front = bit_of(bus->cfg_b_front, i);
     get_px(bus->a_tdata, i, it->w, in.a.px);
-    in.a.user = bit_of(bus->a_tuser, i);
+    in.a.user = get_user(bus->a_tuser, i);
     in.a.last = bit_of(bus->a_tlast, i);
     in.a_valid = bit_of(bus->a_tvalid, i);
     get_px(bus->b_tdata, i, it->w, in.b.px);
-    in.b.user = bit_of(bus->b_tuser, i);
+    in.b.user = get_user(bus->b_tuser, i);
     in.b.last = bit_of(bus->b_tlast, i);
     in.b_valid = bit_of(bus->b_tvalid, i);
     in.m_ready = bit_of(bus->m_tready, i);
@@ -583,11 +618,11 @@ static void cyc_compare(inst *it, const chip_tb_bus *bus)
     sf_chip_cyc_eval(&it->cm, &in, &o);
     int bad = o.a_ready != bit_of(bus->a_tready, i) || o.b_ready != bit_of(bus->b_tready, i) ||
               o.m_valid != bit_of(bus->m_tvalid, i) || o.stat_sat != bit_of(bus->stat_sat, i) ||
-              o.stat_sync_err != bit_of(bus->stat_sync_err, i);
+              o.stat_sync_err != bit_of(bus->stat_sync_err, i) || o.stat_drop != bit_of(bus->stat_drop, i);
     if (o.m_valid) {
         uint32_t got[SF_LANES];
         get_px(bus->m_tdata, i, it->w, got);
-        bad |= o.m.user != bit_of(bus->m_tuser, i) || o.m.last != bit_of(bus->m_tlast, i);
+        bad |= o.m.user != get_user(bus->m_tuser, i) || o.m.last != bit_of(bus->m_tlast, i);
         for (int c = 0; c < SF_LANES; c++)
             bad |= got[c] != o.m.px[c];
     }
@@ -595,10 +630,10 @@ static void cyc_compare(inst *it, const chip_tb_bus *bus)
     if (bad) {
         if (!it->cyc_diff)
             snprintf(it->cyc_err, sizeof it->cyc_err,
-                     "cycle %ld: rtl ready %d%d valid %d sat %d sync %d, model %d%d %d %d %d", it->cyc_cmp,
-                     bit_of(bus->a_tready, i), bit_of(bus->b_tready, i), bit_of(bus->m_tvalid, i),
-                     bit_of(bus->stat_sat, i), bit_of(bus->stat_sync_err, i), o.a_ready, o.b_ready,
-                     o.m_valid, o.stat_sat, o.stat_sync_err);
+                     "cycle %ld: rtl ready %d%d valid %d sat %d sync %d drop %d, model %d%d %d %d %d %d",
+                     it->cyc_cmp, bit_of(bus->a_tready, i), bit_of(bus->b_tready, i), bit_of(bus->m_tvalid, i),
+                     bit_of(bus->stat_sat, i), bit_of(bus->stat_sync_err, i), bit_of(bus->stat_drop, i),
+                     o.a_ready, o.b_ready, o.m_valid, o.stat_sat, o.stat_sync_err, o.stat_drop);
         it->cyc_diff++;
     }
     sf_chip_cyc_step(&it->cm, &in);
@@ -615,7 +650,8 @@ static void inst_sample(bench *b, inst *it, const phase *ph)
     if (bit_of(bus->m_tvalid, i) && bit_of(bus->m_tready, i)) {
         uint32_t got[SF_LANES];
         get_px(bus->m_tdata, i, it->w, got);
-        int gu = bit_of(bus->m_tuser, i), gl = bit_of(bus->m_tlast, i);
+        uint64_t gu = get_user(bus->m_tuser, i);
+        int gl = bit_of(bus->m_tlast, i);
         it->out++;
         if (it->first_out < 0)
             it->first_out = b->cycle;
@@ -626,6 +662,8 @@ static void inst_sample(bench *b, inst *it, const phase *ph)
             e_pop(&it->qe); /* wrong on purpose: lose one expected beat */
             it->skipped = 1;
         }
+        if (sf_tuser_sof(gu) && it->first_tag < 0 && (ph->framing != FRAMING_RESET_SKEW || it->skew_reset == 2))
+            it->first_tag = sf_tuser_tag(gu, it->tag_w);
         if (!it->qe.n) {
             it->extra++;
             if (!it->first_err[0])
@@ -643,8 +681,6 @@ static void inst_sample(bench *b, inst *it, const phase *ph)
             if (ph->props)
                 check_props(it, &e, got);
         }
-        if (gu && ph->cfg == CFG_WINDOW)
-            it->window = -1; /* this frame's SOF is out: the configuration may change */
     }
 
     src *ss[2] = {&it->sa, &it->sb};
@@ -655,8 +691,7 @@ static void inst_sample(bench *b, inst *it, const phase *ph)
         hs[in] = bit_of(in ? bus->b_tvalid : bus->a_tvalid, i) &&
                  bit_of(in ? bus->b_tready : bus->a_tready, i);
         if (hs[in]) {
-            s->cur.live_z = bit_of(bus->cfg_zmode, i);
-            s->cur.live_bf = bit_of(bus->cfg_b_front, i);
+            it->last_take = b->cycle;
             q_push(qs[in], &s->cur, &it->overflow);
             s->offering = 0;
             if (in)
@@ -673,7 +708,8 @@ static void inst_sample(bench *b, inst *it, const phase *ph)
     }
 
     /* The RTL's sticky flags may lag the (eager) model's, never lead them. */
-    if ((bit_of(bus->stat_sat, i) && !it->st.sat) || (bit_of(bus->stat_sync_err, i) && !it->st.sync_err))
+    if ((bit_of(bus->stat_sat, i) && !it->st.sat) || (bit_of(bus->stat_sync_err, i) && !it->st.sync_err) ||
+        (bit_of(bus->stat_drop, i) && !it->st.dropped))
         it->flag_early++;
 
     if (rst) {
@@ -681,20 +717,29 @@ static void inst_sample(bench *b, inst *it, const phase *ph)
         it->lost_exp += it->qe.n;
         it->lost_in += it->qa.n + it->qb.n;
         it->qa.n = it->qb.n = it->qe.n = 0;
-        sf_chip_reset(&it->st, it->st.cfg);
-        it->window = -1;
-        if (--it->reset_left == 0)
-            it->resets_done++;
+        sf_chip_reset(&it->st, it->st.cfg, it->st.tag_w);
+        if (--it->reset_left == 0) {
+            it->resets_done += ph->resets != 0;
+            it->skew_reset += it->skew_reset == 1;
+        }
         return;
     }
     model_advance(it, ph);
 }
 
-static int inst_drained(const inst *it, const phase *ph)
+static int inst_drained(const inst *it, const phase *ph, long cycle)
 {
     if (!it->active)
         return 1;
-    if (it->sa.made < it->beats || it->sb.made < it->beats || it->sa.offering || it->sb.offering)
+    if (ph->framing == FRAMING_NO_SOF) /* a waits for a SOF that never comes: run a while */
+        return cycle >= 20 * ph->beats && it->qe.n == 0;
+    /* Where framing is broken on purpose, the last frame of one input may wait inside the
+     * chip for a start of frame that never comes: done when both sources are. */
+    int broken = ph->sync_mismatch || ph->faults;
+    if (broken && cycle - it->last_take > 2000 && it->qe.n == 0)
+        return 1; /* nothing taken for 2000 cycles: the rest waits for a SOF */
+    if (it->sa.made < src_limit(ph, it, 0) || it->sb.made < src_limit(ph, it, 1) || it->sa.offering ||
+        it->sb.offering)
         return 0;
     return it->qe.n == 0 && (!ph->resets || it->resets_done == 3);
 }
@@ -705,7 +750,7 @@ static void mon_poll(bench *b)
 {
     for (int k = 0; k < NMON; k++) {
         uint32_t fresh = mon_mask(b->bus, k) & ~b->mon_before[k];
-        if (!fresh)
+        if (!fresh || b->mon_ignore[k])
             continue;
         for (int i = 0; i < b->ninst; i++)
             if (bit_of(fresh, i) && b->mon_cycle[i][k] < 0) {
@@ -779,8 +824,10 @@ static int mon_report(const bench *b, const phase *ph, int stopped)
 
 static int run_phase(bench *b, const phase *ph, int pidx, int report)
 {
-    for (int k = 0; k < NMON; k++)
+    for (int k = 0; k < NMON; k++) {
         b->mon_before[k] = mon_mask(b->bus, k);
+        b->mon_ignore[k] = k == MON_M && (ph->sync_mismatch || ph->framing != FRAMING_OK);
+    }
     for (int i = 0; i < CHIP_TB_NINST; i++)
         for (int k = 0; k < NMON; k++)
             b->mon_cycle[i][k] = -1;
@@ -808,8 +855,8 @@ static int run_phase(bench *b, const phase *ph, int pidx, int report)
         if (tail < 0) {
             int all = 1;
             for (int i = 0; i < b->ninst; i++) {
-                all &= inst_drained(&b->in[i], ph);
-                if (inst_drained(&b->in[i], ph) && b->in[i].done_at_cycle < 0)
+                all &= inst_drained(&b->in[i], ph, b->cycle);
+                if (inst_drained(&b->in[i], ph, b->cycle) && b->in[i].done_at_cycle < 0)
                     b->in[i].done_at_cycle = (int)b->cycle;
             }
             if (all)
@@ -834,7 +881,8 @@ static int run_phase(bench *b, const phase *ph, int pidx, int report)
             continue;
         char nm[96];
         inst_name(it, ph, nm, sizeof nm);
-        int rtl_sat = bit_of(b->bus->stat_sat, i), rtl_sync = bit_of(b->bus->stat_sync_err, i);
+        int rtl_sat = bit_of(b->bus->stat_sat, i), rtl_sync = bit_of(b->bus->stat_sync_err, i),
+            rtl_drop = bit_of(b->bus->stat_drop, i);
         if (ph->faults) {
             /* The injected fault, and only it, is reported; the models still agree. */
             int want = fault_mon[it->fault];
@@ -864,8 +912,9 @@ static int run_phase(bench *b, const phase *ph, int pidx, int report)
             continue;
         }
         if (ph->wrong != WRONG_NONE) {
-            const char *what = ph->wrong == WRONG_ROUND    ? "a model with the other rounding"
-                               : ph->wrong == WRONG_LIVE_CFG ? "a model that ignores SOF capture"
+            const char *what = ph->wrong == WRONG_ROUND      ? "a model with the other rounding"
+                               : ph->wrong == WRONG_LIVE_CFG ? "a model reading the configuration of every beat"
+                               : ph->wrong == WRONG_NO_TAG   ? "a model pairing SOFs without their tags"
                                                              : "a model missing one beat";
             ok_all &= check(!timeout && (it->mism > 0 || it->extra > 0), nm,
                             "comparison against %s reports %ld mismatched or unexpected beats in %ld (must be > 0)",
@@ -892,14 +941,41 @@ static int run_phase(bench *b, const phase *ph, int pidx, int report)
                         "%ld differ%s%s", it->cyc_cmp, it->cyc_diff, it->cyc_diff ? "; first: " : "",
                         it->cyc_err);
         snprintf(fn, sizeof fn, "%s flags", nm);
-        ok = it->flag_early == 0 && rtl_sat == it->st.sat && rtl_sync == it->st.sync_err;
+        ok = it->flag_early == 0 && rtl_sat == it->st.sat && rtl_sync == it->st.sync_err &&
+             rtl_drop == it->st.dropped;
         if (ph->gen == GEN_VALID)
             ok &= rtl_sat == 0; /* the C <= 1-T invariant: valid input never saturates */
         if (ph->gen == GEN_DIRECTED)
             ok &= rtl_sat == 1; /* the directed set has C > 1-T pairs */
-        ok &= rtl_sync == (ph->sync_mismatch ? 1 : 0);
-        ok_all &= check(ok, fn, "stat_sat %d (model %d), stat_sync_err %d (model %d), %ld early",
-                        rtl_sat, it->st.sat, rtl_sync, it->st.sync_err, it->flag_early);
+        /* Framing: sync_err and drop as each phase must set them (resets: as the model says). */
+        int want_sync = ph->sync_mismatch || ph->framing == FRAMING_TAG_SKEW || ph->framing == FRAMING_RESET_SKEW;
+        int want_drop = ph->sync_mismatch || ph->framing != FRAMING_OK;
+        if (!ph->resets)
+            ok &= rtl_sync == want_sync && rtl_drop == want_drop;
+        ok_all &= check(ok, fn, "stat_sat %d (model %d), stat_sync_err %d (model %d), stat_drop %d (model %d; %ld beats "
+                        "dropped), %ld early", rtl_sat, it->st.sat, rtl_sync, it->st.sync_err, rtl_drop,
+                        it->st.dropped, it->dropped, it->flag_early);
+        if (ph->framing == FRAMING_NO_SOF) {
+            snprintf(fn, sizeof fn, "%s no-sof", nm);
+            ok_all &= check(it->out == 0 && it->joined == 0 && rtl_drop && it->dropped > 0, fn,
+                            "a source that never sets tuser: %ld of its beats dropped, stat_drop %d, %ld beats out",
+                            it->dropped, rtl_drop, it->out);
+        }
+        if (ph->framing == FRAMING_RESET_SKEW || ph->framing == FRAMING_TAG_SKEW) {
+            snprintf(fn, sizeof fn, "%s realign", nm);
+            /* reset-skew: a's frame 3 (tag 3) meets b's frame 2 (tag 2), b's is the older;
+             * tag-skew: a's frame 0 (tag 0) meets b's frame 0 (tag 1), a's the older unless
+             * a 1-bit tag cannot tell (then b's, by the rule) */
+            unsigned want_tag = ph->framing == FRAMING_RESET_SKEW ? 3u : sf_tag_newer(0, 1, it->tag_w) ? 0u : 1u;
+            want_tag &= (1u << it->tag_w) - 1;
+            ok_all &= check(it->mism == 0 && it->out > 0 && it->first_tag == (long)want_tag && rtl_sync, fn,
+                            "%s: flagged (stat_sync_err %d), first frame out has tag %ld (want %u: the first "
+                            "frame both inputs hold whole), %ld beats out, all paired as the model pairs them",
+                            ph->framing == FRAMING_RESET_SKEW
+                                ? "reset while a had just started its third frame, b one beat short of its second"
+                                : "b's tags one frame ahead of a's",
+                            rtl_sync, it->first_tag, want_tag, it->out);
+        }
         if (ph->resets) {
             snprintf(fn, sizeof fn, "%s recovery", nm);
             ok_all &= check(it->resets_done == 3 && it->out_after_reset > 0 && it->mism == 0, fn,
@@ -974,7 +1050,10 @@ static double bench_raw(bench *b, long beats, long *cycles)
     uint32_t all = (1u << b->ninst) - 1u;
     long out = 0, cyc = 0, na = 0, nb = 0;
     bus->a_tvalid = bus->b_tvalid = bus->m_tready = all;
-    bus->a_tuser = bus->b_tuser = all; /* one frame: SOF on the first beat only */
+    for (int i = 0; i < b->ninst; i++) { /* one frame: SOF (tag 0) on the first beat only */
+        put_user(bus->a_tuser, i, 1);
+        put_user(bus->b_tuser, i, 1);
+    }
     bus->a_tlast = bus->b_tlast = 0;
     double t0 = cpu_s();
     while (out < beats) {
@@ -1000,11 +1079,11 @@ static double bench_raw(bench *b, long beats, long *cycles)
         }
         if (a_hs) {
             na++;
-            bus->a_tuser = 0;
+            memset(bus->a_tuser, 0, sizeof bus->a_tuser);
         }
         if (b_hs) {
             nb++;
-            bus->b_tuser = 0;
+            memset(bus->b_tuser, 0, sizeof bus->b_tuser);
         }
     }
     *cycles = cyc;
@@ -1013,7 +1092,7 @@ static double bench_raw(bench *b, long beats, long *cycles)
 
 static int run_bench(bench *b, long beats, int reps)
 {
-    phase ph = {"bench", GEN_ANY, CFG_CONST, beats, 0, 0, 0, 256, 256, 0, 0, 0, WRONG_NONE, 1, 0, 0};
+    phase ph = {"bench", GEN_ANY, CFG_CONST, beats, 0, 0, 0, 256, 256, 0, 0, 0, WRONG_NONE, 1, 0, 0, FRAMING_OK};
     double rate[32];
     if (reps > 32)
         reps = 32;
@@ -1107,6 +1186,8 @@ int chip_tb_run(int argc, char **argv, chip_tb_bus *bus, const chip_tb_model *mo
         it->ml = (int)bus->info_mul_levels[i];
         it->od = (int)bus->info_out_depth[i];
         it->dsp = (int)bus->info_mul_dsp[i];
+        it->tag_w = (int)bus->info_tag_w[i];
+        it->pass_w = (int)bus->info_pass_w[i];
         b.ninst = i + 1;
     }
     if (b.ninst == 0 || b.ninst > 31) {
@@ -1118,20 +1199,32 @@ int chip_tb_run(int argc, char **argv, chip_tb_bus *bus, const chip_tb_model *mo
 
     long k = quick ? 10 : 1;
     /*   name         gen           cfg         beats/input    gap_a gap_b bp   fw  fh sync rst w8 wrong rate props faults
+     *   framing (fw = fh = -1: 1x1 and 2x2 frames by turns)
      * ("monitors" last: the monitors' err is sticky, so a fault would hide later firings) */
     const phase phases[] = {
-        {"valid", GEN_VALID, CFG_WINDOW, 600000 / k, 0.3, 0.3, 0.3, 0, 0, 0, 0, 0, WRONG_NONE, 0, 0, 0},
-        {"any", GEN_ANY, CFG_WINDOW, 400000 / k, 0.5, 0.1, 0.5, 0, 0, 0, 0, 0, WRONG_NONE, 0, 0, 0},
-        {"directed", GEN_DIRECTED, CFG_WINDOW, 4 * 625, 0.2, 0.2, 0.2, 25, 25, 0, 0, 0, WRONG_NONE, 0, 1, 0},
-        {"exhaustive8", GEN_EXH8, CFG_WINDOW, 4 * 65536, 0.1, 0.1, 0.1, 256, 256, 0, 0, 1, WRONG_NONE, 0, 1, 0},
-        {"fullrate", GEN_ANY, CFG_CONST, 65536, 0, 0, 0, 256, 256, 0, 0, 0, WRONG_NONE, 1, 0, 0},
-        {"fullrate-frames", GEN_ANY, CFG_CONST, 8192, 0, 0, 0, 16, 4, 0, 0, 0, WRONG_NONE, 1, 0, 0},
-        {"reset", GEN_VALID, CFG_CONST, 12000, 0.2, 0.2, 0.2, 37, 3, 0, 1, 0, WRONG_NONE, 0, 0, 0},
-        {"sync", GEN_ANY, CFG_CONST, 20000, 0.2, 0.3, 0.2, 0, 0, 1, 0, 0, WRONG_NONE, 0, 0, 0},
-        {"wrong-round", GEN_ANY, CFG_WINDOW, 20000, 0.2, 0.2, 0.2, 0, 0, 0, 0, 0, WRONG_ROUND, 0, 0, 0},
-        {"wrong-cfg", GEN_ANY, CFG_WINDOW, 20000, 0.2, 0.2, 0.2, 0, 0, 0, 0, 0, WRONG_LIVE_CFG, 0, 0, 0},
-        {"wrong-skip", GEN_ANY, CFG_WINDOW, 20000, 0.2, 0.2, 0.2, 0, 0, 0, 0, 0, WRONG_SKIP, 0, 0, 0},
-        {"monitors", GEN_ANY, CFG_CONST, 3000, 0.3, 0.3, 0.4, 0, 0, 0, 0, 0, WRONG_NONE, 0, 0, 1},
+        {"valid", GEN_VALID, CFG_FRAME, 600000 / k, 0.3, 0.3, 0.3, 0, 0, 0, 0, 0, WRONG_NONE, 0, 0, 0, FRAMING_OK},
+        {"any", GEN_ANY, CFG_FRAME, 400000 / k, 0.5, 0.1, 0.5, 0, 0, 0, 0, 0, WRONG_NONE, 0, 0, 0, FRAMING_OK},
+        {"directed", GEN_DIRECTED, CFG_FRAME, 4 * 625, 0.2, 0.2, 0.2, 25, 25, 0, 0, 0, WRONG_NONE, 0, 1, 0,
+         FRAMING_OK},
+        {"exhaustive8", GEN_EXH8, CFG_FRAME, 4 * 65536, 0.1, 0.1, 0.1, 256, 256, 0, 0, 1, WRONG_NONE, 0, 1, 0,
+         FRAMING_OK},
+        {"fullrate", GEN_ANY, CFG_CONST, 65536, 0, 0, 0, 256, 256, 0, 0, 0, WRONG_NONE, 1, 0, 0, FRAMING_OK},
+        {"fullrate-frames", GEN_ANY, CFG_CONST, 8192, 0, 0, 0, 16, 4, 0, 0, 0, WRONG_NONE, 1, 0, 0, FRAMING_OK},
+        /* 1x1 and 2x2 frames by turns, each with its own mode and front bit: still full rate */
+        {"fullrate-tiny", GEN_ANY, CFG_FRAME, 8000, 0, 0, 0, -1, -1, 0, 0, 0, WRONG_NONE, 1, 0, 0, FRAMING_OK},
+        {"reset", GEN_VALID, CFG_CONST, 12000, 0.2, 0.2, 0.2, 37, 3, 0, 1, 0, WRONG_NONE, 0, 0, 0, FRAMING_OK},
+        {"sync", GEN_ANY, CFG_CONST, 20000, 0.2, 0.3, 0.2, 0, 0, 1, 0, 0, WRONG_NONE, 0, 0, 0, FRAMING_OK},
+        {"tag-skew", GEN_ANY, CFG_FRAME, 6000, 0.2, 0.2, 0.2, 7, 3, 0, 0, 0, WRONG_NONE, 0, 0, 0, FRAMING_TAG_SKEW},
+        {"reset-skew", GEN_ANY, CFG_FRAME, 6000, 0.2, 0.2, 0.2, 6, 3, 0, 0, 0, WRONG_NONE, 0, 0, 0,
+         FRAMING_RESET_SKEW},
+        {"no-sof", GEN_ANY, CFG_FRAME, 400, 0.2, 0.2, 0.2, 5, 2, 0, 0, 0, WRONG_NONE, 0, 0, 0, FRAMING_NO_SOF},
+        {"wrong-round", GEN_ANY, CFG_FRAME, 20000, 0.2, 0.2, 0.2, 0, 0, 0, 0, 0, WRONG_ROUND, 0, 0, 0, FRAMING_OK},
+        {"wrong-cfg", GEN_ANY, CFG_FRAME, 20000, 0.2, 0.2, 0.2, 0, 0, 0, 0, 0, WRONG_LIVE_CFG, 0, 0, 0,
+         FRAMING_OK},
+        {"wrong-tag", GEN_ANY, CFG_FRAME, 6000, 0.2, 0.2, 0.2, 6, 3, 0, 0, 0, WRONG_NO_TAG, 0, 0, 0,
+         FRAMING_RESET_SKEW},
+        {"wrong-skip", GEN_ANY, CFG_FRAME, 20000, 0.2, 0.2, 0.2, 0, 0, 0, 0, 0, WRONG_SKIP, 0, 0, 0, FRAMING_OK},
+        {"monitors", GEN_ANY, CFG_CONST, 3000, 0.3, 0.3, 0.4, 0, 0, 0, 0, 0, WRONG_NONE, 0, 0, 1, FRAMING_OK},
     };
     int nph = (int)(sizeof phases / sizeof phases[0]);
     if (list) {

@@ -20,24 +20,28 @@ extern "C" {
 #define CHIP_TB_NINST 13  /* NINST of tb/chip_top.v */
 #define CHIP_TB_SLOT 96   /* SLOT of tb/chip_top.v: tdata bits per instance */
 #define CHIP_TB_WORDS (CHIP_TB_NINST * CHIP_TB_SLOT / 32)
+#define CHIP_TB_USLOT 16  /* USLOT of tb/chip_top.v: tuser bits per instance */
+#define CHIP_TB_UWORDS ((CHIP_TB_NINST * CHIP_TB_USLOT + 31) / 32)
 
 typedef struct chip_tb_bus {
     /* Inputs of chip_top, written by C. */
-    uint32_t rst, cfg_zmode, cfg_b_front;
+    uint32_t rst;
     uint32_t a_tdata[CHIP_TB_WORDS], b_tdata[CHIP_TB_WORDS];
-    uint32_t a_tvalid, a_tuser, a_tlast;
-    uint32_t b_tvalid, b_tuser, b_tlast;
+    uint32_t a_tuser[CHIP_TB_UWORDS], b_tuser[CHIP_TB_UWORDS];
+    uint32_t a_tvalid, a_tlast;
+    uint32_t b_tvalid, b_tlast;
     uint32_t m_tready;
     /* Outputs of chip_top, copied from the model. */
     uint32_t a_tready, b_tready;
-    uint32_t m_tdata[CHIP_TB_WORDS];
-    uint32_t m_tvalid, m_tuser, m_tlast;
-    uint32_t stat_sat, stat_sync_err;
+    uint32_t m_tdata[CHIP_TB_WORDS], m_tuser[CHIP_TB_UWORDS];
+    uint32_t m_tvalid, m_tlast;
+    uint32_t stat_sat, stat_sync_err, stat_drop;
     /* Sticky "protocol monitor fired" per instance (sf_comp_checked's chk_a, chk_b,
      * chk_m, chk_ab); 0 in the plain build. */
     uint32_t mon_err_a, mon_err_b, mon_err_m, mon_err_ab;
     uint32_t info_w[CHIP_TB_NINST], info_round[CHIP_TB_NINST];
     uint32_t info_mul_levels[CHIP_TB_NINST], info_out_depth[CHIP_TB_NINST], info_mul_dsp[CHIP_TB_NINST];
+    uint32_t info_tag_w[CHIP_TB_NINST], info_pass_w[CHIP_TB_NINST];
 } chip_tb_bus;
 
 typedef struct chip_tb_model {

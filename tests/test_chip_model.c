@@ -2,9 +2,12 @@
  * (cmodel/sf_chip.h; docs/chip.md).
  *
  * The cycle-accurate model (sf_chip_cyc) is what vectors are made from; the
- * stream-level model (sf_chip_join / sf_chip_drops) is what the benches predict beats
- * with. Here random traffic — gaps on both inputs, backpressure, resets in mid-frame,
- * framing mismatches, every W 8..24, both ROUND, MUL_LEVELS 1..3, several OUT_DEPTHs —
+ * stream-level model (sf_chip_step) is what the benches predict beats with. Here random
+ * traffic — gaps on both inputs, backpressure, every frame with its own configuration
+ * and tag in its SOF beat (garbage in those bits of the other beats), resets in
+ * mid-frame while the sources go on (the inputs come back a frame apart), frames of
+ * different lengths on the two inputs, every W 8..24, both ROUND, MUL_LEVELS 1..3,
+ * several OUT_DEPTHs, TAG_W 1, 2 and 4 —
  * goes through the cycle model, and its output beats and flags must equal what the
  * stream-level model makes of the beats the cycle model accepted. Also: the cycle
  * model's latency and full-rate throughput equal sf_chip_latency() and 1 pixel per
@@ -61,50 +64,73 @@ static void check_beat(q *qe, const sf_chip_beat *m, result *r)
     qe->n--;
 }
 
+/* The next beat of input i's source: frames of fw x fh (b's lines one pixel longer in
+ * some stretches), each frame's SOF carrying its own configuration and its frame number
+ * as tag; random bits where tuser has no meaning. The sources are never reset. */
+typedef struct source {
+    int x, y;
+    unsigned frame;
+} source;
+
+static void next_beat(source *src, int i, long t, int tag_w, uint32_t m, uint64_t *s, sf_chip_beat *b)
+{
+    const int fw = 5, fh = 3;
+    for (int l = 0; l < SF_LANES; l++) {
+        uint32_t k = (uint32_t)(rng_next(s) % 8);
+        b->px[l] = k == 0 ? 0 : k == 1 ? m : (uint32_t)(rng_next(s) % ((uint64_t)m + 1));
+    }
+    int wi = fw + (i == 1 && (t / 3000) % 3 == 2);
+    int sof = src->x == 0 && src->y == 0;
+    uint64_t h = rng_next(s);
+    if (sof) /* the frame's own mode and front bit, its tag */
+        b->user = sf_tuser(1, (int)(h & 1), (int)(h >> 1 & 1), src->frame, tag_w, h >> 8 & 0xff);
+    else /* not a SOF: bits 1 and up mean nothing and are random */
+        b->user = h & ~1ull;
+    b->last = src->x == wi - 1;
+    if (++src->x == wi) {
+        src->x = 0;
+        if (++src->y == fh) {
+            src->y = 0;
+            src->frame++;
+        }
+    }
+}
+
+static void pop(q *x)
+{
+    x->head = (x->head + 1) % QN;
+    x->n--;
+}
+
 /* One run: the cycle model under random traffic against the stream model. */
-static result run(int w, int round, int ml, int od, int model_round, int zmode, uint64_t seed, long cycles)
+static result run(int w, int round, int ml, int od, int tag_w, int model_round, int model_tag_w, int zmode_only,
+                  uint64_t seed, long cycles)
 {
     result r = {0, 0, 0};
     sf_chip_cyc c;
     sf_err err;
-    if (sf_chip_cyc_init(&c, (sf_chip_cfg){w, round}, ml, od, &err)) {
+    if (sf_chip_cyc_init(&c, (sf_chip_cfg){w, round}, ml, od, tag_w, &err)) {
         r.mism = -1;
         return r;
     }
     sf_chip_state st;
-    sf_chip_reset(&st, (sf_chip_cfg){w, model_round});
+    sf_chip_reset(&st, (sf_chip_cfg){w, model_round}, model_tag_w);
     q qa = {0}, qb = {0}, qe = {0};
     uint32_t m = sf_max(w);
     uint64_t s = seed;
-    int cz = (int)(rng_next(&s) & 1), cbf = (int)(rng_next(&s) & 1);
-    if (zmode >= 0)
-        cz = zmode; /* the rounding canary needs volume mode: Z mode does not multiply */
     sf_chip_in in;
     memset(&in, 0, sizeof in);
-    int xpos[2] = {0, 0}, ypos[2] = {0, 0};
-    const int fw = 5, fh = 3;
+    source src[2] = {{0, 0, 0}, {0, 0, 0}};
     for (long t = 0; t < cycles; t++) {
-        in.rst = t < 2 || chance(&s, 0) || (t % 997) == 500;
-        in.cfg_zmode = cz;
-        in.cfg_b_front = cbf;
+        in.rst = t < 2 || (t % 997) == 500;
         for (int i = 0; i < 2; i++) {
             int *v = i ? &in.b_valid : &in.a_valid;
             sf_chip_beat *b = i ? &in.b : &in.a;
             if (!*v && !chance(&s, 30)) {
                 *v = 1;
-                for (int l = 0; l < SF_LANES; l++) {
-                    uint32_t k = (uint32_t)(rng_next(&s) % 8);
-                    b->px[l] = k == 0 ? 0 : k == 1 ? m : (uint32_t)(rng_next(&s) % ((uint64_t)m + 1));
-                }
-                /* b's lines are one pixel longer every few thousand cycles: sync errors */
-                int wi = fw + (i == 1 && (t / 3000) % 3 == 2);
-                b->user = xpos[i] == 0 && ypos[i] == 0;
-                b->last = xpos[i] == wi - 1;
-                if (++xpos[i] == wi) {
-                    xpos[i] = 0;
-                    if (++ypos[i] == fh)
-                        ypos[i] = 0;
-                }
+                next_beat(&src[i], i, t, tag_w, m, &s, b);
+                if (zmode_only >= 0 && sf_tuser_sof(b->user)) /* the rounding canary: volume mode */
+                    b->user &= ~2ull;
             }
         }
         in.m_ready = !chance(&s, 30);
@@ -119,7 +145,7 @@ static result run(int w, int round, int ml, int od, int model_round, int zmode, 
             q_push(&qa, &in.a);
         if (b_hs)
             q_push(&qb, &in.b);
-        if ((o.stat_sat && !st.sat) || (o.stat_sync_err && !st.sync_err))
+        if ((o.stat_sat && !st.sat) || (o.stat_sync_err && !st.sync_err) || (o.stat_drop && !st.dropped))
             r.flags_bad++;
         sf_chip_cyc_step(&c, &in); /* the edge sees this cycle's inputs */
         if (a_hs)
@@ -128,34 +154,25 @@ static result run(int w, int round, int ml, int od, int model_round, int zmode, 
             in.b_valid = 0;
         if (in.rst) {
             qa.n = qb.n = qe.n = 0;
-            sf_chip_reset(&st, st.cfg);
+            sf_chip_reset(&st, st.cfg, model_tag_w);
             continue;
         }
         for (;;) {
-            if (qa.n && sf_chip_drops(&st, 0, &qa.b[qa.head])) {
-                qa.head = (qa.head + 1) % QN;
-                qa.n--;
-            } else if (qb.n && sf_chip_drops(&st, 1, &qb.b[qb.head])) {
-                qb.head = (qb.head + 1) % QN;
-                qb.n--;
-            } else if (qa.n && qb.n) {
-                sf_chip_beat e;
-                sf_chip_join(&st, &qa.b[qa.head], &qb.b[qb.head], cz, cbf, &e);
-                q_push(&qe, &e);
-                qa.head = (qa.head + 1) % QN;
-                qa.n--;
-                qb.head = (qb.head + 1) % QN;
-                qb.n--;
-            } else {
+            sf_chip_beat e;
+            int act = sf_chip_step(&st, qa.n ? &qa.b[qa.head] : NULL, qb.n ? &qb.b[qb.head] : NULL, &e);
+            if (!act)
                 break;
-            }
+            if (act & SF_CHIP_JOINED)
+                q_push(&qe, &e);
+            if (act & SF_CHIP_POP_A)
+                pop(&qa);
+            if (act & SF_CHIP_POP_B)
+                pop(&qb);
         }
     }
     /* Drain (a throttled chip needs many cycles a beat), then the flags must agree. */
     memset(&in, 0, sizeof in);
     in.m_ready = 1;
-    in.cfg_zmode = cz; /* a SOF may still join while draining */
-    in.cfg_b_front = cbf;
     for (int k = 0; k < 64 || (qe.n && k < 20000); k++) {
         sf_chip_out o;
         sf_chip_cyc_eval(&c, &in, &o);
@@ -168,7 +185,7 @@ static result run(int w, int round, int ml, int od, int model_round, int zmode, 
     sf_chip_out o;
     sf_chip_cyc_eval(&c, &in, &o);
     r.mism += qe.n;
-    if (o.stat_sat != st.sat || o.stat_sync_err != st.sync_err)
+    if (o.stat_sat != st.sat || o.stat_sync_err != st.sync_err || o.stat_drop != st.dropped)
         r.flags_bad++;
     return r;
 }
@@ -179,7 +196,7 @@ static void measure(int w, int ml, int od, int *latency, double *rate)
 {
     sf_chip_cyc c;
     sf_err err;
-    sf_chip_cyc_init(&c, (sf_chip_cfg){w, 1}, ml, od, &err);
+    sf_chip_cyc_init(&c, (sf_chip_cfg){w, 1}, ml, od, SF_TAG_W_DEFAULT, &err);
     sf_chip_in in;
     memset(&in, 0, sizeof in);
     in.rst = 1;
@@ -214,19 +231,20 @@ int main(void)
     sf_chip_cyc c;
     sf_err err;
     struct {
-        int w, ml, od;
+        int w, ml, od, tag_w;
         const char *name;
-    } bad[] = {{7, 1, 0, "W=7"}, {25, 1, 0, "W=25"}, {16, 0, 0, "MUL_LEVELS=0"},
-               {16, 1, -1, "OUT_DEPTH=-1"}, {16, 1, SF_CHIP_CYC_MAX + 1, "OUT_DEPTH="}};
+    } bad[] = {{7, 1, 0, 4, "W=7"}, {25, 1, 0, 4, "W=25"}, {16, 0, 0, 4, "MUL_LEVELS=0"},
+               {16, 1, -1, 4, "OUT_DEPTH=-1"}, {16, 1, SF_CHIP_CYC_MAX + 1, 4, "OUT_DEPTH="},
+               {16, 1, 0, 0, "TAG_W=0"}, {16, 1, 0, 17, "TAG_W=17"}};
     int nbad = 0;
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         err.msg[0] = 0;
-        int rc = sf_chip_cyc_init(&c, (sf_chip_cfg){bad[i].w, 1}, bad[i].ml, bad[i].od, &err);
+        int rc = sf_chip_cyc_init(&c, (sf_chip_cfg){bad[i].w, 1}, bad[i].ml, bad[i].od, bad[i].tag_w, &err);
         nbad += rc == -1 && strstr(err.msg, bad[i].name) == err.msg;
     }
-    int good = sf_chip_cyc_init(&c, (sf_chip_cfg){16, 1}, 1, 0, &err) == 0 &&
-               sf_chip_cyc_init(&c, (sf_chip_cfg){8, 0}, 3, SF_CHIP_CYC_MAX, &err) == 0;
-    check(nbad == 5 && good, "chip model init", "%d of 5 bad parameter sets rejected naming the parameter; "
+    int good = sf_chip_cyc_init(&c, (sf_chip_cfg){16, 1}, 1, 0, 4, &err) == 0 &&
+               sf_chip_cyc_init(&c, (sf_chip_cfg){8, 0}, 3, SF_CHIP_CYC_MAX, 1, &err) == 0;
+    check(nbad == 7 && good, "chip model init", "%d of 7 bad parameter sets rejected naming the parameter; "
                                                 "good ones accepted: %d", nbad, good);
 
     /* Latency and rate, every W, MUL_LEVELS 1..3. */
@@ -252,22 +270,28 @@ int main(void)
           rate);
 
     /* The two models agree on random traffic. */
-    long runs = 0, beats = 0, mism = 0, flags = 0, wrong = 0, wrong_runs = 0;
+    long runs = 0, beats = 0, mism = 0, flags = 0, wrong = 0, wrong_runs = 0, tag_wrong = 0, tag_runs = 0;
     const int ods[] = {0, 1, 3, 12};
     for (int w = 8; w <= 24; w += 4)
         for (int round = 0; round <= 1; round++)
             for (int ml = 1; ml <= 3; ml++)
                 for (int k = 0; k < 4; k++) {
                     uint64_t seed = (uint64_t)(w * 1000 + round * 100 + ml * 10 + k);
-                    result r = run(w, round, ml, ods[k], round, -1, seed, 12000);
+                    int tag_w = k == 1 ? 1 : k == 2 ? 2 : SF_TAG_W_DEFAULT;
+                    result r = run(w, round, ml, ods[k], tag_w, round, tag_w, -1, seed, 12000);
                     runs++;
                     beats += r.out;
                     mism += r.mism;
                     flags += r.flags_bad;
                     if (k == 0) {
-                        result x = run(w, round, ml, ods[k], !round, 0, seed, 4000);
+                        result x = run(w, round, ml, ods[k], tag_w, !round, tag_w, 0, seed, 4000);
                         wrong += x.mism > 0;
                         wrong_runs++;
+                        /* a model that compares one tag bit where the chip compares four
+                         * pairs different frames after a reset far apart */
+                        result y = run(w, round, ml, ods[k], SF_TAG_W_DEFAULT, round, 1, -1, seed, 12000);
+                        tag_wrong += y.mism > 0 || y.flags_bad > 0;
+                        tag_runs++;
                     }
                 }
     check(mism == 0 && flags == 0 && beats > 100000, "chip models agree",
@@ -275,5 +299,8 @@ int main(void)
           runs, beats, mism, flags);
     check(wrong == wrong_runs, "chip models canary",
           "a stream model with the other rounding differs in %ld of %ld runs (must be all)", wrong, wrong_runs);
+    check(tag_wrong > 0, "chip models tag canary",
+          "a stream model comparing 1 tag bit where the chip compares 4 differs in %ld of %ld runs", tag_wrong,
+          tag_runs);
     return check_exit();
 }
