@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "sf_arith.h"
+#include "sf_chip.h"
 #include "sf_kd.h"
 #include "sf_netlist.h"
 #include "sf_opt.h"
@@ -42,8 +43,9 @@ static const sf_opt opts[] = {
 static const sf_cmd cmd = {"treegen", "--grid GXxGYxGZ [options]",
                            "Write the Verilog-2005 netlist of the compositing tree for a block grid.\n", opts, 0, 0,
                            "Ports: clk rst, the leaf streams s_axis_{tdata,tvalid,tready,tuser,tlast} (leaf i at\n"
-                           "lane or bit i), the root stream m_axis_*, the status flags (OR over the chips and\n"
-                           "per chip). See docs/tree.md.\n", NULL};
+                           "slot i; a leaf's SOF tuser carries the frame's mode, tag and the front bits of its\n"
+                           "path), the root stream m_axis_*, the status flags (OR over the chips and per\n"
+                           "chip). See docs/tree.md.\n", NULL};
 
 static int is_identifier(const char *s)
 {
@@ -84,10 +86,10 @@ static int write_output(const sf_kd *kd, const char *key, const char *kbuf, int 
         sf_err_set(&err, "%s: cannot create: %s", o.out, strerror(errno));
         return sf_opt_fail(&cmd, &err);
     }
-    sf_netlist_opts no = {o.module, o.w, o.round, o.mul_levels, o.mul_dsp, o.checked ? (o.check_frame ? 1 : 2) : 0,
-                          cmdline};
+    sf_netlist_opts no = {o.module, o.w, o.round, o.mul_levels, o.mul_dsp, SF_TAG_W_DEFAULT,
+                          o.checked ? (o.check_frame ? 1 : 2) : 0, cmdline};
     if (o.info)
-        sf_netlist_info(fp, kd, key);
+        sf_netlist_info(fp, kd, key, SF_TAG_W_DEFAULT);
     else
         sf_netlist_write(fp, kd, &no);
     int bad = ferror(fp) | (o.out ? fclose(fp) != 0 : fflush(fp) != 0);

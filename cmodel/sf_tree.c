@@ -130,3 +130,13 @@ void sf_frame_to_double(const sf_frame *f, double *out)
     for (size_t i = 0; i < nl; i++)
         out[i] = sf_unorm_to_double(f->px[i], f->w);
 }
+
+int sf_tree_leaf_path(const sf_kd *kd, int leaf, const unsigned char *front, uint64_t *bits)
+{
+    int d = 0;
+    *bits = 0;
+    for (int k = kd->node[kd->leaf_node[leaf]].parent; k >= 0 && d < 64; k = kd->node[k].parent, d++)
+        if (front[kd->node[k].chip])
+            *bits |= 1ull << d;
+    return d;
+}

@@ -28,6 +28,12 @@
 void sf_tree_fronts(const sf_kd *kd, const int view_sign[3], int persp_en, const unsigned char *node_front,
                     unsigned char *front);
 
+/* The front bits a leaf's SOF beat carries into the RTL tree (rtl netlist, cmodel/
+ * sf_netlist.h): bit j of *bits is the front bit (front[c] per chip) of the (j+1)-th chip
+ * on the way from leaf i to the root, its parent first. Returns the leaf's depth, the
+ * number of bits (0 for a one-leaf tree; at most 64). */
+int sf_tree_leaf_path(const sf_kd *kd, int leaf, const unsigned char *front, uint64_t *bits);
+
 /* Composite the kd->nleaves frames leaves[0..nleaves-1] (in leaf order: leaves[i] is
  * the block of leaf i, kd->node[kd->leaf_node[i]].block) into out, which this call
  * initializes (free it with sf_frame_free). Every leaf must have the same size, W

@@ -101,6 +101,8 @@ info=$("$treegen" --grid "$grid" --keep "$keep" --info)
 nleaves=$(awk '$1=="leaves"{print $2}' <<<"$info")
 nchips=$(awk '$1=="chips"{print $2}' <<<"$info")
 grid_n=$(awk '$1=="grid"{print $2}' <<<"$info")
+leaf_tu=$(awk '$1=="leaf_tuser"{print $2}' <<<"$info")
+tag_w=$(awk '$1=="tag_w"{print $2}' <<<"$info")
 keep_s=all
 if [[ $keep != all ]]; then
   if [[ $keep == @* ]]; then keep_s=$(tr -d ' \t\n\r' <"${keep#@}"); else keep_s=$(tr -d ' \t\n\r' <<<"$keep"); fi
@@ -115,6 +117,8 @@ cat >"$dir/tree_config.h.new" <<EOC
 #define TREE_NCHIPS $nchips
 #define TREE_W $w
 #define TREE_ROUND $round
+#define TREE_LEAF_TU $leaf_tu
+#define TREE_TAG_W $tag_w
 EOC
 if cmp -s "$dir/tree_config.h.new" "$dir/tree_config.h"; then rm "$dir/tree_config.h.new"; else mv "$dir/tree_config.h.new" "$dir/tree_config.h"; fi
 

@@ -72,11 +72,7 @@ static void settle(void *ctx, tree_tb_io *io)
     Vtree *t = c->top;
     t->clk = 0;
     t->rst = io->rst;
-    t->cfg_zmode = io->cfg_zmode;
-    t->view_sign = io->view_sign;
-    t->persp_en = io->persp_en;
     t->m_axis_tready = io->m_tready;
-    put(t->node_front, io->node_front);
     put(t->s_axis_tdata, io->s_tdata);
     put(t->s_axis_tvalid, io->s_tvalid);
     put(t->s_axis_tuser, io->s_tuser);
@@ -90,8 +86,10 @@ static void settle(void *ctx, tree_tb_io *io)
     io->m_tlast = t->m_axis_tlast;
     io->stat_sat = t->stat_sat;
     io->stat_sync_err = t->stat_sync_err;
+    io->stat_drop = t->stat_drop;
     get(t->node_stat_sat, io->node_stat_sat);
     get(t->node_stat_sync_err, io->node_stat_sync_err);
+    get(t->node_stat_drop, io->node_stat_drop);
 }
 
 static void tick(void *ctx)
@@ -139,7 +137,7 @@ int main(int argc, char **argv)
 #endif
     c.top = new Vtree{c.vc};
     tree_tb_io io;
-    if (tree_tb_io_init(&io, TREE_NLEAVES, TREE_NCHIPS, TREE_W, TREE_ROUND)) {
+    if (tree_tb_io_init(&io, TREE_NLEAVES, TREE_NCHIPS, TREE_W, TREE_ROUND, TREE_LEAF_TU, TREE_TAG_W)) {
         std::fprintf(stderr, "tree: out of memory\n");
         return 2;
     }

@@ -27,6 +27,7 @@
 #include <unistd.h>
 
 #include "sf_arith.h"
+#include "sf_chip.h"
 #include "sf_err.h"
 #include "sf_frame.h"
 #include "sf_kd.h"
@@ -37,27 +38,30 @@
 
 /* ------------------------------------------------------------------ io buffers */
 
-int tree_tb_io_init(tree_tb_io *io, int nleaves, int nchips, int w, int round)
+int tree_tb_io_init(tree_tb_io *io, int nleaves, int nchips, int w, int round, int leaf_tu, int tag_w)
 {
     memset(io, 0, sizeof *io);
     io->nleaves = nleaves;
     io->nchips = nchips;
     io->w = w;
     io->round = round;
+    io->leaf_tu = leaf_tu;
+    io->tag_w = tag_w;
     io->words_data = (nleaves * 4 * w + 31) / 32;
+    io->words_user = (nleaves * leaf_tu + 31) / 32;
     io->words_leaf = (nleaves + 31) / 32;
     io->words_chip = ((nchips > 0 ? nchips : 1) + 31) / 32;
     /* one spare word each, so a bit field may always be read as 64 bits */
     io->s_tdata = calloc((size_t)io->words_data + 1, 4);
     io->s_tvalid = calloc((size_t)io->words_leaf + 1, 4);
-    io->s_tuser = calloc((size_t)io->words_leaf + 1, 4);
+    io->s_tuser = calloc((size_t)io->words_user + 1, 4);
     io->s_tlast = calloc((size_t)io->words_leaf + 1, 4);
     io->s_tready = calloc((size_t)io->words_leaf + 1, 4);
-    io->node_front = calloc((size_t)io->words_chip + 1, 4);
     io->node_stat_sat = calloc((size_t)io->words_chip + 1, 4);
     io->node_stat_sync_err = calloc((size_t)io->words_chip + 1, 4);
-    if (!io->s_tdata || !io->s_tvalid || !io->s_tuser || !io->s_tlast || !io->s_tready || !io->node_front ||
-        !io->node_stat_sat || !io->node_stat_sync_err) {
+    io->node_stat_drop = calloc((size_t)io->words_chip + 1, 4);
+    if (!io->s_tdata || !io->s_tvalid || !io->s_tuser || !io->s_tlast || !io->s_tready || !io->node_stat_sat ||
+        !io->node_stat_sync_err || !io->node_stat_drop) {
         tree_tb_io_free(io);
         return -1;
     }
@@ -71,9 +75,9 @@ void tree_tb_io_free(tree_tb_io *io)
     free(io->s_tuser);
     free(io->s_tlast);
     free(io->s_tready);
-    free(io->node_front);
     free(io->node_stat_sat);
     free(io->node_stat_sync_err);
+    free(io->node_stat_drop);
     memset(io, 0, sizeof *io);
 }
 
@@ -101,6 +105,8 @@ typedef struct frame_cfg {
     int persp_en;
     unsigned char *node_front; /* nchips */
     char label[80];
+    int width, height;         /* this frame's size (--tiny: 1x1 and 2x2 by turns) */
+    int root_front;            /* the root chip's front bit (what the root's tuser[2] says) */
 } frame_cfg;
 
 typedef struct opts {
@@ -109,6 +115,7 @@ typedef struct opts {
     int rand_w, rand_h;
     int frames;
     int sweep;
+    int tiny;  /* frames of 1x1 and 2x2 pixels by turns, each with its own configuration */
     int mode; /* -1: from the leaves */
     int have_view_dir, have_view_sign, have_eye, have_front_bits;
     double view_dir[3], eye[3];
@@ -240,6 +247,9 @@ static const sf_opt opt_table[] = {
      "leaves: random, one frame per configuration: the 8 view octants, the 6 axis\n"
      "views, perspective eyes outside, inside and on split planes, each in volume\n"
      "and Z mode (implies --random 16x8 unless given)", 0, 0, NULL},
+    {"tiny", 0, SF_OPT_INT, TO(tiny), "K",
+     "leaves: random, K frames of 1x1 and 2x2 pixels by turns, each with the next\n"
+     "configuration of the sweep (views, eyes, modes)", 1, 1000000, NULL},
     {"view-dir", 0, SF_OPT_CALL, NULL, "X,Y,Z", "parallel view direction (voxel coordinates)", 0, 0, opt_view_dir},
     {"view-sign", 0, SF_OPT_CALL, NULL, "BITS", "the 3 broadcast bits, x first, e.g. 101", 0, 0, opt_view_sign},
     {"eye", 0, SF_OPT_CALL, NULL, "X,Y,Z", "perspective eye (voxel coordinates; needs the volume --dims)", 0, 0,
@@ -320,15 +330,17 @@ static int parse_opts(int argc, char **argv, const tree_tb_build *b)
     int rc = sf_opt_parse(&cmd, argc, argv, o->leaf_files, &o->nleaf_files);
     if (rc)
         return sf_opt_exit(rc) + 1;
-    int nsrc = (o->nleaf_files > 0) + (o->rand_w > 0 && !o->sweep) + o->sweep;
+    int nsrc = (o->nleaf_files > 0) + (o->rand_w > 0 && !o->sweep && !o->tiny) + o->sweep + (o->tiny > 0);
     if (nsrc == 0)
-        return sf_opt_usage_error(&cmd, "no leaves: give LEAF.sfs..., --random WxH or --sweep (--help)") + 1;
-    if (o->nleaf_files && (o->rand_w || o->sweep))
-        return sf_opt_usage_error(&cmd, "leaf files cannot be combined with --random or --sweep") + 1;
+        return sf_opt_usage_error(&cmd, "no leaves: give LEAF.sfs..., --random WxH, --sweep or --tiny K (--help)") + 1;
+    if (nsrc > 1)
+        return sf_opt_usage_error(&cmd, "give one of leaf files, --random, --sweep, --tiny") + 1;
     int ncfg = o->have_view_dir + o->have_view_sign + o->have_eye + o->have_front_bits;
-    if (ncfg > 1 || (ncfg && o->sweep))
+    if (ncfg > 1 || (ncfg && (o->sweep || o->tiny)))
         return sf_opt_usage_error(&cmd, "give at most one of --view-dir, --view-sign, --eye, --front-bits (none "
-                                        "with --sweep)") + 1;
+                                        "with --sweep or --tiny)") + 1;
+    if (o->tiny)
+        o->rand_w = o->rand_h = 2;
     if (o->sweep && !o->rand_w) {
         o->rand_w = 16;
         o->rand_h = 8;
@@ -342,9 +354,11 @@ typedef struct tb {
     opts o;
     sf_kd kd;
     int n, nchips, w, round;
-    int width, height;
-    size_t P;
+    int width, height;     /* frame 0's size (every frame's, but with --tiny) */
+    size_t P;              /* frame 0's pixels */
     int nframes;
+    size_t *foff;          /* nframes + 1: the first root beat of each frame, then the total */
+    uint64_t *sof_user;    /* nframes * n: leaf i's SOF tuser in frame f (mode, tag, path) */
     frame_cfg *cfg;
     sf_frame *pool;
     int npool;
@@ -546,7 +560,7 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
     }
 
     /* per-frame configuration */
-    int cap = o->sweep ? 128 : t->nframes;
+    int cap = o->sweep ? 128 : o->tiny ? o->tiny : t->nframes;
     t->cfg = calloc((size_t)cap, sizeof *t->cfg);
     unsigned char *fstore = calloc((size_t)cap, (size_t)(t->nchips > 0 ? t->nchips : 1));
     if (!t->cfg || !fstore)
@@ -616,6 +630,27 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
         t->nframes = sweep_cfgs(t, dims, t->cfg, cap);
         if (t->nframes < 0)
             return -1;
+    } else if (o->tiny) {
+        /* the sweep's configurations in turn, on frames of 1x1 and 2x2 pixels by turns */
+        frame_cfg sw[128];
+        unsigned char *swf = calloc(128, (size_t)(t->nchips > 0 ? t->nchips : 1));
+        if (!swf)
+            return -1;
+        for (int f = 0; f < 128; f++)
+            sw[f].node_front = swf + (size_t)f * (size_t)(t->nchips > 0 ? t->nchips : 1);
+        int ns = sweep_cfgs(t, dims, sw, 128);
+        if (ns <= 0) {
+            free(swf);
+            return -1;
+        }
+        t->nframes = o->tiny;
+        for (int f = 0; f < t->nframes; f++) {
+            unsigned char *nf = t->cfg[f].node_front;
+            t->cfg[f] = sw[f % ns];
+            t->cfg[f].node_front = nf;
+            memcpy(nf, sw[f % ns].node_front, (size_t)(t->nchips > 0 ? t->nchips : 1));
+        }
+        free(swf);
     } else {
         sf_mode mode = o->nleaf_files ? t->leaf[0]->mode : (o->mode >= 0 ? (sf_mode)o->mode : SF_MODE_VOLUME);
         frame_cfg *c = &t->cfg[0];
@@ -644,12 +679,23 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
             memcpy(nf, c->node_front, (size_t)(t->nchips > 0 ? t->nchips : 1));
         }
     }
+    /* frame sizes and where each frame starts in the root stream */
+    t->foff = calloc((size_t)t->nframes + 1, sizeof *t->foff);
+    if (!t->foff)
+        return -1;
+    for (int f = 0; f < t->nframes; f++) {
+        t->cfg[f].width = o->tiny ? 1 + (f & 1) : t->width;
+        t->cfg[f].height = o->tiny ? 1 + (f & 1) : t->height;
+        t->foff[f + 1] = t->foff[f] + (size_t)t->cfg[f].width * (size_t)t->cfg[f].height;
+    }
+    t->width = t->cfg[0].width;
+    t->height = t->cfg[0].height;
     t->P = (size_t)t->width * (size_t)t->height;
 
     /* random leaves: one frame per (frame, leaf), capped at 256 MiB of pixels; past the
      * cap leaves share frames round-robin (the benchmark's 64 x 1024x1024 case) */
     if (!o->nleaf_files) {
-        size_t per = t->P * SF_LANES * sizeof(uint32_t);
+        size_t per = (t->P > 4 ? t->P : 4) * SF_LANES * sizeof(uint32_t);
         size_t want = (size_t)t->nframes * (size_t)t->n;
         size_t capn = ((size_t)256 << 20) / per;
         if (capn < 1)
@@ -657,7 +703,7 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
         t->npool = (int)(want < capn ? want : capn);
         if ((size_t)t->npool < want)
             for (int f = 1; f < t->nframes; f++)
-                if (t->cfg[f].mode != t->cfg[0].mode) {
+                if (t->cfg[f].mode != t->cfg[0].mode || t->cfg[f].width != t->cfg[0].width) {
                     fprintf(stderr, "tree: --random %dx%d: too large to vary the mode per frame\n", t->width,
                             t->height);
                     return -1;
@@ -671,7 +717,7 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
             size_t pk = k % (size_t)t->npool;
             if (k < (size_t)t->npool) {
                 uint64_t s = o->seed * 0x9E3779B97F4A7C15ull + k * 0xD1B54A32D192ED03ull + 1;
-                if (sf_frame_random(&t->pool[pk], t->width, t->height, t->w, t->cfg[f].mode, s,
+                if (sf_frame_random(&t->pool[pk], t->cfg[f].width, t->cfg[f].height, t->w, t->cfg[f].mode, s,
                                     t->kd.node[t->kd.leaf_node[i]].block, &err)) {
                     fprintf(stderr, "tree: %s\n", err.msg);
                     return -1;
@@ -687,12 +733,22 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
     t->exp_chip_sat = calloc((size_t)(t->nchips > 0 ? t->nchips : 1), 1);
     unsigned char *front = calloc((size_t)(t->nchips > 0 ? t->nchips : 1), 1);
     unsigned char *csat = calloc((size_t)(t->nchips > 0 ? t->nchips : 1), 1);
-    if (!t->expect || !t->exp_chip_sat || !front || !csat)
+    t->sof_user = calloc((size_t)t->nframes * (size_t)t->n, sizeof *t->sof_user);
+    if (!t->expect || !t->exp_chip_sat || !front || !csat || !t->sof_user)
         return -1;
     sf_chip_cfg cc = {t->w, o->wrong_round ? !t->round : t->round};
     for (int f = 0; f < t->nframes; f++) {
-        const frame_cfg *c = &t->cfg[f];
+        frame_cfg *c = &t->cfg[f];
         const sf_frame **lv = t->leaf + (size_t)f * (size_t)t->n;
+        sf_tree_fronts(&t->kd, c->view_sign, c->persp_en, c->node_front, front);
+        c->root_front = t->nchips ? front[0] : 0;
+        /* every leaf's SOF: the frame's mode, its tag, the front bits on its way up */
+        for (int i = 0; i < t->n; i++) {
+            uint64_t path;
+            sf_tree_leaf_path(&t->kd, i, front, &path);
+            t->sof_user[(size_t)f * (size_t)t->n + (size_t)i] =
+                sf_tuser(1, c->mode == SF_MODE_Z, 0, (unsigned)f, SF_TAG_W_DEFAULT, path);
+        }
         /* identical leaves and configuration: reuse the previous frame's result */
         if (f > 0 && !memcmp(lv, lv - t->n, (size_t)t->n * sizeof *lv) && c->mode == t->cfg[f - 1].mode &&
             c->persp_en == t->cfg[f - 1].persp_en &&
@@ -702,7 +758,6 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
             t->expect[f].px = NULL; /* shared: see expect_px() */
             continue;
         }
-        sf_tree_fronts(&t->kd, c->view_sign, c->persp_en, c->node_front, front);
         if (o->wrong_front >= 0)
             front[o->wrong_front] ^= 1;
         int any = 0;
@@ -722,12 +777,25 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
 
 /* Expected root lanes of global beat idx (frames that repeat their predecessor
  * share its pixels). */
+static int frame_of(const tb *t, size_t idx)
+{
+    int lo = 0, hi = t->nframes - 1;
+    while (lo < hi) {
+        int mid = (lo + hi + 1) / 2;
+        if (t->foff[mid] <= idx)
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    return lo;
+}
+
 static const uint32_t *expect_px(const tb *t, size_t idx)
 {
-    int f = (int)(idx / t->P);
-    while (f > 0 && !t->expect[f].px)
-        f--;
-    return t->expect[f].px + (idx % t->P) * SF_LANES;
+    int f = frame_of(t, idx), g = f;
+    while (g > 0 && !t->expect[g].px)
+        g--;
+    return t->expect[g].px + (idx - t->foff[f]) * SF_LANES;
 }
 
 typedef struct run_stats {
@@ -763,7 +831,8 @@ typedef struct leaf_state {
     const uint32_t *base; /* the current frame's pixels */
     size_t pos;           /* beats delivered */
     size_t px;            /* pixel of the current frame */
-    int fr, x;            /* frame, column */
+    size_t P;             /* the current frame's pixels */
+    int fr, x, width;     /* frame, column, the current frame's width */
     long long first_fire; /* cycle of the first handshake, -1 before */
 } leaf_state;
 
@@ -777,11 +846,11 @@ typedef struct decide_ctx {
 } decide_ctx;
 
 /* Every leaf without a beat on offer (except `skip`, -1 for none) presents its next beat
- * this cycle, or a gap: none is left, its next frame waits for the configuration
- * (cfg_frame), or the gap draw says stall. Leaves in ascending order, one draw per leaf
- * that could go, so a seed gives the same run as ever. A word of 32 leaves at a time:
- * tvalid, tuser and tlast are set as masks. */
-static void decide_leaves(const decide_ctx *c, int cfg_frame, int skip)
+ * this cycle, or a gap: none is left, or the gap draw says stall. Leaves in ascending
+ * order, one draw per leaf that could go, so a seed gives the same run as ever. A word of
+ * 32 leaves at a time: tvalid and tlast are set as masks; a leaf's tuser is its frame's
+ * SOF word (mode, tag, path) on the first beat and 0 on the others. */
+static void decide_leaves(const decide_ctx *c, int skip)
 {
     const tb *t = c->t;
     tree_tb_io *io = c->io;
@@ -790,22 +859,26 @@ static void decide_leaves(const decide_ctx *c, int cfg_frame, int skip)
         uint32_t todo = ~io->s_tvalid[k] & (left >= 32 ? 0xffffffffu : (1u << left) - 1u);
         if (skip >= 0 && skip >> 5 == k)
             todo &= ~(1u << (skip & 31));
-        uint32_t v = 0, u = 0, l = 0;
+        uint32_t v = 0, l = 0;
         while (todo) {
             int b = __builtin_ctz(todo), i = 32 * k + b;
             todo &= todo - 1;
             const leaf_state *L = &c->ls[i];
-            if (L->fr >= t->nframes || (L->px == 0 && L->fr > cfg_frame))
+            if (L->fr >= t->nframes)
                 continue;
             if (c->gap_th && (uint32_t)(sf_rand_next(c->rng) >> 32) < c->gap_th)
                 continue;
             pack_pixel(io->s_tdata, i, t->w, c->lane_bits, L->base + L->px * SF_LANES);
             v |= 1u << b;
-            u |= (uint32_t)(L->px == 0) << b;
-            l |= (uint32_t)(L->x == t->width - 1) << b;
+            l |= (uint32_t)(L->x == L->width - 1) << b;
+            uint64_t user = L->px == 0 ? t->sof_user[(size_t)L->fr * (size_t)t->n + (size_t)i] : 0;
+            unsigned off = (unsigned)(i * io->leaf_tu);
+            for (int r = 0; r < io->leaf_tu; r += 32) {
+                int nb = io->leaf_tu - r < 32 ? io->leaf_tu - r : 32;
+                put_bits(io->s_tuser, off + (unsigned)r, (unsigned)nb, (uint32_t)(user >> r));
+            }
         }
         io->s_tvalid[k] |= v;
-        io->s_tuser[k] = (io->s_tuser[k] & ~v) | u;
         io->s_tlast[k] = (io->s_tlast[k] & ~v) | l;
     }
 }
@@ -825,14 +898,17 @@ static int take_leaves(const tb *t, tree_tb_io *io, leaf_state *ls, long long cy
             leaf_state *L = &ls[i];
             if (L->pos++ == 0)
                 L->first_fire = cycle;
-            if (++L->x == t->width)
+            if (++L->x == L->width)
                 L->x = 0;
-            if (++L->px == t->P) {
+            if (++L->px == L->P) {
                 L->px = 0;
-                if (++L->fr == t->nframes)
+                if (++L->fr == t->nframes) {
                     done++;
-                else
+                } else {
                     L->base = t->leaf[(size_t)L->fr * (size_t)t->n + (size_t)i]->px;
+                    L->width = t->cfg[L->fr].width;
+                    L->P = t->foff[L->fr + 1] - t->foff[L->fr];
+                }
             }
         }
     }
@@ -843,13 +919,15 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
 {
     opts *o = &t->o;
     int n = t->n, w = t->w;
-    size_t total = (size_t)t->nframes * t->P;
+    size_t total = t->foff[t->nframes];
     leaf_state *ls = calloc((size_t)n, sizeof *ls);
     if (!ls)
         return -1;
     for (int i = 0; i < n; i++) {
         ls[i].first_fire = -1;
         ls[i].base = t->leaf[i]->px;
+        ls[i].width = t->cfg[0].width;
+        ls[i].P = t->foff[1];
     }
     memset(rs, 0, sizeof *rs);
     rs->first_out = rs->last_out = -1;
@@ -871,28 +949,16 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
 
     tree_tb_reset(io, m);
 
-    int cfg_frame = -1;
-#define APPLY_CFG(f)                                                                 \
-    do {                                                                             \
-        const frame_cfg *c_ = &t->cfg[(f)];                                          \
-        io->cfg_zmode = c_->mode == SF_MODE_Z;                                       \
-        io->view_sign = (uint32_t)(c_->view_sign[0] | c_->view_sign[1] << 1 | c_->view_sign[2] << 2); \
-        io->persp_en = (uint32_t)c_->persp_en;                                       \
-        for (int k_ = 0; k_ < t->nchips; k_++)                                       \
-            put_bit(io->node_front, k_, c_->node_front[k_]);                         \
-        cfg_frame = (f);                                                             \
-    } while (0)
-    APPLY_CFG(0);
-
     const int lane_bits = 4 * w;
     decide_ctx dc = {t, io, ls, lane_bits, gap_th, &rng};
-    decide_leaves(&dc, cfg_frame, -1);
+    decide_leaves(&dc, -1);
 
     double t0 = now_ms(), last_prog = t0, c0 = cpu_ms();
     long long cycle = 0, idle = 0, drain = -1;
     size_t got = 0;
-    int printed = 0, ok_run = 4, rfr = 0, rx = 0, leaves_done = 0;
-    size_t rpx = 0;
+    int printed = 0, ok_run = 4, rfr = 0, rx = 0, rwidth = t->cfg[0].width, leaves_done = 0;
+    size_t rpx = 0, rP = t->foff[1];
+    const uint32_t tmask = (1u << SF_TAG_W_DEFAULT) - 1;
     const uint32_t *rbase = expect_px(t, 0);
     uint32_t mask = sf_max(w);
     for (;;) {
@@ -931,8 +997,14 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
                 uint32_t g[4];
                 for (int l = 0; l < 4; l++)
                     g[l] = get_bits(io->m_tdata, (unsigned)(l * w), (unsigned)w) & mask;
-                int user = (int)io->m_tuser, last = (int)io->m_tlast;
-                int eu = px == 0, el = rx == t->width - 1;
+                /* the root's tuser: its frame's SOF word ({tag, root's front bit, zmode, 1}) on
+                 * the first beat, 0 on the others (what the leaves send there) */
+                uint32_t user = io->m_tuser, last = io->m_tlast;
+                const frame_cfg *rc = &t->cfg[rfr];
+                uint32_t eu = px == 0 ? (uint32_t)sf_tuser(1, rc->mode == SF_MODE_Z, rc->root_front,
+                                                           (unsigned)rfr & tmask, SF_TAG_W_DEFAULT, 0)
+                                      : 0u;
+                uint32_t el = rx == rwidth - 1;
                 int data_ok = !memcmp(g, e, sizeof g);
                 if (!data_ok || user != eu || last != el) {
                     rs->mismatches++;
@@ -953,29 +1025,25 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
                     if (printed < o->print_pixels) {
                         printed++;
                         fprintf(stderr,
-                                "tree: mismatch at frame %zu pixel %zu (x=%zu y=%zu) [%s]: rtl %x %x %x %x user %d "
-                                "last %d, model %x %x %x %x user %d last %d%s\n",
-                                got / t->P, px, px % (size_t)t->width, px / (size_t)t->width,
-                                t->cfg[got / t->P].label, g[0], g[1], g[2], g[3], user, last, e[0], e[1], e[2], e[3],
-                                eu, el, why);
+                                "tree: mismatch at frame %d pixel %zu (x=%zu y=%zu) [%s]: rtl %x %x %x %x user %x "
+                                "last %u, model %x %x %x %x user %x last %u%s\n",
+                                rfr, px, px % (size_t)rwidth, px / (size_t)rwidth, t->cfg[rfr].label, g[0], g[1],
+                                g[2], g[3], user, last, e[0], e[1], e[2], e[3], eu, el, why);
                     }
                 }
                 else
                     ok_run++;
                 if (root_out && got < t->P)
                     memcpy(root_out->px + px * SF_LANES, g, sizeof g);
-                /* every chip has captured this frame's configuration: the next may go */
-                if (px == 0) {
-                    int f = rfr;
-                    if (f + 1 < t->nframes && cfg_frame < f + 1)
-                        APPLY_CFG(f + 1);
-                }
-                if (++rx == t->width)
+                if (++rx == rwidth)
                     rx = 0;
-                if (++rpx == t->P) {
+                if (++rpx == rP) {
                     rpx = 0;
-                    if (++rfr < t->nframes)
-                        rbase = expect_px(t, (size_t)rfr * t->P);
+                    if (++rfr < t->nframes) {
+                        rbase = expect_px(t, t->foff[rfr]);
+                        rwidth = t->cfg[rfr].width;
+                        rP = t->foff[rfr + 1] - t->foff[rfr];
+                    }
                 }
                 if (tracing && o->trace_last >= 0 && trace_on && (long)got >= o->trace_last) {
                     trace_on = 0;
@@ -1004,7 +1072,7 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
             fprintf(stderr, "tree: injected: leaf %d changes tdata while stalled at cycle %lld\n", L, cycle);
             o->inject_data_change = -1;
         }
-        decide_leaves(&dc, cfg_frame, held_low);
+        decide_leaves(&dc, held_low);
 
         if (drain < 0 && got >= total)
             drain = 64 + 32LL * t->kd.depth; /* time for any extra beat to surface */
@@ -1026,7 +1094,6 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
     rs->sim_cpu_ms = cpu_ms() - c0;
     if (o->progress && rs->sim_ms > 500)
         fprintf(stderr, "\n");
-#undef APPLY_CFG
     rs->cycles = rs->last_out + 1;
     long long in0 = -1;
     for (int i = 0; i < n; i++) {
@@ -1038,11 +1105,12 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
     rs->first_in = in0;
     rs->latency = rs->first_out >= 0 && in0 >= 0 ? rs->first_out - in0 : -1;
     rs->lost = got < total ? (long long)(total - got) : 0;
-    /* status flags against the model */
-    if ((int)io->stat_sat != t->exp_sat || io->stat_sync_err != 0)
+    /* status flags against the model: whole frames, in step, nothing dropped */
+    if ((int)io->stat_sat != t->exp_sat || io->stat_sync_err != 0 || io->stat_drop != 0)
         rs->flags_bad++;
     for (int k = 0; k < t->nchips; k++)
-        if (get_bit(io->node_stat_sat, k) != t->exp_chip_sat[k] || get_bit(io->node_stat_sync_err, k))
+        if (get_bit(io->node_stat_sat, k) != t->exp_chip_sat[k] || get_bit(io->node_stat_sync_err, k) ||
+            get_bit(io->node_stat_drop, k))
             rs->flags_bad++;
     if (tracing || o->trace)
         m->trace_enable(m->ctx, 0);
@@ -1072,7 +1140,7 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *build, tree_tb_io *
         return 2;
     if (model->finish)
         model->finish(model->ctx);
-    size_t total = (size_t)t.nframes * t.P;
+    size_t total = t.foff[t.nframes];
     int ok = rs.mismatches == 0 && rs.lost == 0 && rs.extra == 0 && !rs.hang && rs.flags_bad == 0 &&
              rs.leaf_short == 0;
     double ppc = rs.cycles > 0 ? (double)rs.beats_out / (double)rs.cycles : 0.0;
@@ -1099,11 +1167,12 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *build, tree_tb_io *
                 "\"pixels_per_cycle\": %.6f, \"latency_cycles\": %lld, \"mismatches\": %lld, \"lost\": %lld, "
                 "\"skipped\": %lld, "
                 "\"duplicated\": %lld, \"extra\": %lld, \"flags_bad\": %d, \"stat_sat\": %u, "
-                "\"stat_sync_err\": %u, \"hang\": %d, \"sim_ms\": %.3f, \"sim_cpu_ms\": %.3f, \"model_ms\": %.3f, "
+                "\"stat_sync_err\": %u, \"stat_drop\": %u, \"hang\": %d, \"sim_ms\": %.3f, \"sim_cpu_ms\": %.3f, "
+                "\"model_ms\": %.3f, "
                 "\"pixels_per_s\": %.1f, \"chip_pixels_per_s\": %.1f, \"ok\": %s}\n",
                 build->key, build->grid, t.n, t.nchips, t.kd.depth, t.nframes, t.width, t.height, t.w, t.round,
                 total, rs.cycles, ppc, rs.latency, rs.mismatches, rs.lost, rs.skip, rs.dup, rs.extra, rs.flags_bad,
-                io->stat_sat, io->stat_sync_err, rs.hang, rs.sim_ms, rs.sim_cpu_ms, t.model_ms, pps, pps * t.nchips,
+                io->stat_sat, io->stat_sync_err, io->stat_drop, rs.hang, rs.sim_ms, rs.sim_cpu_ms, t.model_ms, pps, pps * t.nchips,
                 ok ? "true" : "false");
         if (fclose(fp) != 0) {
             fprintf(stderr, "tree: %s: write failed\n", t.o.json);
@@ -1126,6 +1195,8 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *build, tree_tb_io *
     free(t.leaf);
     free(t.expect);
     free(t.exp_chip_sat);
+    free(t.foff);
+    free(t.sof_user);
     if (t.cfg)
         free(t.cfg[0].node_front);
     free(t.cfg);

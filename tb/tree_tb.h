@@ -19,18 +19,21 @@ extern "C" {
 typedef struct tree_tb_io {
     /* The compiled tree (set by tree_tb_io_init). */
     int nleaves, nchips, w, round;
+    int leaf_tu;          /* tuser bits a leaf (3 + TAG_W + the tree's depth) */
+    int tag_w;            /* the chips' TAG_W */
     /* Inputs, written by C; tree_tb_model.settle copies them into the model. */
-    uint32_t rst, cfg_zmode, view_sign, persp_en, m_tready;
-    uint32_t *node_front; /* max(nchips,1) bits */
+    uint32_t rst, m_tready;
     uint32_t *s_tdata;    /* nleaves*4*w bits, leaf i at bit i*4*w */
-    uint32_t *s_tvalid, *s_tuser, *s_tlast; /* nleaves bits */
+    uint32_t *s_tuser;    /* nleaves*leaf_tu bits, leaf i at bit i*leaf_tu */
+    uint32_t *s_tvalid, *s_tlast; /* nleaves bits */
     /* Outputs, copied from the model by settle. */
     uint32_t *s_tready;
     uint32_t m_tdata[3];  /* 4*w <= 96 bits */
-    uint32_t m_tvalid, m_tuser, m_tlast, stat_sat, stat_sync_err;
-    uint32_t *node_stat_sat, *node_stat_sync_err;
+    uint32_t m_tuser;     /* 3 + TAG_W bits: sof, zmode, the root's front bit, tag */
+    uint32_t m_tvalid, m_tlast, stat_sat, stat_sync_err, stat_drop;
+    uint32_t *node_stat_sat, *node_stat_sync_err, *node_stat_drop;
     /* Word counts of the arrays above. */
-    int words_data, words_leaf, words_chip;
+    int words_data, words_user, words_leaf, words_chip;
 } tree_tb_io;
 
 typedef struct tree_tb_model {
@@ -45,8 +48,9 @@ typedef struct tree_tb_model {
     void (*finish)(void *ctx);
 } tree_tb_model;
 
-/* Allocate io's arrays for a tree of nleaves leaves and nchips chips. */
-int tree_tb_io_init(tree_tb_io *io, int nleaves, int nchips, int w, int round);
+/* Allocate io's arrays for a tree of nleaves leaves and nchips chips, leaf_tu tuser bits
+ * a leaf, chips with tag_w tag bits. */
+int tree_tb_io_init(tree_tb_io *io, int nleaves, int nchips, int w, int round, int leaf_tu, int tag_w);
 void tree_tb_io_free(tree_tb_io *io);
 
 /* The compiled-in topology, from the build (tb/tree_build.sh). */

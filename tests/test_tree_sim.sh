@@ -118,6 +118,26 @@ for c in "${cases[@]}"; do
   done
 done
 
+# 3b. frames carry their configuration: on the 64-leaf tree, 1x1 and 2x2 frames by turns,
+#     each with the next view (octants, axes, perspective eyes) and mode of the sweep:
+#     bit-exact under stalls, and >= 0.95 pixel per clock at full rate
+bin=$(build 4x4x4 all 16) && {
+  line=$("$bin" --tiny 2000 --seed 3 --stall 0.3 --backpressure 0.3 --quiet 2>"$tmp/err"); rc=$?
+  m=$(field "$line" mismatches) lost=$(field "$line" lost) ex=$(field "$line" extra) fl=$(field "$line" flags_bad)
+  if ((rc == 0)) && [[ "$m$lost$ex$fl" == 0000 ]]; then
+    pass "N64 tiny frames stalls" "$(field "$line" frames) frames of 1x1 and 2x2 by turns, each with its own view and mode: $(field "$line" pixels) root beats equal to the C model, flags equal"
+  else fail "N64 tiny frames stalls" "rc $rc: $line $(head -3 "$tmp/err")"; fi
+  line=$("$bin" --tiny 2000 --no-stall --quiet 2>"$tmp/err"); rc=$?
+  ppc=$(field "$line" pixels/cycle)
+  if ((rc == 0)) && awk -v p="$ppc" 'BEGIN{exit !(p >= 0.95)}'; then
+    pass "N64 tiny frames full rate" "$ppc pixels/clock over $(field "$line" pixels) pixels in $(field "$line" cycles) cycles (>= 0.95): a new configuration every frame costs nothing"
+  else fail "N64 tiny frames full rate" "rc $rc, $ppc pixels/clock: $line"; fi
+  line=$("$bin" --tiny 2000 --wrong-front 5 --quiet --print-pixels 0 2>/dev/null); rc=$?
+  if ((rc == 1)) && (($(field "$line" mismatches) > 0)); then
+    pass "N64 tiny frames wrong front caught" "$(field "$line" mismatches) mismatching beats with chip 5's bit flipped in the model"
+  else fail "N64 tiny frames wrong front caught" "rc $rc: $line"; fi
+}
+
 # 4. more ways the comparison must fail (on the 30-leaf tree): ROUND, a dropped beat,
 #    a duplicated beat
 bin=$(build 2x3x5 all 16) && {

@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "sf_arith.h"
+#include "sf_chip.h"
 #include "sf_frame.h"
 #include "sf_kd.h"
 #include "sf_opt.h"
@@ -127,6 +128,7 @@ typedef struct soak_cfg {
     int view_sign[3];
     int persp_en;
     unsigned char *node_front; /* nchips */
+    int root_front;            /* the root chip's front bit */
 } soak_cfg;
 
 typedef struct soak {
@@ -137,6 +139,7 @@ typedef struct soak {
     sf_frame *leaves;       /* NSETS * n */
     soak_cfg cfg[NCFGS];
     sf_frame expect[NSETS * NCFGS];
+    uint64_t *sof_user;     /* (set * NCFGS + cfg) * n + leaf: a leaf's SOF tuser, tag 0 */
     int exp_sat;
 } soak;
 
@@ -197,11 +200,21 @@ static int setup(soak *s, const tree_tb_build *b, tree_tb_io *io)
     if (!front || !lv)
         return -1;
     sf_chip_cfg cc = {s->w, io->round};
+    s->sof_user = calloc((size_t)NSETS * NCFGS * (size_t)s->n, sizeof *s->sof_user);
+    if (!s->sof_user)
+        return -1;
     for (int set = 0; set < NSETS; set++)
         for (int c = 0; c < NCFGS; c++) {
             for (int i = 0; i < s->n; i++)
                 lv[i] = &s->leaves[set * s->n + i];
             sf_tree_fronts(&s->kd, s->cfg[c].view_sign, s->cfg[c].persp_en, s->cfg[c].node_front, front);
+            s->cfg[c].root_front = s->nchips ? front[0] : 0;
+            for (int i = 0; i < s->n; i++) {
+                uint64_t path;
+                sf_tree_leaf_path(&s->kd, i, front, &path);
+                s->sof_user[((size_t)set * NCFGS + (size_t)c) * (size_t)s->n + (size_t)i] =
+                    sf_tuser(1, set_mode(set) == SF_MODE_Z, 0, 0, io->tag_w, path);
+            }
             int any = 0;
             if (sf_tree_composite(&s->kd, lv, front, set_mode(set), cc, &s->expect[set * NCFGS + c], NULL, &any,
                                   &err)) {
@@ -213,16 +226,6 @@ static int setup(soak *s, const tree_tb_build *b, tree_tb_io *io)
     free(front);
     free(lv);
     return 0;
-}
-
-static void apply_cfg(const soak *s, tree_tb_io *io, long long f)
-{
-    const soak_cfg *c = &s->cfg[frame_cfg(f)];
-    io->cfg_zmode = set_mode(frame_set(f)) == SF_MODE_Z;
-    io->view_sign = (uint32_t)(c->view_sign[0] | c->view_sign[1] << 1 | c->view_sign[2] << 2);
-    io->persp_en = (uint32_t)c->persp_en;
-    for (int k = 0; k < s->nchips; k++)
-        put_bit(io->node_front, k, c->node_front[k]);
 }
 
 int tree_tb_main(int argc, char **argv, const tree_tb_build *b, tree_tb_io *io, tree_tb_model *m)
@@ -250,12 +253,10 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *b, tree_tb_io *io, 
     uint32_t mask = sf_max(w);
 
     tree_tb_reset(io, m);
-    long long cfg_frame = 0;
-    apply_cfg(&s, io, 0);
+    const uint64_t tmask = (1ull << io->tag_w) - 1;
 
-    /* Leaf i presents its beat pos[i] (or a gap). A leaf does not start frame f's
-     * SOF before frame f's configuration is on the inputs (applied once the root has
-     * shown frame f-1's first pixel: every chip has captured f-1's by then). */
+    /* Leaf i presents its beat pos[i] (or a gap); its SOF beat carries the frame's
+     * configuration (mode, tag, the front bits on its way up). */
 #define DECIDE(i)                                                                            \
     do {                                                                                     \
         long long p_ = pos[(i)];                                                             \
@@ -265,8 +266,6 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *b, tree_tb_io *io, 
         int ok_ = p_ < beats;                                                                \
         long long f_ = ok_ ? p_ / (long long)s.P : 0;                                        \
         size_t px_ = ok_ ? (size_t)(p_ % (long long)s.P) : 0;                                \
-        if (ok_ && px_ == 0 && f_ > cfg_frame)                                               \
-            ok_ = 0;                                                                         \
         if (ok_ && gap_th && (uint32_t)(sf_rand_next(&rng) >> 32) < gap_th)                  \
             ok_ = 0;                                                                         \
         valid[(i)] = (unsigned char)ok_;                                                     \
@@ -277,7 +276,11 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *b, tree_tb_io *io, 
             unsigned off_ = (unsigned)((i) * lane_bits);                                     \
             for (int l_ = 0; l_ < 4; l_++)                                                   \
                 put_bits(io->s_tdata, off_ + (unsigned)(l_ * w), (unsigned)w, q_[l_]);       \
-            put_bit(io->s_tuser, (i), px_ == 0);                                             \
+            uint64_t u_ = px_ ? 0 : s.sof_user[((size_t)frame_set(f_) * NCFGS + (size_t)frame_cfg(f_)) * \
+                                                  (size_t)n + (size_t)(i)] | ((uint64_t)f_ & tmask) << 3; \
+            for (int r_ = 0; r_ < io->leaf_tu; r_ += 32)                                     \
+                put_bits(io->s_tuser, (unsigned)((i) * io->leaf_tu + r_),                    \
+                         (unsigned)(io->leaf_tu - r_ < 32 ? io->leaf_tu - r_ : 32), (uint32_t)(u_ >> r_)); \
             put_bit(io->s_tlast, (i), (int)(px_ % (size_t)o->width) == o->width - 1);        \
         }                                                                                    \
     } while (0)
@@ -305,8 +308,11 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *b, tree_tb_io *io, 
                     e[0] ^= 1u; /* the injected fault: the model is wrong here */
                 for (int l = 0; l < 4; l++)
                     g[l] = get_bits(io->m_tdata, (unsigned)(l * w), (unsigned)w) & mask;
-                int eu = px == 0, el = (int)(px % (size_t)o->width) == o->width - 1;
-                if (memcmp(g, e, sizeof g) || (int)io->m_tuser != eu || (int)io->m_tlast != el) {
+                uint32_t eu = px ? 0u : (uint32_t)sf_tuser(1, set_mode(frame_set(f)) == SF_MODE_Z,
+                                                             s.cfg[frame_cfg(f)].root_front, (unsigned)f,
+                                                             io->tag_w, 0);
+                int el = (int)(px % (size_t)o->width) == o->width - 1;
+                if (memcmp(g, e, sizeof g) || io->m_tuser != eu || (int)io->m_tlast != el) {
                     mismatches++;
                     const char *why = "";
                     if (px > 0 && !memcmp(g, ef->px + (px - 1) * SF_LANES, sizeof g)) {
@@ -318,14 +324,10 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *b, tree_tb_io *io, 
                     }
                     if (printed++ < 8)
                         fprintf(stderr,
-                                "soak: mismatch at root beat %lld (frame %lld pixel %zu): rtl %x %x %x %x user %d "
-                                "last %d, model %x %x %x %x user %d last %d%s\n",
-                                got, f, px, g[0], g[1], g[2], g[3], (int)io->m_tuser, (int)io->m_tlast, e[0], e[1],
+                                "soak: mismatch at root beat %lld (frame %lld pixel %zu): rtl %x %x %x %x user %x "
+                                "last %d, model %x %x %x %x user %x last %d%s\n",
+                                got, f, px, g[0], g[1], g[2], g[3], io->m_tuser, (int)io->m_tlast, e[0], e[1],
                                 e[2], e[3], eu, el, why);
-                }
-                if (px == 0 && f + 1 < nframes && cfg_frame < f + 1) {
-                    cfg_frame = f + 1;
-                    apply_cfg(&s, io, f + 1);
                 }
             }
             got++;
@@ -373,7 +375,7 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *b, tree_tb_io *io, 
         if (pos[i] > leaf_max)
             leaf_max = pos[i];
     }
-    int flags_bad = (int)io->stat_sat != s.exp_sat || io->stat_sync_err != 0;
+    int flags_bad = (int)io->stat_sat != s.exp_sat || io->stat_sync_err != 0 || io->stat_drop != 0;
     int ok = !mismatches && !lost && !extra && !leaf_bad && !hang && !flags_bad;
     double bps = secs > 0 ? (double)got / secs : 0.0;
     printf("soak %s: leaves %d chips %d depth %d frames %lld (%dx%d, %d distinct) root beats %lld/%lld "

@@ -23,31 +23,32 @@ module sf_comp #
     parameter ROUND = 1,
     parameter MUL_LEVELS = 1,
     parameter OUT_DEPTH = 0,
-    parameter MUL_DSP = 0
+    parameter MUL_DSP = 0,
     /* verilator lint_on UNUSEDPARAM */
+    parameter TAG_W = 4,
+    parameter PASS_W = 0
 )
 (
-    input  wire           clk,
-    input  wire           rst,
-    input  wire           cfg_zmode,
-    input  wire           cfg_b_front,
-    input  wire [4*W-1:0] s_axis_a_tdata,
-    input  wire           s_axis_a_tvalid,
-    output wire           s_axis_a_tready,
-    input  wire           s_axis_a_tuser,
-    input  wire           s_axis_a_tlast,
-    input  wire [4*W-1:0] s_axis_b_tdata,
-    input  wire           s_axis_b_tvalid,
-    output wire           s_axis_b_tready,
-    input  wire           s_axis_b_tuser,
-    input  wire           s_axis_b_tlast,
-    output wire [4*W-1:0] m_axis_tdata,
-    output wire           m_axis_tvalid,
-    input  wire           m_axis_tready,
-    output wire           m_axis_tuser,
-    output wire           m_axis_tlast,
-    output wire           stat_sat,
-    output wire           stat_sync_err
+    input  wire                      clk,
+    input  wire                      rst,
+    input  wire [4*W-1:0]            s_axis_a_tdata,
+    input  wire                      s_axis_a_tvalid,
+    output wire                      s_axis_a_tready,
+    input  wire [3+TAG_W+PASS_W-1:0] s_axis_a_tuser,
+    input  wire                      s_axis_a_tlast,
+    input  wire [4*W-1:0]            s_axis_b_tdata,
+    input  wire                      s_axis_b_tvalid,
+    output wire                      s_axis_b_tready,
+    input  wire [3+TAG_W+PASS_W-1:0] s_axis_b_tuser,
+    input  wire                      s_axis_b_tlast,
+    output wire [4*W-1:0]            m_axis_tdata,
+    output wire                      m_axis_tvalid,
+    input  wire                      m_axis_tready,
+    output wire [3+TAG_W+PASS_W-1:0] m_axis_tuser,
+    output wire                      m_axis_tlast,
+    output wire                      stat_sat,
+    output wire                      stat_sync_err,
+    output wire                      stat_drop
 );
 
 /* verilator lint_off UNUSEDPARAM */
@@ -55,8 +56,9 @@ localparam LATENCY /*verilator public*/ = 1;
 /* verilator lint_on UNUSEDPARAM */
 
 reg [4*W-1:0] data_reg;
-reg           valid_reg = 1'b0;
-reg           user_reg, last_reg;
+reg           valid_reg;
+reg [3+TAG_W+PASS_W-1:0] user_reg;
+reg           last_reg;
 
 always @(posedge clk) begin
     data_reg <= s_axis_a_tdata ^ s_axis_b_tdata;
@@ -73,8 +75,9 @@ assign m_axis_tuser = user_reg;
 assign m_axis_tlast = last_reg;
 assign stat_sat = 1'b0;
 assign stat_sync_err = 1'b0;
+assign stat_drop = 1'b0;
 
-wire unused = &{1'b0, cfg_zmode, cfg_b_front, s_axis_b_tuser, s_axis_b_tlast, m_axis_tready};
+wire unused = &{1'b0, s_axis_b_tuser, s_axis_b_tlast, m_axis_tready};
 
 endmodule
 
