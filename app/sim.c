@@ -17,6 +17,7 @@
 #include "sf_pipeline.h"
 #include "sf_report.h"
 #include "sf_rtl.h"
+#include "sf_waves.h"
 
 typedef struct sim_opts {
     int use_default, no_cull, model_only, stalls, waves, vcd, progress, quiet;
@@ -42,7 +43,9 @@ static const sf_opt opts[] = {
      "OUT/waves.gtkw (and sim/<scene>.gtkw without --out)", 0, 0, NULL},
     {"vcd", 0, SF_OPT_FLAG, &o.vcd, NULL, "with --waves: VCD (OUT/waves.vcd) instead of FST", 0, 0, NULL},
     {"window", 0, SF_OPT_STR, &o.window_s, "X0,Y0,X1,Y1",
-     "pixel window for --waves (half-open; default the middle line)", 0, 0, NULL},
+     "pixel window for --waves (half-open; default: where the tree is busy, the first\n"
+     "row with at least half as many non-empty pixels as the busiest, to the end of the next)",
+     0, 0, NULL},
     {"root-inputs", 0, SF_OPT_STR, &o.root_inputs, "DIR",
      "write the root chip's two input streams to DIR/a.sfs, DIR/b.sfs and DIR/root.txt\n"
      "(the scene's beats for one chip's test vectors)", 0, 0, NULL},
@@ -64,11 +67,12 @@ static const sf_cmd cmd = {
     "Writes OUT/image.png, root.sfs, model_root.sfs, semiframes/block_NNNN.sfs,\n"
     "harness.json and report.json (docs/sim.md).\n", NULL};
 
-/* The pixel window of the wave dump: --window, or the middle line. */
+/* The pixel window of the wave dump: --window, or window[0] = -1 for the default (chosen
+ * from the model's root, sf_waves_default_window). */
 static int pick_window(const sf_scene *sc, int window[4])
 {
     if (!o.window_s) {
-        window[0] = 0, window[1] = sc->height / 2, window[2] = sc->width, window[3] = sc->height / 2 + 1;
+        window[0] = window[1] = window[2] = window[3] = -1;
         return 0;
     }
     char tail;
@@ -110,8 +114,19 @@ out:
     return rc;
 }
 
+/* The save file to open: sim/<scene>.gtkw without --out, else OUT/waves.gtkw. */
+static const char *gtkw_path(const char *scene, const char *out)
+{
+    static char p[4400];
+    if (o.out_dir)
+        snprintf(p, sizeof p, "%.4000s/waves.gtkw", out);
+    else
+        snprintf(p, sizeof p, "sim/%.64s.gtkw", scene);
+    return p;
+}
+
 /* The RTL part: leaves through the tree, root stream back, compared with the model. */
-static int run_rtl(const sf_pipeline *r, const char *out, const int window[4], sf_frame *model,
+static int run_rtl(const sf_pipeline *r, const char *out, int window[4], sf_frame *model,
                    sf_rtl_result *rr, sf_sim_report *rep, sf_frame *rtl, sf_err *err)
 {
     const sf_kd *kd = &r->kd;
@@ -124,6 +139,8 @@ static int run_rtl(const sf_pipeline *r, const char *out, const int window[4], s
         sf_out_block_path(paths[i], 4400, out, kd->node[kd->leaf_node[i]].block);
     snprintf(trace, sizeof trace, "%.4000s/waves.fst", out);
     snprintf(root_path, sizeof root_path, "%.4000s/root.sfs", out);
+    if (window[0] < 0)
+        sf_waves_default_window(model, window);
     sf_rtl_opts ro = {.stalls = o.stalls, .seed = (unsigned long)o.seed, .trace = o.waves ? trace : NULL,
                       .trace_first = (long)window[1] * r->sc.width + window[0],
                       .trace_last = (long)(window[3] - 1) * r->sc.width + (window[2] - 1),
@@ -136,9 +153,7 @@ static int run_rtl(const sf_pipeline *r, const char *out, const int window[4], s
     rep->mismatches = (long long)sf_metrics_mismatches(rtl, model, &rep->first_mismatch);
     rep->model_ms += sf_now_ms() - t0;
     if (o.waves) {
-        char copy[4400];
-        snprintf(copy, sizeof copy, "sim/%.64s.gtkw", r->sc.name);
-        if (sf_rtl_waves(r, trace, o.vcd, window, out, o.out_dir ? NULL : copy, err))
+        if (sf_waves_write(r, rr, trace, o.vcd, window, out, o.out_dir ? NULL : gtkw_path(r->sc.name, out), err))
             goto done;
     }
     rc = 0;
@@ -149,7 +164,7 @@ done:
     return rc;
 }
 
-static int run(const sf_scene *sc, const int window[4], const char *out)
+static int run(const sf_scene *sc, int window[4], const char *out)
 {
     sf_err err = {{0}};
     sf_pipeline r;
@@ -188,6 +203,9 @@ static int run(const sf_scene *sc, const int window[4], const char *out)
         goto fail;
     if (!o.quiet)
         sf_report_summary(stdout, &rep);
+    if (!o.quiet && o.waves)
+        printf("  waves: pixels x %d..%d, y %d..%d; open them with: gtkwave %s\n", window[0], window[2] - 1,
+               window[1], window[3] - 1, gtkw_path(sc->name, out));
     if (rep.mismatches > 0)
         fprintf(stderr, "semiframe sim: %lld root pixels differ from the C model (first at pixel %lld: x=%lld y=%lld)\n",
                 rep.mismatches, rep.first_mismatch, rep.first_mismatch % sc->width, rep.first_mismatch / sc->width);

@@ -3,7 +3,7 @@
 //
 // Stimulus: each input presents one pixel pair (a_c, b_c) and one front bit, chosen freely
 // by the solver (free inputs captured during the reset) and then held for the whole run,
-// every beat a start of frame, so every output beat after the reset is the
+// every beat a one-pixel frame (SOF and tlast, the front bit and mode in its tuser, tag 0), so every output beat after the reset is the
 // composite of that pair. With STALLS=1 the input valids and the output ready are free on
 // every clock as well (any gap and backpressure pattern). The runner resets the chip in
 // step 1 and proves `ok` at every step up to a bound past the first output beat.
@@ -19,7 +19,7 @@
 //
 // BREAK injects a fault at the chip's ports to show each check can fail:
 //   1 the chip is built with the other ROUND (a truncating multiply breaks IDENTITY)
-//   2 the chip sees the front bit inverted (breaks ABSORB; in Z mode only the tie rule)
+//   2 the chip sees the front bit inverted in its SOF tuser (breaks ABSORB; in Z mode only the tie rule)
 // (INVARIANT and NOSAT are broken by swapping in formal/mut/sf_mul_bad_round.v instead.)
 `resetall
 `timescale 1ns / 1ps
@@ -37,7 +37,9 @@ module sf_comp_props #(
     // 1 = free valids and ready (stalls), 0 = always valid and ready
     parameter STALLS = 0,
     // fault injection (see header)
-    parameter BREAK = 0
+    parameter BREAK = 0,
+    // frame tag bits of the chip
+    parameter TAG_W = 4
 ) (
     input  wire clk,
     input  wire rst,
@@ -68,24 +70,30 @@ module sf_comp_props #(
     wire b_tvalid = STALLS ? b_tvalid_free : 1'b1;
     wire m_tready = STALLS ? m_tready_free : 1'b1;
 
+    // Every beat is a one-pixel frame: SOF, the frame's mode and front bit, tag 0.
+    localparam TU = 3 + TAG_W;
+    wire zmode = PROP == 5;
+    wire front_seen = BREAK == 2 ? !b_front_c : b_front_c;
+    wire [TU-1:0] sof_user = {{TAG_W{1'b0}}, front_seen, zmode, 1'b1};
+
     wire [4*W-1:0] m_tdata;
-    wire m_tvalid, m_tuser, m_tlast, a_tready, b_tready, stat_sat, stat_sync_err;
+    wire [TU-1:0] m_tuser;
+    wire m_tvalid, m_tlast, a_tready, b_tready, stat_sat, stat_sync_err, stat_drop;
 
     sf_comp #(
         .W(W),
         .ROUND(BREAK == 1 ? 1 - ROUND : ROUND),
-        .MUL_LEVELS(MUL_LEVELS)
+        .MUL_LEVELS(MUL_LEVELS),
+        .TAG_W(TAG_W)
     ) u_chip (
         .clk(clk), .rst(rst),
-        .cfg_zmode(PROP == 5),
-        .cfg_b_front(BREAK == 2 ? !b_front_c : b_front_c),
         .s_axis_a_tdata(a_c), .s_axis_a_tvalid(a_tvalid), .s_axis_a_tready(a_tready),
-        .s_axis_a_tuser(1'b1), .s_axis_a_tlast(1'b1),
+        .s_axis_a_tuser(sof_user), .s_axis_a_tlast(1'b1),
         .s_axis_b_tdata(b_c), .s_axis_b_tvalid(b_tvalid), .s_axis_b_tready(b_tready),
-        .s_axis_b_tuser(1'b1), .s_axis_b_tlast(1'b1),
+        .s_axis_b_tuser(sof_user), .s_axis_b_tlast(1'b1),
         .m_axis_tdata(m_tdata), .m_axis_tvalid(m_tvalid), .m_axis_tready(m_tready),
         .m_axis_tuser(m_tuser), .m_axis_tlast(m_tlast),
-        .stat_sat(stat_sat), .stat_sync_err(stat_sync_err)
+        .stat_sat(stat_sat), .stat_sync_err(stat_sync_err), .stat_drop(stat_drop)
     );
 
     wire [4*W-1:0] f = b_front_c ? b_c : a_c;
@@ -116,7 +124,7 @@ module sf_comp_props #(
     assign fired = m_tvalid && m_tready;
 
     // Unused here: handshake and framing outputs (formal/sf_comp_stream.v checks those).
-    wire unused = &{1'b0, m_tuser, m_tlast, a_tready, b_tready, stat_sync_err};
+    wire unused = &{1'b0, m_tuser, m_tlast, a_tready, b_tready, stat_sync_err, stat_drop};
 endmodule
 
 `resetall

@@ -1,13 +1,13 @@
 // sf_comp_stream.v — stream-protocol properties of rtl/sf_comp.v for Yosys `sat -tempinduct`.
 // Language: Verilog-2005. Run by formal/run_formal.sh.
 //
-// Every chip input (data, valids, framing bits, configuration, reset, output ready) is free
-// on every clock. `ok` says, on the m_axis side (AXI4-Stream):
+// Every chip input (data, valids, tuser with its framing and configuration bits, tlast,
+// reset, output ready) is free on every clock. `ok` says, on the m_axis side (AXI4-Stream):
 //   - a beat offered and not taken (tvalid && !tready) is still offered in the next clock,
 //     with the same tdata, tuser and tlast, unless that clock or the one before is a reset;
 //   - no beat is offered while rst is high (AXI: TVALID low during reset) nor in the clock
 //     after a reset;
-//   - stat_sat and stat_sync_err, once set, stay set until a reset.
+//   - stat_sat, stat_sync_err and stat_drop, once set, stay set until a reset.
 // Temporal induction proves this for every clock of every run, not only up to a bound.
 //
 // BREAK=1 injects a fault: the chip's m_axis_tready port is stuck at 1 (the chip believes
@@ -24,32 +24,38 @@ module sf_comp_stream #(
     // sf_mul adder-tree levels per pipeline stage
     parameter MUL_LEVELS = 1,
     // 1 = fault injection (see header)
-    parameter BREAK = 0
+    parameter BREAK = 0,
+    // frame tag bits of the chip
+    parameter TAG_W = 2,
+    // header bits passed on
+    parameter PASS_W = 1
 ) (
     input  wire           clk,
     input  wire           rst,
-    input  wire           cfg_zmode,
-    input  wire           cfg_b_front,
     input  wire [4*W-1:0] a_tdata,
     input  wire           a_tvalid,
-    input  wire           a_tuser,
+    input  wire [3+TAG_W+PASS_W-1:0] a_tuser,
     input  wire           a_tlast,
     input  wire [4*W-1:0] b_tdata,
     input  wire           b_tvalid,
-    input  wire           b_tuser,
+    input  wire [3+TAG_W+PASS_W-1:0] b_tuser,
     input  wire           b_tlast,
     input  wire           m_tready,
     output wire           ok
 );
+    localparam TU = 3 + TAG_W + PASS_W;
     wire [4*W-1:0] m_tdata;
-    wire m_tvalid, m_tuser, m_tlast, a_tready, b_tready, stat_sat, stat_sync_err;
+    wire [TU-1:0] m_tuser;
+    wire m_tvalid, m_tlast, a_tready, b_tready, stat_sat, stat_sync_err, stat_drop;
 
     sf_comp #(
         .W(W),
         .ROUND(ROUND),
-        .MUL_LEVELS(MUL_LEVELS)
+        .MUL_LEVELS(MUL_LEVELS),
+        .TAG_W(TAG_W),
+        .PASS_W(PASS_W)
     ) u_chip (
-        .clk(clk), .rst(rst), .cfg_zmode(cfg_zmode), .cfg_b_front(cfg_b_front),
+        .clk(clk), .rst(rst),
         .s_axis_a_tdata(a_tdata), .s_axis_a_tvalid(a_tvalid), .s_axis_a_tready(a_tready),
         .s_axis_a_tuser(a_tuser), .s_axis_a_tlast(a_tlast),
         .s_axis_b_tdata(b_tdata), .s_axis_b_tvalid(b_tvalid), .s_axis_b_tready(b_tready),
@@ -57,14 +63,14 @@ module sf_comp_stream #(
         .m_axis_tdata(m_tdata), .m_axis_tvalid(m_tvalid),
         .m_axis_tready(BREAK ? 1'b1 : m_tready),
         .m_axis_tuser(m_tuser), .m_axis_tlast(m_tlast),
-        .stat_sat(stat_sat), .stat_sync_err(stat_sync_err)
+        .stat_sat(stat_sat), .stat_sync_err(stat_sync_err), .stat_drop(stat_drop)
     );
 
     // The previous clock, as the checker saw it. past_ok_reg is 0 in the first clock of a
     // run (its initial value), so nothing is claimed about the unknown clock before it.
     reg past_ok_reg = 1'b0;
-    reg past_rst_reg, past_stall_reg, past_sat_reg, past_sync_reg;
-    reg [4*W+1:0] past_beat_reg;
+    reg past_rst_reg, past_stall_reg, past_sat_reg, past_sync_reg, past_drop_reg;
+    reg [4*W+TU:0] past_beat_reg;
     always @(posedge clk) begin
         past_ok_reg <= 1'b1;
         past_rst_reg <= rst;
@@ -72,11 +78,13 @@ module sf_comp_stream #(
         past_beat_reg <= {m_tlast, m_tuser, m_tdata};
         past_sat_reg <= stat_sat;
         past_sync_reg <= stat_sync_err;
+        past_drop_reg <= stat_drop;
     end
 
     wire held = !past_stall_reg || (m_tvalid && {m_tlast, m_tuser, m_tdata} == past_beat_reg);
     wire quiet_after_reset = !m_tvalid;  // (also used while rst is high)
-    wire sticky = (!past_sat_reg || stat_sat) && (!past_sync_reg || stat_sync_err);
+    wire sticky = (!past_sat_reg || stat_sat) && (!past_sync_reg || stat_sync_err) &&
+                  (!past_drop_reg || stat_drop);
 
     assign ok = rst ? quiet_after_reset :
                 !past_ok_reg || (past_rst_reg ? quiet_after_reset : (held && sticky));

@@ -42,16 +42,25 @@ test-sim: $(SIM_TOOLS) $(SIM_BIN)-san | deps-c deps-hdl
 	@$(SIM_ENV) BIN=$(BIN) nice tests/sim_e2e.sh
 
 # --- waves -----------------------------------------------------------------
+.PHONY: deps-waves
+deps-waves:
+	@scripts/deps.sh waves
 WINDOW ?=
 WAVES_FORMAT ?= fst
 HELP_LINES += "make waves SCENE=.. WINDOW=x0,y0,x1,y1  FST (WAVES_FORMAT=vcd: VCD) of a pixel window + sim/<scene>.gtkw"
-waves: $(SIM_TOOLS) | deps-c deps-hdl
+waves: $(SIM_TOOLS) | deps-c deps-hdl deps-waves
 	@$(SIM_ENV) $(SIM_BIN) $(SIM_SCENE_ARG) --waves $(if $(WINDOW),--window $(WINDOW)) \
 	  $(if $(filter vcd,$(WAVES_FORMAT)),--vcd) $(SIM_ARGS)
-	@echo "open with: gtkwave sim/<scene>.gtkw   (e.g. gtkwave sim/default.gtkw)"
+
+# The docs' screenshot: the default scene's save file opened in GTKWave headless.
+HELP_LINES += "make waves-shot              docs/img/waves-default.png: GTKWave on the default scene's waves"
+.PHONY: waves-shot
+waves-shot: $(SIM_TOOLS) | deps-c deps-hdl deps-waves
+	@$(SIM_ENV) $(SIM_BIN) --default --waves --quiet
+	@scripts/gtkw_check.sh sim/default.gtkw docs/img/waves-default.png
 
 TESTS += test-waves
-test-waves: $(SIM_TOOLS) | deps-c deps-hdl
+test-waves: $(SIM_TOOLS) | deps-c deps-hdl deps-waves
 	@BIN=$(BIN) nice tests/sim_waves.sh
 
 # --- vectors ---------------------------------------------------------------

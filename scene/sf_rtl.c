@@ -13,53 +13,8 @@
 #include <unistd.h>
 
 #include "sf_clock.h"
-#include "sf_gtkw.h"
 #include "sf_paths.h"
-
-/* Run argv (argv[0] found on PATH or by path) with the environment variables env
- * ("NAME=VALUE", NULL-terminated) added, stdout captured into out (NUL-terminated,
- * truncated to len), stderr passed through. Returns the exit status, or -1 when it
- * could not be started or was killed. */
-static int run_cmd(char *const argv[], char *const env[], char *out, size_t len)
-{
-    int fd[2];
-    if (pipe(fd))
-        return -1;
-    fflush(NULL);
-    pid_t pid = fork();
-    if (pid < 0) {
-        close(fd[0]);
-        close(fd[1]);
-        return -1;
-    }
-    if (pid == 0) {
-        dup2(fd[1], 1);
-        close(fd[0]);
-        close(fd[1]);
-        for (int i = 0; env && env[i]; i++)
-            putenv(env[i]);
-        execvp(argv[0], argv);
-        fprintf(stderr, "semiframe: cannot run %s: %s\n", argv[0], strerror(errno));
-        _exit(127);
-    }
-    close(fd[1]);
-    size_t used = 0;
-    char buf[4096];
-    ssize_t k;
-    while ((k = read(fd[0], buf, sizeof buf)) > 0) {
-        size_t take = (size_t)k;
-        if (used + take >= len)
-            take = len - 1 - used;
-        memcpy(out + used, buf, take);
-        used += take;
-    }
-    out[used] = 0;
-    close(fd[0]);
-    int st;
-    if (waitpid(pid, &st, 0) < 0)
-        return -1;
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
+#include "sf_run.h"
 
 /* A number after "\"key\": " in flat JSON (the harness's --json). */
 static int json_num(const char *js, const char *key, double *v)
@@ -140,7 +95,7 @@ static int build_tree(const sf_pipeline *r, const sf_rtl_opts *o, const tool_env
     struct timespec start;
     clock_gettime(CLOCK_REALTIME, &start);
     char out[8192];
-    int st = run_cmd(argv, t->env, out, sizeof out);
+    int st = sf_run_cmd(argv, t->env, out, sizeof out);
     rr->build_ms = sf_now_ms() - t0;
     size_t ol = strlen(out);
     while (ol && (out[ol - 1] == '\n' || out[ol - 1] == ' '))
@@ -179,6 +134,7 @@ static int read_report(const char *json, sf_rtl_result *rr, sf_err *err)
         F("latency_cycles", 0, latency), F("mismatches", 0, harness_mismatches), F("lost", 0, lost),
         F("duplicated", 0, duplicated), F("extra", 0, extra), F("stat_sat", 1, stat_sat),
         F("stat_sync_err", 1, stat_sync_err), F("flags_bad", 1, flags_bad), F("sim_ms", 2, sim_ms),
+        F("trace_start_time", 0, trace_start_time), F("trace_root_time", 0, trace_root_time),
 #undef F
     };
     for (size_t i = 0; i < sizeof fields / sizeof fields[0]; i++) {
@@ -257,35 +213,11 @@ int sf_rtl_run(const sf_pipeline *r, const sf_rtl_opts *o, char *const *leaf_pat
     remove(json);
     double t0 = sf_now_ms();
     char out[8192];
-    int st = run_cmd(argv, NULL, out, sizeof out);
+    int st = sf_run_cmd(argv, NULL, out, sizeof out);
     rr->harness_wall_ms = sf_now_ms() - t0;
     free(fronts);
     free(argv);
     if (st != 0 && st != 1)
         return sf_err_set(err, "%s: harness failed (exit %d)", rr->binary, st);
     return read_report(json, rr, err);
-}
-
-int sf_rtl_waves(const sf_pipeline *r, const char *trace, int vcd, const int window[4], const char *out_dir,
-                 const char *save_copy, sf_err *err)
-{
-    char dump[4400], gtkw[4400], title[512];
-    snprintf(dump, sizeof dump, "%s", trace);
-    if (vcd) {
-        snprintf(dump, sizeof dump, "%s/waves.vcd", out_dir);
-        char *argv[] = {"fst2vcd", "-f", (char *)trace, "-o", dump, NULL};
-        char out[256];
-        if (run_cmd(argv, NULL, out, sizeof out) != 0)
-            return sf_err_set(err, "%s: fst2vcd (GTKWave) failed to convert %s", dump, trace);
-        remove(trace);
-    }
-    int x0 = window[0], y0 = window[1], x1 = window[2], y1 = window[3];
-    snprintf(title, sizeof title, "scene %s, pixels x %d..%d, y %d..%d (root pixels %ld..%ld), W=%d", r->sc.name, x0,
-             x1 - 1, y0, y1 - 1, (long)y0 * r->sc.width + x0, (long)(y1 - 1) * r->sc.width + x1 - 1, r->cfg.w);
-    snprintf(gtkw, sizeof gtkw, "%s/waves.gtkw", out_dir);
-    if (sf_gtkw_write(gtkw, dump, &r->kd, r->cfg.w, title, err))
-        return -1;
-    if (save_copy && sf_gtkw_write(save_copy, dump, &r->kd, r->cfg.w, title, err))
-        return -1;
-    return 0;
 }

@@ -25,6 +25,8 @@ typedef struct sf_rtl_result {
     double pixels_per_cycle;
     long long harness_mismatches, lost, duplicated, extra;
     int stat_sat, stat_sync_err, flags_bad;
+    long long trace_start_time, trace_root_time; /* dump times: the dump's first clock, the
+                                                  * window's first root beat (-1: none) */
     double build_ms, sim_ms, harness_wall_ms;
     int build_cached;          /* the binary was older than the run */
     char key[128];             /* the build's cache key */
@@ -36,12 +38,5 @@ typedef struct sf_rtl_result {
  * the build or the harness fails to run; the comparison's figures are in *rr. */
 int sf_rtl_run(const sf_pipeline *r, const sf_rtl_opts *o, char *const *leaf_paths, const char *root_path,
                const char *out_dir, sf_rtl_result *rr, sf_err *err);
-
-/* After a traced run (o->trace): the dump as VCD when vcd (fst2vcd, from GTKWave; the FST
- * is removed), and the GTKWave save file out_dir/waves.gtkw; also save_copy (when not
- * NULL, e.g. sim/<scene>.gtkw) so that `gtkwave save_copy` opens it. window is the pixel
- * window x0, y0, x1, y1 the dump covers (for the save file's title). */
-int sf_rtl_waves(const sf_pipeline *r, const char *trace, int vcd, const int window[4], const char *out_dir,
-                 const char *save_copy, sf_err *err);
 
 #endif

@@ -802,6 +802,7 @@ typedef struct run_stats {
     long long cycles, beats_out, mismatches, dup, skip, extra, lost, bad_user_last;
     long long latency, first_in, first_out, last_out;
     long long leaf_short;
+    long long trace_start, trace_root; /* cycles: the dump's first, the window's first root beat */
     int flags_bad;
     double sim_ms, sim_cpu_ms;
     int hang;
@@ -818,7 +819,7 @@ void tree_tb_reset(tree_tb_io *io, tree_tb_model *m)
 {
     io->rst = 1;
     io->m_tready = 1;
-    for (int k = 0; k < 4; k++) {
+    for (int k = 0; k < TREE_TB_RESET_CYCLES; k++) {
         m->settle(m->ctx, io);
         m->tick(m->ctx);
     }
@@ -931,6 +932,7 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
     }
     memset(rs, 0, sizeof *rs);
     rs->first_out = rs->last_out = -1;
+    rs->trace_start = rs->trace_root = -1;
     uint64_t rng = o->seed * 0xA24BAED4963EE407ull + 12345u;
     /* probabilities as 32-bit thresholds: a draw below the threshold means "stall" */
     uint32_t gap_th = (uint32_t)(o->p_gap * 4294967296.0), bp_th = (uint32_t)(o->p_bp * 4294967296.0);
@@ -967,8 +969,10 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
         if (tracing && !trace_on && o->trace_last >= 0) {
             for (int i = 0; i < n && !trace_on; i++)
                 trace_on = get_bit(io->s_tvalid, i) && ls[i].pos >= (size_t)o->trace_first;
-            if (trace_on)
+            if (trace_on) {
                 m->trace_enable(m->ctx, 1);
+                rs->trace_start = cycle;
+            }
         }
         m->settle(m->ctx, io);
 
@@ -981,6 +985,8 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
                 reps = 0;
             if (o->inject_dup == rs->beats_out)
                 reps = 2;
+            if (tracing && trace_on && rs->trace_root < 0 && (long)got >= o->trace_first)
+                rs->trace_root = cycle;
             rs->beats_out++;
             if (rs->first_out < 0)
                 rs->first_out = cycle;
@@ -1169,11 +1175,12 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *build, tree_tb_io *
                 "\"duplicated\": %lld, \"extra\": %lld, \"flags_bad\": %d, \"stat_sat\": %u, "
                 "\"stat_sync_err\": %u, \"stat_drop\": %u, \"hang\": %d, \"sim_ms\": %.3f, \"sim_cpu_ms\": %.3f, "
                 "\"model_ms\": %.3f, "
-                "\"pixels_per_s\": %.1f, \"chip_pixels_per_s\": %.1f, \"ok\": %s}\n",
+                "\"pixels_per_s\": %.1f, \"chip_pixels_per_s\": %.1f, \"trace_start_time\": %lld, "
+                "\"trace_root_time\": %lld, \"ok\": %s}\n",
                 build->key, build->grid, t.n, t.nchips, t.kd.depth, t.nframes, t.width, t.height, t.w, t.round,
                 total, rs.cycles, ppc, rs.latency, rs.mismatches, rs.lost, rs.skip, rs.dup, rs.extra, rs.flags_bad,
                 io->stat_sat, io->stat_sync_err, io->stat_drop, rs.hang, rs.sim_ms, rs.sim_cpu_ms, t.model_ms, pps, pps * t.nchips,
-                ok ? "true" : "false");
+                tree_tb_dump_time(rs.trace_start), tree_tb_dump_time(rs.trace_root), ok ? "true" : "false");
         if (fclose(fp) != 0) {
             fprintf(stderr, "tree: %s: write failed\n", t.o.json);
             return 2;

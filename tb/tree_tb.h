@@ -61,7 +61,14 @@ typedef struct tree_tb_build {
     const char *opt;   /* how the model was compiled ("test", "fast") */
 } tree_tb_build;
 
-/* Reset: four clocks with rst high, nothing valid, the root ready; rst low after. */
+/* Reset: TREE_TB_RESET_CYCLES clocks with rst high, nothing valid, the root ready; rst
+ * low after. A clock is two dump time units (clk low at 2k, high at 2k+1), so cycle c
+ * after the reset is at dump time tree_tb_dump_time(c) (-1 stays -1: "never"). */
+#define TREE_TB_RESET_CYCLES 4
+static inline long long tree_tb_dump_time(long long cycle)
+{
+    return cycle < 0 ? -1 : 2 * (TREE_TB_RESET_CYCLES + cycle);
+}
 void tree_tb_reset(tree_tb_io *io, tree_tb_model *model);
 
 /* Parse argv, run, report; returns the process exit status (0 = every beat matched). */
