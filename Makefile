@@ -24,6 +24,7 @@ help:
 
 deps:
 	@scripts/deps.sh $(DEPS_ALL)
+	@$(MAKE) --no-print-directory deps-cocotb
 
 # Every fragment appends its test targets to TESTS; the runner runs each one,
 # counts the PASS/FAIL lines it prints and ends with the one summary line.

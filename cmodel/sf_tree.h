@@ -8,10 +8,12 @@
  * of the result). sf_tree_composite_ref does the same composite in double precision
  * with no quantization, the reference the fixed-point error is measured against.
  *
- * Front bits: front[c] = 1 means chip c's input b (high side) is in front. The RTL
- * tree computes cfg_b_front of chip c as persp_en ? node_front[c] : view_sign[axis_c];
- * sf_tree_fronts is that same mux, so the harness and the netlist agree by
- * construction, and sf_kd_fronts (sf_kd.h) gives the bits for a camera.
+ * Front bits: front[c] = 1 means chip c's input b (high side) is in front. They travel
+ * with the frame: each leaf's SOF tuser carries the front bits of the chips on its way
+ * up (sf_tree_leaf_path), and chip c reads its own from input a's SOF. A host derives
+ * them from the camera: parallel, one sign per axis broadcast to every chip split on
+ * that axis; perspective, one bit per chip (sf_tree_fronts, and sf_kd_fronts in
+ * sf_kd.h for a camera).
  */
 #ifndef SF_TREE_H
 #define SF_TREE_H
@@ -23,7 +25,7 @@
 #include "sf_frame.h"
 #include "sf_kd.h"
 
-/* What the RTL tree feeds each chip's cfg_b_front: persp_en ? node_front[c] :
+/* Each chip's front bit from a host's view description: persp_en ? node_front[c] :
  * view_sign[axis of chip c]. node_front may be NULL when persp_en is 0. */
 void sf_tree_fronts(const sf_kd *kd, const int view_sign[3], int persp_en, const unsigned char *node_front,
                     unsigned char *front);

@@ -100,7 +100,7 @@ deps-c:
 deps-hdl:
 	@scripts/deps.sh hdl
 
-DEPS_ALL := c hdl synth fuzz mpi plot waves valgrind install
+DEPS_ALL := c hdl synth fuzz mpi plot waves valgrind install cocotb
 
 # Verilator: one thin C++ main over C; the C library is linked in as an archive.
 VERILATOR   := verilator

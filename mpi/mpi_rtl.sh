@@ -8,7 +8,7 @@
 # leaves the ranks wrote to the harness, which also
 # checks every root beat against its own C model, and requires the RTL's root stream
 # == the root the ranks composited (root.sfs), byte for byte. Prints PASS/FAIL lines.
-# --canary also runs frame 0 with one front bit flipped in the harness's tree inputs,
+# --canary also runs frame 0 with the front bits the harness puts in the leaves' SOF tuser inverted,
 # which must then differ (shows the comparison can fail).
 # Run from the repository root (tb/tree_build.sh expects it).
 set -uo pipefail

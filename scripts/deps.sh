@@ -6,7 +6,9 @@
 # Groups: c (C model, renderer, tests), hdl (Verilator, Icarus), synth (Yosys,
 # nextpnr-ice40, icestorm), fuzz (clang + libFuzzer runtime), mpi (Open MPI),
 # plot (gnuplot), waves (GTKWave: fst2vcd for VCD output, and the headless check of the
-# save files under Xvfb), valgrind, install (help2man: the man pages from --help).
+# save files under Xvfb), valgrind, install (help2man: the man pages from --help),
+# cocotb (Debian's python3 with venv and pip, and Icarus, for the cocotb bench; the Python
+# packages themselves go into build/venv, mk/cocotb.mk).
 set -euo pipefail
 
 # check kind:probe:package — kind is cmd (on PATH), pc (pkg-config module) or file.
@@ -20,6 +22,7 @@ declare -A GROUP=(
   [waves]="cmd:gtkwave:gtkwave cmd:fst2vcd:gtkwave cmd:xvfb-run:xvfb"
   [valgrind]="cmd:valgrind:valgrind"
   [install]="cmd:help2man:help2man cmd:install:coreutils"
+  [cocotb]="file:/usr/bin/python3:python3 file:/usr/lib/python3.11/ensurepip/__init__.py:python3-venv cmd:iverilog:iverilog cmd:gcc:gcc"
 )
 
 missing=()

@@ -33,6 +33,7 @@
 
 #include "sf_file.h"
 #include "sf_clock.h"
+#include "sf_chip.h"
 #include "sf_err.h"
 #include "sf_frame.h"
 #include "sf_png.h"
@@ -718,11 +719,21 @@ static int write_icarus(trade *t, const char *dir, sf_err *err)
             set_lane(bits, l * w, root.px[px * SF_LANES + (size_t)l], w);
         put_hex(fe, bits, 4 * w);
     }
-    fprintf(fp, "N=%d\nNC=%d\nW=%d\nROUND=%d\nWIDTH=%d\nHEIGHT=%d\nPIX=%zu\nGRID=%dx%dx%d\nMODEL_MS=%.3f\nFRONT=", nl,
-            p.kd.nchips, w, t->sc.round, root.width, root.height, npx, o.grid[0], o.grid[1], o.grid[2], model_ms);
-    for (int c = p.kd.nchips - 1; c >= 0; c--)
-        fputc(p.front[c] ? '1' : '0', fp);
-    fprintf(fp, "%s\n", p.kd.nchips ? "" : "0");
+    int leaf_tu = 3 + SF_TAG_W_DEFAULT + p.kd.depth;
+    fprintf(fp, "N=%d\nNC=%d\nW=%d\nROUND=%d\nWIDTH=%d\nHEIGHT=%d\nPIX=%zu\nGRID=%dx%dx%d\nMODEL_MS=%.3f\n"
+            "TAG_W=%d\nLEAF_TU=%d\nSOF_USER=", nl, p.kd.nchips, w, t->sc.round, root.width, root.height, npx, o.grid[0],
+            o.grid[1], o.grid[2], model_ms, SF_TAG_W_DEFAULT, leaf_tu);
+    /* every leaf's SOF tuser (volume mode, tag 0, its path of front bits), leaf 0 in the
+     * low bits, as one hex number */
+    memset(bits, 0, (size_t)nl * 4 * (size_t)w);
+    for (int i = 0; i < nl; i++) {
+        uint64_t up;
+        sf_tree_leaf_path(&p.kd, i, p.front, &up);
+        uint64_t u = sf_tuser(1, 0, 0, 0, SF_TAG_W_DEFAULT, up);
+        for (int b = 0; b < leaf_tu; b++)
+            bits[i * leaf_tu + b] = (unsigned char)(u >> b & 1);
+    }
+    put_hex(fp, bits, nl * leaf_tu);
     rc = 0;
 done:
     if (fl)

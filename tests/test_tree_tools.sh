@@ -114,8 +114,9 @@ else
   fail "treegen info" "$(head -8 <<<"$info")"
 fi
 v=$("$treegen" --grid 2x3x5)
-if [[ $(grep -c "^sf_comp " <<<"$v") == 29 ]] && grep -q "input  wire \[28:0\]           node_front" <<<"$v"; then
-  pass "treegen netlist" "2x3x5: 29 sf_comp instances, node_front[28:0]"
+if [[ $(grep -c "^sf_comp " <<<"$v") == 29 ]] && grep -qF "input  wire [30*(3+TAG_W+6)-1:0] s_axis_tuser" <<<"$v" &&
+  grep -qF "output wire [28:0]              node_stat_drop" <<<"$v"; then
+  pass "treegen netlist" "2x3x5: 29 sf_comp instances, 30 leaf tusers of 3+TAG_W+6 bits, node_stat_drop[28:0]"
 else
   fail "treegen netlist" "$(grep -c "^sf_comp " <<<"$v") instances"
 fi

@@ -14,9 +14,10 @@ source "$dir/params.sh"
 iverilog -g2005 -o "$dir/tree.vvp" -s icarus_tree_tb \
   -P icarus_tree_tb.N="$N" -P icarus_tree_tb.NC="$NC" -P icarus_tree_tb.W="$W" \
   -P icarus_tree_tb.ROUND="$ROUND" -P icarus_tree_tb.WIDTH="$WIDTH" -P icarus_tree_tb.PIX="$PIX" \
-  -Irtl rtl/*.v "$dir/sf_tree.v" "$here/icarus_tree_tb.v"
+  -P icarus_tree_tb.TAG_W="$TAG_W" -P icarus_tree_tb.LEAF_TU="$LEAF_TU" \
+  -Irtl $(sed -e '/^#/d' -e 's|^|rtl/|' rtl/sf_comp.files) "$dir/sf_tree.v" "$here/icarus_tree_tb.v"
 t0=$(date +%s%N)
-log=$(vvp -n "$dir/tree.vvp" +leaves="$dir/leaves.hex" +out="$dir/root.hex" +front="$FRONT")
+log=$(vvp -n "$dir/tree.vvp" +leaves="$dir/leaves.hex" +out="$dir/root.hex" +sofuser="$SOF_USER")
 t1=$(date +%s%N)
 echo "$log" >"$dir/vvp.log"
 cycles=$(sed -n 's/.* in \([0-9]*\) cycles.*/\1/p' <<<"$log")
