@@ -9,6 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sf_file.h"
+
 int sf_kd_parse_grid(const char *s, int grid[3], sf_err *err)
 {
     if (!s || !*s)
@@ -43,11 +45,9 @@ int sf_kd_parse_grid(const char *s, int grid[3], sf_err *err)
 /* Read a mask file into a fresh string (the caller frees it). */
 static char *slurp(const char *path, sf_err *err)
 {
-    FILE *fp = fopen(path, "rb");
-    if (!fp) {
-        sf_err_set(err, "%s: cannot open keep-mask: %s", path, strerror(errno));
+    FILE *fp = sf_file_open(path, "keep-mask", err);
+    if (!fp)
         return NULL;
-    }
     size_t cap = 4096, len = 0;
     char *buf = malloc(cap + 1);
     while (buf) {

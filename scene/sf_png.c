@@ -14,6 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sf_file.h"
+
 /* libpng's error callback: keep the message, then unwind to our setjmp. */
 typedef struct png_ctx {
     char msg[200];
@@ -148,10 +150,10 @@ int sf_png_read(const char *path, int *width, int *height, int *channels, int *b
     if (!cp)
         return sf_err_set(err, "%s: out of memory", path);
 #define c (*cp)
-    c.fp = fopen(path, "rb");
+    c.fp = sf_file_open(path, "PNG", err);
     if (!c.fp) {
         free(cp);
-        return sf_err_set(err, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
     }
     unsigned char sig[8];
     if (fread(sig, 1, 8, c.fp) != 8 || png_sig_cmp(sig, 0, 8)) {

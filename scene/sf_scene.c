@@ -28,6 +28,7 @@
 #include <unistd.h>
 
 #include "sf_arith.h"
+#include "sf_file.h"
 #include "sf_kd.h"
 #include "sf_paths.h"
 #include "sf_render.h"
@@ -728,15 +729,9 @@ int sf_scene_load(const char *path, sf_scene *s, sf_err *err)
 {
     scene_builtin(s);
     set_source_name(s, path);
-    FILE *fp = fopen(path, "r");
+    FILE *fp = sf_file_open(path, "scene", err);
     if (!fp)
-        return sf_err_set(err, "%s: cannot open scene: %s", path, strerror(errno));
-    /* fopen takes a directory, and reading it fails like an empty file would */
-    struct stat st;
-    if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode)) {
-        fclose(fp);
-        return sf_err_set(err, "%s: scene is not a regular file", path);
-    }
+        return -1;
     char dir[4096];
     snprintf(dir, sizeof dir, "%s", path);
     char *slash = strrchr(dir, '/');

@@ -5,23 +5,54 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
+
+int sf_file_open_fd(const char *path, const char *what, long long *size, sf_err *err)
+{
+    /* O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer. A
+     * directory opens on Linux: the type is checked on the descriptor, so that what is
+     * checked is what is read. */
+    int fd = open(path, O_RDONLY | O_NONBLOCK);
+    if (fd < 0)
+        return sf_err_set(err, "%s: cannot open %s: %s", path, what, strerror(errno));
+    struct stat st;
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        close(fd);
+        return sf_err_set(err, "%s: %s is not a regular file", path, what);
+    }
+    int fl = fcntl(fd, F_GETFL);
+    if (fl < 0 || fcntl(fd, F_SETFL, fl & ~O_NONBLOCK) < 0) {
+        close(fd);
+        return sf_err_set(err, "%s: cannot read %s: %s", path, what, strerror(errno));
+    }
+    *size = (long long)st.st_size;
+    return fd;
+}
+
+FILE *sf_file_open(const char *path, const char *what, sf_err *err)
+{
+    long long size;
+    int fd = sf_file_open_fd(path, what, &size, err);
+    if (fd < 0)
+        return NULL;
+    FILE *fp = fdopen(fd, "rb");
+    if (!fp) {
+        sf_err_set(err, "%s: cannot read %s: %s", path, what, strerror(errno));
+        close(fd);
+    }
+    return fp;
+}
 
 int sf_file_read(const char *path, unsigned char **buf, size_t *len, sf_err *err)
 {
     *buf = NULL;
     *len = 0;
-    FILE *fp = fopen(path, "rb");
+    FILE *fp = sf_file_open(path, "input", err);
     if (!fp)
-        return sf_err_set(err, "%s: cannot open: %s", path, strerror(errno));
-    /* A directory opens and seeks on Linux, and ftell then says LONG_MAX: check the
-     * file type first (found by tests/reliab/bad_inputs.sh). */
-    struct stat st;
-    if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode) || fseek(fp, 0, SEEK_END) != 0) {
-        fclose(fp);
-        return sf_err_set(err, "%s: not a regular file", path);
-    }
-    long sz = ftell(fp);
+        return -1;
+    long sz = fseek(fp, 0, SEEK_END) == 0 ? ftell(fp) : -1;
     if (sz < 0 || fseek(fp, 0, SEEK_SET) != 0) {
         fclose(fp);
         return sf_err_set(err, "%s: cannot determine its size", path);

@@ -4,6 +4,7 @@
  * own bytes), and the same from memory for the fuzz targets.
  */
 #include "volume_priv.h"
+#include "sf_file.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -46,16 +47,10 @@ int sf_volume_parse_header(sf_volume_format fmt, const char *name, const void *b
 static int open_sized(const char *path, const char *what, int *fd_out, long long *size,
                       sf_err *err)
 {
-    int fd = open(path, O_RDONLY);
+    int fd = sf_file_open_fd(path, what, size, err);
     if (fd < 0)
-        return sf_err_set(err, "%s: cannot open %s: %s", path, what, strerror(errno));
-    struct stat st;
-    if (fstat(fd, &st) || !S_ISREG(st.st_mode)) {
-        close(fd);
-        return sf_err_set(err, "%s: %s is not a regular file", path, what);
-    }
+        return -1;
     *fd_out = fd;
-    *size = (long long)st.st_size;
     return 0;
 }
 

@@ -94,6 +94,9 @@ hdr 20000 1 16 0 >"$S/wide.sfs";                   case_ "stream: width above 16
 { hdr 1 1 12 0; printf '\x00\x10'; zeros 6; } >"$S/lane.sfs"; case_ "stream: lane above 2^W-1" "$S/lane.sfs" "$stream" info "$S/lane.sfs"
 hdr 16384 16384 16 0 >"$S/huge.sfs";               case_ "stream: header claims 16384x16384, file has none (4 GiB)" "$S/huge.sfs" "$stream" info "$S/huge.sfs"
 mkdir -p "$S/dir.sfs";                             case_ "stream: a directory" "$S/dir.sfs" "$stream" info "$S/dir.sfs"
+# a FIFO with no writer: refused at once (a blocking open would hang: timeout's 124 fails)
+mkfifo "$S/fifo.sfs";                              case_ "stream: a FIFO" "$S/fifo.sfs" timeout 10 "$stream" info "$S/fifo.sfs"
+case_ "stream: a device" "/dev/zero" timeout 10 "$stream" info /dev/zero
 
 # ---- volumes: semiframe volume_info ----
 V=$D/v
@@ -101,6 +104,8 @@ mkdir -p "$V"
 nrrd() { printf 'NRRD0004\ntype: %s\ndimension: 3\nsizes: %s\nencoding: %s\n%s\n' "$1" "$2" "$3" "${4:-}"; }
 case_ "volume: file missing" "$V/missing.nrrd" "$volinfo" "$V/missing.nrrd"
 mkdir -p "$V/dir.nrrd";                                   case_ "volume: a directory" "$V/dir.nrrd" "$volinfo" "$V/dir.nrrd"
+mkfifo "$V/fifo.nrrd";                                    case_ "volume: a FIFO" "$V/fifo.nrrd" timeout 10 "$volinfo" "$V/fifo.nrrd"
+case_ "raw volume: a device" "/dev/zero" timeout 10 "$volinfo" /dev/zero:2x2x2:uint8
 printf 'hello\n' >"$V/vol.xyz";                            case_ "volume: unknown extension" "$V/vol.xyz" "$volinfo" "$V/vol.xyz"
 { printf 'NRRX0004\n\n'; zeros 8; } >"$V/magic.nrrd";       case_ "NRRD: bad magic" "$V/magic.nrrd" "$volinfo" "$V/magic.nrrd"
 { printf 'NRRD0004\ntype: uchar\ndimension: 4\nsizes: 2 2 2 2\nencoding: raw\n\n'; zeros 16; } >"$V/dim4.nrrd"
@@ -143,6 +148,7 @@ mkdir -p "$C"
 scene() { printf '[scene]\nname = bad\n[volume]\nsynthetic = ramp\nsize = 8 8 8\n[image]\nwidth = 16\nheight = 16\n%s\n' "$1"; }
 case_ "scene: file missing" "$C/missing.ini" "$render" "$C/missing.ini" --out "$C/out"
 mkdir -p "$C/dir.ini";                            case_ "scene: a directory" "$C/dir.ini" "$render" "$C/dir.ini" --out "$C/out"
+mkfifo "$C/fifo.ini";                             case_ "scene: a FIFO" "$C/fifo.ini" timeout 10 "$render" "$C/fifo.ini" --out "$C/out"
 scene $'[chip]\nwidht = 3' >"$C/key.ini";          case_ "scene: unknown key" "$C/key.ini" "$render" "$C/key.ini" --out "$C/out"
 scene $'[camra]\nzoom = 1' >"$C/sect.ini";         case_ "scene: unknown section" "$C/sect.ini" "$render" "$C/sect.ini" --out "$C/out"
 scene $'[chip]\nW = 30' >"$C/w.ini";               case_ "scene: W out of range" "$C/w.ini" "$render" "$C/w.ini" --out "$C/out"
