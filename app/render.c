@@ -10,6 +10,7 @@
 #include "sf_opt.h"
 #include "sf_outputs.h"
 #include "sf_pipeline.h"
+#include "sf_warn.h"
 
 static struct {
     int use_default, no_cull, print_scene, print_default, print_keys, progress;
@@ -60,6 +61,10 @@ static int run(const sf_scene *sc, const char *out)
     sf_pipeline r;
     if (sf_pipeline_render(sc, !o.no_cull, o.progress, &r, &err))
         return sf_opt_fail(&cmd, &err);
+    sf_warnings warn;
+    sf_pipeline_warnings(&r, &warn);
+    for (int i = 0; i < warn.n; i++)
+        sf_opt_warn(&cmd, warn.msg[i]);
     sf_frame root = {0};
     int sat = 0, rc = SF_EXIT_FAIL;
     char path[4400];

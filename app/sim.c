@@ -17,6 +17,7 @@
 #include "sf_pipeline.h"
 #include "sf_report.h"
 #include "sf_rtl.h"
+#include "sf_warn.h"
 #include "sf_waves.h"
 
 typedef struct sim_opts {
@@ -170,6 +171,10 @@ static int run(const sf_scene *sc, int window[4], const char *out)
     sf_pipeline r;
     if (sf_pipeline_render(sc, !o.no_cull, o.progress, &r, &err))
         return sf_opt_fail(&cmd, &err);
+    sf_warnings warn;
+    sf_pipeline_warnings(&r, &warn);
+    for (int i = 0; i < warn.n; i++)
+        sf_opt_warn(&cmd, warn.msg[i]);
     sf_frame model = {0}, rtl = {0}, disp = {0};
     sf_rtl_result rr;
     char model_path[4400], root_path[4400], png[4400], rep_path[4400];

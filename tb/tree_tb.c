@@ -602,14 +602,21 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
             for (int f = 0; f < o->frames; f++)
                 t->leaf[(size_t)f * (size_t)t->n + (size_t)i] = &t->pool[j];
         }
+        /* W is the build's; size and mode must agree with leaf 0's (the first file
+         * named), and a message says which leaf differs from what */
         const sf_frame *f0 = t->leaf[0];
+        const char *name0 = o->leaf_files[t->leaf[0] - t->pool];
         for (int i = 0; i < t->n; i++) {
             const sf_frame *f = t->leaf[i];
-            int j = (int)(f - t->pool);
-            if (f->width != f0->width || f->height != f0->height || f->w != t->w || f->mode != f0->mode) {
-                fprintf(stderr, "tree: %s: %dx%d W=%d %s; the tree needs %dx%d W=%d %s like the first leaf\n",
-                        o->leaf_files[j], f->width, f->height, f->w, f->mode ? "Z" : "volume", f0->width,
-                        f0->height, t->w, f0->mode ? "Z" : "volume");
+            const char *name = o->leaf_files[f - t->pool];
+            if (f->w != t->w) {
+                fprintf(stderr, "tree: %s (leaf %d): W=%d, but this tree was built for W=%d\n", name, i, f->w, t->w);
+                return -1;
+            }
+            if (f->width != f0->width || f->height != f0->height || f->mode != f0->mode) {
+                fprintf(stderr, "tree: %s (leaf %d): %dx%d %s stream, but leaf 0 (%s) is %dx%d %s\n", name, i,
+                        f->width, f->height, f->mode ? "Z" : "volume", name0, f0->width, f0->height,
+                        f0->mode ? "Z" : "volume");
                 return -1;
             }
         }

@@ -63,19 +63,42 @@ case_ grid-zero-sim 's/^grid = 2 1 1/grid = 2 0 1/' ":12: grid = '2 0 1': block 
 case_ not-a-number  's/^width = 24/width = wide/'   ":9: width = 'wide': not an integer"
 case_ no-volume     '/^synthetic/d; /^size/d'       "no volume"
 
+# warn NAME 'sed edit' 'expected message part' — the scene renders (exit 0) but says what
+# it will silently get wrong, naming the file and the volume's value range
+warn() {
+  local name=$1 edit=$2 want=$3
+  good | sed "$edit" >"$D/$name.ini"
+  local out rc
+  out=$("$BIN/semiframe-render" "$D/$name.ini" --out "$D/$name" 2>&1 >/dev/null)
+  rc=$?
+  if ((rc == 0)) && [[ $out == *"warning: $D/$name.ini: "*"$want"* ]] &&
+    grep -qE "$want.*[0-9.e+-]+\.\.[0-9.e+-]+|range [0-9.e+-]+\.\.[0-9.e+-]+" <<<"$out"; then
+    pass "scene-warn-$name" "exit 0: $(head -1 <<<"$out")"
+  else
+    fail "scene-warn-$name" "exit $rc: '$out' (want a warning with '$want' and the value range)"
+  fi
+}
+if ! grep -q warning "$D/good.log"; then pass scene-good-no-warning "the unedited scene renders without a warning"
+else fail scene-good-no-warning "$(cat "$D/good.log")"; fi
+warn tf-misses   's/^alpha = 0 0/alpha = 2 0/; s/^alpha = 1 0.4/alpha = 3 0.4/' "opacity is non-zero only for values in (2, inf)"
+warn tf-zero     's/^alpha = 1 0.4/alpha = 1 0/' "opacity is 0 everywhere"
+warn all-empty   's/^alpha = 1 0.4/alpha = 1 0/' "every block is empty"
+warn iso-outside 's/^W = 16/W = 16\n[render]\nmode = isosurface\nisovalue = 7/' "isovalue 7 is outside the volume's value range"
+
 # a volume file that does not exist: caught when the volume is opened
 good | sed 's/^synthetic = shells/file = no_such_volume.nrrd/; /^size/d' >"$D/missing.ini"
 out=$("$BIN/semiframe-render" "$D/missing.ini" --out "$D/missing" 2>&1 >/dev/null)
 rc=$?
-if ((rc != 0)) && [[ $out == *"$D/no_such_volume.nrrd"* ]] && (($(printf '%s\n' "$out" | grep -c .) == 1)); then
-  pass scene-missing-volume "exit $rc: $out"
+if ((rc != 0)) && [[ $out == *"$D/no_such_volume.nrrd"* ]] && (($(printf '%s\n' "$out" | grep -c .) == 1)) &&
+  [[ ! -e $D/missing ]]; then
+  pass scene-missing-volume "exit $rc, no output folder left: $out"
 else
   fail scene-missing-volume "exit $rc: '$out' (want the missing file's path)"
 fi
 out=$("$BIN/semiframe-sim" "$D/missing.ini" --out "$D/missing-sim" 2>&1 >/dev/null)
 rc=$?
-if ((rc != 0)) && [[ $out == *"no_such_volume.nrrd"* ]]; then
-  pass scene-missing-volume-sim "exit $rc: $out"
+if ((rc != 0)) && [[ $out == *"no_such_volume.nrrd"* ]] && [[ ! -e $D/missing-sim ]]; then
+  pass scene-missing-volume-sim "exit $rc, no output folder left: $out"
 else
   fail scene-missing-volume-sim "exit $rc: '$out'"
 fi

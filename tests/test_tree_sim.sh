@@ -174,6 +174,18 @@ bin=$(build 3x1x1 all 16) && {
   if ((rc == 2)) && grep -q "2 leaf files, but this tree has 3 leaves" "$tmp/e"; then
     pass "harness rejects wrong leaf count" "$(cat "$tmp/e")"
   else fail "harness rejects wrong leaf count" "rc $rc $(cat "$tmp/e")"; fi
+  # leaves of the wrong W (all of them, so "like the first leaf" would be no answer) and
+  # of the wrong size: the message names the leaf and what the tree expects
+  "$BIN/semiframe-stream" gen --size 32x4 --grid 3x1x1 --w 12 --prefix "$tmp/w12_" --seed 5
+  "$bin" --quiet "$tmp/w12_0.sfs" "$tmp/w12_1.sfs" "$tmp/w12_2.sfs" >/dev/null 2>"$tmp/e"; rc=$?
+  if ((rc == 2)) && grep -q "w12_0.sfs (leaf 0): W=12, but this tree was built for W=16" "$tmp/e"; then
+    pass "harness names a leaf of the wrong W" "$(cat "$tmp/e")"
+  else fail "harness names a leaf of the wrong W" "rc $rc $(cat "$tmp/e")"; fi
+  "$BIN/semiframe-stream" gen --size 16x4 --grid 3x1x1 --prefix "$tmp/small" --seed 5
+  "$bin" --quiet "$tmp/leaf0.sfs" "$tmp/small1.sfs" "$tmp/leaf2.sfs" >/dev/null 2>"$tmp/e"; rc=$?
+  if ((rc == 2)) && grep -q "small1.sfs (leaf 1): 16x4 volume stream, but leaf 0 (.*leaf0.sfs) is 32x4 volume" "$tmp/e"; then
+    pass "harness names a leaf of the wrong size" "$(cat "$tmp/e")"
+  else fail "harness names a leaf of the wrong size" "rc $rc $(cat "$tmp/e")"; fi
 }
 
 # 6. the monitors in the tree fire: a leaf source breaking the handshake stops a checked

@@ -89,6 +89,13 @@ int sf_opt_fail(const sf_cmd *cmd, const sf_err *err)
     return SF_EXIT_FAIL;
 }
 
+void sf_opt_warn(const sf_cmd *cmd, const char *msg)
+{
+    char p[128];
+    prog(cmd, p, sizeof p);
+    fprintf(stderr, "%s: warning: %s\n", p, msg);
+}
+
 static int parse_integer(const char *s, double lo, double hi, long *out)
 {
     if (!*s)

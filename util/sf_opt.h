@@ -84,6 +84,9 @@ int sf_opt_usage_error(const sf_cmd *cmd, const char *fmt, ...);
  * SF_EXIT_FAIL. */
 int sf_opt_fail(const sf_cmd *cmd, const sf_err *err);
 
+/* A warning: "semiframe NAME: warning: <message>" on stderr (the run goes on). */
+void sf_opt_warn(const sf_cmd *cmd, const char *msg);
+
 /* The name the programs' messages start with: "semiframe". */
 extern const char sf_opt_program[];
 
