@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "sf_clock.h"
+#include "sf_contact.h"
 #include "sf_metrics.h"
 #include "sf_opt.h"
 #include "sf_outputs.h"
@@ -65,7 +66,8 @@ static const sf_cmd cmd = {
     "blocks it needs, compare every root pixel with the C model, write the image and\n"
     "report.json. Exit status 1 on any mismatch or failed check, 2 on bad usage.\n",
     opts, 0, 1,
-    "Writes OUT/image.png, root.sfs, model_root.sfs, semiframes/block_NNNN.sfs,\n"
+    "Writes OUT/image.png, contact.png (the root beside every leaf), root.sfs,\n"
+    "model_root.sfs, semiframes/block_NNNN.sfs,\n"
     "harness.json and report.json (docs/sim.md).\n", NULL};
 
 /* The pixel window of the wave dump: --window, or window[0] = -1 for the default (chosen
@@ -177,12 +179,13 @@ static int run(const sf_scene *sc, int window[4], const char *out)
         sf_opt_warn(&cmd, warn.msg[i]);
     sf_frame model = {0}, rtl = {0}, disp = {0};
     sf_rtl_result rr;
-    char model_path[4400], root_path[4400], png[4400], rep_path[4400];
+    char model_path[4400], root_path[4400], png[4400], rep_path[4400], sheet[4400];
     snprintf(model_path, sizeof model_path, "%.4000s/model_root.sfs", out);
     snprintf(root_path, sizeof root_path, "%.4000s/root.sfs", out);
     snprintf(png, sizeof png, "%.4000s/image.png", out);
     snprintf(rep_path, sizeof rep_path, "%.4000s/report.json", out);
-    sf_sim_report rep = {.run = &r, .stalls = o.stalls, .first_mismatch = -1, .image = png, .root_stream = root_path,
+    snprintf(sheet, sizeof sheet, "%.4000s/contact.png", out);
+    sf_sim_report rep = {.run = &r, .stalls = o.stalls, .first_mismatch = -1, .image = png, .contact = sheet, .root_stream = root_path,
                          .report = rep_path};
     int rc = SF_EXIT_FAIL;
     double t0 = sf_now_ms();
@@ -201,6 +204,7 @@ static int run(const sf_scene *sc, int window[4], const char *out)
     }
     t0 = sf_now_ms();
     if (sf_out_display(png, root, sc->background, sc->round, &disp, &err) ||
+        sf_contact_write(sheet, &r, root, &err) ||
         sf_pipeline_reference(&r, &disp, &rep.max_err_lsb, &rep.psnr_db, &err))
         goto fail;
     rep.reference_ms = sf_now_ms() - t0;

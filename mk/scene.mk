@@ -1,13 +1,15 @@
 # mk/scene.mk — the scene layer (scene/: scene files, the pipeline, its outputs): its
 # tests (docs/sim.md).
 
-SCENE_TESTS := test_scene test_sim_metrics test_png
+SCENE_TESTS := test_scene test_sim_metrics test_png test_pictures
 $(foreach t,$(SCENE_TESTS),$(eval $(call C_TEST,$(t),scene)))
 
 .PHONY: test-scene test-sim-metrics
 TESTS += test-scene test-sim-metrics
-test-scene: $(BUILD)/tests/test_scene $(BUILD)/tests/test_png $(BIN)/semiframe-render
+test-scene: $(BUILD)/tests/test_scene $(BUILD)/tests/test_png $(BUILD)/tests/test_pictures $(BIN)/semiframe-render \
+	  $(BIN)/semiframe-stream
 	@rc=0; for t in $(BUILD)/tests/test_scene $(BUILD)/tests/test_png; do $$t || rc=1; done; \
+	$(BUILD)/tests/test_pictures $(BIN) || rc=1; \
 	BIN=$(BIN) tests/test_scene_keys.sh || rc=1; exit $$rc
 test-sim-metrics: $(BUILD)/tests/test_sim_metrics
 	@$<

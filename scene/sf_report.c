@@ -119,5 +119,6 @@ void sf_report_summary(FILE *fp, const sf_sim_report *rep)
     fprintf(fp, "  time: render %.0f ms, build %.0f ms%s, sim %.0f ms, model %.0f ms\n", r->render_ms,
             rr ? rr->build_ms : 0.0, rr ? (rr->build_cached ? " (cached)" : " (first)") : "", rr ? rr->sim_ms : 0.0,
             rep->model_ms);
-    fprintf(fp, "  wrote %s, %s\n", rep->image, rep->report);
+    fprintf(fp, "  wrote %s, %s%s%s\n", rep->image, rep->contact ? rep->contact : "", rep->contact ? ", " : "",
+            rep->report);
 }

@@ -21,6 +21,7 @@ typedef struct sf_sim_report {
     double model_ms, reference_ms;
     double max_err_lsb, psnr_db;
     const char *image, *root_stream, *report;
+    const char *contact;  /* the contact sheet (NULL: none) */
 } sf_sim_report;
 
 /* Every check the run must pass: no mismatch, no lost, duplicated or extra beat, the
