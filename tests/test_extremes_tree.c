@@ -414,7 +414,8 @@ static void test_invariant_nodes(void)
 /* ---- 5. drift against the exact composite -------------------------------------------- */
 
 typedef struct drift_stats {
-    double max_c, max_t;        /* max |error| in LSB */
+    double max_c, max_t;        /* max |error| in LSB over every node */
+    double root_c, root_t;      /* max |error| in LSB at the root */
     double mean_c, mean_t;      /* mean signed error, root only */
     double mabs_c, mabs_t;      /* mean |error|, root only */
     double bound_c, bound_t;    /* largest a-posteriori bound at the root */
@@ -508,6 +509,10 @@ static drift_stats drift_case(const int grid[3], int w, int round, int npx, uint
                 if (l == SF_LANE_T && fabs(d) > s.max_t)
                     s.max_t = fabs(d);
                 if (i == 0) {
+                    if (l < 3 && fabs(d) > s.root_c)
+                        s.root_c = fabs(d);
+                    if (l == SF_LANE_T && fabs(d) > s.root_t)
+                        s.root_t = fabs(d);
                     if (l < 3) {
                         sum_c += d;
                         sabs_c += fabs(d);
@@ -553,14 +558,16 @@ static void test_drift(void)
         /* a-priori bounds (docs/error-model.md): |dT| <= (N-1)/2, |dC| <= N-1 LSB */
         check(s1.over_half == 0 && s1.max_t <= (n - 1) / 2.0 && s1.max_c <= n - 1.0, "tree_drift_round1",
               "W=%d 1024 leaves T in [0.99,1]: root error C max %.3f mean %+.4f mean|.| %.3f LSB, T max %.3f mean "
-              "%+.4f mean|.| %.3f LSB; a-posteriori bound at root C %.2f T %.2f LSB; lanes over the bound %llu of "
-              "%llu (every node)", ws[wi], s1.max_c, s1.mean_c, s1.mabs_c, s1.max_t, s1.mean_t, s1.mabs_t,
+              "%+.4f mean|.| %.3f LSB (any node: C max %.3f, T max %.3f); a-posteriori bound at root C %.2f T %.2f "
+              "LSB; lanes over the bound %llu of %llu (every node)",
+              ws[wi], s1.root_c, s1.mean_c, s1.mabs_c, s1.root_t, s1.mean_t, s1.mabs_t, s1.max_c, s1.max_t,
               s1.bound_c, s1.bound_t, (unsigned long long)s1.over_half, (unsigned long long)s1.lanes);
         check(s0.over_own == 0 && s0.positive == 0, "tree_drift_round0_own_bound",
-              "W=%d ROUND=0: root error C max %.3f mean %+.4f LSB, T max %.3f mean %+.4f LSB; never above exact "
-              "(%llu lanes), inside the 2-LSB-per-multiply bound (C %.2f T %.2f LSB at root; %llu over)", ws[wi],
-              s0.max_c, s0.mean_c, s0.max_t, s0.mean_t, (unsigned long long)s0.positive, s0.bound_c, s0.bound_t,
-              (unsigned long long)s0.over_own);
+              "W=%d ROUND=0: root error C max %.3f mean %+.4f LSB, T max %.3f mean %+.4f LSB (any node: C max %.3f, "
+              "T max %.3f); never above exact (%llu lanes), inside the 2-LSB-per-multiply bound (C %.2f T %.2f LSB at "
+              "root; %llu over)",
+              ws[wi], s0.root_c, s0.mean_c, s0.root_t, s0.mean_t, s0.max_c, s0.max_t, (unsigned long long)s0.positive,
+              s0.bound_c, s0.bound_t, (unsigned long long)s0.over_own);
         check(s0.over_half > 0, "tree_drift_round0_breaks_round1_bound",
               "W=%d ROUND=0: %llu of %llu lanes exceed the ROUND=1 (1/2 LSB per multiply) bound (the check can "
               "fail)", ws[wi], (unsigned long long)s0.over_half, (unsigned long long)s0.lanes);
