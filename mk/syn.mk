@@ -30,6 +30,7 @@ SYN_LATENCY := $(SYN_ALL_WR:%=$(SYN_OUT)/latency-%.txt) $(SYN_PIPE:%=$(SYN_OUT)/
 # and for the pipelining points.
 SYN_PNR_CFG := hx8k-W16-R1 hx8k-W16-R1-MUL_LEVELS+4 up5k-W16-R1-MUL_DSP+1 hx8k-W16-R0 \
                up5k-W16-R0-MUL_DSP+1 up5k-W16-R1 hx8k-W16-R1-MUL_LEVELS+2 up5k-W16-R1-MUL_LEVELS+4 \
+               up5k-W16-R1-MUL_LEVELS+2 \
                hx8k-W8-R1 up5k-W8-R1-MUL_DSP+1 hx8k-W12-R1 up5k-W12-R1-MUL_DSP+1 \
                up5k-W24-R1-MUL_DSP+1 hx8k-W24-R1
 SYN_PNR     := $(SYN_PNR_CFG:%=$(SYN_OUT)/%.txt)
@@ -62,8 +63,8 @@ $(SYN_OUT)/up5k-%.txt: $(SYN_DEPS) syn/sf_ice40_top.v syn/up5k_sg48.pcf | deps-s
 	SF_SEEDS="$(SYN_SEEDS)" syn/sf_synth.sh ice40 up5k $(call syn_w,$*) $(call syn_r,$*) $@ $(call syn_p,$*)
 
 # The report pastes in the latest formal summary (`make formal`, else `make test-formal`).
-docs/synth.md: $(SYN_RESULTS) syn/synth_report.sh $(wildcard $(BUILD)/formal/*/summary.md)
-	syn/synth_report.sh $(SYN_OUT) $@
+docs/synth.md: $(SYN_RESULTS) syn/synth_report.sh
+	syn/synth_report.sh $@ $(SYN_RESULTS)
 
 synth: docs/synth.md
 

@@ -4,7 +4,7 @@
 # exact apt-get command is printed and the script fails.
 #
 # Groups: c (C model, renderer, tests), hdl (Verilator, Icarus), synth (Yosys,
-# nextpnr-ice40, icestorm), fuzz (clang + libFuzzer runtime), mpi (Open MPI),
+# nextpnr-ice40, icestorm with the chip databases icetime reads), fuzz (clang + libFuzzer runtime), mpi (Open MPI),
 # plot (gnuplot), waves (GTKWave: fst2vcd for VCD output, and the headless check of the
 # save files under Xvfb), valgrind, install (help2man: the man pages from --help),
 # cocotb (Debian's python3 with venv and pip, and Icarus, for the cocotb bench; the Python
@@ -15,7 +15,7 @@ set -euo pipefail
 declare -A GROUP=(
   [c]="cmd:gcc:gcc cmd:make:make cmd:pkg-config:pkg-config pc:libpng:libpng-dev pc:zlib:zlib1g-dev pc:inih:libinih-dev"
   [hdl]="cmd:verilator:verilator cmd:iverilog:iverilog cmd:g++:g++"
-  [synth]="cmd:yosys:yosys cmd:nextpnr-ice40:nextpnr-ice40 cmd:icepack:fpga-icestorm"
+  [synth]="cmd:yosys:yosys cmd:nextpnr-ice40:nextpnr-ice40 cmd:icepack:fpga-icestorm cmd:icetime:fpga-icestorm file:/usr/share/fpga-icestorm/chipdb/chipdb-8k.txt:fpga-icestorm-chipdb file:/usr/share/fpga-icestorm/chipdb/chipdb-5k.txt:fpga-icestorm-chipdb"
   [fuzz]="cmd:clang:clang file:/usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a:libclang-rt-14-dev"
   [mpi]="cmd:mpicc:libopenmpi-dev cmd:mpirun:openmpi-bin"
   [plot]="cmd:gnuplot:gnuplot-nox"

@@ -49,10 +49,8 @@ mkdir -p "$D"
 : >"$OUT.tmp"
 emit() { echo "$1=$2" >>"$OUT.tmp"; }
 emit mode "$mode"; emit W "$W"; emit ROUND "$ROUND"; emit params "${extra# }"
-# Which chip was measured: the last commit touching the RTL, "+" if the tree differs from it.
-rev=$(git log -1 --format=%h -- "$RTL" 2>/dev/null || true)
-git diff --quiet HEAD -- "$RTL" 2>/dev/null || rev="$rev+"
-emit rtl_rev "${rev:-unknown}"
+# Which chip was measured: the last commit touching its sources, "+" if the tree differs.
+emit rtl_rev "$("$SYN/../scripts/chip_rev.sh" "$RTL")"
 
 # Yosys stat lines "     $_AND_    123" -> "cell.$_AND_=123"
 stat_cells() { awk '/Number of cells:/{on=1; next} on && NF==2 && $1 ~ /^[$A-Za-z]/ {print "cell." $1 "=" $2} on && NF==0 {on=0}' "$1"; }
@@ -144,10 +142,14 @@ synth_ice40 $dsp -top sf_ice40_top -json $D/top.json; tee -o $D/top_stat.txt sta
   crit=$(awk '/Critical path report for clock/{on=1; next} on && /Critical path report/{exit}
     on && /Source / && !src {src=$NF} on && /Setup /{dst=$NF} on && /ns logic/{split($0, a, "Info: "); lr=a[2]}
     END {if (src != "") print src " -> " dst " (" lr ")"}' "$log" | sed 's/\.\(Q\|O\|COUT\|RDATA[^ ]*\)\( \|$\)/\2/')
-  emit crit_path "${crit:-?}"
+  [[ -n $crit ]] || die "no critical path in nextpnr's log $log"
+  emit crit_path "$crit"
   # Second opinion from IceStorm's own timing analyser on the best routed design.
-  ic=$(icetime -d "$dev" -m -t "$D/top-seed$bestseed.asc" 2>/dev/null | sed -n 's/^Total path delay: \([0-9.]*\) ns (\([0-9.]*\) MHz).*/\2/p' | tail -n 1 || true)
-  emit icetime_mhz "${ic:-?}"
+  icetime -d "$dev" -m -t "$D/top-seed$bestseed.asc" >"$D/icetime.log" 2>&1 ||
+    die "icetime failed (log $D/icetime.log): $(grep -m1 -i "error\|can't" "$D/icetime.log")"
+  ic=$(sed -n 's/^Total path delay: \([0-9.]*\) ns (\([0-9.]*\) MHz).*/\2/p' "$D/icetime.log" | tail -n 1)
+  [[ -n $ic ]] || die "icetime printed no path delay (log $D/icetime.log)"
+  emit icetime_mhz "$ic"
   ;;
 latency)
   vvp_out=$D/latency.vvp
