@@ -4,4 +4,4 @@
 TESTS += test-layers
 test-layers:
 	@tests/test_layers.sh
-HELP_LINES += "make test-layers        every #include follows mk/layers.mk (no upward include), with a canary"
+HELP_LINES += "make test-layers        every \#include follows mk/layers.mk (no upward include), with a canary"
