@@ -1,4 +1,4 @@
-/* sf_vec.c — reading and checking a vector set (see sf_vec.h). */
+/* sf_vec.c — vector sets: port lists, writing lines, reading and checking (see sf_vec.h). */
 #include "sf_vec.h"
 
 #include <stdio.h>
@@ -6,6 +6,110 @@
 #include <string.h>
 
 #include "sf_file.h"
+
+/* ------------------------------------------------------------------ port lists */
+
+static void port(sf_vec_port *p, int *k, int width, const char *fmt, int idx)
+{
+    if (p) {
+        snprintf(p[*k].name, sizeof p[*k].name, fmt, idx);
+        p[*k].width = width;
+    }
+    (*k)++;
+}
+
+int sf_vec_chip_ports(int out, int w, int tag_w, int pass_w, sf_vec_port *p)
+{
+    int k = 0, tu = 3 + tag_w + pass_w;
+    if (!out) {
+        static const char *const ONE[] = {"rst", "s_axis_a_tvalid", "s_axis_a_tlast", "s_axis_b_tvalid",
+                                          "s_axis_b_tlast", "m_axis_tready"};
+        for (size_t i = 0; i < sizeof ONE / sizeof ONE[0]; i++)
+            port(p, &k, 1, ONE[i], 0);
+        port(p, &k, tu, "s_axis_a_tuser", 0);
+        port(p, &k, tu, "s_axis_b_tuser", 0);
+        port(p, &k, 4 * w, "s_axis_a_tdata", 0);
+        port(p, &k, 4 * w, "s_axis_b_tdata", 0);
+    } else {
+        static const char *const ONE[] = {"s_axis_a_tready", "s_axis_b_tready", "m_axis_tvalid", "m_axis_tlast",
+                                          "stat_sat",        "stat_sync_err",   "stat_drop"};
+        for (size_t i = 0; i < sizeof ONE / sizeof ONE[0]; i++)
+            port(p, &k, 1, ONE[i], 0);
+        port(p, &k, tu, "m_axis_tuser", 0);
+        port(p, &k, 4 * w, "m_axis_tdata", 0);
+    }
+    return k;
+}
+
+int sf_vec_tree_ports(int out, int w, int n, int nc, int tag_w, int leaf_tu, sf_vec_port *p)
+{
+    int k = 0;
+    if (!out) {
+        port(p, &k, 1, "rst", 0);
+        for (int i = n - 1; i >= 0; i--)
+            port(p, &k, 1, "s_axis_tvalid[%d]", i);
+        for (int i = n - 1; i >= 0; i--)
+            port(p, &k, 1, "s_axis_tlast[%d]", i);
+        port(p, &k, 1, "m_axis_tready", 0);
+        for (int i = n - 1; i >= 0; i--)
+            port(p, &k, leaf_tu, "s_axis_tuser[%d]", i);
+        for (int i = n - 1; i >= 0; i--)
+            port(p, &k, 4 * w, "s_axis_tdata[%d]", i);
+    } else {
+        for (int i = n - 1; i >= 0; i--)
+            port(p, &k, 1, "s_axis_tready[%d]", i);
+        static const char *const ONE[] = {"m_axis_tvalid", "m_axis_tlast", "stat_sat", "stat_sync_err", "stat_drop"};
+        for (size_t i = 0; i < sizeof ONE / sizeof ONE[0]; i++)
+            port(p, &k, 1, ONE[i], 0);
+        static const char *const NODE[] = {"node_stat_sat[%d]", "node_stat_sync_err[%d]", "node_stat_drop[%d]"};
+        for (size_t j = 0; j < sizeof NODE / sizeof NODE[0]; j++)
+            for (int c = nc - 1; c >= 0; c--)
+                port(p, &k, 1, NODE[j], c);
+        port(p, &k, 3 + tag_w, "m_axis_tuser", 0);
+        port(p, &k, 4 * w, "m_axis_tdata", 0);
+    }
+    return k;
+}
+
+void sf_vec_write_list(FILE *f, const char *key, const sf_vec_port *p, int n)
+{
+    fputs(key, f);
+    for (int i = 0; i < n; i++)
+        fprintf(f, " %s:%d", p[i].name, p[i].width);
+    fputc('\n', f);
+}
+
+/* '_' before field i (i > 0) unless it and the one before are both one bit wide. */
+static int sep_before(int prev_width, int width) { return prev_width > 1 || width > 1; }
+
+void sf_vec_put_line(FILE *f, const sf_vec_port *p, int n, const sf_vec_val *val)
+{
+    for (int i = 0; i < n; i++) {
+        if (i && sep_before(p[i - 1].width, p[i].width))
+            fputc('_', f);
+        int nd = (p[i].width + 3) / 4;
+        for (int d = nd - 1; d >= 0; d--) {
+            if (d < 32 && (val[i].xd >> d & 1u)) {
+                fputc('x', f);
+                continue;
+            }
+            unsigned v = (unsigned)(val[i].v[d / 16] >> (4 * (d % 16)) & 0xfu);
+            if (4 * d + 4 > p[i].width)
+                v &= (1u << (p[i].width - 4 * d)) - 1u; /* the unused top bits are 0 */
+            fputc("0123456789abcdef"[v], f);
+        }
+    }
+    fputc('\n', f);
+}
+
+sf_vec_val sf_vec_tdata(const uint32_t px[4], int w)
+{
+    sf_vec_val v = {{0, 0}, 0};
+    for (int bit = 0; bit < 4 * w; bit++)
+        if (px[bit / w] >> (bit % w) & 1u)
+            v.v[bit / 64] |= 1ull << (bit % 64);
+    return v;
+}
 
 /* ------------------------------------------------------------------ lines */
 
@@ -40,13 +144,13 @@ static const char *show(char c, char buf[8])
     return buf;
 }
 
-/* [s, s + n) for a message: at most 32 characters, any unprintable one as '?'. */
-static const char *printable(const char *s, size_t n, char out[40])
+/* [s, s + n) for a message: at most 40 characters, any unprintable one as '?'. */
+static const char *printable(const char *s, size_t n, char out[48])
 {
-    size_t k = n < 32 ? n : 32;
+    size_t k = n < 40 ? n : 40;
     for (size_t i = 0; i < k; i++)
         out[i] = s[i] >= ' ' && s[i] < 127 ? s[i] : '?';
-    if (n > 32)
+    if (n > 40)
         memcpy(out + k, "...", 3), k += 3;
     out[k] = '\0';
     return out;
@@ -54,26 +158,38 @@ static const char *printable(const char *s, size_t n, char out[40])
 
 /* ------------------------------------------------------------------ meta.txt */
 
-enum { K_W, K_ROUND, K_MUL_LEVELS, K_OUT_DEPTH, K_N, K_NC, K_GRID, K_KEEP, K_CYCLES, K_BEATS_OUT, NKEYS };
-static const char *const KEY[NKEYS] = {"W",  "ROUND", "MUL_LEVELS", "OUT_DEPTH", "N",
-                                       "NC", "GRID",  "KEEP",       "CYCLES",    "BEATS_OUT"};
-/* integer keys' ranges (GRID and KEEP are words) */
-static const long LO[NKEYS] = {8, 0, 1, 0, 1, 1, 0, 0, 1, 0};
-static const long HI[NKEYS] = {24, 1, 8, 4096, SF_VEC_MAX_LEAVES, SF_VEC_MAX_LEAVES - 1, 0, 0, SF_VEC_MAX_CYCLES,
-                               SF_VEC_MAX_CYCLES};
+enum {
+    K_KIND, K_W, K_ROUND, K_MUL_LEVELS, K_OUT_DEPTH, K_TAG_W, K_PASS_W, K_N, K_NC, K_GRID, K_KEEP, K_LEAF_TU,
+    K_CYCLES, K_BEATS_OUT, K_IN, K_OUT, NKEYS
+};
+static const char *const KEY[NKEYS] = {"KIND", "W",    "ROUND", "MUL_LEVELS", "OUT_DEPTH", "TAG_W",
+                                       "PASS_W", "N",  "NC",    "GRID",       "KEEP",      "LEAF_TU",
+                                       "CYCLES", "BEATS_OUT", "IN", "OUT"};
+/* integer keys' ranges (KIND, GRID, KEEP, IN, OUT are not integers) */
+static const long LO[NKEYS] = {0, 8, 0, 1, 0, 1, 0, 2, 1, 0, 0, 5, 1, 0, 0, 0};
+static const long HI[NKEYS] = {0, 24, 1, 8, 4096, 16, 60, SF_VEC_MAX_LEAVES, SF_VEC_MAX_LEAVES - 1, 0, 0, 64,
+                               SF_VEC_MAX_CYCLES, SF_VEC_MAX_CYCLES, 0, 0};
 /* which keys each kind has */
-static const int IN_CHIP[NKEYS] = {1, 1, 1, 1, 0, 0, 0, 0, 1, 1};
-static const int IN_TREE[NKEYS] = {1, 1, 0, 0, 1, 1, 1, 1, 1, 1};
+static const int IN_CHIP[NKEYS] = {1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 1, 1, 1, 1};
+static const int IN_TREE[NKEYS] = {1, 1, 1, 0, 0, 1, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1};
 
-static int is_word_key(int k) { return k == K_GRID || k == K_KEEP; }
+static int is_list_key(int k) { return k == K_IN || k == K_OUT; }
+static int is_word_key(int k) { return k == K_KIND || k == K_GRID || k == K_KEEP; }
 
-static int parse_meta(const char *dir, const char *buf, size_t len, int *tree, long val[NKEYS], sf_err *err)
+typedef struct meta {
+    int tree;
+    long val[NKEYS];
+    line list[2]; /* IN, OUT values */
+    int list_ln[2];
+} meta;
+
+static int parse_meta(const char *dir, const char *buf, size_t len, meta *m, sf_err *err)
 {
     int seen[NKEYS] = {0};
     const char *p = buf, *end = buf + len;
     line l;
     int ln = 0;
-    char pb[40];
+    char pb[48];
     while (next_line(&p, end, &l)) {
         ln++;
         const char *sp = memchr(l.s, ' ', l.n);
@@ -88,11 +204,23 @@ static int parse_meta(const char *dir, const char *buf, size_t len, int *tree, l
         if (seen[k])
             return sf_err_set(err, "%s/meta.txt:%d: %s given twice", dir, ln, KEY[k]);
         seen[k] = 1;
+        if (is_list_key(k)) {
+            m->list[k == K_OUT] = (line){sp + 1, vn};
+            m->list_ln[k == K_OUT] = ln;
+            continue;
+        }
         char v[80];
         if (vn >= sizeof v)
             return sf_err_set(err, "%s/meta.txt:%d: %s: value too long", dir, ln, KEY[k]);
         memcpy(v, sp + 1, vn);
         v[vn] = '\0';
+        if (k == K_KIND) {
+            if (strcmp(v, "chip") && strcmp(v, "tree"))
+                return sf_err_set(err, "%s/meta.txt:%d: KIND '%s': expected chip or tree", dir, ln,
+                                  printable(v, vn, pb));
+            m->tree = v[0] == 't';
+            continue;
+        }
         if (is_word_key(k)) {
             if (strspn(v, "0123456789x") != vn)
                 return sf_err_set(err, "%s/meta.txt:%d: %s '%s': expected digits and 'x'", dir, ln, KEY[k],
@@ -104,61 +232,145 @@ static int parse_meta(const char *dir, const char *buf, size_t len, int *tree, l
         if (*e || e == v || v[0] == '+' || v[0] == '-' || x < LO[k] || x > HI[k])
             return sf_err_set(err, "%s/meta.txt:%d: %s '%s': expected an integer in [%ld, %ld]", dir, ln, KEY[k],
                               printable(v, vn, pb), LO[k], HI[k]);
-        val[k] = x;
+        m->val[k] = x;
     }
-    *tree = seen[K_N] || seen[K_NC] || seen[K_GRID] || seen[K_KEEP];
-    int chip_key = -1, tree_key = -1;
-    for (int k = NKEYS - 1; k >= 0; k--) {
-        if (seen[k] && IN_CHIP[k] && !IN_TREE[k])
-            chip_key = k;
-        if (seen[k] && IN_TREE[k] && !IN_CHIP[k])
-            tree_key = k;
-    }
-    if (chip_key >= 0 && tree_key >= 0)
-        return sf_err_set(err, "%s/meta.txt: both %s (a chip set's key) and %s (a tree set's)", dir, KEY[chip_key],
-                          KEY[tree_key]);
+    if (!seen[K_KIND])
+        return sf_err_set(err, "%s/meta.txt: no KIND line (chip or tree)", dir);
+    const char *kind = m->tree ? "tree" : "chip";
     for (int k = 0; k < NKEYS; k++) {
-        int want = *tree ? IN_TREE[k] : IN_CHIP[k];
+        int want = m->tree ? IN_TREE[k] : IN_CHIP[k];
         if (want && !seen[k])
-            return sf_err_set(err, "%s/meta.txt: no %s line (a %s vector set)", dir, KEY[k], *tree ? "tree" : "chip");
+            return sf_err_set(err, "%s/meta.txt: no %s line (a %s vector set)", dir, KEY[k], kind);
         if (!want && seen[k])
-            return sf_err_set(err, "%s/meta.txt: %s does not belong in a %s vector set", dir, KEY[k],
-                              *tree ? "tree" : "chip");
+            return sf_err_set(err, "%s/meta.txt: %s does not belong in a %s vector set", dir, KEY[k], kind);
     }
-    if (*tree && val[K_NC] != val[K_N] - 1)
-        return sf_err_set(err, "%s/meta.txt: NC %ld, but a tree of N %ld leaves has %ld chips", dir, val[K_NC],
-                          val[K_N], val[K_N] - 1);
-    if (val[K_BEATS_OUT] > val[K_CYCLES])
-        return sf_err_set(err, "%s/meta.txt: BEATS_OUT %ld is more than CYCLES %ld", dir, val[K_BEATS_OUT],
-                          val[K_CYCLES]);
+    const long *v = m->val;
+    if (!m->tree && 3 + v[K_TAG_W] + v[K_PASS_W] > 64)
+        return sf_err_set(err, "%s/meta.txt: TAG_W %ld + PASS_W %ld: a tuser of more than 64 bits", dir, v[K_TAG_W],
+                          v[K_PASS_W]);
+    if (m->tree && v[K_NC] != v[K_N] - 1)
+        return sf_err_set(err, "%s/meta.txt: NC %ld, but a tree of N %ld leaves has %ld chips", dir, v[K_NC], v[K_N],
+                          v[K_N] - 1);
+    if (m->tree && (v[K_LEAF_TU] < 3 + v[K_TAG_W] + 1 || v[K_LEAF_TU] > 3 + v[K_TAG_W] + v[K_N] - 1))
+        return sf_err_set(err, "%s/meta.txt: LEAF_TU %ld: a tree of %ld leaves with TAG_W %ld has %ld to %ld", dir,
+                          v[K_LEAF_TU], v[K_N], v[K_TAG_W], 3 + v[K_TAG_W] + 1, 3 + v[K_TAG_W] + v[K_N] - 1);
+    if (v[K_BEATS_OUT] > v[K_CYCLES])
+        return sf_err_set(err, "%s/meta.txt: BEATS_OUT %ld is more than CYCLES %ld", dir, v[K_BEATS_OUT], v[K_CYCLES]);
     return 0;
 }
 
-/* ------------------------------------------------------------------ .hex lines */
+/* ------------------------------------------------------------------ IN / OUT lists */
 
-#define MAX_FIELDS 5
+static int cmp_port(const void *a, const void *b)
+{
+    return strcmp(((const sf_vec_port *)a)->name, ((const sf_vec_port *)b)->name);
+}
+
+/* The fields of list `which` (0 IN, 1 OUT) into *f (allocated, *nf of them), checked to
+ * be the kind's ports, each once, with its width. */
+static int parse_list(const char *dir, const meta *m, int which, sf_vec_port **f, int *nf, sf_err *err)
+{
+    const char *key = which ? "OUT" : "IN", *what = which ? "an output" : "an input";
+    const long *v = m->val;
+    int w = (int)v[K_W], tag_w = (int)v[K_TAG_W];
+    int ne = m->tree ? sf_vec_tree_ports(which, w, (int)v[K_N], (int)v[K_NC], tag_w, (int)v[K_LEAF_TU], NULL)
+                     : sf_vec_chip_ports(which, w, tag_w, (int)v[K_PASS_W], NULL);
+    sf_vec_port *exp = malloc((size_t)ne * sizeof *exp);
+    sf_vec_port *got = malloc((size_t)ne * sizeof *got);
+    unsigned char *used = calloc((size_t)ne, 1);
+    int rc = -1, ln = m->list_ln[which], n = 0;
+    char pb[48];
+    if (!exp || !got || !used) {
+        sf_err_set(err, "%s/meta.txt: out of memory", dir);
+        goto out;
+    }
+    if (m->tree)
+        sf_vec_tree_ports(which, w, (int)v[K_N], (int)v[K_NC], tag_w, (int)v[K_LEAF_TU], exp);
+    else
+        sf_vec_chip_ports(which, w, tag_w, (int)v[K_PASS_W], exp);
+    qsort(exp, (size_t)ne, sizeof *exp, cmp_port);
+    const char *s = m->list[which].s, *end = s + m->list[which].n;
+    while (s < end) {
+        const char *sp = memchr(s, ' ', (size_t)(end - s)), *e = sp ? sp : end;
+        const char *colon = memchr(s, ':', (size_t)(e - s));
+        size_t tn = (size_t)(e - s), nn = colon ? (size_t)(colon - s) : 0;
+        long width = 0; /* 1..9999, no leading 0 */
+        if (colon && colon + 1 < e && colon[1] != '0' && e - colon - 1 <= 4)
+            for (const char *c = colon + 1; c < e; c++)
+                width = *c >= '0' && *c <= '9' && width >= 0 ? 10 * width + (*c - '0') : -1;
+        if (nn == 0 || width < 1 || nn >= sizeof exp[0].name) {
+            sf_err_set(err, "%s/meta.txt:%d: %s: field %d '%s': expected NAME:WIDTH", dir, ln, key, n + 1,
+                       printable(s, tn, pb));
+            goto out;
+        }
+        sf_vec_port q;
+        memcpy(q.name, s, nn);
+        q.name[nn] = '\0';
+        q.width = (int)width;
+        sf_vec_port *hit = bsearch(&q, exp, (size_t)ne, sizeof *exp, cmp_port);
+        if (!hit) {
+            sf_err_set(err, "%s/meta.txt:%d: %s: '%s' is not %s port of this %s set", dir, ln, key,
+                       printable(q.name, nn, pb), what, m->tree ? "tree" : "chip");
+            goto out;
+        }
+        if (used[hit - exp]) {
+            sf_err_set(err, "%s/meta.txt:%d: %s: %s listed twice", dir, ln, key, q.name);
+            goto out;
+        }
+        if (hit->width != q.width) {
+            sf_err_set(err, "%s/meta.txt:%d: %s: %s:%d, but the port has %d bits in this set", dir, ln, key, q.name,
+                       q.width, hit->width);
+            goto out;
+        }
+        used[hit - exp] = 1;
+        got[n++] = q;
+        if (sp && sp + 1 >= end) {
+            sf_err_set(err, "%s/meta.txt:%d: %s: a space at the end of the list", dir, ln, key);
+            goto out;
+        }
+        s = sp ? sp + 1 : end;
+    }
+    for (int i = 0; i < ne; i++)
+        if (!used[i]) {
+            sf_err_set(err, "%s/meta.txt:%d: %s: no field for %s (%d bits)", dir, ln, key, exp[i].name, exp[i].width);
+            goto out;
+        }
+    *f = got;
+    *nf = n;
+    got = NULL;
+    rc = 0;
+out:
+    free(exp);
+    free(got);
+    free(used);
+    return rc;
+}
+
+/* ------------------------------------------------------------------ .hex lines */
 
 /* The fields of one file's vector lines, and where the handshake digit is. */
 typedef struct layout {
     const char *file; /* "<dir>/in.hex" */
     int nf;
-    long len[MAX_FIELDS];
-    int hex[MAX_FIELDS]; /* 0 = one-bit digits, 1 = hex digits */
-    size_t probe;        /* index of m_tready (in.hex) or m_tvalid (exp.hex) in a line */
-    size_t width;        /* characters in a vector line */
+    const sf_vec_port *f;
+    size_t probe; /* column (from 0) of m_axis_tready (in.hex) or m_axis_tvalid (exp.hex) */
+    size_t width; /* characters in a vector line */
 } layout;
 
-static void layout_set(layout *L, const char *file, int nf, const long *len, const int *hex, size_t probe)
+static void layout_set(layout *L, const char *file, const sf_vec_port *f, int nf, const char *probe_name)
 {
     L->file = file;
     L->nf = nf;
-    L->width = (size_t)nf - 1;
-    for (int f = 0; f < nf; f++) {
-        L->len[f] = len[f];
-        L->hex[f] = hex[f];
-        L->width += (size_t)len[f];
+    L->f = f;
+    L->width = 0;
+    L->probe = 0;
+    for (int i = 0; i < nf; i++) {
+        if (i && sep_before(f[i - 1].width, f[i].width))
+            L->width++;
+        if (!strcmp(f[i].name, probe_name))
+            L->probe = L->width;
+        L->width += (size_t)(f[i].width + 3) / 4;
     }
-    L->probe = probe;
 }
 
 /* A file's cursor: position, line number, vector lines read. */
@@ -187,6 +399,17 @@ static int next_vector(cursor *c, const layout *L, line *l, sf_err *err)
     return 0;
 }
 
+static int hex_value(char c)
+{
+    if (c >= '0' && c <= '9')
+        return c - '0';
+    if (c >= 'a' && c <= 'f')
+        return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F')
+        return c - 'A' + 10;
+    return -1;
+}
+
 /* The digits and separators of one vector line; counts its x digits into *x. */
 static int check_line(const layout *L, int ln, const line *l, long *x, sf_err *err)
 {
@@ -195,22 +418,27 @@ static int check_line(const layout *L, int ln, const line *l, long *x, sf_err *e
     char b[8];
     size_t i = 0;
     for (int f = 0; f < L->nf; f++) {
-        if (f) {
+        int width = L->f[f].width, nd = (width + 3) / 4;
+        if (f && sep_before(L->f[f - 1].width, width)) {
             if (l->s[i] != '_')
-                return sf_err_set(err, "%s:%d: column %zu: %s where the field separator '_' belongs", L->file, ln,
-                                  i + 1, show(l->s[i], b));
+                return sf_err_set(err, "%s:%d: column %zu: %s where the field separator '_' before %s belongs",
+                                  L->file, ln, i + 1, show(l->s[i], b), L->f[f].name);
             i++;
         }
-        for (long d = 0; d < L->len[f]; d++, i++) {
+        for (int d = nd - 1; d >= 0; d--, i++) {
             char c = l->s[i];
+            int v = hex_value(c);
             if (c == 'x' || c == 'X')
                 (*x)++;
-            else if (!L->hex[f] && c != '0' && c != '1')
-                return sf_err_set(err, "%s:%d: column %zu: %s is not a one-bit digit (0, 1 or x)", L->file, ln, i + 1,
-                                  show(c, b));
-            else if (L->hex[f] && !((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F')))
-                return sf_err_set(err, "%s:%d: column %zu: %s is not a hex digit (0-9, a-f or x)", L->file, ln, i + 1,
-                                  show(c, b));
+            else if (width == 1 && c != '0' && c != '1')
+                return sf_err_set(err, "%s:%d: column %zu: %s: %s is not a one-bit digit (0, 1 or x)", L->file, ln,
+                                  i + 1, L->f[f].name, show(c, b));
+            else if (v < 0)
+                return sf_err_set(err, "%s:%d: column %zu: %s: %s is not a hex digit (0-9, a-f or x)", L->file, ln,
+                                  i + 1, L->f[f].name, show(c, b));
+            else if (4 * d + 4 > width && width > 1 && v >> (width - 4 * d))
+                return sf_err_set(err, "%s:%d: column %zu: %s: %s sets bits above the field's %d", L->file, ln, i + 1,
+                                  L->f[f].name, show(c, b), width);
         }
     }
     return 0;
@@ -218,64 +446,81 @@ static int check_line(const layout *L, int ln, const line *l, long *x, sf_err *e
 
 /* ------------------------------------------------------------------ a set */
 
-int sf_vec_parse(const char *dir, const char *meta, size_t meta_len, const char *in, size_t in_len,
+int sf_vec_parse(const char *dir, const char *meta_s, size_t meta_len, const char *in, size_t in_len,
                  const char *exp, size_t exp_len, sf_vec_info *info, sf_err *err)
 {
     memset(info, 0, sizeof *info);
-    long val[NKEYS] = {0};
-    int tree = 0;
-    if (parse_meta(dir, meta, meta_len, &tree, val, err))
+    meta m;
+    memset(&m, 0, sizeof m);
+    if (parse_meta(dir, meta_s, meta_len, &m, err))
         return -1;
-    long w = val[K_W], n = val[K_N], nc = val[K_NC], cycles = val[K_CYCLES];
+    sf_vec_port *fi = NULL, *fe = NULL;
+    int nfi = 0, nfe = 0, rc = -1;
+    if (parse_list(dir, &m, 0, &fi, &nfi, err) || parse_list(dir, &m, 1, &fe, &nfe, err))
+        goto out;
+    long cycles = m.val[K_CYCLES];
     char fin[600], fexp[600];
     snprintf(fin, sizeof fin, "%s/in.hex", dir);
     snprintf(fexp, sizeof fexp, "%s/exp.hex", dir);
     layout Li, Le;
-    if (!tree) {
-        layout_set(&Li, fin, 3, (const long[]){10, w, w}, (const int[]){0, 1, 1}, 9);
-        layout_set(&Le, fexp, 2, (const long[]){7, w}, (const int[]){0, 1}, 2);
-    } else {
-        layout_set(&Li, fin, 5, (const long[]){6, nc, 3 * n, 1, n * w}, (const int[]){0, 0, 0, 0, 1},
-                   (size_t)(6 + 1 + nc + 1 + 3 * n + 1));
-        layout_set(&Le, fexp, 5, (const long[]){n, 5, nc, nc, w}, (const int[]){0, 0, 0, 0, 1}, (size_t)(n + 1));
-    }
+    layout_set(&Li, fin, fi, nfi, "m_axis_tready");
+    layout_set(&Le, fexp, fe, nfe, "m_axis_tvalid");
     cursor ci = {in, in + in_len, 0, 0}, ce = {exp, exp + exp_len, 0, 0};
     long beats = 0;
     for (;;) {
         line a, e;
         int ra = next_vector(&ci, &Li, &a, err);
         if (ra < 0)
-            return -1;
+            goto out;
         int re = next_vector(&ce, &Le, &e, err);
         if (re < 0)
-            return -1;
-        if (ra && ci.nvec > cycles)
-            return sf_err_set(err, "%s:%d: more vector lines than meta.txt's CYCLES %ld", fin, ci.ln, cycles);
-        if (re && ce.nvec > cycles)
-            return sf_err_set(err, "%s:%d: more vector lines than meta.txt's CYCLES %ld", fexp, ce.ln, cycles);
+            goto out;
+        if (ra && ci.nvec > cycles) {
+            sf_err_set(err, "%s:%d: more vector lines than meta.txt's CYCLES %ld", fin, ci.ln, cycles);
+            goto out;
+        }
+        if (re && ce.nvec > cycles) {
+            sf_err_set(err, "%s:%d: more vector lines than meta.txt's CYCLES %ld", fexp, ce.ln, cycles);
+            goto out;
+        }
         if (!ra || !re) {
-            if (ra || re || ci.nvec != cycles)
-                return sf_err_set(err, "%s: %ld vector lines, meta.txt says CYCLES %ld", !ra ? fin : fexp,
-                                  !ra ? ci.nvec : ce.nvec, cycles);
+            if (ra || re || ci.nvec != cycles) {
+                sf_err_set(err, "%s: %ld vector lines, meta.txt says CYCLES %ld", !ra ? fin : fexp,
+                           !ra ? ci.nvec : ce.nvec, cycles);
+                goto out;
+            }
             break;
         }
         if (check_line(&Li, ci.ln, &a, &info->x_inputs, err) || check_line(&Le, ce.ln, &e, &info->dont_care, err))
-            return -1;
+            goto out;
         beats += a.s[Li.probe] == '1' && e.s[Le.probe] == '1';
     }
-    if (beats != val[K_BEATS_OUT])
-        return sf_err_set(err, "%s: %ld output handshakes (m_tvalid = 1 expected, m_tready = 1 given), meta.txt says "
-                          "BEATS_OUT %ld", dir, beats, val[K_BEATS_OUT]);
-    info->tree = tree;
-    info->w = (int)w;
-    info->round = (int)val[K_ROUND];
-    info->mul_levels = (int)val[K_MUL_LEVELS];
-    info->out_depth = (int)val[K_OUT_DEPTH];
-    info->n = (int)n;
-    info->nc = (int)nc;
+    if (beats != m.val[K_BEATS_OUT]) {
+        sf_err_set(err, "%s: %ld output handshakes (m_axis_tvalid = 1 expected, m_axis_tready = 1 given), meta.txt "
+                   "says BEATS_OUT %ld", dir, beats, m.val[K_BEATS_OUT]);
+        goto out;
+    }
+    info->tree = m.tree;
+    info->w = (int)m.val[K_W];
+    info->round = (int)m.val[K_ROUND];
+    info->tag_w = (int)m.val[K_TAG_W];
+    info->mul_levels = (int)m.val[K_MUL_LEVELS];
+    info->out_depth = (int)m.val[K_OUT_DEPTH];
+    info->pass_w = (int)m.val[K_PASS_W];
+    info->n = (int)m.val[K_N];
+    info->nc = (int)m.val[K_NC];
+    info->leaf_tu = (int)m.val[K_LEAF_TU];
+    info->in_fields = nfi;
+    info->out_fields = nfe;
     info->cycles = cycles;
     info->beats_out = beats;
-    return 0;
+    rc = 0;
+out:
+    free(fi);
+    free(fe);
+    if (rc)
+        memset(info, 0, sizeof *info);
+    return rc;
 }
 
 int sf_vec_read(const char *dir, sf_vec_info *info, sf_err *err)

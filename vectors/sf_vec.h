@@ -1,43 +1,82 @@
-/* sf_vec.h — reading and checking a vector set (docs/vectors.md, "Files").
+/* sf_vec.h — vector sets: their port lists, reading and checking them
+ * (docs/vectors.md).
  *
  * A vector set is a directory: meta.txt (KEY VALUE lines, each key once), in.hex (every
  * input port, one clock cycle a line) and exp.hex (every output port as it must be
- * that cycle, 'x' = don't care): fields of one-bit digits (0, 1, x) and of hex digits
- * (0-9, a-f, x) separated by '_', '//' comment lines only before the first vector
- * line. Two kinds:
- *   chip (tb/icarus/chip_vec.c): meta W ROUND MUL_LEVELS OUT_DEPTH CYCLES BEATS_OUT;
- *     in.hex  10 bits _ a_tdata (W digits) _ b_tdata (W digits)
- *     exp.hex 7 bits _ m_tdata (W digits)
- *   tree (sim/treevec.c): meta W ROUND N NC GRID KEEP CYCLES BEATS_OUT (N leaves, NC
- *   chips);
- *     in.hex  6 bits _ NC bits _ 3N bits _ 1 bit (m_tready) _ s_axis_tdata (N*W digits)
- *     exp.hex N bits _ 5 bits (m_tvalid first) _ NC bits _ NC bits _ m_tdata (W digits)
- * BEATS_OUT is the number of output handshakes: cycles whose exp.hex line expects
- * m_tvalid = 1 and whose in.hex line has m_tready = 1. The replayers (Icarus benches
- * reading the .hex files with $readmemh) cannot say what is wrong with a malformed
- * file; this reader can: every rule breaks with one line naming the file (and line)
- * and the problem.
+ * that cycle, 'x' = don't care). meta.txt describes the lines itself: its IN and OUT
+ * keys list the fields of in.hex and exp.hex, in order, as NAME:WIDTH. A field of width
+ * 1 is one digit (0, 1 or x); a wider one is ceil(WIDTH/4) hex digits (0-9, a-f, x),
+ * most significant first, the unused top bits 0. Consecutive 1-bit fields stand
+ * together; every other pair of neighbours is separated by '_'. '//' comment lines only
+ * before the first vector line. Two kinds (KIND):
+ *   chip (tb/icarus/chip_vec.c): W ROUND MUL_LEVELS OUT_DEPTH TAG_W PASS_W CYCLES
+ *     BEATS_OUT IN OUT; the fields are sf_comp's ports (sf_vec_chip_ports);
+ *   tree (tb/icarus/treevec.c): W ROUND N NC GRID KEEP TAG_W LEAF_TU CYCLES BEATS_OUT
+ *     IN OUT (N leaves, NC chips); the fields are the generated sf_tree netlist's ports,
+ *     NAME[i] being leaf i's (or chip i's) part of a per-leaf (per-chip) port
+ *     (sf_vec_tree_ports).
+ * The IN and OUT lists must name exactly the ports of the kind, each once, with its
+ * width; the writers use the order of sf_vec_chip_ports / sf_vec_tree_ports, which the
+ * replay benches require. BEATS_OUT is the number of output handshakes: lines whose
+ * exp.hex m_axis_tvalid is 1 and whose in.hex m_axis_tready is 1. The replayers
+ * (Icarus benches reading the .hex files with $readmemh) cannot say what is wrong with
+ * a malformed file; this reader can: every rule breaks with one line naming the file
+ * (and line) and the problem.
  */
 #ifndef SF_VEC_H
 #define SF_VEC_H
 
 #include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
 
 #include "sf_err.h"
 
 #define SF_VEC_MAX_CYCLES 100000000L
 #define SF_VEC_MAX_LEAVES 4096
+#define SF_VEC_MAX_WIDTH 128 /* widest field (tree tdata of a leaf: 4W <= 96) */
 
 typedef struct sf_vec_info {
     int tree;       /* 0 = chip set, 1 = tree set */
     int w, round;
-    int mul_levels, out_depth; /* chip sets */
-    int n, nc;                 /* tree sets: leaves, chips */
+    int tag_w;
+    int mul_levels, out_depth, pass_w; /* chip sets */
+    int n, nc, leaf_tu;                /* tree sets: leaves, chips, tuser bits a leaf */
+    int in_fields, out_fields;         /* fields of an in.hex / exp.hex line */
     long cycles;    /* vector lines in each .hex file = meta.txt's CYCLES */
     long beats_out; /* output handshakes = meta.txt's BEATS_OUT */
     long dont_care; /* 'x' digits in exp.hex (not compared) */
     long x_inputs;  /* 'x' digits in in.hex (X driven into the design) */
 } sf_vec_info;
+
+/* One field of a vector line: a port (or a leaf's / chip's part of one) and its bits. */
+typedef struct sf_vec_port {
+    char name[40];
+    int width;
+} sf_vec_port;
+
+/* The fields of a chip set's in.hex (out = 0) or exp.hex (out = 1) line, in order, for
+ * sf_comp with W, TAG_W, PASS_W; p may be NULL to count them. Returns the count. */
+int sf_vec_chip_ports(int out, int w, int tag_w, int pass_w, sf_vec_port *p);
+/* The same for a tree of n leaves and nc chips (leaf tuser leaf_tu bits, root tuser
+ * 3 + tag_w bits). */
+int sf_vec_tree_ports(int out, int w, int n, int nc, int tag_w, int leaf_tu, sf_vec_port *p);
+
+/* "KEY name:width name:width ...\n" (KEY = "IN" or "OUT"). */
+void sf_vec_write_list(FILE *f, const char *key, const sf_vec_port *p, int n);
+
+/* One field's value for sf_vec_put_line: bits v[0] (0..63), v[1] (64..127); xd: digit d
+ * (from the least significant, 0) is written 'x' when bit d is set (~0u: all). */
+typedef struct sf_vec_val {
+    uint64_t v[2];
+    uint32_t xd;
+} sf_vec_val;
+
+/* A vector line of these fields ('_' where the format puts one) and "\n". */
+void sf_vec_put_line(FILE *f, const sf_vec_port *p, int n, const sf_vec_val *val);
+
+/* tdata of a pixel (4 lanes of w bits, lane 0 lowest) as a field value. */
+sf_vec_val sf_vec_tdata(const uint32_t px[4], int w);
 
 /* Check a vector set given as its three files' bytes; dir names the set in messages
  * ("<dir>/in.hex:12: ..."). 0 and *info filled, or -1 with the message in err. */

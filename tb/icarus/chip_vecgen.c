@@ -1,17 +1,26 @@
 /* chip_vecgen.c — make a cycle-by-cycle vector set for one chip from the C model
  * (docs/vectors.md); tb/icarus/chip_replay_tb.v replays it under Icarus.
  *
- * Default scenario, in this order, as one continuous run:
+ * Every frame carries its configuration in-band: its SOF beats' tuser holds the
+ * frame's mode, front bit and tag (the frame number mod 2^TAG_W, one more each frame)
+ * and random PASS_W header bits; every other beat has random bits above tuser[0]
+ * (which the chip passes on but must not read), so the vectors also test "taken from
+ * the start of frame". Default scenario, in this order, as one continuous run:
  *   reset; the 625 directed extreme pairs in each mode x front (no stalls: full rate);
+ *   tiny frames back to back at full rate, each with another configuration than the
+ *   one before;
  *   random valid semiframes with random gaps on both inputs and backpressure;
  *   arbitrary values (saturation fires) under heavier stalls;
  *   a reset in the middle of a frame, then more frames (the chip must drop the rest of
  *   the interrupted frame and resume at the next SOF);
- *   frames whose lines differ in length on the two inputs (stat_sync_err).
- * Configuration pins carry a frame's mode and front bit from its first SOF offer until
- * its output SOF beat, and random values at every other cycle, so the vectors also
- * test "captured with the start of frame". With --a/--b the two inputs are instead the
- * pixels of two stream files (e.g. rendered blocks), one frame, random stalls.
+ * and, each after a reset of its own so that its flags rise inside it:
+ *   frames whose lines differ in length on the two inputs (stat_sync_err);
+ *   a tag skew: input b one frame behind (its extra, older frame dropped: stat_drop),
+ *   then the same with a behind;
+ *   a frame started without SOF after reset on input a (dropped; b's frame of that
+ *   tag, now the older, dropped too).
+ * With --a/--b the two inputs are instead the pixels of two stream files (e.g.
+ * rendered blocks), one frame, random stalls.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -40,7 +49,7 @@ static uint32_t pick(uint64_t *s, uint32_t lim)
     }
 }
 
-typedef enum { SEG_DIRECTED, SEG_VALID, SEG_ANY, SEG_FILES } seg_kind;
+typedef enum { SEG_DIRECTED, SEG_TINY, SEG_VALID, SEG_ANY, SEG_FILES } seg_kind;
 
 typedef struct segment {
     seg_kind kind;
@@ -48,14 +57,18 @@ typedef struct segment {
     int fw, fh;            /* 0: random per frame */
     double gap_a, gap_b, bp;
     int reset_after;       /* reset once this many a-beats of the segment are offered (-1: no) */
-    int sync_mismatch;     /* every other frame of b has longer lines */
+    int sync_mismatch;     /* b's lines one pixel longer / shorter in alternate frames */
+    int behind;            /* 1 + the input that starts one frame behind (an extra, older frame), 0 none */
+    int no_sof;            /* 1 + the input whose first frame has no SOF, 0 none */
+    int reset_before;      /* drain and reset before the segment (its flags rise inside it) */
 } segment;
 
 typedef struct source {
     uint64_t rng;
     int offering;
     sf_chip_beat cur;
-    long frame;            /* frame number of the next beat (global) */
+    long frame;            /* frame number of the next beat (global): its tag mod 2^TAG_W */
+    long no_sof_frame;     /* this frame is sent without SOF (-1: none) */
     int x, y, fw, fh, frames_left;
     long made;
 } source;
@@ -63,9 +76,8 @@ typedef struct source {
 typedef struct gen {
     chip_vec v;
     uint64_t rng;
-    int w;
+    int w, tag_w;
     uint32_t max;
-    long window;           /* frame whose SOF configuration window is open, -1 none */
     long frame_base;       /* first global frame number of the segment */
     const sf_frame *fa, *fb;
     int b_front_files;
@@ -83,6 +95,13 @@ static void frame_cfg(const gen *g, const segment *sg, long f, int *z, int *bf)
         long k = f - g->frame_base;
         *z = (int)((k >> 1) & 1);
         *bf = (int)(k & 1);
+    } else if (sg->kind == SEG_TINY) {
+        /* configuration c(k) = (k + sum_{j<=k} j mod 3) mod 4: c(k) - c(k-1) = 1 + k mod 3
+         * is 1, 2 or 3, so every frame's differs from the one before */
+        long k = f - g->frame_base, r = k % 3;
+        long c = (k + (k / 3) * 3 + (r == 1 ? 1 : r == 2 ? 3 : 0)) % 4;
+        *z = (int)(c >> 1);
+        *bf = (int)(c & 1);
     } else {
         uint64_t h = (uint64_t)f * 0x9e3779b97f4a7c15ull;
         h ^= h >> 29;
@@ -101,25 +120,41 @@ static void frame_geom(const gen *g, const segment *sg, long f, int in, int *fw,
     if (sg->fw) {
         *fw = sg->fw;
         *fh = sg->fh;
+    } else if (sg->kind == SEG_TINY) {
+        uint64_t h = (uint64_t)(f + 5) * 0xd1b54a32d192ed03ull;
+        h ^= h >> 31;
+        *fw = 1 + (int)(h % 4);
+        *fh = 1 + (int)((h >> 8) % 2);
     } else {
         uint64_t h = (uint64_t)(f + 17) * 0xd1b54a32d192ed03ull;
         h ^= h >> 31;
         *fw = 1 + (int)(h % 24);
         *fh = 1 + (int)((h >> 8) % 4);
     }
-    /* b's lines one pixel longer in odd frames and shorter in the even ones after
-     * the first: tlast and tuser disagree, yet with an odd frame count both inputs
-     * carry the same number of beats, so the run ends with nothing left over. */
+    /* b's lines one pixel longer in odd frames and shorter in the even ones, but for
+     * the first and the last: tlast disagrees, the longer frame's rest is dropped at
+     * the next SOF, and the last frame leaves no beat waiting for a partner. */
     long k = f - g->frame_base;
-    if (sg->sync_mismatch && in == 1 && k > 0)
+    if (sg->sync_mismatch && in == 1 && k > 0 && k < sg->frames - 1)
         *fw += k % 2 ? 1 : -1;
+}
+
+/* The input that starts a frame behind: the segment's, but b when a's tag would count
+ * as the newer (TAG_W = 1, where tags a frame apart split the range equally). */
+static int behind_input(const gen *g, const segment *sg)
+{
+    if (sg->behind == 1 && sf_tag_newer(0, 1, g->tag_w))
+        return 2;
+    return sg->behind;
 }
 
 static void source_start(gen *g, const segment *sg, source *s, int in)
 {
-    s->frame = g->frame_base;
+    int behind = behind_input(g, sg) == in + 1;
+    s->frame = g->frame_base - behind;
     s->x = s->y = 0;
-    s->frames_left = sg->frames;
+    s->frames_left = sg->frames + behind;
+    s->no_sof_frame = sg->no_sof == in + 1 ? g->frame_base : -1;
     frame_geom(g, sg, s->frame, in, &s->fw, &s->fh);
 }
 
@@ -129,12 +164,6 @@ static int source_make(gen *g, const segment *sg, source *s, int in)
     if (s->frames_left <= 0)
         return 0;
     int sof = s->x == 0 && s->y == 0;
-    if (sof && !sg->sync_mismatch) {
-        if (g->window < 0)
-            g->window = s->frame;
-        else if (g->window != s->frame)
-            return 0;
-    }
     int z, bf;
     frame_cfg(g, sg, s->frame, &z, &bf);
     int front = (in == 1) == (bf != 0);
@@ -143,6 +172,9 @@ static int source_make(gen *g, const segment *sg, source *s, int in)
     switch (sg->kind) {
     case SEG_DIRECTED:
         sf_chip_directed_px(m, k, front, px);
+        break;
+    case SEG_TINY:
+        sf_chip_directed_px(m, (long)rng_upto(&s->rng, 624), front, px);
         break;
     case SEG_VALID:
         px[3] = pick(&s->rng, m);
@@ -159,7 +191,11 @@ static int source_make(gen *g, const segment *sg, source *s, int in)
         break;
     }
     }
-    s->cur.user = sof;
+    uint64_t h = rng_next(&s->rng);
+    if (sof && s->frame != s->no_sof_frame)
+        s->cur.user = sf_tuser(1, z, bf, (unsigned)(s->frame & ((1L << g->tag_w) - 1)), g->tag_w, h >> 8);
+    else
+        s->cur.user = h & ~1ull; /* not read by the chip, passed on */
     s->cur.last = s->x == s->fw - 1;
     s->made++;
     if (in == 0)
@@ -176,9 +212,6 @@ static int source_make(gen *g, const segment *sg, source *s, int in)
     return 1;
 }
 
-/* The source has offered (made) frame f's first beat. */
-static int past_sof(const source *s, long f) { return s->frame > f || (s->frame == f && (s->x || s->y)); }
-
 /* Run one cycle with these inputs, write it, return the outputs. */
 static int step(gen *g, sf_chip_in *in, sf_chip_out *out, sf_err *err)
 {
@@ -189,10 +222,9 @@ static int run_segment(gen *g, const segment *sg, source *sa, source *sb, sf_err
 {
     source_start(g, sg, sa, 0);
     source_start(g, sg, sb, 1);
-    g->window = -1;
     int reset_left = 0, reset_done = sg->reset_after < 0;
     long made0 = sa->made;
-    long guard = 0;
+    long idle = 0; /* cycles without a handshake on either input */
     for (;;) {
         sf_chip_in in;
         memset(&in, 0, sizeof in);
@@ -209,40 +241,45 @@ static int run_segment(gen *g, const segment *sg, source *sa, source *sb, sf_err
         in.a_valid = sa->offering;
         in.b_valid = sb->offering;
         in.m_ready = !chance(&g->rng, sg->bp);
-        if (sg->sync_mismatch) {
-            /* Constant: with unequal frames the windows would wait on each other. */
-            frame_cfg(g, sg, g->frame_base, &in.cfg_zmode, &in.cfg_b_front);
-        } else if (g->window >= 0) {
-            frame_cfg(g, sg, g->window, &in.cfg_zmode, &in.cfg_b_front);
-        } else {
-            uint64_t r = rng_next(&g->rng);
-            in.cfg_zmode = (int)(r & 1);
-            in.cfg_b_front = (int)((r >> 1) & 1);
-        }
         sf_chip_out out;
         if (step(g, &in, &out, err))
             return -1;
+        idle++;
         if (in.a_valid && out.a_ready)
-            sa->offering = 0;
+            sa->offering = 0, idle = 0;
         if (in.b_valid && out.b_ready)
-            sb->offering = 0;
-        /* An output SOF ends the window, but only once both inputs have offered the
-         * window frame's SOF: the SOF of the previous segment's last frame may come
-         * out late, and must not let one source open the next window early. */
-        if (out.m_valid && in.m_ready && out.m.user && g->window >= 0 && past_sof(sa, g->window) &&
-            past_sof(sb, g->window))
-            g->window = -1;
-        if (reset_left > 0 && --reset_left == 0) {
+            sb->offering = 0, idle = 0;
+        if (reset_left > 0 && --reset_left == 0)
             reset_done = 1;
-            g->window = -1;
-        }
         if (sa->frames_left <= 0 && sb->frames_left <= 0 && !sa->offering && !sb->offering)
             break;
-        if (++guard > 10000000)
-            return sf_err_set(err, "vecgen: segment %d did not finish (stuck source: a frame %ld left %d offering %d, b frame %ld left %d offering %d, window %ld)", sg->kind, sa->frame, sa->frames_left, sa->offering, sb->frame, sb->frames_left, sb->offering, g->window);
+        if (idle > 10000)
+            return sf_err_set(err,
+                              "vecgen: segment %d did not finish (stuck source: a frame %ld left %d offering %d, "
+                              "b frame %ld left %d offering %d)",
+                              sg->kind, sa->frame, sa->frames_left, sa->offering, sb->frame, sb->frames_left,
+                              sb->offering);
     }
     long last = sa->frame > sb->frame ? sa->frame : sb->frame;
     g->frame_base = last;
+    return 0;
+}
+
+/* The scenario does what it says (read from the model's sticky flags): a segment
+ * without a reset or broken framing drops nothing; a mid-frame reset drops the rest of
+ * the frame; lines of unequal length and a tag skew are flagged and dropped; a frame
+ * without SOF is dropped. */
+static int check_segment(gen *g, const segment *sg, int i, sf_err *err)
+{
+    const sf_chip_cyc *c = &g->v.cm;
+    int framing = sg->reset_after >= 0 || sg->sync_mismatch || sg->behind || sg->no_sof;
+    int want_sync = sg->sync_mismatch || sg->behind || sg->no_sof;
+    if (!framing && (c->dropped || c->sync_err))
+        return sf_err_set(err, "vecgen: segment %d: stat_drop %d stat_sync_err %d on clean framing", i, c->dropped,
+                          c->sync_err);
+    if (framing && (!c->dropped || (want_sync && !c->sync_err)))
+        return sf_err_set(err, "vecgen: segment %d: stat_drop %d stat_sync_err %d: the framing fault did not show", i,
+                          c->dropped, c->sync_err);
     return 0;
 }
 
@@ -279,10 +316,13 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: chip_vecgen --out DIR [--w W] [--round R] [--mul-levels M] [--out-depth D]\n"
-            "                   [--seed N] [--scale K] [--a A.sfs --b B.sfs [--b-front 0|1]]\n"
+            "                   [--tag-w T] [--pass-w P] [--seed N] [--scale K]\n"
+            "                   [--a A.sfs --b B.sfs [--b-front 0|1]]\n"
             "                   [--flip-beat N] [--inject-x N]\n"
             "Writes DIR/in.hex, DIR/exp.hex, DIR/meta.txt: every input and expected output of one\n"
             "chip, one cycle a line, from the cycle-accurate C model (docs/vectors.md).\n"
+            "  --tag-w T      the chip's TAG_W (frame tag bits, default 4)\n"
+            "  --pass-w P     the chip's PASS_W (tuser bits passed on, default 0)\n"
             "  --scale K      random segments K times longer (default 1: ~10^4 cycles)\n"
             "  --a/--b        the two input streams from stream files instead of the built-in scenario\n"
             "  --flip-beat N  canary: flip bit 0 of the expected tdata of the N-th line expecting m_tvalid\n"
@@ -292,6 +332,7 @@ static void usage(FILE *f)
 int main(int argc, char **argv)
 {
     long w = 16, round = 1, ml = 1, od = 0, seed = 1, scale = 1, flip = -1, xinj = -1, bfront = 0;
+    long tag_w = SF_TAG_W_DEFAULT, pass_w = 0;
     const char *out = NULL, *pa = NULL, *pb = NULL;
     sf_err err;
     for (int i = 1; i < argc; i++) {
@@ -318,6 +359,10 @@ int main(int argc, char **argv)
             bad = sf_parse_long(a, v, 1, 8, &ml, &err);
         } else if (!strcmp(a, "--out-depth")) {
             bad = sf_parse_long(a, v, 0, SF_CHIP_CYC_MAX, &od, &err);
+        } else if (!strcmp(a, "--tag-w")) {
+            bad = sf_parse_long(a, v, 1, 16, &tag_w, &err);
+        } else if (!strcmp(a, "--pass-w")) {
+            bad = sf_parse_long(a, v, 0, 44, &pass_w, &err);
         } else if (!strcmp(a, "--seed")) {
             bad = sf_parse_long(a, v, 0, 0x7fffffff, &seed, &err);
         } else if (!strcmp(a, "--scale")) {
@@ -363,13 +408,14 @@ int main(int argc, char **argv)
         }
         w = fa.w;
     }
-    if (chip_vec_open(&g.v, out, (int)w, (int)round, (int)ml, (int)od, &err)) {
+    if (chip_vec_open(&g.v, out, (int)w, (int)round, (int)ml, (int)od, (int)tag_w, (int)pass_w, &err)) {
         fprintf(stderr, "%s\n", err.msg);
         return 1;
     }
     g.v.flip_beat = flip;
     g.x_inject = xinj;
     g.w = (int)w;
+    g.tag_w = (int)tag_w;
     g.max = sf_max((int)w);
     g.rng = (uint64_t)seed * 0x2545f4914f6cdd1dull + 7;
     g.fa = &fa;
@@ -382,25 +428,30 @@ int main(int argc, char **argv)
     sa.rng = g.rng ^ 0xaaaa;
     sb.rng = g.rng ^ 0xbbbb;
     int k = (int)scale;
-    /*  kind          frames  fw  fh  gap_a gap_b bp    reset  sync */
+    /*  kind          frames  fw  fh  gap_a gap_b bp   reset sync behind no_sof reset_before */
     const segment scen[] = {
-        {SEG_DIRECTED, 4, 25, 25, 0.0, 0.0, 0.0, -1, 0},
-        {SEG_VALID, 30 * k, 0, 0, 0.3, 0.2, 0.3, -1, 0},
-        {SEG_ANY, 30 * k, 0, 0, 0.5, 0.1, 0.5, -1, 0},
-        {SEG_VALID, 6, 13, 3, 0.2, 0.2, 0.2, 50, 0},
-        {SEG_ANY, 9, 7, 2, 0.2, 0.2, 0.2, -1, 1},
+        {SEG_DIRECTED, 4, 25, 25, 0.0, 0.0, 0.0, -1, 0, 0, 0, 0},
+        {SEG_TINY, 24, 0, 0, 0.0, 0.0, 0.0, -1, 0, 0, 0, 0},
+        {SEG_VALID, 30 * k, 0, 0, 0.3, 0.2, 0.3, -1, 0, 0, 0, 0},
+        {SEG_ANY, 30 * k, 0, 0, 0.5, 0.1, 0.5, -1, 0, 0, 0, 0},
+        {SEG_VALID, 6, 13, 3, 0.2, 0.2, 0.2, 50, 0, 0, 0, 0},
+        {SEG_ANY, 9, 7, 2, 0.2, 0.2, 0.2, -1, 1, 0, 0, 1},
+        {SEG_VALID, 4, 5, 2, 0.2, 0.2, 0.2, -1, 0, 2, 0, 1},
+        {SEG_VALID, 4, 5, 2, 0.2, 0.2, 0.2, -1, 0, 1, 0, 1},
+        {SEG_VALID, 4, 6, 2, 0.2, 0.2, 0.2, -1, 0, 0, 1, 1},
     };
-    const segment files = {SEG_FILES, 1, 0, 0, 0.2, 0.2, 0.2, -1, 0};
+    const segment files = {SEG_FILES, 1, 0, 0, 0.2, 0.2, 0.2, -1, 0, 0, 0, 0};
     int rc = reset_cycles(&g, 3, &err);
     if (pa) {
         rc = rc ? rc : run_segment(&g, &files, &sa, &sb, &err);
     } else {
         for (size_t i = 0; !rc && i < sizeof scen / sizeof scen[0]; i++) {
-            /* The sync-mismatch segment starts from a reset, so that its stat_sync_err
-             * rises inside it, and so do the framing of both inputs. */
-            if (scen[i].sync_mismatch)
+            /* The framing segments start from a reset, so that their stat_sync_err and
+             * stat_drop rise inside them. */
+            if (scen[i].reset_before)
                 rc = drain(&g, 8, &err) || reset_cycles(&g, 2, &err);
             rc = rc ? rc : run_segment(&g, &scen[i], &sa, &sb, &err);
+            rc = rc ? rc : check_segment(&g, &scen[i], (int)i, &err);
         }
     }
     rc = rc ? rc : drain(&g, 16, &err);
@@ -411,7 +462,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "%s\n", err.msg);
         return 1;
     }
-    printf("chip_vecgen: %s: W=%ld ROUND=%ld MUL_LEVELS=%ld OUT_DEPTH=%ld, %ld cycles, %ld output beats\n", out,
-           w, round, ml, od, g.v.cycles, g.v.beats_out);
+    printf("chip_vecgen: %s: W=%ld ROUND=%ld MUL_LEVELS=%ld OUT_DEPTH=%ld TAG_W=%ld PASS_W=%ld, %ld cycles, %ld "
+           "output beats\n", out, w, round, ml, od, tag_w, pass_w, g.v.cycles, g.v.beats_out);
     return 0;
 }
