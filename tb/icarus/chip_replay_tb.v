@@ -3,17 +3,19 @@
  *
  * Language: Verilog-2005 (Icarus Verilog, iverilog -g2005).
  *
- * Reads +vec=DIR/in.hex and DIR/exp.hex ($readmemh: one cycle a line, one hex digit
- * per 1-bit port, x = don't care in exp.hex), applies each cycle's inputs while clk is
+ * Reads +vec=DIR: meta.txt (which must list this bench's fields, in its order, and its
+ * parameters), in.hex and exp.hex ($readmemh: one cycle a line, one hex digit per
+ * 1-bit port, x = don't care in exp.hex), applies each cycle's inputs while clk is
  * low, compares every output half a period later, then raises clk. A compared output
  * must equal the expected 0/1 exactly (!==), so X or Z on a checked output is a
  * failure. Prints one line "PASS chip-icarus ..." or "FAIL chip-icarus ..."
  * (tests/run_all.sh format), the first mismatches above it.
  *
- * Plusargs: +vec=DIR, +cycles=N (meta.txt's CYCLES), +name=TEXT (label of the line).
- * Parameters W, ROUND, MUL_LEVELS, OUT_DEPTH must be those in meta.txt (-P...).
- * With -DSF_CHECKED the chip is sf_comp_checked (protocol monitors on every port,
- * framing checks off: the vectors break framing on purpose to test stat_sync_err).
+ * Plusargs: +vec=DIR, +name=TEXT (label of the line); +cycles=N, +beats=N to override
+ * meta.txt's CYCLES and BEATS_OUT. Parameters W, ROUND, MUL_LEVELS, OUT_DEPTH, TAG_W,
+ * PASS_W must be those in meta.txt (-P...; the bench checks). With -DSF_CHECKED the
+ * chip is sf_comp_checked (protocol monitors on every port, framing checks off: the
+ * vectors break framing on purpose to test stat_sync_err and stat_drop).
  */
 
 `resetall
@@ -27,55 +29,118 @@ parameter W = 16;
 parameter ROUND = 1;
 parameter MUL_LEVELS = 1;
 parameter OUT_DEPTH = 0;
+parameter TAG_W = 4;
+parameter PASS_W = 0;
 // Largest vector set the bench holds, in cycles
 parameter MAXCYC = 262144;
 
-// Line widths: 10 control digits + two tdata of W digits; 7 control digits + W digits
-localparam IN_W = 4 * (10 + 2 * W);
-localparam EXP_W = 4 * (7 + W);
+// tuser bits and hex digits
+localparam TU = 3 + TAG_W + PASS_W;
+localparam TUD = (TU + 3) / 4;
+// in.hex: rst a_tvalid a_tlast b_tvalid b_tlast m_tready _ a_tuser _ b_tuser _ a_tdata _ b_tdata
+// exp.hex: a_tready b_tready m_tvalid m_tlast stat_sat stat_sync_err stat_drop _ m_tuser _ m_tdata
+// (sf_vec_chip_ports in vectors/sf_vec.c); bit offsets of the fields in a line word:
+localparam IN_W = 4 * (6 + 2 * TUD + 2 * W);
+localparam EXP_W = 4 * (7 + TUD + W);
+localparam I_BDATA = 0, I_ADATA = 4 * W, I_BUSER = 8 * W, I_AUSER = 8 * W + 4 * TUD, I_CTL = 8 * W + 8 * TUD;
+localparam E_DATA = 0, E_USER = 4 * W, E_CTL = 4 * W + 4 * TUD;
+localparam NF_IN = 10, NF_OUT = 9;
+localparam [8*8-1:0] BENCH_KIND = "chip";
 
 reg [IN_W-1:0]  in_mem  [0:MAXCYC-1];
 reg [EXP_W-1:0] exp_mem [0:MAXCYC-1];
 
 reg           clk = 1'b0;
 reg           rst = 1'b1;
-reg           cfg_zmode = 1'b0, cfg_b_front = 1'b0;
 reg [4*W-1:0] a_tdata = {4*W{1'b0}}, b_tdata = {4*W{1'b0}};
-reg           a_tvalid = 1'b0, a_tuser = 1'b0, a_tlast = 1'b0;
-reg           b_tvalid = 1'b0, b_tuser = 1'b0, b_tlast = 1'b0;
+reg [TU-1:0]  a_tuser = {TU{1'b0}}, b_tuser = {TU{1'b0}};
+reg           a_tvalid = 1'b0, a_tlast = 1'b0;
+reg           b_tvalid = 1'b0, b_tlast = 1'b0;
 reg           m_tready = 1'b0;
 wire          a_tready, b_tready;
 wire [4*W-1:0] m_tdata;
-wire          m_tvalid, m_tuser, m_tlast;
-wire          stat_sat, stat_sync_err;
+wire [TU-1:0] m_tuser;
+wire          m_tvalid, m_tlast;
+wire          stat_sat, stat_sync_err, stat_drop;
 
 `ifdef SF_CHECKED
-sf_comp_checked #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .OUT_DEPTH(OUT_DEPTH),
-                  .CHECK_FATAL(0), .CHECK_FRAME(0)) dut (
+sf_comp_checked #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .OUT_DEPTH(OUT_DEPTH), .TAG_W(TAG_W),
+                  .PASS_W(PASS_W), .CHECK_FATAL(0), .CHECK_FRAME(0)) dut (
 `else
-sf_comp #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .OUT_DEPTH(OUT_DEPTH)) dut (
+sf_comp #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .OUT_DEPTH(OUT_DEPTH), .TAG_W(TAG_W),
+          .PASS_W(PASS_W)) dut (
 `endif
-    .clk(clk), .rst(rst), .cfg_zmode(cfg_zmode), .cfg_b_front(cfg_b_front),
+    .clk(clk), .rst(rst),
     .s_axis_a_tdata(a_tdata), .s_axis_a_tvalid(a_tvalid), .s_axis_a_tready(a_tready),
     .s_axis_a_tuser(a_tuser), .s_axis_a_tlast(a_tlast),
     .s_axis_b_tdata(b_tdata), .s_axis_b_tvalid(b_tvalid), .s_axis_b_tready(b_tready),
     .s_axis_b_tuser(b_tuser), .s_axis_b_tlast(b_tlast),
     .m_axis_tdata(m_tdata), .m_axis_tvalid(m_tvalid), .m_axis_tready(m_tready),
     .m_axis_tuser(m_tuser), .m_axis_tlast(m_tlast),
-    .stat_sat(stat_sat), .stat_sync_err(stat_sync_err)
+    .stat_sat(stat_sat), .stat_sync_err(stat_sync_err), .stat_drop(stat_drop)
 );
+
+// Field k of a line as meta.txt lists it (the order above).
+task bench_field;
+    input integer      out;
+    input integer      k;
+    output [8*48-1:0]  tok;
+    begin
+        tok = "?";
+        if (!out)
+            case (k)
+                0: tok = "rst:1";
+                1: tok = "s_axis_a_tvalid:1";
+                2: tok = "s_axis_a_tlast:1";
+                3: tok = "s_axis_b_tvalid:1";
+                4: tok = "s_axis_b_tlast:1";
+                5: tok = "m_axis_tready:1";
+                6: $sformat(tok, "s_axis_a_tuser:%0d", TU);
+                7: $sformat(tok, "s_axis_b_tuser:%0d", TU);
+                8: $sformat(tok, "s_axis_a_tdata:%0d", 4 * W);
+                9: $sformat(tok, "s_axis_b_tdata:%0d", 4 * W);
+                default: tok = "?";
+            endcase
+        else
+            case (k)
+                0: tok = "s_axis_a_tready:1";
+                1: tok = "s_axis_b_tready:1";
+                2: tok = "m_axis_tvalid:1";
+                3: tok = "m_axis_tlast:1";
+                4: tok = "stat_sat:1";
+                5: tok = "stat_sync_err:1";
+                6: tok = "stat_drop:1";
+                7: $sformat(tok, "m_axis_tuser:%0d", TU);
+                8: $sformat(tok, "m_axis_tdata:%0d", 4 * W);
+                default: tok = "?";
+            endcase
+    end
+endtask
+
+function integer bench_param;
+    input [8*16-1:0] key;
+    begin
+        if (key == "W") bench_param = W;
+        else if (key == "ROUND") bench_param = ROUND;
+        else if (key == "MUL_LEVELS") bench_param = MUL_LEVELS;
+        else if (key == "OUT_DEPTH") bench_param = OUT_DEPTH;
+        else if (key == "TAG_W") bench_param = TAG_W;
+        else if (key == "PASS_W") bench_param = PASS_W;
+        else bench_param = -1;
+    end
+endfunction
 
 // Control digit i (0 = leftmost) of an input / expected line, as its 4-bit nibble.
 function [3:0] in_digit;
     input [IN_W-1:0] v;
     input integer i;
-    in_digit = v[8*W + 4*(9-i) +: 4];
+    in_digit = v[I_CTL + 4*(5-i) +: 4];
 endfunction
 
 function [3:0] exp_digit;
     input [EXP_W-1:0] v;
     input integer i;
-    exp_digit = v[4*W + 4*(6-i) +: 4];
+    exp_digit = v[E_CTL + 4*(6-i) +: 4];
 endfunction
 
 reg [IN_W-1:0]   iv;
@@ -90,27 +155,27 @@ initial begin
         // clk is low: apply this cycle's inputs.
         iv = in_mem[c];
         rst = in_digit(iv, 0);
-        cfg_zmode = in_digit(iv, 1);
-        cfg_b_front = in_digit(iv, 2);
-        a_tvalid = in_digit(iv, 3);
-        a_tuser = in_digit(iv, 4);
-        a_tlast = in_digit(iv, 5);
-        b_tvalid = in_digit(iv, 6);
-        b_tuser = in_digit(iv, 7);
-        b_tlast = in_digit(iv, 8);
-        m_tready = in_digit(iv, 9);
-        a_tdata = iv[8*W-1:4*W];
-        b_tdata = iv[4*W-1:0];
+        a_tvalid = in_digit(iv, 1);
+        a_tlast = in_digit(iv, 2);
+        b_tvalid = in_digit(iv, 3);
+        b_tlast = in_digit(iv, 4);
+        m_tready = in_digit(iv, 5);
+        a_tuser = iv[I_AUSER +: TU];
+        b_tuser = iv[I_BUSER +: TU];
+        a_tdata = iv[I_ADATA +: 4*W];
+        b_tdata = iv[I_BDATA +: 4*W];
         #5;
         // Outputs have settled: compare.
         ev = exp_mem[c];
         check_bit(exp_digit(ev, 0), a_tready, "s_axis_a_tready");
         check_bit(exp_digit(ev, 1), b_tready, "s_axis_b_tready");
         check_bit(exp_digit(ev, 2), m_tvalid, "m_axis_tvalid");
-        check_bit(exp_digit(ev, 3), m_tuser, "m_axis_tuser");
-        check_bit(exp_digit(ev, 4), m_tlast, "m_axis_tlast");
-        check_bit(exp_digit(ev, 5), stat_sat, "stat_sat");
-        check_bit(exp_digit(ev, 6), stat_sync_err, "stat_sync_err");
+        check_bit(exp_digit(ev, 3), m_tlast, "m_axis_tlast");
+        check_bit(exp_digit(ev, 4), stat_sat, "stat_sat");
+        check_bit(exp_digit(ev, 5), stat_sync_err, "stat_sync_err");
+        check_bit(exp_digit(ev, 6), stat_drop, "stat_drop");
+        check_field({{(128-4*TUD){1'b0}}, ev[E_USER +: 4*TUD]}, {{(128-TU){1'b0}}, m_tuser}, TU, "m_axis_tuser");
+        check_field({{(128-4*W){1'b0}}, ev[E_DATA +: 4*W]}, {{(128-4*W){1'b0}}, m_tdata}, 4 * W, "m_axis_tdata");
         end_cycle(exp_digit(ev, 2));
     end
 
