@@ -7,19 +7,23 @@
 # Vector sets (one folder each: in.hex, exp.hex, meta.txt; $readmemh-readable, one
 # cycle a line, every input port and every expected output, 'x' = don't care):
 #   chip_w<W>r<R>/     tb/icarus/chip_vecgen's scenario: reset, directed extremes in
-#                      both modes and both front orders at full rate, random valid
+#                      both modes and both front orders at full rate, tiny frames back
+#                      to back each with its own configuration, random valid
 #                      semiframes with gaps on both inputs and output backpressure,
 #                      arbitrary values (saturation), a reset mid-frame, lines of
-#                      unequal length (stat_sync_err)
+#                      unequal length (stat_sync_err), a tag skew either way and a
+#                      frame without SOF (stat_drop)
 #   scene_<name>/      beats from a rendered scene: the root chip's two inputs (the
 #                      C-model composites of its low and high subtrees, semiframe-sim
 #                      --root-inputs) with the scene's front bit, under random stalls
 #   all_w<W>r<R>/      the two back to back, each after its own reset
 #   tree_3x1x1/        a small tree (3 leaves, 2 chips; the default scene's blocks at
-#                      32x24): tb/icarus/treevec.c's format, replayed by tb/icarus/tree_replay_tb.v
+#                      32x24, two frames, tags 0 and 1): tb/icarus/treevec.c, replayed by
+#                      tb/icarus/tree_replay_tb.v
 # Each set is first checked by `semiframe vec` (the format: fields, digits, cycle and
 # beat counts; vectors/sf_vec.h), then replayed four-state under Icarus
-# (tb/icarus/chip_replay_tb.v: an X on a checked output fails), a copy with one expected
+# (tb/icarus/chip_replay_tb.v: an X on a checked output fails; the bench takes the field
+# order, parameters, cycle and beat counts from meta.txt and checks them), a copy with one expected
 # bit flipped must fail, and (unless
 # --no-cover) the sets' toggle coverage of the chip is measured with Verilator
 # (--coverage-toggle over the same bench, tb/icarus/vec_cov_main.cpp) into OUTDIR/coverage.txt.
@@ -98,7 +102,7 @@ if [[ $? -ne 0 || -n $log ]]; then
   fail vectors-icarus-build "iverilog: ${log:-failed}"
   exit 1
 fi
-replay() { vvp -n "$vvp" +vec="$1" +cycles="$(meta "$1" CYCLES)" +beats="$(meta "$1" BEATS_OUT)" +name="$2"; }
+replay() { vvp -n "$vvp" +vec="$1" +name="$2"; } # cycles and beats from the set's meta.txt
 for d in "${sets[@]}"; do
   vec_check "$d"
   progress "Icarus replay of $d ($(meta "$d" CYCLES) cycles)"
@@ -112,13 +116,15 @@ done
 if ((${#sets[@]} >= 2)); then
   src=${sets[1]} fl=$out/flipped
   rm -rf "$fl" && mkdir -p "$fl" && cp "$src/in.hex" "$src/meta.txt" "$fl/"
+  # (exp.hex: the first group's third digit is m_axis_tvalid, the last field m_axis_tdata;
+  # meta.txt OUT)
   awk 'BEGIN { n = 0 }
        /^\/\// { print; next }
-       { split($0, f, "_"); if (substr(f[1], 3, 1) == "1" && ++n == 100) {
-           t = f[2]; last = substr(t, length(t), 1)
+       { k = split($0, f, "_"); if (substr(f[1], 3, 1) == "1" && ++n == 100) {
+           t = f[k]; last = substr(t, length(t), 1)
            v = index("0123456789abcdef", last) - 1; v = (v % 2) ? v - 1 : v + 1
-           f[2] = substr(t, 1, length(t) - 1) substr("0123456789abcdef", v + 1, 1)
-           $0 = f[1] "_" f[2]; line = NR }
+           f[k] = substr(t, 1, length(t) - 1) substr("0123456789abcdef", v + 1, 1)
+           $0 = f[1]; for (i = 2; i <= k; i++) $0 = $0 "_" f[i]; line = NR }
          print }
        END { print line > "/dev/stderr" }' "$src/exp.hex" >"$fl/exp.hex" 2>"$fl/flipped_line"
   res=$(replay "$fl" "vectors-icarus flipped")
@@ -145,21 +151,21 @@ if "$RENDER" --default --set "blocks.grid=${tg//x/,}" --set "chip.W=$W" --set "c
   mkdir -p "$td"
   if "$TREEGEN" --grid "$tg" --keep "$(tv keep)" --w "$W" --round "$R" --out "$td/sf_tree.v" &&
      "$TREEVEC" --grid "$tg" --keep "$(tv keep)" --round "$R" --leaves "$td.inputs/semiframes" "${fargs[@]}" \
-       --seed 9 --out "$td" >/dev/null &&
+       --frames 2 --seed 9 --out "$td" >/dev/null &&
      "$TREEVEC" --grid "$tg" --keep "$(tv keep)" --round "$R" --leaves "$td.inputs/semiframes" "${fargs[@]}" \
-       --seed 9 --flip-beat 100 --out "$td.flipped" >/dev/null; then
+       --frames 2 --seed 9 --flip-beat 100 --out "$td.flipped" >/dev/null; then
     tvvp=$td/replay.vvp
-    log=$(iverilog -g2005 -Wall -P tree_replay_tb.W="$W" -P tree_replay_tb.ROUND="$R" \
-          -P tree_replay_tb.N="$(meta "$td" N)" -P tree_replay_tb.NC="$(meta "$td" NC)" -o "$tvvp" \
-          tb/icarus/tree_replay_tb.v "$td/sf_tree.v" "${rtl[@]}" 2>&1)
+    tp=()
+    for k in W ROUND N NC TAG_W LEAF_TU; do tp+=(-P "tree_replay_tb.$k=$(meta "$td" "$k")"); done
+    log=$(iverilog -g2005 -Wall "${tp[@]}" -o "$tvvp" tb/icarus/tree_replay_tb.v "$td/sf_tree.v" "${rtl[@]}" 2>&1)
     if [[ $? -ne 0 || -n $log ]]; then
       fail vectors-tree-build "iverilog: ${log:-failed}"
     else
       vec_check "$td"
-      res=$(vvp -n "$tvvp" +vec="$td" +cycles="$(meta "$td" CYCLES)" +beats="$(meta "$td" BEATS_OUT)" +name="vectors-icarus tree_$tg")
+      res=$(vvp -n "$tvvp" +vec="$td" +name="vectors-icarus tree_$tg")
       grep -E '^(PASS|FAIL|    )' <<<"$res"
       grep -q '^FAIL' <<<"$res" && fails=$((fails + 1))
-      res=$(vvp -n "$tvvp" +vec="$td.flipped" +cycles="$(meta "$td.flipped" CYCLES)" +beats="$(meta "$td.flipped" BEATS_OUT)" +name="tree flipped")
+      res=$(vvp -n "$tvvp" +vec="$td.flipped" +name="tree flipped")
       if grep -q '^FAIL tree flipped' <<<"$res" && [[ $(grep -c 'm_axis_tdata' <<<"$res") == 1 ]]; then
         pass vectors-tree-flipped-bit-fails "tree $tg: one flipped expected bit (root beat 100) -> replay FAILs with exactly that mismatch"
       else
@@ -193,7 +199,7 @@ if ((cover)); then
     fi
   fi
   d=${sets[${#sets[@]} - 1]} # the combined set
-  "$bin" +vec="$d" +cycles="$(meta "$d" CYCLES)" +name=cov +cov="$d/coverage.dat" >/dev/null 2>&1
+  "$bin" +vec="$d" +name=cov +cov="$d/coverage.dat" >"$cdir/run.log" 2>&1
   dats=("$d/coverage.dat")
   # Each toggle point is one bit of one signal of the chip (page v_toggle/..., "h" =
   # an instance under TOP.chip_replay_tb.dut): its count is the number of times it
