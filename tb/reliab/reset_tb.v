@@ -4,20 +4,27 @@
  *
  * sf_comp_checked (the chip plus protocol monitors on every port) gets FRAMES frames
  * of random valid semiframes from two sources with random gaps, and random
- * backpressure on its output. While frame RESET_FRAME is half through (input and
+ * backpressure on its output. Each frame's configuration travels in-band: a SOF beat's
+ * tuser is {tag, b_front, zmode, 1} (the tag = frame number mod 2^TAG_W, the mode and
+ * front bit from cfg.hex); the other beats carry other bits above tuser[0] (the
+ * configuration inverted, another tag), which the chip passes on but must not read. While frame RESET_FRAME is half through (input and
  * output both mid-frame), rst is held for RESET_LEN cycles; the sources, being
  * upstream, neither see the reset nor restart: they finish the interrupted frame,
  * which the chip must drop, then send the rest. Checked:
  *   - every output beat before the reset equals the C model (vectors from
  *     tb/reliab/reset_vec.c), no beat is accepted or emitted during reset;
- *   - the first beat after the reset is frame RESET_FRAME+1's first pixel, with
- *     tuser=1, and every later beat equals the C model (config of the new frames
- *     captured afresh), with no beat lost, duplicated or left over;
+ *   - the first beat after the reset is frame RESET_FRAME+1's first pixel, with its
+ *     SOF tuser (tag RESET_FRAME+1), and every later beat equals the C model (config of
+ *     the new frames taken afresh from their SOF beats), tuser and tlast included,
+ *     with no beat lost, duplicated or left over;
  *   - no X/Z on any checked output after reset (the monitors, $fatal on a report),
- *     status flags clear.
+ *     stat_sat clear; stat_drop set exactly when an input was in mid-frame when the
+ *     reset ended (the rest of its frame is dropped), stat_sync_err exactly when one
+ *     was and the other was not (the other's SOF, now the older frame, is dropped).
  * Plusargs: +vec=DIR (the vector files), +seed=N (gaps and stalls), +expect_stale
  * (deliberately wrong expectation: the interrupted frame continues; the bench must
- * FAIL — tb/reliab/run_reset.sh checks that it does). With -DXINJECT one input beat
+ * FAIL — tb/reliab/run_reset.sh checks that it does), +flip_drop (stat_drop expected
+ * the other way: the flags check must FAIL). With -DXINJECT one input beat
  * of frame 3 carries X: the output monitor must report it (CHECK_FATAL=0 build).
  * Prints PASS/FAIL lines (tests/run_all.sh format).
  */
@@ -28,8 +35,9 @@
 
 module reset_tb;
 
-// Lane width of the chip under test.
+// Lane width and frame tag bits of the chip under test.
 parameter W = 16;
+parameter TAG_W = 4;
 // Frame geometry and count (must match the reset_vec run that made the vectors).
 parameter WIDTH = 8;
 parameter HEIGHT = 4;
@@ -40,6 +48,7 @@ parameter RESET_AFTER = 13;
 parameter RESET_LEN = 5;
 
 localparam P = WIDTH * HEIGHT;
+localparam TU = 3 + TAG_W;
 localparam N = P * FRAMES;
 localparam TIMEOUT = 40 * N + 1000;
 `ifdef XINJECT
@@ -62,7 +71,7 @@ reg [1:0]     cfg_mem [0:FRAMES-1];
 reg [1023:0] vec;
 reg [1031:0] path;
 reg [31:0]   seed;
-reg          expect_stale;
+reg          expect_stale, flip_drop;
 
 // Random streams (gaps of a and b, the sink's stalls): xorshift32, one state each.
 `include "tb/reliab/xorshift.vh" // path from the repository root, where every build runs
@@ -76,6 +85,7 @@ initial begin
     if (!$value$plusargs("seed=%d", seed))
         seed = 32'd1;
     expect_stale = $test$plusargs("expect_stale");
+    flip_drop = $test$plusargs("flip_drop");
     rnd_a = rnd_a ^ seed;
     rnd_b = rnd_b ^ (seed * 32'd5);
     rnd_m = rnd_m ^ (seed * 32'd11);
@@ -91,10 +101,24 @@ reg     a_valid = 1'b0, b_valid = 1'b0;
 wire    a_ready, b_ready;
 wire [4*W-1:0] a_data = (a_idx == X_AT) ? {4*W{1'bx}} : a_mem[a_idx < N ? a_idx : 0];
 wire [4*W-1:0] b_data = b_mem[b_idx < N ? b_idx : 0];
-wire    a_user = (a_idx % P) == 0, b_user = (b_idx % P) == 0;
+wire [TU-1:0] a_user = user_of(a_idx), b_user = user_of(b_idx);
 wire    a_last = (a_idx % WIDTH) == WIDTH - 1, b_last = (b_idx % WIDTH) == WIDTH - 1;
-// The configuration of the frame source a is in (sampled by the chip at a's SOF).
-wire [1:0] cfg = cfg_mem[(a_idx < N ? a_idx : N - 1) / P];
+
+// tuser of beat k (either input, and the output beat made from it): on a SOF
+// {tag, b_front, zmode, 1}, else the frame's configuration inverted and another tag.
+function [TU-1:0] user_of;
+    input integer k;
+    integer f;
+    reg [1:0] cf;
+    begin
+        f = (k < N ? k : N - 1) / P;
+        cf = cfg_mem[f];
+        if (k % P == 0)
+            user_of = {f[TAG_W-1:0], cf[0], cf[1], 1'b1};
+        else
+            user_of = {f[TAG_W-1:0] + 3'd5, ~cf[0], ~cf[1], 1'b0};
+    end
+endfunction
 
 always @(posedge clk) begin
     rnd_a <= xorshift(rnd_a);
@@ -119,22 +143,25 @@ always @(posedge clk)
 
 // ---- the chip, with monitors on every port ----
 wire [4*W-1:0] m_data;
-wire           m_valid, m_user, m_last, stat_sat, stat_sync_err;
+wire [TU-1:0]  m_user;
+wire           m_valid, m_last, stat_sat, stat_sync_err, stat_drop;
 
-sf_comp_checked #(.W(W), .CHECK_FATAL(CHECK_FATAL)) dut (
-    .clk(clk), .rst(rst), .cfg_zmode(cfg[1]), .cfg_b_front(cfg[0]),
+sf_comp_checked #(.W(W), .TAG_W(TAG_W), .CHECK_FATAL(CHECK_FATAL)) dut (
+    .clk(clk), .rst(rst),
     .s_axis_a_tdata(a_data), .s_axis_a_tvalid(a_valid), .s_axis_a_tready(a_ready),
     .s_axis_a_tuser(a_user), .s_axis_a_tlast(a_last),
     .s_axis_b_tdata(b_data), .s_axis_b_tvalid(b_valid), .s_axis_b_tready(b_ready),
     .s_axis_b_tuser(b_user), .s_axis_b_tlast(b_last),
     .m_axis_tdata(m_data), .m_axis_tvalid(m_valid), .m_axis_tready(m_ready),
     .m_axis_tuser(m_user), .m_axis_tlast(m_last),
-    .stat_sat(stat_sat), .stat_sync_err(stat_sync_err));
+    .stat_sat(stat_sat), .stat_sync_err(stat_sync_err), .stat_drop(stat_drop));
 
 // ---- reset schedule and output checking ----
 integer cycle = 0, io = 0, rst_left = 0, beats = 0, mismatches = 0, before_reset = 0;
 integer first_after = -1, finish_cycle = 0;
 reg     reset_done = 1'b0, after_reset = 1'b0, first_seen = 1'b0, first_ok = 1'b0, finished = 1'b0;
+// the inputs in mid-frame during the reset (sources do not move while rst is high)
+reg     mid_a = 1'b0, mid_b = 1'b0;
 
 always @(posedge clk) begin
     cycle <= cycle + 1;
@@ -154,6 +181,8 @@ always @(posedge clk) begin
         // The interrupted frame is gone: next expected is the next frame's first pixel.
         after_reset <= 1'b1;
         before_reset <= io;
+        mid_a <= (a_idx % P) != 0;
+        mid_b <= (b_idx % P) != 0;
         if (!expect_stale)
             io <= (RESET_FRAME + 1) * P;
     end
@@ -163,16 +192,16 @@ always @(posedge clk) begin
         if (after_reset && !first_seen) begin
             first_seen <= 1'b1;
             first_after <= io;
-            first_ok <= (io == (RESET_FRAME + 1) * P) && m_user === 1'b1 && m_data === exp_mem[io];
+            first_ok <= (io == (RESET_FRAME + 1) * P) && m_user === user_of(io) && m_data === exp_mem[io];
         end
         if (io >= N) begin
             mismatches <= mismatches + 1;
             $display("reset_tb: cycle %0d: extra output beat after the last expected one", cycle);
-        end else if (m_data !== exp_mem[io] || m_user !== ((io % P) == 0) || m_last !== ((io % WIDTH) == WIDTH - 1)) begin
+        end else if (m_data !== exp_mem[io] || m_user !== user_of(io) || m_last !== ((io % WIDTH) == WIDTH - 1)) begin
             mismatches <= mismatches + 1;
             if (mismatches < 5)
-                $display("reset_tb: cycle %0d: beat %0d (frame %0d pixel %0d): got %h user %b last %b, expected %h",
-                         cycle, io, io / P, io % P, m_data, m_user, m_last, exp_mem[io]);
+                $display("reset_tb: cycle %0d: beat %0d (frame %0d pixel %0d): got %h user %h last %b, expected %h user %h",
+                         cycle, io, io / P, io % P, m_data, m_user, m_last, exp_mem[io], user_of(io));
         end
         io <= io + 1;
     end
@@ -191,22 +220,24 @@ end
 task report;
     begin
         if (first_seen && first_ok)
-            $display("PASS reset-midframe-w%0d-first-pixel: after rst in frame %0d (output beat %0d of it, input beat %0d), the first output beat is frame %0d pixel 0 with tuser=1, equal to the C model",
-                     W, RESET_FRAME, before_reset - RESET_FRAME * P, RESET_AFTER, RESET_FRAME + 1);
+            $display("PASS reset-midframe-w%0d-first-pixel: after rst in frame %0d (output beat %0d of it, input beat %0d), the first output beat is frame %0d pixel 0 with its SOF tuser (tag %0d), equal to the C model",
+                     W, RESET_FRAME, before_reset - RESET_FRAME * P, RESET_AFTER, RESET_FRAME + 1, RESET_FRAME + 1);
         else
-            $display("FAIL reset-midframe-w%0d-first-pixel: first output beat after reset was expected beat %0d (want %0d, tuser=1, model value)",
-                     W, first_after, (RESET_FRAME + 1) * P);
+            $display("FAIL reset-midframe-w%0d-first-pixel: first output beat after reset was expected beat %0d (want %0d, SOF tuser with tag %0d, model value)",
+                     W, first_after, (RESET_FRAME + 1) * P, RESET_FRAME + 1);
         if (io == N && mismatches == 0)
             $display("PASS reset-midframe-w%0d-frames: %0d output beats equal the C model (frames 0..%0d, %0d beats of frame %0d before the reset), none lost, duplicated or extra",
                      W, beats, FRAMES - 1, before_reset - RESET_FRAME * P, RESET_FRAME);
         else
             $display("FAIL reset-midframe-w%0d-frames: %0d mismatched beats, reached expected beat %0d of %0d in %0d cycles",
                      W, mismatches, io, N, cycle);
-        if (stat_sat === 1'b0 && stat_sync_err === 1'b0)
-            $display("PASS reset-midframe-w%0d-flags: stat_sat and stat_sync_err known and clear on valid input; no monitor reported an X/Z or protocol violation",
-                     W);
+        if (stat_sat === 1'b0 && stat_sync_err === (mid_a != mid_b) && stat_drop === ((mid_a || mid_b) ^ flip_drop))
+            $display("PASS reset-midframe-w%0d-flags: stat_sat=0, stat_sync_err=%b stat_drop=%b, known, as the inputs' places at the reset say (a %0s, b %0s); no monitor reported an X/Z or protocol violation",
+                     W, stat_sync_err, stat_drop, mid_a ? "mid-frame" : "at a SOF", mid_b ? "mid-frame" : "at a SOF");
         else
-            $display("FAIL reset-midframe-w%0d-flags: stat_sat=%b stat_sync_err=%b", W, stat_sat, stat_sync_err);
+            $display("FAIL reset-midframe-w%0d-flags: stat_sat=%b stat_sync_err=%b stat_drop=%b (want 0 %b %b: a %0s, b %0s at the reset)",
+                     W, stat_sat, stat_sync_err, stat_drop, mid_a != mid_b, (mid_a || mid_b) ^ flip_drop,
+                     mid_a ? "mid-frame" : "at a SOF", mid_b ? "mid-frame" : "at a SOF");
     end
 endtask
 

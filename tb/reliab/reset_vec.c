@@ -5,7 +5,8 @@
  * Writes $readmemh files, one word a line, frame after frame in raster order:
  *   a.hex, b.hex  the two input streams' pixels (4*W bits, lane 0 = R lowest);
  *   exp.hex       what the chip must emit for each pair (sf_chip_pixel);
- *   cfg.hex       per frame {cfg_zmode, cfg_b_front} (2 bits).
+ *   cfg.hex       per frame {zmode, b_front} (2 bits), which the bench puts into the
+ *                 SOF beats' tuser.
  * Frames are random valid semiframes (sf_randframe) in the mode of their frame;
  * the configuration varies frame to frame so that a chip that kept the interrupted
  * frame's configuration after reset would be caught. The bench, not this program,

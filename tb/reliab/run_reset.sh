@@ -52,6 +52,15 @@ else
   echo "FAIL reset-check-can-fail: a deliberately wrong expectation went unreported"; status=1
 fi
 
+# The flags check can fail: stat_drop expected the other way must be reported.
+out=$(vvp -n "$B/w16_at13.vvp" +vec="$B/w16" +seed=13 +flip_drop 2>&1)
+printf '=== flip_drop\n%s\n' "$out" >>"$log"
+if grep -q '^FAIL reset-midframe-w16-flags' <<<"$out"; then
+  echo "PASS reset-flags-check-can-fail: a bench expecting stat_drop the other way reports the chip's (correct) flag"
+else
+  echo "FAIL reset-flags-check-can-fail: a deliberately wrong stat_drop expectation went unreported"; status=1
+fi
+
 # Four-state: an X on one input beat reaches the output and the output monitor says so.
 if build xinject 16 -DXINJECT; then
   out=$(vvp -n "$B/xinject.vvp" +vec="$B/w16" +seed=13 2>&1)
