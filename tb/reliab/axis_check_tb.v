@@ -4,7 +4,11 @@
  *
  * Two sources (a, b) send frames of WIDTH x HEIGHT beats with random gaps into one
  * sink with random backpressure, exactly as the two inputs of a chip see them, with
- * a mid-run reset. A monitor watches each port and a pair monitor both. With
+ * a mid-run reset: a SOF beat's tuser is {tag, b_front, zmode, 1} (the frame's
+ * configuration in-band), the other beats carry random bits above tuser[0]. The
+ * monitors are wired as rtl/sf_comp_checked.v wires them: tuser[0] is the start of
+ * frame, the bits above it travel with tdata (a stalled beat's configuration, tag and
+ * header must hold like its pixel). A monitor watches each port and a pair monitor both. With
  * +fault=none the traffic is correct and every monitor must stay silent; any other
  * +fault=NAME makes source a (or b, or the sink) misbehave once, in the way NAME
  * says, and the matching monitor must fire. tb/reliab/run_axis_check.sh runs every
@@ -27,6 +31,9 @@
 module axis_check_tb;
 
 localparam DATA_W = 64;
+// tuser bits of a chip input: SOF, zmode, b_front, a 4-bit tag
+localparam TAG_W = 4;
+localparam TU = 3 + TAG_W;
 localparam WIDTH = 7;
 localparam HEIGHT = 5;
 // Cycles simulated, and when the mid-run reset and the faults happen.
@@ -61,7 +68,7 @@ wire rst_window = (cycle >= RESET_AT && cycle < RESET_AT + 6);
 // ---- source a and b ----
 reg              a_valid = 1'b0, b_valid = 1'b0;
 reg [DATA_W-1:0] a_data = {DATA_W{1'b0}}, b_data = {DATA_W{1'b0}};
-reg              a_user = 1'b0, b_user = 1'b0;
+reg [TU-1:0]     a_user = {TU{1'b0}}, b_user = {TU{1'b0}};
 reg              a_last = 1'b0, b_last = 1'b0;
 integer          a_x = 0, a_y = 0, a_frame = 0, b_x = 0, b_y = 0, b_frame = 0;
 reg              fault_done = 1'b0;
@@ -100,7 +107,7 @@ task step_source;
     input       [31:0] rnd;
     inout              valid;
     inout [DATA_W-1:0] data;
-    inout              user;
+    inout [TU-1:0]     user;
     inout              last;
     inout integer      x;
     inout integer      y;
@@ -112,12 +119,15 @@ task step_source;
             if (rnd[1:0] != 2'b00) begin
                 valid = 1'b1;
                 data = {rnd, x[7:0], y[7:0], frame[15:0]};
-                user = (x == 0 && y == 0);
+                if (x == 0 && y == 0)
+                    user = {frame[TAG_W-1:0], rnd[9:8], 1'b1}; // tag, b_front, zmode, SOF
+                else
+                    user = {rnd[15:10], 1'b0};
                 last = (x == WIDTH - 1);
                 // Framing faults on source a, in its third frame.
                 if (!which && a_fire && frame >= 2 && y == 1) begin
                     if (fault == "sof_midline" && x == 3) begin
-                        user = 1'b1;
+                        user[0] = 1'b1;
                         fault_done = 1'b1;
                     end
                     if (fault == "ragged" && x == WIDTH - 2) begin
@@ -142,7 +152,8 @@ task step_source;
             // Stalled (valid && !ready): the handshake faults.
             if (fault == "drop_valid") begin valid = 1'b0; fault_done = 1'b1; end
             if (fault == "data_stall") begin data = ~data; fault_done = 1'b1; end
-            if (fault == "user_stall") begin user = ~user; fault_done = 1'b1; end
+            if (fault == "user_stall") begin user[0] = ~user[0]; fault_done = 1'b1; end
+            if (fault == "cfg_stall") begin user[1] = ~user[1]; fault_done = 1'b1; end
             if (fault == "last_stall") begin last = ~last; fault_done = 1'b1; end
 `ifndef VERILATOR
             if (fault == "x_data") begin data[5] = 1'bx; fault_done = 1'b1; end
@@ -159,7 +170,8 @@ always @(posedge clk) begin
         a_valid <= 1'b0; b_valid <= 1'b0;
         a_x <= 0; a_y <= 0; b_x <= 0; b_y <= 0;
     end else begin : step
-        reg              v, u, l;
+        reg              v, l;
+        reg [TU-1:0]     u;
         reg [DATA_W-1:0] d;
         integer          x, y, f;
         v = a_valid; d = a_data; u = a_user; l = a_last; x = a_x; y = a_y; f = a_frame;
@@ -180,13 +192,13 @@ end
 wire        err_a, err_b, err_pair;
 wire [31:0] viol_a, viol_b, beats_a, beats_b, frames_a, frames_b, lines_a, lines_b, compared;
 
-sf_axis_check #(.DATA_W(DATA_W), .FATAL(FATAL)) chk_a (
-    .clk(clk), .rst(rst), .tdata(a_data), .tvalid(a_valid), .tready(a_ready),
-    .tuser(a_user), .tlast(a_last), .err(err_a), .violations(viol_a), .beats(beats_a),
+sf_axis_check #(.DATA_W(DATA_W+TU-1), .FATAL(FATAL)) chk_a (
+    .clk(clk), .rst(rst), .tdata({a_user[TU-1:1], a_data}), .tvalid(a_valid), .tready(a_ready),
+    .tuser(a_user[0]), .tlast(a_last), .err(err_a), .violations(viol_a), .beats(beats_a),
     .frames(frames_a), .frame_lines(lines_a));
-sf_axis_check #(.DATA_W(DATA_W), .FATAL(FATAL)) chk_b (
-    .clk(clk), .rst(rst), .tdata(b_data), .tvalid(b_valid), .tready(b_ready),
-    .tuser(b_user), .tlast(b_last), .err(err_b), .violations(viol_b), .beats(beats_b),
+sf_axis_check #(.DATA_W(DATA_W+TU-1), .FATAL(FATAL)) chk_b (
+    .clk(clk), .rst(rst), .tdata({b_user[TU-1:1], b_data}), .tvalid(b_valid), .tready(b_ready),
+    .tuser(b_user[0]), .tlast(b_last), .err(err_b), .violations(viol_b), .beats(beats_b),
     .frames(frames_b), .frame_lines(lines_b));
 sf_axis_pair_check #(.FATAL(FATAL)) chk_pair (
     .clk(clk), .rst(rst), .a_frames(frames_a), .a_lines(lines_a), .b_frames(frames_b),

@@ -16,6 +16,7 @@ cases=(
   "drop_valid   chk_a    tvalid  dropped before the handshake"
   "data_stall   chk_a    tdata   changed while tvalid"
   "user_stall   chk_a    tuser   changed while tvalid"
+  "cfg_stall    chk_a    tdata   changed while tvalid"
   "last_stall   chk_a    tlast   changed while tvalid"
   "reset_accept chk_a    tready  beat accepted while rst is high"
   "sof_midline  chk_a    tuser   start of frame in the middle of a line"
