@@ -82,7 +82,7 @@ sf_comp #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .OUT_DEPTH(OUT_DEPTH), 
 
 // Field k of a line as meta.txt lists it (the order above).
 task bench_field;
-    input integer      out;
+    input              out;
     input integer      k;
     output [8*48-1:0]  tok;
     begin
@@ -118,7 +118,7 @@ task bench_field;
 endtask
 
 function integer bench_param;
-    input [8*16-1:0] key;
+    input [8*48-1:0] key;
     begin
         if (key == "W") bench_param = W;
         else if (key == "ROUND") bench_param = ROUND;
@@ -130,11 +130,12 @@ function integer bench_param;
     end
 endfunction
 
-// Control digit i (0 = leftmost) of an input / expected line, as its 4-bit nibble.
-function [3:0] in_digit;
+// Control digit i (0 = leftmost) of an input line, as the bit it drives (the digit's
+// low bit: 0, 1, or x for an x digit), and of an expected line as its 4-bit nibble.
+function in_bit;
     input [IN_W-1:0] v;
     input integer i;
-    in_digit = v[I_CTL + 4*(5-i) +: 4];
+    in_bit = v[I_CTL + 4*(5-i)];
 endfunction
 
 function [3:0] exp_digit;
@@ -154,12 +155,12 @@ initial begin
     for (c = 0; c < ncyc; c = c + 1) begin
         // clk is low: apply this cycle's inputs.
         iv = in_mem[c];
-        rst = in_digit(iv, 0);
-        a_tvalid = in_digit(iv, 1);
-        a_tlast = in_digit(iv, 2);
-        b_tvalid = in_digit(iv, 3);
-        b_tlast = in_digit(iv, 4);
-        m_tready = in_digit(iv, 5);
+        rst = in_bit(iv, 0);
+        a_tvalid = in_bit(iv, 1);
+        a_tlast = in_bit(iv, 2);
+        b_tvalid = in_bit(iv, 3);
+        b_tlast = in_bit(iv, 4);
+        m_tready = in_bit(iv, 5);
         a_tuser = iv[I_AUSER +: TU];
         b_tuser = iv[I_BUSER +: TU];
         a_tdata = iv[I_ADATA +: 4*W];

@@ -79,7 +79,7 @@ sf_tree #(.W(W), .ROUND(ROUND), .TAG_W(TAG_W)) dut (
 
 // Field k of a line as meta.txt lists it (the order above).
 task bench_field;
-    input integer      out;
+    input              out;
     input integer      k;
     output [8*48-1:0]  tok;
     integer            j;
@@ -110,7 +110,7 @@ task bench_field;
 endtask
 
 function integer bench_param;
-    input [8*16-1:0] key;
+    input [8*48-1:0] key;
     begin
         if (key == "W") bench_param = W;
         else if (key == "ROUND") bench_param = ROUND;
@@ -122,11 +122,12 @@ function integer bench_param;
     end
 endfunction
 
-// control digit k (0 = leftmost) of a line, as its nibble
-function [3:0] in_digit;
+// control digit k (0 = leftmost) of an input line, as the bit it drives (the digit's
+// low bit: 0, 1, or x for an x digit), and of an expected line as its nibble
+function in_bit;
     input [4*IN_D-1:0] v;
     input integer k;
-    in_digit = v[I_CTL + 4*(IN_NCTL-1-k) +: 4];
+    in_bit = v[I_CTL + 4*(IN_NCTL-1-k)];
 endfunction
 
 function [3:0] exp_digit;
@@ -147,13 +148,13 @@ initial begin
     for (c = 0; c < ncyc; c = c + 1) begin
         // clk is low: this cycle's inputs
         iv = in_mem[c];
-        rst = in_digit(iv, 0);
+        rst = in_bit(iv, 0);
         for (i = 0; i < N; i = i + 1) begin
-            s_tvalid[N-1-i] = in_digit(iv, 1 + i);
-            s_tlast[N-1-i] = in_digit(iv, 1 + N + i);
+            s_tvalid[N-1-i] = in_bit(iv, 1 + i);
+            s_tlast[N-1-i] = in_bit(iv, 1 + N + i);
             s_tuser[i*LEAF_TU +: LEAF_TU] = iv[I_USER + 4*TD*i +: LEAF_TU];
         end
-        m_tready = in_digit(iv, 2 * N + 1);
+        m_tready = in_bit(iv, 2 * N + 1);
         s_tdata = iv[N*4*W-1:0];
         #5;
         // outputs have settled: compare

@@ -8,9 +8,9 @@
  * The including module must declare: parameter MAXCYC; memories in_mem, exp_mem
  * (MAXCYC lines); reg clk; reg m_tready (the bench's m_axis_tready, driven from the
  * input line); localparams NF_IN, NF_OUT (fields of an in.hex / exp.hex line); and
- *   task bench_field(input integer out, input integer k, output [8*48-1:0] tok):
+ *   task bench_field(input out, input integer k, output [8*48-1:0] tok):
  *       field k of in.hex (out = 0) or exp.hex (out = 1) as meta.txt lists it, "NAME:WIDTH";
- *   function integer bench_param(input [8*16-1:0] key): the bench's value of a
+ *   function integer bench_param(input [8*48-1:0] key): the bench's value of a
  *       meta.txt integer key, -1 for a key it does not check;
  *   localparam [8*8-1:0] BENCH_KIND: "chip" or "tree".
  * meta.txt must describe the bench: its KIND, its parameters, and exactly its IN and
@@ -18,7 +18,7 @@
  * differs. The run's state and counters are declared here.
  */
 
-integer ncyc, c, errors, compared, beats, d; // cycles, this cycle, mismatches, bits, output handshakes
+integer ncyc, c, errors, compared, beats;    // cycles, this cycle, mismatches, bits, output handshakes
 integer want_beats;                           // output handshakes promised (BEATS_OUT, or +beats=N)
 reg [8*1024-1:0] dir, fname;
 reg [8*64-1:0]   name;
@@ -103,7 +103,8 @@ endtask
 
 // meta.txt: KIND, the bench's parameters, the IN and OUT field lists; CYCLES and
 // BEATS_OUT into ncyc and want_beats.
-integer          meta_fd, meta_n, meta_v, meta_k, meta_ch, meta_out;
+integer          meta_fd, meta_n, meta_v, meta_k, meta_ch;
+reg              meta_out;
 reg [8*48-1:0]   meta_tok, meta_want;
 reg [3:0]        meta_seen; // KIND, IN, OUT, CYCLES
 task read_meta;
@@ -119,7 +120,7 @@ task read_meta;
         while (meta_n == 1) begin
             if (meta_tok == "KIND") begin
                 meta_n = $fscanf(meta_fd, "%s", meta_tok);
-                if (meta_tok != BENCH_KIND) begin
+                if (meta_tok != {{(8*40){1'b0}}, BENCH_KIND}) begin
                     $sformat(msg, "KIND %0s, but this bench replays %0s sets", meta_tok, BENCH_KIND);
                     meta_fail;
                 end
@@ -141,7 +142,7 @@ task read_meta;
                              meta_out ? NF_OUT : NF_IN);
                     meta_fail;
                 end
-                meta_seen[1 + meta_out] = 1'b1;
+                meta_seen[meta_out ? 2 : 1] = 1'b1;
             end else if (meta_tok == "GRID" || meta_tok == "KEEP") begin
                 meta_n = $fscanf(meta_fd, "%s", meta_want);
             end else begin

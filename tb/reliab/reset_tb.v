@@ -60,7 +60,7 @@ localparam X_AT = -1;
 `endif
 
 reg clk = 1'b0;
-always #5 clk = ~clk;
+always #5 clk <= ~clk;
 reg rst = 1'b1;
 
 reg [4*W-1:0] a_mem [0:N-1];
@@ -109,14 +109,20 @@ wire    a_last = (a_idx % WIDTH) == WIDTH - 1, b_last = (b_idx % WIDTH) == WIDTH
 function [TU-1:0] user_of;
     input integer k;
     integer f;
+    /* verilator lint_off UNUSEDSIGNAL */
+    integer tag32; // the frame number mod 2^TAG_W: only its low TAG_W bits are read
+    /* verilator lint_on UNUSEDSIGNAL */
     reg [1:0] cf;
+    reg [TAG_W-1:0] tag;
     begin
         f = (k < N ? k : N - 1) / P;
         cf = cfg_mem[f];
+        tag32 = f % (1 << TAG_W);
+        tag = tag32[TAG_W-1:0];
         if (k % P == 0)
-            user_of = {f[TAG_W-1:0], cf[0], cf[1], 1'b1};
+            user_of = {tag, cf[0], cf[1], 1'b1};
         else
-            user_of = {f[TAG_W-1:0] + 3'd5, ~cf[0], ~cf[1], 1'b0};
+            user_of = {tag + 3'd5, ~cf[0], ~cf[1], 1'b0};
     end
 endfunction
 
