@@ -332,7 +332,7 @@ static int parse_list(const char *dir, const meta *m, int which, sf_vec_port **f
     }
     for (int i = 0; i < ne; i++)
         if (!used[i]) {
-            sf_err_set(err, "%s/meta.txt:%d: %s: no field for %s (%d bits)", dir, ln, key, exp[i].name, exp[i].width);
+            sf_err_set(err, "%s/meta.txt:%d: %s: no field for %s:%d", dir, ln, key, exp[i].name, exp[i].width);
             goto out;
         }
     *f = got;

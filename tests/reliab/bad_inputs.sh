@@ -158,13 +158,16 @@ deep=$C/$(printf 'd%.0s' {1..40}) && mkdir -p "$deep"
 printf '[volume]\nfile = %s.nrrd\n[transfer]\ncolor = 0 1 1 1\nalpha = 0 0\n' "$(printf 'v%.0s' {1..150})" >"$deep/s.ini"; case_ "scene: --print-scene whose resolved volume path outgrows a line" "$deep/s.ini" "$render" "$deep/s.ini" --print-scene
 
 # ---- vector sets: semiframe vec ----
-# a good chip set of 3 cycles (W=8): reset, then a beat offered and taken
+# a good chip set of 3 cycles (W=8, TAG_W 4: 7-bit tuser): reset, then a one-beat frame
+# offered on both inputs and taken, its composite out
 G=$D/g
 good() { # good DIR: write the set
   mkdir -p "$1"
-  printf 'W 8\nROUND 1\nMUL_LEVELS 1\nOUT_DEPTH 0\nCYCLES 3\nBEATS_OUT 1\n' >"$1/meta.txt"
-  printf '// in\n1000000001_00000000_00000000\n0001101101_0000ffff_0000ffff\n0000000001_00000000_00000000\n' >"$1/in.hex"
-  printf '// exp\n00000xx_xxxxxxxx\n1100000_xxxxxxxx\n1111100_0000ffff\n' >"$1/exp.hex"
+  printf 'KIND chip\nW 8\nROUND 1\nMUL_LEVELS 1\nOUT_DEPTH 0\nTAG_W 4\nPASS_W 0\nCYCLES 3\nBEATS_OUT 1\n' >"$1/meta.txt"
+  printf 'IN rst:1 s_axis_a_tvalid:1 s_axis_a_tlast:1 s_axis_b_tvalid:1 s_axis_b_tlast:1 m_axis_tready:1 s_axis_a_tuser:7 s_axis_b_tuser:7 s_axis_a_tdata:32 s_axis_b_tdata:32\n' >>"$1/meta.txt"
+  printf 'OUT s_axis_a_tready:1 s_axis_b_tready:1 m_axis_tvalid:1 m_axis_tlast:1 stat_sat:1 stat_sync_err:1 stat_drop:1 m_axis_tuser:7 m_axis_tdata:32\n' >>"$1/meta.txt"
+  printf '// in\n100001_00_00_00000000_00000000\n011111_01_01_0000ffff_0000ffff\n000001_00_00_00000000_00000000\n' >"$1/in.hex"
+  printf '// exp\n000xxxx_xx_xxxxxxxx\n1100000_xx_xxxxxxxx\n1111000_01_0000ffff\n' >"$1/exp.hex"
 }
 # vcase CLASS FILE-IN-MESSAGE EDIT: a good set, edited by EDIT (run in the set's folder)
 vcase() {
@@ -180,16 +183,24 @@ vcase "exp.hex missing" "exp.hex" "rm exp.hex"
 vcase "meta.txt: unknown key" "meta.txt" "echo 'SPEED 3' >>meta.txt"
 vcase "meta.txt: W out of range" "meta.txt" "sed -i 's/^W 8/W 40/' meta.txt"
 vcase "meta.txt: key missing" "meta.txt" "sed -i '/^ROUND/d' meta.txt"
+vcase "meta.txt: no KIND" "meta.txt" "sed -i '/^KIND/d' meta.txt"
 vcase "meta.txt: CYCLES disagrees with the files" "in.hex" "sed -i 's/^CYCLES 3/CYCLES 4/' meta.txt"
 vcase "meta.txt: BEATS_OUT disagrees with the handshakes" "" "sed -i 's/^BEATS_OUT 1/BEATS_OUT 2/' meta.txt"
+vcase "meta.txt: IN names a port that is not the chip's" "meta.txt" "sed -i '/^IN /s/m_axis_tready:1/m_axis_tready_n:1/' meta.txt"
+vcase "meta.txt: OUT lists a port twice" "meta.txt" "sed -i '/^OUT /s/stat_drop:1/stat_sat:1/' meta.txt"
+vcase "meta.txt: IN without a port" "meta.txt" "sed -i '/^IN /s/ s_axis_b_tlast:1//' meta.txt"
+vcase "meta.txt: a field width that is not the port's" "meta.txt" "sed -i '/^OUT /s/m_axis_tdata:32/m_axis_tdata:31/' meta.txt"
+vcase "meta.txt: TAG_W that the tuser fields do not have" "meta.txt" "sed -i 's/^TAG_W 4/TAG_W 5/' meta.txt"
+vcase "meta.txt: a field not NAME:WIDTH" "meta.txt" "sed -i '/^IN /s/rst:1/rst/' meta.txt"
 vcase "in.hex: a line one digit short" "in.hex" "sed -i '3s/_0000ffff\$/_000ffff/' in.hex"
-vcase "in.hex: a one-bit port given 2" "in.hex" "sed -i '3s/^0001/0002/' in.hex"
+vcase "in.hex: a one-bit port given 2" "in.hex" "sed -i '3s/^01/02/' in.hex"
+vcase "in.hex: a hex digit with bits above the field's width" "in.hex" "sed -i '3s/_01_01_/_81_01_/' in.hex"
 vcase "exp.hex: a non-hex digit" "exp.hex" "sed -i '4s/ffff\$/fffg/' exp.hex"
 vcase "exp.hex: a field separator missing" "exp.hex" "sed -i '4s/_/-/' exp.hex"
 vcase "in.hex: a comment between vector lines" "in.hex" "sed -i '3i // late comment' in.hex"
 vcase "exp.hex: a blank line" "exp.hex" "sed -i '3i \\' exp.hex && sed -i '3s/.*//' exp.hex"
 vcase "meta.txt: a tree key in a chip set" "meta.txt" "echo 'N 3' >>meta.txt"
-vcase "in.hex: Windows line ends are fine, a NUL byte is not" "in.hex" "sed -i 's/\$/\\r/' exp.hex meta.txt && printf '// in\\r\\n1000000001_00000000_00000000\\r\\n000\\000101101_0000ffff_0000ffff\\r\\n0000000001_00000000_00000000\\r\\n' >in.hex"
+vcase "in.hex: Windows line ends are fine, a NUL byte is not" "in.hex" "sed -i 's/\$/\\r/' exp.hex meta.txt && printf '// in\\r\\n100001_00_00_00000000_00000000\\r\\n01\\000111_01_01_0000ffff_0000ffff\\r\\n000001_00_00_00000000_00000000\\r\\n' >in.hex"
 
 echo "(table of $n cases written to $table)"
 exit $status
