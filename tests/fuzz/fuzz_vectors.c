@@ -4,8 +4,9 @@
  * 0xff byte (which no file of a set may contain). Beyond "no crash, no leak, no UB",
  * it checks the reader's contract:
  *   - failure leaves one line naming the set;
- *   - success gives parameters in range, a tree of N leaves with N-1 chips, at least
- *     one cycle and no more output handshakes than cycles, and the same answer when the
+ *   - success gives parameters in range, a tree of N leaves with N-1 chips, IN/OUT
+ *     lists with every port of the kind, at least one cycle and no more output
+ *     handshakes than cycles, and the same answer when the
  *     files come with "\r\n" line ends instead of "\n" (both are accepted).
  * A violated contract aborts, which libFuzzer reports as a crash with the input saved.
  */
@@ -66,10 +67,17 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fuzz_require(v.w >= 8 && v.w <= 24 && (v.round == 0 || v.round == 1), "W or ROUND out of range");
     fuzz_require(v.cycles >= 1 && v.cycles <= SF_VEC_MAX_CYCLES, "CYCLES out of range");
     fuzz_require(v.beats_out >= 0 && v.beats_out <= v.cycles, "more output handshakes than cycles");
-    if (v.tree)
+    fuzz_require(v.tag_w >= 1 && v.tag_w <= 16, "TAG_W out of range");
+    if (v.tree) {
         fuzz_require(v.n >= 1 && v.nc == v.n - 1, "a tree set without N-1 chips");
-    else
+        fuzz_require(v.leaf_tu > 3 + v.tag_w && v.leaf_tu <= 64, "LEAF_TU out of range");
+        fuzz_require(v.in_fields == 4 * v.n + 2 && v.out_fields == v.n + 7 + 3 * v.nc,
+                     "a tree set's IN/OUT lists without every port");
+    } else {
         fuzz_require(v.mul_levels >= 1 && v.n == 0 && v.nc == 0, "a chip set with tree fields");
+        fuzz_require(3 + v.tag_w + v.pass_w <= 64, "a chip tuser of more than 64 bits");
+        fuzz_require(v.in_fields == 10 && v.out_fields == 9, "a chip set's IN/OUT lists without every port");
+    }
     /* the same set with CRLF line ends reads the same */
     char *c[3];
     size_t cn[3];
