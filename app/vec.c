@@ -2,8 +2,9 @@
  * a tester (docs/vectors.md, "Checking a vector set").
  *
  * For each directory: meta.txt, in.hex and exp.hex are read and checked against the
- * format (vectors/sf_vec.h): keys and ranges, line lengths, digits, separators, the
- * cycle count of both files and the output-beat count. A good set prints one summary
+ * format (vectors/sf_vec.h): keys and ranges, the IN/OUT field lists against the kind's
+ * ports, every line against the lists (length, digits, separators), the cycle count of
+ * both files and the output-beat count. A good set prints one summary
  * line; a bad one gives one line "<dir>/<file>[:<line>]: <problem>" on stderr, and the
  * exit status is 1 (2 for bad usage). */
 #include <stdio.h>
@@ -21,7 +22,8 @@ static const sf_opt opts[] = {
 static const sf_cmd cmd = {"vec", "[--quiet] DIR...",
                            "Check vector sets, chip or tree (DIR/meta.txt, DIR/in.hex, DIR/exp.hex; docs/vectors.md).\n",
                            opts, 1, -1,
-                           "A good set prints one line: its kind and parameters, cycles, output beats (handshakes),\n"
+                           "A good set prints one line: its kind and parameters, fields a line (in + out), cycles,\n"
+                           "output beats (handshakes),\n"
                            "don't-care digits and x inputs; a bad one gives one line naming the file (and line)\n"
                            "and the problem on stderr. Exit status 0 when every set is good, 1 if one is not,\n"
                            "2 for bad usage.\n", NULL};
@@ -42,10 +44,12 @@ int main(int argc, char **argv)
         if (quiet)
             continue;
         if (v.tree)
-            printf("%s: tree of %d leaves, %d chips, W=%d ROUND=%d", args[i], v.n, v.nc, v.w, v.round);
+            printf("%s: tree of %d leaves, %d chips, W=%d ROUND=%d TAG_W=%d LEAF_TU=%d", args[i], v.n, v.nc, v.w,
+                   v.round, v.tag_w, v.leaf_tu);
         else
-            printf("%s: chip, W=%d ROUND=%d MUL_LEVELS=%d OUT_DEPTH=%d", args[i], v.w, v.round, v.mul_levels,
-                   v.out_depth);
+            printf("%s: chip, W=%d ROUND=%d MUL_LEVELS=%d OUT_DEPTH=%d TAG_W=%d PASS_W=%d", args[i], v.w, v.round,
+                   v.mul_levels, v.out_depth, v.tag_w, v.pass_w);
+        printf(", %d + %d fields", v.in_fields, v.out_fields);
         printf(", %ld cycles, %ld output handshakes, %ld don't-care digits, %ld x inputs\n", v.cycles, v.beats_out,
                v.dont_care, v.x_inputs);
     }

@@ -49,7 +49,8 @@ HELP_LINES += "make bench-chip         Verilator throughput (beats/s) and latenc
 
 # ---- the chip's vectors under Icarus ----------------------------------------------
 # Vectors from the cycle-accurate C model (tb/icarus/chip_vecgen.c, format in
-# docs/vectors.md), replayed four-state by tb/icarus/chip_replay_tb.v.
+# docs/vectors.md: meta.txt lists the fields), checked by semiframe vec, replayed
+# four-state by tb/icarus/chip_replay_tb.v (which checks meta.txt against itself).
 CHIP_VECGEN := $(CHIP_BUILD)/chip_vecgen
 $(CHIP_VECGEN): $(BUILD)/obj/tb/icarus/chip_vecgen.o $(BUILD)/obj/tb/icarus/chip_vec.o $(TB_LIBS)
 	@mkdir -p $(dir $@)
@@ -58,7 +59,7 @@ $(CHIP_VECGEN): $(BUILD)/obj/tb/icarus/chip_vecgen.o $(BUILD)/obj/tb/icarus/chip
 TESTS += test-chip-icarus
 test-chip-icarus: $(CHIP_VECGEN) $(BIN)/semiframe-vec | deps-hdl
 	@tb/icarus/chip_icarus.sh $(CHIP_VECGEN) $(CHIP_BUILD)/icarus $(BIN)/semiframe-vec
-HELP_LINES += "make test-chip-icarus   Icarus four-state replay of C-model vectors, every W/ROUND + canaries"
+HELP_LINES += "make test-chip-icarus   Icarus four-state replay of C-model vectors, every W/ROUND, TAG_W/PASS_W variants + canaries"
 
 # ---- the tree harness -------------------------------------------------------------
 #   make test-tree-tools   treegen and stream on every topology, their errors
@@ -124,8 +125,9 @@ test-checkers: $(RB)/axis_check_tb.vvp $(RB)/axis_check_tb_fatal.vvp $(RB)/vchk/
 HELP_LINES += "make test-checkers      AXI4-Stream monitors fire on each injected fault, silent on good traffic"
 
 # ---- mid-frame reset, four-state (Icarus) --------------------------------------------
-# tb/reliab/reset_tb.v: sf_comp_checked under reset in mid frame, W = 8, 16, 24,
-# expected beats from the C model (tb/reliab/reset_vec.c); X/Z after reset fails.
+# tb/reliab/reset_tb.v: sf_comp_checked under reset in mid frame, W = 8, 16, 24, the
+# configuration in the SOF beats' tuser, expected beats from the C model
+# (tb/reliab/reset_vec.c); X/Z after reset fails.
 $(RB)/reset_vec: $(BUILD)/obj/tb/reliab/reset_vec.o $(TB_LIBS)
 	@mkdir -p $(dir $@)
 	$(CC) -o $@ $^ -lm
