@@ -20,6 +20,8 @@
 #   tree_3x1x1/        a small tree (3 leaves, 2 chips; the default scene's blocks at
 #                      32x24, two frames, tags 0 and 1): tb/icarus/treevec.c, replayed by
 #                      tb/icarus/tree_replay_tb.v
+#   tree_2x2x2_culled/ 6 of 8 blocks (5 chips), perspective front bits per chip, TAG_W 2,
+#                      three frames
 # Each set is first checked by `semiframe vec` (the format: fields, digits, cycle and
 # beat counts; vectors/sf_vec.h), then replayed four-state under Icarus
 # (tb/icarus/chip_replay_tb.v: an X on a checked output fails; the bench takes the field
@@ -136,48 +138,58 @@ if ((${#sets[@]} >= 2)); then
   fi
 fi
 
-# 4. a small tree: the default scene cut into 3x1x1 blocks (leaves 1 | 2: an uneven
-# split, 2 chips), the netlist from semiframe treegen, vectors from tb/icarus/treevec.c,
-# replayed by tb/icarus/tree_replay_tb.v; and its own flipped-bit canary
+# 4. small trees: the default scene cut into blocks, the netlist from semiframe treegen,
+# vectors from tb/icarus/treevec.c, replayed by tb/icarus/tree_replay_tb.v, each with its
+# own flipped-bit canary:
+#   3x1x1 (leaves 1 | 2: an uneven split, 2 chips), the scene's own front bits, 2 frames;
+#   2x2x2 culled to 6 leaves (5 chips, leaves of depth 2 and 3), perspective front bits
+#   given per chip (the path bits in the leaves' tuser), TAG_W 2, 3 frames (a tag wrap)
 TREEVEC=${TREEVEC:-$BUILD/chip/treevec} TREEGEN=${TREEGEN:-$BUILD/bin/semiframe-treegen}
 RENDER=${RENDER:-$BUILD/bin/semiframe-render}
-tg=${VEC_TREE_GRID:-3x1x1} td=$out/tree_$tg
-progress "small tree $tg: render, netlist, vectors, Icarus replay"
-if "$RENDER" --default --set "blocks.grid=${tg//x/,}" --set "chip.W=$W" --set "chip.round=$R" \
-     --set image.width=32 --set image.height=24 --out "$td.inputs" >/dev/null; then
-  tv() { awk -v k="$1" '$1 == k { print $2 }' "$td.inputs/tree.txt"; }
-  fargs=(--view-sign "$(tv view_sign)")
-  [[ $(tv persp_en) == 1 ]] && fargs+=(--persp-en 1 --front-bits "$(tv node_front)")
-  mkdir -p "$td"
-  if "$TREEGEN" --grid "$tg" --keep "$(tv keep)" --w "$W" --round "$R" --out "$td/sf_tree.v" &&
-     "$TREEVEC" --grid "$tg" --keep "$(tv keep)" --round "$R" --leaves "$td.inputs/semiframes" "${fargs[@]}" \
-       --frames 2 --seed 9 --out "$td" >/dev/null &&
-     "$TREEVEC" --grid "$tg" --keep "$(tv keep)" --round "$R" --leaves "$td.inputs/semiframes" "${fargs[@]}" \
-       --frames 2 --seed 9 --flip-beat 100 --out "$td.flipped" >/dev/null; then
-    tvvp=$td/replay.vvp
-    tp=()
-    for k in W ROUND N NC TAG_W LEAF_TU; do tp+=(-P "tree_replay_tb.$k=$(meta "$td" "$k")"); done
-    log=$(iverilog -g2005 -Wall "${tp[@]}" -o "$tvvp" tb/icarus/tree_replay_tb.v "$td/sf_tree.v" "${rtl[@]}" 2>&1)
-    if [[ $? -ne 0 || -n $log ]]; then
-      fail vectors-tree-build "iverilog: ${log:-failed}"
-    else
-      vec_check "$td"
-      res=$(vvp -n "$tvvp" +vec="$td" +name="vectors-icarus tree_$tg")
-      grep -E '^(PASS|FAIL|    )' <<<"$res"
-      grep -q '^FAIL' <<<"$res" && fails=$((fails + 1))
-      res=$(vvp -n "$tvvp" +vec="$td.flipped" +name="tree flipped")
-      if grep -q '^FAIL tree flipped' <<<"$res" && [[ $(grep -c 'm_axis_tdata' <<<"$res") == 1 ]]; then
-        pass vectors-tree-flipped-bit-fails "tree $tg: one flipped expected bit (root beat 100) -> replay FAILs with exactly that mismatch"
-      else
-        fail vectors-tree-flipped-bit-fails "tree $tg: a flipped expected bit was not reported exactly once: $(head -3 <<<"$res")"
-      fi
-    fi
-  else
-    fail vectors-tree-gen "treegen/treevec for $tg failed"
+# tree_case NAME GRID KEEP|scene WxH TREEVEC-ARGS...: one tree set and its canary
+tree_case() {
+  local name=$1 tg=$2 keep=$3 size=$4; shift 4
+  local td=$out/tree_$name
+  progress "small tree $name: render, netlist, vectors, Icarus replay"
+  if ! "$RENDER" --default --set "blocks.grid=${tg//x/,}" --set "chip.W=$W" --set "chip.round=$R" \
+       --set "image.width=${size%x*}" --set "image.height=${size#*x}" --out "$td.inputs" >/dev/null; then
+    fail "vectors-tree-gen $name" "semiframe-render of the default scene at grid $tg failed"; return
   fi
-else
-  fail vectors-tree-gen "semiframe-render of the default scene at grid $tg failed"
-fi
+  tv() { awk -v k="$1" '$1 == k { print $2 }' "$td.inputs/tree.txt"; }
+  local fargs=()
+  if [[ $keep == scene ]]; then
+    keep=$(tv keep)
+    fargs=(--view-sign "$(tv view_sign)")
+    [[ $(tv persp_en) == 1 ]] && fargs+=(--persp-en 1 --front-bits "$(tv node_front)")
+  fi
+  mkdir -p "$td"
+  if ! "$TREEGEN" --grid "$tg" --keep "$keep" --w "$W" --round "$R" --out "$td/sf_tree.v" ||
+     ! "$TREEVEC" --grid "$tg" --keep "$keep" --round "$R" --leaves "$td.inputs/semiframes" "${fargs[@]}" "$@" \
+         --seed 9 --out "$td" >/dev/null ||
+     ! "$TREEVEC" --grid "$tg" --keep "$keep" --round "$R" --leaves "$td.inputs/semiframes" "${fargs[@]}" "$@" \
+         --seed 9 --flip-beat 100 --out "$td.flipped" >/dev/null; then
+    fail "vectors-tree-gen $name" "treegen/treevec for $tg keep $keep failed"; return
+  fi
+  local tvvp=$td/replay.vvp tp=() k log res
+  for k in W ROUND N NC TAG_W LEAF_TU; do tp+=(-P "tree_replay_tb.$k=$(meta "$td" "$k")"); done
+  log=$(iverilog -g2005 -Wall "${tp[@]}" -o "$tvvp" tb/icarus/tree_replay_tb.v "$td/sf_tree.v" "${rtl[@]}" 2>&1)
+  if [[ $? -ne 0 || -n $log ]]; then
+    fail "vectors-tree-build $name" "iverilog: ${log:-failed}"; return
+  fi
+  vec_check "$td"
+  res=$(vvp -n "$tvvp" +vec="$td" +name="vectors-icarus tree_$name")
+  grep -E '^(PASS|FAIL|    )' <<<"$res"
+  grep -q '^FAIL' <<<"$res" && fails=$((fails + 1))
+  res=$(vvp -n "$tvvp" +vec="$td.flipped" +name="tree flipped")
+  if grep -q '^FAIL tree flipped' <<<"$res" && [[ $(grep -c 'm_axis_tdata' <<<"$res") == 1 ]]; then
+    pass "vectors-tree-flipped-bit-fails $name" "tree $name: one flipped expected bit (root beat 100) -> replay FAILs with exactly that mismatch"
+  else
+    fail "vectors-tree-flipped-bit-fails $name" "tree $name: a flipped expected bit was not reported exactly once: $(head -3 <<<"$res")"
+  fi
+}
+tg=${VEC_TREE_GRID:-3x1x1}
+tree_case "$tg" "$tg" scene 32x24 --frames 2
+tree_case 2x2x2_culled 2x2x2 10110111 16x12 --persp-en 1 --front-bits 10110 --tag-w 2 --frames 3
 
 # 5. toggle coverage of the chip by the chip sets (Verilator, same bench)
 if ((cover)); then
