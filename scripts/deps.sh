@@ -5,7 +5,8 @@
 #
 # Groups: c (C model, renderer, tests), hdl (Verilator, Icarus), synth (Yosys,
 # nextpnr-ice40, icestorm), fuzz (clang + libFuzzer runtime), mpi (Open MPI),
-# plot (gnuplot), waves (GTKWave, only for viewing).
+# plot (gnuplot), waves (GTKWave, only for viewing), peers (VTK, Xvfb, VolPack: make
+# bench-peers).
 set -euo pipefail
 
 # check kind:probe:package — kind is cmd (on PATH), pc (pkg-config module) or file.
@@ -17,6 +18,7 @@ declare -A GROUP=(
   [mpi]="cmd:mpicc:libopenmpi-dev cmd:mpirun:openmpi-bin"
   [plot]="cmd:gnuplot:gnuplot-nox"
   [waves]="cmd:gtkwave:gtkwave"
+  [peers]="cmd:xvfb-run:xvfb cmd:xauth:xauth file:/usr/lib/python3/dist-packages/vtkmodules/__init__.py:python3-vtk9 file:/usr/include/volpack.h:libvolpack1-dev"
 )
 
 missing=()

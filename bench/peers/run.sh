@@ -1,0 +1,120 @@
+#!/usr/bin/env bash
+# run.sh — `make bench-peers`: semiframe's ray caster against VTK's fixed-point ray
+# caster and VolPack's shear-warp on one workload (bench/peers/sf_peer.c says which),
+# printed as the markdown table of docs/renderer.md ("Against VTK and VolPack").
+#
+# For every case (volume), shading off/on and 1 and 2 threads, each renderer renders
+# FRAMES frames 1 degree apart after one untimed frame; a run reports its mean ms per
+# frame and the table gives the median over REPS runs, the runs of the three renderers
+# interleaved (the order rotates every repeat) so that a change in the machine's load
+# hits them alike. Image error: PSNR (peak 1, R, G, B) of each renderer's 8-bit frames
+# PSNR_FRAMES against the ground truth (sf_peer truth: one block, double, step 1/8
+# voxel, no early termination; cached in OUT/truth until sf_peer changes), all frames'
+# squared errors pooled. VolPack is single-threaded: its 2-thread rows repeat the
+# 1-thread run.
+#
+# Environment: SF_PEER, VOLPACK_PEER (the programs), OUT (work directory),
+# SHARED_DATA, REPS (3), ONLY (case names to run, default all), VOLUMES (extra 8-bit
+# volumes, any format semiframe reads), FRAMES (20), PSNR_FRAMES (1,11), THREADS ("1 2").
+# Needs an X display for VTK: the Makefile runs it under xvfb-run.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+: "${SF_PEER:?}" "${VOLPACK_PEER:?}" "${OUT:?}"
+SHARED_DATA=${SHARED_DATA:-../shared/data}
+REPS=${REPS:-3}
+FRAMES=${FRAMES:-20}
+PSNR_FRAMES=${PSNR_FRAMES:-1,11}
+THREADS=${THREADS:-1 2}
+PY=/usr/bin/python3
+
+mkdir -p "$OUT/cases" "$OUT/truth" "$OUT/img"
+vols=()
+for v in ${VOLUMES:-}; do vols+=(--volume "$v"); done
+"$SF_PEER" prep --data "$SHARED_DATA" --out "$OUT/cases" --frames "$FRAMES" "${vols[@]}" >"$OUT/cases/list.txt"
+cases=()
+while read -r name rest; do
+  if [[ -z ${ONLY:-} || " $ONLY " == *" $name "* ]]; then cases+=("$name"); fi
+done <"$OUT/cases/list.txt"
+((${#cases[@]})) || { echo "run.sh: no case matches ONLY='$ONLY'" >&2; exit 1; }
+
+# run RENDERER CASE SHADE THREADS SAVE_DIR: prints the run's ms per frame
+run() {
+  local r=$1 c=$OUT/cases/$2 s=$3 t=$4 save=$5 saves=$PSNR_FRAMES out
+  [[ -n $save ]] || saves=""
+  mkdir -p "${save:-$OUT/img}"
+  case $r in
+    semiframe) out=$("$SF_PEER" render --case "$c" --shade "$s" --threads "$t" --frames "$FRAMES" \
+                       --save "${save:-$OUT/img}" --save-frames "${saves:--1}") ;;
+    vtk)       out=$("$PY" "$here/vtk_peer.py" "$c" "$s" "$t" "$FRAMES" "${save:-$OUT/img}" "${saves}") ;;
+    volpack)   out=$("$VOLPACK_PEER" "$c" "$s" "$FRAMES" "${save:-$OUT/img}" "${saves:--1}") ;;
+  esac
+  awk '$1 == "ms_per_frame" { print $2 }' <<<"$out"
+}
+
+renderers=(semiframe vtk volpack)
+times=$OUT/times.tsv
+: >"$times"
+for ((rep = 0; rep < REPS; rep++)); do
+  for c in "${cases[@]}"; do
+    for s in 0 1; do
+      for t in $THREADS; do
+        for ((k = 0; k < 3; k++)); do
+          r=${renderers[$(((k + rep) % 3))]}
+          [[ $r == volpack && $t != 1 ]] && continue
+          save=""
+          ((rep == 0)) && save=$OUT/img/$c-s$s-t$t-$r
+          ms=$(run "$r" "$c" "$s" "$t" "$save")
+          printf '%s\t%s\t%s\t%s\t%s\n' "$c" "$s" "$t" "$r" "$ms" >>"$times"
+          echo "bench-peers: rep $((rep + 1))/$REPS $c shade $s threads $t $r: $ms ms/frame" >&2
+        done
+      done
+    done
+  done
+done
+
+# The ground truth of each PSNR frame, then every saved image's squared error.
+psnr_of() { # CASE SHADE DIR: PSNR pooled over the PSNR frames
+  local c=$1 s=$2 d=$3 f mse sum=0 n=0
+  for f in ${PSNR_FRAMES//,/ }; do
+    local gt=$OUT/truth/$c-s$s-f$f.bin
+    if [[ ! -s $gt || $SF_PEER -nt $gt ]]; then
+      "$SF_PEER" truth --case "$OUT/cases/$c" --shade "$s" --frame "$f" --out "$gt"
+    fi
+    mse=$("$SF_PEER" psnr "$gt" "$(printf '%s/frame%03d.ppm' "$d" "$f")" | awk '{ print $2 }')
+    sum=$(awk -v a="$sum" -v b="$mse" 'BEGIN { printf "%.12g", a + b }')
+    n=$((n + 1))
+  done
+  awk -v s="$sum" -v n="$n" 'BEGIN { m = s / n; if (m > 0) printf "%.1f", 10 * log(1 / m) / log(10); else print "inf" }'
+}
+
+median() { sort -g | awk '{ v[NR] = $1 } END { if (NR % 2) print v[(NR + 1) / 2]; else print (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+med() { awk -F'\t' -v c="$1" -v s="$2" -v t="$3" -v r="$4" '$1 == c && $2 == s && $3 == t && $4 == r { print $5 }' "$times" | median; }
+
+echo "| volume | shading | threads | semiframe ms | VTK ms | VolPack ms | semiframe / VTK | semiframe / VolPack | PSNR semiframe dB | PSNR VTK dB | PSNR VolPack dB |"
+echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+for c in "${cases[@]}"; do
+  for s in 0 1; do
+    for t in $THREADS; do
+      sf=$(med "$c" "$s" "$t" semiframe); vt=$(med "$c" "$s" "$t" vtk); vp=$(med "$c" "$s" 1 volpack)
+      p_sf=$(psnr_of "$c" "$s" "$OUT/img/$c-s$s-t$t-semiframe")
+      p_vt=$(psnr_of "$c" "$s" "$OUT/img/$c-s$s-t$t-vtk")
+      p_vp=$(psnr_of "$c" "$s" "$OUT/img/$c-s$s-t1-volpack")
+      awk -v c="$c" -v s="$s" -v t="$t" -v sf="$sf" -v vt="$vt" -v vp="$vp" -v a="$p_sf" -v b="$p_vt" -v d="$p_vp" \
+        'BEGIN { printf "| %s | %s | %s | %.1f | %.1f | %.1f%s | %.2f | %.1f | %s | %s | %s |\n", c, s ? "on" : "off", t,
+                 sf, vt, vp, t == 1 ? "" : " (1 thread)", sf / vt, sf / vp, a, b, d }'
+    done
+  done
+done
+# Thread scaling of each renderer (1 -> 2 threads, same run).
+if [[ " $THREADS " == *" 1 "* && " $THREADS " == *" 2 "* ]]; then
+  echo
+  echo "| volume | shading | semiframe 1 -> 2 threads | VTK 1 -> 2 threads |"
+  echo "|---|---|---:|---:|"
+  for c in "${cases[@]}"; do
+    for s in 0 1; do
+      awk -v c="$c" -v s="$s" -v a="$(med "$c" "$s" 1 semiframe)" -v b="$(med "$c" "$s" 2 semiframe)" \
+        -v x="$(med "$c" "$s" 1 vtk)" -v y="$(med "$c" "$s" 2 vtk)" \
+        'BEGIN { printf "| %s | %s | %.2fx | %.2fx |\n", c, s ? "on" : "off", a / b, x / y }'
+    done
+  done
+fi
