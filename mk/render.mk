@@ -29,3 +29,5 @@ lint-render: | deps-c
 # buys ~10 % per frame there (docs/renderer.md, "Performance"). Same results: no
 # -ffast-math, IEEE double throughout.
 $(addprefix $(BUILD)/obj/renderer/,raycast.o block.o render_blocks.o camera.o tf.o): CFLAGS += -O3
+# sqrt() inline (no errno to set: the results are the same; errno is never read).
+$(BUILD)/obj/renderer/raycast.o: CFLAGS += -fno-math-errno

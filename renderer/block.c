@@ -22,6 +22,8 @@ void sf_block_data_free(sf_block_data *b)
     for (int a = 0; a < 3; a++)
         free(b->bix[a]);
     free(b->bdist);
+    for (int a = 0; a < 3; a++)
+        free(b->cell[a]);
     free(b->bx);
     free(b->by);
     free(b->bz);
@@ -247,8 +249,21 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
     b->bx = tab[0];
     b->by = tab[1];
     b->bz = tab[2];
+    int cells_ok = 1;
+    for (int a = 0; a < 3; a++) {
+        b->cell[a] = calloc((size_t)b->cdims[a], sizeof *b->cell[a]);
+        cells_ok = cells_ok && b->cell[a] && tab[a];
+        for (int i = 0; cells_ok && i < b->cdims[a]; i++) {
+            int g = b->clo[a] + i, n1 = r->dims[a] - 1, g1 = g < n1 ? g + 1 : n1;
+            sf_cell_ent *e = &b->cell[a][i];
+            e->o0 = b->off[a][i];
+            /* (an i1 past the copy is never read) */
+            e->d1 = g1 - b->clo[a] < b->cdims[a] ? (int)(b->off[a][g1 - b->clo[a]] - e->o0) : 0;
+            e->brick = g >= b->lo[a] && g < b->hi[a] ? tab[a][g - b->lo[a]] : 0;
+        }
+    }
     b->bdist = malloc(nb);
-    if (!b->bempty || !b->bdist || !b->bx || !b->by || !b->bz || !b->bix[0] || !b->bix[1] || !b->bix[2]) {
+    if (!cells_ok || !b->bempty || !b->bdist || !b->bx || !b->by || !b->bz || !b->bix[0] || !b->bix[1] || !b->bix[2]) {
         sf_block_data_free(b);
         return sf_err_set(err, "block %d: out of memory for %zu bricks", block, nb);
     }

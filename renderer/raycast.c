@@ -47,32 +47,39 @@ static inline void sample_gradient(const sf_renderer *r, const sf_block_data *b,
         sf_cellq_gradient(b, q, g);
 }
 
+/* Post-classification of the value val: its opacity (uncorrected, per step0) and
+ * colour; 0 means nothing to composite (rgb is then not set). */
+static inline double lut_classify(const sf_tf_lut *lut, double val, double rgb[3])
+{
+    int i;
+    double f;
+    sf_lut_index(lut, val, &i, &f);
+    const double *t = lut->rgba + 4 * (size_t)i;
+    if (f == 0.0) { /* on an entry (or clamped at an end) */
+        rgb[0] = t[0];
+        rgb[1] = t[1];
+        rgb[2] = t[2];
+        return t[3];
+    }
+    double a = t[3] + f * (t[7] - t[3]);
+    if (!(a > 0.0))
+        return 0.0;
+    rgb[0] = t[0] + f * (t[4] - t[0]);
+    rgb[1] = t[1] + f * (t[5] - t[1]);
+    rgb[2] = t[2] + f * (t[6] - t[2]);
+    return a;
+}
+
 /* Classify the sample at p (cell q): returns its opacity (uncorrected, per step0)
  * and its colour; 0 means nothing to composite. */
 static inline double classify(const sf_renderer *r, const sf_block_data *b, const sf_cellq *q, const double p[3],
                               double rgb[3])
 {
     double e[4];
-    if (r->o.interp == SF_INTERP_NEAREST || r->o.classify == SF_CLASSIFY_POST) {
-        double val = r->o.interp == SF_INTERP_NEAREST ? sf_sample_nearest(b, r->dims, p) : sf_cellq_value(b, q);
-        int i;
-        double f;
-        sf_lut_index(&r->lut, val, &i, &f);
-        const double *t = r->lut.rgba + 4 * (size_t)i;
-        if (f == 0.0) { /* on an entry (or clamped at an end) */
-            rgb[0] = t[0];
-            rgb[1] = t[1];
-            rgb[2] = t[2];
-            return t[3];
-        }
-        double a = t[3] + f * (t[7] - t[3]);
-        if (!(a > 0.0))
-            return 0.0;
-        rgb[0] = t[0] + f * (t[4] - t[0]);
-        rgb[1] = t[1] + f * (t[5] - t[1]);
-        rgb[2] = t[2] + f * (t[6] - t[2]);
-        return a;
-    }
+    if (r->o.interp == SF_INTERP_NEAREST || r->o.classify == SF_CLASSIFY_POST)
+        return lut_classify(&r->lut, r->o.interp == SF_INTERP_NEAREST ? sf_sample_nearest(b, r->dims, p)
+                                                                      : sf_cellq_value(b, q),
+                            rgb);
     /* Pre-classification: classify the corner voxels, interpolate opacity and
      * opacity-weighted colour (no colour bleeding from transparent voxels). */
     double c[8], ca[8], cr[8], cg[8], cb[8];
@@ -149,6 +156,126 @@ static inline double fast_floor(double x)
     return t > x ? t - 1.0 : t;
 }
 
+/* One ray's owned run of lattice points [k0, k1] through a block, in voxel
+ * coordinates (idv = 1/dv, 0 for an axis the ray does not move along). */
+typedef struct ray_span {
+    double ov[3], dv[3], idv[3];
+    const double *d; /* unit direction, world */
+    double tb, step;
+    long long k0, k1;
+} ray_span;
+
+enum { MARCH_GENERIC, MARCH_VALUE, MARCH_VALUE_GRADIENT };
+
+/* Volume mode: front-to-back compositing (paper eqs. 4, 5) along the run, with
+ * early termination and empty-space leaps. `kind` is a constant at each call, so
+ * each kind compiles to its own loop with only the state it needs. */
+static inline __attribute__((always_inline)) void march(const sf_renderer *r, const sf_block_data *b,
+                                                        const ray_span *rs, double out[4], sf_render_stats *st,
+                                                        const int kind)
+{
+    const double ov0 = rs->ov[0], ov1 = rs->ov[1], ov2 = rs->ov[2], dv0 = rs->dv[0], dv1 = rs->dv[1],
+                 dv2 = rs->dv[2], tb = rs->tb, step = rs->step, thr = r->o.et_threshold;
+    const long long k0 = rs->k0, k1 = rs->k1;
+    const sf_cell_ent *cell0 = b->cell[0] - b->clo[0], *cell1 = b->cell[1] - b->clo[1],
+                      *cell2 = b->cell[2] - b->clo[2];
+    const unsigned char *bempty = b->bempty;
+    const float *vox = b->vox;
+    const sf_tf_lut *lut = &r->lut;
+    const int skip = r->o.empty_skip, shading = r->o.shading;
+    const double alpha_exp = r->alpha_exp;
+    sf_shade_ray sr;
+    sf_shade_ray_init(&r->shade, rs->d, &sr);
+    double C0 = 0.0, C1 = 0.0, C2 = 0.0, T = 1.0;
+    long long k = k0, nskip = 0, ncls = 0;
+    for (; k <= k1; k++) {
+        double t = tb + (double)k * step;
+        double p[3] = {ov0 + t * dv0, ov1 + t * dv1, ov2 + t * dv2};
+        int c[3] = {(int)p[0], (int)p[1], (int)p[2]}; /* floor: p >= 0 */
+        const sf_cell_ent *e[3] = {cell0 + c[0], cell1 + c[1], cell2 + c[2]};
+        if (skip) {
+            size_t brick = (size_t)(e[0]->brick + e[1]->brick + e[2]->brick);
+            if (bempty[brick]) {
+                /* Jump to the first lattice point at or after the exit from the
+                 * cube of empty bricks around this one, less a margin far above
+                 * rounding (1e-6 step): every point skipped lies in an empty brick,
+                 * and the point at the exit is tested again, so skipping never
+                 * changes the result. */
+                double te = brick_exit(b, c, brick, rs->ov, rs->dv, rs->idv, r->test_skip_extra);
+                nskip++;
+                double u = (te - tb) / step - 1e-6;
+                if (!(u < (double)k1)) /* the brick reaches past the box */
+                    break;
+                double kk = -fast_floor(-u); /* ceil */
+                if (kk > (double)(k + 1)) {
+                    nskip += (long long)kk - k - 1;
+                    k = (long long)kk - 1;
+                }
+                continue;
+            }
+        }
+        ncls++;
+        sf_cellq q;
+        sf_cellq_from(e, c, p, &q); /* (nearest mode reads none of it) */
+        double rgb[3], g[3] = {0.0, 0.0, 0.0}, alpha;
+        if (kind == MARCH_VALUE_GRADIENT) {
+            double vg[4];
+            sf_cellq_value_gradient(b, &q, vg);
+            alpha = lut_classify(lut, vg[0], rgb);
+            if (!(alpha > 0.0))
+                continue;
+            g[0] = vg[1];
+            g[1] = vg[2];
+            g[2] = vg[3];
+        } else if (kind == MARCH_VALUE) {
+            alpha = lut_classify(lut, sf_cellq_value_at(vox, &q), rgb);
+            if (!(alpha > 0.0))
+                continue;
+        } else {
+            alpha = classify(r, b, &q, p, rgb);
+            if (!(alpha > 0.0))
+                continue;
+            if (r->need_grad)
+                sample_gradient(r, b, &q, p, g);
+            if (r->o.gradient_opacity) {
+                double m = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * r->gref_inv;
+                alpha *= m < 1.0 ? m : 1.0;
+                if (!(alpha > 0.0))
+                    continue;
+            }
+        }
+        if (alpha_exp != 1.0) /* a' = 1 - (1-a)^(step/step0) */
+            alpha = alpha >= 1.0 ? 1.0 : -expm1(alpha_exp * log1p(-alpha));
+        if (shading)
+            sf_shade_sample(&r->shade, &sr, g, rs->d, rgb);
+        double w = T * alpha;
+        C0 += w * rgb[0];
+        C1 += w * rgb[1];
+        C2 += w * rgb[2];
+        T *= 1.0 - alpha;
+        if (T < thr) {
+            st->terminated++;
+            break;
+        }
+    }
+    /* Lattice points visited (skipped ones included): every point from k0 to the
+     * one the ray stopped at. */
+    st->samples += (k > k1 ? k1 : k) - k0 + 1;
+    st->skipped += nskip;
+    st->classified += ncls;
+    out[0] = C0;
+    out[1] = C1;
+    out[2] = C2;
+    out[3] = T;
+}
+
+/* Compiled twice where the compiler and the C library can pick a clone at load
+ * time: for AVX2 (the 4-lane double vectors of sf_sample.h in one register) and
+ * for the baseline. No FMA in either (and no contraction: the C standard mode),
+ * so both give the same bits. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, double out[4],
                  sf_render_stats *st)
 {
@@ -238,74 +365,46 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
         return;
     }
 
-    double C[3] = {0.0, 0.0, 0.0}, T = 1.0, thr = r->o.et_threshold;
-    int skip = r->o.empty_skip, nearest = r->o.interp == SF_INTERP_NEAREST;
-    double inv_step = 1.0 / step;
-    for (long long k = k0; k <= k1; k++) {
-        double t = tb + (double)k * step, p[3];
-        if (v->perspective && !(t > 0.0))
-            continue;
+    /* The lattice points the block owns are one run [k0, k1]: along each axis the
+     * sample position o + (tb + k step) d is a monotone function of k (every
+     * rounding step is monotone), so each bound of owns() (and t > 0) holds on an
+     * interval of k. Narrowing the margin's ends to it decides membership exactly
+     * as testing every point would, once a ray instead of once a sample. */
+    for (;; k0++) {
+        if (k0 > k1)
+            return;
+        double t = tb + (double)k0 * step, p[3];
         for (int a = 0; a < 3; a++)
             p[a] = ov[a] + t * dv[a];
-        if (!owns(b, p))
-            continue;
-        st->samples++;
-        if (skip) {
-            int c[3] = {(int)p[0], (int)p[1], (int)p[2]}; /* floor: p >= 0 */
-            size_t brick = (size_t)(b->bx[c[0] - b->lo[0]] + b->by[c[1] - b->lo[1]] + b->bz[c[2] - b->lo[2]]);
-            if (b->bempty[brick]) {
-                /* Jump to the first lattice point at or after the exit from the
-                 * cube of empty bricks around this one, less a margin far above
-                 * rounding (1e-6 step): every point skipped lies in an empty brick,
-                 * and the point at the exit is tested again, so skipping never
-                 * changes the result. */
-                double te = brick_exit(b, c, brick, ov, dv, idv, r->test_skip_extra);
-                st->skipped++;
-                double u = (te - tb) * inv_step - 1e-6;
-                if (!(u < (double)k1)) /* the brick reaches past the box */
-                    break;
-                double kk = -fast_floor(-u); /* ceil */
-                if (kk > (double)(k + 1)) {
-                    st->skipped += (long long)kk - k - 1;
-                    st->samples += (long long)kk - k - 1;
-                    k = (long long)kk - 1;
-                }
-                continue;
-            }
-        }
-        sf_cellq q = {{0.0, 0.0, 0.0}, {{0, 0}, {0, 0}, {0, 0}}}; /* unused in nearest mode */
-        if (!nearest)
-            sf_cellq_make(b, r->dims, p, &q);
-        double rgb[3] = {0.0, 0.0, 0.0};
-        double alpha = classify(r, b, &q, p, rgb);
-        st->classified++;
-        if (!(alpha > 0.0))
-            continue;
-        double g[3] = {0.0, 0.0, 0.0};
-        if (r->need_grad)
-            sample_gradient(r, b, &q, p, g);
-        if (r->o.gradient_opacity) {
-            double m = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * r->gref_inv;
-            alpha *= m < 1.0 ? m : 1.0;
-            if (!(alpha > 0.0))
-                continue;
-        }
-        if (r->alpha_exp != 1.0) /* a' = 1 - (1-a)^(step/step0) */
-            alpha = alpha >= 1.0 ? 1.0 : -expm1(r->alpha_exp * log1p(-alpha));
-        if (r->o.shading)
-            sf_shade(&r->shade, g, d, rgb);
-        double w = T * alpha;
-        C[0] += w * rgb[0];
-        C[1] += w * rgb[1];
-        C[2] += w * rgb[2];
-        T *= 1.0 - alpha;
-        if (T < thr) {
-            st->terminated++;
+        if ((!v->perspective || t > 0.0) && owns(b, p))
             break;
-        }
     }
-    out[0] = C[0];
-    out[1] = C[1];
-    out[2] = C[2];
-    out[3] = T;
+    for (;; k1--) {
+        double t = tb + (double)k1 * step, p[3];
+        for (int a = 0; a < 3; a++)
+            p[a] = ov[a] + t * dv[a];
+        if ((!v->perspective || t > 0.0) && owns(b, p))
+            break;
+    }
+    ray_span rs;
+    for (int a = 0; a < 3; a++) {
+        rs.ov[a] = ov[a];
+        rs.dv[a] = dv[a];
+        rs.idv[a] = idv[a];
+    }
+    rs.d = d;
+    rs.tb = tb;
+    rs.step = step;
+    rs.k0 = k0;
+    rs.k1 = k1;
+    /* Post-classified trilinear samples take the lean paths: the value alone, or
+     * with gradients the value and the gradient in one (sf_cellq_value_gradient);
+     * nearest, pre-classification and gradient opacity go through classify(). */
+    int lean = r->o.interp == SF_INTERP_TRILINEAR && r->o.classify == SF_CLASSIFY_POST && !r->o.gradient_opacity;
+    if (lean && b->vstride == 4)
+        march(r, b, &rs, out, st, MARCH_VALUE_GRADIENT);
+    else if (lean && !r->need_grad)
+        march(r, b, &rs, out, st, MARCH_VALUE);
+    else
+        march(r, b, &rs, out, st, MARCH_GENERIC);
 }

@@ -70,6 +70,16 @@ static inline void sf_lut_rgba(const sf_tf_lut *lut, double v, double out[4])
 
 #define SF_VOX_BRICK 4
 
+/* What a sample needs to know about its cell's index i0 = floor(p) along one axis,
+ * in one 16-byte entry: the copy offsets of i0 and i1 = min(i0 + 1, N-1), and the
+ * cell's brick index part (brick index along the axis times the brick grid's
+ * stride). */
+typedef struct sf_cell_ent {
+    ptrdiff_t o0;           /* offset of i0 */
+    int d1;                 /* offset of i1 minus that of i0 */
+    int brick;
+} sf_cell_ent;
+
 /* One block's own voxels plus ghosts, copied out of the volume, with per-brick
  * value ranges and their zero-opacity flags for this renderer's transfer function. */
 typedef struct sf_block_data {
@@ -93,6 +103,8 @@ typedef struct sf_block_data {
                                bempty (already times the brick strides), so the ray
                                loop never divides */
     int *bix[3];            /* per cell (from lo): its brick index along the axis */
+    sf_cell_ent *cell[3];   /* per copy index (from clo) along each axis: sf_cell_ent;
+                               the brick part is set for the block's own cells */
     unsigned char *bdist;   /* per brick: Chebyshev distance (in bricks, capped at 255) to
                                the nearest non-empty brick; 0 = non-empty. An empty brick at
                                distance d sits in a cube of 2d-1 bricks a side that are all

@@ -16,6 +16,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #include "render_internal.h"
 
@@ -26,17 +27,26 @@ typedef struct sf_cellq {
     ptrdiff_t o[3][2];
 } sf_cellq;
 
-static inline void sf_cellq_make(const sf_block_data *b, const int dims[3], const double p[3], sf_cellq *q)
+/* The cell of p from the cells' entries (global index i[a] = floor(p[a])). */
+static inline void sf_cellq_from(const sf_cell_ent *const e[3], const int i[3], const double p[3], sf_cellq *q)
 {
     for (int a = 0; a < 3; a++) {
-        int n1 = dims[a] - 1;
-        int i0 = (int)p[a];
-        int i1 = i0 < n1 ? i0 + 1 : n1;
-        const ptrdiff_t *t = b->off[a] - b->clo[a];
-        q->f[a] = p[a] - (double)i0;
-        q->o[a][0] = t[i0];
-        q->o[a][1] = t[i1];
+        q->f[a] = p[a] - (double)i[a];
+        q->o[a][0] = e[a]->o0;
+        q->o[a][1] = e[a]->o0 + e[a]->d1;
     }
+}
+
+static inline void sf_cellq_make(const sf_block_data *b, const int dims[3], const double p[3], sf_cellq *q)
+{
+    (void)dims; /* the entries' i1 is already clamped at the volume's edge */
+    int i[3];
+    const sf_cell_ent *e[3];
+    for (int a = 0; a < 3; a++) {
+        i[a] = (int)p[a];
+        e[a] = b->cell[a] + (i[a] - b->clo[a]);
+    }
+    sf_cellq_from(e, i, p, q);
 }
 
 static inline double sf_lerp(double a, double b, double f) { return a + f * (b - a); }
@@ -94,6 +104,45 @@ static inline void sf_cellq_gradient(const sf_block_data *b, const sf_cellq *q, 
     g[0] = sf_trilerp(gx, q->f);
     g[1] = sf_trilerp(gy, q->f);
     g[2] = sf_trilerp(gz, q->f);
+}
+
+/* The value from a copy's voxel array (sf_cellq_value without the corner array). */
+static inline double sf_cellq_value_at(const float *v, const sf_cellq *q)
+{
+    ptrdiff_t x0 = q->o[0][0], x1 = q->o[0][1], a00 = q->o[1][0] + q->o[2][0], a10 = q->o[1][1] + q->o[2][0],
+              a01 = q->o[1][0] + q->o[2][1], a11 = q->o[1][1] + q->o[2][1];
+    double c[8] = {v[x0 + a00], v[x1 + a00], v[x0 + a10], v[x1 + a10],
+                   v[x0 + a01], v[x1 + a01], v[x0 + a11], v[x1 + a11]};
+    return sf_trilerp(c, q->f);
+}
+
+/* The value and the gradient at once, for a copy with vstride 4: each corner's
+ * (value, gx, gy, gz) is one 16-byte load, and the trilinear weights apply to the
+ * four lanes together. Each lane is the same sequence of operations as
+ * sf_trilerp (IEEE double, no contraction: the C standard mode), so lane 0 equals
+ * sf_cellq_value and lanes 1..3 sf_cellq_gradient bit for bit; the compiler maps
+ * the vector type to whatever SIMD the target has (two SSE2 halves on baseline
+ * x86-64, one AVX register in an AVX clone). */
+typedef double sf_v4d __attribute__((vector_size(32)));
+typedef float sf_v4f __attribute__((vector_size(16)));
+
+static inline void sf_cellq_value_gradient(const sf_block_data *b, const sf_cellq *q, double out[4])
+{
+    ptrdiff_t o[8];
+    sf_cellq_offsets(q, o);
+    sf_v4f x[8];
+    for (int k = 0; k < 8; k++)
+        memcpy(&x[k], b->vox + o[k], sizeof x[k]);
+    sf_v4d fx = {q->f[0], q->f[0], q->f[0], q->f[0]}, fy = {q->f[1], q->f[1], q->f[1], q->f[1]},
+           fz = {q->f[2], q->f[2], q->f[2], q->f[2]};
+    sf_v4d c0 = __builtin_convertvector(x[0], sf_v4d), c1 = __builtin_convertvector(x[1], sf_v4d);
+    sf_v4d c2 = __builtin_convertvector(x[2], sf_v4d), c3 = __builtin_convertvector(x[3], sf_v4d);
+    sf_v4d c4 = __builtin_convertvector(x[4], sf_v4d), c5 = __builtin_convertvector(x[5], sf_v4d);
+    sf_v4d c6 = __builtin_convertvector(x[6], sf_v4d), c7 = __builtin_convertvector(x[7], sf_v4d);
+    sf_v4d x00 = c0 + fx * (c1 - c0), x10 = c2 + fx * (c3 - c2), x01 = c4 + fx * (c5 - c4), x11 = c6 + fx * (c7 - c6);
+    sf_v4d y0 = x00 + fy * (x10 - x00), y1 = x01 + fy * (x11 - x01);
+    sf_v4d r = y0 + fz * (y1 - y0);
+    memcpy(out, &r, sizeof r);
 }
 
 /* Nearest voxel: round half up, clamped at the volume edge. */

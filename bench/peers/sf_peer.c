@@ -9,7 +9,8 @@
  *   sf_peer render --case DIR/NAME --shade 0|1 --threads T [--frames F]
  *                  [--save DIR --save-frames LIST]
  *       Render the F frames (after one untimed warm-up frame) and print
- *       "ms_per_frame X"; save chosen frames as 8-bit PPM (display over black).
+ *       "ms_per_frame X"; save chosen frames as 8-bit PPM (display over black),
+ *       with --raw 1 also the float semiframe (frameNNN.f64, RGBA doubles).
  *   sf_peer truth --case DIR/NAME --shade 0|1 --frame I --out FILE
  *       The ground truth of one frame: one block, double precision, step 1/8
  *       voxel, no early termination, 65536-entry tables; RGB doubles.
@@ -41,7 +42,7 @@ static void usage(FILE *f)
 {
     fprintf(f, "usage: sf_peer prep --data DIR --out DIR [--size N] [--volume PATH]...\n"
                "       sf_peer render --case DIR/NAME --shade 0|1 --threads T [--frames F] [--save DIR "
-               "--save-frames 0,10]\n"
+               "--save-frames 0,10] [--raw 1]\n"
                "       sf_peer truth --case DIR/NAME --shade 0|1 --frame I --out FILE\n"
                "       sf_peer psnr TRUTH IMAGE.ppm\n");
 }
@@ -310,7 +311,7 @@ static int in_list(const char *list, int i)
 static int render(int argc, char **argv)
 {
     const char *cs = NULL, *save = NULL, *saves = "";
-    int shade = -1, threads = 1, frames = 20;
+    int shade = -1, threads = 1, frames = 20, raw = 0, brick = 0, lut = 0;
     for (int i = 0; i + 1 < argc; i += 2) {
         if (!strcmp(argv[i], "--case"))
             cs = argv[i + 1];
@@ -324,6 +325,12 @@ static int render(int argc, char **argv)
             save = argv[i + 1];
         else if (!strcmp(argv[i], "--save-frames"))
             saves = argv[i + 1];
+        else if (!strcmp(argv[i], "--raw"))
+            raw = atoi(argv[i + 1]);
+        else if (!strcmp(argv[i], "--brick"))
+            brick = atoi(argv[i + 1]);
+        else if (!strcmp(argv[i], "--lut"))
+            lut = atoi(argv[i + 1]);
         else
             return usage(stderr), 2;
     }
@@ -336,28 +343,52 @@ static int render(int argc, char **argv)
     workload_tf(&tf);
     sf_render_opts o;
     workload_opts(&o, shade, threads);
+    if (brick > 0)
+        o.brick = brick;
+    if (lut > 0)
+        o.lut_size = lut;
     sf_renderer *r;
     sf_err err;
     if (sf_renderer_new(&pc.v, &tf, &o, &r, &err))
         return fail(err.msg);
     double total = 0.0;
+    sf_render_stats sum;
+    memset(&sum, 0, sizeof sum);
     for (int i = 0; i <= frames; i++) { /* frame 0: warm-up (makes the block copy) */
         sf_fframe f;
         double t0 = now_ms();
         if (sf_render_blocks(r, &pc.cam[i], NULL, &f, &err))
             return fail(err.msg);
         double t = now_ms() - t0;
-        if (i > 0)
+        if (i > 0) {
+            sf_render_stats st;
+            sf_renderer_stats(r, &st);
             total += t;
+            sum.rays += st.rays;
+            sum.samples += st.samples;
+            sum.classified += st.classified;
+            sum.skipped += st.skipped;
+            sum.terminated += st.terminated;
+        }
         if (save && in_list(saves, i)) {
             char path[4200];
             snprintf(path, sizeof path, "%s/frame%03d.ppm", save, i);
             if (write_ppm(path, &f))
                 return 1;
+            if (raw) { /* the float semiframe itself, for bit-for-bit comparisons */
+                snprintf(path, sizeof path, "%s/frame%03d.f64", save, i);
+                FILE *fr = fopen(path, "wb");
+                size_t np = (size_t)f.width * (size_t)f.height * 4;
+                if (!fr || fwrite(f.px, sizeof *f.px, np, fr) != np || fclose(fr))
+                    return fail("cannot write a raw frame");
+            }
         }
         sf_fframe_free(&f);
     }
     printf("ms_per_frame %.3f\n", total / frames);
+    printf("per_frame rays %lld lattice_points %lld classified %lld skipped %lld terminated %lld\n",
+           sum.rays / frames, sum.samples / frames, sum.classified / frames, sum.skipped / frames,
+           sum.terminated / frames);
     sf_renderer_free(r);
     sf_volume_free(&pc.v);
     return 0;
