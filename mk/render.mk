@@ -30,4 +30,4 @@ lint-render: | deps-c
 # -ffast-math, IEEE double throughout.
 $(addprefix $(BUILD)/obj/renderer/,raycast.o block.o render_blocks.o camera.o tf.o): CFLAGS += -O3
 # sqrt() inline (no errno to set: the results are the same; errno is never read).
-$(BUILD)/obj/renderer/raycast.o: CFLAGS += -fno-math-errno
+$(BUILD)/obj/renderer/raycast.o: CFLAGS += -fno-math-errno -fno-tree-slp-vectorize

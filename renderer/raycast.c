@@ -160,7 +160,7 @@ static inline double fast_floor(double x)
  * coordinates (idv = 1/dv, 0 for an axis the ray does not move along). */
 typedef struct ray_span {
     double ov[3], dv[3], idv[3];
-    const double *d; /* unit direction, world */
+    double d[3]; /* unit direction, world */
     double tb, step;
     long long k0, k1;
 } ray_span;
@@ -187,7 +187,7 @@ static inline __attribute__((always_inline)) void march(const sf_renderer *r, co
     sf_shade_ray sr;
     sf_shade_ray_init(&r->shade, rs->d, &sr);
     double C0 = 0.0, C1 = 0.0, C2 = 0.0, T = 1.0;
-    long long k = k0, nskip = 0, ncls = 0;
+    long long k = k0, ncls = 0;
     for (; k <= k1; k++) {
         double t = tb + (double)k * step;
         double p[3] = {ov0 + t * dv0, ov1 + t * dv1, ov2 + t * dv2};
@@ -202,15 +202,14 @@ static inline __attribute__((always_inline)) void march(const sf_renderer *r, co
                  * and the point at the exit is tested again, so skipping never
                  * changes the result. */
                 double te = brick_exit(b, c, brick, rs->ov, rs->dv, rs->idv, r->test_skip_extra);
-                nskip++;
                 double u = (te - tb) / step - 1e-6;
-                if (!(u < (double)k1)) /* the brick reaches past the box */
+                if (!(u < (double)k1)) { /* the brick reaches past the box */
+                    k = k1 + 1;
                     break;
-                double kk = -fast_floor(-u); /* ceil */
-                if (kk > (double)(k + 1)) {
-                    nskip += (long long)kk - k - 1;
-                    k = (long long)kk - 1;
                 }
+                double kk = -fast_floor(-u); /* ceil */
+                if (kk > (double)(k + 1))
+                    k = (long long)kk - 1;
                 continue;
             }
         }
@@ -258,10 +257,11 @@ static inline __attribute__((always_inline)) void march(const sf_renderer *r, co
             break;
         }
     }
-    /* Lattice points visited (skipped ones included): every point from k0 to the
-     * one the ray stopped at. */
-    st->samples += (k > k1 ? k1 : k) - k0 + 1;
-    st->skipped += nskip;
+    /* Lattice points of the run up to where the ray stopped early (or all of
+     * them), and of those the ones in empty bricks: whatever the leaps took. */
+    long long nsmp = (k > k1 ? k1 : k) - k0 + 1;
+    st->samples += nsmp;
+    st->skipped += nsmp - ncls;
     st->classified += ncls;
     out[0] = C0;
     out[1] = C1;
@@ -269,31 +269,24 @@ static inline __attribute__((always_inline)) void march(const sf_renderer *r, co
     out[3] = T;
 }
 
-/* Compiled twice where the compiler and the C library can pick a clone at load
- * time: for AVX2 (the 4-lane double vectors of sf_sample.h in one register) and
- * for the baseline. No FMA in either (and no contraction: the C standard mode),
- * so both give the same bits. */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, double out[4],
-                 sf_render_stats *st)
+/* A ray's set-up: its origin and direction in voxel coordinates, the slab clip
+ * against the block's box and the lattice indices around it with one point of
+ * margin each end. 0: the ray misses the box (out stays the identity). */
+static int ray_begin(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, ray_span *rs,
+                     sf_render_stats *st)
 {
-    int iso = r->o.mode == SF_RENDER_ISO;
-    out[0] = out[1] = out[2] = 0.0;
-    out[3] = 1.0; /* volume: T = 1; Z mode: Z = 1 (no hit) */
     if (!b->nonempty_box)
-        return;
-    double o[3], d[3], ov[3], dv[3], idv[3];
-    sf_view_ray(v, x, y, o, d);
+        return 0;
+    double o[3];
+    sf_view_ray(v, x, y, o, rs->d);
     for (int a = 0; a < 3; a++) {
-        ov[a] = o[a] / r->sp[a];
-        dv[a] = d[a] / r->sp[a];
-        idv[a] = dv[a] != 0.0 ? 1.0 / dv[a] : 0.0;
+        rs->ov[a] = o[a] / r->sp[a];
+        rs->dv[a] = rs->d[a] / r->sp[a];
+        rs->idv[a] = rs->dv[a] != 0.0 ? 1.0 / rs->dv[a] : 0.0;
     }
     double t0, t1;
-    if (!clip_box(b, ov, dv, &t0, &t1))
-        return;
+    if (!clip_box(b, rs->ov, rs->dv, &t0, &t1))
+        return 0;
     double step = r->o.step, tb = v->t_base + (r->nblocks > 1 ? r->test_lattice_offset * (double)(b->block + 1) : 0.0);
     /* One lattice point of margin each end: membership is decided by owns(), on the
      * exact sample position, not by the clip. */
@@ -303,108 +296,156 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
         kf0 = kf0 > kpos ? kf0 : kpos;
     }
     if (!(kf0 <= kf1))
-        return;
-    long long k0 = (long long)kf0, k1 = (long long)kf1;
+        return 0;
+    rs->tb = tb;
+    rs->step = step;
+    rs->k0 = (long long)kf0;
+    rs->k1 = (long long)kf1;
     st->rays++;
+    return 1;
+}
 
-    if (iso) {
-        double iv = r->o.isovalue, vprev = 0.0;
-        long long kprev = k0 - 2;
-        int have_prev = 0;
-        for (long long k = k0; k <= k1; k++) {
-            double t = tb + (double)k * step, p[3];
-            if (v->perspective && !(t > 0.0))
-                continue;
-            for (int a = 0; a < 3; a++)
-                p[a] = ov[a] + t * dv[a];
-            if (!owns(b, p))
-                continue;
-            st->samples++;
-            st->classified++;
-            double val = sample_value(r, b, p);
-            double tp = tb + (double)(k - 1) * step, pp[3];
-            for (int a = 0; a < 3; a++)
-                pp[a] = ov[a] + tp * dv[a];
-            if (!(have_prev && kprev == k - 1)) {
-                /* The sample before the block (or before the volume): the interval
-                 * [k-1, k] belongs to the block owning k, whose copy holds k-1. */
-                have_prev = (!v->perspective || tp > 0.0) && in_volume(r->dims, pp);
-                if (have_prev)
-                    vprev = sample_value(r, b, pp);
-            }
-            if (have_prev && ((vprev < iv) != (val < iv))) {
-                double fr = (iv - vprev) / (val - vprev);
-                double ts = tp + fr * step, ps[3];
-                for (int a = 0; a < 3; a++) { /* stay on the segment despite rounding */
-                    double lo = pp[a] < p[a] ? pp[a] : p[a], hi = pp[a] < p[a] ? p[a] : pp[a];
-                    ps[a] = ov[a] + ts * dv[a];
-                    ps[a] = ps[a] < lo ? lo : ps[a] > hi ? hi : ps[a];
-                }
-                double rgb[3] = {r->iso_rgb[0], r->iso_rgb[1], r->iso_rgb[2]};
-                if (r->o.shading) {
-                    double g[3];
-                    sf_cellq q;
-                    sf_cellq_make(b, r->dims, ps, &q);
-                    sample_gradient(r, b, &q, ps, g);
-                    sf_shade(&r->shade, g, d, rgb);
-                }
-                double z = (ts - v->znear) / (v->zfar - v->znear);
-                z = z > 0.0 ? z : 0.0;
-                if (!(z < 1.0)) /* Z = 1 means "no hit" */
-                    z = nextafter(1.0, 0.0);
-                out[0] = rgb[0];
-                out[1] = rgb[1];
-                out[2] = rgb[2];
-                out[3] = z;
-                return;
-            }
-            vprev = val;
-            kprev = k;
-            have_prev = 1;
-        }
-        return;
-    }
-
-    /* The lattice points the block owns are one run [k0, k1]: along each axis the
-     * sample position o + (tb + k step) d is a monotone function of k (every
-     * rounding step is monotone), so each bound of owns() (and t > 0) holds on an
-     * interval of k. Narrowing the margin's ends to it decides membership exactly
-     * as testing every point would, once a ray instead of once a sample. */
+/* The lattice points the block owns are one run [k0, k1]: along each axis the
+ * sample position o + (tb + k step) d is a monotone function of k (every rounding
+ * step is monotone), so each bound of owns() (and t > 0) holds on an interval of
+ * k. Narrowing the margin's ends to it decides membership exactly as testing every
+ * point would, once a ray instead of once a sample. 0: the block owns none. */
+static int ray_narrow(const sf_block_data *b, const sf_view *v, ray_span *rs)
+{
+    long long k0 = rs->k0, k1 = rs->k1;
     for (;; k0++) {
         if (k0 > k1)
-            return;
-        double t = tb + (double)k0 * step, p[3];
+            return 0;
+        double t = rs->tb + (double)k0 * rs->step, p[3];
         for (int a = 0; a < 3; a++)
-            p[a] = ov[a] + t * dv[a];
+            p[a] = rs->ov[a] + t * rs->dv[a];
         if ((!v->perspective || t > 0.0) && owns(b, p))
             break;
     }
     for (;; k1--) {
-        double t = tb + (double)k1 * step, p[3];
+        double t = rs->tb + (double)k1 * rs->step, p[3];
         for (int a = 0; a < 3; a++)
-            p[a] = ov[a] + t * dv[a];
+            p[a] = rs->ov[a] + t * rs->dv[a];
         if ((!v->perspective || t > 0.0) && owns(b, p))
             break;
     }
-    ray_span rs;
-    for (int a = 0; a < 3; a++) {
-        rs.ov[a] = ov[a];
-        rs.dv[a] = dv[a];
-        rs.idv[a] = idv[a];
+    rs->k0 = k0;
+    rs->k1 = k1;
+    return 1;
+}
+
+/* Isosurface mode: the first lattice interval whose values straddle the isovalue. */
+static void cast_iso(const sf_renderer *r, const sf_block_data *b, const sf_view *v, const ray_span *rs,
+                     double out[4], sf_render_stats *st)
+{
+    const double *ov = rs->ov, *dv = rs->dv, *d = rs->d;
+    const double tb = rs->tb, step = rs->step;
+    const long long k0 = rs->k0, k1 = rs->k1;
+    double iv = r->o.isovalue, vprev = 0.0;
+    long long kprev = k0 - 2;
+    int have_prev = 0;
+    for (long long k = k0; k <= k1; k++) {
+        double t = tb + (double)k * step, p[3];
+        if (v->perspective && !(t > 0.0))
+            continue;
+        for (int a = 0; a < 3; a++)
+            p[a] = ov[a] + t * dv[a];
+        if (!owns(b, p))
+            continue;
+        st->samples++;
+        st->classified++;
+        double val = sample_value(r, b, p);
+        double tp = tb + (double)(k - 1) * step, pp[3];
+        for (int a = 0; a < 3; a++)
+            pp[a] = ov[a] + tp * dv[a];
+        if (!(have_prev && kprev == k - 1)) {
+            /* The sample before the block (or before the volume): the interval
+             * [k-1, k] belongs to the block owning k, whose copy holds k-1. */
+            have_prev = (!v->perspective || tp > 0.0) && in_volume(r->dims, pp);
+            if (have_prev)
+                vprev = sample_value(r, b, pp);
+        }
+        if (have_prev && ((vprev < iv) != (val < iv))) {
+            double fr = (iv - vprev) / (val - vprev);
+            double ts = tp + fr * step, ps[3];
+            for (int a = 0; a < 3; a++) { /* stay on the segment despite rounding */
+                double lo = pp[a] < p[a] ? pp[a] : p[a], hi = pp[a] < p[a] ? p[a] : pp[a];
+                ps[a] = ov[a] + ts * dv[a];
+                ps[a] = ps[a] < lo ? lo : ps[a] > hi ? hi : ps[a];
+            }
+            double rgb[3] = {r->iso_rgb[0], r->iso_rgb[1], r->iso_rgb[2]};
+            if (r->o.shading) {
+                double g[3];
+                sf_cellq q;
+                sf_cellq_make(b, r->dims, ps, &q);
+                sample_gradient(r, b, &q, ps, g);
+                sf_shade(&r->shade, g, d, rgb);
+            }
+            double z = (ts - v->znear) / (v->zfar - v->znear);
+            z = z > 0.0 ? z : 0.0;
+            if (!(z < 1.0)) /* Z = 1 means "no hit" */
+                z = nextafter(1.0, 0.0);
+            out[0] = rgb[0];
+            out[1] = rgb[1];
+            out[2] = rgb[2];
+            out[3] = z;
+            return;
+        }
+        vprev = val;
+        kprev = k;
+        have_prev = 1;
     }
-    rs.d = d;
-    rs.tb = tb;
-    rs.step = step;
-    rs.k0 = k0;
-    rs.k1 = k1;
+}
+
+/* Which march a block's samples take (all of a renderer's rays take the same). */
+static int march_kind(const sf_renderer *r, const sf_block_data *b)
+{
     /* Post-classified trilinear samples take the lean paths: the value alone, or
      * with gradients the value and the gradient in one (sf_cellq_value_gradient);
      * nearest, pre-classification and gradient opacity go through classify(). */
     int lean = r->o.interp == SF_INTERP_TRILINEAR && r->o.classify == SF_CLASSIFY_POST && !r->o.gradient_opacity;
     if (lean && b->vstride == 4)
-        march(r, b, &rs, out, st, MARCH_VALUE_GRADIENT);
-    else if (lean && !r->need_grad)
-        march(r, b, &rs, out, st, MARCH_VALUE);
+        return MARCH_VALUE_GRADIENT;
+    if (lean && !r->need_grad)
+        return MARCH_VALUE;
+    return MARCH_GENERIC;
+}
+
+static inline __attribute__((always_inline)) void march_any(const sf_renderer *r, const sf_block_data *b,
+                                                            const ray_span *rs, double out[4], sf_render_stats *st,
+                                                            int kind)
+{
+    if (kind == MARCH_VALUE_GRADIENT)
+        march(r, b, rs, out, st, MARCH_VALUE_GRADIENT);
+    else if (kind == MARCH_VALUE)
+        march(r, b, rs, out, st, MARCH_VALUE);
     else
-        march(r, b, &rs, out, st, MARCH_GENERIC);
+        march(r, b, rs, out, st, MARCH_GENERIC);
+}
+
+/* Compiled twice where the compiler and the C library can pick a clone at load
+ * time: for AVX2 (the 4-lane double vectors in one register) and for the
+ * baseline. No FMA in either (and no contraction: the C standard mode), so both
+ * give the same bits. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__)
+#define SF_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SF_CLONES
+#endif
+
+SF_CLONES
+void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, double out[4],
+                 sf_render_stats *st)
+{
+    out[0] = out[1] = out[2] = 0.0;
+    out[3] = 1.0; /* volume: T = 1; Z mode: Z = 1 (no hit) */
+    ray_span rs;
+    if (!ray_begin(r, b, v, x, y, &rs, st))
+        return;
+    if (r->o.mode == SF_RENDER_ISO) {
+        cast_iso(r, b, v, &rs, out, st);
+        return;
+    }
+    if (ray_narrow(b, v, &rs))
+        march_any(r, b, &rs, out, st, march_kind(r, b));
 }

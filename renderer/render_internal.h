@@ -21,7 +21,9 @@
 typedef struct sf_tf_lut {
     int n;
     double d0, d1, scale;   /* x = (v - d0) * scale, scale = (n-1)/(d1-d0) */
-    double *rgba;           /* n * 4: r, g, b, opacity (uncorrected, per step0) */
+    double *rgba;           /* (n+1) * 4: r, g, b, opacity (uncorrected, per step0);
+                               entry n repeats entry n-1, so a lookup may always
+                               read entries i and i+1 */
     int *nonzero;           /* n+1 prefix counts of entries with opacity > 0 */
 } sf_tf_lut;
 

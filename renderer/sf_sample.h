@@ -17,6 +17,9 @@
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "render_internal.h"
 
@@ -120,30 +123,46 @@ static inline double sf_cellq_value_at(const float *v, const sf_cellq *q)
  * (value, gx, gy, gz) is one 16-byte load, and the trilinear weights apply to the
  * four lanes together. Each lane is the same sequence of operations as
  * sf_trilerp (IEEE double, no contraction: the C standard mode), so lane 0 equals
- * sf_cellq_value and lanes 1..3 sf_cellq_gradient bit for bit; the compiler maps
- * the vector type to whatever SIMD the target has (two SSE2 halves on baseline
- * x86-64, one AVX register in an AVX clone). */
-typedef double sf_v4d __attribute__((vector_size(32)));
-typedef float sf_v4f __attribute__((vector_size(16)));
-
+ * sf_cellq_value and lanes 1..3 sf_cellq_gradient bit for bit. */
+#if defined(__SSE2__)
+/* x86-64: the four lanes as two SSE2 pairs (value, gx) and (gy, gz); in a file
+ * compiled for AVX the compiler may fuse them. */
 static inline void sf_cellq_value_gradient(const sf_block_data *b, const sf_cellq *q, double out[4])
 {
     ptrdiff_t o[8];
     sf_cellq_offsets(q, o);
-    sf_v4f x[8];
-    for (int k = 0; k < 8; k++)
-        memcpy(&x[k], b->vox + o[k], sizeof x[k]);
-    sf_v4d fx = {q->f[0], q->f[0], q->f[0], q->f[0]}, fy = {q->f[1], q->f[1], q->f[1], q->f[1]},
-           fz = {q->f[2], q->f[2], q->f[2], q->f[2]};
-    sf_v4d c0 = __builtin_convertvector(x[0], sf_v4d), c1 = __builtin_convertvector(x[1], sf_v4d);
-    sf_v4d c2 = __builtin_convertvector(x[2], sf_v4d), c3 = __builtin_convertvector(x[3], sf_v4d);
-    sf_v4d c4 = __builtin_convertvector(x[4], sf_v4d), c5 = __builtin_convertvector(x[5], sf_v4d);
-    sf_v4d c6 = __builtin_convertvector(x[6], sf_v4d), c7 = __builtin_convertvector(x[7], sf_v4d);
-    sf_v4d x00 = c0 + fx * (c1 - c0), x10 = c2 + fx * (c3 - c2), x01 = c4 + fx * (c5 - c4), x11 = c6 + fx * (c7 - c6);
-    sf_v4d y0 = x00 + fy * (x10 - x00), y1 = x01 + fy * (x11 - x01);
-    sf_v4d r = y0 + fz * (y1 - y0);
-    memcpy(out, &r, sizeof r);
+    __m128d lo[8], hi[8];
+    for (int k = 0; k < 8; k++) {
+        __m128 x = _mm_loadu_ps(b->vox + o[k]);
+        lo[k] = _mm_cvtps_pd(x);
+        hi[k] = _mm_cvtps_pd(_mm_movehl_ps(x, x));
+    }
+    __m128d fx = _mm_set1_pd(q->f[0]), fy = _mm_set1_pd(q->f[1]), fz = _mm_set1_pd(q->f[2]);
+#define SF_LERP2(a, b, f) _mm_add_pd((a), _mm_mul_pd((f), _mm_sub_pd((b), (a))))
+    __m128d r[2];
+    for (int h = 0; h < 2; h++) {
+        const __m128d *c = h ? hi : lo;
+        __m128d x00 = SF_LERP2(c[0], c[1], fx), x10 = SF_LERP2(c[2], c[3], fx), x01 = SF_LERP2(c[4], c[5], fx),
+                x11 = SF_LERP2(c[6], c[7], fx);
+        r[h] = SF_LERP2(SF_LERP2(x00, x10, fy), SF_LERP2(x01, x11, fy), fz);
+    }
+#undef SF_LERP2
+    _mm_storeu_pd(out, r[0]);
+    _mm_storeu_pd(out + 2, r[1]);
 }
+#else
+static inline void sf_cellq_value_gradient(const sf_block_data *b, const sf_cellq *q, double out[4])
+{
+    double c[4][8];
+    ptrdiff_t o[8];
+    sf_cellq_offsets(q, o);
+    for (int k = 0; k < 8; k++)
+        for (int l = 0; l < 4; l++)
+            c[l][k] = b->vox[o[k] + l];
+    for (int l = 0; l < 4; l++)
+        out[l] = sf_trilerp(c[l], q->f);
+}
+#endif
 
 /* Nearest voxel: round half up, clamped at the volume edge. */
 static inline const float *sf_nearest_ptr(const sf_block_data *b, const int dims[3], const double p[3], int idx[3])

@@ -123,7 +123,7 @@ int sf_tf_lut_build(const sf_tf *tf, int n, sf_tf_lut *lut, sf_err *err)
     lut->d0 = d0;
     lut->d1 = d1;
     lut->scale = (double)(n - 1) / (d1 - d0);
-    lut->rgba = malloc((size_t)n * 4 * sizeof *lut->rgba);
+    lut->rgba = malloc(((size_t)n + 1) * 4 * sizeof *lut->rgba); /* + a copy of the last entry */
     lut->nonzero = malloc(((size_t)n + 1) * sizeof *lut->nonzero);
     if (!lut->rgba || !lut->nonzero) {
         sf_tf_lut_free(lut);
@@ -142,6 +142,7 @@ int sf_tf_lut_build(const sf_tf *tf, int n, sf_tf_lut *lut, sf_err *err)
         e[3] = sf_tf_opacity(tf, v);
         lut->nonzero[i + 1] = lut->nonzero[i] + (e[3] > 0.0);
     }
+    memcpy(lut->rgba + 4 * (size_t)n, lut->rgba + 4 * ((size_t)n - 1), 4 * sizeof *lut->rgba);
     return 0;
 }
 
