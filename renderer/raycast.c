@@ -6,6 +6,7 @@
  * the copy is read at global voxel coordinates, so a sample has the same position
  * and value in every block decomposition (see sf_render.h, "global sample lattice").
  */
+#include <limits.h>
 #include <math.h>
 
 #include "render_internal.h"
@@ -423,6 +424,250 @@ static inline __attribute__((always_inline)) void march_any(const sf_renderer *r
         march(r, b, rs, out, st, MARCH_GENERIC);
 }
 
+/* ---------------------------------------------------------------- four rays at once
+ *
+ * The lean kinds again, for the four rays of a 2x2 pixel quad in lockstep: the
+ * rays of a block share the lattice origin tb and the step, so at lattice index
+ * k all four sample at the same t, and every per-sample quantity becomes a
+ * 4-lane vector — one lane a ray, each lane the same IEEE operations march()
+ * does for that ray (no contraction: the C standard mode), so each ray gets the
+ * same bits as it would alone. Only the voxel and table reads are per lane.
+ *
+ * A lane takes part at k when k is in its own run and it has not stopped early;
+ * a lane whose point lies in an empty brick, or that does not take part, is
+ * composited with opacity 0 and colour 0, which leaves its C and T exactly as
+ * they were (C + (T 0) 0 = C, T (1 - 0) = T), and reads the cell of a lane that
+ * takes part so that every read stays inside the copy. When no lane has a
+ * non-empty point the quad leaps to the nearest of the lanes' leap targets (and
+ * of the runs not started yet): every point a lane skips lies in its empty cube.
+ * Transparent samples (opacity 0 from the table) are composited with weight 0 as
+ * well: the same C and T as march()'s skip. Counters are per lane as march()
+ * counts them. */
+typedef double sf_v4 __attribute__((vector_size(32)));
+typedef long long sf_m4 __attribute__((vector_size(32)));
+#define V4(x) ((sf_v4){(x), (x), (x), (x)})
+#define V4SEL(m, a, b) ((sf_v4)((((sf_m4)(a)) & (m)) | (((sf_m4)(b)) & ~(m))))
+#define V4LANES(arr, f) ((sf_v4){(arr)[0] f, (arr)[1] f, (arr)[2] f, (arr)[3] f})
+
+static inline __attribute__((always_inline)) void march_quad(const sf_renderer *r, const sf_block_data *b,
+                                                             const ray_span rs[4], const int alive[4], double *out[4],
+                                                             sf_render_stats *st, const int kind)
+{
+    const double tb = rs[0].tb, step = rs[0].step, thr = r->o.et_threshold;
+    const sf_cell_ent *cell[3] = {b->cell[0] - b->clo[0], b->cell[1] - b->clo[1], b->cell[2] - b->clo[2]};
+    const unsigned char *bempty = b->bempty;
+    const float *vox = b->vox;
+    const sf_tf_lut *lut = &r->lut;
+    const double d0 = lut->d0, scale = lut->scale, top = (double)(lut->n - 1);
+    const int skip = r->o.empty_skip, shading = r->o.shading;
+    const double alpha_exp = r->alpha_exp;
+    const sf_shade_params *sp = &r->shade;
+    sf_v4 OV[3], DV[3], D[3], L[3], H[3], HN;
+    sf_shade_ray sr[4];
+    for (int j = 0; j < 4; j++)
+        sf_shade_ray_init(sp, rs[j].d, &sr[j]);
+    for (int a = 0; a < 3; a++) {
+        OV[a] = (sf_v4){rs[0].ov[a], rs[1].ov[a], rs[2].ov[a], rs[3].ov[a]};
+        DV[a] = (sf_v4){rs[0].dv[a], rs[1].dv[a], rs[2].dv[a], rs[3].dv[a]};
+        D[a] = (sf_v4){rs[0].d[a], rs[1].d[a], rs[2].d[a], rs[3].d[a]};
+        L[a] = (sf_v4){sr[0].l[a], sr[1].l[a], sr[2].l[a], sr[3].l[a]};
+        H[a] = (sf_v4){sr[0].h[a], sr[1].h[a], sr[2].h[a], sr[3].h[a]};
+    }
+    HN = (sf_v4){sr[0].hn, sr[1].hn, sr[2].hn, sr[3].hn};
+    const int ipow = sr[0].ipow; /* the renderer's shininess: the same in every lane */
+    const sf_m4 NONE = {0, 0, 0, 0}, SPON = sp->ks > 0.0 ? (sf_m4)(HN > V4(0.0)) : NONE;
+    sf_v4 C0 = V4(0.0), C1 = V4(0.0), C2 = V4(0.0), T = V4(1.0);
+    long long k0[4], k1[4], stop[4], ncls[4] = {0, 0, 0, 0}, k = LLONG_MAX, kend = LLONG_MIN;
+    int done[4];
+    for (int j = 0; j < 4; j++) {
+        done[j] = !alive[j];
+        k0[j] = rs[j].k0;
+        k1[j] = rs[j].k1;
+        stop[j] = k1[j];
+        if (alive[j]) {
+            k = k0[j] < k ? k0[j] : k;
+            kend = k1[j] > kend ? k1[j] : kend;
+        }
+    }
+    while (k <= kend) {
+        int act[4], ref = -1;
+        for (int j = 0; j < 4; j++) {
+            act[j] = !done[j] && k >= k0[j] && k <= k1[j];
+            if (act[j] && ref < 0)
+                ref = j;
+        }
+        if (ref < 0) { /* between runs: on to the next one that starts */
+            long long kn = LLONG_MAX;
+            for (int j = 0; j < 4; j++)
+                if (!done[j] && k0[j] > k && k0[j] < kn)
+                    kn = k0[j];
+            if (kn == LLONG_MAX)
+                break;
+            k = kn;
+            continue;
+        }
+        double t = tb + (double)k * step;
+        sf_v4 P[3], F[3];
+        int c[3][4];
+        for (int a = 0; a < 3; a++) {
+            P[a] = OV[a] + V4(t) * DV[a];
+            for (int j = 0; j < 4; j++)
+                c[a][j] = (int)P[a][act[j] ? j : ref]; /* floor: p >= 0 */
+            F[a] = P[a] - (sf_v4){(double)c[a][0], (double)c[a][1], (double)c[a][2], (double)c[a][3]};
+        }
+        const sf_cell_ent *e[3][4];
+        size_t brick[4];
+        int live[4], nlive = 0;
+        for (int j = 0; j < 4; j++) {
+            for (int a = 0; a < 3; a++)
+                e[a][j] = cell[a] + c[a][j];
+            brick[j] = (size_t)(e[0][j]->brick + e[1][j]->brick + e[2][j]->brick);
+            live[j] = act[j] && !(skip && bempty[brick[j]]);
+            nlive += live[j];
+        }
+        if (!nlive) { /* every lane taking part is in an empty brick: leap */
+            long long kn = LLONG_MAX;
+            for (int j = 0; j < 4; j++) {
+                if (act[j]) {
+                    int cj[3] = {c[0][j], c[1][j], c[2][j]};
+                    double te = brick_exit(b, cj, brick[j], rs[j].ov, rs[j].dv, rs[j].idv, r->test_skip_extra);
+                    double u = (te - tb) / step - 1e-6;
+                    if (!(u < (double)k1[j])) { /* the rest of the run is empty */
+                        done[j] = 1;
+                        continue;
+                    }
+                    double kk = -fast_floor(-u); /* ceil */
+                    long long kt = kk > (double)(k + 1) ? (long long)kk : k + 1;
+                    kn = kt < kn ? kt : kn;
+                } else if (!done[j] && k0[j] > k && k0[j] < kn) {
+                    kn = k0[j];
+                }
+            }
+            if (kn == LLONG_MAX)
+                break;
+            k = kn;
+            continue;
+        }
+        /* reconstruction */
+        sf_v4 V, G[3] = {V4(0.0), V4(0.0), V4(0.0)};
+        if (kind == MARCH_VALUE_GRADIENT) {
+            double vg[4][4];
+            for (int j = 0; j < 4; j++) {
+                sf_cellq q = {{F[0][j], F[1][j], F[2][j]},
+                              {{e[0][j]->o0, e[0][j]->o0 + e[0][j]->d1},
+                               {e[1][j]->o0, e[1][j]->o0 + e[1][j]->d1},
+                               {e[2][j]->o0, e[2][j]->o0 + e[2][j]->d1}}};
+                sf_cellq_value_gradient(b, &q, vg[j]);
+            }
+            V = (sf_v4){vg[0][0], vg[1][0], vg[2][0], vg[3][0]};
+            for (int a = 0; a < 3; a++)
+                G[a] = (sf_v4){vg[0][a + 1], vg[1][a + 1], vg[2][a + 1], vg[3][a + 1]};
+        } else {
+            ptrdiff_t o[8][4];
+            for (int j = 0; j < 4; j++) {
+                ptrdiff_t x0 = e[0][j]->o0, x1 = x0 + e[0][j]->d1, y0 = e[1][j]->o0, y1 = y0 + e[1][j]->d1,
+                          z0 = e[2][j]->o0, z1 = z0 + e[2][j]->d1;
+                o[0][j] = x0 + y0 + z0;
+                o[1][j] = x1 + y0 + z0;
+                o[2][j] = x0 + y1 + z0;
+                o[3][j] = x1 + y1 + z0;
+                o[4][j] = x0 + y0 + z1;
+                o[5][j] = x1 + y0 + z1;
+                o[6][j] = x0 + y1 + z1;
+                o[7][j] = x1 + y1 + z1;
+            }
+#define CORNER(m) ((sf_v4){vox[o[m][0]], vox[o[m][1]], vox[o[m][2]], vox[o[m][3]]})
+            sf_v4 c0 = CORNER(0), c1 = CORNER(1), c2 = CORNER(2), c3 = CORNER(3), c4 = CORNER(4), c5 = CORNER(5),
+                  c6 = CORNER(6), c7 = CORNER(7);
+#undef CORNER
+            sf_v4 x00 = c0 + F[0] * (c1 - c0), x10 = c2 + F[0] * (c3 - c2);
+            sf_v4 x01 = c4 + F[0] * (c5 - c4), x11 = c6 + F[0] * (c7 - c6);
+            sf_v4 y0 = x00 + F[1] * (x10 - x00), y1 = x01 + F[1] * (x11 - x01);
+            V = y0 + F[2] * (y1 - y0);
+        }
+        /* classification: lut_classify's entry and weight, both entries read */
+        sf_v4 X = (V - V4(d0)) * V4(scale), A, R[3];
+        double rgba[4][4];
+        for (int j = 0; j < 4; j++) {
+            double x = X[j];
+            int in = x > 0.0 && x < top; /* also false for NaN */
+            double xi = in ? x : 0.0;
+            int i = (int)xi;
+            size_t idx = (size_t)(in ? i : x >= top ? lut->n - 1 : 0);
+            double fr = in ? xi - (double)i : 0.0;
+            const double *te = lut->rgba + 4 * idx;
+            for (int ch = 0; ch < 4; ch++)
+                rgba[j][ch] = te[ch] + fr * (te[ch + 4] - te[ch]);
+        }
+        const sf_m4 LIVE = {-(long long)live[0], -(long long)live[1], -(long long)live[2], -(long long)live[3]};
+        A = V4SEL(LIVE, ((sf_v4){rgba[0][3], rgba[1][3], rgba[2][3], rgba[3][3]}), V4(0.0));
+        for (int ch = 0; ch < 3; ch++)
+            R[ch] = V4SEL(LIVE, ((sf_v4){rgba[0][ch], rgba[1][ch], rgba[2][ch], rgba[3][ch]}), V4(0.0));
+        if (alpha_exp != 1.0) /* a' = 1 - (1-a)^(step/step0) */
+            for (int j = 0; j < 4; j++)
+                if (A[j] > 0.0)
+                    A[j] = A[j] >= 1.0 ? 1.0 : -expm1(alpha_exp * log1p(-A[j]));
+        if (shading) { /* sf_shade_sample, lane by lane in vectors */
+            sf_v4 GG = G[0] * G[0] + G[1] * G[1] + G[2] * G[2];
+            sf_m4 HAS = GG > V4(0.0);
+            sf_v4 GS = V4SEL(HAS, GG, V4(1.0));
+            sf_v4 INV = V4(1.0) / (sf_v4){sqrt(GS[0]), sqrt(GS[1]), sqrt(GS[2]), sqrt(GS[3])};
+            sf_v4 N[3] = {G[0] * INV, G[1] * INV, G[2] * INV};
+            sf_m4 FLIP = N[0] * D[0] + N[1] * D[1] + N[2] * D[2] > V4(0.0); /* face the viewer */
+            for (int a = 0; a < 3; a++)
+                N[a] = V4SEL(FLIP, -N[a], N[a]);
+            sf_v4 NDL = N[0] * L[0] + N[1] * L[1] + N[2] * L[2];
+            sf_v4 LIT = V4SEL(HAS, V4(sp->ka) + V4(sp->kd) * V4SEL(NDL > V4(0.0), NDL, V4(0.0)), V4(sp->ka + sp->kd));
+            sf_v4 NDH = (N[0] * H[0] + N[1] * H[1] + N[2] * H[2]) / V4SEL(SPON, HN, V4(1.0));
+            sf_m4 SP = HAS & SPON & (NDH > V4(0.0));
+            sf_v4 SPEC = V4(0.0);
+            if (ipow >= 0) { /* sf_shade_powi's sequence */
+                sf_v4 RR = V4(1.0), BB = NDH;
+                for (int n = ipow; n; n >>= 1) {
+                    if (n & 1)
+                        RR = RR * BB;
+                    BB = BB * BB;
+                }
+                SPEC = V4SEL(SP, V4(sp->ks) * RR, V4(0.0));
+            } else {
+                for (int j = 0; j < 4; j++)
+                    SPEC[j] = SP[j] ? sp->ks * pow(NDH[j], sp->shininess) : 0.0;
+            }
+            for (int ch = 0; ch < 3; ch++) {
+                sf_v4 v = R[ch] * LIT + SPEC;
+                R[ch] = V4SEL(v < V4(1.0), V4SEL(v > V4(0.0), v, V4(0.0)), V4(1.0));
+            }
+        }
+        /* compositing, eqs. 4 and 5 */
+        sf_v4 W = T * A;
+        C0 += W * R[0];
+        C1 += W * R[1];
+        C2 += W * R[2];
+        T = T * (V4(1.0) - A);
+        for (int j = 0; j < 4; j++) {
+            ncls[j] += live[j];
+            if (live[j] && T[j] < thr) {
+                done[j] = 1;
+                stop[j] = k;
+                st->terminated++;
+            }
+        }
+        k++;
+    }
+    for (int j = 0; j < 4; j++) {
+        if (!alive[j])
+            continue;
+        out[j][0] = C0[j];
+        out[j][1] = C1[j];
+        out[j][2] = C2[j];
+        out[j][3] = T[j];
+        long long nsmp = stop[j] - k0[j] + 1;
+        st->samples += nsmp;
+        st->skipped += nsmp - ncls[j];
+        st->classified += ncls[j];
+    }
+}
+
 /* Compiled twice where the compiler and the C library can pick a clone at load
  * time: for AVX2 (the 4-lane double vectors in one register) and for the
  * baseline. No FMA in either (and no contraction: the C standard mode), so both
@@ -448,4 +693,41 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
     }
     if (ray_narrow(b, v, &rs))
         march_any(r, b, &rs, out, st, march_kind(r, b));
+}
+
+SF_CLONES
+void sf_cast_quad(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, int nx, int ny,
+                  double *out[4], sf_render_stats *st)
+{
+    int kind = march_kind(r, b);
+    if (r->o.mode == SF_RENDER_ISO || kind == MARCH_GENERIC) {
+        for (int j = 0; j < 4; j++)
+            if (j % 2 < nx && j / 2 < ny)
+                sf_cast_ray(r, b, v, x + j % 2, y + j / 2, out[j], st);
+        return;
+    }
+    ray_span rs[4];
+    int alive[4], any = 0;
+    for (int j = 0; j < 4; j++) {
+        alive[j] = 0;
+        if (!(j % 2 < nx && j / 2 < ny))
+            continue;
+        out[j][0] = out[j][1] = out[j][2] = 0.0;
+        out[j][3] = 1.0;
+        alive[j] = ray_begin(r, b, v, x + j % 2, y + j / 2, &rs[j], st) && ray_narrow(b, v, &rs[j]);
+        any |= alive[j];
+    }
+    if (!any)
+        return;
+    for (int j = 0; j < 4; j++) /* lanes without a run still read valid (unused) values */
+        if (!alive[j])
+            for (int i = 0; i < 4; i++)
+                if (alive[i]) {
+                    rs[j] = rs[i];
+                    break;
+                }
+    if (kind == MARCH_VALUE_GRADIENT)
+        march_quad(r, b, rs, alive, out, st, MARCH_VALUE_GRADIENT);
+    else
+        march_quad(r, b, rs, alive, out, st, MARCH_VALUE);
 }

@@ -298,9 +298,14 @@ static void *worker(void *p)
         int x0 = j->item_x0[it], y0 = j->item_y0[it];
         int x1 = x0 + TILE < f->rect[2] ? x0 + TILE : f->rect[2];
         int y1 = y0 + TILE < f->rect[3] ? y0 + TILE : f->rect[3];
-        for (int y = y0; y < y1; y++)
-            for (int x = x0; x < x1; x++)
-                sf_cast_ray(j->r, b, j->view, x, y, sf_fframe_pixel(f, x, y), st);
+        for (int y = y0; y < y1; y += 2)
+            for (int x = x0; x < x1; x += 2) {
+                int nx = x + 1 < x1 ? 2 : 1, ny = y + 1 < y1 ? 2 : 1;
+                double *px[4];
+                for (int q = 0; q < 4; q++)
+                    px[q] = q % 2 < nx && q / 2 < ny ? sf_fframe_pixel(f, x + q % 2, y + q / 2) : NULL;
+                sf_cast_quad(j->r, b, j->view, x, y, nx, ny, px, st);
+            }
         atomic_fetch_add(&j->done, 1);
         progress(j, 0);
     }

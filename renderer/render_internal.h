@@ -165,6 +165,12 @@ void sf_view_rect(const sf_view *v, const double a[3], const double b[3], int re
 void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, double out[4],
                  sf_render_stats *st);
 
+/* The same for the 2x2 quad of pixels (x, y) .. (x+nx-1, y+ny-1), nx, ny in 1..2:
+ * out[j] is pixel (x + j % 2, y + j / 2); every ray gets the bits sf_cast_ray
+ * gives it. */
+void sf_cast_quad(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, int nx, int ny,
+                  double *out[4], sf_render_stats *st);
+
 static inline void sf_render_stats_add(sf_render_stats *a, const sf_render_stats *b)
 {
     a->rays += b->rays;
