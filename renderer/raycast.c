@@ -8,6 +8,16 @@
  */
 #include <limits.h>
 #include <math.h>
+#include <string.h>
+
+/* GCC on x86-64 Linux: functions built for AVX2 beside the baseline, chosen at
+ * run time (target attributes, target_clones). */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__)
+#define SF_HAVE_AVX2_FN 1
+#include <immintrin.h>
+#else
+#define SF_HAVE_AVX2_FN 0
+#endif
 
 #include "render_internal.h"
 #include "sf_sample.h"
@@ -449,9 +459,31 @@ typedef long long sf_m4 __attribute__((vector_size(32)));
 #define V4SEL(m, a, b) ((sf_v4)((((sf_m4)(a)) & (m)) | (((sf_m4)(b)) & ~(m))))
 #define V4LANES(arr, f) ((sf_v4){(arr)[0] f, (arr)[1] f, (arr)[2] f, (arr)[3] f})
 
+#if SF_HAVE_AVX2_FN
+/* sf_cellq_value_gradient with AVX: one 4-lane double register a corner (the
+ * same operations per lane, so the same bits). For march_quad's AVX2 build. */
+__attribute__((target("avx2"))) static inline void value_gradient_avx(const sf_block_data *b, const sf_cellq *q,
+                                                                      double out[4])
+{
+    ptrdiff_t o[8];
+    sf_cellq_offsets(q, o);
+    __m256d c[8];
+    for (int m = 0; m < 8; m++)
+        c[m] = _mm256_cvtps_pd(_mm_loadu_ps(b->vox + o[m]));
+    __m256d fx = _mm256_set1_pd(q->f[0]), fy = _mm256_set1_pd(q->f[1]), fz = _mm256_set1_pd(q->f[2]);
+#define SF_LERP4(a, b, f) _mm256_add_pd((a), _mm256_mul_pd((f), _mm256_sub_pd((b), (a))))
+    __m256d x00 = SF_LERP4(c[0], c[1], fx), x10 = SF_LERP4(c[2], c[3], fx), x01 = SF_LERP4(c[4], c[5], fx),
+            x11 = SF_LERP4(c[6], c[7], fx);
+    _mm256_storeu_pd(out, SF_LERP4(SF_LERP4(x00, x10, fy), SF_LERP4(x01, x11, fy), fz));
+#undef SF_LERP4
+}
+#else
+#define value_gradient_avx sf_cellq_value_gradient
+#endif
+
 static inline __attribute__((always_inline)) void march_quad(const sf_renderer *r, const sf_block_data *b,
                                                              const ray_span rs[4], const int alive[4], double *out[4],
-                                                             sf_render_stats *st, const int kind)
+                                                             sf_render_stats *st, const int kind, const int avx)
 {
     const double tb = rs[0].tb, step = rs[0].step, thr = r->o.et_threshold;
     const sf_cell_ent *cell[3] = {b->cell[0] - b->clo[0], b->cell[1] - b->clo[1], b->cell[2] - b->clo[2]};
@@ -557,7 +589,10 @@ static inline __attribute__((always_inline)) void march_quad(const sf_renderer *
                               {{e[0][j]->o0, e[0][j]->o0 + e[0][j]->d1},
                                {e[1][j]->o0, e[1][j]->o0 + e[1][j]->d1},
                                {e[2][j]->o0, e[2][j]->o0 + e[2][j]->d1}}};
-                sf_cellq_value_gradient(b, &q, vg[j]);
+                if (avx)
+                    value_gradient_avx(b, &q, vg[j]);
+                else
+                    sf_cellq_value_gradient(b, &q, vg[j]);
             }
             V = (sf_v4){vg[0][0], vg[1][0], vg[2][0], vg[3][0]};
             for (int a = 0; a < 3; a++)
@@ -587,7 +622,7 @@ static inline __attribute__((always_inline)) void march_quad(const sf_renderer *
         }
         /* classification: lut_classify's entry and weight, both entries read */
         sf_v4 X = (V - V4(d0)) * V4(scale), A, R[3];
-        double rgba[4][4];
+        sf_v4 rgba[4];
         for (int j = 0; j < 4; j++) {
             double x = X[j];
             int in = x > 0.0 && x < top; /* also false for NaN */
@@ -595,9 +630,10 @@ static inline __attribute__((always_inline)) void march_quad(const sf_renderer *
             int i = (int)xi;
             size_t idx = (size_t)(in ? i : x >= top ? lut->n - 1 : 0);
             double fr = in ? xi - (double)i : 0.0;
-            const double *te = lut->rgba + 4 * idx;
-            for (int ch = 0; ch < 4; ch++)
-                rgba[j][ch] = te[ch] + fr * (te[ch + 4] - te[ch]);
+            sf_v4 e0, e1; /* entries idx and idx+1, the four channels as one vector */
+            memcpy(&e0, lut->rgba + 4 * idx, sizeof e0);
+            memcpy(&e1, lut->rgba + 4 * idx + 4, sizeof e1);
+            rgba[j] = e0 + V4(fr) * (e1 - e0);
         }
         const sf_m4 LIVE = {-(long long)live[0], -(long long)live[1], -(long long)live[2], -(long long)live[3]};
         A = V4SEL(LIVE, ((sf_v4){rgba[0][3], rgba[1][3], rgba[2][3], rgba[3][3]}), V4(0.0));
@@ -672,7 +708,7 @@ static inline __attribute__((always_inline)) void march_quad(const sf_renderer *
  * time: for AVX2 (the 4-lane double vectors in one register) and for the
  * baseline. No FMA in either (and no contraction: the C standard mode), so both
  * give the same bits. */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__)
+#if SF_HAVE_AVX2_FN
 #define SF_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define SF_CLONES
@@ -695,7 +731,34 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
         march_any(r, b, &rs, out, st, march_kind(r, b));
 }
 
-SF_CLONES
+/* The quad march built twice: for AVX2 (its value-and-gradient reads with AVX
+ * intrinsics) and for the baseline; sf_cast_quad picks one at run time. */
+static inline __attribute__((always_inline)) void quad_march(const sf_renderer *r, const sf_block_data *b,
+                                                             const ray_span rs[4], const int alive[4],
+                                                             double *out[4], sf_render_stats *st, int kind,
+                                                             const int avx)
+{
+    if (kind == MARCH_VALUE_GRADIENT)
+        march_quad(r, b, rs, alive, out, st, MARCH_VALUE_GRADIENT, avx);
+    else
+        march_quad(r, b, rs, alive, out, st, MARCH_VALUE, avx);
+}
+
+static void quad_base(const sf_renderer *r, const sf_block_data *b, const ray_span rs[4], const int alive[4],
+                      double *out[4], sf_render_stats *st, int kind)
+{
+    quad_march(r, b, rs, alive, out, st, kind, 0);
+}
+
+#if SF_HAVE_AVX2_FN
+__attribute__((target("avx2"))) static void quad_avx2(const sf_renderer *r, const sf_block_data *b,
+                                                      const ray_span rs[4], const int alive[4], double *out[4],
+                                                      sf_render_stats *st, int kind)
+{
+    quad_march(r, b, rs, alive, out, st, kind, 1);
+}
+#endif
+
 void sf_cast_quad(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, int nx, int ny,
                   double *out[4], sf_render_stats *st)
 {
@@ -726,8 +789,11 @@ void sf_cast_quad(const sf_renderer *r, const sf_block_data *b, const sf_view *v
                     rs[j] = rs[i];
                     break;
                 }
-    if (kind == MARCH_VALUE_GRADIENT)
-        march_quad(r, b, rs, alive, out, st, MARCH_VALUE_GRADIENT);
-    else
-        march_quad(r, b, rs, alive, out, st, MARCH_VALUE);
+#if SF_HAVE_AVX2_FN
+    if (__builtin_cpu_supports("avx2")) {
+        quad_avx2(r, b, rs, alive, out, st, kind);
+        return;
+    }
+#endif
+    quad_base(r, b, rs, alive, out, st, kind);
 }
