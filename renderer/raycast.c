@@ -455,30 +455,51 @@ static inline __attribute__((always_inline)) void march_any(const sf_renderer *r
  * counts them. */
 typedef double sf_v4 __attribute__((vector_size(32)));
 typedef long long sf_m4 __attribute__((vector_size(32)));
+typedef int sf_i4 __attribute__((vector_size(16)));
 #define V4(x) ((sf_v4){(x), (x), (x), (x)})
 #define V4SEL(m, a, b) ((sf_v4)((((sf_m4)(a)) & (m)) | (((sf_m4)(b)) & ~(m))))
 #define V4LANES(arr, f) ((sf_v4){(arr)[0] f, (arr)[1] f, (arr)[2] f, (arr)[3] f})
 
 #if SF_HAVE_AVX2_FN
-/* sf_cellq_value_gradient with AVX: one 4-lane double register a corner (the
- * same operations per lane, so the same bits). For march_quad's AVX2 build. */
-__attribute__((target("avx2"))) static inline void value_gradient_avx(const sf_block_data *b, const sf_cellq *q,
-                                                                      double out[4])
+/* sf_cellq_value_gradient of four cells with AVX (lane j: corner offsets o[j],
+ * weights lane j of F), transposed to lane vectors: V the four values, G the
+ * gradients' components. One 4-lane double register a corner and the same
+ * operations per lane (so the same bits). */
+__attribute__((target("avx2"))) static inline void value_gradient4_avx(const float *vox, const ptrdiff_t o[4][8],
+                                                                       const sf_v4 F[3], sf_v4 *V, sf_v4 G[3])
 {
-    ptrdiff_t o[8];
-    sf_cellq_offsets(q, o);
-    __m256d c[8];
-    for (int m = 0; m < 8; m++)
-        c[m] = _mm256_cvtps_pd(_mm_loadu_ps(b->vox + o[m]));
-    __m256d fx = _mm256_set1_pd(q->f[0]), fy = _mm256_set1_pd(q->f[1]), fz = _mm256_set1_pd(q->f[2]);
+    __m256d res[4], FX = (__m256d)F[0], FY = (__m256d)F[1], FZ = (__m256d)F[2];
 #define SF_LERP4(a, b, f) _mm256_add_pd((a), _mm256_mul_pd((f), _mm256_sub_pd((b), (a))))
-    __m256d x00 = SF_LERP4(c[0], c[1], fx), x10 = SF_LERP4(c[2], c[3], fx), x01 = SF_LERP4(c[4], c[5], fx),
-            x11 = SF_LERP4(c[6], c[7], fx);
-    _mm256_storeu_pd(out, SF_LERP4(SF_LERP4(x00, x10, fy), SF_LERP4(x01, x11, fy), fz));
+#define SF_LANE(j)                                                                                                    \
+    do {                                                                                                              \
+        __m256d c[8];                                                                                                 \
+        for (int m = 0; m < 8; m++)                                                                                   \
+            c[m] = _mm256_cvtps_pd(_mm_loadu_ps(vox + o[j][m]));                                                      \
+        __m256d fx = _mm256_permute4x64_pd(FX, 0x55 * (j)), fy = _mm256_permute4x64_pd(FY, 0x55 * (j)),              \
+                fz = _mm256_permute4x64_pd(FZ, 0x55 * (j));                                                           \
+        __m256d x00 = SF_LERP4(c[0], c[1], fx), x10 = SF_LERP4(c[2], c[3], fx), x01 = SF_LERP4(c[4], c[5], fx),      \
+                x11 = SF_LERP4(c[6], c[7], fx);                                                                       \
+        res[j] = SF_LERP4(SF_LERP4(x00, x10, fy), SF_LERP4(x01, x11, fy), fz);                                        \
+    } while (0)
+    SF_LANE(0);
+    SF_LANE(1);
+    SF_LANE(2);
+    SF_LANE(3);
+#undef SF_LANE
 #undef SF_LERP4
+    __m256d t0 = _mm256_unpacklo_pd(res[0], res[1]), t1 = _mm256_unpackhi_pd(res[0], res[1]);
+    __m256d t2 = _mm256_unpacklo_pd(res[2], res[3]), t3 = _mm256_unpackhi_pd(res[2], res[3]);
+    *V = (sf_v4)_mm256_permute2f128_pd(t0, t2, 0x20);
+    G[0] = (sf_v4)_mm256_permute2f128_pd(t1, t3, 0x20);
+    G[1] = (sf_v4)_mm256_permute2f128_pd(t0, t2, 0x31);
+    G[2] = (sf_v4)_mm256_permute2f128_pd(t1, t3, 0x31);
 }
 #else
-#define value_gradient_avx sf_cellq_value_gradient
+static inline void value_gradient4_avx(const float *vox, const ptrdiff_t o[4][8], const sf_v4 F[3], sf_v4 *V,
+                                       sf_v4 G[3])
+{
+    (void)vox, (void)o, (void)F, (void)V, (void)G; /* never called: no AVX2 build here */
+}
 #endif
 
 static inline __attribute__((always_inline)) void march_quad(const sf_renderer *r, const sf_block_data *b,
@@ -491,7 +512,8 @@ static inline __attribute__((always_inline)) void march_quad(const sf_renderer *
     const float *vox = b->vox;
     const sf_tf_lut *lut = &r->lut;
     const double d0 = lut->d0, scale = lut->scale, top = (double)(lut->n - 1);
-    const int skip = r->o.empty_skip, shading = r->o.shading;
+    /* the lean kinds: with gradients exactly when shading (gradient opacity is generic) */
+    const int skip = r->o.empty_skip, shading = kind == MARCH_VALUE_GRADIENT;
     const double alpha_exp = r->alpha_exp;
     const sf_shade_params *sp = &r->shade;
     sf_v4 OV[3], DV[3], D[3], L[3], H[3], HN;
@@ -509,10 +531,8 @@ static inline __attribute__((always_inline)) void march_quad(const sf_renderer *
     const int ipow = sr[0].ipow; /* the renderer's shininess: the same in every lane */
     const sf_m4 NONE = {0, 0, 0, 0}, SPON = sp->ks > 0.0 ? (sf_m4)(HN > V4(0.0)) : NONE;
     sf_v4 C0 = V4(0.0), C1 = V4(0.0), C2 = V4(0.0), T = V4(1.0);
-    long long k0[4], k1[4], stop[4], ncls[4] = {0, 0, 0, 0}, k = LLONG_MAX, kend = LLONG_MIN;
-    int done[4];
+    long long k0[4], k1[4], stop[4], k = LLONG_MAX, kend = LLONG_MIN;
     for (int j = 0; j < 4; j++) {
-        done[j] = !alive[j];
         k0[j] = rs[j].k0;
         k1[j] = rs[j].k1;
         stop[j] = k1[j];
@@ -521,57 +541,80 @@ static inline __attribute__((always_inline)) void march_quad(const sf_renderer *
             kend = k1[j] > kend ? k1[j] : kend;
         }
     }
+    /* lane sets as bits (lane j = bit j), and as vector masks of -1 / 0 lanes */
+    static const sf_m4 MASK[16] = {
+        {0, 0, 0, 0},     {-1, 0, 0, 0},   {0, -1, 0, 0},   {-1, -1, 0, 0},  {0, 0, -1, 0},    {-1, 0, -1, 0},
+        {0, -1, -1, 0},   {-1, -1, -1, 0}, {0, 0, 0, -1},   {-1, 0, 0, -1},  {0, -1, 0, -1},   {-1, -1, 0, -1},
+        {0, 0, -1, -1},   {-1, 0, -1, -1}, {0, -1, -1, -1}, {-1, -1, -1, -1}};
+    unsigned done = 0;
+    long long ncls[4] = {0, 0, 0, 0};
+    for (int j = 0; j < 4; j++)
+        done |= alive[j] ? 0u : 1u << j;
     while (k <= kend) {
-        int act[4], ref = -1;
-        for (int j = 0; j < 4; j++) {
-            act[j] = !done[j] && k >= k0[j] && k <= k1[j];
-            if (act[j] && ref < 0)
-                ref = j;
-        }
-        if (ref < 0) { /* between runs: on to the next one that starts */
+        unsigned am = 0;
+        for (int j = 0; j < 4; j++)
+            am |= (unsigned)(k >= k0[j] && k <= k1[j]) << j;
+        am &= ~done;
+        const sf_m4 ACT = MASK[am];
+        if (!am) { /* between runs: on to the next one that starts */
             long long kn = LLONG_MAX;
             for (int j = 0; j < 4; j++)
-                if (!done[j] && k0[j] > k && k0[j] < kn)
+                if (!(done >> j & 1) && k0[j] > k && k0[j] < kn)
                     kn = k0[j];
             if (kn == LLONG_MAX)
                 break;
             k = kn;
             continue;
         }
+        const int ref = __builtin_ctz((unsigned)am);
         double t = tb + (double)k * step;
-        sf_v4 P[3], F[3];
-        int c[3][4];
+        sf_v4 F[3];
+        sf_i4 c[3];
         for (int a = 0; a < 3; a++) {
-            P[a] = OV[a] + V4(t) * DV[a];
-            for (int j = 0; j < 4; j++)
-                c[a][j] = (int)P[a][act[j] ? j : ref]; /* floor: p >= 0 */
-            F[a] = P[a] - (sf_v4){(double)c[a][0], (double)c[a][1], (double)c[a][2], (double)c[a][3]};
+            /* a lane not taking part reads the first one's cell */
+            sf_v4 P = OV[a] + V4(t) * DV[a];
+            P = V4SEL(ACT, P, V4(P[ref]));
+            c[a] = __builtin_convertvector(P, sf_i4); /* floor: p >= 0 */
+            F[a] = P - __builtin_convertvector(c[a], sf_v4);
         }
-        const sf_cell_ent *e[3][4];
+        int ci[3][4];
+        for (int a = 0; a < 3; a++)
+            memcpy(ci[a], &c[a], sizeof ci[a]);
         size_t brick[4];
-        int live[4], nlive = 0;
+        ptrdiff_t o[4][8]; /* per lane: the eight corner offsets, sf_cellq_offsets' order */
         for (int j = 0; j < 4; j++) {
-            for (int a = 0; a < 3; a++)
-                e[a][j] = cell[a] + c[a][j];
-            brick[j] = (size_t)(e[0][j]->brick + e[1][j]->brick + e[2][j]->brick);
-            live[j] = act[j] && !(skip && bempty[brick[j]]);
-            nlive += live[j];
+            const sf_cell_ent *ex = cell[0] + ci[0][j], *ey = cell[1] + ci[1][j], *ez = cell[2] + ci[2][j];
+            brick[j] = (size_t)(ex->brick + ey->brick + ez->brick);
+            ptrdiff_t x0 = ex->o0, x1 = x0 + ex->d1, y0 = ey->o0, y1 = y0 + ey->d1, z0 = ez->o0, z1 = z0 + ez->d1;
+            o[j][0] = x0 + y0 + z0;
+            o[j][1] = x1 + y0 + z0;
+            o[j][2] = x0 + y1 + z0;
+            o[j][3] = x1 + y1 + z0;
+            o[j][4] = x0 + y0 + z1;
+            o[j][5] = x1 + y0 + z1;
+            o[j][6] = x0 + y1 + z1;
+            o[j][7] = x1 + y1 + z1;
         }
-        if (!nlive) { /* every lane taking part is in an empty brick: leap */
+        unsigned lm = am;
+        if (skip)
+            for (int j = 0; j < 4; j++)
+                lm &= ~((unsigned)bempty[brick[j]] << j);
+        const sf_m4 LIVE = MASK[lm];
+        if (!lm) { /* every lane taking part is in an empty brick: leap */
             long long kn = LLONG_MAX;
             for (int j = 0; j < 4; j++) {
-                if (act[j]) {
-                    int cj[3] = {c[0][j], c[1][j], c[2][j]};
+                if (am >> j & 1) {
+                    int cj[3] = {ci[0][j], ci[1][j], ci[2][j]};
                     double te = brick_exit(b, cj, brick[j], rs[j].ov, rs[j].dv, rs[j].idv, r->test_skip_extra);
                     double u = (te - tb) / step - 1e-6;
                     if (!(u < (double)k1[j])) { /* the rest of the run is empty */
-                        done[j] = 1;
+                        done |= 1u << j;
                         continue;
                     }
                     double kk = -fast_floor(-u); /* ceil */
                     long long kt = kk > (double)(k + 1) ? (long long)kk : k + 1;
                     kn = kt < kn ? kt : kn;
-                } else if (!done[j] && k0[j] > k && k0[j] < kn) {
+                } else if (!(done >> j & 1) && k0[j] > k && k0[j] < kn) {
                     kn = k0[j];
                 }
             }
@@ -583,35 +626,28 @@ static inline __attribute__((always_inline)) void march_quad(const sf_renderer *
         /* reconstruction */
         sf_v4 V, G[3] = {V4(0.0), V4(0.0), V4(0.0)};
         if (kind == MARCH_VALUE_GRADIENT) {
-            double vg[4][4];
-            for (int j = 0; j < 4; j++) {
-                sf_cellq q = {{F[0][j], F[1][j], F[2][j]},
-                              {{e[0][j]->o0, e[0][j]->o0 + e[0][j]->d1},
-                               {e[1][j]->o0, e[1][j]->o0 + e[1][j]->d1},
-                               {e[2][j]->o0, e[2][j]->o0 + e[2][j]->d1}}};
-                if (avx)
-                    value_gradient_avx(b, &q, vg[j]);
-                else
+            if (avx) {
+                value_gradient4_avx(vox, o, F, &V, G);
+            } else {
+                double vg[4][4];
+                for (int j = 0; j < 4; j++) {
+                    sf_cellq q;
+                    for (int a = 0; a < 3; a++)
+                        q.f[a] = F[a][j];
+                    q.o[0][0] = o[j][0]; /* so that sf_cellq_offsets gives o[j] back */
+                    q.o[0][1] = o[j][1];
+                    q.o[1][0] = 0;
+                    q.o[1][1] = o[j][2] - o[j][0];
+                    q.o[2][0] = 0;
+                    q.o[2][1] = o[j][4] - o[j][0];
                     sf_cellq_value_gradient(b, &q, vg[j]);
+                }
+                V = (sf_v4){vg[0][0], vg[1][0], vg[2][0], vg[3][0]};
+                for (int a = 0; a < 3; a++)
+                    G[a] = (sf_v4){vg[0][a + 1], vg[1][a + 1], vg[2][a + 1], vg[3][a + 1]};
             }
-            V = (sf_v4){vg[0][0], vg[1][0], vg[2][0], vg[3][0]};
-            for (int a = 0; a < 3; a++)
-                G[a] = (sf_v4){vg[0][a + 1], vg[1][a + 1], vg[2][a + 1], vg[3][a + 1]};
         } else {
-            ptrdiff_t o[8][4];
-            for (int j = 0; j < 4; j++) {
-                ptrdiff_t x0 = e[0][j]->o0, x1 = x0 + e[0][j]->d1, y0 = e[1][j]->o0, y1 = y0 + e[1][j]->d1,
-                          z0 = e[2][j]->o0, z1 = z0 + e[2][j]->d1;
-                o[0][j] = x0 + y0 + z0;
-                o[1][j] = x1 + y0 + z0;
-                o[2][j] = x0 + y1 + z0;
-                o[3][j] = x1 + y1 + z0;
-                o[4][j] = x0 + y0 + z1;
-                o[5][j] = x1 + y0 + z1;
-                o[6][j] = x0 + y1 + z1;
-                o[7][j] = x1 + y1 + z1;
-            }
-#define CORNER(m) ((sf_v4){vox[o[m][0]], vox[o[m][1]], vox[o[m][2]], vox[o[m][3]]})
+#define CORNER(m) ((sf_v4){vox[o[0][m]], vox[o[1][m]], vox[o[2][m]], vox[o[3][m]]})
             sf_v4 c0 = CORNER(0), c1 = CORNER(1), c2 = CORNER(2), c3 = CORNER(3), c4 = CORNER(4), c5 = CORNER(5),
                   c6 = CORNER(6), c7 = CORNER(7);
 #undef CORNER
@@ -635,7 +671,6 @@ static inline __attribute__((always_inline)) void march_quad(const sf_renderer *
             memcpy(&e1, lut->rgba + 4 * idx + 4, sizeof e1);
             rgba[j] = e0 + V4(fr) * (e1 - e0);
         }
-        const sf_m4 LIVE = {-(long long)live[0], -(long long)live[1], -(long long)live[2], -(long long)live[3]};
         A = V4SEL(LIVE, ((sf_v4){rgba[0][3], rgba[1][3], rgba[2][3], rgba[3][3]}), V4(0.0));
         for (int ch = 0; ch < 3; ch++)
             R[ch] = V4SEL(LIVE, ((sf_v4){rgba[0][ch], rgba[1][ch], rgba[2][ch], rgba[3][ch]}), V4(0.0));
@@ -680,14 +715,15 @@ static inline __attribute__((always_inline)) void march_quad(const sf_renderer *
         C1 += W * R[1];
         C2 += W * R[2];
         T = T * (V4(1.0) - A);
-        for (int j = 0; j < 4; j++) {
-            ncls[j] += live[j];
-            if (live[j] && T[j] < thr) {
-                done[j] = 1;
-                stop[j] = k;
-                st->terminated++;
+        for (int j = 0; j < 4; j++)
+            if (lm >> j & 1) {
+                ncls[j]++;
+                if (T[j] < thr) {
+                    stop[j] = k;
+                    st->terminated++;
+                    done |= 1u << j;
+                }
             }
-        }
         k++;
     }
     for (int j = 0; j < 4; j++) {
