@@ -826,10 +826,19 @@ void sf_cast_quad(const sf_renderer *r, const sf_block_data *b, const sf_view *v
                     break;
                 }
 #if SF_HAVE_AVX2_FN
-    if (__builtin_cpu_supports("avx2")) {
+    if (r->simd_avx2) {
         quad_avx2(r, b, rs, alive, out, st, kind);
         return;
     }
 #endif
     quad_base(r, b, rs, alive, out, st, kind);
+}
+
+int sf_cpu_avx2(void)
+{
+#if SF_HAVE_AVX2_FN
+    return __builtin_cpu_supports("avx2") != 0;
+#else
+    return 0;
+#endif
 }

@@ -168,6 +168,7 @@ int sf_renderer_new(const sf_volume *v, const sf_tf *tf, const sf_render_opts *o
         r->o.gradient_ref = (r->lut.d1 - r->lut.d0) / (8.0 * r->minsp);
     r->gref_inv = 1.0 / r->o.gradient_ref;
     r->need_grad = r->o.shading || r->o.gradient_opacity;
+    r->simd_avx2 = sf_cpu_avx2() && !getenv("SF_RENDER_NO_AVX2");
     sf_tf_color(tf, r->o.isovalue, r->iso_rgb);
     r->shade.ka = r->o.ka;
     r->shade.kd = r->o.kd;

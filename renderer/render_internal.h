@@ -138,6 +138,10 @@ struct sf_renderer {
                                    b's lattice by (b+1) times this,
                                    the deliberately wrong variant of the decomposition test */
     int test_skip_extra;        /* tests only: leap this many bricks too far (wrong skipping) */
+    int simd_avx2;              /* the quad march's AVX2 build may run here: the CPU has AVX2
+                                   and SF_RENDER_NO_AVX2 is not set in the environment (the
+                                   baseline build gives the same bits; the switch is there to
+                                   test it on any machine) */
 };
 
 /* Make (or return the cached) copy of block b. Thread-safe. */
@@ -168,6 +172,8 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
 /* The same for the 2x2 quad of pixels (x, y) .. (x+nx-1, y+ny-1), nx, ny in 1..2:
  * out[j] is pixel (x + j % 2, y + j / 2); every ray gets the bits sf_cast_ray
  * gives it. */
+/* 1 when the quad march's AVX2 build can run on this CPU. */
+int sf_cpu_avx2(void);
 void sf_cast_quad(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, int nx, int ny,
                   double *out[4], sf_render_stats *st);
 
