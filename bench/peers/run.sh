@@ -4,8 +4,9 @@
 # printed as the markdown table of docs/renderer.md ("Against VTK and VolPack").
 #
 # For every case (volume), shading off/on and 1 and 2 threads, each renderer renders
-# FRAMES frames 1 degree apart after one untimed frame; a run reports its mean ms per
-# frame and the table gives the median over REPS runs, the runs of the three renderers
+# FRAMES frames 1 degree apart after one untimed frame; a run reports its mean wall
+# ms per frame (and CPU ms over all threads: on a shared machine the wall clock also
+# measures the waits for a core) and the table gives the median over REPS runs, the runs of the three renderers
 # interleaved (the order rotates every repeat) so that a change in the machine's load
 # hits them alike. Image error: PSNR (peak 1, R, G, B) of each renderer's 8-bit frames
 # PSNR_FRAMES against the ground truth (sf_peer truth: one block, double, step 1/8
@@ -48,7 +49,7 @@ run() {
     vtk)       out=$("$PY" "$here/vtk_peer.py" "$c" "$s" "$t" "$FRAMES" "${save:-$OUT/img}" "${saves}") ;;
     volpack)   out=$("$VOLPACK_PEER" "$c" "$s" "$FRAMES" "${save:-$OUT/img}" "${saves:--1}") ;;
   esac
-  awk '$1 == "ms_per_frame" { print $2 }' <<<"$out"
+  awk '$1 == "ms_per_frame" { w = $2 } $1 == "cpu_ms_per_frame" { c = $2 } END { print w "\t" c }' <<<"$out"
 }
 
 renderers=(semiframe vtk volpack)
@@ -65,7 +66,7 @@ for ((rep = 0; rep < REPS; rep++)); do
           ((rep == 0)) && save=$OUT/img/$c-s$s-t$t-$r
           ms=$(run "$r" "$c" "$s" "$t" "$save")
           printf '%s\t%s\t%s\t%s\t%s\n' "$c" "$s" "$t" "$r" "$ms" >>"$times"
-          echo "bench-peers: rep $((rep + 1))/$REPS $c shade $s threads $t $r: $ms ms/frame" >&2
+          echo "bench-peers: rep $((rep + 1))/$REPS $c shade $s threads $t $r: ${ms%%$'\t'*} ms/frame wall, ${ms##*$'\t'} CPU" >&2
         done
       done
     done
@@ -88,20 +89,23 @@ psnr_of() { # CASE SHADE DIR: PSNR pooled over the PSNR frames
 }
 
 median() { sort -g | awk '{ v[NR] = $1 } END { if (NR % 2) print v[(NR + 1) / 2]; else print (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
-med() { awk -F'\t' -v c="$1" -v s="$2" -v t="$3" -v r="$4" '$1 == c && $2 == s && $3 == t && $4 == r { print $5 }' "$times" | median; }
+# med CASE SHADE THREADS RENDERER FIELD (5 = wall ms, 6 = CPU ms)
+med() { awk -F'\t' -v c="$1" -v s="$2" -v t="$3" -v r="$4" -v f="$5" '$1 == c && $2 == s && $3 == t && $4 == r { print $f }' "$times" | median; }
 
-echo "| volume | shading | threads | semiframe ms | VTK ms | VolPack ms | semiframe / VTK | semiframe / VolPack | PSNR semiframe dB | PSNR VTK dB | PSNR VolPack dB |"
-echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+echo "| volume | shading | threads | semiframe ms | VTK ms | VolPack ms | semiframe / VTK | semiframe / VolPack | CPU ms semiframe / VTK | PSNR semiframe dB | PSNR VTK dB | PSNR VolPack dB |"
+echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 for c in "${cases[@]}"; do
   for s in 0 1; do
     for t in $THREADS; do
-      sf=$(med "$c" "$s" "$t" semiframe); vt=$(med "$c" "$s" "$t" vtk); vp=$(med "$c" "$s" 1 volpack)
+      sf=$(med "$c" "$s" "$t" semiframe 5); vt=$(med "$c" "$s" "$t" vtk 5); vp=$(med "$c" "$s" 1 volpack 5)
+      sfc=$(med "$c" "$s" "$t" semiframe 6); vtc=$(med "$c" "$s" "$t" vtk 6)
       p_sf=$(psnr_of "$c" "$s" "$OUT/img/$c-s$s-t$t-semiframe")
       p_vt=$(psnr_of "$c" "$s" "$OUT/img/$c-s$s-t$t-vtk")
       p_vp=$(psnr_of "$c" "$s" "$OUT/img/$c-s$s-t1-volpack")
-      awk -v c="$c" -v s="$s" -v t="$t" -v sf="$sf" -v vt="$vt" -v vp="$vp" -v a="$p_sf" -v b="$p_vt" -v d="$p_vp" \
-        'BEGIN { printf "| %s | %s | %s | %.1f | %.1f | %.1f%s | %.2f | %.1f | %s | %s | %s |\n", c, s ? "on" : "off", t,
-                 sf, vt, vp, t == 1 ? "" : " (1 thread)", sf / vt, sf / vp, a, b, d }'
+      awk -v c="$c" -v s="$s" -v t="$t" -v sf="$sf" -v vt="$vt" -v vp="$vp" -v sfc="$sfc" -v vtc="$vtc" \
+        -v a="$p_sf" -v b="$p_vt" -v d="$p_vp" \
+        'BEGIN { printf "| %s | %s | %s | %.1f | %.1f | %.1f%s | %.2f | %.1f | %.0f / %.0f | %s | %s | %s |\n", c,
+                 s ? "on" : "off", t, sf, vt, vp, t == 1 ? "" : " (1 thread)", sf / vt, sf / vp, sfc, vtc, a, b, d }'
     done
   done
 done
@@ -112,8 +116,8 @@ if [[ " $THREADS " == *" 1 "* && " $THREADS " == *" 2 "* ]]; then
   echo "|---|---|---:|---:|"
   for c in "${cases[@]}"; do
     for s in 0 1; do
-      awk -v c="$c" -v s="$s" -v a="$(med "$c" "$s" 1 semiframe)" -v b="$(med "$c" "$s" 2 semiframe)" \
-        -v x="$(med "$c" "$s" 1 vtk)" -v y="$(med "$c" "$s" 2 vtk)" \
+      awk -v c="$c" -v s="$s" -v a="$(med "$c" "$s" 1 semiframe 5)" -v b="$(med "$c" "$s" 2 semiframe 5)" \
+        -v x="$(med "$c" "$s" 1 vtk 5)" -v y="$(med "$c" "$s" 2 vtk 5)" \
         'BEGIN { printf "| %s | %s | %.2fx | %.2fx |\n", c, s ? "on" : "off", a / b, x / y }'
     done
   done

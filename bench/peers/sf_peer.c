@@ -9,7 +9,7 @@
  *   sf_peer render --case DIR/NAME --shade 0|1 --threads T [--frames F]
  *                  [--save DIR --save-frames LIST]
  *       Render the F frames (after one untimed warm-up frame) and print
- *       "ms_per_frame X"; save chosen frames as 8-bit PPM (display over black),
+ *       "ms_per_frame X" (wall) and "cpu_ms_per_frame X" (all threads); save chosen frames as 8-bit PPM (display over black),
  *       with --raw 1 also the float semiframe (frameNNN.f64, RGBA doubles).
  *   sf_peer truth --case DIR/NAME --shade 0|1 --frame I --out FILE
  *       The ground truth of one frame: one block, double precision, step 1/8
@@ -53,12 +53,16 @@ static int fail(const char *msg)
     return 1;
 }
 
-static double now_ms(void)
+static double clock_ms(clockid_t id)
 {
     struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(id, &t);
     return 1e3 * (double)t.tv_sec + 1e-6 * (double)t.tv_nsec;
 }
+static double now_ms(void) { return clock_ms(CLOCK_MONOTONIC); }
+/* CPU time of the whole process, every thread: on a shared machine it shows what
+ * the frames cost apart from the waits for a core. */
+static double cpu_ms(void) { return clock_ms(CLOCK_PROCESS_CPUTIME_ID); }
 
 /* ------------------------------------------------------------------ the workload */
 
@@ -351,19 +355,20 @@ static int render(int argc, char **argv)
     sf_err err;
     if (sf_renderer_new(&pc.v, &tf, &o, &r, &err))
         return fail(err.msg);
-    double total = 0.0;
+    double total = 0.0, cpu_total = 0.0;
     sf_render_stats sum;
     memset(&sum, 0, sizeof sum);
     for (int i = 0; i <= frames; i++) { /* frame 0: warm-up (makes the block copy) */
         sf_fframe f;
-        double t0 = now_ms();
+        double t0 = now_ms(), c0 = cpu_ms();
         if (sf_render_blocks(r, &pc.cam[i], NULL, &f, &err))
             return fail(err.msg);
-        double t = now_ms() - t0;
+        double t = now_ms() - t0, ct = cpu_ms() - c0;
         if (i > 0) {
             sf_render_stats st;
             sf_renderer_stats(r, &st);
             total += t;
+            cpu_total += ct;
             sum.rays += st.rays;
             sum.samples += st.samples;
             sum.classified += st.classified;
@@ -385,7 +390,7 @@ static int render(int argc, char **argv)
         }
         sf_fframe_free(&f);
     }
-    printf("ms_per_frame %.3f\n", total / frames);
+    printf("ms_per_frame %.3f\ncpu_ms_per_frame %.3f\n", total / frames, cpu_total / frames);
     printf("per_frame rays %lld lattice_points %lld classified %lld skipped %lld terminated %lld\n",
            sum.rays / frames, sum.samples / frames, sum.classified / frames, sum.skipped / frames,
            sum.terminated / frames);

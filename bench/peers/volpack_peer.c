@@ -4,10 +4,11 @@
  *   volpack_peer CASE SHADE FRAMES SAVE_DIR SAVE_FRAMES
  *
  * Reads a case written by `sf_peer prep` (NAME.raw, NAME.txt, NAME.cam), renders the
- * workload of bench/peers/sf_peer.c and prints "ms_per_frame X" (frames 1..FRAMES
- * after the untimed frame 0; per frame: the view, the shading table for the
- * headlight, the render) and "classify_ms X" (gradients, normals and the run-length
- * encoding, once); writes SAVE_DIR/frameNNN.ppm for the listed frames.
+ * workload of bench/peers/sf_peer.c and prints "ms_per_frame X" (wall, frames
+ * 1..FRAMES after the untimed frame 0; per frame: the view, the shading table for
+ * the headlight, the render), "cpu_ms_per_frame X" and "classify_ms X" (gradients,
+ * normals and the run-length encoding, once); writes SAVE_DIR/frameNNN.ppm for the
+ * listed frames.
  *
  * What VolPack does differently, by design: it classifies and shades the voxels
  * (pre-classification, 8-bit opacities, a shading table indexed by a 13-bit encoded
@@ -39,12 +40,13 @@ typedef struct voxel {
 
 enum { F_NORMAL = 0, F_SCALAR = 1, F_GRAD = 2 };
 
-static double now_ms(void)
+static double clock_ms(clockid_t id)
 {
     struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(id, &t);
     return 1e3 * (double)t.tv_sec + 1e-6 * (double)t.tv_nsec;
 }
+static double now_ms(void) { return clock_ms(CLOCK_MONOTONIC); }
 
 static int check(vpContext *vpc, vpResult r, const char *what)
 {
@@ -210,7 +212,7 @@ int main(int argc, char **argv)
 
     int maxn = dims[0] > dims[1] ? dims[0] : dims[1];
     maxn = dims[2] > maxn ? dims[2] : maxn;
-    double total = 0.0;
+    double total = 0.0, cpu_total = 0.0;
     for (int i = 0; i <= frames; i++) {
         const double *c = cams[i];
         double fwd[3] = {c[3] - c[0], c[4] - c[1], c[5] - c[2]}, up[3] = {c[6], c[7], c[8]}, right[3], upv[3];
@@ -218,7 +220,7 @@ int main(int argc, char **argv)
         cross(fwd, up, right);
         normalize(right);
         cross(right, fwd, upv);
-        double t1 = now_ms();
+        double t1 = now_ms(), c1 = clock_ms(CLOCK_PROCESS_CPUTIME_ID);
         /* object -> voxel (o * maxn + N/2) -> world (voxel * spacing) */
         vpMatrix4 model = {{0}}, view = {{0}};
         for (int a = 0; a < 3; a++) {
@@ -248,8 +250,10 @@ int main(int argc, char **argv)
         rc = rc || check(vpc, vpRenderClassifiedVolume(vpc), "render");
         if (rc)
             return 1;
-        if (i > 0)
+        if (i > 0) {
             total += now_ms() - t1;
+            cpu_total += clock_ms(CLOCK_PROCESS_CPUTIME_ID) - c1;
+        }
         if (in_list(saves, i)) {
             snprintf(path, sizeof path, "%s/frame%03d.ppm", save, i);
             f = fopen(path, "wb");
@@ -263,7 +267,8 @@ int main(int argc, char **argv)
             fclose(f);
         }
     }
-    printf("ms_per_frame %.3f\nclassify_ms %.1f\n", total / frames, classify_ms);
+    printf("ms_per_frame %.3f\ncpu_ms_per_frame %.3f\nclassify_ms %.1f\n", total / frames, cpu_total / frames,
+           classify_ms);
     vpDestroyContext(vpc);
     free(sc);
     free(vox);

@@ -10,8 +10,9 @@ remaining transparency below 255/32767 (0.0078), the workload's 0.008.
 
 usage: vtk_peer.py CASE SHADE THREADS FRAMES SAVE_DIR SAVE_FRAMES
 Prints "ms_per_frame X" (wall time of the render window's Render(), frames
-1..FRAMES after the untimed frame 0) and "mapper_ms_per_frame X" (the mapper's
-own time to draw); writes SAVE_DIR/frameNNN.ppm for the listed frames.
+1..FRAMES after the untimed frame 0), "cpu_ms_per_frame X" (the process's CPU
+time over all threads) and "mapper_ms_per_frame X" (the mapper's own time to
+draw); writes SAVE_DIR/frameNNN.ppm for the listed frames.
 Run by the system python3 under xvfb-run.
 """
 import sys
@@ -96,6 +97,7 @@ def main():
     cam.ParallelProjectionOn()
 
     total = 0.0
+    cpu_total = 0.0
     mapper_total = 0.0
     for i in range(frames + 1):
         c = cams[i]
@@ -104,11 +106,12 @@ def main():
         cam.SetViewUp(c[6], c[7], c[8])
         cam.SetParallelScale(0.5 * c[9])
         ren.ResetCameraClippingRange()
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         win.Render()
-        t = time.perf_counter() - t0
+        t, ct = time.perf_counter() - t0, time.process_time() - c0
         if i > 0:
             total += t
+            cpu_total += ct
             mapper_total += mapper.GetTimeToDraw()
         if i in save_frames:
             grab = vtkWindowToImageFilter()
@@ -120,6 +123,7 @@ def main():
             w.SetFileName("%s/frame%03d.ppm" % (save, i))
             w.Write()
     print("ms_per_frame %.3f" % (1e3 * total / frames))
+    print("cpu_ms_per_frame %.3f" % (1e3 * cpu_total / frames))
     print("mapper_ms_per_frame %.3f" % (1e3 * mapper_total / frames))
 
 
