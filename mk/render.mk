@@ -17,7 +17,7 @@ bench-render: $(BIN)/semiframe-benchrender
 HELP_LINES += "make bench-render               ms/frame and samples/s of the ray caster, 256^3 -> 512x512"
 
 # Lint: the ray caster's sources also pass -Wpedantic -Wconversion (syntax only, fast).
-RENDER_SRCS := $(addprefix renderer/,tf.c camera.c block.c raycast.c render_blocks.c quantize.c fcomposite.c \
+RENDER_SRCS := $(addprefix renderer/,tf.c camera.c block.c raycast.c render_blocks.c quantize.c fcomposite.c sf_resample.c \
 		benchrender_main.c)
 .PHONY: lint-render
 LINT_TARGETS += lint-render

@@ -627,7 +627,7 @@ static inline __attribute__((always_inline)) void march_quad(const sf_renderer *
         sf_v4 V, G[3] = {V4(0.0), V4(0.0), V4(0.0)};
         if (kind == MARCH_VALUE_GRADIENT) {
             if (avx) {
-                value_gradient4_avx(vox, o, F, &V, G);
+                value_gradient4_avx(vox, (const ptrdiff_t(*)[8])o, F, &V, G);
             } else {
                 double vg[4][4];
                 for (int j = 0; j < 4; j++) {
