@@ -1,14 +1,14 @@
 # render.mk — the ray caster (renderer/sf_render.h): its tests and its benchmark.
 # The library sources (renderer/*.c) are picked up by mk/common.mk.
 
-RENDER_TESTS := test_render test_render_units
+RENDER_TESTS := test_render test_render_units test_render_quad
 
 .PHONY: test-render bench-render
 TESTS += test-render
 # Both programs run even when the first fails, so one run shows every FAIL line.
 test-render: $(RENDER_TESTS:%=$(BUILD)/tests/%)
 	@rc=0; for t in $(RENDER_TESTS); do $(BUILD)/tests/$$t || rc=1; done; exit $$rc
-HELP_LINES += "make test-render                ray caster: decomposition exact, interpolation, threads, quantization"
+HELP_LINES += "make test-render                ray caster: decomposition exact, interpolation, threads, quantization, quads = one ray"
 
 # The benchmark: 256^3 synthetic volumes and the CT head into 512x512 (docs/renderer.md).
 BENCH_RENDER_ARGS ?=
