@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # run.sh — `make bench-peers`: semiframe's ray caster against VTK's fixed-point ray
 # caster and VolPack's shear-warp on one workload (bench/peers/sf_peer.c says which),
-# printed as the markdown table of docs/renderer.md ("Against VTK and VolPack").
+# printed as the markdown tables of docs/renderer.md ("Against VTK and VolPack"), and
+# written to OUT/table.md.
 #
 # For every case (volume), shading off/on and 1 and 2 threads, each renderer renders
 # FRAMES frames 1 degree apart after one untimed frame; a run reports its mean wall
@@ -92,6 +93,7 @@ median() { sort -g | awk '{ v[NR] = $1 } END { if (NR % 2) print v[(NR + 1) / 2]
 # med CASE SHADE THREADS RENDERER FIELD (5 = wall ms, 6 = CPU ms)
 med() { awk -F'\t' -v c="$1" -v s="$2" -v t="$3" -v r="$4" -v f="$5" '$1 == c && $2 == s && $3 == t && $4 == r { print $f }' "$times" | median; }
 
+exec > >(tee "$OUT/table.md") # the tables also go to OUT/table.md
 echo "| volume | shading | threads | semiframe ms | VTK ms | VolPack ms | semiframe / VTK | semiframe / VolPack | CPU ms semiframe / VTK | PSNR semiframe dB | PSNR VTK dB | PSNR VolPack dB |"
 echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 for c in "${cases[@]}"; do
