@@ -658,18 +658,19 @@ static inline __attribute__((always_inline)) void march_quad(const sf_renderer *
         }
         /* classification: lut_classify's entry and weight, both entries read */
         sf_v4 X = (V - V4(d0)) * V4(scale), A, R[3];
+        /* per lane as sf_lut_index: inside (0, n-1) entry floor(x) and weight x - floor(x);
+         * at or below 0 (and NaN) entry 0, at or above n-1 entry n-1, weight 0 */
+        const sf_m4 IN = (X > V4(0.0)) & (X < V4(top)), HI = X >= V4(top);
+        const sf_v4 XI = V4SEL(IN, X, V4(0.0));
+        const sf_i4 I = __builtin_convertvector(XI, sf_i4);
+        const sf_v4 FR = V4SEL(IN, XI - __builtin_convertvector(I, sf_v4), V4(0.0));
         sf_v4 rgba[4];
         for (int j = 0; j < 4; j++) {
-            double x = X[j];
-            int in = x > 0.0 && x < top; /* also false for NaN */
-            double xi = in ? x : 0.0;
-            int i = (int)xi;
-            size_t idx = (size_t)(in ? i : x >= top ? lut->n - 1 : 0);
-            double fr = in ? xi - (double)i : 0.0;
+            size_t idx = (size_t)(IN[j] ? I[j] : HI[j] ? lut->n - 1 : 0);
             sf_v4 e0, e1; /* entries idx and idx+1, the four channels as one vector */
             memcpy(&e0, lut->rgba + 4 * idx, sizeof e0);
             memcpy(&e1, lut->rgba + 4 * idx + 4, sizeof e1);
-            rgba[j] = e0 + V4(fr) * (e1 - e0);
+            rgba[j] = e0 + V4(FR[j]) * (e1 - e0);
         }
         A = V4SEL(LIVE, ((sf_v4){rgba[0][3], rgba[1][3], rgba[2][3], rgba[3][3]}), V4(0.0));
         for (int ch = 0; ch < 3; ch++)
