@@ -21,7 +21,9 @@
 typedef struct sf_tf_lut {
     int n;
     double d0, d1, scale;   /* x = (v - d0) * scale, scale = (n-1)/(d1-d0) */
-    double *rgba;           /* n * 4: r, g, b, opacity (uncorrected, per step0) */
+    double *rgba;           /* (n+1) * 4: r, g, b, opacity (uncorrected, per step0);
+                               entry n repeats entry n-1, so a lookup may always
+                               read entries i and i+1 */
     int *nonzero;           /* n+1 prefix counts of entries with opacity > 0 */
 } sf_tf_lut;
 
@@ -70,6 +72,16 @@ static inline void sf_lut_rgba(const sf_tf_lut *lut, double v, double out[4])
 
 #define SF_VOX_BRICK 4
 
+/* What a sample needs to know about its cell's index i0 = floor(p) along one axis,
+ * in one 16-byte entry: the copy offsets of i0 and i1 = min(i0 + 1, N-1), and the
+ * cell's brick index part (brick index along the axis times the brick grid's
+ * stride). */
+typedef struct sf_cell_ent {
+    ptrdiff_t o0;           /* offset of i0 */
+    int d1;                 /* offset of i1 minus that of i0 */
+    int brick;
+} sf_cell_ent;
+
 /* One block's own voxels plus ghosts, copied out of the volume, with per-brick
  * value ranges and their zero-opacity flags for this renderer's transfer function. */
 typedef struct sf_block_data {
@@ -93,6 +105,8 @@ typedef struct sf_block_data {
                                bempty (already times the brick strides), so the ray
                                loop never divides */
     int *bix[3];            /* per cell (from lo): its brick index along the axis */
+    sf_cell_ent *cell[3];   /* per copy index (from clo) along each axis: sf_cell_ent;
+                               the brick part is set for the block's own cells */
     unsigned char *bdist;   /* per brick: Chebyshev distance (in bricks, capped at 255) to
                                the nearest non-empty brick; 0 = non-empty. An empty brick at
                                distance d sits in a cube of 2d-1 bricks a side that are all
@@ -124,6 +138,10 @@ struct sf_renderer {
                                    b's lattice by (b+1) times this,
                                    the deliberately wrong variant of the decomposition test */
     int test_skip_extra;        /* tests only: leap this many bricks too far (wrong skipping) */
+    int simd_avx2;              /* the quad march's AVX2 build may run here: the CPU has AVX2
+                                   and SF_RENDER_NO_AVX2 is not set in the environment (the
+                                   baseline build gives the same bits; the switch is there to
+                                   test it on any machine) */
 };
 
 /* Make (or return the cached) copy of block b. Thread-safe. */
@@ -150,6 +168,14 @@ void sf_view_rect(const sf_view *v, const double a[3], const double b[3], int re
 /* Cast the ray of pixel (x, y) through block b; out gets the four lanes. */
 void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, double out[4],
                  sf_render_stats *st);
+
+/* The same for the 2x2 quad of pixels (x, y) .. (x+nx-1, y+ny-1), nx, ny in 1..2:
+ * out[j] is pixel (x + j % 2, y + j / 2); every ray gets the bits sf_cast_ray
+ * gives it. */
+/* 1 when the quad march's AVX2 build can run on this CPU. */
+int sf_cpu_avx2(void);
+void sf_cast_quad(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, int nx, int ny,
+                  double *out[4], sf_render_stats *st);
 
 static inline void sf_render_stats_add(sf_render_stats *a, const sf_render_stats *b)
 {

@@ -16,6 +16,10 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "render_internal.h"
 
@@ -26,17 +30,26 @@ typedef struct sf_cellq {
     ptrdiff_t o[3][2];
 } sf_cellq;
 
-static inline void sf_cellq_make(const sf_block_data *b, const int dims[3], const double p[3], sf_cellq *q)
+/* The cell of p from the cells' entries (global index i[a] = floor(p[a])). */
+static inline void sf_cellq_from(const sf_cell_ent *const e[3], const int i[3], const double p[3], sf_cellq *q)
 {
     for (int a = 0; a < 3; a++) {
-        int n1 = dims[a] - 1;
-        int i0 = (int)p[a];
-        int i1 = i0 < n1 ? i0 + 1 : n1;
-        const ptrdiff_t *t = b->off[a] - b->clo[a];
-        q->f[a] = p[a] - (double)i0;
-        q->o[a][0] = t[i0];
-        q->o[a][1] = t[i1];
+        q->f[a] = p[a] - (double)i[a];
+        q->o[a][0] = e[a]->o0;
+        q->o[a][1] = e[a]->o0 + e[a]->d1;
     }
+}
+
+static inline void sf_cellq_make(const sf_block_data *b, const int dims[3], const double p[3], sf_cellq *q)
+{
+    (void)dims; /* the entries' i1 is already clamped at the volume's edge */
+    int i[3];
+    const sf_cell_ent *e[3];
+    for (int a = 0; a < 3; a++) {
+        i[a] = (int)p[a];
+        e[a] = b->cell[a] + (i[a] - b->clo[a]);
+    }
+    sf_cellq_from(e, i, p, q);
 }
 
 static inline double sf_lerp(double a, double b, double f) { return a + f * (b - a); }
@@ -95,6 +108,61 @@ static inline void sf_cellq_gradient(const sf_block_data *b, const sf_cellq *q, 
     g[1] = sf_trilerp(gy, q->f);
     g[2] = sf_trilerp(gz, q->f);
 }
+
+/* The value from a copy's voxel array (sf_cellq_value without the corner array). */
+static inline double sf_cellq_value_at(const float *v, const sf_cellq *q)
+{
+    ptrdiff_t x0 = q->o[0][0], x1 = q->o[0][1], a00 = q->o[1][0] + q->o[2][0], a10 = q->o[1][1] + q->o[2][0],
+              a01 = q->o[1][0] + q->o[2][1], a11 = q->o[1][1] + q->o[2][1];
+    double c[8] = {v[x0 + a00], v[x1 + a00], v[x0 + a10], v[x1 + a10],
+                   v[x0 + a01], v[x1 + a01], v[x0 + a11], v[x1 + a11]};
+    return sf_trilerp(c, q->f);
+}
+
+/* The value and the gradient at once, for a copy with vstride 4: each corner's
+ * (value, gx, gy, gz) is one 16-byte load, and the trilinear weights apply to the
+ * four lanes together. Each lane is the same sequence of operations as
+ * sf_trilerp (IEEE double, no contraction: the C standard mode), so lane 0 equals
+ * sf_cellq_value and lanes 1..3 sf_cellq_gradient bit for bit. */
+#if defined(__SSE2__)
+/* x86-64: the four lanes as two SSE2 pairs (value, gx) and (gy, gz); in a file
+ * compiled for AVX the compiler may fuse them. */
+static inline void sf_cellq_value_gradient(const sf_block_data *b, const sf_cellq *q, double out[4])
+{
+    ptrdiff_t o[8];
+    sf_cellq_offsets(q, o);
+    __m128d lo[8], hi[8];
+    for (int k = 0; k < 8; k++) {
+        __m128 x = _mm_loadu_ps(b->vox + o[k]);
+        lo[k] = _mm_cvtps_pd(x);
+        hi[k] = _mm_cvtps_pd(_mm_movehl_ps(x, x));
+    }
+    __m128d fx = _mm_set1_pd(q->f[0]), fy = _mm_set1_pd(q->f[1]), fz = _mm_set1_pd(q->f[2]);
+#define SF_LERP2(a, b, f) _mm_add_pd((a), _mm_mul_pd((f), _mm_sub_pd((b), (a))))
+    __m128d r[2];
+    for (int h = 0; h < 2; h++) {
+        const __m128d *c = h ? hi : lo;
+        __m128d x00 = SF_LERP2(c[0], c[1], fx), x10 = SF_LERP2(c[2], c[3], fx), x01 = SF_LERP2(c[4], c[5], fx),
+                x11 = SF_LERP2(c[6], c[7], fx);
+        r[h] = SF_LERP2(SF_LERP2(x00, x10, fy), SF_LERP2(x01, x11, fy), fz);
+    }
+#undef SF_LERP2
+    _mm_storeu_pd(out, r[0]);
+    _mm_storeu_pd(out + 2, r[1]);
+}
+#else
+static inline void sf_cellq_value_gradient(const sf_block_data *b, const sf_cellq *q, double out[4])
+{
+    double c[4][8];
+    ptrdiff_t o[8];
+    sf_cellq_offsets(q, o);
+    for (int k = 0; k < 8; k++)
+        for (int l = 0; l < 4; l++)
+            c[l][k] = b->vox[o[k] + l];
+    for (int l = 0; l < 4; l++)
+        out[l] = sf_trilerp(c[l], q->f);
+}
+#endif
 
 /* Nearest voxel: round half up, clamped at the volume edge. */
 static inline const float *sf_nearest_ptr(const sf_block_data *b, const int dims[3], const double p[3], int idx[3])

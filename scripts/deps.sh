@@ -4,11 +4,12 @@
 # exact apt-get command is printed and the script fails.
 #
 # Groups: c (C model, renderer, tests), hdl (Verilator, Icarus), synth (Yosys,
-# nextpnr-ice40, icestorm with the chip databases icetime reads), fuzz (clang + libFuzzer runtime), mpi (Open MPI),
-# plot (gnuplot), waves (GTKWave: fst2vcd for VCD output, and the headless check of the
-# save files under Xvfb), valgrind, install (help2man: the man pages from --help),
-# cocotb (Debian's python3 with venv and pip, and Icarus, for the cocotb bench; the Python
-# packages themselves go into build/venv, mk/cocotb.mk).
+# nextpnr-ice40, icestorm with the chip databases icetime reads), fuzz (clang + libFuzzer
+# runtime), mpi (Open MPI), plot (gnuplot), waves (GTKWave: fst2vcd for VCD output, and the
+# headless check of the save files under Xvfb), valgrind, install (help2man: the man pages
+# from --help), cocotb (Debian's python3 with venv and pip, and Icarus, for the cocotb
+# bench; the Python packages themselves go into build/venv, mk/cocotb.mk), peers (VTK,
+# Xvfb, VolPack: make bench-peers).
 set -euo pipefail
 
 # check kind:probe:package — kind is cmd (on PATH), pc (pkg-config module) or file.
@@ -23,6 +24,7 @@ declare -A GROUP=(
   [valgrind]="cmd:valgrind:valgrind"
   [install]="cmd:help2man:help2man cmd:install:coreutils"
   [cocotb]="file:/usr/bin/python3:python3 file:/usr/lib/python3.11/ensurepip/__init__.py:python3-venv cmd:iverilog:iverilog cmd:gcc:gcc"
+  [peers]="cmd:xvfb-run:xvfb cmd:xauth:xauth file:/usr/lib/python3/dist-packages/vtkmodules/__init__.py:python3-vtk9 file:/usr/include/volpack.h:libvolpack1-dev"
 )
 
 missing=()
