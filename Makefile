@@ -29,7 +29,7 @@ deps:
 # Every fragment appends its test targets to TESTS; the runner runs each one,
 # counts the PASS/FAIL lines it prints and ends with the one summary line.
 test: deps
-	@tests/run_all.sh $(TESTS)
+	@tests/run_all.sh --readme README.md $(TESTS)
 
 lint: $(LINT_TARGETS)
 

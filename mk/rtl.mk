@@ -31,3 +31,11 @@ lint-rtl: | deps-hdl
 	if [ -n "$$out" ]; then echo "$$out"; echo "lint-rtl: iverilog warnings"; exit 1; fi; \
 	echo "lint-rtl: verilator -Wall and iverilog -g2005 -Wall clean on $(words $(RTL_SRCS)) files and the $(words $(FLOOR_SRCS)) benchmark floor chips"
 HELP_LINES += "make lint-rtl           verilator -Wall + iverilog -g2005 -Wall on rtl/*.v"
+
+# Every illegal parameter stops elaboration in each tool; the RTL's defaults are the C
+# model's (tests/test_params.sh).
+.PHONY: test-params
+TESTS += test-params
+HELP_LINES += "make test-params             illegal sf_comp/sf_mul parameters stop Verilator, Icarus and Yosys; defaults = the C model's"
+test-params: | deps-hdl deps-synth
+	@tests/test_params.sh

@@ -76,4 +76,17 @@ if [[ $old == 0000000 && $old != "$now" ]]; then
 else
   fail report-current-check-fails "the staleness check read '$old' from the fixture"
 fi
+# 4. the README's figures are checked by the runner (tests/run_all.sh --readme): a README
+#    that states the right figures for a one-target run passes, one that states a wrong
+#    target count fails
+printf '`make test` takes about 1 minutes on a 2-core machine (1 targets, about %d checks;\n' \
+  "$(tests/run_all.sh test-layers | tail -1 | awk '{print $1 + $3}')" >"$T/README-good.md"
+sed 's/(1 targets/(2 targets/' "$T/README-good.md" >"$T/README-bad.md"
+good=$(tests/run_all.sh --readme "$T/README-good.md" test-layers | grep readme-figures)
+bad=$(tests/run_all.sh --readme "$T/README-bad.md" test-layers | grep readme-figures)
+if [[ $good == PASS* && $bad == FAIL* ]]; then
+  pass readme-figures-checked "right figures pass, a wrong target count fails: ${bad#FAIL }"
+else
+  fail readme-figures-checked "good: '$good'; bad: '$bad'"
+fi
 ((fails == 0))
