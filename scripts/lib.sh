@@ -18,7 +18,7 @@ fails=${fails:-0}
 
 pass() { echo "PASS ${SF_TEST_PREFIX:-}$1${2:+: $2}"; }
 fail() { echo "FAIL ${SF_TEST_PREFIX:-}$1${2:+: $2}"; fails=$((fails + 1)); }
-check() { if [[ $2 == 0 ]]; then pass "$1" "$3"; else fail "$1" "$3"; fi; }
+check() { if [[ $2 == 0 ]]; then pass "$1" "${3:-}"; else fail "$1" "${3:-}"; fi; }
 finish() { ((fails == 0)); exit $?; }
 
 rtl_files() { sed -e '/^#/d' -e '/^$/d' -e "s|^|$SF_ROOT/rtl/|" "$SF_ROOT/rtl/$1"; }
