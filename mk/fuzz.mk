@@ -20,6 +20,7 @@ FUZZ_LAYER_vtk     := volume
 FUZZ_LAYER_raw     := volume
 FUZZ_LAYER_scene   := scene
 FUZZ_LAYER_vectors := vectors
+FUZZ_LAYER_stil    := vectors
 fuzz_layer_srcs = $(foreach l,$(FUZZ_LAYER_$(1)) $(LAYER_DEPS_$(FUZZ_LAYER_$(1))),$(call layer_srcs,$(l)))
 fuzz_objs = $(patsubst %.c,$(BUILD)/fuzz/obj/%.o,$(call fuzz_layer_srcs,$(1)))
 # make test: seconds per target; make fuzz: seconds per target (capped at FUZZ_RUNS execs).

@@ -175,3 +175,10 @@ test-valgrind: $(RB)/valgrind_canary tree-tools $(BUILD)/soak/libsoak.a | deps-h
 TESTS += test-soak-smoke test-valgrind
 HELP_LINES += "make soak               10^8 beats through the 64-leaf tree, random stalls, every beat checked"
 HELP_LINES += "make test-valgrind      the Verilated tree harness and soak under valgrind memcheck"
+
+# ---- STIL -------------------------------------------------------------------------
+.PHONY: test-stil
+TESTS += test-stil
+test-stil: $(CHIP_VECGEN) $(BIN)/semiframe-vec-san | deps-hdl
+	@tests/test_stil.sh $(CHIP_VECGEN) $(BIN)/semiframe-vec-san
+HELP_LINES += "make test-stil          vector sets as STIL: round trip, replay of the read-back set, damaged files refused"

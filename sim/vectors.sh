@@ -191,6 +191,19 @@ tg=${VEC_TREE_GRID:-3x1x1}
 tree_case "$tg" "$tg" scene 32x24 --frames 2
 tree_case 2x2x2_culled 2x2x2 10110111 16x12 --persp-en 1 --front-bits 10110 --tag-w 2 --frames 3
 
+# 4b. every set as STIL (vectors.stil beside its files), read back file for file
+for d in "$out"/*/; do
+  d=${d%/}
+  [[ -f $d/meta.txt ]] || continue
+  if "$VECCHECK" --quiet --stil "$d/vectors.stil" "$d" && "$VECCHECK" --quiet --from-stil "$d/stil-back" "$d/vectors.stil" &&
+    for f in meta.txt in.hex exp.hex; do cmp -s <(grep -v '^//' "$d/$f") "$d/stil-back/$f" || exit 1; done; then
+    pass "vectors-stil $(basename "$d")" "$d/vectors.stil ($(stat -c %s "$d/vectors.stil") bytes) read back file for file"
+  else
+    fail "vectors-stil $(basename "$d")" "the set read back from $d/vectors.stil differs"
+  fi
+  rm -rf "$d/stil-back"
+done
+
 # 5. toggle coverage of the chip by the chip sets (Verilator, same bench)
 if ((cover)); then
   cdir=$BUILD/sim-vectors/cov-w${W}r$R

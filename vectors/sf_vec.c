@@ -111,6 +111,64 @@ sf_vec_val sf_vec_tdata(const uint32_t px[4], int w)
     return v;
 }
 
+const sf_vec_timing SF_VEC_TIMING_DEFAULT = {100000, 50000, 0, 40000};
+
+void sf_vec_write_timing(FILE *f, const sf_vec_timing *t)
+{
+    fprintf(f, "PERIOD_PS %ld\nCLK_RISE_PS %ld\nDRIVE_PS %ld\nSTROBE_PS %ld\n", t->period_ps, t->clk_rise_ps,
+            t->drive_ps, t->strobe_ps);
+}
+
+int sf_vec_fields(const sf_vec_info *v, int out, sf_vec_port **p)
+{
+    int n = v->tree ? sf_vec_tree_ports(out, v->w, v->n, v->nc, v->tag_w, v->leaf_tu, NULL)
+                    : sf_vec_chip_ports(out, v->w, v->tag_w, v->pass_w, NULL);
+    *p = malloc((size_t)n * sizeof **p);
+    if (!*p)
+        return -1;
+    if (v->tree)
+        sf_vec_tree_ports(out, v->w, v->n, v->nc, v->tag_w, v->leaf_tu, *p);
+    else
+        sf_vec_chip_ports(out, v->w, v->tag_w, v->pass_w, *p);
+    return n;
+}
+
+void sf_vec_line_bits(const char *s, const sf_vec_port *p, int nf, char *bits)
+{
+    for (int i = 0; i < nf; i++) {
+        if (i && sep_before(p[i - 1].width, p[i].width))
+            s++;
+        int w = p[i].width, nd = (w + 3) / 4;
+        for (int d = nd - 1; d >= 0; d--, s++) {
+            int top = 4 * d + 4 > w ? w - 4 * d : 4; /* bits of this digit inside the field */
+            int v = *s >= 'a' ? *s - 'a' + 10 : *s >= 'A' && *s != 'X' ? *s - 'A' + 10 : *s - '0';
+            for (int b = top - 1; b >= 0; b--)
+                *bits++ = *s == 'x' || *s == 'X' ? 'x' : (char)('0' + (v >> b & 1));
+        }
+    }
+}
+
+int sf_vec_bits_line(FILE *f, const sf_vec_port *p, int nf, const char *bits)
+{
+    for (int i = 0; i < nf; i++) {
+        if (i && sep_before(p[i - 1].width, p[i].width))
+            fputc('_', f);
+        int w = p[i].width, nd = (w + 3) / 4;
+        for (int d = nd - 1; d >= 0; d--) {
+            int top = 4 * d + 4 > w ? w - 4 * d : 4, v = 0, nx = 0;
+            for (int b = top - 1; b >= 0; b--, bits++) {
+                nx += *bits == 'x';
+                v |= (*bits == '1') << b;
+            }
+            if (nx && nx != top)
+                return i;
+            fputc(nx ? 'x' : "0123456789abcdef"[v], f);
+        }
+    }
+    fputc('\n', f);
+    return -1;
+}
+
 /* ------------------------------------------------------------------ lines */
 
 /* One line of a buffer: [s, s + n), without its "\n" or "\r\n". */
@@ -160,18 +218,20 @@ static const char *printable(const char *s, size_t n, char out[48])
 
 enum {
     K_KIND, K_W, K_ROUND, K_MUL_LEVELS, K_OUT_DEPTH, K_TAG_W, K_PASS_W, K_N, K_NC, K_GRID, K_KEEP, K_LEAF_TU,
-    K_CYCLES, K_BEATS_OUT, K_IN, K_OUT, NKEYS
+    K_CYCLES, K_BEATS_OUT, K_PERIOD, K_CLK_RISE, K_DRIVE, K_STROBE, K_IN, K_OUT, NKEYS
 };
-static const char *const KEY[NKEYS] = {"KIND", "W",    "ROUND", "MUL_LEVELS", "OUT_DEPTH", "TAG_W",
-                                       "PASS_W", "N",  "NC",    "GRID",       "KEEP",      "LEAF_TU",
-                                       "CYCLES", "BEATS_OUT", "IN", "OUT"};
+static const char *const KEY[NKEYS] = {"KIND",      "W",         "ROUND",       "MUL_LEVELS", "OUT_DEPTH",
+                                       "TAG_W",     "PASS_W",    "N",           "NC",         "GRID",
+                                       "KEEP",      "LEAF_TU",   "CYCLES",      "BEATS_OUT",  "PERIOD_PS",
+                                       "CLK_RISE_PS", "DRIVE_PS", "STROBE_PS",  "IN",         "OUT"};
 /* integer keys' ranges (KIND, GRID, KEEP, IN, OUT are not integers) */
-static const long LO[NKEYS] = {0, 8, 0, 1, 0, 1, 0, 2, 1, 0, 0, 5, 1, 0, 0, 0};
-static const long HI[NKEYS] = {0, 24, 1, 8, 4096, 16, 60, SF_VEC_MAX_LEAVES, SF_VEC_MAX_LEAVES - 1, 0, 0, 64,
-                               SF_VEC_MAX_CYCLES, SF_VEC_MAX_CYCLES, 0, 0};
+static const long LO[NKEYS] = {0, 8, 0, 1, 0, 1, 0, 2, 1, 0, 0, 5, 1, 0, 1, 1, 0, 1, 0, 0};
+static const long HI[NKEYS] = {0,  24, 1, 8, 4096, 16, 60, SF_VEC_MAX_LEAVES, SF_VEC_MAX_LEAVES - 1, 0, 0, 64,
+                               SF_VEC_MAX_CYCLES, SF_VEC_MAX_CYCLES, SF_VEC_MAX_PS, SF_VEC_MAX_PS, SF_VEC_MAX_PS,
+                               SF_VEC_MAX_PS, 0, 0};
 /* which keys each kind has */
-static const int IN_CHIP[NKEYS] = {1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 1, 1, 1, 1};
-static const int IN_TREE[NKEYS] = {1, 1, 1, 0, 0, 1, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1};
+static const int IN_CHIP[NKEYS] = {1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1};
+static const int IN_TREE[NKEYS] = {1, 1, 1, 0, 0, 1, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
 
 static int is_list_key(int k) { return k == K_IN || k == K_OUT; }
 static int is_word_key(int k) { return k == K_KIND || k == K_GRID || k == K_KEEP; }
@@ -256,6 +316,10 @@ static int parse_meta(const char *dir, const char *buf, size_t len, meta *m, sf_
                           v[K_LEAF_TU], v[K_N], v[K_TAG_W], 3 + v[K_TAG_W] + 1, 3 + v[K_TAG_W] + v[K_N] - 1);
     if (v[K_BEATS_OUT] > v[K_CYCLES])
         return sf_err_set(err, "%s/meta.txt: BEATS_OUT %ld is more than CYCLES %ld", dir, v[K_BEATS_OUT], v[K_CYCLES]);
+    if (!(v[K_DRIVE] < v[K_STROBE] && v[K_STROBE] < v[K_CLK_RISE] && v[K_CLK_RISE] < v[K_PERIOD]))
+        return sf_err_set(err, "%s/meta.txt: timing DRIVE_PS %ld, STROBE_PS %ld, CLK_RISE_PS %ld, PERIOD_PS %ld: "
+                          "a cycle drives, then strobes, then raises the clock, each before the next",
+                          dir, v[K_DRIVE], v[K_STROBE], v[K_CLK_RISE], v[K_PERIOD]);
     return 0;
 }
 
@@ -446,6 +510,43 @@ static int check_line(const layout *L, int ln, const line *l, long *x, sf_err *e
 
 /* ------------------------------------------------------------------ a set */
 
+/* meta.txt's figures into *info (the field counts and the cycles' are the caller's). */
+static void meta_info(const meta *m, sf_vec_info *info)
+{
+    info->tree = m->tree;
+    info->w = (int)m->val[K_W];
+    info->round = (int)m->val[K_ROUND];
+    info->tag_w = (int)m->val[K_TAG_W];
+    info->mul_levels = (int)m->val[K_MUL_LEVELS];
+    info->out_depth = (int)m->val[K_OUT_DEPTH];
+    info->pass_w = (int)m->val[K_PASS_W];
+    info->n = (int)m->val[K_N];
+    info->nc = (int)m->val[K_NC];
+    info->leaf_tu = (int)m->val[K_LEAF_TU];
+    info->timing = (sf_vec_timing){m->val[K_PERIOD], m->val[K_CLK_RISE], m->val[K_DRIVE], m->val[K_STROBE]};
+}
+
+int sf_vec_parse_meta(const char *dir, const char *meta_s, size_t meta_len, sf_vec_info *info, sf_err *err)
+{
+    memset(info, 0, sizeof *info);
+    meta m;
+    memset(&m, 0, sizeof m);
+    sf_vec_port *fi = NULL, *fe = NULL;
+    int nfi = 0, nfe = 0;
+    int rc = parse_meta(dir, meta_s, meta_len, &m, err) || parse_list(dir, &m, 0, &fi, &nfi, err) ||
+             parse_list(dir, &m, 1, &fe, &nfe, err);
+    free(fi);
+    free(fe);
+    if (rc)
+        return -1;
+    meta_info(&m, info);
+    info->in_fields = nfi;
+    info->out_fields = nfe;
+    info->cycles = m.val[K_CYCLES];
+    info->beats_out = m.val[K_BEATS_OUT];
+    return 0;
+}
+
 int sf_vec_parse(const char *dir, const char *meta_s, size_t meta_len, const char *in, size_t in_len,
                  const char *exp, size_t exp_len, sf_vec_info *info, sf_err *err)
 {
@@ -500,16 +601,7 @@ int sf_vec_parse(const char *dir, const char *meta_s, size_t meta_len, const cha
                    "says BEATS_OUT %ld", dir, beats, m.val[K_BEATS_OUT]);
         goto out;
     }
-    info->tree = m.tree;
-    info->w = (int)m.val[K_W];
-    info->round = (int)m.val[K_ROUND];
-    info->tag_w = (int)m.val[K_TAG_W];
-    info->mul_levels = (int)m.val[K_MUL_LEVELS];
-    info->out_depth = (int)m.val[K_OUT_DEPTH];
-    info->pass_w = (int)m.val[K_PASS_W];
-    info->n = (int)m.val[K_N];
-    info->nc = (int)m.val[K_NC];
-    info->leaf_tu = (int)m.val[K_LEAF_TU];
+    meta_info(&m, info);
     info->in_fields = nfi;
     info->out_fields = nfe;
     info->cycles = cycles;

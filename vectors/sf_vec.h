@@ -35,6 +35,22 @@
 #define SF_VEC_MAX_CYCLES 100000000L
 #define SF_VEC_MAX_LEAVES 4096
 #define SF_VEC_MAX_WIDTH 128 /* widest field (tree tdata of a leaf: 4W <= 96) */
+#define SF_VEC_MAX_PS 1000000000L /* longest tester period: 1 ms */
+
+/* A set's tester timing, every cycle the same (meta.txt PERIOD_PS, CLK_RISE_PS,
+ * DRIVE_PS, STROBE_PS; docs/vectors.md, "Tester timing"): a cycle starts with the
+ * inputs driven at drive_ps, the outputs are strobed at strobe_ps, the clock rises at
+ * clk_rise_ps and falls at the end of the period; 0 <= drive < strobe < clk_rise < period.
+ * Outputs change after the rising edge (clock-to-out), so they are stable from
+ * clk_rise - period + tco_max to clk_rise + tco_min; inputs hold from drive until the
+ * next drive: setup clk_rise - drive, hold period - clk_rise + drive. */
+typedef struct sf_vec_timing {
+    long period_ps, clk_rise_ps, drive_ps, strobe_ps;
+} sf_vec_timing;
+
+/* The writers' timing: a 10 MHz tester cycle, clock rising at 50 ns, inputs driven at 0,
+ * outputs strobed at 40 ns (docs/vectors.md derives it from the chip's STA). */
+extern const sf_vec_timing SF_VEC_TIMING_DEFAULT;
 
 typedef struct sf_vec_info {
     int tree;       /* 0 = chip set, 1 = tree set */
@@ -47,6 +63,7 @@ typedef struct sf_vec_info {
     long beats_out; /* output handshakes = meta.txt's BEATS_OUT */
     long dont_care; /* 'x' digits in exp.hex (not compared) */
     long x_inputs;  /* 'x' digits in in.hex (X driven into the design) */
+    sf_vec_timing timing;
 } sf_vec_info;
 
 /* One field of a vector line: a port (or a leaf's / chip's part of one) and its bits. */
@@ -61,6 +78,23 @@ int sf_vec_chip_ports(int out, int w, int tag_w, int pass_w, sf_vec_port *p);
 /* The same for a tree of n leaves and nc chips (leaf tuser leaf_tu bits, root tuser
  * 3 + tag_w bits). */
 int sf_vec_tree_ports(int out, int w, int n, int nc, int tag_w, int leaf_tu, sf_vec_port *p);
+
+/* The set's in.hex (out = 0) or exp.hex (out = 1) fields, allocated into *p (free it);
+ * returns how many, or -1 when out of memory. */
+int sf_vec_fields(const sf_vec_info *v, int out, sf_vec_port **p);
+
+/* meta.txt's four timing lines. */
+void sf_vec_write_timing(FILE *f, const sf_vec_timing *t);
+
+/* The bits of a checked vector line (s: its characters, fields p[0..nf-1]) as characters
+ * '0', '1', 'x', every field most significant bit first, one after another (no
+ * separators; the unused top bits of a hex digit left out): sum of the widths in all. */
+void sf_vec_line_bits(const char *s, const sf_vec_port *p, int nf, char *bits);
+
+/* The inverse: a vector line (and "\n") from such bits. Returns -1, or the index of the
+ * first field where one hex digit would hold both 'x' and 0/1 bits (nothing sensible
+ * is then written for it). */
+int sf_vec_bits_line(FILE *f, const sf_vec_port *p, int nf, const char *bits);
 
 /* "KEY name:width name:width ...\n" (KEY = "IN" or "OUT"). */
 void sf_vec_write_list(FILE *f, const char *key, const sf_vec_port *p, int n);
@@ -82,6 +116,10 @@ sf_vec_val sf_vec_tdata(const uint32_t px[4], int w);
  * ("<dir>/in.hex:12: ..."). 0 and *info filled, or -1 with the message in err. */
 int sf_vec_parse(const char *dir, const char *meta, size_t meta_len, const char *in, size_t in_len,
                  const char *exp, size_t exp_len, sf_vec_info *info, sf_err *err);
+
+/* Check meta.txt alone (its keys, ranges, timing and field lists) and fill *info from
+ * it (cycles and beats_out as meta.txt states them; dont_care and x_inputs 0). */
+int sf_vec_parse_meta(const char *dir, const char *meta, size_t meta_len, sf_vec_info *info, sf_err *err);
 
 /* Read dir/meta.txt, dir/in.hex and dir/exp.hex and check them (sf_vec_parse). */
 int sf_vec_read(const char *dir, sf_vec_info *info, sf_err *err);

@@ -129,6 +129,7 @@ int chip_vec_close(chip_vec *v, sf_err *err)
         return -1;
     fprintf(m, "KIND chip\nW %d\nROUND %d\nMUL_LEVELS %d\nOUT_DEPTH %d\nTAG_W %d\nPASS_W %d\nCYCLES %ld\nBEATS_OUT %ld\n",
             v->w, v->round, v->mul_levels, v->out_depth, v->tag_w, v->pass_w, v->cycles, v->beats_out);
+    sf_vec_write_timing(m, &SF_VEC_TIMING_DEFAULT);
     sf_vec_write_list(m, "IN", v->pin, v->nin);
     sf_vec_write_list(m, "OUT", v->pout, v->nout);
     if (fclose(m))

@@ -383,6 +383,7 @@ int main(int argc, char **argv)
     }
     fprintf(fm, "KIND tree\nW %d\nROUND %d\nN %d\nNC %d\nGRID %s\nKEEP %s\nTAG_W %d\nLEAF_TU %d\nCYCLES %ld\n"
                 "BEATS_OUT %zu\n", W, round, N, NC, grid_s, keep_s, tw, leaf_tu, cycles, got);
+    sf_vec_write_timing(fm, &SF_VEC_TIMING_DEFAULT);
     sf_vec_write_list(fm, "IN", pin, nin);
     sf_vec_write_list(fm, "OUT", pout, nout);
     if (fclose(fm)) {

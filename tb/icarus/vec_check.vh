@@ -156,6 +156,9 @@ task read_meta;
                     meta_seen[3] = 1'b1;
                 end else if (meta_tok == "BEATS_OUT") begin
                     want_beats = meta_v;
+                end else if (meta_tok == "PERIOD_PS" || meta_tok == "CLK_RISE_PS" || meta_tok == "DRIVE_PS" ||
+                             meta_tok == "STROBE_PS") begin
+                    // the tester's timing: this bench keeps its own (inputs, compare, edge)
                 end else if (bench_param(meta_tok) != meta_v) begin
                     if (bench_param(meta_tok) == -1)
                         $sformat(msg, "%0s: not a key of a %0s set", meta_tok, BENCH_KIND);

@@ -170,6 +170,7 @@ G=$D/g
 good() { # good DIR: write the set
   mkdir -p "$1"
   printf 'KIND chip\nW 8\nROUND 1\nMUL_LEVELS 1\nOUT_DEPTH 0\nTAG_W 4\nPASS_W 0\nCYCLES 3\nBEATS_OUT 1\n' >"$1/meta.txt"
+  printf 'PERIOD_PS 100000\nCLK_RISE_PS 50000\nDRIVE_PS 0\nSTROBE_PS 40000\n' >>"$1/meta.txt"
   printf 'IN rst:1 s_axis_a_tvalid:1 s_axis_a_tlast:1 s_axis_b_tvalid:1 s_axis_b_tlast:1 m_axis_tready:1 s_axis_a_tuser:7 s_axis_b_tuser:7 s_axis_a_tdata:32 s_axis_b_tdata:32\n' >>"$1/meta.txt"
   printf 'OUT s_axis_a_tready:1 s_axis_b_tready:1 m_axis_tvalid:1 m_axis_tlast:1 stat_sat:1 stat_sync_err:1 stat_drop:1 m_axis_tuser:7 m_axis_tdata:32\n' >>"$1/meta.txt"
   printf '// in\n100001_00_00_00000000_00000000\n011111_01_01_0000ffff_0000ffff\n000001_00_00_00000000_00000000\n' >"$1/in.hex"
@@ -197,6 +198,8 @@ vcase "meta.txt: OUT lists a port twice" "meta.txt" "sed -i '/^OUT /s/stat_drop:
 vcase "meta.txt: IN without a port" "meta.txt" "sed -i '/^IN /s/ s_axis_b_tlast:1//' meta.txt"
 vcase "meta.txt: a field width that is not the port's" "meta.txt" "sed -i '/^OUT /s/m_axis_tdata:32/m_axis_tdata:31/' meta.txt"
 vcase "meta.txt: TAG_W that the tuser fields do not have" "meta.txt" "sed -i 's/^TAG_W 4/TAG_W 5/' meta.txt"
+vcase "meta.txt: the strobe after the clock edge" "meta.txt" "sed -i 's/^STROBE_PS 40000/STROBE_PS 60000/' meta.txt"
+vcase "meta.txt: no tester period" "meta.txt" "sed -i '/^PERIOD_PS/d' meta.txt"
 vcase "meta.txt: a field not NAME:WIDTH" "meta.txt" "sed -i '/^IN /s/rst:1/rst/' meta.txt"
 vcase "in.hex: a line one digit short" "in.hex" "sed -i '3s/_0000ffff\$/_000ffff/' in.hex"
 vcase "in.hex: a one-bit port given 2" "in.hex" "sed -i '3s/^01/02/' in.hex"
