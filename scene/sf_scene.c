@@ -138,8 +138,9 @@ static const char *skip_ws(const char *p)
     return p;
 }
 
-/* Parse n doubles separated by spaces and/or commas. */
-static int parse_doubles(const char *v, double *out, int n)
+/* n numbers separated by spaces and/or commas: each is read by one(p, &end, i), which
+ * stores it and returns 0, or -1 when [p, ...) is no such number. */
+static int parse_list(const char *v, int n, int (*one)(const char *p, char **end, void *out, int i), void *out)
 {
     const char *p = v;
     for (int i = 0; i < n; i++) {
@@ -148,35 +149,37 @@ static int parse_doubles(const char *v, double *out, int n)
             p = skip_ws(p + 1);
         char *end;
         errno = 0;
-        double d = strtod(p, &end);
-        if (end == p || errno == ERANGE || !isfinite(d))
+        if (one(p, &end, out, i))
             return -1;
-        out[i] = d;
         p = end;
     }
     return *skip_ws(p) ? -1 : 0;
 }
 
-static int parse_ints(const char *v, int *out, int n)
+static int one_double(const char *p, char **end, void *out, int i)
 {
-    const char *p = v;
-    for (int i = 0; i < n; i++) {
-        p = skip_ws(p);
-        if (i > 0 && *p == ',')
-            p = skip_ws(p + 1);
-        char *end;
-        errno = 0;
-        long l = strtol(p, &end, 10);
-        if (end == p || errno == ERANGE || l < -1000000000L || l > 1000000000L)
-            return -1;
-        /* "2.5" must not read as 2 */
-        if (*end == '.' || *end == 'e' || *end == 'E')
-            return -1;
-        out[i] = (int)l;
-        p = end;
-    }
-    return *skip_ws(p) ? -1 : 0;
+    double d = strtod(p, end);
+    if (*end == p || errno == ERANGE || !isfinite(d))
+        return -1;
+    ((double *)out)[i] = d;
+    return 0;
 }
+
+static int one_int(const char *p, char **end, void *out, int i)
+{
+    long l = strtol(p, end, 10);
+    if (*end == p || errno == ERANGE || l < -1000000000L || l > 1000000000L)
+        return -1;
+    /* "2.5" must not read as 2 */
+    if (**end == '.' || **end == 'e' || **end == 'E')
+        return -1;
+    ((int *)out)[i] = (int)l;
+    return 0;
+}
+
+/* Parse n doubles / n ints separated by spaces and/or commas. */
+static int parse_doubles(const char *v, double *out, int n) { return parse_list(v, n, one_double, out); }
+static int parse_ints(const char *v, int *out, int n) { return parse_list(v, n, one_int, out); }
 
 static int parse_bool(const char *v, int *out)
 {
