@@ -15,7 +15,9 @@
  * meta.txt's CYCLES and BEATS_OUT. Parameters W, ROUND, MUL_LEVELS, OUT_DEPTH, TAG_W,
  * PASS_W must be those in meta.txt (-P...; the bench checks). With -DSF_CHECKED the
  * chip is sf_comp_checked (protocol monitors on every port, framing checks off: the
- * vectors break framing on purpose to test stat_sync_err and stat_drop).
+ * vectors break framing on purpose to test stat_sync_err and stat_drop); with
+ * -DSF_GATE_LEVEL it is a gate-level netlist of sf_comp (no parameters: the netlist's
+ * are the defaults, and the bench's must equal them).
  */
 
 `resetall
@@ -66,6 +68,10 @@ wire          stat_sat, stat_sync_err, stat_drop;
 `ifdef SF_CHECKED
 sf_comp_checked #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .OUT_DEPTH(OUT_DEPTH), .TAG_W(TAG_W),
                   .PASS_W(PASS_W), .CHECK_FATAL(0), .CHECK_FRAME(0)) dut (
+`elsif SF_GATE_LEVEL
+// a gate-level netlist of the chip: built for its default parameters, which the bench's
+// must then be (meta.txt is checked against them)
+sf_comp dut (
 `else
 sf_comp #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .OUT_DEPTH(OUT_DEPTH), .TAG_W(TAG_W),
           .PASS_W(PASS_W)) dut (
