@@ -5,7 +5,9 @@
 #
 # Groups: c (C model, renderer, tests), hdl (Verilator, Icarus), synth (Yosys,
 # nextpnr-ice40, icestorm), fuzz (clang + libFuzzer runtime), mpi (Open MPI),
-# plot (gnuplot), waves (GTKWave, only for viewing).
+# plot (gnuplot), waves (GTKWave, only for viewing), asic-smoke (qflow's synthesis with the
+# OSU 0.35 um library), asic (the whole standard-cell flow of syn/asic/: qflow and the tools
+# it drives, both OSU libraries, KLayout under Xvfb for the layout picture).
 set -euo pipefail
 
 # check kind:probe:package — kind is cmd (on PATH), pc (pkg-config module) or file.
@@ -17,6 +19,8 @@ declare -A GROUP=(
   [mpi]="cmd:mpicc:libopenmpi-dev cmd:mpirun:openmpi-bin"
   [plot]="cmd:gnuplot:gnuplot-nox"
   [waves]="cmd:gtkwave:gtkwave"
+  [asic-smoke]="cmd:yosys:yosys cmd:tcsh:tcsh cmd:qflow:qflow file:/usr/lib/qflow/scripts/synthesize.sh:qflow file:/usr/lib/qflow/bin/blifFanout:qflow file:/usr/share/qflow/tech/osu035/osu035.sh:qflow-tech-osu035 file:/usr/share/qflow/tech/osu035/osu035_stdcells.lib:qflow-tech-osu035"
+  [asic]="cmd:yosys:yosys cmd:tcsh:tcsh cmd:qflow:qflow file:/usr/lib/qflow/bin/rc2dly:qflow file:/usr/lib/qflow/scripts/placement.sh:qflow cmd:graywolf:graywolf file:/usr/lib/graywolf/bin/TimberWolfSC:graywolf cmd:qrouter:qrouter file:/usr/lib/qrouter/qrouter.tcl:qrouter cmd:magic:magic cmd:netgen-lvs:netgen-lvs cmd:sta:opensta cmd:klayout:klayout cmd:xvfb-run:xvfb cmd:xauth:xauth file:/usr/share/qflow/tech/osu035/osu035.sh:qflow-tech-osu035 file:/usr/share/qflow/tech/osu035/osu035_stdcells.lib:qflow-tech-osu035 file:/usr/share/qflow/tech/osu035/osu035_stdcells.lef:qflow-tech-osu035 file:/usr/share/qflow/tech/osu035/osu035_stdcells.sp:qflow-tech-osu035 file:/usr/share/qflow/tech/osu035/SCN4M_SUBM.20.tech:qflow-tech-osu035 file:/usr/share/qflow/tech/osu035/osu035_setup.tcl:qflow-tech-osu035 file:/usr/share/qflow/tech/osu018/osu018.sh:qflow-tech-osu018 file:/usr/share/qflow/tech/osu018/osu018_stdcells.lib:qflow-tech-osu018 file:/usr/share/qflow/tech/osu018/osu018_stdcells.lef:qflow-tech-osu018 file:/usr/share/qflow/tech/osu018/osu018_stdcells.sp:qflow-tech-osu018 file:/usr/share/qflow/tech/osu018/SCN6M_SUBM.10.tech:qflow-tech-osu018 file:/usr/share/qflow/tech/osu018/osu018_setup.tcl:qflow-tech-osu018"
 )
 
 missing=()
