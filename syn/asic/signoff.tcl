@@ -56,13 +56,13 @@ foreach g {m_axis_tdata m_axis_tvalid m_axis_tuser m_axis_tlast s_axis_a_tready 
   puts "@@ out_min $g"
   report_checks -to [get_ports ${g}*] -path_delay min -format end -digits 3
 }
+# Clock insertion delay from the clk pin (rising edge) to the flip-flops: its spread is
+# the skew of the buffered clock tree.
 puts "@@ clock_latency_max"
-report_checks -path_delay max -from [get_ports clk] -to [all_registers -clock_pins] -unconstrained \
-  -format end -digits 3
+report_checks -path_delay max -rise_from [get_ports clk] -to [all_registers -clock_pins] \
+  -unconstrained -format end -digits 3
 puts "@@ clock_latency_min"
-report_checks -path_delay min -from [get_ports clk] -to [all_registers -clock_pins] -unconstrained \
-  -format end -digits 3
-puts "@@ clock_skew"
-report_clock_skew -clock clk -digits 3
+report_checks -path_delay min -rise_from [get_ports clk] -to [all_registers -clock_pins] \
+  -unconstrained -format end -digits 3
 puts "@@ end"
 exit

@@ -40,6 +40,7 @@ for g in m_axis_tdata m_axis_tvalid m_axis_tuser m_axis_tlast s_axis_a_tready s_
   need "pin_cq_min_ns.$g" "$(end_col "out_min $g" 2)"
 done
 lat_col() { section "$1" | awk '/INF/ && /\/CLK/ { print $(NF - 2); exit }'; }
-need clock_latency_max_ns "$(lat_col clock_latency_max)"
-need clock_latency_min_ns "$(lat_col clock_latency_min)"
-need clock_skew_ns "$(section clock_skew | awk 'NF == 3 && $3 ~ /^-?[0-9.]+$/ { print $3; exit }')"
+lmax=$(lat_col clock_latency_max) lmin=$(lat_col clock_latency_min)
+need clock_latency_max_ns "$lmax"
+need clock_latency_min_ns "$lmin"
+need clock_skew_ns "$(awk -v a="$lmax" -v b="$lmin" 'BEGIN { printf "%.3f", a - b }')"
