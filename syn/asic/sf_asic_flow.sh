@@ -29,7 +29,7 @@ cfg=$here/$tech.cfg
 [[ -f $cfg ]] || die "no configuration $cfg"
 # shellcheck source=/dev/null
 source "$cfg"
-for k in PERIOD_NS DENSITY PLACE_FAST FANOUT_OPTIONS OUT_LOAD_PF IN_SLEW_NS MIN_AREA_UM2; do
+for k in PERIOD_NS DENSITY PLACE_FAST FANOUT_OPTIONS OUT_LOAD_PF IN_SLEW_NS MIN_AREA_UM2 ROW_SEP; do
   [[ -n ${!k:-} ]] || die "$cfg does not set $k"
 done
 for t in qflow yosys graywolf qrouter magic netgen-lvs sta; do
@@ -104,14 +104,15 @@ set leffile = "$lef"
 EOF
   # GrayWolf parameters: the technology's, then ours (a later line wins), then the
   # effort setting of the configuration. qflow keeps a layout/*.par newer than the tech's.
-  { cat "$techdir/$tech.par"; echo; cat "$here/graywolf.par"; echo "TWSC*fast : $PLACE_FAST"; } \
-    >"$out/layout/$top.par"
+  { cat "$techdir/$tech.par"; echo; cat "$here/graywolf.par"
+    echo "TWSC*fast : $PLACE_FAST"; echo "*rowSep : $ROW_SEP 0"; } >"$out/layout/$top.par"
   sed -e "s/@PERIOD_NS@/$PERIOD_NS/g" -e "s/@OUT_LOAD_PF@/$OUT_LOAD_PF/g" \
       -e "s/@IN_SLEW_NS@/$IN_SLEW_NS/g" "$here/sf_comp.sdc.in" >"$out/synthesis/$top.sdc"
   rec tech "$tech"
   rec period_ns "$PERIOD_NS"
   rec density "$DENSITY"
   rec place_fast "$PLACE_FAST"
+  rec row_sep "$ROW_SEP"
   rec rtl_commit "$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo none)"
   rec rtl_dirty "$(git -C "$root" status --porcelain -- rtl | wc -l)"
   rec rtl_dir "$rtl_dir"
