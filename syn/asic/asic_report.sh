@@ -102,6 +102,8 @@ row "clock period (ns)" "$(get osu035 period_ns)" "$(get osu018 period_ns)"
 row "**worst setup slack, WNS (ns)**" "**$(get osu035 wns_ns)**" "**$(get osu018 wns_ns)**"
 row "total negative slack (ns)" "$(get osu035 tns_ns)" "$(get osu018 tns_ns)"
 row "**Fmax (MHz)** = 1 / (period - WNS)" "**$(get osu035 fmax_mhz)**" "**$(get osu018 fmax_mhz)**"
+capx() { local k; k=$(get "$1" cap_stress); if [[ $k == 0 ]]; then echo "-"; else echo "$(get "$1" capx_wns_ns) (x$k) / $(get "$1" capx_fmax_mhz)"; fi; }
+row "what-if: WNS (ns) / Fmax (MHz) with wire capacitance x K" "$(capx osu035)" "$(capx osu018)"
 row "worst hold slack, register to register (ns)" "$(get osu035 whs_reg2reg_ns)" "$(get osu018 whs_reg2reg_ns)"
 row "setup endpoints / violated" "$(get osu035 endpoints) / $(get osu035 endpoints_violated)" "$(get osu018 endpoints) / $(get osu018 endpoints_violated)"
 row "cells (without fill) / flip-flops" "$(get osu035 cells) / $(get osu035 cell.DFFPOSX1)" "$(get osu018 cells) / $(get osu018 cell.DFFPOSX1)"
@@ -128,6 +130,12 @@ for s in synth place sta_pre route backanno migrate drc lvs gds sta png; do
 done
 tot() { sed -n 's/^time\.[a-z_]*=//p' "$R/$1/result.txt" | awk '{ s += $1 } END { printf "%d", s }'; }
 row "total" "$(tot osu035)" "$(tot osu018)"
+echo
+echo "The what-if row is the same sign-off on the same routing with every extracted wire"
+echo "capacitance multiplied by K: the OSU 0.35 um LEF gives its metals area capacitance only"
+echo "(metal2 0.010 fF/um), about a tenth of a real 0.35 um process's wire capacitance with"
+echo "fringe, so x10 is the realistic case there; the OSU 0.18 um LEF has fringe capacitance,"
+echo "and x2 is margin."
 echo
 echo "GrayWolf's annealing effort is divided by TimberWolfSC's \"fast\" factor ($(get osu035 place_fast) for"
 echo "osu035, $(get osu018 place_fast) for osu018; syn/asic/TECH.cfg)."

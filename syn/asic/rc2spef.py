@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rc2spef.py NETLIST.v ROUTED.rc OUT.spef — qrouter's extracted RC trees as SPEF for OpenSTA.
+"""rc2spef.py [--cap-scale K] NETLIST.v ROUTED.rc OUT.spef — qrouter's extracted RC trees as SPEF.
 
 qrouter (write_delays, qflow's route step) writes one line per routed net:
     <net> <ndrivers> <driver pin>... <nreceivers> <node>
@@ -13,6 +13,9 @@ capacitances and segment resistances.
 Net names: the .rc has the DEF's (Yosys) names, e.g. "g_cmul[0].u_mul.y[6_bF$buf2]", which
 blif2Verilog wrote into the netlist with each of [ ] . $ replaced by _; the chip's ports keep
 their names ("s_axis_a_tdata[3]"). Every net must exist in the netlist, or this fails.
+
+--cap-scale K multiplies every wire capacitance by K (a what-if for a LEF whose layers
+have area capacitance only, no fringe).
 """
 import re
 import sys
@@ -36,8 +39,12 @@ def netlist_names(path):
 
 
 def main():
+    scale = 1.0
+    if len(sys.argv) == 6 and sys.argv[1] == '--cap-scale':
+        scale = float(sys.argv[2])
+        del sys.argv[1:3]
     if len(sys.argv) != 4:
-        die("usage: rc2spef.py NETLIST.v ROUTED.rc OUT.spef")
+        die("usage: rc2spef.py [--cap-scale K] NETLIST.v ROUTED.rc OUT.spef")
     scalars, vectors, idents = netlist_names(sys.argv[1])
 
     def netname(n):
@@ -88,7 +95,7 @@ def main():
             def node(parent):
                 # after "(": R C [pin] children ")"
                 r = float(take())
-                c = float(take())
+                c = float(take()) * scale
                 t = toks[pos] if pos < len(toks) else None
                 if t not in ('(', ')', ','):
                     kind, name = pin(take())

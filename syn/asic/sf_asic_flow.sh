@@ -29,7 +29,7 @@ cfg=$here/$tech.cfg
 [[ -f $cfg ]] || die "no configuration $cfg"
 # shellcheck source=/dev/null
 source "$cfg"
-for k in PERIOD_NS DENSITY PLACE_FAST FANOUT_OPTIONS OUT_LOAD_PF IN_SLEW_NS MIN_AREA_UM2 ROW_SEP; do
+for k in PERIOD_NS DENSITY PLACE_FAST FANOUT_OPTIONS OUT_LOAD_PF IN_SLEW_NS MIN_AREA_UM2 ROW_SEP CAP_STRESS; do
   [[ -n ${!k:-} ]] || die "$cfg does not set $k"
 done
 for t in qflow yosys graywolf qrouter magic netgen-lvs sta; do
@@ -202,6 +202,20 @@ stage_sta() {
   "$here/signoff_parse.sh" "$log/signoff.out" "$PERIOD_NS" >"$out/signoff.txt" || die "sta: incomplete report $log/signoff.out"
   rec_file "$out/signoff.txt"
   rec spef_nets "$(grep -c '^\*D_NET' "$out/layout/$top.spef")"
+  # What-if: the same routing with every wire capacitance times CAP_STRESS (0: skipped)
+  rec cap_stress "$CAP_STRESS"
+  if [[ $CAP_STRESS != 0 ]]; then
+    "$here/rc2spef.py" --cap-scale "$CAP_STRESS" "$out/synthesis/$top.rtlnopwr.v" "$out/layout/$top.rc" \
+      "$out/layout/${top}_capx.spef" >"$log/rc2spef_capx.out" 2>&1 || die "sta: $(tail -n 1 "$log/rc2spef_capx.out")"
+    (cd "$out" && SF_SPEF=layout/${top}_capx.spef SF_LIB=$techdir/${tech}_stdcells.lib \
+       nice sta -no_init -exit "$here/signoff.tcl") >"$log/signoff_capx.out" 2>&1 \
+      || die "sta: OpenSTA (capacitance what-if) failed; see $log/signoff_capx.out"
+    "$here/signoff_parse.sh" "$log/signoff_capx.out" "$PERIOD_NS" >"$out/signoff_capx.txt" \
+      || die "sta: incomplete report $log/signoff_capx.out"
+    rec capx_wns_ns "$(sed -n 's/^wns_ns=//p' "$out/signoff_capx.txt")"
+    rec capx_fmax_mhz "$(sed -n 's/^fmax_mhz=//p' "$out/signoff_capx.txt")"
+    rec capx_whs_reg2reg_ns "$(sed -n 's/^whs_reg2reg_ns=//p' "$out/signoff_capx.txt")"
+  fi
   rec time.sta $((SECONDS - t0))
 }
 

@@ -13,7 +13,8 @@ read_liberty $lib
 read_verilog synthesis/sf_comp.rtlnopwr.v
 link_design sf_comp
 read_sdc synthesis/sf_comp.sdc
-read_spef layout/sf_comp.spef
+# SF_SPEF: another SPEF of the same routing (the flow's capacitance what-if)
+if {[info exists ::env(SF_SPEF)]} { read_spef $::env(SF_SPEF) } else { read_spef layout/sf_comp.spef }
 set_propagated_clock [all_clocks]
 
 set ins [delete_from_list [all_inputs] [get_ports clk]]
