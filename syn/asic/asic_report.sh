@@ -9,7 +9,11 @@ set -euo pipefail
 [[ $# -eq 2 ]] || { echo "usage: asic_report.sh RESULTS_DIR OUT.md" >&2; exit 2; }
 R=$1 OUT=$2
 techs=(osu035 osu018)
-die() { echo "asic_report.sh: $*" >&2; exit 1; }
+# die: also from inside $(...), where exit leaves only the subshell: the flag file makes the
+# report fail at the end instead of printing an empty figure
+flag=$(mktemp); rm -f "$flag"
+trap 'rm -f "$flag"' EXIT
+die() { echo "asic_report.sh: $*" >&2; touch "$flag"; exit 1; }
 [[ -d $R ]] || die "$R: no such results directory"
 imgdir=$(dirname "$OUT")/img
 mkdir -p "$imgdir"
@@ -213,5 +217,6 @@ for x in qflow yosys graywolf qrouter magic netgen opensta klayout osu035 osu018
   row "$n" "$(tool_version "$x")"
 done
 } >"$OUT.tmp"
+if [[ -e $flag ]]; then rm -f "$OUT.tmp"; echo "asic_report.sh: $OUT not written" >&2; exit 1; fi
 mv "$OUT.tmp" "$OUT"
 echo "asic_report.sh: wrote $OUT"
