@@ -29,7 +29,7 @@ cfg=$here/$tech.cfg
 [[ -f $cfg ]] || die "no configuration $cfg"
 # shellcheck source=/dev/null
 source "$cfg"
-for k in PERIOD_NS DENSITY PLACE_FAST FANOUT_OPTIONS OUT_LOAD_PF IN_SLEW_NS MIN_AREA_UM2 ROW_SEP CAP_STRESS; do
+for k in PERIOD_NS DENSITY PLACE_FAST FANOUT_OPTIONS OUT_LOAD_PF IN_SLEW_NS MIN_AREA_UM2 ROW_SEP CAP_STRESS ROUTE_STAGE3; do
   [[ -n ${!k:-} ]] || die "$cfg does not set $k"
 done
 for t in qflow yosys graywolf qrouter magic netgen-lvs sta; do
@@ -106,6 +106,13 @@ EOF
   # effort setting of the configuration. qflow keeps a layout/*.par newer than the tech's.
   { cat "$techdir/$tech.par"; echo; cat "$here/graywolf.par"
     echo "TWSC*fast : $PLACE_FAST"; echo "*rowSep : $ROW_SEP 0"; } >"$out/layout/$top.par"
+  # qrouter's script (qflow appends layout/TOP.cfg2 to the configuration it writes at
+  # placement): qrouter's standard sequence, with or without its stage 3 (rip up and
+  # reroute every net once more, twice: longer wires shortened, at the cost of two more
+  # passes over all 19,000 nets)
+  local nocleanup=true
+  [[ $ROUTE_STAGE3 == 1 ]] && nocleanup=false
+  printf 'qrouter::standard_route %s_route.def false %s\nquit\n' "$top" "$nocleanup" >"$out/layout/$top.cfg2"
   sed -e "s/@PERIOD_NS@/$PERIOD_NS/g" -e "s/@OUT_LOAD_PF@/$OUT_LOAD_PF/g" \
       -e "s/@IN_SLEW_NS@/$IN_SLEW_NS/g" "$here/sf_comp.sdc.in" >"$out/synthesis/$top.sdc"
   rec tech "$tech"
@@ -113,6 +120,7 @@ EOF
   rec density "$DENSITY"
   rec place_fast "$PLACE_FAST"
   rec row_sep "$ROW_SEP"
+  rec route_stage3 "$ROUTE_STAGE3"
   rec rtl_commit "$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo none)"
   rec rtl_dirty "$(git -C "$root" status --porcelain -- rtl | wc -l)"
   rec rtl_dir "$rtl_dir"
