@@ -14,16 +14,24 @@ Net names: the .rc has the DEF's (Yosys) names, e.g. "g_cmul[0].u_mul.y[6_bF$buf
 blif2Verilog wrote into the netlist with each of [ ] . $ replaced by _; the chip's ports keep
 their names ("s_axis_a_tdata[3]"). Every net must exist in the netlist, or this fails.
 
+qrouter names a branch end that reaches no new pin "ERROR" (a stub), and a route that comes
+back to a pin it already reached (or to the driver) names that pin again: such a node is kept as a wire node of the net, so its resistance
+and capacitance stay in the tree; how many there were is printed.
+
 --cap-scale K multiplies every wire capacitance by K (a what-if for a LEF whose layers
 have area capacitance only, no fringe).
 """
+import os
 import re
 import sys
+import threading
+sys.setrecursionlimit(1000000)
 
 
 def die(msg):
     sys.stderr.write("rc2spef.py: %s\n" % msg)
-    sys.exit(1)
+    sys.stderr.flush()
+    os._exit(1)
 
 
 def netlist_names(path):
@@ -39,6 +47,18 @@ def netlist_names(path):
 
 
 def main():
+    # the RC trees of long nets nest thousands deep: parse them in a thread with a big stack
+    threading.stack_size(512 * 1024 * 1024)
+    t = threading.Thread(target=run)
+    t.start()
+    t.join()
+    sys.exit(status[0])
+
+
+status = [1]
+
+
+def run():
     scale = 1.0
     if len(sys.argv) == 6 and sys.argv[1] == '--cap-scale':
         scale = float(sys.argv[2])
@@ -68,6 +88,7 @@ def main():
 
     out = []
     nnets = 0
+    stubs = 0
     with open(sys.argv[2]) as f:
         for lineno, line in enumerate(f, 1):
             toks = line.replace('(', ' ( ').replace(')', ' ) ').replace(',', ' , ').split()
@@ -90,18 +111,26 @@ def main():
             drv = take()
             nrcv = int(take())
             caps, ress, rcvs = [], [], []
+            seen = set()
             counter = [0]
+            nstub = [0]
 
             def node(parent):
                 # after "(": R C [pin] children ")"
                 r = float(take())
                 c = float(take()) * scale
                 t = toks[pos] if pos < len(toks) else None
+                me = None
                 if t not in ('(', ')', ','):
-                    kind, name = pin(take())
-                    rcvs.append((kind, name))
-                    me = name
-                else:
+                    t = take()
+                    if t == 'ERROR' or t in seen:
+                        nstub[0] += 1
+                    else:
+                        seen.add(t)
+                        kind, name = pin(t)
+                        rcvs.append((kind, name))
+                        me = name
+                if me is None:
                     counter[0] += 1
                     me = "%s:%d" % (net, counter[0])
                 caps.append((me, c))
@@ -118,6 +147,7 @@ def main():
                     die("%s:%d: unexpected %r" % (sys.argv[2], lineno, t))
 
             dkind, dname = pin(drv)
+            seen.add(drv)
             while pos < len(toks):
                 t = take()
                 if t == ',':
@@ -125,6 +155,7 @@ def main():
                 if t != '(':
                     die("%s:%d: expected '(' not %r" % (sys.argv[2], lineno, t))
                 node(dname)
+            stubs += nstub[0]
             if len(rcvs) != nrcv:
                 die("%s:%d: net %s: %d receivers, the line says %d" % (sys.argv[2], lineno, net, len(rcvs), nrcv))
             total = sum(c for _, c in caps)
@@ -151,7 +182,8 @@ def main():
             '*T_UNIT 1 NS', '*C_UNIT 1 PF', '*R_UNIT 1 OHM', '*L_UNIT 1 HENRY', '']
     with open(sys.argv[3], 'w') as f:
         f.write("\n".join(head + out) + "\n")
-    print("rc2spef.py: %d nets" % nnets)
+    print("rc2spef.py: %d nets, %d stub nodes without a new pin kept as wire" % (nnets, stubs))
+    status[0] = 0
 
 
 main()
