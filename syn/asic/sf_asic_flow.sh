@@ -229,11 +229,24 @@ stage_sta() {
 
 stage_drc() {
   run_qflow migrate migrate migrate
-  run_qflow drc drc drc
+  # qflow's drc step exits non-zero when magic finds errors; the count is recorded, the
+  # later stages still run (LVS, GDS, picture), and the flow fails at its end.
+  local t0=$SECONDS
+  (cd "$out" && nice qflow drc -T "$tech" "$top") >"$log/drc.out" 2>&1 || true
+  rec time.drc $((SECONDS - t0))
   local n
   n=$(sed -n 's/^drc = *\([0-9][0-9]*\).*/\1/p' "$log/drc.log" | tail -n 1)
   [[ -n $n ]] || die "drc: no DRC count in $log/drc.log"
   rec drc_errors "$n"
+  # where and why (magic's own list, at most 20 boxes a rule)
+  if [[ $n != 0 ]]; then
+    drc_failed=$n
+    { echo "lef read $(sed -n 's/^lef read //p' "$out/layout/run_drc_$top.tcl" | head -n 1)"
+      echo "load $top"; echo "drc on"; echo "select top cell"; echo "expand"; echo "drc check"; echo "drc catchup"
+      echo 'foreach {why boxes} [drc listall why] { puts "DRC: $why: [llength $boxes] boxes, first [lrange $boxes 0 3]" }'
+      echo "quit"; } >"$out/layout/drc_why.tcl"
+    (cd "$out/layout" && nice magic -dnull -noconsole drc_why.tcl) 2>&1 | grep '^DRC:' >"$out/drc_why.txt" || true
+  fi
 }
 
 stage_lvs() {
@@ -263,6 +276,7 @@ stage_png() {
 }
 
 mkdir -p "$log"
+drc_failed=0
 for s in "${stages[@]}"; do
   case $s in
     synth|place|route|sta|drc|lvs|gds|png) ;;
@@ -271,3 +285,4 @@ for s in "${stages[@]}"; do
   echo "sf_asic_flow.sh: $tech: $s ($(date +%T))"
   "stage_$s"
 done
+((drc_failed == 0)) || die "$drc_failed DRC errors (see $out/drc_why.txt); every other stage ran"
