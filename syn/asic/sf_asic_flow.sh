@@ -250,14 +250,21 @@ stage_drc() {
 }
 
 stage_lvs() {
-  run_qflow lvs lvs lvs
-  local l=$log/lvs.log
+  # like DRC: a mismatch is recorded with netgen's own summary, the GDS and the picture are
+  # still made, and the flow fails at its end
+  local t0=$SECONDS l=$log/lvs.log
+  (cd "$out" && nice qflow lvs -T "$tech" "$top") >"$log/lvs.out" 2>&1 || true
+  rec time.lvs $((SECONDS - t0))
+  [[ -s $l ]] || die "lvs: no $l"
   rec lvs_errors "$(sed -n 's/^Total errors = *\([0-9][0-9]*\).*/\1/p' "$l" | tail -n 1)"
   if grep -q "Circuits match uniquely" "$l" && ! grep -q "Netlists do not match" "$l"; then
     rec lvs match
   else
     rec lvs mismatch
-    die "lvs: netlists do not match; see $l"
+    lvs_failed=1
+    # netgen's mismatch fragments (layout | netlist)
+    awk '/^NET mismatches|^DEVICE mismatches/ { on = 1 } on { print } /^Netlists do not match/ { exit }' \
+      "$out/layout/comp.out" >"$out/lvs_why.txt" 2>/dev/null || true
   fi
 }
 
@@ -276,7 +283,7 @@ stage_png() {
 }
 
 mkdir -p "$log"
-drc_failed=0
+drc_failed=0 lvs_failed=0
 for s in "${stages[@]}"; do
   case $s in
     synth|place|route|sta|drc|lvs|gds|png) ;;
@@ -285,4 +292,6 @@ for s in "${stages[@]}"; do
   echo "sf_asic_flow.sh: $tech: $s ($(date +%T))"
   "stage_$s"
 done
-((drc_failed == 0)) || die "$drc_failed DRC errors (see $out/drc_why.txt); every other stage ran"
+((drc_failed == 0)) || echo "sf_asic_flow.sh: $tech: $drc_failed DRC errors (see $out/drc_why.txt)" >&2
+((lvs_failed == 0)) || echo "sf_asic_flow.sh: $tech: LVS mismatch (see $out/lvs_why.txt)" >&2
+((drc_failed == 0 && lvs_failed == 0)) || die "the layout is not clean; every stage ran"
