@@ -269,9 +269,18 @@ stage_lvs() {
 }
 
 stage_gds() {
-  run_qflow gds gdsii gdsii
-  local g=$out/layout/$top.gds
-  [[ -s $g ]] || die "gds: no $g"
+  # magic writes the GDS from the routed layout it loaded for DRC (qflow's gdsii step does
+  # the same, but refuses to run after a failed DRC or LVS; the library's cell GDS that it
+  # would read first is not in Debian's qflow-tech packages, so the cells are their LEF
+  # abstracts either way)
+  local t0=$SECONDS g=$out/layout/$top.gds
+  rm -f "$g"
+  printf 'drc off\nbox 0 0 0 0\nload %s\nselect top cell\nexpand\ngds write %s\nquit\n' "$top" "$top" \
+    >"$out/layout/gds_$top.tcl"
+  (cd "$out/layout" && nice magic -dnull -noconsole "gds_$top.tcl") >"$log/gds.out" 2>&1 \
+    || die "gds: magic failed; see $log/gds.out"
+  [[ -s $g ]] || die "gds: no $g; see $log/gds.out"
+  rec time.gds $((SECONDS - t0))
   rec gds_bytes "$(stat -c %s "$g")"
 }
 
