@@ -121,7 +121,8 @@ EOF
   rec place_fast "$PLACE_FAST"
   rec row_sep "$ROW_SEP"
   rec route_stage3 "$ROUTE_STAGE3"
-  rec rtl_commit "$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo none)"
+  # the last commit that changed rtl/ (the chip measured), and uncommitted rtl/ changes
+  rec rtl_commit "$(git -C "$root" log -1 --format=%h -- rtl 2>/dev/null || echo none)"
   rec rtl_dirty "$(git -C "$root" status --porcelain -- rtl | wc -l)"
   rec rtl_dir "$rtl_dir"
 }
