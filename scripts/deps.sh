@@ -9,7 +9,10 @@
 # headless check of the save files under Xvfb), valgrind, install (help2man: the man pages
 # from --help), cocotb (Debian's python3 with venv and pip, and Icarus, for the cocotb
 # bench; the Python packages themselves go into build/venv, mk/cocotb.mk), peers (VTK,
-# Xvfb, VolPack: make bench-peers).
+# Xvfb, VolPack: make bench-peers),
+# asic-smoke (qflow's synthesis with the OSU 0.35 um library), asic (the whole
+# standard-cell flow of syn/asic/: qflow and the tools it drives, both OSU libraries,
+# KLayout under Xvfb for the layout picture).
 set -euo pipefail
 
 # check kind:probe:package — kind is cmd (on PATH), pc (pkg-config module) or file.
@@ -25,6 +28,8 @@ declare -A GROUP=(
   [install]="cmd:help2man:help2man cmd:install:coreutils"
   [cocotb]="file:/usr/bin/python3:python3 file:/usr/lib/python3.11/ensurepip/__init__.py:python3-venv cmd:iverilog:iverilog cmd:gcc:gcc"
   [peers]="cmd:xvfb-run:xvfb cmd:xauth:xauth file:/usr/lib/python3/dist-packages/vtkmodules/__init__.py:python3-vtk9 file:/usr/include/volpack.h:libvolpack1-dev"
+  [asic-smoke]="cmd:yosys:yosys cmd:tcsh:tcsh cmd:qflow:qflow file:/usr/lib/qflow/scripts/synthesize.sh:qflow file:/usr/lib/qflow/bin/blifFanout:qflow file:/usr/share/qflow/tech/osu035/osu035.sh:qflow-tech-osu035 file:/usr/share/qflow/tech/osu035/osu035_stdcells.lib:qflow-tech-osu035"
+  [asic]="cmd:yosys:yosys cmd:tcsh:tcsh cmd:qflow:qflow file:/usr/lib/qflow/bin/rc2dly:qflow file:/usr/lib/qflow/scripts/placement.sh:qflow cmd:graywolf:graywolf file:/usr/lib/graywolf/bin/TimberWolfSC:graywolf cmd:qrouter:qrouter file:/usr/lib/qrouter/qrouter.tcl:qrouter cmd:magic:magic cmd:netgen-lvs:netgen-lvs cmd:sta:opensta cmd:klayout:klayout cmd:xvfb-run:xvfb cmd:xauth:xauth file:/usr/share/qflow/tech/osu035/osu035.sh:qflow-tech-osu035 file:/usr/share/qflow/tech/osu035/osu035_stdcells.lib:qflow-tech-osu035 file:/usr/share/qflow/tech/osu035/osu035_stdcells.lef:qflow-tech-osu035 file:/usr/share/qflow/tech/osu035/osu035_stdcells.sp:qflow-tech-osu035 file:/usr/share/qflow/tech/osu035/SCN4M_SUBM.20.tech:qflow-tech-osu035 file:/usr/share/qflow/tech/osu035/osu035_setup.tcl:qflow-tech-osu035 file:/usr/share/qflow/tech/osu018/osu018.sh:qflow-tech-osu018 file:/usr/share/qflow/tech/osu018/osu018_stdcells.lib:qflow-tech-osu018 file:/usr/share/qflow/tech/osu018/osu018_stdcells.lef:qflow-tech-osu018 file:/usr/share/qflow/tech/osu018/osu018_stdcells.sp:qflow-tech-osu018 file:/usr/share/qflow/tech/osu018/SCN6M_SUBM.10.tech:qflow-tech-osu018 file:/usr/share/qflow/tech/osu018/osu018_setup.tcl:qflow-tech-osu018"
 )
 
 missing=()

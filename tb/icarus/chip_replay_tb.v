@@ -17,7 +17,9 @@
  * chip is sf_comp_checked (protocol monitors on every port, framing checks off: the
  * vectors break framing on purpose to test stat_sync_err and stat_drop); with
  * -DSF_GATE_LEVEL it is a gate-level netlist of sf_comp (no parameters: the netlist's
- * are the defaults, and the bench's must equal them).
+ * are the defaults, and the bench's must equal them); with -DSF_LOCKSTEP the RTL runs
+ * with a gate-level netlist renamed sf_comp_gate beside it, and every output of every
+ * cycle must agree between the two, X included.
  */
 
 `resetall
@@ -85,6 +87,39 @@ sf_comp #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .OUT_DEPTH(OUT_DEPTH), 
     .m_axis_tuser(m_tuser), .m_axis_tlast(m_tlast),
     .stat_sat(stat_sat), .stat_sync_err(stat_sync_err), .stat_drop(stat_drop)
 );
+
+`ifdef SF_LOCKSTEP
+// The gate-level netlist (its module renamed sf_comp_gate) beside the RTL, on the same
+// inputs: every output must agree with the RTL's bit for bit, X and Z included (===).
+wire [4*W-1:0] g_tdata;
+wire [TU-1:0]  g_tuser;
+wire           g_a_tready, g_b_tready, g_tvalid, g_tlast, g_sat, g_sync, g_drop;
+sf_comp_gate twin (
+    .clk(clk), .rst(rst),
+    .s_axis_a_tdata(a_tdata), .s_axis_a_tvalid(a_tvalid), .s_axis_a_tready(g_a_tready),
+    .s_axis_a_tuser(a_tuser), .s_axis_a_tlast(a_tlast),
+    .s_axis_b_tdata(b_tdata), .s_axis_b_tvalid(b_tvalid), .s_axis_b_tready(g_b_tready),
+    .s_axis_b_tuser(b_tuser), .s_axis_b_tlast(b_tlast),
+    .m_axis_tdata(g_tdata), .m_axis_tvalid(g_tvalid), .m_axis_tready(m_tready),
+    .m_axis_tuser(g_tuser), .m_axis_tlast(g_tlast),
+    .stat_sat(g_sat), .stat_sync_err(g_sync), .stat_drop(g_drop)
+);
+integer lockstep_bad = 0, lockstep_x = 0;
+task lockstep;
+    input integer cyc;
+    begin
+        if ({a_tready, b_tready, m_tvalid, m_tlast, stat_sat, stat_sync_err, stat_drop, m_tuser, m_tdata} !==
+            {g_a_tready, g_b_tready, g_tvalid, g_tlast, g_sat, g_sync, g_drop, g_tuser, g_tdata}) begin
+            if (lockstep_bad < 5)
+                $display("    cycle %0d: RTL %b %b %b %b %b %b %b %h %h, gates %b %b %b %b %b %b %b %h %h", cyc,
+                         a_tready, b_tready, m_tvalid, m_tlast, stat_sat, stat_sync_err, stat_drop, m_tuser, m_tdata,
+                         g_a_tready, g_b_tready, g_tvalid, g_tlast, g_sat, g_sync, g_drop, g_tuser, g_tdata);
+            lockstep_bad = lockstep_bad + 1;
+        end
+        if (^{m_tuser, m_tdata} === 1'bx) lockstep_x = lockstep_x + 1;
+    end
+endtask
+`endif
 
 // Field k of a line as meta.txt lists it (the order above).
 task bench_field;
@@ -183,9 +218,19 @@ initial begin
         check_bit(exp_digit(ev, 6), stat_drop, "stat_drop");
         check_field({{(128-4*TUD){1'b0}}, ev[E_USER +: 4*TUD]}, {{(128-TU){1'b0}}, m_tuser}, TU, "m_axis_tuser");
         check_field({{(128-4*W){1'b0}}, ev[E_DATA +: 4*W]}, {{(128-4*W){1'b0}}, m_tdata}, 4 * W, "m_axis_tdata");
+`ifdef SF_LOCKSTEP
+        lockstep(c);
+`endif
         end_cycle(exp_digit(ev, 2));
     end
 
+`ifdef SF_LOCKSTEP
+    if (lockstep_bad)
+        $display("FAIL %0s lockstep: RTL and gates differ (four-state) in %0d of %0d cycles", name, lockstep_bad, ncyc);
+    else
+        $display("PASS %0s lockstep: RTL and gates agree on every output in all %0d cycles, X included (%0d cycles with X on the payload while not valid)",
+                 name, ncyc, lockstep_x);
+`endif
     finish_run("output");
 end
 
