@@ -493,7 +493,8 @@ static void pick_dims(tb *t, int dims[3])
             dims[a] = 8 * t->kd.grid[a];
 }
 
-static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
+/* The tree of the build (grid, keep-mask) and the options that depend on its size. */
+static int setup_tree(tb *t, const tree_tb_build *b, const tree_tb_io *io)
 {
     sf_err err;
     int grid[3], have_mask;
@@ -539,7 +540,14 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
         return -1;
     }
 
-    /* leaves */
+    return 0;
+}
+
+/* The leaf stream files, read (they are matched to leaves by setup_match). */
+static int setup_files(tb *t)
+{
+    const opts *o = &t->o;
+    sf_err err;
     if (o->nleaf_files) {
         if (o->nleaf_files != t->n) {
             fprintf(stderr, "tree: %d leaf files, but this tree has %d leaves\n", o->nleaf_files, t->n);
@@ -559,16 +567,14 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
         t->nframes = o->frames;
     }
 
-    /* per-frame configuration */
-    int cap = o->sweep ? 128 : o->tiny ? o->tiny : t->nframes;
-    t->cfg = calloc((size_t)cap, sizeof *t->cfg);
-    unsigned char *fstore = calloc((size_t)cap, (size_t)(t->nchips > 0 ? t->nchips : 1));
-    if (!t->cfg || !fstore)
-        return -1;
-    for (int f = 0; f < cap; f++)
-        t->cfg[f].node_front = fstore + (size_t)f * (size_t)(t->nchips > 0 ? t->nchips : 1);
-    t->leaf = NULL;
-    int dims[3];
+    return 0;
+}
+
+/* Leaf files to leaves: by block id when every id is a leaf's, else by order; their
+ * size, W and mode checked. Fills dims (the volume's, for eyes and split planes). */
+static int setup_match(tb *t, int dims[3])
+{
+    const opts *o = &t->o;
     if (o->nleaf_files) {
         t->leaf = calloc((size_t)t->n * (size_t)(o->frames), sizeof *t->leaf);
         if (!t->leaf)
@@ -633,6 +639,13 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
         t->height = o->rand_h;
         pick_dims(t, dims);
     }
+    return 0;
+}
+
+/* Every frame's configuration: the sweep, the tiny frames' turns, or the one given. */
+static int setup_cfgs(tb *t, const int dims[3], int cap)
+{
+    const opts *o = &t->o;
     if (o->sweep) {
         t->nframes = sweep_cfgs(t, dims, t->cfg, cap);
         if (t->nframes < 0)
@@ -686,7 +699,13 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
             memcpy(nf, c->node_front, (size_t)(t->nchips > 0 ? t->nchips : 1));
         }
     }
-    /* frame sizes and where each frame starts in the root stream */
+    return 0;
+}
+
+/* Frame sizes, where each frame starts in the root stream. */
+static int setup_sizes(tb *t)
+{
+    const opts *o = &t->o;
     t->foff = calloc((size_t)t->nframes + 1, sizeof *t->foff);
     if (!t->foff)
         return -1;
@@ -699,8 +718,15 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
     t->height = t->cfg[0].height;
     t->P = (size_t)t->width * (size_t)t->height;
 
-    /* random leaves: one frame per (frame, leaf), capped at 256 MiB of pixels; past the
-     * cap leaves share frames round-robin (the benchmark's 64 x 1024x1024 case) */
+    return 0;
+}
+
+/* Random leaves: one frame per (frame, leaf), capped at 256 MiB of pixels; past the
+ * cap leaves share frames round-robin (the benchmark's 64 x 1024x1024 case). */
+static int setup_random(tb *t)
+{
+    const opts *o = &t->o;
+    sf_err err;
     if (!o->nleaf_files) {
         size_t per = (t->P > 4 ? t->P : 4) * SF_LANES * sizeof(uint32_t);
         size_t want = (size_t)t->nframes * (size_t)t->n;
@@ -734,7 +760,14 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
         }
     }
 
-    /* the C model's root stream, frame by frame */
+    return 0;
+}
+
+/* The C model's root stream, frame by frame, and every leaf's SOF tuser. */
+static int setup_model(tb *t)
+{
+    const opts *o = &t->o;
+    sf_err err;
     double t0 = now_ms();
     t->expect = calloc((size_t)t->nframes, sizeof *t->expect);
     t->exp_chip_sat = calloc((size_t)(t->nchips > 0 ? t->nchips : 1), 1);
@@ -780,6 +813,24 @@ static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
     free(csat);
     t->model_ms = now_ms() - t0;
     return 0;
+}
+
+static int setup(tb *t, const tree_tb_build *b, const tree_tb_io *io)
+{
+    if (setup_tree(t, b, io) || setup_files(t))
+        return -1;
+    const opts *o = &t->o;
+    /* per-frame configuration */
+    int cap = o->sweep ? 128 : o->tiny ? o->tiny : t->nframes;
+    t->cfg = calloc((size_t)cap, sizeof *t->cfg);
+    unsigned char *fstore = calloc((size_t)cap, (size_t)(t->nchips > 0 ? t->nchips : 1));
+    if (!t->cfg || !fstore)
+        return -1;
+    for (int f = 0; f < cap; f++)
+        t->cfg[f].node_front = fstore + (size_t)f * (size_t)(t->nchips > 0 ? t->nchips : 1);
+    t->leaf = NULL;
+    int dims[3];
+    return setup_match(t, dims) || setup_cfgs(t, dims, cap) || setup_sizes(t) || setup_random(t) || setup_model(t);
 }
 
 /* Expected root lanes of global beat idx (frames that repeat their predecessor
@@ -923,10 +974,128 @@ static int take_leaves(const tb *t, tree_tb_io *io, leaf_state *ls, long long cy
     return done;
 }
 
+/* Where the root stream is: beats got, and the frame, pixel and column of the next. */
+typedef struct root_cursor {
+    size_t got, px, P;
+    int frame, x, width, printed, ok_run;
+    const uint32_t *base;
+} root_cursor;
+
+/* One root beat against the model: lanes, tuser (its frame's SOF word {tag, root's
+ * front bit, zmode, 1} on the first beat, 0 on the others: what the leaves send there)
+ * and tlast; mismatches counted, the first few printed, the onset of a misalignment
+ * (a repeated or a skipped beat) told apart. */
+static void check_root_beat(tb *t, const tree_tb_io *io, run_stats *rs, root_cursor *rc, sf_frame *root_out)
+{
+    const opts *o = &t->o;
+    int w = t->w;
+    size_t total = t->foff[t->nframes];
+    if (rc->got >= total) {
+        rs->extra++;
+        return;
+    }
+    const uint32_t tmask = (1u << SF_TAG_W_DEFAULT) - 1, mask = sf_max(w);
+    size_t px = rc->px;
+    const uint32_t *e = rc->base + px * SF_LANES;
+    uint32_t g[4];
+    for (int l = 0; l < 4; l++)
+        g[l] = get_bits(io->m_tdata, (unsigned)(l * w), (unsigned)w) & mask;
+    uint32_t user = io->m_tuser, last = io->m_tlast;
+    const frame_cfg *fc = &t->cfg[rc->frame];
+    uint32_t eu = px == 0 ? (uint32_t)sf_tuser(1, fc->mode == SF_MODE_Z, fc->root_front,
+                                               (unsigned)rc->frame & tmask, SF_TAG_W_DEFAULT, 0)
+                          : 0u;
+    uint32_t el = rc->x == rc->width - 1;
+    int data_ok = !memcmp(g, e, sizeof g);
+    if (!data_ok || user != eu || last != el) {
+        rs->mismatches++;
+        if (data_ok)
+            rs->bad_user_last++;
+        /* the onset of a misalignment (after at least 4 good beats, so that pixels equal
+         * by chance inside a shifted run do not count twice) */
+        const char *why = "";
+        if (!data_ok && rc->got > 0 && !memcmp(g, expect_px(t, rc->got - 1), sizeof g)) {
+            rs->dup += rc->ok_run >= 4;
+            why = " (equals the previous beat: duplicated?)";
+        } else if (!data_ok && rc->got + 1 < total && !memcmp(g, expect_px(t, rc->got + 1), sizeof g)) {
+            rs->skip += rc->ok_run >= 4;
+            why = " (equals the next beat: one lost?)";
+        }
+        rc->ok_run = 0;
+        if (rc->printed < o->print_pixels) {
+            rc->printed++;
+            fprintf(stderr,
+                    "tree: mismatch at frame %d pixel %zu (x=%zu y=%zu) [%s]: rtl %x %x %x %x user %x last %u, "
+                    "model %x %x %x %x user %x last %u%s\n",
+                    rc->frame, px, px % (size_t)rc->width, px / (size_t)rc->width, fc->label, g[0], g[1], g[2], g[3],
+                    user, last, e[0], e[1], e[2], e[3], eu, el, why);
+        }
+    } else {
+        rc->ok_run++;
+    }
+    if (root_out && rc->got < t->P)
+        memcpy(root_out->px + px * SF_LANES, g, sizeof g);
+    if (++rc->x == rc->width)
+        rc->x = 0;
+    if (++rc->px == rc->P) {
+        rc->px = 0;
+        if (++rc->frame < t->nframes) {
+            rc->base = expect_px(t, t->foff[rc->frame]);
+            rc->width = t->cfg[rc->frame].width;
+            rc->P = t->foff[rc->frame + 1] - t->foff[rc->frame];
+        }
+    }
+}
+
+/* The protocol faults (--inject-valid-drop, --inject-data-change), once each, on a leaf
+ * whose beat was not taken at this edge; returns the leaf held low, or -1. */
+static int inject_faults(tb *t, tree_tb_io *io, long long cycle)
+{
+    opts *o = &t->o;
+    int held_low = -1;
+    if (o->inject_valid_drop >= 0 && get_bit(io->s_tvalid, o->inject_valid_drop)) {
+        held_low = o->inject_valid_drop;
+        put_bit(io->s_tvalid, held_low, 0);
+        fprintf(stderr, "tree: injected: leaf %d lowers tvalid before its handshake at cycle %lld\n", held_low, cycle);
+        o->inject_valid_drop = -1;
+    }
+    if (o->inject_data_change >= 0 && get_bit(io->s_tvalid, o->inject_data_change)) {
+        int L = o->inject_data_change, lane_bits = 4 * t->w;
+        put_bit(io->s_tdata, L * lane_bits, !get_bit(io->s_tdata, L * lane_bits));
+        fprintf(stderr, "tree: injected: leaf %d changes tdata while stalled at cycle %lld\n", L, cycle);
+        o->inject_data_change = -1;
+    }
+    return held_low;
+}
+
+/* After the run: latency, cycles, lost beats, short leaves, the status flags against the
+ * model (whole frames, in step, nothing dropped). */
+static void finish_stats(const tb *t, const tree_tb_io *io, const leaf_state *ls, size_t got, run_stats *rs)
+{
+    size_t total = t->foff[t->nframes];
+    rs->cycles = rs->last_out + 1;
+    long long in0 = -1;
+    for (int i = 0; i < t->n; i++) {
+        if (ls[i].first_fire > in0)
+            in0 = ls[i].first_fire;
+        if (ls[i].pos != total)
+            rs->leaf_short++;
+    }
+    rs->first_in = in0;
+    rs->latency = rs->first_out >= 0 && in0 >= 0 ? rs->first_out - in0 : -1;
+    rs->lost = got < total ? (long long)(total - got) : 0;
+    if ((int)io->stat_sat != t->exp_sat || io->stat_sync_err != 0 || io->stat_drop != 0)
+        rs->flags_bad++;
+    for (int k = 0; k < t->nchips; k++)
+        if (get_bit(io->node_stat_sat, k) != t->exp_chip_sat[k] || get_bit(io->node_stat_sync_err, k) ||
+            get_bit(io->node_stat_drop, k))
+            rs->flags_bad++;
+}
+
 static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame *root_out)
 {
     opts *o = &t->o;
-    int n = t->n, w = t->w;
+    int n = t->n;
     size_t total = t->foff[t->nframes];
     leaf_state *ls = calloc((size_t)n, sizeof *ls);
     if (!ls)
@@ -947,10 +1116,13 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
     if (o->trace) {
         if (!m->trace_open) {
             fprintf(stderr, "tree: --trace: this model was built without tracing (tb/tree_build.sh --trace)\n");
+            free(ls);
             return -1;
         }
-        if (m->trace_open(m->ctx, o->trace))
+        if (m->trace_open(m->ctx, o->trace)) {
+            free(ls);
             return -1;
+        }
         tracing = 1;
         trace_on = o->trace_last < 0;
         m->trace_enable(m->ctx, trace_on);
@@ -958,18 +1130,13 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
 
     tree_tb_reset(io, m);
 
-    const int lane_bits = 4 * w;
-    decide_ctx dc = {t, io, ls, lane_bits, gap_th, &rng};
+    decide_ctx dc = {t, io, ls, 4 * t->w, gap_th, &rng};
     decide_leaves(&dc, -1);
 
     double t0 = now_ms(), last_prog = t0, c0 = cpu_ms();
     long long cycle = 0, idle = 0, drain = -1;
-    size_t got = 0;
-    int printed = 0, ok_run = 4, rfr = 0, rx = 0, rwidth = t->cfg[0].width, leaves_done = 0;
-    size_t rpx = 0, rP = t->foff[1];
-    const uint32_t tmask = (1u << SF_TAG_W_DEFAULT) - 1;
-    const uint32_t *rbase = expect_px(t, 0);
-    uint32_t mask = sf_max(w);
+    int leaves_done = 0;
+    root_cursor rc = {0, 0, t->foff[1], 0, 0, t->cfg[0].width, 0, 4, expect_px(t, 0)};
     for (;;) {
         int bp = drain < 0 && bp_th && (uint32_t)(sf_rand_next(&rng) >> 32) < bp_th;
         io->m_tready = !bp;
@@ -987,12 +1154,8 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
         int reps = 0;
         if (io->m_tvalid && io->m_tready) {
             idle = 0;
-            reps = 1;
-            if (o->inject_drop == rs->beats_out)
-                reps = 0;
-            if (o->inject_dup == rs->beats_out)
-                reps = 2;
-            if (tracing && trace_on && rs->trace_root < 0 && (long)got >= o->trace_first)
+            reps = o->inject_drop == rs->beats_out ? 0 : o->inject_dup == rs->beats_out ? 2 : 1;
+            if (tracing && trace_on && rs->trace_root < 0 && (long)rc.got >= o->trace_first)
                 rs->trace_root = cycle;
             rs->beats_out++;
             if (rs->first_out < 0)
@@ -1002,92 +1165,21 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
             idle++;
         }
         for (int rep = 0; rep < reps; rep++) {
-            if (got >= total) {
-                rs->extra++;
-            } else {
-                size_t px = rpx; /* = got % P, kept by increments like the leaves' */
-                const uint32_t *e = rbase + px * SF_LANES;
-                uint32_t g[4];
-                for (int l = 0; l < 4; l++)
-                    g[l] = get_bits(io->m_tdata, (unsigned)(l * w), (unsigned)w) & mask;
-                /* the root's tuser: its frame's SOF word ({tag, root's front bit, zmode, 1}) on
-                 * the first beat, 0 on the others (what the leaves send there) */
-                uint32_t user = io->m_tuser, last = io->m_tlast;
-                const frame_cfg *rc = &t->cfg[rfr];
-                uint32_t eu = px == 0 ? (uint32_t)sf_tuser(1, rc->mode == SF_MODE_Z, rc->root_front,
-                                                           (unsigned)rfr & tmask, SF_TAG_W_DEFAULT, 0)
-                                      : 0u;
-                uint32_t el = rx == rwidth - 1;
-                int data_ok = !memcmp(g, e, sizeof g);
-                if (!data_ok || user != eu || last != el) {
-                    rs->mismatches++;
-                    if (data_ok)
-                        rs->bad_user_last++;
-                    /* the onset of a misalignment (after at least 4 good beats, so that
-                     * pixels equal by chance inside a shifted run do not count twice):
-                     * the stream repeats or skips a beat */
-                    const char *why = "";
-                    if (!data_ok && got > 0 && !memcmp(g, expect_px(t, got - 1), sizeof g)) {
-                        rs->dup += ok_run >= 4;
-                        why = " (equals the previous beat: duplicated?)";
-                    } else if (!data_ok && got + 1 < total && !memcmp(g, expect_px(t, got + 1), sizeof g)) {
-                        rs->skip += ok_run >= 4;
-                        why = " (equals the next beat: one lost?)";
-                    }
-                    ok_run = 0;
-                    if (printed < o->print_pixels) {
-                        printed++;
-                        fprintf(stderr,
-                                "tree: mismatch at frame %d pixel %zu (x=%zu y=%zu) [%s]: rtl %x %x %x %x user %x "
-                                "last %u, model %x %x %x %x user %x last %u%s\n",
-                                rfr, px, px % (size_t)rwidth, px / (size_t)rwidth, t->cfg[rfr].label, g[0], g[1],
-                                g[2], g[3], user, last, e[0], e[1], e[2], e[3], eu, el, why);
-                    }
-                }
-                else
-                    ok_run++;
-                if (root_out && got < t->P)
-                    memcpy(root_out->px + px * SF_LANES, g, sizeof g);
-                if (++rx == rwidth)
-                    rx = 0;
-                if (++rpx == rP) {
-                    rpx = 0;
-                    if (++rfr < t->nframes) {
-                        rbase = expect_px(t, t->foff[rfr]);
-                        rwidth = t->cfg[rfr].width;
-                        rP = t->foff[rfr + 1] - t->foff[rfr];
-                    }
-                }
-                if (tracing && o->trace_last >= 0 && trace_on && (long)got >= o->trace_last) {
-                    trace_on = 0;
-                    tracing = 0;
-                    m->trace_enable(m->ctx, 0);
-                }
+            check_root_beat(t, io, rs, &rc, root_out);
+            if (tracing && o->trace_last >= 0 && trace_on && (long)rc.got >= o->trace_last) {
+                trace_on = 0;
+                tracing = 0;
+                m->trace_enable(m->ctx, 0);
             }
-            got++;
+            rc.got++;
         }
         /* the leaves' beats at this edge */
         leaves_done += take_leaves(t, io, ls, cycle);
         m->tick(m->ctx);
         cycle++;
-        /* protocol faults, once each, on a leaf whose beat was not taken at this edge */
-        int held_low = -1;
-        if (o->inject_valid_drop >= 0 && get_bit(io->s_tvalid, o->inject_valid_drop)) {
-            held_low = o->inject_valid_drop;
-            put_bit(io->s_tvalid, held_low, 0);
-            fprintf(stderr, "tree: injected: leaf %d lowers tvalid before its handshake at cycle %lld\n", held_low,
-                    cycle);
-            o->inject_valid_drop = -1;
-        }
-        if (o->inject_data_change >= 0 && get_bit(io->s_tvalid, o->inject_data_change)) {
-            int L = o->inject_data_change;
-            put_bit(io->s_tdata, L * lane_bits, !get_bit(io->s_tdata, L * lane_bits));
-            fprintf(stderr, "tree: injected: leaf %d changes tdata while stalled at cycle %lld\n", L, cycle);
-            o->inject_data_change = -1;
-        }
-        decide_leaves(&dc, held_low);
+        decide_leaves(&dc, inject_faults(t, io, cycle));
 
-        if (drain < 0 && got >= total)
+        if (drain < 0 && rc.got >= total)
             drain = 64 + 32LL * t->kd.depth; /* time for any extra beat to surface */
         if (drain >= 0 && drain-- == 0)
             break;
@@ -1100,31 +1192,14 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
         }
         if (o->progress && (cycle & 0xffff) == 0 && now_ms() - last_prog > 500) {
             last_prog = now_ms();
-            progress_line(t, cycle, (long long)got, total, t0);
+            progress_line(t, cycle, (long long)rc.got, total, t0);
         }
     }
     rs->sim_ms = now_ms() - t0;
     rs->sim_cpu_ms = cpu_ms() - c0;
     if (o->progress && rs->sim_ms > 500)
         fprintf(stderr, "\n");
-    rs->cycles = rs->last_out + 1;
-    long long in0 = -1;
-    for (int i = 0; i < n; i++) {
-        if (ls[i].first_fire > in0)
-            in0 = ls[i].first_fire;
-        if (ls[i].pos != total)
-            rs->leaf_short++;
-    }
-    rs->first_in = in0;
-    rs->latency = rs->first_out >= 0 && in0 >= 0 ? rs->first_out - in0 : -1;
-    rs->lost = got < total ? (long long)(total - got) : 0;
-    /* status flags against the model: whole frames, in step, nothing dropped */
-    if ((int)io->stat_sat != t->exp_sat || io->stat_sync_err != 0 || io->stat_drop != 0)
-        rs->flags_bad++;
-    for (int k = 0; k < t->nchips; k++)
-        if (get_bit(io->node_stat_sat, k) != t->exp_chip_sat[k] || get_bit(io->node_stat_sync_err, k) ||
-            get_bit(io->node_stat_drop, k))
-            rs->flags_bad++;
+    finish_stats(t, io, ls, rc.got, rs);
     if (tracing || o->trace)
         m->trace_enable(m->ctx, 0);
     free(ls);
