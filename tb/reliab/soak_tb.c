@@ -228,163 +228,124 @@ static int setup(soak *s, const tree_tb_build *b, tree_tb_io *io)
     return 0;
 }
 
-int tree_tb_main(int argc, char **argv, const tree_tb_build *b, tree_tb_io *io, tree_tb_model *m)
+/* A soak run's moving parts: the leaves' positions and offers, the random stream, the
+ * root's tally. */
+typedef struct soak_run {
+    soak *s;
+    tree_tb_io *io;
+    long long beats;     /* root beats checked: whole frames */
+    long long *pos;      /* leaf i's next beat */
+    unsigned char *valid;
+    uint64_t rng;
+    uint32_t gap_th;
+    long long got, mismatches, dup, skip, extra;
+    int printed;
+} soak_run;
+
+/* Leaf i presents its beat pos[i] (or a gap); its SOF beat carries the frame's
+ * configuration (mode, tag, the front bits on its way up). */
+static void decide(soak_run *r, int i)
 {
-    static soak s;
-    int pr = parse_opts(argc, argv, b);
-    if (pr)
-        return pr - 1;
-    s.o = so;
-    if (setup(&s, b, io))
-        return 2;
-    const soak_opts *o = &s.o;
-    const int n = s.n, w = s.w, lane_bits = 4 * w;
-    const long long total = o->beats;
-    const long long nframes = (total + (long long)s.P - 1) / (long long)s.P;
-    /* The last frame may be partial in the count but is sent whole: a frame is the
-     * unit of the protocol. The beats actually checked are nframes * P. */
-    const long long beats = nframes * (long long)s.P;
-    long long *pos = calloc((size_t)n, sizeof *pos);
-    unsigned char *valid = calloc((size_t)n, 1);
-    if (!pos || !valid)
-        return 2;
-    uint64_t rng = o->seed * 0xA24BAED4963EE407ull + 99991u;
-    uint32_t gap_th = (uint32_t)(o->p_gap * 4294967296.0), bp_th = (uint32_t)(o->p_bp * 4294967296.0);
-    uint32_t mask = sf_max(w);
-
-    tree_tb_reset(io, m);
+    const soak *s = r->s;
+    const soak_opts *o = &s->o;
+    tree_tb_io *io = r->io;
+    int n = s->n, w = s->w;
+    long long p = r->pos[i];
+    if (o->fault_drop >= 0 && i == 0 && p == o->fault_drop)
+        r->pos[0] = ++p; /* the injected fault: this beat is never sent */
+    int ok = p < r->beats;
+    long long f = ok ? p / (long long)s->P : 0;
+    size_t px = ok ? (size_t)(p % (long long)s->P) : 0;
+    if (ok && r->gap_th && (uint32_t)(sf_rand_next(&r->rng) >> 32) < r->gap_th)
+        ok = 0;
+    r->valid[i] = (unsigned char)ok;
+    put_bit(io->s_tvalid, i, ok);
+    if (!ok)
+        return;
+    const sf_frame *lf = &s->leaves[frame_set(f) * n + i];
+    const uint32_t *q = lf->px + px * SF_LANES;
+    unsigned off = (unsigned)(i * 4 * w);
+    for (int l = 0; l < 4; l++)
+        put_bits(io->s_tdata, off + (unsigned)(l * w), (unsigned)w, q[l]);
     const uint64_t tmask = (1ull << io->tag_w) - 1;
+    uint64_t u = px ? 0
+                    : s->sof_user[((size_t)frame_set(f) * NCFGS + (size_t)frame_cfg(f)) * (size_t)n + (size_t)i] |
+                          ((uint64_t)f & tmask) << 3;
+    for (int k = 0; k < io->leaf_tu; k += 32)
+        put_bits(io->s_tuser, (unsigned)(i * io->leaf_tu + k), (unsigned)(io->leaf_tu - k < 32 ? io->leaf_tu - k : 32),
+                 (uint32_t)(u >> k));
+    put_bit(io->s_tlast, i, (int)(px % (size_t)o->width) == o->width - 1);
+}
 
-    /* Leaf i presents its beat pos[i] (or a gap); its SOF beat carries the frame's
-     * configuration (mode, tag, the front bits on its way up). */
-#define DECIDE(i)                                                                            \
-    do {                                                                                     \
-        long long p_ = pos[(i)];                                                             \
-        if (o->fault_drop >= 0 && (i) == 0 && p_ == o->fault_drop) {                         \
-            pos[0] = ++p_; /* the injected fault: this beat is never sent */                  \
-        }                                                                                    \
-        int ok_ = p_ < beats;                                                                \
-        long long f_ = ok_ ? p_ / (long long)s.P : 0;                                        \
-        size_t px_ = ok_ ? (size_t)(p_ % (long long)s.P) : 0;                                \
-        if (ok_ && gap_th && (uint32_t)(sf_rand_next(&rng) >> 32) < gap_th)                  \
-            ok_ = 0;                                                                         \
-        valid[(i)] = (unsigned char)ok_;                                                     \
-        put_bit(io->s_tvalid, (i), ok_);                                                     \
-        if (ok_) {                                                                           \
-            const sf_frame *lf_ = &s.leaves[frame_set(f_) * n + (i)];                        \
-            const uint32_t *q_ = lf_->px + px_ * SF_LANES;                                   \
-            unsigned off_ = (unsigned)((i) * lane_bits);                                     \
-            for (int l_ = 0; l_ < 4; l_++)                                                   \
-                put_bits(io->s_tdata, off_ + (unsigned)(l_ * w), (unsigned)w, q_[l_]);       \
-            uint64_t u_ = px_ ? 0 : s.sof_user[((size_t)frame_set(f_) * NCFGS + (size_t)frame_cfg(f_)) * \
-                                                  (size_t)n + (size_t)(i)] | ((uint64_t)f_ & tmask) << 3; \
-            for (int r_ = 0; r_ < io->leaf_tu; r_ += 32)                                     \
-                put_bits(io->s_tuser, (unsigned)((i) * io->leaf_tu + r_),                    \
-                         (unsigned)(io->leaf_tu - r_ < 32 ? io->leaf_tu - r_ : 32), (uint32_t)(u_ >> r_)); \
-            put_bit(io->s_tlast, (i), (int)(px_ % (size_t)o->width) == o->width - 1);        \
-        }                                                                                    \
-    } while (0)
-    for (int i = 0; i < n; i++)
-        DECIDE(i);
-
-    long long cycle = 0, idle = 0, drain = -1, got = 0;
-    long long mismatches = 0, dup = 0, skip = 0, extra = 0;
-    int printed = 0, hang = 0;
-    double t0 = now_s(), last_prog = t0;
-    for (;;) {
-        io->m_tready = !(drain < 0 && bp_th && (uint32_t)(sf_rand_next(&rng) >> 32) < bp_th);
-        m->settle(m->ctx, io);
-        if (io->m_tvalid && io->m_tready) {
-            idle = 0;
-            if (got >= beats) {
-                extra++;
-            } else {
-                long long f = got / (long long)s.P;
-                size_t px = (size_t)(got % (long long)s.P);
-                const sf_frame *ef = &s.expect[frame_set(f) * NCFGS + frame_cfg(f)];
-                uint32_t e[4], g[4];
-                memcpy(e, ef->px + px * SF_LANES, sizeof e);
-                if (got == o->fault_model)
-                    e[0] ^= 1u; /* the injected fault: the model is wrong here */
-                for (int l = 0; l < 4; l++)
-                    g[l] = get_bits(io->m_tdata, (unsigned)(l * w), (unsigned)w) & mask;
-                uint32_t eu = px ? 0u : (uint32_t)sf_tuser(1, set_mode(frame_set(f)) == SF_MODE_Z,
-                                                             s.cfg[frame_cfg(f)].root_front, (unsigned)f,
-                                                             io->tag_w, 0);
-                int el = (int)(px % (size_t)o->width) == o->width - 1;
-                if (memcmp(g, e, sizeof g) || io->m_tuser != eu || (int)io->m_tlast != el) {
-                    mismatches++;
-                    const char *why = "";
-                    if (px > 0 && !memcmp(g, ef->px + (px - 1) * SF_LANES, sizeof g)) {
-                        dup++;
-                        why = " (equals the previous beat: duplicated?)";
-                    } else if (px + 1 < s.P && !memcmp(g, ef->px + (px + 1) * SF_LANES, sizeof g)) {
-                        skip++;
-                        why = " (equals the next beat: one lost?)";
-                    }
-                    if (printed++ < 8)
-                        fprintf(stderr,
-                                "soak: mismatch at root beat %lld (frame %lld pixel %zu): rtl %x %x %x %x user %x "
-                                "last %d, model %x %x %x %x user %x last %d%s\n",
-                                got, f, px, g[0], g[1], g[2], g[3], io->m_tuser, (int)io->m_tlast, e[0], e[1],
-                                e[2], e[3], eu, el, why);
-                }
-            }
-            got++;
-        } else {
-            idle++;
-        }
-        for (int i = 0; i < n; i++)
-            if (valid[i] && get_bit(io->s_tready, i)) {
-                pos[i]++;
-                valid[i] = 0;
-            }
-        m->tick(m->ctx);
-        cycle++;
-        for (int i = 0; i < n; i++)
-            if (!valid[i])
-                DECIDE(i);
-        if (drain < 0 && got >= beats)
-            drain = 64 + 32LL * s.kd.depth; /* time for any extra beat to surface */
-        if (drain >= 0 && drain-- == 0)
-            break;
-        if (idle > 100000) {
-            hang = 1;
-            break;
-        }
-        if (o->progress && (cycle & 0xfffff) == 0 && now_s() - last_prog > 1.0) {
-            last_prog = now_s();
-            double el = last_prog - t0;
-            fprintf(stderr, "\rsoak: %lld/%lld root beats (%.1f%%), %.0f beats/s, %lld mismatches, %.0f s left   ",
-                    got, beats, 100.0 * (double)got / (double)beats, (double)got / el, mismatches,
-                    got ? el * (double)(beats - got) / (double)got : 0.0);
-        }
+/* The root's beat against the model: lanes, tuser, tlast; a repeat or a skip told apart. */
+static void check_root(soak_run *r)
+{
+    const soak *s = r->s;
+    const soak_opts *o = &s->o;
+    const tree_tb_io *io = r->io;
+    int w = s->w;
+    if (r->got >= r->beats) {
+        r->extra++;
+        return;
     }
-    double secs = now_s() - t0;
-    if (o->progress && secs > 1.0)
-        fprintf(stderr, "\n");
-#undef DECIDE
-    m->finish(m->ctx);
+    long long f = r->got / (long long)s->P;
+    size_t px = (size_t)(r->got % (long long)s->P);
+    const sf_frame *ef = &s->expect[frame_set(f) * NCFGS + frame_cfg(f)];
+    uint32_t e[4], g[4], mask = sf_max(w);
+    memcpy(e, ef->px + px * SF_LANES, sizeof e);
+    if (r->got == o->fault_model)
+        e[0] ^= 1u; /* the injected fault: the model is wrong here */
+    for (int l = 0; l < 4; l++)
+        g[l] = get_bits(io->m_tdata, (unsigned)(l * w), (unsigned)w) & mask;
+    uint32_t eu = px ? 0u
+                     : (uint32_t)sf_tuser(1, set_mode(frame_set(f)) == SF_MODE_Z, s->cfg[frame_cfg(f)].root_front,
+                                          (unsigned)f, io->tag_w, 0);
+    int el = (int)(px % (size_t)o->width) == o->width - 1;
+    if (!memcmp(g, e, sizeof g) && io->m_tuser == eu && (int)io->m_tlast == el)
+        return;
+    r->mismatches++;
+    const char *why = "";
+    if (px > 0 && !memcmp(g, ef->px + (px - 1) * SF_LANES, sizeof g)) {
+        r->dup++;
+        why = " (equals the previous beat: duplicated?)";
+    } else if (px + 1 < s->P && !memcmp(g, ef->px + (px + 1) * SF_LANES, sizeof g)) {
+        r->skip++;
+        why = " (equals the next beat: one lost?)";
+    }
+    if (r->printed++ < 8)
+        fprintf(stderr,
+                "soak: mismatch at root beat %lld (frame %lld pixel %zu): rtl %x %x %x %x user %x last %d, model %x %x "
+                "%x %x user %x last %d%s\n",
+                r->got, f, px, g[0], g[1], g[2], g[3], io->m_tuser, (int)io->m_tlast, e[0], e[1], e[2], e[3], eu, el,
+                why);
+}
 
-    long long lost = got < beats ? beats - got : 0, leaf_bad = 0, leaf_min = beats, leaf_max = 0;
-    for (int i = 0; i < n; i++) {
-        if (pos[i] != beats)
+/* The summary line and the optional JSON; returns the exit status. */
+static int report(const soak_run *r, const tree_tb_build *b, long long cycle, int hang, double secs)
+{
+    const soak *s = r->s;
+    const soak_opts *o = &s->o;
+    const tree_tb_io *io = r->io;
+    long long beats = r->beats, nframes = beats / (long long)s->P;
+    long long lost = r->got < beats ? beats - r->got : 0, leaf_bad = 0, leaf_min = beats, leaf_max = 0;
+    for (int i = 0; i < s->n; i++) {
+        if (r->pos[i] != beats)
             leaf_bad++;
-        if (pos[i] < leaf_min)
-            leaf_min = pos[i];
-        if (pos[i] > leaf_max)
-            leaf_max = pos[i];
+        if (r->pos[i] < leaf_min)
+            leaf_min = r->pos[i];
+        if (r->pos[i] > leaf_max)
+            leaf_max = r->pos[i];
     }
-    int flags_bad = (int)io->stat_sat != s.exp_sat || io->stat_sync_err != 0 || io->stat_drop != 0;
-    int ok = !mismatches && !lost && !extra && !leaf_bad && !hang && !flags_bad;
-    double bps = secs > 0 ? (double)got / secs : 0.0;
+    int flags_bad = (int)io->stat_sat != s->exp_sat || io->stat_sync_err != 0 || io->stat_drop != 0;
+    int ok = !r->mismatches && !lost && !r->extra && !leaf_bad && !hang && !flags_bad;
+    double bps = secs > 0 ? (double)r->got / secs : 0.0;
     printf("soak %s: leaves %d chips %d depth %d frames %lld (%dx%d, %d distinct) root beats %lld/%lld "
            "leaf beats %lld..%lld of %lld each (%lld leaves short) cycles %lld mismatches %lld lost %lld "
            "duplicated %lld extra %lld flags_bad %d hang %d sim_s %.1f beats/s %.0f chip-beats/s %.0f "
            "stall %.2f backpressure %.2f seed %llu -> %s\n",
-           b->key, n, s.nchips, s.kd.depth, nframes, o->width, o->height, NSETS * NCFGS, got, beats, leaf_min,
-           leaf_max, beats, leaf_bad, cycle, mismatches, lost + skip, dup, extra, flags_bad, hang, secs, bps,
-           bps * s.nchips, o->p_gap, o->p_bp, (unsigned long long)o->seed, ok ? "ok" : "FAILED");
+           b->key, s->n, s->nchips, s->kd.depth, nframes, o->width, o->height, NSETS * NCFGS, r->got, beats, leaf_min,
+           leaf_max, beats, leaf_bad, cycle, r->mismatches, lost + r->skip, r->dup, r->extra, flags_bad, hang, secs,
+           bps, bps * s->nchips, o->p_gap, o->p_bp, (unsigned long long)o->seed, ok ? "ok" : "FAILED");
     if (o->json) {
         FILE *fp = fopen(o->json, "w");
         if (!fp) {
@@ -398,12 +359,83 @@ int tree_tb_main(int argc, char **argv, const tree_tb_build *b, tree_tb_io *io, 
                 "\"lost\": %lld, \"duplicated\": %lld, \"extra\": %lld, \"flags_bad\": %d, \"hang\": %d, "
                 "\"sim_s\": %.3f, \"beats_per_s\": %.1f, \"stall\": %.3f, \"backpressure\": %.3f, \"seed\": %llu, "
                 "\"ok\": %s}\n",
-                b->key, n, s.nchips, s.kd.depth, nframes, o->width, o->height, got, beats, leaf_min, leaf_max,
-                leaf_bad, cycle, mismatches, lost + skip, dup, extra, flags_bad, hang, secs, bps, o->p_gap, o->p_bp,
-                (unsigned long long)o->seed, ok ? "true" : "false");
+                b->key, s->n, s->nchips, s->kd.depth, nframes, o->width, o->height, r->got, beats, leaf_min, leaf_max,
+                leaf_bad, cycle, r->mismatches, lost + r->skip, r->dup, r->extra, flags_bad, hang, secs, bps, o->p_gap,
+                o->p_bp, (unsigned long long)o->seed, ok ? "true" : "false");
         fclose(fp);
     }
-    free(pos);
-    free(valid);
     return ok ? 0 : 1;
+}
+
+int tree_tb_main(int argc, char **argv, const tree_tb_build *b, tree_tb_io *io, tree_tb_model *m)
+{
+    static soak s;
+    int pr = parse_opts(argc, argv, b);
+    if (pr)
+        return pr - 1;
+    s.o = so;
+    if (setup(&s, b, io))
+        return 2;
+    const soak_opts *o = &s.o;
+    const int n = s.n;
+    /* The last frame may be partial in the count but is sent whole: a frame is the
+     * unit of the protocol. The beats actually checked are nframes * P. */
+    const long long nframes = (o->beats + (long long)s.P - 1) / (long long)s.P;
+    soak_run r = {&s, io, nframes * (long long)s.P, calloc((size_t)n, sizeof(long long)), calloc((size_t)n, 1),
+                  o->seed * 0xA24BAED4963EE407ull + 99991u, (uint32_t)(o->p_gap * 4294967296.0), 0, 0, 0, 0, 0, 0};
+    if (!r.pos || !r.valid)
+        return 2;
+    uint32_t bp_th = (uint32_t)(o->p_bp * 4294967296.0);
+
+    tree_tb_reset(io, m);
+    for (int i = 0; i < n; i++)
+        decide(&r, i);
+
+    long long cycle = 0, idle = 0, drain = -1;
+    int hang = 0;
+    double t0 = now_s(), last_prog = t0;
+    for (;;) {
+        io->m_tready = !(drain < 0 && bp_th && (uint32_t)(sf_rand_next(&r.rng) >> 32) < bp_th);
+        m->settle(m->ctx, io);
+        if (io->m_tvalid && io->m_tready) {
+            idle = 0;
+            check_root(&r);
+            r.got++;
+        } else {
+            idle++;
+        }
+        for (int i = 0; i < n; i++)
+            if (r.valid[i] && get_bit(io->s_tready, i)) {
+                r.pos[i]++;
+                r.valid[i] = 0;
+            }
+        m->tick(m->ctx);
+        cycle++;
+        for (int i = 0; i < n; i++)
+            if (!r.valid[i])
+                decide(&r, i);
+        if (drain < 0 && r.got >= r.beats)
+            drain = 64 + 32LL * s.kd.depth; /* time for any extra beat to surface */
+        if (drain >= 0 && drain-- == 0)
+            break;
+        if (idle > 100000) {
+            hang = 1;
+            break;
+        }
+        if (o->progress && (cycle & 0xfffff) == 0 && now_s() - last_prog > 1.0) {
+            last_prog = now_s();
+            double el = last_prog - t0;
+            fprintf(stderr, "\rsoak: %lld/%lld root beats (%.1f%%), %.0f beats/s, %lld mismatches, %.0f s left   ",
+                    r.got, r.beats, 100.0 * (double)r.got / (double)r.beats, (double)r.got / el, r.mismatches,
+                    r.got ? el * (double)(r.beats - r.got) / (double)r.got : 0.0);
+        }
+    }
+    double secs = now_s() - t0;
+    if (o->progress && secs > 1.0)
+        fprintf(stderr, "\n");
+    m->finish(m->ctx);
+    int rc = report(&r, b, cycle, hang, secs);
+    free(r.pos);
+    free(r.valid);
+    return rc;
 }
