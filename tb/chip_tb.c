@@ -822,6 +822,152 @@ static int mon_report(const bench *b, const phase *ph, int stopped)
     return !fired;
 }
 
+/* The phase's instance i under injected faults: the injected fault, and only it, is
+ * reported; the models still agree. */
+static int report_fault(const bench *b, int i, const char *nm, int timeout)
+{
+    const inst *it = &b->in[i];
+    int rtl_sync = bit_of(b->bus->stat_sync_err, i);
+    /* The injected fault, and only it, is reported; the models still agree. */
+    int want = fault_mon[it->fault];
+    int ok = it->fault_cycle >= 0 && b->mon_cycle[i][want] >= it->fault_cycle;
+    char seen[96];
+    if (b->mon_cycle[i][want] >= 0)
+        snprintf(seen, sizeof seen, "fired at cycle %ld", b->mon_cycle[i][want]);
+    else
+        snprintf(seen, sizeof seen, "%s", bit_of(b->mon_before[want], i)
+                                              ? "had fired in an earlier phase (sticky): cannot tell"
+                                              : "silent");
+    char others[80] = "";
+    for (int k = 0; k < NMON; k++)
+        if (k != want && b->mon_cycle[i][k] >= 0) {
+            ok = 0;
+            snprintf(others + strlen(others), sizeof others - strlen(others), " %s", mon_name[k]);
+        }
+    ok &= !timeout && it->mism == 0 && it->extra == 0 && it->overflow == 0 &&
+          it->out + it->lost_exp == it->joined && it->qe.n == 0 && it->cyc_diff == 0 &&
+          rtl_sync == it->st.sync_err;
+    return check(ok, nm,
+                    "%s (cycle %ld): %s %s, other monitors: %s; %ld beats out, %ld "
+                    "mismatches, %ld cycles differ from the cycle model%s",
+                    fault_what[it->fault], it->fault_cycle, mon_name[want], seen,
+                    others[0] ? others + 1 : "silent", it->out, it->mism, it->cyc_diff,
+                    timeout ? ", TIMEOUT" : "");
+}
+
+/* The phase's instance i against a deliberately wrong model: the comparison must fail. */
+static int report_wrong(const bench *b, const phase *ph, int i, const char *nm, int timeout)
+{
+    const inst *it = &b->in[i];
+    int ok_all = 1;
+        const char *what = ph->wrong == WRONG_ROUND      ? "a model with the other rounding"
+                           : ph->wrong == WRONG_LIVE_CFG ? "a model reading the configuration of every beat"
+                           : ph->wrong == WRONG_NO_TAG   ? "a model pairing SOFs without their tags"
+                                                         : "a model missing one beat";
+        ok_all &= check(!timeout && (it->mism > 0 || it->extra > 0), nm,
+                        "comparison against %s reports %ld mismatched or unexpected beats in %ld (must be > 0)",
+                        what, it->mism + it->extra, it->out);
+        if (ph->wrong == WRONG_SKIP) {
+            char cn[120];
+            snprintf(cn, sizeof cn, "%s cycles", nm);
+            ok_all &= check(it->cyc_diff > 0, cn,
+                            "a cycle model one stage too long differs on %ld of %ld cycles (must be > 0)",
+                            it->cyc_diff, it->cyc_cmp);
+        }
+    return ok_all;
+}
+
+/* The phase's instance i on correct traffic: beats, cycles, flags, and what the phase
+ * is about (framing, realignment, resets, properties, rate). */
+static int report_inst(const bench *b, const phase *ph, int i, const char *nm, int timeout)
+{
+    const inst *it = &b->in[i];
+    int ok_all = 1;
+    int rtl_sat = bit_of(b->bus->stat_sat, i), rtl_sync = bit_of(b->bus->stat_sync_err, i),
+        rtl_drop = bit_of(b->bus->stat_drop, i);
+    /* Every joined beat came out once, except those a reset destroyed inside the chip. */
+    int ok = !timeout && it->mism == 0 && it->extra == 0 && it->overflow == 0 &&
+             it->out + it->lost_exp == it->joined && it->qe.n == 0;
+    ok_all &= check(ok, nm,
+                    "%ld+%ld beats in, %ld joined, %ld out, %ld mismatches, %ld extra%s%s%s",
+                    it->in_a, it->in_b, it->joined, it->out, it->mism, it->extra,
+                    timeout ? ", TIMEOUT" : "", it->first_err[0] ? "; first: " : "", it->first_err);
+    char fn[120];
+    snprintf(fn, sizeof fn, "%s cycles", nm);
+    ok_all &= check(it->cyc_diff == 0, fn, "%ld cycles, every port equals the cycle-accurate model: "
+                    "%ld differ%s%s", it->cyc_cmp, it->cyc_diff, it->cyc_diff ? "; first: " : "",
+                    it->cyc_err);
+    snprintf(fn, sizeof fn, "%s flags", nm);
+    ok = it->flag_early == 0 && rtl_sat == it->st.sat && rtl_sync == it->st.sync_err &&
+         rtl_drop == it->st.dropped;
+    if (ph->gen == GEN_VALID)
+        ok &= rtl_sat == 0; /* the C <= 1-T invariant: valid input never saturates */
+    if (ph->gen == GEN_DIRECTED)
+        ok &= rtl_sat == 1; /* the directed set has C > 1-T pairs */
+    /* Framing: sync_err and drop as each phase must set them (resets: as the model says). */
+    int want_sync = ph->sync_mismatch || ph->framing == FRAMING_TAG_SKEW || ph->framing == FRAMING_RESET_SKEW;
+    int want_drop = ph->sync_mismatch || ph->framing != FRAMING_OK;
+    if (!ph->resets)
+        ok &= rtl_sync == want_sync && rtl_drop == want_drop;
+    ok_all &= check(ok, fn, "stat_sat %d (model %d), stat_sync_err %d (model %d), stat_drop %d (model %d; %ld beats "
+                    "dropped), %ld early", rtl_sat, it->st.sat, rtl_sync, it->st.sync_err, rtl_drop,
+                    it->st.dropped, it->dropped, it->flag_early);
+    if (ph->framing == FRAMING_NO_SOF) {
+        snprintf(fn, sizeof fn, "%s no-sof", nm);
+        ok_all &= check(it->out == 0 && it->joined == 0 && rtl_drop && it->dropped > 0, fn,
+                        "a source that never sets tuser: %ld of its beats dropped, stat_drop %d, %ld beats out",
+                        it->dropped, rtl_drop, it->out);
+    }
+    if (ph->framing == FRAMING_RESET_SKEW || ph->framing == FRAMING_TAG_SKEW) {
+        snprintf(fn, sizeof fn, "%s realign", nm);
+        /* reset-skew: a's frame 3 (tag 3) meets b's frame 2 (tag 2), b's is the older;
+         * tag-skew: a's frame 0 (tag 0) meets b's frame 0 (tag 1), a's the older unless
+         * a 1-bit tag cannot tell (then b's, by the rule) */
+        unsigned want_tag = ph->framing == FRAMING_RESET_SKEW ? 3u : sf_tag_newer(0, 1, it->tag_w) ? 0u : 1u;
+        want_tag &= (1u << it->tag_w) - 1;
+        ok_all &= check(it->mism == 0 && it->out > 0 && it->first_tag == (long)want_tag && rtl_sync, fn,
+                        "%s: flagged (stat_sync_err %d), first frame out has tag %ld (want %u: the first "
+                        "frame both inputs hold whole), %ld beats out, all paired as the model pairs them",
+                        ph->framing == FRAMING_RESET_SKEW
+                            ? "reset while a had just started its third frame, b one beat short of its second"
+                            : "b's tags one frame ahead of a's",
+                        rtl_sync, it->first_tag, want_tag, it->out);
+    }
+    if (ph->resets) {
+        snprintf(fn, sizeof fn, "%s recovery", nm);
+        ok_all &= check(it->resets_done == 3 && it->out_after_reset > 0 && it->mism == 0, fn,
+                        "3 mid-frame resets, %ld joined + %ld unjoined beats lost inside the chip, "
+                        "%ld matched beats after the first",
+                        it->lost_exp, it->lost_in, it->out_after_reset);
+    }
+    if (ph->props) {
+        snprintf(fn, sizeof fn, "%s properties", nm);
+        if (it->round)
+            ok_all &= check(it->prop_viol == 0 && it->prop_checked > 0, fn,
+                            "identity, absorption, Z-min: %ld beats, %ld violations", it->prop_checked,
+                            it->prop_viol);
+        else
+            ok_all &= check(it->prop_viol > 0, fn,
+                            "truncating sf_mul breaks identity: %ld violations in %ld beats (must be > 0)",
+                            it->prop_viol, it->prop_checked);
+    }
+    if (ph->rate) {
+        snprintf(fn, sizeof fn, "%s rate", nm);
+        long span = it->last_out - it->first_out + 1;
+        int lat = (int)(it->first_out - it->first_in);
+        int want = sf_chip_latency(it->w, it->ml);
+        int full = it->od == 0 || it->od >= sf_chip_out_depth_min(it->w, it->ml);
+        int no_bubble = span == it->out && it->in_both == it->last_in - it->first_in + 1;
+        double ppc = (double)it->out / (double)(it->last_out - it->first_in + 1 - lat);
+        ok = lat == want && it->out == it->beats && (full ? no_bubble : !no_bubble);
+        ok_all &= check(ok, fn,
+                        "latency %d (LATENCY %d), %ld beats in %ld output cycles: %.4f pixels/clock%s",
+                        lat, want, it->out, span, ppc,
+                        full ? "" : " (FIFO below full-rate depth: must throttle)");
+    }
+    return ok_all;
+}
+
 static int run_phase(bench *b, const phase *ph, int pidx, int report)
 {
     for (int k = 0; k < NMON; k++) {
@@ -873,141 +1019,15 @@ static int run_phase(bench *b, const phase *ph, int pidx, int report)
         return 0;
     if (!ph->faults && !mon_report(b, ph, stopped))
         return 0; /* the phase did not run to its end: its other checks would only add noise */
-
     int ok_all = 1;
     for (int i = 0; i < b->ninst; i++) {
-        inst *it = &b->in[i];
-        if (!it->active)
+        if (!b->in[i].active)
             continue;
         char nm[96];
-        inst_name(it, ph, nm, sizeof nm);
-        int rtl_sat = bit_of(b->bus->stat_sat, i), rtl_sync = bit_of(b->bus->stat_sync_err, i),
-            rtl_drop = bit_of(b->bus->stat_drop, i);
-        if (ph->faults) {
-            /* The injected fault, and only it, is reported; the models still agree. */
-            int want = fault_mon[it->fault];
-            int ok = it->fault_cycle >= 0 && b->mon_cycle[i][want] >= it->fault_cycle;
-            char seen[96];
-            if (b->mon_cycle[i][want] >= 0)
-                snprintf(seen, sizeof seen, "fired at cycle %ld", b->mon_cycle[i][want]);
-            else
-                snprintf(seen, sizeof seen, "%s", bit_of(b->mon_before[want], i)
-                                                      ? "had fired in an earlier phase (sticky): cannot tell"
-                                                      : "silent");
-            char others[80] = "";
-            for (int k = 0; k < NMON; k++)
-                if (k != want && b->mon_cycle[i][k] >= 0) {
-                    ok = 0;
-                    snprintf(others + strlen(others), sizeof others - strlen(others), " %s", mon_name[k]);
-                }
-            ok &= !timeout && it->mism == 0 && it->extra == 0 && it->overflow == 0 &&
-                  it->out + it->lost_exp == it->joined && it->qe.n == 0 && it->cyc_diff == 0 &&
-                  rtl_sync == it->st.sync_err;
-            ok_all &= check(ok, nm,
-                            "%s (cycle %ld): %s %s, other monitors: %s; %ld beats out, %ld "
-                            "mismatches, %ld cycles differ from the cycle model%s",
-                            fault_what[it->fault], it->fault_cycle, mon_name[want], seen,
-                            others[0] ? others + 1 : "silent", it->out, it->mism, it->cyc_diff,
-                            timeout ? ", TIMEOUT" : "");
-            continue;
-        }
-        if (ph->wrong != WRONG_NONE) {
-            const char *what = ph->wrong == WRONG_ROUND      ? "a model with the other rounding"
-                               : ph->wrong == WRONG_LIVE_CFG ? "a model reading the configuration of every beat"
-                               : ph->wrong == WRONG_NO_TAG   ? "a model pairing SOFs without their tags"
-                                                             : "a model missing one beat";
-            ok_all &= check(!timeout && (it->mism > 0 || it->extra > 0), nm,
-                            "comparison against %s reports %ld mismatched or unexpected beats in %ld (must be > 0)",
-                            what, it->mism + it->extra, it->out);
-            if (ph->wrong == WRONG_SKIP) {
-                char cn[120];
-                snprintf(cn, sizeof cn, "%s cycles", nm);
-                ok_all &= check(it->cyc_diff > 0, cn,
-                                "a cycle model one stage too long differs on %ld of %ld cycles (must be > 0)",
-                                it->cyc_diff, it->cyc_cmp);
-            }
-            continue;
-        }
-        /* Every joined beat came out once, except those a reset destroyed inside the chip. */
-        int ok = !timeout && it->mism == 0 && it->extra == 0 && it->overflow == 0 &&
-                 it->out + it->lost_exp == it->joined && it->qe.n == 0;
-        ok_all &= check(ok, nm,
-                        "%ld+%ld beats in, %ld joined, %ld out, %ld mismatches, %ld extra%s%s%s",
-                        it->in_a, it->in_b, it->joined, it->out, it->mism, it->extra,
-                        timeout ? ", TIMEOUT" : "", it->first_err[0] ? "; first: " : "", it->first_err);
-        char fn[120];
-        snprintf(fn, sizeof fn, "%s cycles", nm);
-        ok_all &= check(it->cyc_diff == 0, fn, "%ld cycles, every port equals the cycle-accurate model: "
-                        "%ld differ%s%s", it->cyc_cmp, it->cyc_diff, it->cyc_diff ? "; first: " : "",
-                        it->cyc_err);
-        snprintf(fn, sizeof fn, "%s flags", nm);
-        ok = it->flag_early == 0 && rtl_sat == it->st.sat && rtl_sync == it->st.sync_err &&
-             rtl_drop == it->st.dropped;
-        if (ph->gen == GEN_VALID)
-            ok &= rtl_sat == 0; /* the C <= 1-T invariant: valid input never saturates */
-        if (ph->gen == GEN_DIRECTED)
-            ok &= rtl_sat == 1; /* the directed set has C > 1-T pairs */
-        /* Framing: sync_err and drop as each phase must set them (resets: as the model says). */
-        int want_sync = ph->sync_mismatch || ph->framing == FRAMING_TAG_SKEW || ph->framing == FRAMING_RESET_SKEW;
-        int want_drop = ph->sync_mismatch || ph->framing != FRAMING_OK;
-        if (!ph->resets)
-            ok &= rtl_sync == want_sync && rtl_drop == want_drop;
-        ok_all &= check(ok, fn, "stat_sat %d (model %d), stat_sync_err %d (model %d), stat_drop %d (model %d; %ld beats "
-                        "dropped), %ld early", rtl_sat, it->st.sat, rtl_sync, it->st.sync_err, rtl_drop,
-                        it->st.dropped, it->dropped, it->flag_early);
-        if (ph->framing == FRAMING_NO_SOF) {
-            snprintf(fn, sizeof fn, "%s no-sof", nm);
-            ok_all &= check(it->out == 0 && it->joined == 0 && rtl_drop && it->dropped > 0, fn,
-                            "a source that never sets tuser: %ld of its beats dropped, stat_drop %d, %ld beats out",
-                            it->dropped, rtl_drop, it->out);
-        }
-        if (ph->framing == FRAMING_RESET_SKEW || ph->framing == FRAMING_TAG_SKEW) {
-            snprintf(fn, sizeof fn, "%s realign", nm);
-            /* reset-skew: a's frame 3 (tag 3) meets b's frame 2 (tag 2), b's is the older;
-             * tag-skew: a's frame 0 (tag 0) meets b's frame 0 (tag 1), a's the older unless
-             * a 1-bit tag cannot tell (then b's, by the rule) */
-            unsigned want_tag = ph->framing == FRAMING_RESET_SKEW ? 3u : sf_tag_newer(0, 1, it->tag_w) ? 0u : 1u;
-            want_tag &= (1u << it->tag_w) - 1;
-            ok_all &= check(it->mism == 0 && it->out > 0 && it->first_tag == (long)want_tag && rtl_sync, fn,
-                            "%s: flagged (stat_sync_err %d), first frame out has tag %ld (want %u: the first "
-                            "frame both inputs hold whole), %ld beats out, all paired as the model pairs them",
-                            ph->framing == FRAMING_RESET_SKEW
-                                ? "reset while a had just started its third frame, b one beat short of its second"
-                                : "b's tags one frame ahead of a's",
-                            rtl_sync, it->first_tag, want_tag, it->out);
-        }
-        if (ph->resets) {
-            snprintf(fn, sizeof fn, "%s recovery", nm);
-            ok_all &= check(it->resets_done == 3 && it->out_after_reset > 0 && it->mism == 0, fn,
-                            "3 mid-frame resets, %ld joined + %ld unjoined beats lost inside the chip, "
-                            "%ld matched beats after the first",
-                            it->lost_exp, it->lost_in, it->out_after_reset);
-        }
-        if (ph->props) {
-            snprintf(fn, sizeof fn, "%s properties", nm);
-            if (it->round)
-                ok_all &= check(it->prop_viol == 0 && it->prop_checked > 0, fn,
-                                "identity, absorption, Z-min: %ld beats, %ld violations", it->prop_checked,
-                                it->prop_viol);
-            else
-                ok_all &= check(it->prop_viol > 0, fn,
-                                "truncating sf_mul breaks identity: %ld violations in %ld beats (must be > 0)",
-                                it->prop_viol, it->prop_checked);
-        }
-        if (ph->rate) {
-            snprintf(fn, sizeof fn, "%s rate", nm);
-            long span = it->last_out - it->first_out + 1;
-            int lat = (int)(it->first_out - it->first_in);
-            int want = sf_chip_latency(it->w, it->ml);
-            int full = it->od == 0 || it->od >= sf_chip_out_depth_min(it->w, it->ml);
-            int no_bubble = span == it->out && it->in_both == it->last_in - it->first_in + 1;
-            double ppc = (double)it->out / (double)(it->last_out - it->first_in + 1 - lat);
-            ok = lat == want && it->out == it->beats && (full ? no_bubble : !no_bubble);
-            ok_all &= check(ok, fn,
-                            "latency %d (LATENCY %d), %ld beats in %ld output cycles: %.4f pixels/clock%s",
-                            lat, want, it->out, span, ppc,
-                            full ? "" : " (FIFO below full-rate depth: must throttle)");
-        }
+        inst_name(&b->in[i], ph, nm, sizeof nm);
+        ok_all &= ph->faults                 ? report_fault(b, i, nm, timeout)
+                  : ph->wrong != WRONG_NONE ? report_wrong(b, ph, i, nm, timeout)
+                                            : report_inst(b, ph, i, nm, timeout);
     }
     return ok_all;
 }
