@@ -21,8 +21,6 @@
  * BEATS_OUT IN OUT. 'x' = don't care: m_axis_tuser/tlast/tdata while m_axis_tvalid is
  * 0, the status flags before the first reset edge, everything before any reset.
  */
-#include <errno.h>
-#include <sys/stat.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,8 +28,10 @@
 #include "sf_arith.h"
 #include "sf_chip.h"
 #include "sf_err.h"
+#include "sf_file.h"
 #include "sf_frame.h"
 #include "sf_kd.h"
+#include "sf_opt.h"
 #include "sf_randframe.h"
 #include "sf_tree.h"
 #include "sf_vec.h"
@@ -40,17 +40,37 @@
 static uint64_t rng_next(uint64_t *s) { return sf_rand_next(s); }
 static int chance(uint64_t *s, double p) { return p > 0 && (double)(rng_next(s) >> 11) * 0x1p-53 < p; }
 
-static void usage(FILE *f)
-{
-    fprintf(f, "usage: treevec --grid G [--keep MASK] --leaves DIR --out DIR [--round R] [--view-sign BITS]\n"
-               "               [--persp-en 0|1 --front-bits BITS] [--gap P] [--backpressure P] [--seed N]\n"
-               "               [--tag-w T] [--frames K] [--flip-beat N]\n"
-               "Vectors for the tree netlist of grid G (semiframe treegen --grid G --keep MASK): the kept\n"
-               "blocks' frames DIR/block_NNNN.sfs as leaf streams with random gaps (P, default 0.2), the\n"
-               "root under random backpressure (default 0.2). --flip-beat N flips bit 0 of root beat N's\n"
-               "expected tdata (a canary: the replay must then fail). --frames K sends the frame K times (tags\n"
-               "0, 1, ...); --tag-w T: the netlist's TAG_W (4). Format: docs/vectors.md.\n");
-}
+static struct {
+    const char *grid, *keep, *leaves, *out, *view_sign, *front_bits;
+    int round, persp;
+    long flip, tag_w, frames, seed;
+    double gap, bp;
+} o = {NULL, "all", NULL, NULL, "000", NULL, 1, 0, -1, SF_TAG_W_DEFAULT, 1, 1, 0.2, 0.2};
+
+static const sf_opt opts[] = {
+    {"grid", 0, SF_OPT_STR, &o.grid, "G", "the block grid (semiframe treegen --grid)", 0, 0, NULL},
+    {"keep", 0, SF_OPT_STR, &o.keep, "MASK", "the kept blocks (all)", 0, 0, NULL},
+    {"leaves", 0, SF_OPT_STR, &o.leaves, "DIR", "the kept blocks' frames DIR/block_NNNN.sfs", 0, 0, NULL},
+    {"out", 'o', SF_OPT_STR, &o.out, "DIR", "where the set goes", 0, 0, NULL},
+    {"round", 0, SF_OPT_INT, &o.round, "0|1", "the chips' ROUND (1)", 0, 1, NULL},
+    {"view-sign", 0, SF_OPT_STR, &o.view_sign, "BITS", "parallel view: the 3 sign bits, x first (000)", 0, 0, NULL},
+    {"persp-en", 0, SF_OPT_INT, &o.persp, "0|1", "1: per-chip front bits (--front-bits)", 0, 1, NULL},
+    {"front-bits", 0, SF_OPT_STR, &o.front_bits, "BITS", "perspective: one bit per chip, chip 0 first", 0, 0, NULL},
+    {"gap", 0, SF_OPT_DOUBLE, &o.gap, "P", "a leaf's gap probability per beat (0.2)", 0, 0.999, NULL},
+    {"backpressure", 0, SF_OPT_DOUBLE, &o.bp, "P", "the root's backpressure probability (0.2)", 0, 0.999, NULL},
+    {"seed", 0, SF_OPT_LONG, &o.seed, "N", "random seed (1)", 0, 4294967295.0, NULL},
+    {"tag-w", 0, SF_OPT_LONG, &o.tag_w, "T", "the netlist's TAG_W (4)", 1, 16, NULL},
+    {"frames", 0, SF_OPT_LONG, &o.frames, "K", "send the frame K times, tags 0, 1, ... (1)", 1, 1000, NULL},
+    {"flip-beat", 0, SF_OPT_LONG, &o.flip, "N", "flip bit 0 of root beat N's expected tdata (a canary)", 0, 1e12,
+     NULL},
+    {0},
+};
+
+static const sf_cmd cmd = {"treevec", "--grid G --leaves DIR --out DIR [options]",
+                           "Vectors for the tree netlist of grid G (semiframe treegen --grid G --keep MASK): the kept\n"
+                           "blocks' frames as leaf streams with random gaps, the root under random backpressure.\n"
+                           "Format: docs/vectors.md.\n",
+                           opts, 0, 0, NULL, "treevec"};
 
 /* A chip's input tuser from its child's (the netlist's write_input_tuser): bits [1:0]
  * (SOF, zmode), the child's first path bit as the front bit, the tag, the rest of the
@@ -70,327 +90,350 @@ typedef struct leaf_src {
     sf_chip_beat cur;
 } leaf_src;
 
-int main(int argc, char **argv)
+/* The tree, its front bits, the leaf frames and the stream-level model of the root. */
+typedef struct tree {
+    sf_kd kd;
+    int N, NC, W, tw, leaf_tu, zmode;
+    unsigned char *front;
+    sf_frame *fr, expect;
+    uint64_t *leaf_sof; /* each leaf's SOF tuser without the tag */
+} tree;
+
+static int load_tree(tree *t)
 {
-    const char *grid_s = NULL, *keep_s = "all", *leaves = NULL, *out = NULL, *vs_s = "000", *fb_s = NULL;
-    int round = 1, persp = 0;
-    long flip = -1, tag_w = SF_TAG_W_DEFAULT, frames = 1;
-    double gap = 0.2, bp = 0.2;
-    unsigned long seed = 1;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "--help")) {
-            usage(stdout);
-            return 0;
-        }
-        if (!v) {
-            fprintf(stderr, "treevec: %s: unknown option or missing value (--help)\n", a);
-            return 2;
-        }
-        if (!strcmp(a, "--grid"))
-            grid_s = v;
-        else if (!strcmp(a, "--keep"))
-            keep_s = v;
-        else if (!strcmp(a, "--leaves"))
-            leaves = v;
-        else if (!strcmp(a, "--out"))
-            out = v;
-        else if (!strcmp(a, "--round"))
-            round = atoi(v) != 0;
-        else if (!strcmp(a, "--view-sign"))
-            vs_s = v;
-        else if (!strcmp(a, "--persp-en"))
-            persp = atoi(v) != 0;
-        else if (!strcmp(a, "--front-bits"))
-            fb_s = v;
-        else if (!strcmp(a, "--gap"))
-            gap = atof(v);
-        else if (!strcmp(a, "--backpressure"))
-            bp = atof(v);
-        else if (!strcmp(a, "--seed"))
-            seed = strtoul(v, NULL, 10);
-        else if (!strcmp(a, "--flip-beat"))
-            flip = atol(v);
-        else if (!strcmp(a, "--tag-w") || !strcmp(a, "--frames")) {
-            sf_err e;
-            int tw = a[2] == 't';
-            if (sf_parse_long(a, v, 1, tw ? 16 : 1000, tw ? &tag_w : &frames, &e)) {
-                fprintf(stderr, "treevec: %s\n", e.msg);
-                return 2;
-            }
-        } else {
-            fprintf(stderr, "treevec: %s: unknown option (--help)\n", a);
-            return 2;
-        }
-        i++;
-    }
-    if (!grid_s || !leaves || !out) {
-        fprintf(stderr, "treevec: --grid, --leaves and --out are required (--help)\n");
-        return 2;
-    }
-    if (strlen(vs_s) != 3 || strspn(vs_s, "01") != 3 || !(gap >= 0 && gap < 1) || !(bp >= 0 && bp < 1)) {
-        fprintf(stderr, "treevec: --view-sign needs 3 bits (x first), --gap/--backpressure in [0,1)\n");
-        return 2;
-    }
     sf_err err;
     int grid[3], have_mask = 0;
-    sf_kd kd;
-    if (sf_kd_parse_grid(grid_s, grid, &err)) {
-        fprintf(stderr, "treevec: %s\n", err.msg);
-        return 2;
-    }
+    if (sf_kd_parse_grid(o.grid, grid, &err))
+        return sf_opt_usage_error(&cmd, "%s", err.msg);
     int nb = grid[0] * grid[1] * grid[2];
     unsigned char *keep = calloc((size_t)nb, 1);
-    if (!keep || sf_kd_parse_keep(keep_s, nb, keep, &have_mask, &err) ||
-        sf_kd_build(&kd, grid, have_mask ? keep : NULL, &err)) {
-        fprintf(stderr, "treevec: %s\n", keep ? err.msg : "out of memory");
-        return 2;
+    if (!keep || sf_kd_parse_keep(o.keep, nb, keep, &have_mask, &err) ||
+        sf_kd_build(&t->kd, grid, have_mask ? keep : NULL, &err)) {
+        free(keep);
+        return sf_opt_usage_error(&cmd, "%s", keep ? err.msg : "out of memory");
     }
-    int N = kd.nleaves, NC = kd.nchips;
-    if (NC < 1) {
-        fprintf(stderr, "treevec: a tree of one leaf has no chip to test\n");
-        return 2;
+    free(keep);
+    t->N = t->kd.nleaves, t->NC = t->kd.nchips;
+    if (t->NC < 1)
+        return sf_opt_usage_error(&cmd, "a tree of one leaf has no chip to test");
+    int view_sign[3] = {o.view_sign[0] - '0', o.view_sign[1] - '0', o.view_sign[2] - '0'};
+    unsigned char *node_front = calloc((size_t)t->NC, 1);
+    t->front = calloc((size_t)t->NC, 1);
+    if (!node_front || !t->front)
+        return SF_EXIT_FAIL;
+    if (o.front_bits) {
+        if ((int)strlen(o.front_bits) != t->NC || strspn(o.front_bits, "01") != (size_t)t->NC)
+            return sf_opt_usage_error(&cmd, "--front-bits needs %d bits, chip 0 first", t->NC);
+        for (int c = 0; c < t->NC; c++)
+            node_front[c] = (unsigned char)(o.front_bits[c] - '0');
     }
-    int view_sign[3] = {vs_s[0] - '0', vs_s[1] - '0', vs_s[2] - '0'};
-    unsigned char *node_front = calloc((size_t)NC, 1), *front = calloc((size_t)NC, 1);
-    if (fb_s) {
-        if ((int)strlen(fb_s) != NC || strspn(fb_s, "01") != (size_t)NC) {
-            fprintf(stderr, "treevec: --front-bits needs %d bits, chip 0 first\n", NC);
-            return 2;
-        }
-        for (int c = 0; c < NC; c++)
-            node_front[c] = (unsigned char)(fb_s[c] - '0');
-    }
-    sf_tree_fronts(&kd, view_sign, persp, node_front, front);
+    sf_tree_fronts(&t->kd, view_sign, o.persp, node_front, t->front);
+    free(node_front);
+    return 0;
+}
 
-    /* the leaf frames, in leaf order */
-    sf_frame *fr = calloc((size_t)N, sizeof *fr);
-    const sf_frame **fp = calloc((size_t)N, sizeof *fp);
-    for (int i = 0; i < N; i++) {
+static int load_leaves(tree *t)
+{
+    sf_err err;
+    t->fr = calloc((size_t)t->N, sizeof *t->fr);
+    const sf_frame **fp = calloc((size_t)t->N, sizeof *fp);
+    if (!t->fr || !fp)
+        return SF_EXIT_FAIL;
+    for (int i = 0; i < t->N; i++) {
         char p[4200];
-        snprintf(p, sizeof p, "%s/block_%04d.sfs", leaves, kd.node[kd.leaf_node[i]].block);
-        if (sf_stream_read(p, &fr[i], &err)) {
-            fprintf(stderr, "treevec: %s\n", err.msg);
-            return 1;
+        snprintf(p, sizeof p, "%s/block_%04d.sfs", o.leaves, t->kd.node[t->kd.leaf_node[i]].block);
+        if (sf_stream_read(p, &t->fr[i], &err)) {
+            free(fp);
+            return sf_opt_fail(&cmd, &err);
         }
-        fp[i] = &fr[i];
+        fp[i] = &t->fr[i];
     }
-    int W = fr[0].w;
-    sf_mode mode = fr[0].mode;
-    sf_chip_cfg cfg = {W, round};
-    sf_frame expect;
+    t->W = t->fr[0].w;
+    sf_mode mode = t->fr[0].mode;
+    t->zmode = mode == SF_MODE_Z;
     int any_sat = 0;
-    if (sf_tree_composite(&kd, fp, front, mode, cfg, &expect, NULL, &any_sat, &err)) {
-        fprintf(stderr, "treevec: %s\n", err.msg);
-        return 1;
-    }
-    int tw = (int)tag_w, depth = kd.depth, leaf_tu = 3 + tw + depth, zmode = mode == SF_MODE_Z;
-    if (leaf_tu > SF_TUSER_MAX_BITS) {
-        fprintf(stderr, "treevec: a leaf tuser of %d bits (depth %d): more than %d\n", leaf_tu, depth,
-                SF_TUSER_MAX_BITS);
-        return 2;
-    }
-    unsigned tmask = (1u << tw) - 1;
-    /* each leaf's SOF tuser without the tag: SOF, mode, the front bits on its way up */
-    uint64_t *leaf_sof = calloc((size_t)N, sizeof *leaf_sof);
-    for (int i = 0; i < N; i++) {
+    int rc = sf_tree_composite(&t->kd, fp, t->front, mode, (sf_chip_cfg){t->W, o.round}, &t->expect, NULL,
+                               &any_sat, &err);
+    free(fp);
+    if (rc)
+        return sf_opt_fail(&cmd, &err);
+    t->tw = (int)o.tag_w;
+    t->leaf_tu = 3 + t->tw + t->kd.depth;
+    if (t->leaf_tu > SF_TUSER_MAX_BITS)
+        return sf_opt_usage_error(&cmd, "a leaf tuser of %d bits (depth %d): more than %d", t->leaf_tu, t->kd.depth,
+                                  SF_TUSER_MAX_BITS);
+    t->leaf_sof = calloc((size_t)t->N, sizeof *t->leaf_sof);
+    if (!t->leaf_sof)
+        return SF_EXIT_FAIL;
+    for (int i = 0; i < t->N; i++) {
         uint64_t path;
-        sf_tree_leaf_path(&kd, i, front, &path);
-        leaf_sof[i] = sf_tuser(1, zmode, 0, 0, tw, path);
+        sf_tree_leaf_path(&t->kd, i, t->front, &path);
+        t->leaf_sof[i] = sf_tuser(1, t->zmode, 0, 0, t->tw, path);
     }
+    return 0;
+}
 
-    sf_chip_cyc *cm = calloc((size_t)NC, sizeof *cm);
-    sf_chip_in *cin = calloc((size_t)NC, sizeof *cin);
-    sf_chip_out *cout = calloc((size_t)NC, sizeof *cout);
-    leaf_src *src = calloc((size_t)N, sizeof *src);
-    int *leaf_ready = calloc((size_t)N, sizeof *leaf_ready);
-    for (int c = 0; c < NC; c++)
-        if (sf_chip_cyc_init(&cm[c], cfg, 1, 0, tw, &err)) {
-            fprintf(stderr, "treevec: %s\n", err.msg);
-            return 1;
+/* The cycle models of the chips, wired as the netlist wires them, and the leaf sources. */
+typedef struct sim {
+    const tree *t;
+    sf_chip_cyc *cm;
+    sf_chip_in *cin;
+    sf_chip_out *cout;
+    leaf_src *src;
+    int *leaf_ready;
+    size_t P;
+} sim;
+
+static int sim_init(sim *m, const tree *t)
+{
+    sf_err err;
+    m->t = t;
+    m->cm = calloc((size_t)t->NC, sizeof *m->cm);
+    m->cin = calloc((size_t)t->NC, sizeof *m->cin);
+    m->cout = calloc((size_t)t->NC, sizeof *m->cout);
+    m->src = calloc((size_t)t->N, sizeof *m->src);
+    m->leaf_ready = calloc((size_t)t->N, sizeof *m->leaf_ready);
+    if (!m->cm || !m->cin || !m->cout || !m->src || !m->leaf_ready)
+        return SF_EXIT_FAIL;
+    for (int c = 0; c < t->NC; c++)
+        if (sf_chip_cyc_init(&m->cm[c], (sf_chip_cfg){t->W, o.round}, 1, 0, t->tw, &err))
+            return sf_opt_fail(&cmd, &err);
+    uint64_t rng = (uint64_t)o.seed * 0x2545f4914f6cdd1dull + 11;
+    m->P = sf_frame_pixels(&t->expect);
+    for (int i = 0; i < t->N; i++) {
+        m->src[i].f = &t->fr[i];
+        m->src[i].n = m->P * (size_t)o.frames;
+        m->src[i].rng = rng ^ (0x1234567ull * (uint64_t)(i + 1));
+    }
+    return 0;
+}
+
+/* One cycle's inputs: the sources' offers (after reset), the chips' registered outputs,
+ * then every chip's inputs from its children and its parent. */
+static void sim_eval(sim *m, int rst, int m_ready)
+{
+    const tree *t = m->t;
+    unsigned tmask = (1u << t->tw) - 1;
+    for (int i = 0; i < t->N; i++) {
+        leaf_src *sr = &m->src[i];
+        if (!rst && !sr->offering && sr->pos < sr->n && !chance(&sr->rng, o.gap)) {
+            size_t p = sr->pos % m->P, f = sr->pos / m->P;
+            memcpy(sr->cur.px, sr->f->px + p * SF_LANES, sizeof sr->cur.px);
+            sr->cur.user = p == 0 ? t->leaf_sof[i] | (uint64_t)(f & tmask) << 3 : 0;
+            sr->cur.last = (int)(p % (size_t)sr->f->width) == sr->f->width - 1;
+            sr->offering = 1;
         }
-    uint64_t rng = seed * 0x2545f4914f6cdd1dull + 11;
-    size_t P = sf_frame_pixels(&expect);
-    for (int i = 0; i < N; i++) {
-        src[i].f = &fr[i];
-        src[i].n = P * (size_t)frames;
-        src[i].rng = rng ^ (0x1234567ull * (uint64_t)(i + 1));
     }
+    for (int c = 0; c < t->NC; c++) {
+        m->cin[c].rst = rst;
+        sf_chip_cyc_eval(&m->cm[c], &m->cin[c], &m->cout[c]);
+    }
+    for (int c = 0; c < t->NC; c++) {
+        const sf_kd_node *nd = &t->kd.node[t->kd.chip_node[c]];
+        sf_chip_in *in = &m->cin[c];
+        for (int s = 0; s < 2; s++) {
+            const sf_kd_node *ch = &t->kd.node[s ? nd->high : nd->low];
+            int *valid = s ? &in->b_valid : &in->a_valid;
+            sf_chip_beat *beat = s ? &in->b : &in->a;
+            int ready = s ? m->cout[c].b_ready : m->cout[c].a_ready;
+            if (ch->leaf) {
+                *valid = m->src[ch->leaf_index].offering;
+                *beat = m->src[ch->leaf_index].cur;
+                m->leaf_ready[ch->leaf_index] = ready;
+            } else {
+                *valid = m->cout[ch->chip].m_valid;
+                *beat = m->cout[ch->chip].m;
+                m->cin[ch->chip].m_ready = ready;
+            }
+            beat->user = chip_in_tuser(beat->user, t->tw, nd->depth);
+        }
+    }
+    m->cin[0].m_ready = m_ready;
+}
 
-    int nin = sf_vec_tree_ports(0, W, N, NC, tw, leaf_tu, NULL), nout = sf_vec_tree_ports(1, W, N, NC, tw, leaf_tu, NULL);
+/* The in.hex line of the cycle, in the order of sf_vec_tree_ports. */
+static void in_line(const sim *m, int rst, int m_ready, sf_vec_val *iv)
+{
+    const tree *t = m->t;
+    int k = 0, N = t->N;
+    iv[k++] = (sf_vec_val){{(uint64_t)rst, 0}, 0};
+    for (int i = N - 1; i >= 0; i--)
+        iv[k++] = (sf_vec_val){{(uint64_t)m->src[i].offering, 0}, 0};
+    for (int i = N - 1; i >= 0; i--)
+        iv[k++] = (sf_vec_val){{(uint64_t)(m->src[i].offering && m->src[i].cur.last), 0}, 0};
+    iv[k++] = (sf_vec_val){{(uint64_t)m_ready, 0}, 0};
+    for (int i = N - 1; i >= 0; i--)
+        iv[k++] = (sf_vec_val){{m->src[i].offering ? m->src[i].cur.user : 0, 0}, 0};
+    static const uint32_t zero[SF_LANES];
+    for (int i = N - 1; i >= 0; i--)
+        iv[k++] = sf_vec_tdata(m->src[i].offering ? m->src[i].cur.px : zero, t->W);
+}
+
+/* The exp.hex line: x before any reset, the flags x until the first reset edge, the
+ * payload x while the root offers nothing; flip = 1 flips bit 0 of the root's tdata. */
+static void exp_line(const sim *m, int rst, int reset_seen, int flip, sf_vec_val *ev, int nout)
+{
+    const tree *t = m->t;
+    const sf_vec_val DC = {{0, 0}, ~0u};
+    const sf_chip_out *r = &m->cout[0];
+    int N = t->N, NC = t->NC, k = 0;
+    for (k = 0; k < nout; k++)
+        ev[k] = DC;
+    if (!reset_seen && !rst)
+        return;
+    k = 0;
+    for (int i = N - 1; i >= 0; i--)
+        ev[k++] = (sf_vec_val){{(uint64_t)m->leaf_ready[i], 0}, 0};
+    ev[k++] = (sf_vec_val){{(uint64_t)r->m_valid, 0}, 0};
+    if (r->m_valid)
+        ev[k] = (sf_vec_val){{(uint64_t)r->m.last, 0}, 0};
+    k++;
+    if (reset_seen) {
+        int or_sat = 0, or_sync = 0, or_drop = 0;
+        for (int c = 0; c < NC; c++)
+            or_sat |= m->cout[c].stat_sat, or_sync |= m->cout[c].stat_sync_err, or_drop |= m->cout[c].stat_drop;
+        ev[k] = (sf_vec_val){{(uint64_t)or_sat, 0}, 0};
+        ev[k + 1] = (sf_vec_val){{(uint64_t)or_sync, 0}, 0};
+        ev[k + 2] = (sf_vec_val){{(uint64_t)or_drop, 0}, 0};
+        for (int c = NC - 1, j = 0; c >= 0; c--, j++) {
+            ev[k + 3 + j] = (sf_vec_val){{(uint64_t)m->cout[c].stat_sat, 0}, 0};
+            ev[k + 3 + NC + j] = (sf_vec_val){{(uint64_t)m->cout[c].stat_sync_err, 0}, 0};
+            ev[k + 3 + 2 * NC + j] = (sf_vec_val){{(uint64_t)m->cout[c].stat_drop, 0}, 0};
+        }
+    }
+    k += 3 + 3 * NC;
+    if (r->m_valid) {
+        uint32_t px[SF_LANES];
+        memcpy(px, r->m.px, sizeof px);
+        if (flip)
+            px[0] ^= 1u;
+        ev[k] = (sf_vec_val){{r->m.user, 0}, 0};
+        ev[k + 1] = sf_vec_tdata(px, t->W);
+    }
+}
+
+/* The root's beat against the stream-level model: 1 when it differs. */
+static int root_differs(const sim *m, size_t got)
+{
+    const tree *t = m->t;
+    const sf_chip_out *r = &m->cout[0];
+    size_t total = m->P * (size_t)o.frames, p = got % m->P;
+    unsigned tmask = (1u << t->tw) - 1;
+    uint64_t eu = p == 0 ? sf_tuser(1, t->zmode, t->front[0], (unsigned)(got / m->P) & tmask, t->tw, 0) : 0;
+    return got >= total || memcmp(r->m.px, t->expect.px + p * SF_LANES, sizeof r->m.px) || r->m.user != eu ||
+           r->m.last != (int)(p % (size_t)t->expect.width == (size_t)t->expect.width - 1);
+}
+
+static int write_meta(const tree *t, const sf_vec_port *pin, int nin, const sf_vec_port *pout, int nout, long cycles,
+                      size_t got)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/meta.txt", o.out);
+    FILE *fm = fopen(path, "w");
+    if (!fm) {
+        fprintf(stderr, "treevec: %s: cannot create\n", path);
+        return SF_EXIT_FAIL;
+    }
+    fprintf(fm, "KIND tree\nW %d\nROUND %d\nN %d\nNC %d\nGRID %s\nKEEP %s\nTAG_W %d\nLEAF_TU %d\nCYCLES %ld\n"
+                "BEATS_OUT %zu\n", t->W, o.round, t->N, t->NC, o.grid, o.keep, t->tw, t->leaf_tu, cycles, got);
+    sf_vec_write_timing(fm, &SF_VEC_TIMING_DEFAULT);
+    sf_vec_write_list(fm, "IN", pin, nin);
+    sf_vec_write_list(fm, "OUT", pout, nout);
+    if (fclose(fm)) {
+        fprintf(stderr, "treevec: %s: write error\n", path);
+        return SF_EXIT_FAIL;
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    const char *args[argc > 0 ? argc : 1];
+    int nargs, rc = sf_opt_parse(&cmd, argc, argv, args, &nargs);
+    if (rc)
+        return sf_opt_exit(rc);
+    if (!o.grid || !o.leaves || !o.out)
+        return sf_opt_usage_error(&cmd, "--grid, --leaves and --out are required (--help)");
+    if (strlen(o.view_sign) != 3 || strspn(o.view_sign, "01") != 3)
+        return sf_opt_usage_error(&cmd, "--view-sign '%s': 3 bits, x first", o.view_sign);
+    tree t;
+    sim m;
+    memset(&t, 0, sizeof t);
+    memset(&m, 0, sizeof m);
+    if ((rc = load_tree(&t)) || (rc = load_leaves(&t)) || (rc = sim_init(&m, &t)))
+        return rc;
+    int N = t.N, NC = t.NC;
+    int nin = sf_vec_tree_ports(0, t.W, N, NC, t.tw, t.leaf_tu, NULL);
+    int nout = sf_vec_tree_ports(1, t.W, N, NC, t.tw, t.leaf_tu, NULL);
     sf_vec_port *pin = calloc((size_t)nin, sizeof *pin), *pout = calloc((size_t)nout, sizeof *pout);
     sf_vec_val *iv = calloc((size_t)nin, sizeof *iv), *ev = calloc((size_t)nout, sizeof *ev);
-    if (!leaf_sof || !cm || !cin || !cout || !src || !leaf_ready || !pin || !pout || !iv || !ev) {
+    if (!pin || !pout || !iv || !ev) {
         fprintf(stderr, "treevec: out of memory\n");
-        return 1;
+        return SF_EXIT_FAIL;
     }
-    sf_vec_tree_ports(0, W, N, NC, tw, leaf_tu, pin);
-    sf_vec_tree_ports(1, W, N, NC, tw, leaf_tu, pout);
+    sf_vec_tree_ports(0, t.W, N, NC, t.tw, t.leaf_tu, pin);
+    sf_vec_tree_ports(1, t.W, N, NC, t.tw, t.leaf_tu, pout);
 
+    sf_err err;
     char path[4200];
-    snprintf(path, sizeof path, "%s", out);
-    if (mkdir(path, 0777) && errno != EEXIST) {
-        fprintf(stderr, "treevec: %s: cannot create directory: %s\n", out, strerror(errno));
-        return 1;
-    }
-    snprintf(path, sizeof path, "%s/in.hex", out);
+    if (sf_mkdir_p(o.out, &err))
+        return sf_opt_fail(&cmd, &err);
+    snprintf(path, sizeof path, "%s/in.hex", o.out);
     FILE *fin = fopen(path, "w");
-    snprintf(path, sizeof path, "%s/exp.hex", out);
+    snprintf(path, sizeof path, "%s/exp.hex", o.out);
     FILE *fexp = fopen(path, "w");
     if (!fin || !fexp) {
-        fprintf(stderr, "treevec: %s: cannot create vector files\n", out);
-        return 1;
+        fprintf(stderr, "treevec: %s: cannot create vector files\n", o.out);
+        return SF_EXIT_FAIL;
     }
     fprintf(fin, "// semiframe tree vectors (docs/vectors.md): inputs, one cycle a line; grid %s keep %s, %d leaves, "
-                 "%d chips; fields: meta.txt IN\n", grid_s, keep_s, N, NC);
+                 "%d chips; fields: meta.txt IN\n", o.grid, o.keep, N, NC);
     fprintf(fexp, "// semiframe tree vectors: expected outputs, x = don't care; fields: meta.txt OUT\n");
 
-    size_t got = 0, total = P * (size_t)frames;
+    size_t got = 0, total = m.P * (size_t)o.frames;
     long cycles = 0, idle_after = 0, bad = 0;
     int reset_seen = 0;
-    uint64_t sink = rng ^ 0x5151;
-    const sf_vec_val DC = {{0, 0}, ~0u};
-    while (1) {
-        int rst = cycles < 3;
-        /* sources offer */
-        for (int i = 0; i < N; i++)
-            if (!rst && !src[i].offering && src[i].pos < src[i].n && !chance(&src[i].rng, gap)) {
-                size_t p = src[i].pos % P, f = src[i].pos / P;
-                memcpy(src[i].cur.px, src[i].f->px + p * SF_LANES, sizeof src[i].cur.px);
-                src[i].cur.user = p == 0 ? leaf_sof[i] | (uint64_t)(f & tmask) << 3 : 0;
-                src[i].cur.last = (int)(p % (size_t)src[i].f->width) == src[i].f->width - 1;
-                src[i].offering = 1;
-            }
-        int m_ready = !chance(&sink, bp);
-        /* registered outputs first */
-        for (int c = 0; c < NC; c++) {
-            cin[c].rst = rst;
-            sf_chip_cyc_eval(&cm[c], &cin[c], &cout[c]);
-        }
-        /* then every chip's inputs from its children and its parent */
-        for (int c = 0; c < NC; c++) {
-            const sf_kd_node *nd = &kd.node[kd.chip_node[c]];
-            sf_chip_in *in = &cin[c];
-            for (int s = 0; s < 2; s++) {
-                const sf_kd_node *ch = &kd.node[s ? nd->high : nd->low];
-                int *valid = s ? &in->b_valid : &in->a_valid;
-                sf_chip_beat *beat = s ? &in->b : &in->a;
-                if (ch->leaf) {
-                    *valid = src[ch->leaf_index].offering;
-                    *beat = src[ch->leaf_index].cur;
-                    leaf_ready[ch->leaf_index] = s ? cout[c].b_ready : cout[c].a_ready;
-                } else {
-                    *valid = cout[ch->chip].m_valid;
-                    *beat = cout[ch->chip].m;
-                    cin[ch->chip].m_ready = s ? cout[c].b_ready : cout[c].a_ready;
-                }
-                beat->user = chip_in_tuser(beat->user, tw, nd->depth);
-            }
-        }
-        cin[0].m_ready = m_ready;
-        /* the vector lines, in the order of sf_vec_tree_ports */
-        int k = 0;
-        iv[k++] = (sf_vec_val){{(uint64_t)rst, 0}, 0};
-        for (int i = N - 1; i >= 0; i--)
-            iv[k++] = (sf_vec_val){{(uint64_t)src[i].offering, 0}, 0};
-        for (int i = N - 1; i >= 0; i--)
-            iv[k++] = (sf_vec_val){{(uint64_t)(src[i].offering && src[i].cur.last), 0}, 0};
-        iv[k++] = (sf_vec_val){{(uint64_t)m_ready, 0}, 0};
-        for (int i = N - 1; i >= 0; i--)
-            iv[k++] = (sf_vec_val){{src[i].offering ? src[i].cur.user : 0, 0}, 0};
-        for (int i = N - 1; i >= 0; i--) {
-            static const uint32_t zero[SF_LANES];
-            iv[k++] = sf_vec_tdata(src[i].offering ? src[i].cur.px : zero, W);
-        }
+    uint64_t sink = ((uint64_t)o.seed * 0x2545f4914f6cdd1dull + 11) ^ 0x5151;
+    for (;;) {
+        int rst = cycles < 3, m_ready = !chance(&sink, o.bp);
+        sim_eval(&m, rst, m_ready);
+        in_line(&m, rst, m_ready, iv);
         sf_vec_put_line(fin, pin, nin, iv);
-        const sf_chip_out *r = &cout[0];
-        for (k = 0; k < nout; k++)
-            ev[k] = DC;
-        if (reset_seen || rst) {
-            k = 0;
-            for (int i = N - 1; i >= 0; i--)
-                ev[k++] = (sf_vec_val){{(uint64_t)leaf_ready[i], 0}, 0};
-            ev[k++] = (sf_vec_val){{(uint64_t)r->m_valid, 0}, 0};
-            if (r->m_valid)
-                ev[k] = (sf_vec_val){{(uint64_t)r->m.last, 0}, 0};
-            k++;
-            if (reset_seen) {
-                int or_sat = 0, or_sync = 0, or_drop = 0;
-                for (int c = 0; c < NC; c++)
-                    or_sat |= cout[c].stat_sat, or_sync |= cout[c].stat_sync_err, or_drop |= cout[c].stat_drop;
-                ev[k] = (sf_vec_val){{(uint64_t)or_sat, 0}, 0};
-                ev[k + 1] = (sf_vec_val){{(uint64_t)or_sync, 0}, 0};
-                ev[k + 2] = (sf_vec_val){{(uint64_t)or_drop, 0}, 0};
-                for (int c = NC - 1, j = 0; c >= 0; c--, j++) {
-                    ev[k + 3 + j] = (sf_vec_val){{(uint64_t)cout[c].stat_sat, 0}, 0};
-                    ev[k + 3 + NC + j] = (sf_vec_val){{(uint64_t)cout[c].stat_sync_err, 0}, 0};
-                    ev[k + 3 + 2 * NC + j] = (sf_vec_val){{(uint64_t)cout[c].stat_drop, 0}, 0};
-                }
-            }
-            k += 3 + 3 * NC;
-            if (r->m_valid) {
-                uint32_t px[SF_LANES];
-                memcpy(px, r->m.px, sizeof px);
-                if ((long)got == flip && m_ready)
-                    px[0] ^= 1u;
-                ev[k] = (sf_vec_val){{r->m.user, 0}, 0};
-                ev[k + 1] = sf_vec_tdata(px, W);
-            }
-        }
+        exp_line(&m, rst, reset_seen, (long)got == o.flip && m_ready, ev, nout);
         sf_vec_put_line(fexp, pout, nout, ev);
         /* handshakes of the coming edge */
-        if (r->m_valid && m_ready) {
-            size_t p = got % P;
-            uint64_t eu = p == 0 ? sf_tuser(1, zmode, front[0], (unsigned)(got / P) & tmask, tw, 0) : 0;
-            if (got >= total || memcmp(r->m.px, expect.px + p * SF_LANES, sizeof r->m.px) || r->m.user != eu ||
-                r->m.last != (int)(p % (size_t)expect.width == (size_t)expect.width - 1))
-                bad++;
-            got++;
-        }
+        if (m.cout[0].m_valid && m_ready)
+            bad += root_differs(&m, got++);
         for (int i = 0; i < N; i++)
-            if (src[i].offering && leaf_ready[i]) {
-                src[i].offering = 0;
-                src[i].pos++;
+            if (m.src[i].offering && m.leaf_ready[i]) {
+                m.src[i].offering = 0;
+                m.src[i].pos++;
             }
         for (int c = 0; c < NC; c++)
-            sf_chip_cyc_step(&cm[c], &cin[c]);
-        if (rst)
-            reset_seen = 1;
+            sf_chip_cyc_step(&m.cm[c], &m.cin[c]);
+        reset_seen |= rst;
         cycles++;
         if (got >= total && ++idle_after > 8)
             break;
         if (cycles > (long)(total * 20 + 1000)) {
             fprintf(stderr, "treevec: the model tree hung after %zu of %zu root beats\n", got, total);
-            return 1;
+            return SF_EXIT_FAIL;
         }
     }
     int werr = ferror(fin) || ferror(fexp);
     werr |= fclose(fin) != 0;
     werr |= fclose(fexp) != 0;
     if (werr) {
-        fprintf(stderr, "treevec: %s: write error\n", out);
-        return 1;
+        fprintf(stderr, "treevec: %s: write error\n", o.out);
+        return SF_EXIT_FAIL;
     }
     if (bad) {
         fprintf(stderr, "treevec: %ld root beats of the cycle model differ from sf_tree_composite\n", bad);
-        return 1;
+        return SF_EXIT_FAIL;
     }
-    snprintf(path, sizeof path, "%s/meta.txt", out);
-    FILE *fm = fopen(path, "w");
-    if (!fm) {
-        fprintf(stderr, "treevec: %s: cannot create\n", path);
-        return 1;
-    }
-    fprintf(fm, "KIND tree\nW %d\nROUND %d\nN %d\nNC %d\nGRID %s\nKEEP %s\nTAG_W %d\nLEAF_TU %d\nCYCLES %ld\n"
-                "BEATS_OUT %zu\n", W, round, N, NC, grid_s, keep_s, tw, leaf_tu, cycles, got);
-    sf_vec_write_timing(fm, &SF_VEC_TIMING_DEFAULT);
-    sf_vec_write_list(fm, "IN", pin, nin);
-    sf_vec_write_list(fm, "OUT", pout, nout);
-    if (fclose(fm)) {
-        fprintf(stderr, "treevec: %s: write error\n", path);
-        return 1;
-    }
+    if ((rc = write_meta(&t, pin, nin, pout, nout, cycles, got)))
+        return rc;
     printf("treevec: %s: %d leaves, %d chips, %ld cycles, %zu root beats in %ld frames (checked against "
-           "sf_tree_composite)\n", out, N, NC, cycles, got, frames);
+           "sf_tree_composite)\n", o.out, N, NC, cycles, got, o.frames);
     return 0;
 }
