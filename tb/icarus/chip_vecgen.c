@@ -30,6 +30,7 @@
 #include "sf_arith.h"
 #include "sf_chip.h"
 #include "sf_frame.h"
+#include "sf_opt.h"
 #include "sf_randframe.h"
 
 /* the project's generator (splitmix64, cmodel/sf_randframe.c) */
@@ -312,122 +313,57 @@ static int reset_cycles(gen *g, int n, sf_err *err)
     return 0;
 }
 
-static void usage(FILE *f)
+static struct {
+    long w, round, ml, od, seed, scale, flip, xinj, bfront, tag_w, pass_w;
+    const char *out, *pa, *pb;
+} o = {16, 1, 1, 0, 1, 1, -1, -1, 0, SF_TAG_W_DEFAULT, 0, NULL, NULL, NULL};
+
+static const sf_opt opts[] = {
+    {"out", 'o', SF_OPT_STR, &o.out, "DIR", "where the set goes (required)", 0, 0, NULL},
+    {"w", 0, SF_OPT_LONG, &o.w, "W", "lane width (16)", SF_W_MIN, SF_W_MAX, NULL},
+    {"round", 0, SF_OPT_LONG, &o.round, "0|1", "the chip's ROUND (1)", 0, 1, NULL},
+    {"mul-levels", 0, SF_OPT_LONG, &o.ml, "M", "the chip's MUL_LEVELS (1)", 1, 8, NULL},
+    {"out-depth", 0, SF_OPT_LONG, &o.od, "D", "the chip's OUT_DEPTH (0: the minimum for full rate)", 0,
+     SF_CHIP_CYC_MAX, NULL},
+    {"tag-w", 0, SF_OPT_LONG, &o.tag_w, "T", "the chip's TAG_W, frame tag bits (4)", 1, 16, NULL},
+    {"pass-w", 0, SF_OPT_LONG, &o.pass_w, "P", "the chip's PASS_W, tuser bits passed on (0)", 0, 44, NULL},
+    {"seed", 0, SF_OPT_LONG, &o.seed, "N", "random seed (1)", 0, 0x7fffffff, NULL},
+    {"scale", 0, SF_OPT_LONG, &o.scale, "K", "random segments K times longer (1: ~10^4 cycles)", 1, 1000, NULL},
+    {"a", 0, SF_OPT_STR, &o.pa, "A.sfs", "input a's stream from a file (with --b) instead of the scenario", 0, 0,
+     NULL},
+    {"b", 0, SF_OPT_STR, &o.pb, "B.sfs", "input b's stream from a file (with --a)", 0, 0, NULL},
+    {"b-front", 0, SF_OPT_LONG, &o.bfront, "0|1", "with --a/--b: the frame's front bit (0)", 0, 1, NULL},
+    {"flip-beat", 0, SF_OPT_LONG, &o.flip, "N",
+     "canary: flip bit 0 of the expected tdata of the N-th line expecting m_tvalid", 0, 1L << 30, NULL},
+    {"inject-x", 0, SF_OPT_LONG, &o.xinj, "N", "canary: input a's beat N carries an x digit (its output must be X)",
+     0, 1L << 30, NULL},
+    {0},
+};
+
+static const sf_cmd cmd = {"chip_vecgen", "--out DIR [options]",
+                           "Writes DIR/in.hex, DIR/exp.hex, DIR/meta.txt: every input and expected output of one\n"
+                           "chip, one cycle a line, from the cycle-accurate C model (docs/vectors.md).\n",
+                           opts, 0, 0, NULL, "chip_vecgen"};
+
+/* The two input streams from files (--a, --b): the same size, W and mode. */
+static int read_inputs(sf_frame *fa, sf_frame *fb)
 {
-    fprintf(f,
-            "usage: chip_vecgen --out DIR [--w W] [--round R] [--mul-levels M] [--out-depth D]\n"
-            "                   [--tag-w T] [--pass-w P] [--seed N] [--scale K]\n"
-            "                   [--a A.sfs --b B.sfs [--b-front 0|1]]\n"
-            "                   [--flip-beat N] [--inject-x N]\n"
-            "Writes DIR/in.hex, DIR/exp.hex, DIR/meta.txt: every input and expected output of one\n"
-            "chip, one cycle a line, from the cycle-accurate C model (docs/vectors.md).\n"
-            "  --tag-w T      the chip's TAG_W (frame tag bits, default 4)\n"
-            "  --pass-w P     the chip's PASS_W (tuser bits passed on, default 0)\n"
-            "  --scale K      random segments K times longer (default 1: ~10^4 cycles)\n"
-            "  --a/--b        the two input streams from stream files instead of the built-in scenario\n"
-            "  --flip-beat N  canary: flip bit 0 of the expected tdata of the N-th line expecting m_tvalid\n"
-            "  --inject-x N   canary: input a's beat N carries an x digit (its output must be X)\n");
+    sf_err err;
+    if (sf_stream_read(o.pa, fa, &err) || sf_stream_read(o.pb, fb, &err))
+        return sf_opt_fail(&cmd, &err);
+    if (fa->width != fb->width || fa->height != fb->height || fa->w != fb->w || fa->mode != fb->mode) {
+        fprintf(stderr, "chip_vecgen: %s: %dx%d W=%d mode %d does not match %s (%dx%d W=%d mode %d)\n", o.pb,
+                fb->width, fb->height, fb->w, fb->mode, o.pa, fa->width, fa->height, fa->w, fa->mode);
+        return SF_EXIT_FAIL;
+    }
+    o.w = fa->w;
+    return 0;
 }
 
-int main(int argc, char **argv)
+/* The built-in scenario, segment after segment (docs/vectors.md, "Making vectors"). */
+static int run_scenario(gen *g, source *sa, source *sb, sf_err *err)
 {
-    long w = 16, round = 1, ml = 1, od = 0, seed = 1, scale = 1, flip = -1, xinj = -1, bfront = 0;
-    long tag_w = SF_TAG_W_DEFAULT, pass_w = 0;
-    const char *out = NULL, *pa = NULL, *pb = NULL;
-    sf_err err;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        int bad = 0;
-        if (!strcmp(a, "--help")) {
-            usage(stdout);
-            return 0;
-        } else if (!v) {
-            fprintf(stderr, "%s: unknown option or missing value (try --help)\n", a);
-            return 2;
-        } else if (!strcmp(a, "--out")) {
-            out = v;
-        } else if (!strcmp(a, "--a")) {
-            pa = v;
-        } else if (!strcmp(a, "--b")) {
-            pb = v;
-        } else if (!strcmp(a, "--w")) {
-            bad = sf_parse_long(a, v, SF_W_MIN, SF_W_MAX, &w, &err);
-        } else if (!strcmp(a, "--round")) {
-            bad = sf_parse_long(a, v, 0, 1, &round, &err);
-        } else if (!strcmp(a, "--mul-levels")) {
-            bad = sf_parse_long(a, v, 1, 8, &ml, &err);
-        } else if (!strcmp(a, "--out-depth")) {
-            bad = sf_parse_long(a, v, 0, SF_CHIP_CYC_MAX, &od, &err);
-        } else if (!strcmp(a, "--tag-w")) {
-            bad = sf_parse_long(a, v, 1, 16, &tag_w, &err);
-        } else if (!strcmp(a, "--pass-w")) {
-            bad = sf_parse_long(a, v, 0, 44, &pass_w, &err);
-        } else if (!strcmp(a, "--seed")) {
-            bad = sf_parse_long(a, v, 0, 0x7fffffff, &seed, &err);
-        } else if (!strcmp(a, "--scale")) {
-            bad = sf_parse_long(a, v, 1, 1000, &scale, &err);
-        } else if (!strcmp(a, "--flip-beat")) {
-            bad = sf_parse_long(a, v, 0, 1L << 30, &flip, &err);
-        } else if (!strcmp(a, "--inject-x")) {
-            bad = sf_parse_long(a, v, 0, 1L << 30, &xinj, &err);
-        } else if (!strcmp(a, "--b-front")) {
-            bad = sf_parse_long(a, v, 0, 1, &bfront, &err);
-        } else {
-            fprintf(stderr, "%s: unknown option (try --help)\n", a);
-            return 2;
-        }
-        if (bad) {
-            fprintf(stderr, "%s\n", err.msg);
-            return 2;
-        }
-        i++;
-    }
-    if (!out) {
-        fprintf(stderr, "--out: required (try --help)\n");
-        return 2;
-    }
-    if (!pa != !pb) {
-        fprintf(stderr, "%s: --a and --b go together\n", pa ? "--b" : "--a");
-        return 2;
-    }
-
-    static gen g;
-    sf_frame fa, fb;
-    memset(&fa, 0, sizeof fa);
-    memset(&fb, 0, sizeof fb);
-    if (pa) {
-        if (sf_stream_read(pa, &fa, &err) || sf_stream_read(pb, &fb, &err)) {
-            fprintf(stderr, "%s\n", err.msg);
-            return 1;
-        }
-        if (fa.width != fb.width || fa.height != fb.height || fa.w != fb.w || fa.mode != fb.mode) {
-            fprintf(stderr, "%s: %dx%d W=%d mode %d does not match %s (%dx%d W=%d mode %d)\n", pb, fb.width,
-                    fb.height, fb.w, fb.mode, pa, fa.width, fa.height, fa.w, fa.mode);
-            return 1;
-        }
-        w = fa.w;
-    }
-    if (chip_vec_open(&g.v, out, (int)w, (int)round, (int)ml, (int)od, (int)tag_w, (int)pass_w, &err)) {
-        fprintf(stderr, "%s\n", err.msg);
-        return 1;
-    }
-    g.v.flip_beat = flip;
-    g.x_inject = xinj;
-    g.w = (int)w;
-    g.tag_w = (int)tag_w;
-    g.max = sf_max((int)w);
-    g.rng = (uint64_t)seed * 0x2545f4914f6cdd1dull + 7;
-    g.fa = &fa;
-    g.fb = &fb;
-    g.b_front_files = (int)bfront;
-
-    source sa, sb;
-    memset(&sa, 0, sizeof sa);
-    memset(&sb, 0, sizeof sb);
-    sa.rng = g.rng ^ 0xaaaa;
-    sb.rng = g.rng ^ 0xbbbb;
-    int k = (int)scale;
+    int k = (int)o.scale;
     /*  kind          frames  fw  fh  gap_a gap_b bp   reset sync behind no_sof reset_before */
     const segment scen[] = {
         {SEG_DIRECTED, 4, 25, 25, 0.0, 0.0, 0.0, -1, 0, 0, 0, 0},
@@ -440,29 +376,62 @@ int main(int argc, char **argv)
         {SEG_VALID, 4, 5, 2, 0.2, 0.2, 0.2, -1, 0, 1, 0, 1},
         {SEG_VALID, 4, 6, 2, 0.2, 0.2, 0.2, -1, 0, 0, 1, 1},
     };
-    const segment files = {SEG_FILES, 1, 0, 0, 0.2, 0.2, 0.2, -1, 0, 0, 0, 0};
-    int rc = reset_cycles(&g, 3, &err);
-    if (pa) {
-        rc = rc ? rc : run_segment(&g, &files, &sa, &sb, &err);
-    } else {
-        for (size_t i = 0; !rc && i < sizeof scen / sizeof scen[0]; i++) {
-            /* The framing segments start from a reset, so that their stat_sync_err and
-             * stat_drop rise inside them. */
-            if (scen[i].reset_before)
-                rc = drain(&g, 8, &err) || reset_cycles(&g, 2, &err);
-            rc = rc ? rc : run_segment(&g, &scen[i], &sa, &sb, &err);
-            rc = rc ? rc : check_segment(&g, &scen[i], (int)i, &err);
-        }
+    int rc = 0;
+    for (size_t i = 0; !rc && i < sizeof scen / sizeof scen[0]; i++) {
+        /* The framing segments start from a reset, so that their stat_sync_err and
+         * stat_drop rise inside them. */
+        if (scen[i].reset_before)
+            rc = drain(g, 8, err) || reset_cycles(g, 2, err);
+        rc = rc ? rc : run_segment(g, &scen[i], sa, sb, err);
+        rc = rc ? rc : check_segment(g, &scen[i], (int)i, err);
     }
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    const char *args[argc > 0 ? argc : 1];
+    int nargs, rc = sf_opt_parse(&cmd, argc, argv, args, &nargs);
+    if (rc)
+        return sf_opt_exit(rc);
+    if (!o.out)
+        return sf_opt_usage_error(&cmd, "--out: required (--help)");
+    if (!o.pa != !o.pb)
+        return sf_opt_usage_error(&cmd, "--a and --b go together");
+    static gen g;
+    sf_frame fa, fb;
+    sf_err err;
+    memset(&fa, 0, sizeof fa);
+    memset(&fb, 0, sizeof fb);
+    if (o.pa && (rc = read_inputs(&fa, &fb)))
+        return rc;
+    if (chip_vec_open(&g.v, o.out, (int)o.w, (int)o.round, (int)o.ml, (int)o.od, (int)o.tag_w, (int)o.pass_w, &err))
+        return sf_opt_fail(&cmd, &err);
+    g.v.flip_beat = o.flip;
+    g.x_inject = o.xinj;
+    g.w = (int)o.w;
+    g.tag_w = (int)o.tag_w;
+    g.max = sf_max((int)o.w);
+    g.rng = (uint64_t)o.seed * 0x2545f4914f6cdd1dull + 7;
+    g.fa = &fa;
+    g.fb = &fb;
+    g.b_front_files = (int)o.bfront;
+
+    source sa, sb;
+    memset(&sa, 0, sizeof sa);
+    memset(&sb, 0, sizeof sb);
+    sa.rng = g.rng ^ 0xaaaa;
+    sb.rng = g.rng ^ 0xbbbb;
+    const segment files = {SEG_FILES, 1, 0, 0, 0.2, 0.2, 0.2, -1, 0, 0, 0, 0};
+    rc = reset_cycles(&g, 3, &err);
+    rc = rc ? rc : o.pa ? run_segment(&g, &files, &sa, &sb, &err) : run_scenario(&g, &sa, &sb, &err);
     rc = rc ? rc : drain(&g, 16, &err);
     rc = rc ? rc : chip_vec_close(&g.v, &err);
     sf_frame_free(&fa);
     sf_frame_free(&fb);
-    if (rc) {
-        fprintf(stderr, "%s\n", err.msg);
-        return 1;
-    }
+    if (rc)
+        return sf_opt_fail(&cmd, &err);
     printf("chip_vecgen: %s: W=%ld ROUND=%ld MUL_LEVELS=%ld OUT_DEPTH=%ld TAG_W=%ld PASS_W=%ld, %ld cycles, %ld "
-           "output beats\n", out, w, round, ml, od, tag_w, pass_w, g.v.cycles, g.v.beats_out);
+           "output beats\n", o.out, o.w, o.round, o.ml, o.od, o.tag_w, o.pass_w, g.v.cycles, g.v.beats_out);
     return 0;
 }
