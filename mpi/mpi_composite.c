@@ -47,6 +47,38 @@ static void chip_frame(const sf_frame *a, const sf_frame *b, int b_front, sf_mod
         sf_chip_pixel(a->px + p * SF_LANES, b->px + p * SF_LANES, b_front, mode, cfg, out->px + p * SF_LANES, sat);
 }
 
+/* A stream of len bytes from rank `from` (tag = node index) decoded into *f. */
+static int recv_frame(MPI_Comm comm, unsigned char *buf, size_t len, int from, int node, const char *name,
+                      sf_frame *f, sf_mpi_comp_stats *st, sf_err *err)
+{
+    MPI_Recv(buf, (int)len, MPI_BYTE, from, node, comm, MPI_STATUS_IGNORE);
+    double c0 = sf_mpi_thread_cpu_ms();
+    if (sf_stream_decode(name, buf, len, f, err))
+        return -1;
+    st->codec_cpu_ms += sf_mpi_thread_cpu_ms() - c0;
+    st->bytes_recv += (long long)len;
+    st->frames_recv++;
+    return 0;
+}
+
+/* f encoded into a new buffer (*buf, freed by the caller after the wait) and sent to
+ * rank dest with tag node, without waiting. */
+static int send_frame(MPI_Comm comm, const sf_frame *f, size_t len, int dest, int node, unsigned char **buf,
+                      MPI_Request *req, sf_mpi_comp_stats *st, sf_err *err)
+{
+    *buf = malloc(len);
+    if (!*buf)
+        return sf_err_set(err, "mpi composite: out of memory");
+    double c0 = sf_mpi_thread_cpu_ms();
+    if (sf_stream_encode(f, *buf, len, err))
+        return -1;
+    st->codec_cpu_ms += sf_mpi_thread_cpu_ms() - c0;
+    MPI_Isend(*buf, (int)len, MPI_BYTE, dest, node, comm, req);
+    st->bytes_sent += (long long)len;
+    st->frames_sent++;
+    return 0;
+}
+
 int sf_mpi_composite(MPI_Comm comm, const sf_kd *kd, const int *owner, const sf_frame *frames,
                      const unsigned char *front, sf_mode mode, sf_chip_cfg cfg, int width, int height,
                      int root_rank, int flip_chip, sf_frame *root, int *sat, sf_mpi_comp_stats *st, sf_err *err)
@@ -100,15 +132,10 @@ int sf_mpi_composite(MPI_Comm comm, const sf_kd *kd, const int *owner, const sf_
                     continue;
                 }
                 /* tag = node index: unique within the frame's composite */
-                MPI_Recv(rbuf, (int)len, MPI_BYTE, where[c], c, comm, MPI_STATUS_IGNORE);
                 char name[64];
                 snprintf(name, sizeof name, "rank %d node %d", where[c], c);
-                double c0 = sf_mpi_thread_cpu_ms();
-                if (sf_stream_decode(name, rbuf, len, &got[c], err))
+                if (recv_frame(comm, rbuf, len, where[c], c, name, &got[c], st, err))
                     goto done;
-                st->codec_cpu_ms += sf_mpi_thread_cpu_ms() - c0;
-                st->bytes_recv += (long long)len;
-                st->frames_recv++;
                 in[k] = &got[c];
             }
             if (sf_frame_init(&made[i], width, height, cfg.w, mode, err))
@@ -124,18 +151,9 @@ int sf_mpi_composite(MPI_Comm comm, const sf_kd *kd, const int *owner, const sf_
         /* the parent lives elsewhere (or this is the root and root_rank is elsewhere): send */
         int dest = n->parent >= 0 ? where[n->parent] : root_rank;
         if (dest != me) {
-            sbuf[i] = malloc(len);
-            if (!sbuf[i]) {
-                sf_err_set(err, "mpi composite: out of memory");
+            if (send_frame(comm, val[i], len, dest, i, &sbuf[i], &req[nreq], st, err))
                 goto done;
-            }
-            double c0 = sf_mpi_thread_cpu_ms();
-            if (sf_stream_encode(val[i], sbuf[i], len, err))
-                goto done;
-            st->codec_cpu_ms += sf_mpi_thread_cpu_ms() - c0;
-            MPI_Isend(sbuf[i], (int)len, MPI_BYTE, dest, i, comm, &req[nreq++]);
-            st->bytes_sent += (long long)len;
-            st->frames_sent++;
+            nreq++;
         }
     }
     if (me == root_rank) {
@@ -143,13 +161,8 @@ int sf_mpi_composite(MPI_Comm comm, const sf_kd *kd, const int *owner, const sf_
         if (where[0] == me) {
             r = val[0];
         } else {
-            MPI_Recv(rbuf, (int)len, MPI_BYTE, where[0], 0, comm, MPI_STATUS_IGNORE);
-            double c0 = sf_mpi_thread_cpu_ms();
-            if (sf_stream_decode("root", rbuf, len, &got[0], err))
+            if (recv_frame(comm, rbuf, len, where[0], 0, "root", &got[0], st, err))
                 goto done;
-            st->codec_cpu_ms += sf_mpi_thread_cpu_ms() - c0;
-            st->bytes_recv += (long long)len;
-            st->frames_recv++;
             r = &got[0];
         }
         if (sf_frame_init(root, width, height, cfg.w, mode, err))
