@@ -1092,6 +1092,21 @@ static void finish_stats(const tb *t, const tree_tb_io *io, const leaf_state *ls
             rs->flags_bad++;
 }
 
+/* --trace: open the dump; with --trace-window it starts switched off. */
+static int trace_begin(const opts *o, tree_tb_model *m, int *tracing, int *trace_on)
+{
+    if (!m->trace_open) {
+        fprintf(stderr, "tree: --trace: this model was built without tracing (tb/tree_build.sh --trace)\n");
+        return -1;
+    }
+    if (m->trace_open(m->ctx, o->trace))
+        return -1;
+    *tracing = 1;
+    *trace_on = o->trace_last < 0;
+    m->trace_enable(m->ctx, *trace_on);
+    return 0;
+}
+
 static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame *root_out)
 {
     opts *o = &t->o;
@@ -1113,19 +1128,9 @@ static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame 
     /* probabilities as 32-bit thresholds: a draw below the threshold means "stall" */
     uint32_t gap_th = (uint32_t)(o->p_gap * 4294967296.0), bp_th = (uint32_t)(o->p_bp * 4294967296.0);
     int tracing = 0, trace_on = 0;
-    if (o->trace) {
-        if (!m->trace_open) {
-            fprintf(stderr, "tree: --trace: this model was built without tracing (tb/tree_build.sh --trace)\n");
-            free(ls);
-            return -1;
-        }
-        if (m->trace_open(m->ctx, o->trace)) {
-            free(ls);
-            return -1;
-        }
-        tracing = 1;
-        trace_on = o->trace_last < 0;
-        m->trace_enable(m->ctx, trace_on);
+    if (o->trace && trace_begin(o, m, &tracing, &trace_on)) {
+        free(ls);
+        return -1;
     }
 
     tree_tb_reset(io, m);
