@@ -92,55 +92,65 @@ static void cross(const double a[3], const double b[3], double c[3])
     c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-int main(int argc, char **argv)
-{
-    if (argc != 6) {
-        fprintf(stderr, "usage: volpack_peer CASE SHADE FRAMES SAVE_DIR SAVE_FRAMES\n");
-        return 2;
-    }
-    const char *cs = argv[1], *save = argv[4], *saves = argv[5];
-    int shade = atoi(argv[2]), frames = atoi(argv[3]);
-    char path[4200];
+/* A case: the volume's dims, spacing and 8-bit values, and its cameras (eye, target,
+ * up, view height: 10 numbers a line). */
+typedef struct peer_case {
     int dims[3];
     double sp[3];
+    size_t n;
+    unsigned char *sc;
+    int ncam;
+    double cams[400][10];
+} peer_case;
+
+static int read_case(const char *cs, peer_case *pc)
+{
+    char path[4200];
     snprintf(path, sizeof path, "%s.txt", cs);
     FILE *f = fopen(path, "r");
-    if (!f || fscanf(f, "dims %d %d %d spacing %lf %lf %lf", &dims[0], &dims[1], &dims[2], &sp[0], &sp[1], &sp[2]) != 6) {
+    int ok = f && fscanf(f, "dims %d %d %d spacing %lf %lf %lf", &pc->dims[0], &pc->dims[1], &pc->dims[2], &pc->sp[0],
+                         &pc->sp[1], &pc->sp[2]) == 6;
+    if (f)
+        fclose(f);
+    if (!ok) {
         fprintf(stderr, "volpack_peer: cannot read %s\n", path);
         return 1;
     }
-    fclose(f);
-    size_t n = (size_t)dims[0] * dims[1] * dims[2];
-    unsigned char *sc = malloc(n);
-    voxel *vox = malloc(n * sizeof *vox);
+    pc->n = (size_t)pc->dims[0] * pc->dims[1] * pc->dims[2];
+    pc->sc = malloc(pc->n);
     snprintf(path, sizeof path, "%s.raw", cs);
     f = fopen(path, "rb");
-    if (!sc || !vox || !f || fread(sc, 1, n, f) != n) {
+    ok = pc->sc && f && fread(pc->sc, 1, pc->n, f) == pc->n;
+    if (f)
+        fclose(f);
+    if (!ok) {
         fprintf(stderr, "volpack_peer: cannot read %s\n", path);
         return 1;
     }
-    fclose(f);
-    static double cams[400][10];
-    int ncam = 0;
     snprintf(path, sizeof path, "%s.cam", cs);
     f = fopen(path, "r");
-    while (f && ncam < 400) {
-        double *c = cams[ncam];
+    while (f && pc->ncam < 400) {
+        double *c = pc->cams[pc->ncam];
         if (fscanf(f, "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &c[0], &c[1], &c[2], &c[3], &c[4], &c[5], &c[6], &c[7],
                    &c[8], &c[9]) != 10)
             break;
-        ncam++;
+        pc->ncam++;
     }
     if (f)
         fclose(f);
-    if (ncam < 1) {
+    if (pc->ncam < 1) {
         fprintf(stderr, "volpack_peer: no cameras in %s\n", path);
         return 1;
     }
-    if (frames > ncam - 1)
-        frames = ncam - 1;
+    return 0;
+}
 
-    vpContext *vpc = vpCreateContext();
+/* The voxel layout, the normals (shaded) or the grey value in the normal field
+ * (unshaded: VolPack's colour table is indexed by it), the classification. */
+static int classify(vpContext *vpc, const peer_case *pc, voxel *vox, int shade)
+{
+    const int *dims = pc->dims;
+    size_t n = pc->n;
     voxel *dummy = vox;
     int rc = check(vpc, vpSetVolumeSize(vpc, dims[0], dims[1], dims[2]), "volume size") ||
              check(vpc, vpSetVoxelSize(vpc, sizeof(voxel), 3, 2, 1), "voxel size") ||
@@ -158,27 +168,25 @@ int main(int argc, char **argv)
     static float opac[VP_SCALAR_MAX + 1];
     for (int v = 0; v <= VP_SCALAR_MAX; v++)
         opac[v] = (float)opacity(v);
-    double t0 = now_ms();
     if (shade) {
-        rc = check(vpc, vpVolumeNormals(vpc, sc, (int)n, F_SCALAR, F_GRAD, F_NORMAL), "normals");
-    } else { /* VolPack's colour table is indexed by the 2-byte normal field: unshaded,
-              * it holds the value and the table the grey ramp */
+        rc = check(vpc, vpVolumeNormals(vpc, pc->sc, (int)n, F_SCALAR, F_GRAD, F_NORMAL), "normals");
+    } else {
         for (size_t i = 0; i < n; i++) {
-            vox[i].normal = sc[i];
-            vox[i].scalar = sc[i];
+            vox[i].normal = pc->sc[i];
+            vox[i].scalar = pc->sc[i];
             vox[i].grad = 0;
         }
     }
-    rc = rc || check(vpc, vpSetClassifierTable(vpc, 0, F_SCALAR, opac, sizeof opac), "classifier table") ||
-         check(vpc, vpSetd(vpc, VP_MIN_VOXEL_OPACITY, 1e-4), "min voxel opacity") ||
-         check(vpc, vpClassifyVolume(vpc), "classify");
-    double classify_ms = now_ms() - t0;
-    if (rc)
-        return 1;
+    return rc || check(vpc, vpSetClassifierTable(vpc, 0, F_SCALAR, opac, sizeof opac), "classifier table") ||
+           check(vpc, vpSetd(vpc, VP_MIN_VOXEL_OPACITY, 1e-4), "min voxel opacity") ||
+           check(vpc, vpClassifyVolume(vpc), "classify");
+}
 
-    /* Colour (VolPack's colours are in 0..255): the grey ramp by value; shaded, two materials weighted by value/255:
-     * material 0 (ka, kd, ks) and material 1 (ks only), which gives
-     * grey * (ka + kd N.L) + ks (N.H)^n, the renderer's Blinn-Phong. */
+/* Colour (VolPack's colours are in 0..255): the grey ramp by value; shaded, two materials
+ * weighted by value/255: material 0 (ka, kd, ks) and material 1 (ks only), which gives
+ * grey * (ka + kd N.L) + ks (N.H)^n, the renderer's Blinn-Phong. */
+static int shading(vpContext *vpc, int shade, unsigned char *img)
+{
     static float grey[VP_NORM_MAX + 1], weights[VP_SCALAR_MAX + 1][2];
     static float shade_table[VP_NORM_MAX + 1][2];
     for (int v = 0; v <= VP_SCALAR_MAX; v++) {
@@ -187,6 +195,7 @@ int main(int argc, char **argv)
         weights[v][1] = 1.0f - (float)v / 255.0f;
     }
     const double K = 1.0; /* vpShadeTable scales to 0..255 itself */
+    int rc;
     if (shade)
         rc = check(vpc,
                    vpSetLookupShader(vpc, 1, 2, F_NORMAL, &shade_table[0][0], sizeof shade_table, F_SCALAR, &weights[0][0],
@@ -204,73 +213,105 @@ int main(int argc, char **argv)
              check(vpc, vpEnable(vpc, VP_LIGHT_BOTH_SIDES, 1), "two-sided light");
     else
         rc = check(vpc, vpSetLookupShader(vpc, 1, 1, F_NORMAL, grey, sizeof grey, 0, NULL, 0), "lookup shader");
-    static unsigned char img[IMG * IMG];
-    rc = rc || check(vpc, vpSetImage(vpc, img, IMG, IMG, IMG, VP_LUMINANCE), "image") ||
-         check(vpc, vpSetd(vpc, VP_MAX_RAY_OPACITY, 1.0 - 0.008), "early termination");
-    if (rc)
-        return 1;
+    return rc || check(vpc, vpSetImage(vpc, img, IMG, IMG, IMG, VP_LUMINANCE), "image") ||
+           check(vpc, vpSetd(vpc, VP_MAX_RAY_OPACITY, 1.0 - 0.008), "early termination");
+}
 
+/* One frame from camera c: object -> voxel (o * maxn + N/2) -> world (voxel * spacing);
+ * world -> eye: rows right, up, forward (VolPack's viewer looks along +z), about the
+ * target; the headlight in eye coordinates, towards the viewer. */
+static int render_frame(vpContext *vpc, const peer_case *pc, const double *c, int shade)
+{
+    const int *dims = pc->dims;
     int maxn = dims[0] > dims[1] ? dims[0] : dims[1];
     maxn = dims[2] > maxn ? dims[2] : maxn;
-    double total = 0.0, cpu_total = 0.0;
-    for (int i = 0; i <= frames; i++) {
-        const double *c = cams[i];
-        double fwd[3] = {c[3] - c[0], c[4] - c[1], c[5] - c[2]}, up[3] = {c[6], c[7], c[8]}, right[3], upv[3];
-        normalize(fwd);
-        cross(fwd, up, right);
-        normalize(right);
-        cross(right, fwd, upv);
-        double t1 = now_ms(), c1 = clock_ms(CLOCK_PROCESS_CPUTIME_ID);
-        /* object -> voxel (o * maxn + N/2) -> world (voxel * spacing) */
-        vpMatrix4 model = {{0}}, view = {{0}};
-        for (int a = 0; a < 3; a++) {
-            model[a][a] = (double)maxn * sp[a];
-            model[a][3] = 0.5 * (double)dims[a] * sp[a];
-        }
-        model[3][3] = 1.0;
-        /* world -> eye: rows right, up, forward (VolPack's viewer looks along +z), about the target */
-        for (int a = 0; a < 3; a++) {
-            view[0][a] = right[a];
-            view[1][a] = upv[a];
-            view[2][a] = fwd[a];
-        }
-        for (int r = 0; r < 3; r++)
-            view[r][3] = -(view[r][0] * c[3] + view[r][1] * c[4] + view[r][2] * c[5]);
-        view[3][3] = 1.0;
-        double h = 0.5 * c[9];
-        rc = check(vpc, vpCurrentMatrix(vpc, VP_MODEL), "model") || check(vpc, vpSetMatrix(vpc, model), "model") ||
+    double fwd[3] = {c[3] - c[0], c[4] - c[1], c[5] - c[2]}, up[3] = {c[6], c[7], c[8]}, right[3], upv[3];
+    normalize(fwd);
+    cross(fwd, up, right);
+    normalize(right);
+    cross(right, fwd, upv);
+    vpMatrix4 model = {{0}}, view = {{0}};
+    for (int a = 0; a < 3; a++) {
+        model[a][a] = (double)maxn * pc->sp[a];
+        model[a][3] = 0.5 * (double)dims[a] * pc->sp[a];
+    }
+    model[3][3] = 1.0;
+    for (int a = 0; a < 3; a++) {
+        view[0][a] = right[a];
+        view[1][a] = upv[a];
+        view[2][a] = fwd[a];
+    }
+    for (int r = 0; r < 3; r++)
+        view[r][3] = -(view[r][0] * c[3] + view[r][1] * c[4] + view[r][2] * c[5]);
+    view[3][3] = 1.0;
+    double h = 0.5 * c[9];
+    int rc = check(vpc, vpCurrentMatrix(vpc, VP_MODEL), "model") || check(vpc, vpSetMatrix(vpc, model), "model") ||
              check(vpc, vpCurrentMatrix(vpc, VP_VIEW), "view") || check(vpc, vpSetMatrix(vpc, view), "view") ||
              check(vpc, vpCurrentMatrix(vpc, VP_PROJECT), "projection") || check(vpc, vpIdentityMatrix(vpc), "projection") ||
              check(vpc, vpWindow(vpc, VP_PARALLEL, -h, h, -h, h, -10.0 * h, 10.0 * h), "window");
-        if (!rc && shade) /* the headlight, in eye coordinates: towards the viewer */
-            rc = check(vpc, vpCurrentMatrix(vpc, VP_VIEW), "view") || check(vpc, vpIdentityMatrix(vpc), "view") ||
-                 check(vpc, vpSetLight(vpc, VP_LIGHT0, VP_DIRECTION, 0.0, 0.0, -1.0), "light") ||
-                 check(vpc, vpSetLight(vpc, VP_LIGHT0, VP_COLOR, 1.0, 1.0, 1.0), "light") ||
-                 check(vpc, vpSetMatrix(vpc, view), "view") || check(vpc, vpShadeTable(vpc), "shade table");
-        rc = rc || check(vpc, vpRenderClassifiedVolume(vpc), "render");
-        if (rc)
+    if (!rc && shade)
+        rc = check(vpc, vpCurrentMatrix(vpc, VP_VIEW), "view") || check(vpc, vpIdentityMatrix(vpc), "view") ||
+             check(vpc, vpSetLight(vpc, VP_LIGHT0, VP_DIRECTION, 0.0, 0.0, -1.0), "light") ||
+             check(vpc, vpSetLight(vpc, VP_LIGHT0, VP_COLOR, 1.0, 1.0, 1.0), "light") ||
+             check(vpc, vpSetMatrix(vpc, view), "view") || check(vpc, vpShadeTable(vpc), "shade table");
+    return rc || check(vpc, vpRenderClassifiedVolume(vpc), "render");
+}
+
+static int save_ppm(const char *dir, int i, const unsigned char *img)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/frame%03d.ppm", dir, i);
+    FILE *f = fopen(path, "wb");
+    if (!f)
+        return 1;
+    fprintf(f, "P6\n%d %d\n255\n", IMG, IMG);
+    for (int y = 0; y < IMG; y++) /* VolPack's row 0 is the bottom */
+        for (int x = 0; x < IMG; x++)
+            for (int ch = 0; ch < 3; ch++)
+                fputc(img[(size_t)(IMG - 1 - y) * IMG + (size_t)x], f);
+    return fclose(f) != 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc != 6) {
+        fprintf(stderr, "usage: volpack_peer CASE SHADE FRAMES SAVE_DIR SAVE_FRAMES\n");
+        return 2;
+    }
+    const char *save = argv[4], *saves = argv[5];
+    int shade = atoi(argv[2]), frames = atoi(argv[3]);
+    static peer_case pc;
+    if (read_case(argv[1], &pc))
+        return 1;
+    if (frames > pc.ncam - 1)
+        frames = pc.ncam - 1;
+    voxel *vox = malloc(pc.n * sizeof *vox);
+    if (!vox)
+        return 1;
+    vpContext *vpc = vpCreateContext();
+    double t0 = now_ms();
+    if (classify(vpc, &pc, vox, shade))
+        return 1;
+    double classify_ms = now_ms() - t0;
+    static unsigned char img[IMG * IMG];
+    if (shading(vpc, shade, img))
+        return 1;
+    double total = 0.0, cpu_total = 0.0;
+    for (int i = 0; i <= frames; i++) {
+        double t1 = now_ms(), c1 = clock_ms(CLOCK_PROCESS_CPUTIME_ID);
+        if (render_frame(vpc, &pc, pc.cams[i], shade))
             return 1;
         if (i > 0) {
             total += now_ms() - t1;
             cpu_total += clock_ms(CLOCK_PROCESS_CPUTIME_ID) - c1;
         }
-        if (in_list(saves, i)) {
-            snprintf(path, sizeof path, "%s/frame%03d.ppm", save, i);
-            f = fopen(path, "wb");
-            if (!f)
-                return 1;
-            fprintf(f, "P6\n%d %d\n255\n", IMG, IMG);
-            for (int y = 0; y < IMG; y++) /* VolPack's row 0 is the bottom */
-                for (int x = 0; x < IMG; x++)
-                    for (int ch = 0; ch < 3; ch++)
-                        fputc(img[(size_t)(IMG - 1 - y) * IMG + (size_t)x], f);
-            fclose(f);
-        }
+        if (in_list(saves, i) && save_ppm(save, i, img))
+            return 1;
     }
     printf("ms_per_frame %.3f\ncpu_ms_per_frame %.3f\nclassify_ms %.1f\n", total / frames, cpu_total / frames,
            classify_ms);
     vpDestroyContext(vpc);
-    free(sc);
+    free(pc.sc);
     free(vox);
     return 0;
 }
