@@ -225,13 +225,13 @@ for t in "${techs[@]}"; do
   echo "| input group | setup (ns) | hold (ns) |"
   echo "|---|---:|---:|"
   for g in s_axis_a_tdata s_axis_a_tvalid s_axis_a_tuser s_axis_a_tlast s_axis_b_tdata s_axis_b_tvalid \
-           s_axis_b_tuser s_axis_b_tlast m_axis_tready cfg_zmode cfg_b_front rst; do
+           s_axis_b_tuser s_axis_b_tlast m_axis_tready rst; do
     row "\`$g\`" "$(get "$t" "pin_setup_ns.$g")" "$(get "$t" "pin_hold_ns.$g")"
   done
   echo
   echo "| output group | clock-to-out min (ns) | clock-to-out max (ns) |"
   echo "|---|---:|---:|"
-  for g in m_axis_tdata m_axis_tvalid m_axis_tuser m_axis_tlast s_axis_a_tready s_axis_b_tready stat_sat stat_sync_err; do
+  for g in m_axis_tdata m_axis_tvalid m_axis_tuser m_axis_tlast s_axis_a_tready s_axis_b_tready stat_sat stat_sync_err stat_drop; do
     row "\`$g\`" "$(get "$t" "pin_cq_min_ns.$g")" "$(get "$t" "pin_cq_max_ns.$g")"
   done
   echo

@@ -166,6 +166,13 @@ stage_route() {
   [[ -n $failed ]] || failed=$(grep -c "Failed net" "$rlog" || true)
   rec route_failed "$failed"
   [[ $failed == 0 ]] || die "route: $failed nets failed to route; see $rlog"
+  # qrouter can count every net routed and still write one unconnected: it says so
+  # ("Failure to find route end node/route on net N") when it writes the DEF. LVS would
+  # find the open; it is recorded here with the net's name.
+  local unjoined
+  unjoined=$(grep -c "Failure to find route end node" "$rlog" || true)
+  rec route_unjoined "$unjoined"
+  rec route_unjoined_nets "$(sed -n 's/.*Failure to find route end node\/route on net \(.*\)!$/\1/p' "$rlog" | tr '\n' ' ' | sed 's/ $//')"
   [[ -s $out/layout/${top}.rc ]] || die "route: no extracted RC file layout/${top}.rc"
   grow_pins "$out/layout/$top.def"
   # qflow's own post-route STA (rc2dly -> SDF), kept as a cross-check of ours
@@ -292,16 +299,23 @@ stage_png() {
   rec time.png $((SECONDS - t0))
 }
 
-mkdir -p "$log"
-drc_failed=0 lvs_failed=0
-for s in "${stages[@]}"; do
-  case $s in
-    synth|place|route|sta|drc|lvs|gds|png) ;;
-    *) die "unknown stage '$s'" ;;
-  esac
-  echo "sf_asic_flow.sh: $tech: $s ($(date +%T))"
-  "stage_$s"
-done
-((drc_failed == 0)) || echo "sf_asic_flow.sh: $tech: $drc_failed DRC errors (see $out/drc_why.txt)" >&2
-((lvs_failed == 0)) || echo "sf_asic_flow.sh: $tech: LVS mismatch (see $out/lvs_why.txt)" >&2
-((drc_failed == 0 && lvs_failed == 0)) || die "the layout is not clean; every stage ran"
+# The stages run from main, called on the script's last line: bash has then read the whole
+# file before the first stage starts, so editing the script during an hour-long run does
+# not change the run.
+main() {
+  mkdir -p "$log"
+  drc_failed=0 lvs_failed=0
+  local s
+  for s in "${stages[@]}"; do
+    case $s in
+      synth|place|route|sta|drc|lvs|gds|png) ;;
+      *) die "unknown stage '$s'" ;;
+    esac
+    echo "sf_asic_flow.sh: $tech: $s ($(date +%T))"
+    "stage_$s"
+  done
+  ((drc_failed == 0)) || echo "sf_asic_flow.sh: $tech: $drc_failed DRC errors (see $out/drc_why.txt)" >&2
+  ((lvs_failed == 0)) || echo "sf_asic_flow.sh: $tech: LVS mismatch (see $out/lvs_why.txt)" >&2
+  ((drc_failed == 0 && lvs_failed == 0)) || die "the layout is not clean; every stage ran"
+}
+main; exit

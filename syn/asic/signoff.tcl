@@ -43,7 +43,7 @@ report_tns -digits 3
 # Inputs arrive at the clock edge (input delay 0), so an input's setup time at the pin is
 # period - setup slack and its hold time is -(hold slack); outputs have output delay 0, so
 # the arrival of the latest (earliest) path is the maximum (minimum) clock-to-out.
-foreach g {cfg_zmode cfg_b_front rst s_axis_a_tdata s_axis_a_tvalid s_axis_a_tuser s_axis_a_tlast
+foreach g {rst s_axis_a_tdata s_axis_a_tvalid s_axis_a_tuser s_axis_a_tlast
            s_axis_b_tdata s_axis_b_tvalid s_axis_b_tuser s_axis_b_tlast m_axis_tready} {
   puts "@@ in_setup $g"
   report_checks -from [get_ports ${g}*] -path_delay max -format end -digits 3
@@ -51,7 +51,7 @@ foreach g {cfg_zmode cfg_b_front rst s_axis_a_tdata s_axis_a_tvalid s_axis_a_tus
   report_checks -from [get_ports ${g}*] -path_delay min -format end -digits 3
 }
 foreach g {m_axis_tdata m_axis_tvalid m_axis_tuser m_axis_tlast s_axis_a_tready s_axis_b_tready
-           stat_sat stat_sync_err} {
+           stat_sat stat_sync_err stat_drop} {
   puts "@@ out_max $g"
   report_checks -to [get_ports ${g}*] -path_delay max -format end -digits 3
   puts "@@ out_min $g"

@@ -28,14 +28,14 @@ need endpoints_violated "$(section endpoints_setup | grep -cE '\(VIOLATED\)$' ||
 # the worst path's start and end
 need worst_start "$(section worst_setup | awk '/^Startpoint:/ { print $2; exit }')"
 need worst_end "$(section worst_setup | awk '/^Endpoint:/ { print $2; exit }')"
-for g in cfg_zmode cfg_b_front rst s_axis_a_tdata s_axis_a_tvalid s_axis_a_tuser s_axis_a_tlast \
+for g in rst s_axis_a_tdata s_axis_a_tvalid s_axis_a_tuser s_axis_a_tlast \
          s_axis_b_tdata s_axis_b_tvalid s_axis_b_tuser s_axis_b_tlast m_axis_tready; do
   s=$(end_col "in_setup $g" 3) h=$(end_col "in_hold $g" 3)
   need "pin_setup_ns.$g" "$(awk -v p="$period" -v s="$s" 'BEGIN { if (s != "") printf "%.3f", p - s }')"
   need "pin_hold_ns.$g" "$(awk -v s="$h" 'BEGIN { if (s != "") printf "%.3f", -s }')"
 done
 for g in m_axis_tdata m_axis_tvalid m_axis_tuser m_axis_tlast s_axis_a_tready s_axis_b_tready \
-         stat_sat stat_sync_err; do
+         stat_sat stat_sync_err stat_drop; do
   need "pin_cq_max_ns.$g" "$(end_col "out_max $g" 2)"
   need "pin_cq_min_ns.$g" "$(end_col "out_min $g" 2)"
 done

@@ -25,13 +25,16 @@ else
   ko "asic-smoke-synth" "$(tail -n 1 "$out/synth.log")"
 fi
 
-# Negative control 1: the same netlist without the port cfg_zmode.
+# Negative control 1: the same netlist without the port stat_drop (the last one of the
+# module header; its driver then drives an implicit wire).
 if [[ -s $net ]]; then
-  sed -e '1s/ cfg_zmode,//' -e '/^input cfg_zmode;/d' "$net" >"$out/noport.v"
-  if msg=$(syn/asic/check_netlist.sh "$out/noport.v" "$lib" rtl sf_comp 2>&1); then
-    ko "asic-smoke-port-check-fires" "a netlist without cfg_zmode passed: $msg"
-  elif [[ $msg == *"ports differ"*cfg_zmode* ]]; then
-    ok "asic-smoke-port-check-fires: a netlist without cfg_zmode is rejected"
+  sed -e '1s/, stat_drop)/)/' -e '/^output stat_drop;/d' "$net" >"$out/noport.v"
+  if cmp -s "$net" "$out/noport.v"; then
+    ko "asic-smoke-port-check-fires" "the mutation did not change the netlist (no port stat_drop in its header?)"
+  elif msg=$(syn/asic/check_netlist.sh "$out/noport.v" "$lib" rtl sf_comp 2>&1); then
+    ko "asic-smoke-port-check-fires" "a netlist without stat_drop passed: $msg"
+  elif [[ $msg == *"ports differ"*stat_drop* ]]; then
+    ok "asic-smoke-port-check-fires: a netlist without stat_drop is rejected"
   else
     ko "asic-smoke-port-check-fires" "rejected for another reason: $msg"
   fi
