@@ -19,7 +19,8 @@
  * -DSF_GATE_LEVEL it is a gate-level netlist of sf_comp (no parameters: the netlist's
  * are the defaults, and the bench's must equal them); with -DSF_LOCKSTEP the RTL runs
  * with a gate-level netlist renamed sf_comp_gate beside it, and every output of every
- * cycle must agree between the two, X included.
+ * cycle must agree between the two, X included. +xcheck adds the reset rule (no output
+ * X after reset; see check_x) as one more PASS/FAIL line "NAME xcheck".
  */
 
 `resetall
@@ -121,6 +122,33 @@ task lockstep;
 endtask
 `endif
 
+// +xcheck: the reset rule of docs/chip.md ("Reset"), checked on the outputs themselves,
+// independent of the expected values (a set's don't-care rules tightened): from the
+// first cycle after a reset edge (a rising clk with rst high) on, s_axis_*_tready,
+// m_axis_tvalid and the three flags are 0 or 1 in every cycle, and m_axis_tlast,
+// m_axis_tuser and m_axis_tdata are 0 or 1 in every cycle from the first output beat
+// (m_axis_tvalid high) after that edge, whether valid or not. X or Z fails.
+reg     xcheck = 1'b0, reset_edge = 1'b0, beat_seen = 1'b0;
+integer xbad = 0, xcycles = 0;
+task check_x;
+    input integer cyc;
+    begin
+        if (reset_edge) begin
+            xcycles = xcycles + 1;
+            if (^{a_tready, b_tready, m_tvalid, stat_sat, stat_sync_err, stat_drop} === 1'bx ||
+                (beat_seen && ^{m_tlast, m_tuser, m_tdata} === 1'bx)) begin
+                if (xbad < 5)
+                    $display("    cycle %0d: X after reset: a_tready %b b_tready %b m_tvalid %b m_tlast %b stat_sat %b stat_sync_err %b stat_drop %b m_tuser %h m_tdata %h%0s",
+                             cyc, a_tready, b_tready, m_tvalid, m_tlast, stat_sat, stat_sync_err, stat_drop,
+                             m_tuser, m_tdata, beat_seen ? "" : " (payload not checked before the first beat)");
+                xbad = xbad + 1;
+            end
+            if (m_tvalid === 1'b1)
+                beat_seen = 1'b1;
+        end
+    end
+endtask
+
 // Field k of a line as meta.txt lists it (the order above).
 task bench_field;
     input              out;
@@ -192,6 +220,7 @@ reg [EXP_W-1:0]  ev;
 
 initial begin
     load_vectors("chip-icarus");
+    xcheck = $test$plusargs("xcheck");
 
     for (c = 0; c < ncyc; c = c + 1) begin
         // clk is low: apply this cycle's inputs.
@@ -221,7 +250,21 @@ initial begin
 `ifdef SF_LOCKSTEP
         lockstep(c);
 `endif
+        if (xcheck)
+            check_x(c);
+        if (rst === 1'b1)
+            reset_edge = 1'b1; // the edge at the end of this cycle resets the chip
         end_cycle(exp_digit(ev, 2));
+    end
+
+    if (xcheck) begin
+        if (!reset_edge || xcycles == 0)
+            $display("FAIL %0s xcheck: the set has no reset edge followed by a cycle", name);
+        else if (xbad)
+            $display("FAIL %0s xcheck: an output is X or Z after reset in %0d of %0d cycles", name, xbad, xcycles);
+        else
+            $display("PASS %0s xcheck: no output X or Z in the %0d cycles after the first reset edge (payload from the first beat on)",
+                     name, xcycles);
     end
 
 `ifdef SF_LOCKSTEP
