@@ -30,13 +30,19 @@ deps-asic-smoke:
 	@scripts/deps.sh asic-smoke
 DEPS_ALL += asic
 
+# qrouter's RC trees -> SPEF for the sign-off STA (a C program of the flow)
+ASIC_RC2SPEF := $(ASIC_OUT)/rc2spef
+$(ASIC_RC2SPEF): syn/asic/rc2spef.c | deps-c
+	@mkdir -p $(dir $@)
+	$(CC) $(CSTD) $(WARN) -Wconversion -Wno-sign-conversion -O2 -o $@ $<
+
 # One flow at a time (the machine's cores are shared): each technology waits for the one
 # before it. The stamp is written only when every stage passed.
-$(ASIC_OUT)/osu035.done: $(ASIC_DEPS) | deps-asic
-	syn/asic/sf_asic_flow.sh osu035 $(ASIC_OUT)/osu035
+$(ASIC_OUT)/osu035.done: $(ASIC_DEPS) $(ASIC_RC2SPEF) | deps-asic
+	SF_RC2SPEF=$(ASIC_RC2SPEF) syn/asic/sf_asic_flow.sh osu035 $(ASIC_OUT)/osu035
 	@touch $@
-$(ASIC_OUT)/osu018.done: $(ASIC_DEPS) | deps-asic $(ASIC_OUT)/osu035.done
-	syn/asic/sf_asic_flow.sh osu018 $(ASIC_OUT)/osu018
+$(ASIC_OUT)/osu018.done: $(ASIC_DEPS) $(ASIC_RC2SPEF) | deps-asic $(ASIC_OUT)/osu035.done
+	SF_RC2SPEF=$(ASIC_RC2SPEF) syn/asic/sf_asic_flow.sh osu018 $(ASIC_OUT)/osu018
 	@touch $@
 $(ASIC_TECHS:%=asic-%): asic-%: $(ASIC_OUT)/%.done
 

@@ -29,7 +29,7 @@ cfg=$here/$tech.cfg
 [[ -f $cfg ]] || die "no configuration $cfg"
 # shellcheck source=/dev/null
 source "$cfg"
-for k in PERIOD_NS DENSITY PLACE_FAST FANOUT_OPTIONS OUT_LOAD_PF IN_SLEW_NS MIN_AREA_UM2 ROW_SEP CAP_STRESS ROUTE_STAGE3; do
+for k in PERIOD_NS DENSITY PLACE_FAST FANOUT_OPTIONS OUT_LOAD_PF IN_SLEW_NS MIN_AREA_UM2 ROW_SEP CAP_STRESS ROUTE_STAGE3 PIN_PLAN; do
   [[ -n ${!k:-} ]] || die "$cfg does not set $k"
 done
 for t in qflow yosys graywolf qrouter magic netgen-lvs sta; do
@@ -121,7 +121,10 @@ EOF
   rec place_fast "$PLACE_FAST"
   rec row_sep "$ROW_SEP"
   rec route_stage3 "$ROUTE_STAGE3"
-  # the last commit that changed rtl/ (the chip measured), and uncommitted rtl/ changes
+  # the chip measured: its revision (scripts/chip_rev.sh: the last commit of the chip's
+  # sources, "+" if they differ from it; docs/asic.md records it and tests/test_reports.sh
+  # compares it with the sources'), the last commit that changed rtl/, uncommitted changes
+  rec chip_rev "$(cd "$root" && scripts/chip_rev.sh "$rtl_dir" 2>/dev/null || echo unknown)"
   rec rtl_commit "$(git -C "$root" log -1 --format=%h -- rtl 2>/dev/null || echo none)"
   rec rtl_dirty "$(git -C "$root" status --porcelain -- rtl | wc -l)"
   rec rtl_dir "$rtl_dir"
@@ -150,6 +153,14 @@ grow_pins() {
 }
 
 stage_place() {
+  # the I/O pins: each stream on its own side of the die, in bit order (syn/asic/pin_plan.sh,
+  # GrayWolf pad groups appended to the cell file), or wherever the placer puts them
+  rm -f "$out/layout/$top.cel2"
+  if [[ $PIN_PLAN == 1 ]]; then
+    "$here/pin_plan.sh" "$out/synthesis/$top.rtlnopwr.v" >"$out/layout/$top.cel2" \
+      || die "place: the pin plan failed (syn/asic/pin_plan.sh)"
+  fi
+  rec pin_plan "$PIN_PLAN"
   run_qflow place place place
   local def=$out/layout/$top.def
   [[ -s $def ]] || die "place: no placed DEF $def"
@@ -204,11 +215,24 @@ cell_stats() {
     'BEGIN { split(d, x, " "); printf "%.3f", a / (x[1] * x[2]) }')"
 }
 
+# rc2spef: the converter of qrouter's RC trees to SPEF (syn/asic/rc2spef.c): SF_RC2SPEF
+# (make builds it as build/asic/rc2spef), else compiled here into the project folder
+rc2spef_tool() {
+  if [[ -n ${SF_RC2SPEF:-} ]]; then
+    [[ -x $SF_RC2SPEF ]] || die "sta: SF_RC2SPEF=$SF_RC2SPEF is not executable"
+    rc2spef=$SF_RC2SPEF
+  else
+    rc2spef=$out/rc2spef
+    ${CC:-cc} -std=c11 -O2 -o "$rc2spef" "$here/rc2spef.c" || die "sta: cannot compile $here/rc2spef.c"
+  fi
+}
+
 stage_sta() {
-  local t0=$SECONDS
+  local t0=$SECONDS rc2spef
+  rc2spef_tool
   cell_stats "$out/synthesis/$top.rtlnopwr.v"
   # qrouter's extracted RC trees as SPEF, under the netlist's net names
-  "$here/rc2spef.py" "$out/synthesis/$top.rtlnopwr.v" "$out/layout/$top.rc" "$out/layout/$top.spef" \
+  "$rc2spef" "$out/synthesis/$top.rtlnopwr.v" "$out/layout/$top.rc" "$out/layout/$top.spef" \
     >"$log/rc2spef.out" 2>&1 || die "sta: $(tail -n 1 "$log/rc2spef.out")"
   (cd "$out" && SF_LIB=$techdir/${tech}_stdcells.lib nice sta -no_init -exit "$here/signoff.tcl") \
     >"$log/signoff.out" 2>&1 || die "sta: OpenSTA failed; see $log/signoff.out"
@@ -221,7 +245,7 @@ stage_sta() {
   # What-if: the same routing with every wire capacitance times CAP_STRESS (0: skipped)
   rec cap_stress "$CAP_STRESS"
   if [[ $CAP_STRESS != 0 ]]; then
-    "$here/rc2spef.py" --cap-scale "$CAP_STRESS" "$out/synthesis/$top.rtlnopwr.v" "$out/layout/$top.rc" \
+    "$rc2spef" --cap-scale "$CAP_STRESS" "$out/synthesis/$top.rtlnopwr.v" "$out/layout/$top.rc" \
       "$out/layout/${top}_capx.spef" >"$log/rc2spef_capx.out" 2>&1 || die "sta: $(tail -n 1 "$log/rc2spef_capx.out")"
     (cd "$out" && SF_SPEF=layout/${top}_capx.spef SF_LIB=$techdir/${tech}_stdcells.lib \
        nice sta -no_init -exit "$here/signoff.tcl") >"$log/signoff_capx.out" 2>&1 \

@@ -57,6 +57,14 @@ foreach g {m_axis_tdata m_axis_tvalid m_axis_tuser m_axis_tlast s_axis_a_tready 
   puts "@@ out_min $g"
   report_checks -to [get_ports ${g}*] -path_delay min -format end -digits 3
 }
+# rst forces the readies and m_axis_tvalid low in the same cycle (a path through gates
+# only, no flip-flop): its longest and shortest delay from the rst pin, unclocked.
+puts "@@ rst_pd_max"
+report_checks -path_delay max -from [get_ports rst] -to [get_ports {s_axis_a_tready s_axis_b_tready m_axis_tvalid}] \
+  -unconstrained -format end -digits 3
+puts "@@ rst_pd_min"
+report_checks -path_delay min -from [get_ports rst] -to [get_ports {s_axis_a_tready s_axis_b_tready m_axis_tvalid}] \
+  -unconstrained -format end -digits 3
 # Clock insertion delay from the clk pin (rising edge) to the flip-flops: its spread is
 # the skew of the buffered clock tree.
 puts "@@ clock_latency_max"

@@ -44,3 +44,5 @@ lmax=$(lat_col clock_latency_max) lmin=$(lat_col clock_latency_min)
 need clock_latency_max_ns "$lmax"
 need clock_latency_min_ns "$lmin"
 need clock_skew_ns "$(awk -v a="$lmax" -v b="$lmin" 'BEGIN { printf "%.3f", a - b }')"
+need pin_rst_pd_max_ns "$(end_col rst_pd_max 2)"
+need pin_rst_pd_min_ns "$(end_col rst_pd_min 2)"
