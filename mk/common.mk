@@ -13,7 +13,7 @@ VERSION  := $(shell cat VERSION)
 CSTD     := -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -DSF_VERSION='"$(VERSION)"'
 WARN     := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror
 OPT      := -O2 -g
-PKGS     := libpng zlib inih
+PKGS     := libpng zlib inih jansson
 # The flags below are read from pkg-config while make parses this file, so the C
 # libraries must be there first: on a fresh machine this installs them (as root) or
 # prints the apt-get line, before any flag is computed. A no-op when they are present.

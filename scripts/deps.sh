@@ -13,7 +13,7 @@ set -euo pipefail
 
 # check kind:probe:package — kind is cmd (on PATH), pc (pkg-config module) or file.
 declare -A GROUP=(
-  [c]="cmd:gcc:gcc cmd:make:make cmd:pkg-config:pkg-config pc:libpng:libpng-dev pc:zlib:zlib1g-dev pc:inih:libinih-dev"
+  [c]="cmd:gcc:gcc cmd:make:make cmd:pkg-config:pkg-config pc:libpng:libpng-dev pc:zlib:zlib1g-dev pc:inih:libinih-dev pc:jansson:libjansson-dev"
   [hdl]="cmd:verilator:verilator cmd:iverilog:iverilog cmd:g++:g++"
   [synth]="cmd:yosys:yosys cmd:nextpnr-ice40:nextpnr-ice40 cmd:icepack:fpga-icestorm cmd:icetime:fpga-icestorm file:/usr/share/fpga-icestorm/chipdb/chipdb-8k.txt:fpga-icestorm-chipdb file:/usr/share/fpga-icestorm/chipdb/chipdb-5k.txt:fpga-icestorm-chipdb"
   [fuzz]="cmd:clang:clang file:/usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a:libclang-rt-14-dev"

@@ -551,3 +551,100 @@ int sf_vec_read(const char *dir, sf_vec_info *info, sf_err *err)
         free(buf[i]);
     return rc;
 }
+
+/* ------------------------------------------------------------------ a set in memory */
+
+void sf_vec_free(sf_vec_set *s)
+{
+    for (int f = 0; f < 2; f++) {
+        free(s->field[f]);
+        free(s->line[f]);
+        free(s->col[f]);
+    }
+    for (int i = 0; i < 3; i++)
+        free(s->buf[i]);
+    memset(s, 0, sizeof *s);
+}
+
+int sf_vec_load(const char *dir, sf_vec_set *s, sf_err *err)
+{
+    static const char *const NAMES[3] = {"meta.txt", "in.hex", "exp.hex"};
+    memset(s, 0, sizeof *s);
+    char name[2048];
+    size_t dn = strlen(dir);
+    while (dn > 1 && dir[dn - 1] == '/')
+        dn--;
+    if (dn >= sizeof name)
+        return sf_err_set(err, "%.100s...: path too long", dir);
+    memcpy(name, dir, dn);
+    name[dn] = '\0';
+    size_t len[3] = {0, 0, 0};
+    for (int i = 0; i < 3; i++) {
+        char path[2100];
+        snprintf(path, sizeof path, "%s/%s", name, NAMES[i]);
+        if (sf_file_read(path, &s->buf[i], &len[i], err))
+            goto fail;
+    }
+    const char *b[3] = {(const char *)s->buf[0], (const char *)s->buf[1], (const char *)s->buf[2]};
+    if (sf_vec_parse(name, b[0], len[0], b[1], len[1], b[2], len[2], &s->info, err))
+        goto fail;
+    /* checked: now keep the field lists and where each line and field starts */
+    meta m;
+    memset(&m, 0, sizeof m);
+    if (parse_meta(name, b[0], len[0], &m, err) || parse_list(name, &m, 0, &s->field[0], &s->nfield[0], err) ||
+        parse_list(name, &m, 1, &s->field[1], &s->nfield[1], err))
+        goto fail;
+    for (int f = 0; f < 2; f++) {
+        s->line[f] = malloc((size_t)s->info.cycles * sizeof *s->line[f]);
+        s->col[f] = malloc((size_t)s->nfield[f] * sizeof *s->col[f]);
+        if (!s->line[f] || !s->col[f]) {
+            sf_err_set(err, "%s: out of memory", name);
+            goto fail;
+        }
+        size_t w = 0;
+        for (int i = 0; i < s->nfield[f]; i++) {
+            if (i && sep_before(s->field[f][i - 1].width, s->field[f][i].width))
+                w++;
+            s->col[f][i] = w;
+            w += (size_t)(s->field[f][i].width + 3) / 4;
+        }
+        const char *p = b[f + 1], *end = p + len[f + 1];
+        line l;
+        long c = 0;
+        while (next_line(&p, end, &l) && c < s->info.cycles)
+            if (!(l.n >= 2 && l.s[0] == '/' && l.s[1] == '/'))
+                s->line[f][c++] = l.s;
+    }
+    return 0;
+fail:
+    sf_vec_free(s);
+    return -1;
+}
+
+void sf_vec_get(const sf_vec_set *s, int out, long c, sf_vec_val *val)
+{
+    const char *l = s->line[out][c];
+    for (int i = 0; i < s->nfield[out]; i++) {
+        int nd = (s->field[out][i].width + 3) / 4;
+        const char *d = l + s->col[out][i];
+        sf_vec_val v = {{0, 0}, 0};
+        for (int k = 0; k < nd; k++) {
+            int digit = nd - 1 - k; /* from the least significant */
+            char ch = d[k];
+            if (ch == 'x' || ch == 'X') {
+                v.xd |= 1u << digit;
+                continue;
+            }
+            v.v[digit / 16] |= (uint64_t)hex_value(ch) << (4 * (digit % 16));
+        }
+        val[i] = v;
+    }
+}
+
+int sf_vec_field(const sf_vec_set *s, int out, const char *name)
+{
+    for (int i = 0; i < s->nfield[out]; i++)
+        if (!strcmp(s->field[out][i].name, name))
+            return i;
+    return -1;
+}

@@ -86,4 +86,27 @@ int sf_vec_parse(const char *dir, const char *meta, size_t meta_len, const char 
 /* Read dir/meta.txt, dir/in.hex and dir/exp.hex and check them (sf_vec_parse). */
 int sf_vec_read(const char *dir, sf_vec_info *info, sf_err *err);
 
+/* A checked set held in memory, for reading it cycle by cycle (fault simulation,
+ * replays in C). The reader above is the one source of the format: sf_vec_load checks
+ * the set exactly as sf_vec_read does, then keeps the fields and the lines. */
+typedef struct sf_vec_set {
+    sf_vec_info info;
+    sf_vec_port *field[2];  /* in.hex (0) and exp.hex (1) fields, in order */
+    int nfield[2];          /* info.in_fields, info.out_fields */
+    unsigned char *buf[3];  /* meta.txt, in.hex, exp.hex */
+    const char **line[2];   /* line[f][c]: the first character of cycle c's line */
+    size_t *col[2];         /* col[f][i]: the column of field i's first digit */
+} sf_vec_set;
+
+/* Read and check dir (as sf_vec_read); 0 and *s filled (sf_vec_free it), or -1 + err. */
+int sf_vec_load(const char *dir, sf_vec_set *s, sf_err *err);
+void sf_vec_free(sf_vec_set *s);
+
+/* The fields of cycle c (0 <= c < info.cycles) of in.hex (out = 0) or exp.hex (out = 1)
+ * into val[0 .. nfield[out]-1]: bits in v[], and in xd bit d set when digit d (from the
+ * least significant) is 'x'. */
+void sf_vec_get(const sf_vec_set *s, int out, long c, sf_vec_val *val);
+/* Field index of a port name in in.hex (out = 0) or exp.hex (out = 1), -1 if none. */
+int sf_vec_field(const sf_vec_set *s, int out, const char *name);
+
 #endif
