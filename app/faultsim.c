@@ -15,11 +15,12 @@
 #include "sf_fault.h"
 #include "sf_file.h"
 #include "sf_fsim.h"
+#include "sf_inject.h"
 #include "sf_net.h"
 #include "sf_opt.h"
 #include "sf_vec.h"
 
-static const char *netlist, *top, *clock_name = "clk", *reset = "rst", *outdir, *only, *list_out;
+static const char *netlist, *top, *clock_name = "clk", *reset = "rst", *outdir, *only, *list_out, *inject;
 static int threads = 1, quiet, no_progress;
 static const sf_opt opts[] = {
     {"netlist", 'n', SF_OPT_STR, &netlist, "FILE", "the gate-level netlist, Yosys JSON (syn/sf_gates.sh)", 0, 0, NULL},
@@ -31,6 +32,8 @@ static const sf_opt opts[] = {
     {"faults", 0, SF_OPT_STR, &only, "FILE", "simulate only these faults: one fault number a line ('#' comments)", 0, 0, NULL},
     {"out", 'o', SF_OPT_STR, &outdir, "DIR", "write DIR/<set>.summary, DIR/<set>.faults, DIR/<set>.curve", 0, 0, NULL},
     {"list", 0, SF_OPT_STR, &list_out, "FILE", "write the fault list (every fault, its class and its site) to FILE", 0, 0, NULL},
+    {"inject", 0, SF_OPT_STR, &inject, "OUT.json", "write the netlist with a selector for each fault of --faults (in\n"
+     "their order): fault_sel bit k switches fault k on (docs/fault.md, cross-check); no simulation", 0, 0, NULL},
     {"no-progress", 0, SF_OPT_FLAG, &no_progress, NULL, "no progress line on stderr", 0, 0, NULL},
     {"quiet", 'q', SF_OPT_FLAG, &quiet, NULL, "print nothing but errors", 0, 0, NULL},
     {0},
@@ -46,36 +49,6 @@ static const sf_cmd cmd = {
     "mismatch, 2 for bad usage.\n",
     NULL};
 
-static const char *site(const sf_net *n, const sf_fault *f, char *buf, size_t len)
-{
-    /* how a replay injects it: the JSON bit, and for a branch the cell and pin or port bit */
-    if (f->kind == SF_F_STEM) {
-        snprintf(buf, len, "stem %ld", n->ybit[f->net]);
-        return buf;
-    }
-    sf_reader r = n->rd[f->rd];
-    const char *bit = f->net == SF_NET_C0 ? "0" : f->net == SF_NET_C1 ? "1" : f->net == SF_NET_CX ? "x" : NULL;
-    char b[32];
-    if (!bit) {
-        snprintf(b, sizeof b, "%ld", n->ybit[f->net]);
-        bit = b;
-    }
-    if (r.kind == SF_RD_GATE) {
-        const sf_gate *g = &n->gate[r.idx];
-        static const char *const P4[4] = {"A", "B", "C", "D"}, *const PM[3] = {"A", "B", "S"};
-        const char *pn = g->type == SF_G_MUX || g->type == SF_G_NMUX ? PM[r.pin] : P4[r.pin];
-        snprintf(buf, len, "pin %s %s %s", bit, n->cell_name[g->cell], pn);
-    } else if (r.kind == SF_RD_FF) {
-        snprintf(buf, len, "pin %s %s D", bit, n->cell_name[n->ff[r.idx].cell]);
-    } else {
-        int p = r.idx, port = 0;
-        while (port + 1 < n->nout_ports && n->out_port[port + 1].first <= p)
-            port++;
-        snprintf(buf, len, "port %s %s %d", bit, n->out_port[port].name, p - n->out_port[port].first);
-    }
-    return buf;
-}
-
 static int write_list(const sf_net *n, const sf_flist *fl, sf_err *err)
 {
     FILE *f = fopen(list_out, "w");
@@ -84,7 +57,7 @@ static int write_list(const sf_net *n, const sf_flist *fl, sf_err *err)
     fprintf(f, "# fault\tclass\tuntestable\tsite\tname\n");
     char b1[800], b2[800];
     for (int i = 0; i < fl->n; i++)
-        fprintf(f, "%d\t%d\t%s\t%s\t%s\n", i, fl->f[i].rep, fl->f[i].why ? "yes" : "no", site(n, &fl->f[i], b1, sizeof b1),
+        fprintf(f, "%d\t%d\t%s\t%s\t%s\n", i, fl->f[i].rep, fl->f[i].why ? "yes" : "no", sf_fault_site(n, fl, i, b1, sizeof b1),
                 sf_fault_name(n, fl, i, b2, sizeof b2));
     if (fclose(f))
         return sf_err_set(err, "%s: write failed", list_out);
@@ -129,6 +102,57 @@ static int read_only(const sf_flist *fl, unsigned char *want, sf_err *err)
     return 0;
 }
 
+/* --inject: the faults of --faults in their order, as they are listed (not their classes). */
+static int do_inject(const sf_net *n, const sf_flist *fl, sf_err *err)
+{
+    unsigned char *buf;
+    size_t len;
+    if (sf_file_read(only, &buf, &len, err))
+        return -1;
+    int cap = 64, k = 0, rc = -1;
+    char **sites = malloc((size_t)cap * sizeof *sites);
+    int *sa = malloc((size_t)cap * sizeof *sa);
+    char *s = (char *)buf, *end = s + len;
+    while (sites && sa && s < end) {
+        char *nl = memchr(s, '\n', (size_t)(end - s)), *e = nl ? nl : end;
+        if (e > s && s[0] != '#') {
+            long v = strtol(s, NULL, 10);
+            if (v < 0 || v >= fl->n) {
+                sf_err_set(err, "%s: fault %ld: no such fault", only, v);
+                goto out;
+            }
+            if (k == cap) {
+                cap *= 2;
+                char **ns = realloc(sites, (size_t)cap * sizeof *sites);
+                int *nsa = realloc(sa, (size_t)cap * sizeof *sa);
+                if (ns)
+                    sites = ns;
+                if (nsa)
+                    sa = nsa;
+                if (!ns || !nsa)
+                    break;
+            }
+            char b[900];
+            sites[k] = strdup(sf_fault_site(n, fl, (int)v, b, sizeof b));
+            sa[k] = fl->f[v].sa;
+            k++;
+        }
+        s = nl ? nl + 1 : end;
+    }
+    if (!sites || !sa || s < end) {
+        sf_err_set(err, "out of memory");
+        goto out;
+    }
+    rc = sf_inject_json(netlist, inject, (const char *const *)sites, sa, k, err);
+out:
+    for (int i = 0; sites && i < k; i++)
+        free(sites[i]);
+    free(sites);
+    free(sa);
+    free(buf);
+    return rc;
+}
+
 static const char *base(const char *dir, char *buf, size_t len)
 {
     size_t l = strlen(dir);
@@ -149,7 +173,9 @@ int main(int argc, char **argv)
         return sf_opt_exit(rc);
     if (!netlist)
         return sf_opt_usage_error(&cmd, "--netlist: required");
-    if (!nargs && !list_out)
+    if (inject && !only)
+        return sf_opt_usage_error(&cmd, "--inject: needs --faults");
+    if (!nargs && !list_out && !inject)
         return sf_opt_usage_error(&cmd, "no vector set given");
     sf_err err;
     sf_net n;
@@ -188,6 +214,12 @@ int main(int argc, char **argv)
         int i = fl.cls[c];
         if (fl.f[i].why == SF_WHY_NONE && (!only || want[i]))
             which[nwhich++] = i;
+    }
+    if (inject) {
+        rc = do_inject(&n, &fl, &err) ? sf_opt_fail(&cmd, &err) : 0;
+        free(want);
+        free(which);
+        goto done;
     }
     for (int a = 0; a < nargs; a++) {
         sf_vec_set vs;

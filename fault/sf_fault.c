@@ -200,6 +200,37 @@ const char *sf_fault_signal(const sf_net *n, const sf_flist *fl, int i, char *bu
     return buf;
 }
 
+const char *sf_fault_site(const sf_net *n, const sf_flist *fl, int i, char *buf, size_t len)
+{
+    const sf_fault *f = &fl->f[i];
+    /* how a replay injects it: the JSON bit, and for a branch the cell and pin or port bit */
+    if (f->kind == SF_F_STEM) {
+        snprintf(buf, len, "stem %ld", n->ybit[f->net]);
+        return buf;
+    }
+    sf_reader r = n->rd[f->rd];
+    const char *bit = f->net == SF_NET_C0 ? "0" : f->net == SF_NET_C1 ? "1" : f->net == SF_NET_CX ? "x" : NULL;
+    char b[32];
+    if (!bit) {
+        snprintf(b, sizeof b, "%ld", n->ybit[f->net]);
+        bit = b;
+    }
+    if (r.kind == SF_RD_GATE) {
+        const sf_gate *g = &n->gate[r.idx];
+        static const char *const P4[4] = {"A", "B", "C", "D"}, *const PM[3] = {"A", "B", "S"};
+        const char *pn = g->type == SF_G_MUX || g->type == SF_G_NMUX ? PM[r.pin] : P4[r.pin];
+        snprintf(buf, len, "pin %s %s %s", bit, n->cell_name[g->cell], pn);
+    } else if (r.kind == SF_RD_FF) {
+        snprintf(buf, len, "pin %s %s D", bit, n->cell_name[n->ff[r.idx].cell]);
+    } else {
+        int p = r.idx, port = 0;
+        while (port + 1 < n->nout_ports && n->out_port[port + 1].first <= p)
+            port++;
+        snprintf(buf, len, "port %s %s %d", bit, n->out_port[port].name, p - n->out_port[port].first);
+    }
+    return buf;
+}
+
 /* ------------------------------------------------------------------ untestable faults */
 
 /* Evaluate every gate in three values, lane 0 only (v: per net). */

@@ -63,5 +63,8 @@ const char *sf_fault_name(const sf_net *n, const sf_flist *fl, int i, char *buf,
  * the "nID~" prefix of generated nets. */
 const char *sf_fault_signal(const sf_net *n, const sf_flist *fl, int i, char *buf, size_t len);
 const char *sf_fault_why(int why);
+/* Where the fault sits in the JSON file, as sf_inject_json reads it: "stem BIT",
+ * "pin BIT CELL PIN", "port BIT PORT INDEX" (BIT a JSON bit number or 0 / 1 / x). */
+const char *sf_fault_site(const sf_net *n, const sf_flist *fl, int i, char *buf, size_t len);
 
 #endif

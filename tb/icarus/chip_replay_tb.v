@@ -15,7 +15,11 @@
  * meta.txt's CYCLES and BEATS_OUT. Parameters W, ROUND, MUL_LEVELS, OUT_DEPTH, TAG_W,
  * PASS_W must be those in meta.txt (-P...; the bench checks). With -DSF_CHECKED the
  * chip is sf_comp_checked (protocol monitors on every port, framing checks off: the
- * vectors break framing on purpose to test stat_sync_err and stat_drop).
+ * vectors break framing on purpose to test stat_sync_err and stat_drop). With -DSF_GATE
+ * the chip is a gate-level netlist module sf_comp without parameters (Yosys
+ * write_verilog; the bench's parameters must still be the set's); -DSF_FAULT_SEL=N adds
+ * the fault cross-check's selector (docs/fault.md): the netlist's N-bit wire fault_sel
+ * is forced to the one-hot +fault=K (none without it).
  */
 
 `resetall
@@ -66,6 +70,8 @@ wire          stat_sat, stat_sync_err, stat_drop;
 `ifdef SF_CHECKED
 sf_comp_checked #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .OUT_DEPTH(OUT_DEPTH), .TAG_W(TAG_W),
                   .PASS_W(PASS_W), .CHECK_FATAL(0), .CHECK_FRAME(0)) dut (
+`elsif SF_GATE
+sf_comp dut (
 `else
 sf_comp #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .OUT_DEPTH(OUT_DEPTH), .TAG_W(TAG_W),
           .PASS_W(PASS_W)) dut (
@@ -148,6 +154,15 @@ reg [IN_W-1:0]   iv;
 reg [EXP_W-1:0]  ev;
 
 `include "tb/icarus/vec_check.vh" // path from the repository root, where every build runs
+
+`ifdef SF_FAULT_SEL
+integer fault_k;
+initial begin
+    if (!$value$plusargs("fault=%d", fault_k))
+        fault_k = -1;
+    force dut.fault_sel = fault_k < 0 ? {`SF_FAULT_SEL{1'b0}} : {{(`SF_FAULT_SEL-1){1'b0}}, 1'b1} << fault_k;
+end
+`endif
 
 initial begin
     load_vectors("chip-icarus");

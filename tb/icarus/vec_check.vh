@@ -15,10 +15,14 @@
  *   localparam [8*8-1:0] BENCH_KIND: "chip" or "tree".
  * meta.txt must describe the bench: its KIND, its parameters, and exactly its IN and
  * OUT fields in its order; otherwise the run ends with one FAIL line saying what
- * differs. The run's state and counters are declared here.
+ * differs. The run's state and counters are declared here. +definite: a mismatch whose
+ * got digit holds no X or Z is "definite"; the run stops at the first one and the FAIL
+ * line is followed by "    definite mismatch at cycle N" (the fault cross-check,
+ * docs/fault.md).
  */
 
 integer ncyc, c, errors, compared, beats;    // cycles, this cycle, mismatches, bits, output handshakes
+integer definite = 0, stop_definite = 0;     // mismatches with a known got digit; +definite
 integer want_beats;                           // output handshakes promised (BEATS_OUT, or +beats=N)
 reg [8*1024-1:0] dir, fname;
 reg [8*64-1:0]   name;
@@ -50,8 +54,11 @@ task check_bit;
     begin
         if (e !== 4'bxxxx) begin
             compared = compared + 1;
-            if (e[3:1] !== 3'b000 || got !== e[0])
+            if (e[3:1] !== 3'b000 || got !== e[0]) begin
+                if (got === 1'b0 || got === 1'b1)
+                    definite = definite + 1;
                 report(sig, {127'd0, got}, {124'd0, e}, 1);
+            end
         end
     end
 endtask
@@ -71,6 +78,8 @@ task check_field;
             if (e[4*k +: 4] !== 4'bxxxx) begin
                 compared = compared + (4 * k + 4 > width ? width - 4 * k : 4);
                 if (g[4*k +: 4] !== e[4*k +: 4]) begin
+                    if ((^g[4*k +: 4]) !== 1'bx)
+                        definite = definite + 1;
                     report(sig, got, e, width);
                     k = width; // one report per field and cycle
                 end
@@ -87,6 +96,10 @@ task end_cycle;
     begin
         if (tvalid_digit === 4'd1 && m_tready === 1'b1)
             beats = beats + 1;
+        if (stop_definite && definite) begin
+            $display("FAIL %0s: %0d mismatches, definite mismatch at cycle %0d", name, errors, c);
+            $finish;
+        end
         clk = 1'b1;
         #5;
         clk = 1'b0;
@@ -187,6 +200,7 @@ task load_vectors;
         beats = 0;
         ncyc = 0;
         want_beats = -1;
+        stop_definite = $test$plusargs("definite");
         if (!$value$plusargs("name=%s", name))
             name = {{(8*48){1'b0}}, label};
         if (!$value$plusargs("vec=%s", dir)) begin
