@@ -19,11 +19,12 @@ static int same_bit(json_t *b, const char *bit)
     return json_is_string(b) && !strcmp(json_string_value(b), bit);
 }
 
+/* A site's bit as JSON: a net number (>= 2) or one of the constant strings. */
 static json_t *bit_of(const char *bit)
 {
     char *e;
     long long v = strtoll(bit, &e, 10);
-    return *e ? json_string(bit) : json_integer(v);
+    return *e || v < 2 ? json_string(bit) : json_integer(v);
 }
 
 /* Replace every element of array a equal to bit by the integer nb; how many. */
@@ -33,6 +34,21 @@ static int replace(json_t *a, const char *bit, long long nb)
     for (size_t i = 0; i < json_array_size(a); i++)
         if (same_bit(json_array_get(a, i), bit)) {
             json_array_set_new(a, i, json_integer(nb));
+            k++;
+        }
+    return k;
+}
+
+/* The bits of output port p equal to bit, in the port and in its wire (netname w). */
+static int port_replace(json_t *p, json_t *w, const char *bit, long long nb)
+{
+    json_t *pb = json_object_get(p, "bits"), *wb = w ? json_object_get(w, "bits") : NULL;
+    int k = 0;
+    for (size_t i = 0; i < json_array_size(pb); i++)
+        if (same_bit(json_array_get(pb, i), bit)) {
+            json_array_set_new(pb, i, json_integer(nb));
+            if (wb && i < json_array_size(wb))
+                json_array_set_new(wb, i, json_integer(nb));
             k++;
         }
     return k;
@@ -88,6 +104,15 @@ int sf_inject_json(const char *in, const char *out, const char *const *sites, co
         sf_err_set(err, "out of memory");
         goto out;
     }
+    /* a site given twice (its SA0 and its SA1) chains its selectors: the later one
+     * reads the earlier one's output */
+    char (*cur)[32] = calloc((size_t)n + 1, sizeof *cur);
+    if (!cur) {
+        free(selbit);
+        json_decref(sel);
+        sf_err_set(err, "out of memory");
+        goto out;
+    }
     /* branches first: a stem's selector then sits in front of every reader, a branch's
      * selector included */
     for (int pass = 0; pass < 2; pass++)
@@ -96,6 +121,9 @@ int sf_inject_json(const char *in, const char *out, const char *const *sites, co
         int nf = sscanf(sites[k], "%15s %31s %511s %63s", kind, bit, a, b);
         if ((nf >= 1 && !strcmp(kind, "stem")) != (pass == 1))
             continue;
+        for (int j = 0; j < k; j++)
+            if (!strcmp(sites[j], sites[k]) && cur[j][0])
+                snprintf(bit, sizeof bit, "%s", cur[j]); /* the latest selector of this site */
         long long sbit = ++maxb, ybit = ++maxb;
         int hits = 0;
         if (nf == 2 && !strcmp(kind, "stem")) {
@@ -112,7 +140,7 @@ int sf_inject_json(const char *in, const char *out, const char *const *sites, co
             json_object_foreach(ports, key, v) {
                 const char *d = json_string_value(json_object_get(v, "direction"));
                 if (d && !strcmp(d, "output"))
-                    hits += replace(json_object_get(v, "bits"), bit, ybit);
+                    hits += port_replace(v, json_object_get(nets, key), bit, ybit);
             }
         } else if (nf == 4 && !strcmp(kind, "pin")) {
             json_t *c = json_object_get(cells, a);
@@ -126,6 +154,10 @@ int sf_inject_json(const char *in, const char *out, const char *const *sites, co
             if (bits && idx >= 0 && (size_t)idx < json_array_size(bits) &&
                 same_bit(json_array_get(bits, (size_t)idx), bit)) {
                 json_array_set_new(bits, (size_t)idx, json_integer(ybit));
+                /* the port's wire (its netname) is the same bits */
+                json_t *nb = json_object_get(json_object_get(nets, a), "bits");
+                if (nb && (size_t)idx < json_array_size(nb))
+                    json_array_set_new(nb, (size_t)idx, json_integer(ybit));
                 hits = 1;
             }
         } else {
@@ -133,6 +165,7 @@ int sf_inject_json(const char *in, const char *out, const char *const *sites, co
                        sites[k]);
             json_decref(sel);
             free(selbit);
+            free(cur);
             goto out;
         }
         if (!hits) {
@@ -141,6 +174,7 @@ int sf_inject_json(const char *in, const char *out, const char *const *sites, co
                 sf_err_set(err, "fault site '%s': no such reader in %s", sites[k], in);
                 json_decref(sel);
                 free(selbit);
+                free(cur);
                 goto out;
             }
         }
@@ -154,14 +188,20 @@ int sf_inject_json(const char *in, const char *out, const char *const *sites, co
             sf_err_set(err, "fault site '%s': JSON error", sites[k]);
             json_decref(sel);
             free(selbit);
+            free(cur);
             goto out;
         }
         json_object_set_new(cells, cname, cell);
         selbit[k] = sbit;
+        snprintf(cur[k], sizeof cur[k], "%lld", ybit);
+        for (int j = 0; j < k; j++)
+            if (!strcmp(sites[j], sites[k]))
+                cur[j][0] = '\0';
     }
     for (int k = 0; k < n; k++)
         json_array_append_new(sel, json_integer(selbit[k]));
     free(selbit);
+    free(cur);
     json_object_set_new(nets, "fault_sel", json_pack("{s:i,s:o,s:{}}", "hide_name", 0, "bits", sel, "attributes"));
     if (json_dump_file(root, out, JSON_COMPACT)) {
         sf_err_set(err, "%s: cannot write", out);

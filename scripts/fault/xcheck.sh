@@ -39,14 +39,15 @@ for k in W ROUND MUL_LEVELS OUT_DEPTH TAG_W PASS_W; do P+=(-P "chip_replay_tb.$k
 log=$(iverilog -g2005 "${P[@]}" -DSF_GATE -DSF_FAULT_SEL="$ns" -o "$work/tb.vvp" tb/icarus/chip_replay_tb.v "$work/gates.v" 2>&1)
 [[ $? == 0 ]] || { fail "fault-xcheck $name" "iverilog: $log"; finish; }
 good=$(vvp -n "$work/tb.vvp" +vec="$set" +name="gate-replay $name" | grep -E '^(PASS|FAIL)')
-if [[ $good == PASS* ]]; then
+# (the bench fails a set without output beats; here only the mismatches count then)
+if [[ $good == PASS* || ($good == *" 0 mismatches" && $(awk '$1 == "BEATS_OUT" { print $2 }' "$set/meta.txt") == 0) ]]; then
   pass "fault-gate-replay $name" "the gate-level netlist (Yosys write_verilog, Icarus) reproduces every expected output: ${good#*: }"
 else
   fail "fault-gate-replay $name" "$good"
 fi
 # one replay per fault, JOBS at a time: "k definite|x|pass"
 seq 0 $((ns - 1)) | xargs -P "$jobs" -I{} sh -c \
-  'r=$(vvp -n "$1" +vec="$2" +fault={} +definite | grep -E "^(PASS|FAIL)"); case $r in *definite*) echo "{} definite";; FAIL*) echo "{} x";; *) echo "{} pass";; esac' \
+  'r=$(vvp -n "$1" +vec="$2" +fault={} +definite | grep -E "^(PASS|FAIL)"); case $r in *definite*) echo "{} definite";; *" 0 mismatches") echo "{} pass";; *) echo "{} x";; esac' \
   _ "$work/tb.vvp" "$set" | sort -n >"$work/icarus.txt"
 # faultsim's verdicts of the sampled classes, in sample order
 awk -F'\t' 'NR == FNR { if (!/^#/) st[$1] = $3; next } { print FNR - 1, $1, st[$1] }' "$work/$name.faults" "$work/sample.txt" >"$work/faultsim.txt"
