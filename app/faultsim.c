@@ -21,7 +21,7 @@
 #include "sf_vec.h"
 
 static const char *netlist, *top, *clock_name = "clk", *reset = "rst", *outdir, *only, *list_out, *inject;
-static int threads = 1, quiet, no_progress;
+static int threads = 1, quiet, no_progress, no_split;
 static const sf_opt opts[] = {
     {"netlist", 'n', SF_OPT_STR, &netlist, "FILE", "the gate-level netlist, Yosys JSON (syn/sf_gates.sh)", 0, 0, NULL},
     {"top", 0, SF_OPT_STR, &top, "NAME", "its module (default: the top one)", 0, 0, NULL},
@@ -34,6 +34,8 @@ static const sf_opt opts[] = {
     {"list", 0, SF_OPT_STR, &list_out, "FILE", "write the fault list (every fault, its class and its site) to FILE", 0, 0, NULL},
     {"inject", 0, SF_OPT_STR, &inject, "OUT.json", "write the netlist with a selector for each fault of --faults (in\n"
      "their order): fault_sel bit k switches fault k on (docs/fault.md, cross-check); no simulation", 0, 0, NULL},
+    {"no-split", 0, SF_OPT_FLAG, &no_split, NULL, "no power-up case split for faults that reach an output as X\n"
+     "(docs/fault.md, \"Reset and power-up\")", 0, 0, NULL},
     {"no-progress", 0, SF_OPT_FLAG, &no_progress, NULL, "no progress line on stderr", 0, 0, NULL},
     {"quiet", 'q', SF_OPT_FLAG, &quiet, NULL, "print nothing but errors", 0, 0, NULL},
     {0},
@@ -235,7 +237,7 @@ int main(int argc, char **argv)
             sf_vec_free(&vs);
             continue;
         }
-        sf_fsim_opts o = {threads, no_progress || quiet || !isatty(2) ? NULL : name};
+        sf_fsim_opts o = {threads, no_progress || quiet || !isatty(2) ? NULL : name, !no_split};
         sf_fsim_result r;
         if (sf_fsim_run(&n, &fl, which, nwhich, &vs, &o, &r, &err)) {
             rc = sf_opt_fail(&cmd, &err);
@@ -250,11 +252,11 @@ int main(int argc, char **argv)
         int testable = only ? nwhich : fl.nclass - proven;
         double cov = testable ? 100.0 * (double)det / testable : 100.0;
         if (!quiet) {
-            printf("%s: %ld cycles, %d faults, %d classes, %d untestable, %ld of %d detected (%.2f%%), "
-                   "%ld undetected (%ld reach an output as X); good machine: %ld bits compared, %ld mismatches; "
-                   "%.1f s\n",
+            printf("%s: %ld cycles, %d faults, %d classes, %d untestable, %ld of %d detected (%.2f%%; %ld by the "
+                   "power-up split), %ld undetected (%ld reach an output as X); good machine: %ld bits compared, %ld "
+                   "mismatches; %.1f s\n",
                    args[a], r.cycles, fl.n, only ? nwhich : fl.nclass, only ? 0 : proven, det, testable, cov,
-                   (long)testable - det, pot, r.good_bits, r.good_mismatch, r.seconds);
+                   r.split_detected, (long)testable - det, pot, r.good_bits, r.good_mismatch, r.seconds);
             if (r.good_mismatch)
                 printf("%s: the good machine differs from exp.hex first at %s\n", args[a], r.first_mismatch);
         }
@@ -272,9 +274,9 @@ int main(int argc, char **argv)
                 rc = sf_opt_fail(&cmd, &err);
             } else {
                 fprintf(f, "set %s\ncycles %ld\nfaults %d\nclasses %d\nuntestable %d\ngraded %d\ndetected %ld\n"
-                        "x_at_output %ld\ncoverage %.4f\ngood_bits %ld\ngood_mismatch %ld\nseconds %.3f\n"
+                        "split_detected %ld\nx_at_output %ld\ncoverage %.4f\ngood_bits %ld\ngood_mismatch %ld\nseconds %.3f\n"
                         "gate_evals %lld\nfault_cycles %lld\nthreads %d\n",
-                        name, r.cycles, fl.n, fl.nclass, proven, nwhich, det, pot, cov, r.good_bits, r.good_mismatch,
+                        name, r.cycles, fl.n, fl.nclass, proven, nwhich, det, r.split_detected, pot, cov, r.good_bits, r.good_mismatch,
                         r.seconds, r.gate_evals, r.fault_cycles, threads);
                 fclose(f);
             }
@@ -303,6 +305,8 @@ int main(int argc, char **argv)
                                  sf_net_name(&n, fl.f[i].blocker), fl.tern[fl.f[i].blocker]);
                     else if (fl.f[i].why)
                         snprintf(why, sizeof why, "%s", sf_fault_why(fl.f[i].why));
+                    else if (r.split[i] && r.det[i] >= 0)
+                        snprintf(why, sizeof why, "by the power-up case split");
                     fprintf(f, "%d\t%d\t%s\t%ld\t%s\t%s\t%s\n", i, members ? members[i] : 1, st, cyc,
                             sf_fault_signal(&n, &fl, i, b1, sizeof b1), sf_fault_name(&n, &fl, i, b2, sizeof b2), why);
                 }

@@ -18,6 +18,12 @@ typedef struct shared {
     uint8_t *pi;  /* pi[c * npi + i]: 0, 1, 2 (x) */
     int8_t *exp;  /* exp[c * npo + i]: 0, 1, -1 (not compared) */
     sf_fsim_result *r;
+    /* the machines of this pass: instance i is fault ifault[i] with the power-up values
+     * iarena[ioff[i] .. + icnt[i]] (ff << 2 | z << 1 | o; the others X) */
+    const int *ifault, *ioff, *icnt;
+    const uint32_t *iarena;
+    long *idet;
+    unsigned char *ipot;
     const char *progress;
     atomic_long detected;
     atomic_long cycle0; /* thread 0's cycle, for the progress line */
@@ -31,6 +37,7 @@ typedef struct worker {
     shared *sh;
     int tid;
     int *faults, nf; /* fault indices (into fl->f) */
+    int *inst;       /* their instances */
     int *fnet;
     uint8_t *fsa;
     uint8_t *dead;
@@ -260,13 +267,13 @@ static void run_group(worker *w, int m, long c)
     det &= lanes;
     pot &= lanes & ~det;
     for (int k = 0; k < m; k++) {
-        int fi = w->faults[w->lane_li[k]];
+        int ii = w->inst[w->lane_li[k]];
         if (det >> k & 1) {
-            w->sh->r->det[fi] = c;
+            w->sh->idet[ii] = c;
             w->dead[w->lane_li[k]] = 1;
             atomic_fetch_add(&w->sh->detected, 1);
         } else if (pot >> k & 1) {
-            w->sh->r->pot[fi] = 1;
+            w->sh->ipot[ii] = 1;
         }
     }
     /* next states of the live lanes */
@@ -420,6 +427,7 @@ void sf_fsim_result_free(sf_fsim_result *r)
 {
     free(r->det);
     free(r->pot);
+    free(r->split);
     memset(r, 0, sizeof *r);
 }
 
@@ -451,50 +459,13 @@ static int map_fields(const sf_net *n, const sf_vec_set *vs, int out, int *map, 
     return 0;
 }
 
-int sf_fsim_run(const sf_net *n, const sf_flist *fl, const int *which, int nwhich, const sf_vec_set *vs,
-                const sf_fsim_opts *o, sf_fsim_result *r, sf_err *err)
+/* One pass over the set with the instances of sh (ninst of them) on T threads. */
+static int run_pass(shared *sh, int ninst, int T, sf_err *err)
 {
-    memset(r, 0, sizeof *r);
-    double t0 = sf_now_ms();
-    int T = o && o->threads > 0 ? o->threads : 1;
-    int imap[256], omap[256];
-    if (vs->nfield[0] > 256 || vs->nfield[1] > 256)
-        return sf_err_set(err, "vector set: too many fields");
-    if (map_fields(n, vs, 0, imap, err) || map_fields(n, vs, 1, omap, err))
-        return -1;
-    shared sh;
-    memset(&sh, 0, sizeof sh);
-    sh.n = n;
-    sh.fl = fl;
-    sh.r = r;
-    sh.cycles = vs->info.cycles;
-    sh.progress = o ? o->progress : NULL;
-    r->cycles = sh.cycles;
-    r->det = malloc(((size_t)fl->n + 1) * sizeof *r->det);
-    r->pot = calloc((size_t)fl->n + 1, 1);
-    sh.pi = malloc((size_t)sh.cycles * (size_t)n->npi + 1);
-    sh.exp = malloc((size_t)sh.cycles * (size_t)n->npo + 1);
-    if (!r->det || !r->pot || !sh.pi || !sh.exp) {
-        free(sh.pi);
-        free(sh.exp);
-        sf_fsim_result_free(r);
-        return sf_err_set(err, "fault simulation: out of memory");
-    }
-    for (int i = 0; i < fl->n; i++)
-        r->det[i] = -1;
-    sf_vec_val val[256];
-    for (long c = 0; c < sh.cycles; c++)
-        for (int out = 0; out < 2; out++) {
-            sf_vec_get(vs, out, c, val);
-            for (int i = 0; i < vs->nfield[out]; i++)
-                for (int b = 0; b < vs->field[out][i].width; b++) {
-                    int x = val[i].xd >> (b / 4) & 1, bit = (int)(val[i].v[b / 64] >> (b % 64) & 1);
-                    if (out)
-                        sh.exp[c * n->npo + omap[i] + b] = (int8_t)(x ? -1 : bit);
-                    else
-                        sh.pi[c * n->npi + imap[i] + b] = (uint8_t)(x ? 2 : bit);
-                }
-        }
+    const sf_net *n = sh->n;
+    const sf_flist *fl = sh->fl;
+    sf_fsim_result *r = sh->r;
+    atomic_store(&sh->detected, 0);
     worker *ws = calloc((size_t)T, sizeof *ws);
     pthread_t *th = calloc((size_t)T, sizeof *th);
     int rc = 0;
@@ -512,13 +483,20 @@ int sf_fsim_run(const sf_net *n, const sf_flist *fl, const int *which, int nwhic
         lvl_count[n->gate[g].level]++;
     for (int t = 0; t < T; t++) {
         worker *w = &ws[t];
-        w->sh = &sh;
+        w->sh = sh;
         w->tid = t;
-        w->faults = malloc(((size_t)nwhich + 1) * sizeof(int));
+        w->faults = malloc(((size_t)ninst + 1) * sizeof(int));
+        w->inst = malloc(((size_t)ninst + 1) * sizeof(int));
+        if (!w->faults || !w->inst) {
+            rc = sf_err_set(err, "fault simulation: out of memory");
+            break;
+        }
         /* blocks of 64 faults by turns: neighbours (similar cones) stay together */
-        for (int i = 0; i < nwhich; i++)
-            if ((i / 64) % T == t)
-                w->faults[w->nf++] = which[i];
+        for (int i = 0; i < ninst; i++)
+            if ((i / 64) % T == t) {
+                w->inst[w->nf] = i;
+                w->faults[w->nf++] = sh->ifault[i];
+            }
         w->fnet = malloc(((size_t)w->nf + 1) * sizeof(int));
         w->fsa = malloc((size_t)w->nf + 1);
         w->dead = calloc((size_t)w->nf + 1, 1);
@@ -566,6 +544,25 @@ int sf_fsim_run(const sf_net *n, const sf_flist *fl, const int *which, int nwhic
             w->fnet[i] = fl->f[w->faults[i]].net;
             w->fsa[i] = fl->f[w->faults[i]].sa;
         }
+        /* the instances' power-up values: their flip-flop differences in cycle 0 */
+        size_t ni = 0;
+        for (int i = 0; i < w->nf; i++)
+            ni += sh->icnt ? (size_t)sh->icnt[w->inst[i]] : 0;
+        if (ni) {
+            w->arena[0] = malloc(ni * sizeof(uint32_t));
+            w->acap[0] = ni;
+            if (!w->arena[0]) {
+                rc = sf_err_set(err, "fault simulation: out of memory");
+                break;
+            }
+            for (int i = 0; i < w->nf; i++) {
+                int ii = w->inst[i];
+                w->doff[i] = (int)w->alen[0];
+                w->dcnt[i] = sh->icnt[ii];
+                memcpy(w->arena[0] + w->alen[0], sh->iarena + sh->ioff[ii], (size_t)sh->icnt[ii] * sizeof(uint32_t));
+                w->alen[0] += (size_t)sh->icnt[ii];
+            }
+        }
         /* constants; undriven nets and the flip-flops start X (z = o = 0) */
         w->gz[SF_NET_C0] = 1;
         w->go[SF_NET_C1] = 1;
@@ -582,7 +579,7 @@ int sf_fsim_run(const sf_net *n, const sf_flist *fl, const int *which, int nwhic
     work(&ws[0]);
     for (int t = 1; t <= started; t++)
         pthread_join(th[t], NULL);
-    if (sh.progress)
+    if (sh->progress)
         fprintf(stderr, "\r%*s\r", 70, "");
     for (int t = 0; t < T; t++) {
         if (ws[t].oom && !rc)
@@ -592,13 +589,15 @@ int sf_fsim_run(const sf_net *n, const sf_flist *fl, const int *which, int nwhic
         r->gate_evals += ws[t].evals;
         r->fault_cycles += ws[t].fcycles;
     }
-    r->good_bits = ws[0].good_bits;
-    r->good_mismatch = ws[0].good_mismatch;
-    memcpy(r->first_mismatch, ws[0].first_mismatch, sizeof r->first_mismatch);
+    if (!sh->icnt) { /* pass 1 */
+        r->good_bits = ws[0].good_bits;
+        r->good_mismatch = ws[0].good_mismatch;
+        memcpy(r->first_mismatch, ws[0].first_mismatch, sizeof r->first_mismatch);
+    }
 out:
     for (int t = 0; ws && t < T; t++) {
         worker *w = &ws[t];
-        free(w->faults), free(w->fnet), free(w->fsa), free(w->dead), free(w->doff), free(w->dcnt);
+        free(w->faults), free(w->inst), free(w->fnet), free(w->fsa), free(w->dead), free(w->doff), free(w->dcnt);
         free(w->gz), free(w->go), free(w->sz), free(w->so), free(w->fz), free(w->fo), free(w->nstamp);
         free(w->fstamp), free(w->fm0), free(w->fm1), free(w->seedstamp), free(w->seeds), free(w->dirty);
         free(w->gsched), free(w->pfstamp), free(w->pfslot), free(w->dstamp), free(w->ffdone), free(w->ffchk);
@@ -612,6 +611,223 @@ out:
     }
     free(ws);
     free(th);
+    return rc;
+}
+
+/* Pass 2, the power-up case split: a fault that was not detected but reached a compared
+ * output as X, whose site's cone ends at SPLIT_MAX flip-flops or fewer, is simulated once
+ * for every assignment of those flip-flops' power-up values (every other flip-flop X).
+ * Detected in each case, it is detected whatever the chip powers up in: a stuck enable
+ * that leaves a memory bit holding its power-up value is caught by two reads that expect
+ * different values, which no single three-valued run can show. */
+#define SPLIT_MAX 2
+static int split_pass(shared *sh, const int *which, int nwhich, int T, sf_err *err)
+{
+    const sf_net *n = sh->n;
+    const sf_flist *fl = sh->fl;
+    sf_fsim_result *r = sh->r;
+    int cap = 1024, ninst = 0, rc = 0;
+    int *ifault = malloc((size_t)cap * sizeof *ifault), *ioff = malloc((size_t)cap * sizeof *ioff);
+    int *icnt = malloc((size_t)cap * sizeof *icnt);
+    uint32_t *iarena = malloc((size_t)cap * SPLIT_MAX * sizeof *iarena);
+    int *queue = malloc((size_t)n->nnets * sizeof *queue), *seen = calloc((size_t)n->nnets, sizeof *seen);
+    if (!ifault || !ioff || !icnt || !iarena || !queue || !seen) {
+        rc = sf_err_set(err, "fault simulation: out of memory");
+        goto out;
+    }
+    int stamp = 0;
+    for (int i = 0; i < nwhich; i++) {
+        int f = which[i];
+        if (r->det[f] >= 0 || !r->pot[f])
+            continue;
+        const sf_fault *F = &fl->f[f];
+        int ffs[SPLIT_MAX + 1], nff = 0, qn = 0;
+        stamp++;
+        if (F->kind == SF_F_STEM) {
+            queue[qn++] = F->net;
+        } else {
+            sf_reader rd = n->rd[F->rd];
+            if (rd.kind == SF_RD_GATE)
+                queue[qn++] = n->gate[rd.idx].out;
+            else if (rd.kind == SF_RD_FF)
+                ffs[nff++] = rd.idx;
+            else
+                continue;
+        }
+        for (int q = 0; q < qn && nff <= SPLIT_MAX && q < 256; q++) {
+            int net = queue[q];
+            for (int j = n->rd_start[net]; j < n->rd_start[net + 1] && nff <= SPLIT_MAX; j++) {
+                sf_reader rd = n->rd[j];
+                if (rd.kind == SF_RD_FF) {
+                    int dup = 0;
+                    for (int k = 0; k < nff; k++)
+                        dup |= ffs[k] == rd.idx;
+                    if (!dup)
+                        ffs[nff++] = rd.idx;
+                } else if (rd.kind == SF_RD_GATE) {
+                    int o = n->gate[rd.idx].out;
+                    if (seen[o] != stamp) {
+                        seen[o] = stamp;
+                        queue[qn++] = o;
+                    }
+                }
+            }
+        }
+        if (nff == 0 || nff > SPLIT_MAX)
+            continue;
+        for (int a = 0; a < (1 << nff); a++) {
+            if (ninst == cap) {
+                cap *= 2;
+                int *p1 = realloc(ifault, (size_t)cap * sizeof *ifault), *p2 = realloc(ioff, (size_t)cap * sizeof *ioff);
+                int *p3 = realloc(icnt, (size_t)cap * sizeof *icnt);
+                uint32_t *p4 = realloc(iarena, (size_t)cap * SPLIT_MAX * sizeof *iarena);
+                if (p1)
+                    ifault = p1;
+                if (p2)
+                    ioff = p2;
+                if (p3)
+                    icnt = p3;
+                if (p4)
+                    iarena = p4;
+                if (!p1 || !p2 || !p3 || !p4) {
+                    rc = sf_err_set(err, "fault simulation: out of memory");
+                    goto out;
+                }
+            }
+            ifault[ninst] = f;
+            ioff[ninst] = ninst * SPLIT_MAX;
+            icnt[ninst] = nff;
+            for (int k = 0; k < nff; k++)
+                iarena[ninst * SPLIT_MAX + k] = (uint32_t)ffs[k] << 2 | ((a >> k & 1) ? 1u : 2u);
+            ninst++;
+        }
+    }
+    if (!ninst)
+        goto out;
+    long *idet = malloc((size_t)ninst * sizeof *idet);
+    unsigned char *ipot = calloc((size_t)ninst, 1);
+    if (!idet || !ipot) {
+        free(idet);
+        free(ipot);
+        rc = sf_err_set(err, "fault simulation: out of memory");
+        goto out;
+    }
+    for (int i = 0; i < ninst; i++)
+        idet[i] = -1;
+    sh->ifault = ifault;
+    sh->ioff = ioff;
+    sh->icnt = icnt;
+    sh->iarena = iarena;
+    sh->idet = idet;
+    sh->ipot = ipot;
+    rc = run_pass(sh, ninst, T, err);
+    /* a fault is detected when each of its cases is, by the last case's cycle */
+    for (int i = 0; !rc && i < ninst;) {
+        int f = ifault[i], j = i;
+        long last = 0;
+        int all = 1;
+        while (j < ninst && ifault[j] == f) {
+            all &= idet[j] >= 0;
+            if (idet[j] > last)
+                last = idet[j];
+            j++;
+        }
+        if (all) {
+            r->det[f] = last;
+            r->split[f] = 1;
+            r->split_detected++;
+        }
+        i = j;
+    }
+    free(idet);
+    free(ipot);
+out:
+    sh->ioff = sh->icnt = NULL;
+    sh->iarena = NULL;
+    free(ifault);
+    free(ioff);
+    free(icnt);
+    free(iarena);
+    free(queue);
+    free(seen);
+    return rc;
+}
+
+int sf_fsim_run(const sf_net *n, const sf_flist *fl, const int *which, int nwhich, const sf_vec_set *vs,
+                const sf_fsim_opts *o, sf_fsim_result *r, sf_err *err)
+{
+    memset(r, 0, sizeof *r);
+    double t0 = sf_now_ms();
+    int T = o && o->threads > 0 ? o->threads : 1;
+    int imap[256], omap[256];
+    if (vs->nfield[0] > 256 || vs->nfield[1] > 256)
+        return sf_err_set(err, "vector set: too many fields");
+    if (map_fields(n, vs, 0, imap, err) || map_fields(n, vs, 1, omap, err))
+        return -1;
+    shared sh;
+    memset(&sh, 0, sizeof sh);
+    sh.n = n;
+    sh.fl = fl;
+    sh.r = r;
+    sh.cycles = vs->info.cycles;
+    sh.progress = o ? o->progress : NULL;
+    r->cycles = sh.cycles;
+    r->det = malloc(((size_t)fl->n + 1) * sizeof *r->det);
+    r->pot = calloc((size_t)fl->n + 1, 1);
+    r->split = calloc((size_t)fl->n + 1, 1);
+    sh.pi = malloc((size_t)sh.cycles * (size_t)n->npi + 1);
+    sh.exp = malloc((size_t)sh.cycles * (size_t)n->npo + 1);
+    if (!r->det || !r->pot || !r->split || !sh.pi || !sh.exp) {
+        free(sh.pi);
+        free(sh.exp);
+        sf_fsim_result_free(r);
+        return sf_err_set(err, "fault simulation: out of memory");
+    }
+    for (int i = 0; i < fl->n; i++)
+        r->det[i] = -1;
+    sf_vec_val val[256];
+    for (long c = 0; c < sh.cycles; c++)
+        for (int out = 0; out < 2; out++) {
+            sf_vec_get(vs, out, c, val);
+            for (int i = 0; i < vs->nfield[out]; i++)
+                for (int b = 0; b < vs->field[out][i].width; b++) {
+                    int x = val[i].xd >> (b / 4) & 1, bit = (int)(val[i].v[b / 64] >> (b % 64) & 1);
+                    if (out)
+                        sh.exp[c * n->npo + omap[i] + b] = (int8_t)(x ? -1 : bit);
+                    else
+                        sh.pi[c * n->npi + imap[i] + b] = (uint8_t)(x ? 2 : bit);
+                }
+        }
+    sh.ifault = which;
+    sh.idet = r->det;
+    sh.ipot = r->pot;
+    int rc = 0;
+    /* pass 1: the faults as they are; the result arrays are indexed by instance, so
+     * map back */
+    {
+        long *idet = malloc(((size_t)nwhich + 1) * sizeof *idet);
+        unsigned char *ipot = calloc((size_t)nwhich + 1, 1);
+        if (!idet || !ipot) {
+            free(idet);
+            free(ipot);
+            rc = sf_err_set(err, "fault simulation: out of memory");
+            goto out;
+        }
+        for (int i = 0; i < nwhich; i++)
+            idet[i] = -1;
+        sh.idet = idet;
+        sh.ipot = ipot;
+        rc = run_pass(&sh, nwhich, T, err);
+        for (int i = 0; !rc && i < nwhich; i++) {
+            r->det[which[i]] = idet[i];
+            r->pot[which[i]] = ipot[i];
+        }
+        free(idet);
+        free(ipot);
+    }
+    if (!rc && o && o->split)
+        rc = split_pass(&sh, which, nwhich, T, err);
+out:
     free(sh.pi);
     free(sh.exp);
     r->seconds = (sf_now_ms() - t0) / 1000.0;

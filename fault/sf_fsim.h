@@ -10,6 +10,8 @@
  * value, and dropped then. Each fault keeps only its flip-flops that differ from the
  * good machine. Every flip-flop of every machine starts X; the three-valued model never
  * counts an X as a detection. Threads split the faults; each runs its own good machine.
+ * With opts.split, a second pass splits on the power-up values of the few flip-flops
+ * fed by an undetected fault's site when it reached an output as X (sf_fsim.c).
  */
 #ifndef SF_FSIM_H
 #define SF_FSIM_H
@@ -22,6 +24,7 @@
 typedef struct sf_fsim_opts {
     int threads;          /* >= 1 */
     const char *progress; /* a label: a progress line on stderr every second; NULL: none */
+    int split;            /* 1: the power-up case split for faults that reached an output as X */
 } sf_fsim_opts;
 
 typedef struct sf_fsim_result {
@@ -29,6 +32,9 @@ typedef struct sf_fsim_result {
     long *det;          /* per fault (index into fl->f; filled for the simulated ones): cycle of
                          * detection, -1 undetected */
     unsigned char *pot; /* 1: an X reached a compared output where the expected bit is known */
+    unsigned char *split; /* 1: detected by the power-up case split (each assignment of the
+                           * power-up values of the flip-flops its site feeds) */
+    long split_detected;
     long good_bits;     /* compared bits */
     long good_mismatch; /* compared bits where the good machine differs (0/1/X) from exp.hex */
     char first_mismatch[300];

@@ -14,7 +14,7 @@ trap 'rm -rf "$tmp"' EXIT
 # unobservable + 41 tied SA0 proven untestable; of the 59 others all but
 # {a->g1.A sa0 = b sa0 = n1 sa0} and {b sa1} (n2 = a | a&b = a) detected: 57
 out=$("$FS" --netlist $T/netlist.json --out "$tmp" --list "$tmp/list.tsv" $T 2>&1); rc=$?
-want="6 cycles, 254 faults, 250 classes, 191 untestable, 57 of 59 detected (96.61%), 2 undetected"
+want="6 cycles, 254 faults, 250 classes, 191 untestable, 57 of 59 detected (96.61%; 0 by the power-up split), 2 undetected"
 if [[ $rc == 0 && $out == *"$want"* && $out == *"0 mismatches"* ]]; then
   pass faultsim-tiny-count "$want (the hand count)"
 else
@@ -39,7 +39,7 @@ check faultsim-output-fault "$([[ $o == detected ]]; echo $?)" "faults on the ne
 mkdir -p "$tmp/allx" && cp $T/meta.txt $T/in.hex "$tmp/allx/"
 sed '/^\/\//!s/[0-9a-f]/x/g' $T/exp.hex >"$tmp/allx/exp.hex"
 out=$("$FS" --netlist $T/netlist.json "$tmp/allx" 2>&1)
-check faultsim-allx-zero "$([[ $out == *" 0 of 59 detected (0.00%)"* && $out == *"0 bits compared"* ]]; echo $?)" "every expected output x: ${out#*: }"
+check faultsim-allx-zero "$([[ $out == *" 0 of 59 detected (0.00%;"* && $out == *"0 bits compared"* ]]; echo $?)" "every expected output x: ${out#*: }"
 # the good machine must reproduce exp.hex: one flipped expected bit (cycle 1 stat_sat) fails
 mkdir -p "$tmp/flip" && cp $T/meta.txt $T/in.hex "$tmp/flip/"
 awk '/^\/\// { print; next } ++k == 2 { $0 = substr($0, 1, 4) "0" substr($0, 6) } { print }' $T/exp.hex >"$tmp/flip/exp.hex"

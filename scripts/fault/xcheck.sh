@@ -5,7 +5,8 @@
 #   scripts/fault/xcheck.sh FAULTSIM NET.json SET N SEED WORK [JOBS]
 #
 # N fault classes drawn at random (seed SEED) from NET.json's collapsed list (the
-# proven-untestable ones included) are graded on SET by FAULTSIM; then the same faults
+# proven-untestable ones included) are graded on SET by FAULTSIM (three-valued, without
+# the power-up case split, which Icarus's X power-up cannot replay); then the same faults
 # are injected into the netlist (faultsim --inject: a selector mux at each site), Yosys
 # writes the netlist as Verilog (write_verilog), and Icarus replays SET on it with the
 # chip replay bench (tb/icarus/chip_replay_tb.v -DSF_GATE), once per fault with that
@@ -26,7 +27,7 @@ awk -F'\t' -v n="$N" -v seed="$seed" '!/^#/ && $1 == $2 { c[k++] = $1 }
   END { srand(seed); for (i = 0; i < k && i < n; i++) { j = i + int(rand() * (k - i)); t = c[i]; c[i] = c[j]; c[j] = t; print c[i] } }' \
   "$work/list.tsv" >"$work/sample.txt"
 ns=$(wc -l <"$work/sample.txt")
-if ! "$fs" --netlist "$net" --faults "$work/sample.txt" --out "$work" --no-progress "$set" >"$work/grade.log" 2>&1; then
+if ! "$fs" --netlist "$net" --faults "$work/sample.txt" --out "$work" --no-progress --no-split "$set" >"$work/grade.log" 2>&1; then
   fail "fault-xcheck $name" "faultsim on the sample failed: $(tail -1 "$work/grade.log")"; finish
 fi
 "$fs" --netlist "$net" --faults "$work/sample.txt" --inject "$work/inj.json" || { fail "fault-xcheck $name" "faultsim --inject failed"; finish; }
