@@ -33,3 +33,9 @@ HELP_LINES += "make bench-faultsim            fault simulation speed: faults x c
 TESTS += test-faultsim
 test-faultsim: $(BIN)/semiframe-faultsim-san $(FAULT_BIN) | deps-synth deps-hdl
 	@BIN=$(BIN) tests/test_faultsim.sh
+
+# The top-up vector writer (tb/icarus/chip_topup.c) links like the other bench C.
+FAULT_TOPUP := $(CHIP_BUILD)/chip_topup
+$(FAULT_TOPUP): $(BUILD)/obj/tb/icarus/chip_topup.o $(BUILD)/obj/tb/icarus/chip_vec.o $(TB_LIBS)
+	@mkdir -p $(dir $@)
+	$(CC) -o $@ $^ -lm
