@@ -70,7 +70,7 @@ test-waves: $(SIM_TOOLS) | deps-c deps-hdl deps-waves
 VEC_OUT ?= sim/out/vectors
 HELP_LINES += "make vectors                       gate-array test vectors: one chip (+ scene beats) and a small tree, Icarus replay, toggle coverage"
 VEC_TOOLS = $(CHIP_VECGEN) $(SIM_BIN) $(RENDER_BIN) $(BIN)/semiframe-treegen $(BUILD)/chip/treevec \
-            $(BIN)/semiframe-vec
+            $(BIN)/semiframe-vec $(BUILD)/chip/chip_topup
 vectors: $(VEC_TOOLS) | deps-c deps-hdl
 	@$(SIM_ENV) sim/vectors.sh $(CHIP_VECGEN) $(SIM_BIN) $(VEC_OUT)
 

@@ -17,6 +17,8 @@
 #                      C-model composites of its low and high subtrees, semiframe-sim
 #                      --root-inputs) with the scene's front bit, under random stalls
 #   all_w<W>r<R>/      the two back to back, each after its own reset
+#   topup_w<W>r<R>/    the stuck-at top-up segments (tb/icarus/chip_topup, sim/topup.txt)
+#   prod_w<W>r<R>/     all_w<W>r<R> followed by the top-up: the production set
 #   tree_3x1x1/        a small tree (3 leaves, 2 chips; the default scene's blocks at
 #                      32x24, two frames, tags 0 and 1): tb/icarus/treevec.c, replayed by
 #                      tb/icarus/tree_replay_tb.v
@@ -86,6 +88,30 @@ if ((${#sets[@]} == 2)); then
   grep -v -e '^CYCLES' -e '^BEATS_OUT' "${sets[0]}/meta.txt" >"$all/meta.txt"
   printf 'CYCLES %d\nBEATS_OUT %d\n' $((c0 + c1)) $((b0 + b1)) >>"$all/meta.txt"
   sets+=("$all")
+fi
+
+# The top-up (docs/fault.md, "Top-up"): directed segments for the stuck-at faults the
+# sets above leave undetected, from the committed recipe (TOPUP: tb/icarus/chip_topup,
+# TOPUP_RECIPE: sim/topup.txt), alone (topup_w<W>r<R>) and appended to the combined set
+# (prod_w<W>r<R>, the production set make faultsim grades).
+TOPUP=${TOPUP:-$BUILD/chip/chip_topup} TOPUP_RECIPE=${TOPUP_RECIPE:-sim/topup.txt}
+if [[ -x $TOPUP && -f $TOPUP_RECIPE && -n ${all:-} ]]; then
+  tu=$out/topup_w${W}r$R
+  progress "top-up segments ($TOPUP_RECIPE) -> $tu"
+  if "$TOPUP" --w "$W" --round "$R" --recipe "$TOPUP_RECIPE" --out "$tu" >/dev/null; then
+    sets+=("$tu")
+    pd=$out/prod_w${W}r$R
+    mkdir -p "$pd"
+    for f in in exp; do
+      { grep '^//' "$all/$f.hex"; grep -hv '^//' "$all/$f.hex" "$tu/$f.hex"; } >"$pd/$f.hex"
+    done
+    grep -v -e '^CYCLES' -e '^BEATS_OUT' "$all/meta.txt" >"$pd/meta.txt"
+    printf 'CYCLES %d\nBEATS_OUT %d\n' $(($(meta "$all" CYCLES) + $(meta "$tu" CYCLES))) \
+      $(($(meta "$all" BEATS_OUT) + $(meta "$tu" BEATS_OUT))) >>"$pd/meta.txt"
+    sets+=("$pd")
+  else
+    fail vectors-gen-topup "chip_topup --recipe $TOPUP_RECIPE failed"
+  fi
 fi
 
 # vec_check DIR: the set is well-formed (semiframe vec), as a PASS/FAIL line
@@ -210,7 +236,7 @@ if ((cover)); then
       exit 1
     fi
   fi
-  d=${sets[${#sets[@]} - 1]} # the combined set
+  d=${all:-${sets[${#sets[@]} - 1]}} # the combined set
   "$bin" +vec="$d" +name=cov +cov="$d/coverage.dat" >"$cdir/run.log" 2>&1
   dats=("$d/coverage.dat")
   # Each toggle point is one bit of one signal of the chip (page v_toggle/..., "h" =

@@ -9,13 +9,19 @@
  *   beats=N        beats on each input (frames of FWxFH until N beats are sent)
  *   frame=WxH      frame size (default 8x4)
  *   mode=vol|z|mix volume mode, Z mode, or a random mode per frame (default mix)
- *   values=uniform|ends|valid   lanes: uniform bits, leaning on 0 / max / max-1 / max/2,
- *                  or valid semiframes (C <= 1 - T)  (default uniform)
+ *   values=uniform|ends|valid|edge   lanes: uniform bits, leaning on 0 / max / max-1 /
+ *                  max/2, valid semiframes (C <= 1 - T), or edge: in volume mode each of
+ *                  the four products (K.C x F.T, F.T x K.T) lands within 2^s (s = 3..12) of
+ *                  sf_mul's rounding boundary, so that a fault that moves a low product
+ *                  bit moves the result; in Z mode the two Z share all but their s low
+ *                  bits (the compare's low carries) (default uniform)
  *   gap=P bp=P     a source idles a cycle with probability P; the sink withdraws
  *                  m_axis_tready with probability P (defaults 0)
  *   stall=N        every 64 cycles the sink stalls N cycles in a row (fills the FIFO)
  *   skew=P         a frame of input b carries another tag (random distance) with
  *                  probability P: the chip resynchronises, dropping the older frame
+ *   reset_at=N     a two-cycle reset N cycles into the traffic (beats in flight are lost,
+ *                  the sources go on: the chip drops up to the next start of frame)
  *   seed=S         the segment's random seed
  * Sources obey AXI4-Stream (a beat offered stays until taken); a segment ends when both
  * sources are done and the chip has drained, or after a reset when a beat can no
@@ -36,6 +42,7 @@ typedef struct seg {
     int fw, fh, mode, values;
     double gap, bp, skew;
     int stall;
+    long reset_at;
     unsigned long seed;
 } seg;
 
@@ -75,6 +82,49 @@ static void frame_cfg(const seg *sg, long f, int *z, int *bf)
     *bf = (int)(h >> 7 & 1);
 }
 
+/* sf_mul's rounding residue of x * y (ROUND = 1): how far the product is from moving
+ * the rounded result, as the low W bits of t + (t >> W), t = x y + 2^(W-1). */
+static uint32_t residue(uint32_t x, uint32_t y, int w)
+{
+    uint64_t t = (uint64_t)x * y + (1ull << (w - 1));
+    return (uint32_t)((t + (t >> w)) & ((1ull << w) - 1));
+}
+
+/* A lane x whose product with y lies near the rounding boundary (values=edge). */
+static uint32_t edge_lane(uint64_t *r, uint32_t y, int w, uint32_t max)
+{
+    int sh = 3 + (int)(rnd(r) % 10);
+    uint32_t lim = 1u << sh, m = (uint32_t)((1ull << w) - 1), x = 0;
+    for (int i = 0; i < 20000; i++) {
+        x = (uint32_t)(rnd(r) & max);
+        uint32_t u = residue(x, y, w);
+        if (u < lim || u > m - lim)
+            break;
+    }
+    return x;
+}
+
+/* values=edge: the pair (front F, back K) of frame f's beat k, the same on both inputs */
+static void edge_pair(const seg *sg, long f, long k, int z, int w, uint32_t max, uint32_t F[4], uint32_t K[4])
+{
+    uint64_t r = ((uint64_t)f * 0x9e3779b97f4a7c15ull) ^ ((uint64_t)k * 0xd1b54a32d192ed03ull) ^ sg->seed * 0x2545f4914f6cdd1dull;
+    rnd(&r);
+    for (int c = 0; c < 4; c++) {
+        F[c] = (uint32_t)(rnd(&r) & max);
+        K[c] = (uint32_t)(rnd(&r) & max);
+    }
+    if (z) {
+        int sh = (int)(rnd(&r) % (unsigned)(w + 1));
+        K[3] = F[3] ^ (uint32_t)(rnd(&r) & ((1ull << sh) - 1));
+        return;
+    }
+    uint32_t ft = F[3] ? F[3] : 1;
+    F[3] = ft;
+    for (int c = 0; c < 3; c++)
+        K[c] = edge_lane(&r, ft, w, max);
+    K[3] = edge_lane(&r, ft, w, max);
+}
+
 static void make(const seg *sg, src *s, int in, int tag_w, uint32_t max)
 {
     int sof = s->x == 0 && s->y == 0;
@@ -83,7 +133,14 @@ static void make(const seg *sg, src *s, int in, int tag_w, uint32_t max)
     if (sof && in == 1)
         s->tag_off = sg->skew > 0 && unit(&s->rng) < sg->skew ? 1 + (int)(rnd(&s->rng) % ((1u << tag_w) - 1)) : 0;
     uint32_t *px = s->cur.px;
-    if (sg->values == 2) {
+    if (sg->values == 3) {
+        uint32_t F[4], K[4];
+        int w = 0;
+        while ((1u << w) - 1u < max)
+            w++;
+        edge_pair(sg, s->frame, (long)s->y * sg->fw + s->x, z, w, max, F, K);
+        memcpy(px, ((in == 1) == (bf != 0)) ? F : K, sizeof F);
+    } else if (sg->values == 2) {
         px[3] = lane(&s->rng, 1, max);
         for (int c = 0; c < 3; c++)
             px[c] = (uint32_t)(rnd(&s->rng) % ((uint64_t)(max - px[3]) + 1));
@@ -138,6 +195,7 @@ static int run_seg(chip_vec *v, const seg *sg, int tag_w, uint32_t max, sf_err *
         in.a_valid = s[0].offering;
         in.b_valid = s[1].offering;
         in.m_ready = !(sg->stall && t % 64 < sg->stall) && unit(&rng) >= sg->bp;
+        in.rst = sg->reset_at > 0 && (t == sg->reset_at || t == sg->reset_at + 1);
         if (cycle(v, &in, &out, err))
             return -1;
         idle++;
@@ -191,9 +249,10 @@ static int parse_seg(const char *line, int ln, const char *path, seg *sg, sf_err
                 return sf_err_set(err, "%s:%d: mode=%s: expected vol, z or mix", path, ln, v);
             continue;
         } else if (!strcmp(k, "values")) {
-            sg->values = !strcmp(v, "uniform") ? 0 : !strcmp(v, "ends") ? 1 : !strcmp(v, "valid") ? 2 : -1;
+            sg->values = !strcmp(v, "uniform") ? 0 : !strcmp(v, "ends") ? 1 : !strcmp(v, "valid") ? 2
+                         : !strcmp(v, "edge") ? 3 : -1;
             if (sg->values < 0)
-                return sf_err_set(err, "%s:%d: values=%s: expected uniform, ends or valid", path, ln, v);
+                return sf_err_set(err, "%s:%d: values=%s: expected uniform, ends, valid or edge", path, ln, v);
             continue;
         } else if (!strcmp(k, "gap"))
             sg->gap = strtod(v, &e);
@@ -203,6 +262,8 @@ static int parse_seg(const char *line, int ln, const char *path, seg *sg, sf_err
             sg->skew = strtod(v, &e);
         else if (!strcmp(k, "stall"))
             sg->stall = (int)strtol(v, &e, 10);
+        else if (!strcmp(k, "reset_at"))
+            sg->reset_at = strtol(v, &e, 10);
         else if (!strcmp(k, "seed"))
             sg->seed = strtoul(v, &e, 10);
         else
