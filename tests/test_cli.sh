@@ -18,7 +18,7 @@ semiframe|--version|0|out|$ver
 semiframe|nosuch|2|err|semiframe: unknown command 'nosuch'
 EOT
 )
-for c in sim render stream treegen vec volume_info trade benchrender; do
+for c in sim render stream treegen vec faultsim volume_info trade benchrender; do
   rows+=$'\n'"$c|--help|0|out|usage: semiframe $c"
   rows+=$'\n'"$c|-h|0|out|usage: semiframe $c"
   rows+=$'\n'"$c|--version|0|out|$ver"
@@ -27,6 +27,9 @@ done
 rows+=$(cat <<EOT
 
 sim|--seed|2|err|semiframe sim: --seed: missing value
+faultsim|$tmp|2|err|semiframe faultsim: --netlist: required
+faultsim|--netlist=$tmp/none.json $tmp|1|err|semiframe faultsim: $tmp/none.json: cannot open
+faultsim|--netlist $tmp/none.json --threads 0 $tmp|2|err|semiframe faultsim: --threads:
 sim|--default --seed=x|2|err|semiframe sim: --seed: expected an integer
 sim|--default --model-only --out=$tmp/s1 --quiet --set=image.width=8 --set image.height=8|0|out|
 sim|nosuch.ini|1|err|semiframe sim: nosuch.ini: cannot open scene
