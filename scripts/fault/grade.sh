@@ -13,10 +13,13 @@ fs=$1 net=$2 vec=$3 work=$4
 jobs=${FAULT_JOBS:-2} nx=${FAULT_XCHECK:-200} xc=${FAULT_XCHECK_CYCLES:-600}
 . "$(dirname "$0")/../lib.sh"
 mkdir -p "$work"
+# the production set first, then the combined set it extends, then the others (a
+# set's files are written as soon as it is graded)
 sets=()
-for d in "$vec"/*/; do
+for d in "$vec"/prod_* "$vec"/all_* "$vec"/*/; do
   d=${d%/}; b=$(basename "$d")
   [[ -f $d/meta.txt && $b != flipped && $b != *.flipped && $b != *.inputs ]] || continue
+  [[ " ${sets[*]} " == *" $d "* ]] && continue
   sets+=("$d")
 done
 ((${#sets[@]})) || { fail faultsim "no vector sets in $vec (make vectors)"; finish; }
@@ -32,6 +35,7 @@ prod=$vec/prod_w16r1
 if ((nx > 0)); then
   scripts/fault/cut_set.sh "$prod" "$work/xcheck_set" "$xc" &&
     scripts/fault/xcheck.sh "$fs" "$net" "$work/xcheck_set" "$nx" 14 "$work/xcheck" "$jobs"
+  fails=$((fails + $?))
 fi
 if [[ -d $vec/prod_w16r1 ]]; then
   # the topped-up set on the gate-level netlist in Icarus (the good machine, no selector)

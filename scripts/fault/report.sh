@@ -37,10 +37,17 @@ sec=$(mktemp)
       "$(kv "$s" coverage)" $((c - u - d)) "$(kv "$s" x_at_output)"
   done
   echo
+  if [[ -f $work/prod_w16r1.summary && -f $work/all_w16r1.summary && -f $work/topup_w16r1.summary ]]; then
+    echo "The top-up (\`sim/topup.txt\`, $(grep -cv -e '^#' -e '^ *$' sim/topup.txt) segments) adds $(kv "$work/topup_w16r1.summary" cycles) cycles to \`all_w16r1\`:"
+    printf 'the production set `prod_w16r1` goes from %.2f %% to **%.2f %%** of the collapsed testable faults\n' \
+      "$(kv "$work/all_w16r1.summary" coverage)" "$(kv "$work/prod_w16r1.summary" coverage)"
+    echo "($(kv "$work/prod_w16r1.summary" split_detected) of its detections by the power-up case split, docs/fault.md)."
+    echo
+  fi
   if [[ -f $work/xcheck/xcheck.sum ]]; then
     read -r _ n d bad fx ix bx uu <"$work/xcheck/xcheck.sum"
     echo "Cross-check (scripts/fault/xcheck.sh): $n fault classes drawn at random ($uu of them proven untestable)"
-    echo "graded on the production set's first $(kv "$work/xcheck_set.summary" cycles 2>/dev/null || echo '?') cycles and replayed one by one in Icarus on the"
+    echo "graded on the production set's first $(kv "$work/xcheck/xcheck_set.summary" cycles 2>/dev/null || echo '?') cycles and replayed one by one in Icarus on the"
     echo "Yosys-written Verilog netlist with the fault switched on: $d detected, **$bad disagreements**;"
     echo "X at a compared output: faultsim $fx, Icarus $ix."
     echo
