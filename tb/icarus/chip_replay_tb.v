@@ -20,7 +20,9 @@
  * are the defaults, and the bench's must equal them); with -DSF_LOCKSTEP the RTL runs
  * with a gate-level netlist renamed sf_comp_gate beside it, and every output of every
  * cycle must agree between the two, X included. +xcheck adds the reset rule (no output
- * X after reset; see check_x) as one more PASS/FAIL line "NAME xcheck".
+ * X after reset; see check_x) as one more PASS/FAIL line "NAME xcheck". -DSF_FAULT_SEL=N
+ * (with -DSF_GATE_LEVEL) adds the fault cross-check's selector (docs/fault.md): the
+ * netlist's N-bit wire fault_sel is forced to the one-hot +fault=K (none without it).
  */
 
 `resetall
@@ -217,6 +219,15 @@ reg [IN_W-1:0]   iv;
 reg [EXP_W-1:0]  ev;
 
 `include "tb/icarus/vec_check.vh" // path from the repository root, where every build runs
+
+`ifdef SF_FAULT_SEL
+integer fault_k;
+initial begin
+    if (!$value$plusargs("fault=%d", fault_k))
+        fault_k = -1;
+    force dut.fault_sel = fault_k < 0 ? {`SF_FAULT_SEL{1'b0}} : {{(`SF_FAULT_SEL-1){1'b0}}, 1'b1} << fault_k;
+end
+`endif
 
 initial begin
     load_vectors("chip-icarus");
