@@ -17,9 +17,10 @@
 #include "sf_volume.h"
 
 static struct {
-    const char *synth, *size, *slice, *out, *box;
-    int gzip, progress;
-} o;
+    const char *synth, *size, *slice, *out, *box, *nifti, *dicom, *type, *axes;
+    int gzip, progress, nifti2, level;
+    double slope, inter;
+} o = {.level = -1, .slope = 1};
 
 static const sf_opt opts[] = {
     {"synth", 0, SF_OPT_STR, &o.synth, "KIND[:k=v,...]",
@@ -31,6 +32,19 @@ static const sf_opt opts[] = {
      0, 0, NULL},
     {"write-nrrd", 0, SF_OPT_STR, &o.out, "OUT.nrrd", "write the (box of the) volume as float32 NRRD", 0, 0, NULL},
     {"gzip", 0, SF_OPT_FLAG, &o.gzip, NULL, "with --write-nrrd: gzip encoding", 0, 0, NULL},
+    {"write-nifti", 0, SF_OPT_STR, &o.nifti, "OUT.nii[.gz]", "write the volume as NIfTI-1 (nifticlib)", 0, 0, NULL},
+    {"nifti2", 0, SF_OPT_FLAG, &o.nifti2, NULL, "with --write-nifti: NIfTI-2", 0, 0, NULL},
+    {"write-dicom", 0, SF_OPT_STR, &o.dicom, "DIR", "write the volume as a DICOM series, one file per slice (GDCM)", 0, 0,
+     NULL},
+    {"type", 0, SF_OPT_STR, &o.type, "TYPE",
+     "stored type for --write-*: uint8 uint16 int16 float32 (default float32;\nDICOM: uint16); every value must be exact",
+     0, 0, NULL},
+    {"axes", 0, SF_OPT_STR, &o.axes, "XYZ",
+     "NIfTI/DICOM: where the file's axes point, RAS letters (default RAS;\ne.g. LPS stores x and y reversed)", 0, 0,
+     NULL},
+    {"intercept", 0, SF_OPT_DOUBLE, &o.inter, "B",
+     "NIfTI/DICOM: store value - B and name B as the intercept\n(scl_inter, Rescale Intercept)", -1e30, 1e30, NULL},
+    {"level", 0, SF_OPT_INT, &o.level, "N", "with --write-nrrd --gzip and a --type: zlib level 1..9", 1, 9, NULL},
     {"progress", 0, SF_OPT_FLAG, &o.progress, NULL, "phase lines on stderr even when it is not a terminal", 0, 0,
      NULL},
     {0},
@@ -38,7 +52,8 @@ static const sf_opt opts[] = {
 
 static const sf_cmd cmd = {"volume_info", "[options] VOLUME | --synth KIND --size NXxNYxNZ",
                            "Print a volume's header and voxel statistics (formats: docs/volumes.md).\n"
-                           "VOLUME is a .nrrd .nhdr .mhd .mha .vtk file, or raw data as\n"
+                           "VOLUME is a .nrrd .nhdr .mhd .mha .vtk .nii .nii.gz .dcm file, a directory\n"
+                           "holding one DICOM series, or raw data as\n"
                            "PATH:NXxNYxNZ:TYPE[:SXxSYxSZ], TYPE uint8 uint16 int16 float32 (+be for big-endian).\n",
                            opts, 0, 1, NULL, NULL};
 
@@ -79,11 +94,17 @@ static int load(const char *vol, sf_volume *v, sf_volume_info *info, int *have_i
 
 static void report(const sf_volume *v, const sf_volume_info *info, int have_info, long long bytes)
 {
-    static const char *const fmt[] = {"NRRD", "MetaImage", "VTK legacy", "raw"};
     static const char *const enc[] = {"raw", "gzip", "ascii"};
     printf("volume   %s\n", v->name);
     if (have_info) {
-        printf("format   %s, %s, %s%s\n", fmt[info->format], sf_voxel_type_name(info->type), enc[info->encoding],
+        char fmt[32];
+        if (info->format == SF_VOL_NIFTI)
+            snprintf(fmt, sizeof fmt, "NIfTI-%d", info->version);
+        else if (info->format == SF_VOL_DICOM)
+            snprintf(fmt, sizeof fmt, "DICOM, %d slice file%s", info->version, info->version == 1 ? "" : "s");
+        else
+            snprintf(fmt, sizeof fmt, "%s", sf_volume_format_name(info->format));
+        printf("format   %s, %s, %s%s\n", fmt, sf_voxel_type_name(info->type), enc[info->encoding],
                sf_voxel_size(info->type) > 1 && info->encoding != SF_ENC_ASCII
                    ? (info->big_endian ? ", big-endian" : ", little-endian")
                    : "");
@@ -91,6 +112,17 @@ static void report(const sf_volume *v, const sf_volume_info *info, int have_info
                info->data_offset);
         printf("dims     %d x %d x %d\n", info->dims[0], info->dims[1], info->dims[2]);
         printf("origin   %g %g %g (informational)\n", info->origin[0], info->origin[1], info->origin[2]);
+        if (info->format == SF_VOL_NIFTI || info->format == SF_VOL_DICOM) {
+            printf("axes     file %d x %d x %d, axes %s (from %s) -> RAS: x = file %c%s, y = file %c%s, z = file %c%s; "
+                   "oblique %.3g deg\n",
+                   info->file_dims[0], info->file_dims[1], info->file_dims[2],
+                   info->file_axes[0] ? info->file_axes : "not stated", info->xform, "ijk"[info->perm[0]],
+                   info->flip[0] ? " reversed" : "", "ijk"[info->perm[1]], info->flip[1] ? " reversed" : "",
+                   "ijk"[info->perm[2]], info->flip[2] ? " reversed" : "", info->oblique_deg);
+            if (info->scaled || info->slope != 1 || info->inter != 0)
+                printf("rescale  value = %g * stored + %g%s\n", info->slope, info->inter,
+                       info->format == SF_VOL_DICOM ? " (the first slice's; each slice its own)" : "");
+        }
     }
     size_t n = (size_t)v->dims[0] * v->dims[1] * v->dims[2];
     double sum = 0;
@@ -146,9 +178,37 @@ int main(int argc, char **argv)
     report(&v, &info, have_info, bytes);
     if (o.slice && write_slice(&v, &err))
         rc = sf_opt_fail(&cmd, &err);
+    sf_write_opts w;
+    sf_write_opts_default(&w);
+    if ((o.out || o.nifti || o.dicom) && (o.type || o.dicom)) {
+        static const char *const names[] = {"uint8", "uint16", "int16", "float32"};
+        const char *t = o.type ? o.type : "uint16";
+        int k = 0;
+        while (k < 4 && strcmp(t, names[k]))
+            k++;
+        if (k == 4) {
+            sf_volume_free(&v);
+            return sf_opt_usage_error(&cmd, "--type: uint8, uint16, int16 or float32");
+        }
+        w.type = (sf_voxel_type)k;
+    }
+    w.axes = o.axes;
+    w.inter = o.inter;
+    w.nifti_version = o.nifti2 ? 2 : 1;
     if (o.out) {
         phase("writing", o.out);
-        if (sf_volume_write_nrrd(o.out, &v, o.gzip, &err))
+        w.gzip_level = o.gzip ? (o.level > 0 ? o.level : 1) : 0;
+        if (o.type ? sf_volume_write_nrrd_opts(o.out, &v, &w, &err) : sf_volume_write_nrrd(o.out, &v, o.gzip, &err))
+            rc = sf_opt_fail(&cmd, &err);
+    }
+    if (o.nifti) {
+        phase("writing", o.nifti);
+        if (sf_volume_write_nifti(o.nifti, &v, &w, &err))
+            rc = sf_opt_fail(&cmd, &err);
+    }
+    if (o.dicom) {
+        phase("writing", o.dicom);
+        if (sf_volume_write_dicom(o.dicom, &v, &w, &err))
             rc = sf_opt_fail(&cmd, &err);
     }
     sf_volume_free(&v);

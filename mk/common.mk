@@ -20,11 +20,23 @@ PKGS     := libpng zlib inih
 DEPS_C_STATUS := $(shell scripts/deps.sh c 1>&2; echo $$?)
 PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+# Two libraries of the volume layer have no pkg-config module (Debian's libnifti2-dev
+# and libgdcm-dev): nifticlib for NIfTI headers (C), GDCM for DICOM through the layer's
+# one C++ file (volume/volume_dicom_gdcm.cpp), so every program links libstdc++ too.
+NIFTI_CFLAGS := -isystem /usr/include/nifti
+GDCM_CFLAGS  := $(patsubst %,-isystem %,$(firstword $(wildcard /usr/include/gdcm-*)))
+PKG_CFLAGS += $(NIFTI_CFLAGS)
+PKG_LIBS   += -lnifti2 -lznz -lgdcmMSFF -lgdcmDSED -lgdcmCommon -lstdc++
 LDLIBS   := $(PKG_LIBS) -lm -pthread
+# C++ (the GDCM shim only): the same warnings, the C++ standard GDCM's headers need.
+CXX      := g++
+CXXWARN  := -Wall -Wextra -Wshadow -Werror
 # Sanitized flavour, for every C test in `make test`.
 SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 CFLAGS     = $(CSTD) $(WARN) $(OPT) $(LAYER_INC) $(PKG_CFLAGS) -pthread
 CFLAGS_SAN = $(CSTD) $(WARN) -O1 -g $(LAYER_INC) $(PKG_CFLAGS) -pthread $(SAN)
+CXXFLAGS     = -std=c++14 $(CXXWARN) $(OPT) $(LAYER_INC) $(GDCM_CFLAGS) -pthread
+CXXFLAGS_SAN = -std=c++14 $(CXXWARN) -O1 -g $(LAYER_INC) $(GDCM_CFLAGS) -pthread $(SAN)
 # Every object's header dependencies, read back below.
 DEPFLAGS   := -MMD -MP
 
@@ -41,14 +53,21 @@ $(BUILD)/obj/%.o: %.c | deps-c
 $(BUILD)/obj-san/%.o: %.c | deps-c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_SAN) $(DEPFLAGS) -c $< -o $@
+$(BUILD)/obj/%.o: %.cpp | deps-c
+	@mkdir -p $(dir $@)
+	$(CXX) $(CXXFLAGS) $(DEPFLAGS) -c $< -o $@
+$(BUILD)/obj-san/%.o: %.cpp | deps-c
+	@mkdir -p $(dir $@)
+	$(CXX) $(CXXFLAGS_SAN) $(DEPFLAGS) -c $< -o $@
 
-# One library per layer.
-layer_srcs = $(wildcard $(1)/*.c)
+# One library per layer: its C files (and, in volume/, the one C++ shim over GDCM).
+layer_srcs = $(wildcard $(1)/*.c $(1)/*.cpp)
+src_objs = $(patsubst %.cpp,$(1)/%.o,$(patsubst %.c,$(1)/%.o,$(2)))
 define LAYER_LIB
-$(BUILD)/lib/libsf_$(1).a: $(patsubst %.c,$(BUILD)/obj/%.o,$(call layer_srcs,$(1)))
+$(BUILD)/lib/libsf_$(1).a: $(call src_objs,$(BUILD)/obj,$(call layer_srcs,$(1)))
 	@mkdir -p $$(dir $$@)
 	rm -f $$@ && ar rcs $$@ $$^
-$(BUILD)/lib-san/libsf_$(1).a: $(patsubst %.c,$(BUILD)/obj-san/%.o,$(call layer_srcs,$(1)))
+$(BUILD)/lib-san/libsf_$(1).a: $(call src_objs,$(BUILD)/obj-san,$(call layer_srcs,$(1)))
 	@mkdir -p $$(dir $$@)
 	rm -f $$@ && ar rcs $$@ $$^
 endef

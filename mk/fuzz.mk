@@ -4,6 +4,7 @@
 # libraries have none, so the fuzzer would be blind inside the parsers); ASan+UBSan as
 # in the tests.
 FUZZ_CC      := clang
+FUZZ_CXX     := clang++
 FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 # Other parts' sources are compiled without -Werror here: clang warns about things
 # gcc does not, and a clang-only warning in someone else's file must not hide a crash.
@@ -18,10 +19,12 @@ FUZZ_LAYER_nrrd    := volume
 FUZZ_LAYER_mhd     := volume
 FUZZ_LAYER_vtk     := volume
 FUZZ_LAYER_raw     := volume
+FUZZ_LAYER_nifti   := volume
+FUZZ_LAYER_dicom   := volume
 FUZZ_LAYER_scene   := scene
 FUZZ_LAYER_vectors := vectors
 fuzz_layer_srcs = $(foreach l,$(FUZZ_LAYER_$(1)) $(LAYER_DEPS_$(FUZZ_LAYER_$(1))),$(call layer_srcs,$(l)))
-fuzz_objs = $(patsubst %.c,$(BUILD)/fuzz/obj/%.o,$(call fuzz_layer_srcs,$(1)))
+fuzz_objs = $(call src_objs,$(BUILD)/fuzz/obj,$(call fuzz_layer_srcs,$(1)))
 # make test: seconds per target; make fuzz: seconds per target (capped at FUZZ_RUNS execs).
 FUZZ_SMOKE_SECS ?= 4
 FUZZ_SECS    ?= 600
@@ -34,6 +37,12 @@ deps-fuzz:
 $(BUILD)/fuzz/obj/%.o: %.c | deps-fuzz
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) $(DEPFLAGS) -fsanitize=fuzzer-no-link -c $< -o $@
+# The GDCM shim: clang++, the same sanitizers except vptr (its runtime is C++-only and
+# the targets link with the C driver). GDCM itself is Debian's build: not instrumented.
+$(BUILD)/fuzz/obj/%.o: %.cpp | deps-fuzz
+	@mkdir -p $(dir $@)
+	$(FUZZ_CXX) -std=c++14 -Wall -Wextra -O1 -g $(ALL_INC) $(GDCM_CFLAGS) -pthread $(FUZZ_SAN) -fno-sanitize=vptr \
+	  $(DEPFLAGS) -fsanitize=fuzzer-no-link -c $< -o $@
 -include $(shell find $(BUILD)/fuzz/obj -name '*.d' 2>/dev/null)
 .SECONDEXPANSION:
 $(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $$(call fuzz_objs,$$*) $(wildcard tests/fuzz/*.h) | deps-fuzz

@@ -2,13 +2,19 @@
  *
  * Readers (volume/volume_*.c, formats and errors in docs/volumes.md): NRRD (.nrrd,
  * detached .nhdr; raw, gzip and ascii encodings), MetaImage (.mhd/.mha), VTK legacy
- * STRUCTURED_POINTS (.vtk, BINARY and ASCII), raw with given dims. Voxel types uint8,
- * uint16, int16, float32. Synthetic volumes: sf_synth.h (Marschner-Lobb, 3-D
- * Shepp-Logan, concentric shells, linear ramp).
+ * STRUCTURED_POINTS (.vtk, BINARY and ASCII), NIfTI-1 and NIfTI-2 (.nii, .nii.gz;
+ * headers through nifticlib), DICOM (a directory holding one series, or one file;
+ * through GDCM), raw with given dims. Voxel types uint8, uint16, int16, float32. The
+ * format is told by content where the extension is missing (sf_volume_sniff).
+ * Synthetic volumes: sf_synth.h (Marschner-Lobb, 3-D Shepp-Logan, concentric shells,
+ * linear ramp).
  *
  * Voxels are float, x fastest then y then z, in the file's own units (a uint16 CT
  * value 1200 is 1200.0f); the transfer function maps them. Voxel (i,j,k) sits at
- * voxel coordinate (i,j,k); world position = voxel coordinate * spacing.
+ * voxel coordinate (i,j,k); world position = voxel coordinate * spacing. NIfTI and
+ * DICOM volumes are reoriented on reading so that +x, +y, +z point (nearest) toward
+ * the patient's right, anterior and superior (RAS); the other formats keep the file's
+ * voxel order.
  *
  * Every reader is also callable on a buffer in memory (sf_volume_decode*), with a
  * name used only in messages: that is what the fuzz targets call. A file load is a
@@ -29,8 +35,8 @@
 
 typedef enum { SF_VOX_U8, SF_VOX_U16, SF_VOX_I16, SF_VOX_F32 } sf_voxel_type;
 
-/* File formats, chosen by extension (sf_volume_format_of). */
-typedef enum { SF_VOL_NRRD, SF_VOL_MHD, SF_VOL_VTK, SF_VOL_RAW } sf_volume_format;
+/* File formats, chosen by extension (sf_volume_format_of) and content (sf_volume_sniff). */
+typedef enum { SF_VOL_NRRD, SF_VOL_MHD, SF_VOL_VTK, SF_VOL_RAW, SF_VOL_NIFTI, SF_VOL_DICOM } sf_volume_format;
 /* How the voxel bytes are stored after the header. */
 typedef enum { SF_ENC_RAW, SF_ENC_GZIP, SF_ENC_ASCII } sf_volume_encoding;
 
@@ -66,14 +72,33 @@ typedef struct sf_volume_info {
     double origin[3];    /* world position of voxel 0 as the file states it (informational:
                             sf_volume places voxel 0 at the origin) */
     long long compressed_size; /* MetaImage CompressedDataSize, else -1 */
+    /* --- NIfTI and DICOM: orientation and value scaling (identity for the others) --- */
+    int file_dims[3];   /* voxels along the file's own axes, fastest first */
+    int perm[3];        /* volume axis a is the file's axis perm[a], */
+    int flip[3];        /* reversed when flip[a]: dims[a] == file_dims[perm[a]] */
+    char file_axes[4];  /* where the file's axes point, as RAS letters ("LPS": +i toward the
+                           patient's left, +j posterior, +k superior); "" = the file does not say */
+    char xform[16];     /* what the orientation came from: "sform", "qform", "none", "IOP" */
+    double oblique_deg; /* largest angle between a file axis and the volume axis it became */
+    int scaled;         /* value = slope * stored + inter (NIfTI scl_slope/scl_inter) */
+    double slope, inter;
+    long long inflate_skip; /* gzip data: inflated bytes before voxel 0 (a .nii.gz header) */
+    int version;        /* NIfTI 1 or 2; DICOM: the number of slice files */
 } sf_volume_info;
 
-/* Format of a path by extension (.nrrd .nhdr .mhd .mha .vtk; anything else fails). */
+/* Format of a path by extension (.nrrd .nhdr .mhd .mha .vtk .nii .nii.gz .dcm; anything
+ * else fails). */
 int sf_volume_format_of(const char *path, sf_volume_format *fmt, sf_err *err);
+/* Format of a file by its first bytes (at least 132 for DICOM, 348 for NIfTI; a gzip
+ * stream is looked into): 0 and *fmt, or -1 when no format matches. *what names the
+ * evidence ("magic 'n+1' at byte 344"). */
+int sf_volume_sniff(const void *buf, size_t len, sf_volume_format *fmt, const char **what);
+const char *sf_volume_format_name(sf_volume_format fmt); /* "NRRD" "MetaImage" ... */
 const char *sf_voxel_type_name(sf_voxel_type t); /* "uint8" "uint16" "int16" "float32" */
 size_t sf_voxel_size(sf_voxel_type t);
 
-/* Open by extension (.nrrd .nhdr .mhd .mha .vtk); fails with a one-line message. */
+/* Open a file (format by content and extension: docs/volumes.md, "Which format") or a
+ * directory (a DICOM series); fails with a one-line message. */
 int sf_volume_probe(const char *path, sf_volume_info *info, sf_err *err);
 int sf_volume_load(const char *path, sf_volume *v, sf_err *err);
 /* Raw file of given dims and type (little-endian unless big_endian). */
@@ -116,8 +141,9 @@ int sf_volume_parse_header(sf_volume_format fmt, const char *name, const void *b
  * encoding, dims), checking length, NaN/Inf and ranges; fills v. */
 int sf_volume_decode_data(const sf_volume_info *info, const char *name, const void *data,
                           size_t len, sf_volume *v, sf_err *err);
-/* A whole attached-data file in memory (format by name's extension); detached
- * headers fail with "detached data ... cannot be decoded from memory". */
+/* A whole attached-data file in memory (format by content and name's extension, as
+ * sf_volume_probe; one DICOM file is a volume of its frames); detached headers fail
+ * with "detached data ... cannot be decoded from memory". */
 int sf_volume_decode(const char *name, const void *buf, size_t len, sf_volume *v, sf_err *err);
 /* Raw bytes of given dims and type. */
 int sf_volume_decode_raw(const char *name, const void *buf, size_t len, const int dims[3],
@@ -126,6 +152,31 @@ int sf_volume_decode_raw(const char *name, const void *buf, size_t len, const in
 
 /* Write v as NRRD: float32 little-endian, its spacing, raw or gzip encoding. */
 int sf_volume_write_nrrd(const char *path, const sf_volume *v, int gzip, sf_err *err);
+
+/* What the writers below store. type: every value of v (after the inverse of the
+ * scaling) must be exact in it, else the write fails naming the first voxel that is
+ * not. gzip_level 0 writes raw data (NRRD; NIfTI: by name, .nii.gz is gzip at level 6
+ * unless given). axes (NIfTI, DICOM): the file's axes as RAS letters (docs/volumes.md):
+ * the voxels are stored in that order and the header says so, so a reader that
+ * reorients to RAS gets v back; NULL or "RAS" stores v's own order. slope, inter: the
+ * file stores (value - inter) / slope and names slope and inter (NIfTI scl_*, DICOM
+ * Rescale Slope / Intercept); 1 and 0 store the values. */
+typedef struct sf_write_opts {
+    sf_voxel_type type;
+    int gzip_level;      /* 0..9; -1: the writer's default */
+    int nifti_version;   /* 1 or 2 */
+    const char *axes;
+    double slope, inter;
+    int sform_only;      /* NIfTI: an sform, qform_code 0 (default: both, equal) */
+} sf_write_opts;
+void sf_write_opts_default(sf_write_opts *o); /* float32, default level, NIfTI-1, RAS, 1, 0 */
+int sf_volume_write_nrrd_opts(const char *path, const sf_volume *v, const sf_write_opts *o, sf_err *err);
+/* NIfTI-1 or -2 through nifticlib; .nii or .nii.gz by path. */
+int sf_volume_write_nifti(const char *path, const sf_volume *v, const sf_write_opts *o, sf_err *err);
+/* A DICOM series through GDCM: dir (created if missing) gets one CT Image Storage file
+ * per slice, slice_0000.dcm ... in the order of the file's third axis; integer types
+ * only. */
+int sf_volume_write_dicom(const char *dir, const sf_volume *v, const sf_write_opts *o, sf_err *err);
 
 static inline float sf_volume_at(const sf_volume *v, int x, int y, int z)
 {

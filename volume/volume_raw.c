@@ -130,10 +130,10 @@ static int sink_put(const voxel_sink *k, const unsigned char *src, size_t first,
 }
 
 /* Inflate gzip or zlib data (auto-detected, windowBits 15+32) that must hold exactly
- * need bytes, handing whole voxels to the sink 1 MiB at a time; *used is the
- * compressed bytes consumed. */
+ * skip + need bytes, dropping the first skip (a header inside the stream) and handing
+ * whole voxels to the sink 1 MiB at a time; *used is the compressed bytes consumed. */
 static int inflate_voxels(const char *name, const unsigned char *src, size_t len, size_t need,
-                          const voxel_sink *k, size_t *used, sf_err *err)
+                          size_t skip, const voxel_sink *k, size_t *used, sf_err *err)
 {
     size_t ts = sf_voxel_size(k->type);
     size_t cap = (((size_t)1 << 20) / ts) * ts; /* whole voxels */
@@ -146,7 +146,7 @@ static int inflate_voxels(const char *name, const unsigned char *src, size_t len
         free(buf);
         return sf_err_set(err, "%s: zlib cannot start inflating", name);
     }
-    size_t in_done = 0, out_done = 0, have = 0;
+    size_t in_done = 0, out_done = 0, have = 0, skipped = 0;
     int rc = 0, zrc;
     unsigned char spill[64];
     for (;;) {
@@ -155,6 +155,26 @@ static int inflate_voxels(const char *name, const unsigned char *src, size_t len
         size_t room = need - out_done < cap - have ? need - out_done : cap - have;
         zs.next_in = (unsigned char *)(uintptr_t)(src + in_done);
         zs.avail_in = (uInt)in_chunk;
+        if (skipped < skip) {
+            /* Still inside the header: inflate into the buffer and drop it. */
+            size_t want = skip - skipped < cap ? skip - skipped : cap;
+            zs.next_out = buf;
+            zs.avail_out = (uInt)want;
+            zrc = inflate(&zs, Z_NO_FLUSH);
+            in_done += in_chunk - zs.avail_in;
+            skipped += want - zs.avail_out;
+            if (zrc == Z_STREAM_END || (zrc == Z_BUF_ERROR && in_done == len)) {
+                rc = sf_err_set(err, "%s: truncated data: compressed data ends after %zu bytes, before "
+                                "the voxels at byte %zu", name, skipped, skip);
+                break;
+            }
+            if (zrc != Z_OK && zrc != Z_BUF_ERROR) {
+                rc = sf_err_set(err, "%s: corrupt compressed data (zlib: %s)", name,
+                                zs.msg ? zs.msg : "error");
+                break;
+            }
+            continue;
+        }
         if (room) {
             zs.next_out = buf + have;
             zs.avail_out = (uInt)room;
@@ -284,8 +304,8 @@ int sf_volume_alloc(sf_volume *v, const int d[3], const char *name, sf_err *err)
 
 void sf_volume_set_range(sf_volume *v) { set_range(v); }
 
-int sf_volume_decode_data(const sf_volume_info *info, const char *name, const void *data,
-                          size_t len, sf_volume *v, sf_err *err)
+int sf_decode_stored(const sf_volume_info *info, const char *name, const void *data, size_t len,
+                     sf_volume *v, sf_err *err)
 {
     const unsigned char *src = data;
     memset(v, 0, sizeof *v);
@@ -311,7 +331,7 @@ int sf_volume_decode_data(const sf_volume_info *info, const char *name, const vo
         break;
     case SF_ENC_GZIP:
         /* deflate cannot expand more than 1032:1; refuse before allocating. */
-        if (need / 1032 > len + 64)
+        if ((need + (size_t)info->inflate_skip) / 1032 > len + 64)
             return sf_err_set(err, "%s: header and data size disagree: %zu compressed bytes cannot "
                               "hold the %zu bytes the header declares", name, len, need);
         break;
@@ -332,7 +352,7 @@ int sf_volume_decode_data(const sf_volume_info *info, const char *name, const vo
         rc = parse_ascii(name, info->type, src, len, v->data, n, d, &used, err);
     } else if (info->encoding == SF_ENC_GZIP) {
         voxel_sink k = {name, info->type, info->big_endian, d, v->data, 0, {0, 0, 0}, {0, 0, 0}};
-        rc = inflate_voxels(name, src, len, need, &k, &used, err);
+        rc = inflate_voxels(name, src, len, need, (size_t)info->inflate_skip, &k, &used, err);
     } else {
         rc = sf_convert_raw(name, info->type, info->big_endian, bytes, n, v->data, d, 0, err);
     }
@@ -353,7 +373,7 @@ int sf_decode_gzip_box(const sf_volume_info *info, const char *name, const void 
 {
     const unsigned char *src = data;
     size_t need = voxel_count(info->dims) * sf_voxel_size(info->type);
-    if (need / 1032 > len + 64)
+    if ((need + (size_t)info->inflate_skip) / 1032 > len + 64)
         return sf_err_set(err, "%s: header and data size disagree: %zu compressed bytes cannot "
                           "hold the %zu bytes the header declares", name, len, need);
     int bd[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
@@ -362,7 +382,7 @@ int sf_decode_gzip_box(const sf_volume_info *info, const char *name, const void 
     voxel_sink k = {name, info->type, info->big_endian, info->dims, v->data, 1,
                     {lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
     size_t used = 0;
-    int rc = inflate_voxels(name, src, len, need, &k, &used, err);
+    int rc = inflate_voxels(name, src, len, need, (size_t)info->inflate_skip, &k, &used, err);
     if (!rc && used < len && sf_tail_ok(info->format, src + used, len - used))
         rc = sf_err_set(err, "%s: header and data size disagree: %zu bytes follow the compressed "
                         "voxel data", name, len - used);
@@ -374,6 +394,24 @@ int sf_decode_gzip_box(const sf_volume_info *info, const char *name, const void 
     memcpy(v->lo, lo, sizeof v->lo);
     set_range(v);
     return 0;
+}
+
+long sf_inflate_prefix(const void *src, size_t len, void *out, size_t cap)
+{
+    z_stream zs;
+    memset(&zs, 0, sizeof zs);
+    if (inflateInit2(&zs, 15 + 32) != Z_OK)
+        return -1;
+    zs.next_in = (unsigned char *)(uintptr_t)src;
+    zs.avail_in = (uInt)(len > (1u << 30) ? (1u << 30) : len);
+    zs.next_out = out;
+    zs.avail_out = (uInt)cap;
+    int zrc = inflate(&zs, Z_SYNC_FLUSH);
+    long got = (long)(cap - zs.avail_out);
+    inflateEnd(&zs);
+    if (zrc != Z_OK && zrc != Z_STREAM_END && zrc != Z_BUF_ERROR)
+        return -1;
+    return got;
 }
 
 void sf_volume_free(sf_volume *v)

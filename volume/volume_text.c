@@ -157,6 +157,9 @@ void sf_info_init(sf_volume_info *info, sf_volume_format fmt)
     info->encoding = SF_ENC_RAW;
     info->spacing[0] = info->spacing[1] = info->spacing[2] = 1.0;
     info->compressed_size = -1;
+    for (int a = 0; a < 3; a++)
+        info->perm[a] = a;
+    info->slope = 1.0;
 }
 
 int sf_resolve_path(const char *header, const char *rel, char *dst, size_t cap, const char *name,
@@ -180,6 +183,8 @@ int sf_tail_ok(sf_volume_format fmt, const unsigned char *tail, size_t n)
     size_t i = 0;
     while (i < n && is_ws(tail[i]))
         i++;
+    if (fmt == SF_VOL_NIFTI || fmt == SF_VOL_DICOM)
+        return n ? -1 : 0; /* binary formats: the voxels end the file */
     if (i == n)
         return 0;
     if (fmt != SF_VOL_VTK)
