@@ -37,11 +37,11 @@ deps-fuzz:
 $(BUILD)/fuzz/obj/%.o: %.c | deps-fuzz
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) $(DEPFLAGS) -fsanitize=fuzzer-no-link -c $< -o $@
-# The GDCM shim: clang++, the same sanitizers except vptr (its runtime is C++-only and
+# The GDCM shim: clang++, the same sanitizers except vptr and function (their runtime is C++-only and
 # the targets link with the C driver). GDCM itself is Debian's build: not instrumented.
 $(BUILD)/fuzz/obj/%.o: %.cpp | deps-fuzz
 	@mkdir -p $(dir $@)
-	$(FUZZ_CXX) -std=c++14 -Wall -Wextra -O1 -g $(ALL_INC) $(GDCM_CFLAGS) -pthread $(FUZZ_SAN) -fno-sanitize=vptr \
+	$(FUZZ_CXX) -std=c++14 -Wall -Wextra -O1 -g $(ALL_INC) $(GDCM_CFLAGS) -pthread $(FUZZ_SAN) -fno-sanitize=vptr,function \
 	  $(DEPFLAGS) -fsanitize=fuzzer-no-link -c $< -o $@
 -include $(shell find $(BUILD)/fuzz/obj -name '*.d' 2>/dev/null)
 .SECONDEXPANSION:
@@ -60,8 +60,9 @@ fuzz-build: $(FUZZ_BINS)
 $(BUILD)/fuzz/gen_seeds: tests/fuzz/gen_seeds.c $(call libs_of,cmodel)
 	@mkdir -p $(dir $@)
 	$(CC) $(CSTD) $(WARN) -O2 $(ALL_INC) -o $@ $^ $(LDLIBS)
-fuzz-seeds: $(BUILD)/fuzz/gen_seeds
+fuzz-seeds: $(BUILD)/fuzz/gen_seeds $(BIN)/semiframe-volume_info
 	$< tests/fuzz/corpus
+	tests/fuzz/gen_seeds_volumes.sh $(BIN)/semiframe-volume_info tests/fuzz/corpus
 	mkdir -p tests/fuzz/corpus/scene && cp scenes/*.ini tests/fuzz/corpus/scene/
 
 test-fuzz-smoke: $(FUZZ_BINS) $(BUILD)/fuzz/canary_stream

@@ -188,6 +188,129 @@ static int read_hdr(const char *label, const sf_dcm *d, int one_file, slice_hdr 
 #undef NEED_INT
 }
 
+/* ------------------------------------------------------------------ one file */
+
+/* A whole file into memory (GDCM then parses exactly the bytes the guard checked). */
+static int read_file(const char *path, unsigned char **buf, size_t *len, sf_err *err)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return sf_err_set(err, "%s: cannot open: %s", path, strerror(errno));
+    struct stat st;
+    if (fstat(fileno(f), &st) || !S_ISREG(st.st_mode)) {
+        fclose(f);
+        return sf_err_set(err, "%s: not a regular file", path);
+    }
+    size_t n = (size_t)st.st_size;
+    *buf = malloc(n + 1);
+    if (!*buf) {
+        fclose(f);
+        return sf_err_set(err, "%s: out of memory for %zu bytes", path, n);
+    }
+    size_t got = fread(*buf, 1, n, f);
+    fclose(f);
+    if (got != n) {
+        free(*buf);
+        return sf_err_set(err, "%s: read error (%zu of %zu bytes)", path, got, n);
+    }
+    *len = n;
+    return 0;
+}
+
+/* Largest decoded slice allowed per compressed byte, beyond the first MiB: decoders
+ * allocate the declared image before decoding it. */
+#define MAX_RATIO 4096
+
+/* A slice's stored samples: native Pixel Data straight from the file's bytes (px
+ * points into them, in the file's byte order), or what GDCM decoded from an
+ * encapsulated (compressed) one (d holds it, in this machine's order). */
+typedef struct slice_px {
+    const unsigned char *px;
+    size_t bytes;
+    int big_endian;
+    sf_dcm *d;
+} slice_px;
+
+static int host_big_endian(void)
+{
+    const uint16_t one = 1;
+    unsigned char b;
+    memcpy(&b, &one, 1);
+    return b == 0;
+}
+
+/* The guard's walk, the header through GDCM and its checks, the image size against
+ * the Pixel Data's; then, with px, the samples. Returns 0 or -1. */
+static int open_checked(const char *label, const unsigned char *buf, size_t len, slice_px *px, int one_file,
+                        slice_hdr *h, sf_err *err)
+{
+    sf_dicom_layout lay;
+    char msg[256] = "";
+    if (sf_dicom_guard(label, buf, len, &lay, err))
+        return -1;
+    sf_dcm *d = sf_dcm_open(NULL, buf, len, 0, msg, sizeof msg);
+    if (!d)
+        return sf_err_set(err, "%s: %s", label, msg);
+    memset(h, 0, sizeof *h);
+    int rc = read_hdr(label, d, one_file, h, err);
+    sf_dcm_close(d);
+    if (rc)
+        return -1;
+    unsigned long long need = (unsigned long long)h->rows * (unsigned long long)h->cols * (unsigned)(h->bits / 8);
+    if (!lay.have_pixels)
+        return sf_err_set(err, "%s: missing required field 'PixelData' (7FE0,0010)", label);
+    if (!lay.encapsulated && lay.pixel_bytes < need)
+        return sf_err_set(err, "%s: truncated data: Pixel Data has %llu bytes, %d x %d x %d bits need %llu", label,
+                          lay.pixel_bytes, h->cols, h->rows, h->bits, need);
+    if (!lay.encapsulated && lay.pixel_bytes > need + 1) /* one pad byte makes an odd length even */
+        return sf_err_set(err, "%s: header and data size disagree: Pixel Data has %llu bytes, %d x %d x %d bits is "
+                          "%llu", label, lay.pixel_bytes, h->cols, h->rows, h->bits, need);
+    if (lay.encapsulated && need > (1ULL << 20) + MAX_RATIO * lay.pixel_bytes)
+        return sf_err_set(err, "%s: header and data size disagree: %llu compressed bytes cannot hold a %d x %d x "
+                          "%d-bit slice (more than %d:1)", label, lay.pixel_bytes, h->cols, h->rows, h->bits,
+                          MAX_RATIO);
+    if (!px)
+        return 0;
+    memset(px, 0, sizeof *px);
+    if (!lay.encapsulated) {
+        px->px = buf + lay.pixel_offset;
+        px->bytes = (size_t)need;
+        px->big_endian = lay.big_endian;
+        return 0;
+    }
+    /* Compressed: GDCM's decoders (JPEG, JPEG-LS, JPEG 2000, RLE). */
+    d = sf_dcm_open(NULL, buf, len, 1, msg, sizeof msg);
+    if (!d)
+        return sf_err_set(err, "%s: %s", label, msg);
+    int dims[3], bits, is_signed, samples;
+    const void *p;
+    size_t bytes;
+    if (sf_dcm_pixels(d, dims, &bits, &is_signed, &samples, &p, &bytes) || dims[0] != h->cols ||
+        dims[1] != h->rows || dims[2] != 1 || samples != 1 || bits != h->bits || is_signed != h->is_signed ||
+        bytes < need) {
+        sf_dcm_close(d);
+        return sf_err_set(err, "%s: the decoded pixel data disagrees with the header (%d x %d, %d bits %s)", label,
+                          h->cols, h->rows, h->bits, h->is_signed ? "signed" : "unsigned");
+    }
+    px->px = p;
+    px->bytes = (size_t)need;
+    px->big_endian = host_big_endian();
+    px->d = d;
+    return 0;
+}
+
+/* The header of a file on disk, checked (no pixels). */
+static int file_hdr(const char *path, int one_file, slice_hdr *h, sf_err *err)
+{
+    unsigned char *buf;
+    size_t len;
+    if (read_file(path, &buf, &len, err))
+        return -1;
+    int rc = open_checked(path, buf, len, NULL, one_file, h, err);
+    free(buf);
+    return rc;
+}
+
 /* ------------------------------------------------------------------ the series */
 
 static int cmp_pos(const void *a, const void *b)
@@ -273,18 +396,11 @@ static int scan_dir(const char *dir, series *out, sf_err *err)
     if (!rc && !(out->s = calloc((size_t)nn, sizeof *out->s)))
         rc = sf_err_set(err, "%s: out of memory for %d slice headers", dir, nn);
     for (int i = 0; !rc && i < nn; i++) {
-        char p[8192], label[8192], msg[256] = "";
+        char p[8192];
         snprintf(p, sizeof p, "%s/%s", dir, names[i]);
-        snprintf(label, sizeof label, "%s", p);
-        sf_dcm *d = sf_dcm_open(p, NULL, 0, 0, msg, sizeof msg);
-        if (!d) {
-            rc = sf_err_set(err, "%s: %s", label, msg);
-            break;
-        }
         slice_hdr *h = &out->s[i];
+        rc = file_hdr(p, 0, h, err);
         snprintf(h->name, sizeof h->name, "%s", names[i]);
-        rc = read_hdr(label, d, 0, h, err);
-        sf_dcm_close(d);
         out->n = i + 1;
     }
     for (int i = 0; i < nn; i++)
@@ -432,15 +548,8 @@ int sf_dicom_probe(const char *path, int is_dir, sf_volume_info *info, sf_err *e
         if (scan_dir(path, &sr, err))
             return -1;
     } else {
-        char msg[256] = "";
-        sf_dcm *d = sf_dcm_open(path, NULL, 0, 0, msg, sizeof msg);
-        if (!d)
-            return sf_err_set(err, "%s: %s", path, msg);
         slice_hdr one;
-        memset(&one, 0, sizeof one);
-        int rc = read_hdr(path, d, 1, &one, err);
-        sf_dcm_close(d);
-        if (rc)
+        if (file_hdr(path, 1, &one, err))
             return -1;
         sr.s = malloc(sizeof one);
         if (!sr.s)
@@ -455,40 +564,16 @@ int sf_dicom_probe(const char *path, int is_dir, sf_volume_info *info, sf_err *e
 
 /* ------------------------------------------------------------------ pixels */
 
-static int host_big_endian(void)
-{
-    const uint16_t one = 1;
-    unsigned char b;
-    memcpy(&b, &one, 1);
-    return b == 0;
-}
-
-/* One slice's decoded pixels into dst (cols x rows floats): masked to BitsStored,
+/* One slice's samples into dst (cols x rows floats): masked to BitsStored,
  * converted, rescaled. */
-static int put_slice(const char *label, const sf_dcm *d, const slice_hdr *h, const sf_volume_info *info, float *dst,
-                     int z, sf_err *err)
+static int put_slice(const char *label, const slice_px *sp, const slice_hdr *h, const sf_volume_info *info,
+                     float *dst, int z, sf_err *err)
 {
-    int dims[3], bits, is_signed, samples;
-    const void *px;
-    size_t bytes;
-    if (sf_dcm_pixels(d, dims, &bits, &is_signed, &samples, &px, &bytes))
-        return sf_err_set(err, "%s: no pixel data", label);
+    const unsigned char *px = sp->px;
     size_t n = (size_t)h->cols * (size_t)h->rows, ts = (size_t)h->bits / 8;
-    if (dims[0] != h->cols || dims[1] != h->rows || dims[2] != 1 || samples != 1 || bits != h->bits ||
-        is_signed != h->is_signed)
-        return sf_err_set(err, "%s: the pixel data (%d x %d x %d, %d bits %s, %d samples) disagrees with the header "
-                          "(%d x %d, %d bits %s)", label, dims[0], dims[1], dims[2], bits,
-                          is_signed ? "signed" : "unsigned", samples, h->cols, h->rows, h->bits,
-                          h->is_signed ? "signed" : "unsigned");
-    if (bytes < n * ts)
-        return sf_err_set(err, "%s: truncated data: %zu bytes of pixels, %d x %d x %d bits need %zu", label, bytes,
-                          h->cols, h->rows, h->bits, n * ts);
-    if (bytes > n * ts + 1) /* one pad byte makes an odd length even */
-        return sf_err_set(err, "%s: header and data size disagree: %zu bytes of pixels, %d x %d x %d bits is %zu",
-                          label, bytes, h->cols, h->rows, h->bits, n * ts);
     int fd3[3] = {h->cols, h->rows, info->file_dims[2]};
     if (h->stored == h->bits) {
-        if (sf_convert_raw(label, info->type, host_big_endian(), px, n, dst, fd3, (size_t)z * n, err))
+        if (sf_convert_raw(label, info->type, sp->big_endian, px, n, dst, fd3, (size_t)z * n, err))
             return -1;
     } else {
         const unsigned char *p = px;
@@ -498,9 +583,7 @@ static int put_slice(const char *label, const sf_dcm *d, const slice_hdr *h, con
             if (ts == 1) {
                 u = p[i];
             } else {
-                uint16_t w;
-                memcpy(&w, p + 2 * i, 2);
-                u = w;
+                u = sp->big_endian ? (unsigned)p[2 * i] << 8 | p[2 * i + 1] : (unsigned)p[2 * i + 1] << 8 | p[2 * i];
             }
             u &= mask;
             dst[i] = h->is_signed && (u & sign) ? (float)((int)u - (int)(mask + 1)) : (float)u;
@@ -547,23 +630,29 @@ int sf_dicom_load_stored(const sf_volume_info *info, sf_volume *v, long long *by
         rc = sf_volume_alloc(v, info->file_dims, path, err);
     size_t slice = (size_t)info->file_dims[0] * (size_t)info->file_dims[1];
     for (int z = 0; !rc && z < info->file_dims[2]; z++) {
-        char p[8192], msg[256] = "";
+        char p[8192];
         if (is_dir)
             snprintf(p, sizeof p, "%s/%s", path, sr.s[z].name);
         else
             snprintf(p, sizeof p, "%s", path);
-        sf_dcm *d = sf_dcm_open(p, NULL, 0, 1, msg, sizeof msg);
-        if (!d) {
-            rc = sf_err_set(err, "%s: %s", p, msg);
+        unsigned char *buf;
+        size_t len;
+        if ((rc = read_file(p, &buf, &len, err)))
+            break;
+        slice_hdr h;
+        slice_px sp;
+        if (open_checked(p, buf, len, &sp, !is_dir, &h, err)) {
+            free(buf);
+            rc = -1;
             break;
         }
-        slice_hdr h;
-        rc = read_hdr(p, d, !is_dir, &h, err);
-        if (!rc && (h.cols != info->file_dims[0] || h.rows != info->file_dims[1]))
+        if (h.cols != info->file_dims[0] || h.rows != info->file_dims[1] || (!is_dir && info->file_dims[2] != 1))
             rc = sf_err_set(err, "%s: changed since the series was probed", p);
         if (!rc)
-            rc = put_slice(p, d, &h, info, v->data + (size_t)z * slice, z, err);
-        sf_dcm_close(d);
+            rc = put_slice(p, &sp, &h, info, v->data + (size_t)z * slice, z, err);
+        if (sp.d)
+            sf_dcm_close(sp.d);
+        free(buf);
     }
     if (bytes_read)
         *bytes_read = sr.bytes;
@@ -579,16 +668,9 @@ int sf_dicom_load_stored(const sf_volume_info *info, sf_volume *v, long long *by
 
 int sf_dicom_parse_mem(const char *name, const void *buf, size_t len, sf_volume_info *info, sf_err *err)
 {
-    char msg[256] = "";
-    sf_dcm *d = sf_dcm_open(NULL, buf, len, 0, msg, sizeof msg);
-    if (!d)
-        return sf_err_set(err, "%s: %s", name, msg);
     series sr;
     slice_hdr one;
-    memset(&one, 0, sizeof one);
-    int rc = read_hdr(name, d, 1, &one, err);
-    sf_dcm_close(d);
-    if (rc)
+    if (open_checked(name, buf, len, NULL, 1, &one, err))
         return -1;
     sr.s = &one;
     sr.n = 1;
@@ -600,19 +682,18 @@ int sf_dicom_decode_mem(const char *name, const void *buf, size_t len, const sf_
                         sf_err *err)
 {
     memset(v, 0, sizeof *v);
-    char msg[256] = "";
-    sf_dcm *d = sf_dcm_open(NULL, buf, len, 1, msg, sizeof msg);
-    if (!d)
-        return sf_err_set(err, "%s: %s", name, msg);
     slice_hdr h;
-    memset(&h, 0, sizeof h);
-    int rc = read_hdr(name, d, 1, &h, err);
-    if (!rc && (h.cols != info->file_dims[0] || h.rows != info->file_dims[1] || info->file_dims[2] != 1))
+    slice_px sp;
+    if (open_checked(name, buf, len, &sp, 1, &h, err))
+        return -1;
+    int rc = 0;
+    if (h.cols != info->file_dims[0] || h.rows != info->file_dims[1] || info->file_dims[2] != 1)
         rc = sf_err_set(err, "%s: header and pixels disagree", name);
     if (!rc)
         rc = sf_volume_alloc(v, info->file_dims, name, err);
-    if (!rc && (rc = put_slice(name, d, &h, info, v->data, 0, err)))
+    if (!rc && (rc = put_slice(name, &sp, &h, info, v->data, 0, err)))
         sf_volume_free(v);
-    sf_dcm_close(d);
+    if (sp.d)
+        sf_dcm_close(sp.d);
     return rc ? -1 : 0;
 }

@@ -67,6 +67,18 @@ int sf_dicom_parse_mem(const char *name, const void *buf, size_t len, sf_volume_
 int sf_dicom_decode_mem(const char *name, const void *buf, size_t len, const sf_volume_info *info,
                         sf_volume *v, sf_err *err);
 
+/* What volume_dicom_guard.c found walking a Part 10 file's elements (every length
+ * checked against the bytes that remain, the VR and value count of the tags image
+ * reading interprets): the transfer syntax and the Pixel Data (native: where and how
+ * long; encapsulated: the fragments' total). */
+typedef struct sf_dicom_layout {
+    char syntax[68];
+    int have_pixels, encapsulated, big_endian;
+    unsigned long long pixel_bytes;
+    size_t pixel_offset;  /* native Pixel Data: where its value starts in the file */
+} sf_dicom_layout;
+int sf_dicom_guard(const char *name, const void *buf, size_t len, sf_dicom_layout *out, sf_err *err);
+
 /* Orientation (volume_orient.c). m[r][c] is the world (RAS) step along the file's axis c;
  * fills perm, flip, file_axes, oblique_deg, dims (from file_dims) and spacing of info.
  * what names the matrix in messages ("sform"). */
