@@ -5,7 +5,7 @@
 #   PREFIX/libexec/semiframe/semiframe-*    the programs
 #   PREFIX/share/semiframe/                 what `semiframe sim` needs at run time: rtl/,
 #                                           the tree harness (tb/), its C archives (lib/),
-#                                           the scenes
+#                                           the scenes and the sample volumes they read (data/)
 #   PREFIX/share/man/man1/semiframe*.1      man pages, from each program's --help (help2man)
 PREFIX ?= /usr/local
 DESTDIR ?=
@@ -27,7 +27,7 @@ $(BUILD)/man/semiframe-%.1: $(BIN)/semiframe-% | deps-install
 man: $(MAN_PAGES)
 install: $(INSTALL_PROGS) $(BIN)/semiframe $(TREE_DIR)/libtree-test.a $(TREE_DIR)/libtree-fast.a $(MAN_PAGES)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/libexec/semiframe $(SHARE_DIR)/rtl $(SHARE_DIR)/tb \
-	  $(SHARE_DIR)/lib $(SHARE_DIR)/scenes $(MAN_DIR)
+	  $(SHARE_DIR)/lib $(SHARE_DIR)/scenes $(SHARE_DIR)/data $(MAN_DIR)
 	install -m 755 $(BIN)/semiframe $(DESTDIR)$(PREFIX)/bin/semiframe
 	install -m 755 $(INSTALL_PROGS) $(DESTDIR)$(PREFIX)/libexec/semiframe/
 	install -m 644 $(RTL_SRCS) rtl/sf_comp.files rtl/checkers.files $(SHARE_DIR)/rtl/
@@ -35,6 +35,7 @@ install: $(INSTALL_PROGS) $(BIN)/semiframe $(TREE_DIR)/libtree-test.a $(TREE_DIR
 	install -m 755 tb/tree_build.sh $(SHARE_DIR)/tb/
 	install -m 644 $(TREE_DIR)/libtree-test.a $(TREE_DIR)/libtree-fast.a $(SHARE_DIR)/lib/
 	install -m 644 scenes/*.ini $(SHARE_DIR)/scenes/
+	install -m 644 data/*.nrrd data/README.md data/vtk-data-LICENSE.txt data/vtk-data-Copyright.txt $(SHARE_DIR)/data/
 	install -m 644 $(MAN_PAGES) $(MAN_DIR)/
 	@echo "installed semiframe $(VERSION) under $(DESTDIR)$(PREFIX)"
 uninstall:

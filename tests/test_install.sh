@@ -3,7 +3,8 @@
 #   make install DESTDIR=$tmp PREFIX=/usr, then, from an unrelated directory, with only
 #   PATH and HOME set: `semiframe --version`; `semiframe sim` on the default scene and on
 #   a scene file in another folder whose volume is named relative to it (0 mismatches,
-#   outputs under the current directory, the tree built in ~/.cache); a scene printed
+#   outputs under the current directory, the tree built in ~/.cache); the shipped scenes
+#   render from the installed sample volumes (and fail with them moved away); a scene printed
 #   with --print-scene, saved elsewhere, reads back and renders the same image; a
 #   program given a bad option exits 2 and one naming a missing scene exits 1.
 set -uo pipefail
@@ -52,6 +53,23 @@ run "$tmp/other" semiframe render printed.ini --out a >/dev/null 2>&1 &&
   run "$tmp/data/scenes" semiframe render elsewhere.ini --out "$tmp/other/b" >/dev/null 2>&1
 check print-scene-reads-back $(cmp -s "$tmp/other/a/render.png" "$tmp/other/b/render.png"; echo $?) \
   "a printed scene saved in another folder renders the same image"
+
+# the shipped scenes read the installed sample volumes (no SHARED_DATA, no source tree)
+ok=0 n=0
+for sc in ct_head mr_head iron_protein; do
+  n=$((n + 1))
+  run "$tmp/other" semiframe render "$tmp/root/usr/share/semiframe/scenes/$sc.ini" --set image.width=24 \
+    --set image.height=24 --out "$tmp/other/$sc" >"$tmp/$sc.log" 2>&1 && [[ -s $tmp/other/$sc/render.png ]] && ok=$((ok + 1))
+done
+check installed-scenes-find-data $([[ $ok == "$n" ]]; echo $?) \
+  "$ok of $n shipped scenes render from the installed share/semiframe/data ($(head -c 200 "$tmp/ct_head.log"))"
+# ... and the check can fail: without the data folder the same scene does not render
+mv "$tmp/root/usr/share/semiframe/data" "$tmp/root/usr/share/semiframe/data.away"
+run "$tmp/other" semiframe render "$tmp/root/usr/share/semiframe/scenes/ct_head.ini" --set image.width=24 \
+  --set image.height=24 --out "$tmp/other/nodata" >/dev/null 2>"$tmp/nodata.err"; rnd=$?
+mv "$tmp/root/usr/share/semiframe/data.away" "$tmp/root/usr/share/semiframe/data"
+check installed-scenes-canary $([[ $rnd == 1 ]] && grep -q "headsq.nrrd" "$tmp/nodata.err"; echo $?) \
+  "with data/ moved away the installed ct_head scene fails (exit $rnd: $(cat "$tmp/nodata.err"))"
 
 run "$tmp/run" semiframe sim --no-such-option >/dev/null 2>&1; r2=$?
 run "$tmp/run" semiframe sim missing.ini >/dev/null 2>"$tmp/m.err"; r1=$?

@@ -157,6 +157,16 @@ int sf_write_bytes(const char *path, const void *buf, size_t n, int level, sf_er
     return 0;
 }
 
+/* The shortest %g form that reads back as x (3.2, not 3.2000000000000002). */
+static void shortest(char *buf, size_t cap, double x)
+{
+    for (int p = 1; p <= 17; p++) {
+        snprintf(buf, cap, "%.*g", p, x);
+        if (strtod(buf, NULL) == x)
+            return;
+    }
+}
+
 int sf_volume_write_nrrd_opts(const char *path, const sf_volume *v, const sf_write_opts *o, sf_err *err)
 {
     static const char *const nrrd_type[] = {"uchar", "ushort", "short", "float"};
@@ -174,9 +184,12 @@ int sf_volume_write_nrrd_opts(const char *path, const sf_volume *v, const sf_wri
         return sf_err_set(err, "%s: cannot create: %s", path, strerror(errno));
     }
     int level = o->gzip_level < 0 ? 0 : o->gzip_level;
+    char sp[3][32];
+    for (int a = 0; a < 3; a++)
+        shortest(sp[a], sizeof sp[a], v->spacing[a]);
     fprintf(f, "NRRD0004\n# written by semiframe\ntype: %s\ndimension: 3\nsizes: %d %d %d\n"
-               "spacings: %.17g %.17g %.17g\n%sencoding: %s\n\n",
-            nrrd_type[o->type], v->dims[0], v->dims[1], v->dims[2], v->spacing[0], v->spacing[1], v->spacing[2],
+               "spacings: %s %s %s\n%sencoding: %s\n\n",
+            nrrd_type[o->type], v->dims[0], v->dims[1], v->dims[2], sp[0], sp[1], sp[2],
             ts > 1 ? "endian: little\n" : "", level ? "gzip" : "raw");
     int ok = level ? gzip_to(f, bytes, n * ts, level) == 0 : fwrite(bytes, 1, n * ts, f) == n * ts;
     free(bytes);
