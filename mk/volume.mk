@@ -1,15 +1,16 @@
 # mk/volume.mk — the volume layer (volume/: readers, writer, synthetic volumes;
 # docs/volumes.md): its tests, lint and reader benchmark.
 
-VOLUME_TESTS := test_volume test_volume_synth
+VOLUME_TESTS := test_volume test_volume_nd test_volume_synth
 $(foreach t,$(VOLUME_TESTS),$(eval $(call C_TEST,$(t),volume)))
 
 .PHONY: test-volume lint-volume bench-volume
-# Budget: < 60 s. The real files come from $(SHARED_DATA); missing files FAIL.
+# Budget: < 60 s. The real volumes are data/*.nrrd (with SHARED_DATA holding the
+# originals, test_volume also checks that data/ rebuilds them byte for byte).
 TESTS += test-volume
 test-volume: $(VOLUME_TESTS:%=$(BUILD)/tests/%) $(BIN)/semiframe-volume_info-san
 	@rc=0; for t in $(VOLUME_TESTS); do SHARED_DATA=$(SHARED_DATA) $(BUILD)/tests/$$t || rc=1; done; \
-	tests/test_volume_cli.sh $(BIN)/semiframe-volume_info-san $(SHARED_DATA) || rc=1; exit $$rc
+	tests/test_volume_cli.sh $(BIN)/semiframe-volume_info-san data || rc=1; exit $$rc
 HELP_LINES += "make test-volume              volume readers, synthetic volumes: real files, generated files, every bad input"
 
 # gcc builds them with -Werror for the library; clang (when present) gets a second look.

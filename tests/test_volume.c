@@ -1,6 +1,12 @@
-/* test_volume.c — the volume readers against the real files in $SHARED_DATA
- * (default ../shared/data), small generated files of every type, byte order,
- * encoding and format, box reads, and every class of bad input.
+/* test_volume.c — the volume readers against the real sample volumes, small
+ * generated files of every type, byte order, encoding and format, box reads, and
+ * every class of bad input.
+ *
+ * The real volumes are the repository's data/ NRRD files (gzip). This test inflates
+ * them itself (zlib, not the reader) and lays the voxels out again in the layouts of
+ * the files they came from (data/README.md): headsq.nhdr + headsq.raw, HeadMRVolume.mhd
+ * + .raw, ironProt.vtk; the checks below read those and the shipped files. When
+ * $SHARED_DATA holds the originals, the rebuilt files must equal them byte for byte.
  *
  * Expected values never come from the reader under test: real-file sums are
  * recomputed from the raw bytes here, dims and ranges come from the data README,
@@ -375,6 +381,95 @@ static void test_generated(void)
 
 /* ------------------------------------------------------------------ real files */
 
+/* The voxel bytes of a shipped gzip NRRD (data/NAME), inflated here with zlib. */
+static unsigned char *inflate_shipped(const char *name, size_t want)
+{
+    char path[512];
+    snprintf(path, sizeof path, "data/%s", name);
+    size_t len;
+    unsigned char *f = read_all(path, &len), *out = malloc(want + 1);
+    const unsigned char *body = NULL;
+    for (size_t i = 0; f && i + 1 < len && !body; i++)
+        if (f[i] == '\n' && f[i + 1] == '\n')
+            body = f + i + 2;
+    z_stream zs;
+    memset(&zs, 0, sizeof zs);
+    int ok = body && out && inflateInit2(&zs, 15 + 32) == Z_OK;
+    if (ok) {
+        zs.next_in = (unsigned char *)body;
+        zs.avail_in = (uInt)(len - (size_t)(body - f));
+        zs.next_out = out;
+        zs.avail_out = (uInt)want + 1;
+        ok = inflate(&zs, Z_FINISH) == Z_STREAM_END && zs.total_out == want;
+        inflateEnd(&zs);
+    }
+    free(f);
+    if (!ok) {
+        free(out);
+        return NULL;
+    }
+    return out;
+}
+
+/* tmpdir/real/: the originals' layouts rebuilt from data/; then compared with
+ * $SHARED_DATA's files when those are there. Returns the directory. */
+static const char *rebuild_originals(char *dir, size_t cap)
+{
+    static const char nhdr[] = "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 64 64 93\nspacings: 3.2 3.2 1.5\n"
+                               "endian: little\nencoding: raw\ndata file: headsq.raw\n";
+    static const char mhd[] = "NDims = 3\nDimSize = 48 62 42\nElementSize = 4.000000e+000 4.000000e+000 "
+                              "4.000000e+000\nElementSpacing = 4.000000e+000 4.000000e+000 4.000000e+000\n"
+                              "ElementType = MET_UCHAR\nElementByteOrderMSB = False\nElementDataFile = "
+                              "HeadMRVolume.raw\n";
+    static const char vtk[] = "# vtk DataFile Version 1.0\nIron protein\n\nBINARY\n\nDATASET STRUCTURED_POINTS\n"
+                              "DIMENSIONS 68 68 68\nASPECT_RATIO 1.0 1.0 1.0\nORIGIN 0.0 0.0 0.0\n\nPOINT_DATA "
+                              "314432\nSCALARS scalars unsigned_char\nLOOKUP_TABLE default\n";
+    snprintf(dir, cap, "%s/real", tmpdir);
+    mkdir(dir, 0777);
+    char p[600];
+    unsigned char *h = inflate_shipped("headsq.nrrd", 761856), *m = inflate_shipped("HeadMRVolume.nrrd", 124992),
+                  *t = inflate_shipped("ironProt.nrrd", 314432);
+    int ok = h && m && t;
+    snprintf(p, sizeof p, "%s/headsq.nhdr", dir), ok &= !write_file(p, nhdr, sizeof nhdr - 1, NULL, 0);
+    snprintf(p, sizeof p, "%s/headsq.raw", dir), ok &= h && !write_file(p, h, 761856, NULL, 0);
+    snprintf(p, sizeof p, "%s/HeadMRVolume.mhd", dir), ok &= !write_file(p, mhd, sizeof mhd - 1, NULL, 0);
+    snprintf(p, sizeof p, "%s/HeadMRVolume.raw", dir), ok &= m && !write_file(p, m, 124992, NULL, 0);
+    snprintf(p, sizeof p, "%s/ironProt.vtk", dir);
+    if (t) {
+        unsigned char *v = malloc(sizeof vtk - 1 + 314432 + 1);
+        memcpy(v, vtk, sizeof vtk - 1);
+        memcpy(v + sizeof vtk - 1, t, 314432);
+        v[sizeof vtk - 1 + 314432] = '\n';
+        ok &= !write_file(p, v, sizeof vtk - 1 + 314432 + 1, NULL, 0);
+        free(v);
+    }
+    free(h), free(m), free(t);
+    check(ok, "volume_real_rebuilt", "data/*.nrrd inflated (zlib) and laid out as headsq.nhdr + .raw, "
+          "HeadMRVolume.mhd + .raw, ironProt.vtk");
+    /* With the originals at hand: the rebuilt files are the same bytes. */
+    static const char *const names[] = {"headsq.nhdr", "headsq.raw", "HeadMRVolume.mhd", "HeadMRVolume.raw",
+                                        "ironProt.vtk"};
+    struct stat st;
+    char o[600];
+    snprintf(o, sizeof o, "%s/headsq.raw", shared);
+    if (stat(o, &st) == 0) {
+        int same = 0;
+        for (int i = 0; i < 5; i++) {
+            size_t an, bn;
+            snprintf(o, sizeof o, "%s/%s", shared, names[i]);
+            snprintf(p, sizeof p, "%s/%s", dir, names[i]);
+            unsigned char *a = read_all(o, &an), *b = read_all(p, &bn);
+            same += a && b && an == bn && !memcmp(a, b, an);
+            free(a), free(b);
+        }
+        check(same == 5, "volume_real_originals", "%d of 5 rebuilt files equal the originals in %s", same, shared);
+    } else {
+        printf("note volume_real_originals: %s has no originals; the rebuilt files are not compared with them\n",
+               shared);
+    }
+    return dir;
+}
+
 static int shared_path(char *dst, size_t cap, const char *name)
 {
     snprintf(dst, cap, "%s/%s", shared, name);
@@ -439,7 +534,7 @@ static void test_real(void)
     for (int i = 0; i < 3; i++) {
         char hp[512], dp[512];
         if (shared_path(hp, sizeof hp, r[i].file) || shared_path(dp, sizeof dp, r[i].data)) {
-            check(0, "volume_real_file", "%s: not found (SHARED_DATA=%s)", hp, shared);
+            check(0, "volume_real_file", "%s: not found (rebuilt from data/ in %s)", hp, shared);
             continue;
         }
         sf_volume v;
@@ -553,6 +648,34 @@ static void test_real(void)
             }
         }
         sf_volume_free(&v);
+    }
+}
+
+/* The shipped gzip NRRDs read the same voxels and spacing as the rebuilt originals. */
+static void test_shipped(void)
+{
+    static const char *const pairs[3][2] = {{"headsq.nrrd", "headsq.nhdr"}, {"HeadMRVolume.nrrd", "HeadMRVolume.mhd"},
+                                            {"ironProt.nrrd", "ironProt.vtk"}};
+    for (int i = 0; i < 3; i++) {
+        char a[512], b[512];
+        snprintf(a, sizeof a, "data/%s", pairs[i][0]);
+        snprintf(b, sizeof b, "%s/%s", shared, pairs[i][1]);
+        sf_volume va, vb;
+        sf_err e = {""};
+        int ra = sf_volume_load(a, &va, &e), rb = ra ? -1 : sf_volume_load(b, &vb, &e);
+        long diff = -1;
+        if (!ra && !rb) {
+            size_t n = (size_t)va.dims[0] * va.dims[1] * va.dims[2];
+            diff = memcmp(va.dims, vb.dims, sizeof va.dims) || memcmp(va.spacing, vb.spacing, sizeof va.spacing);
+            for (size_t k = 0; !diff && k < n; k++)
+                diff += va.data[k] != vb.data[k];
+        }
+        check(diff == 0, "volume_shipped_same", "%s reads as %s: dims, spacing and every voxel equal %s", a,
+              pairs[i][1], e.msg);
+        if (!ra)
+            sf_volume_free(&va);
+        if (!rb)
+            sf_volume_free(&vb);
     }
 }
 
@@ -1087,7 +1210,12 @@ int main(void)
             return check_exit();
         }
     }
+    char real[300];
+    const char *sd = shared;
+    shared = rebuild_originals(real, sizeof real);
     test_real();
+    test_shipped();
+    shared = sd;
     test_generated();
     test_box_generated();
     test_bad();

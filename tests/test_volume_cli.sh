@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# test_volume_cli.sh BIN SHARED_DATA — `semiframe volume_info` (sanitized build) as a
+# test_volume_cli.sh BIN DATA — `semiframe volume_info` (sanitized build) as a
 # user meets it: --help, a real file, a box read, a synthetic export read back, and
 # bad inputs that must exit 1 with exactly one stderr line naming the input.
 set -uo pipefail
@@ -11,12 +11,14 @@ trap 'rm -rf "$tmp"' EXIT
 "$bin" --help | grep -q '^usage: semiframe volume_info' && pass volume_cli_help "--help prints usage" \
   || fail volume_cli_help "--help gave no usage"
 
-out=$("$bin" "$data/headsq.nhdr" 2>&1); rc=$?
+out=$("$bin" "$data/headsq.nrrd" 2>&1); rc=$?
 [[ $rc == 0 && $out == *"64 x 64 x 93"* && $out == *"0 .. 3926"* ]] \
-  && pass volume_cli_real "headsq.nhdr: exit 0, dims and range printed" \
-  || fail volume_cli_real "headsq.nhdr: rc $rc: $out"
+  && pass volume_cli_real "headsq.nrrd: exit 0, dims and range printed" \
+  || fail volume_cli_real "headsq.nrrd: rc $rc: $out"
 
-out=$("$bin" --box 8,8,8,24,24,24 "$data/headsq.nhdr" 2>&1); rc=$?
+# A raw copy (uint16 kept): a box of it is read row by row.
+"$bin" "$data/headsq.nrrd" --write-nrrd "$tmp/h.nrrd" --type uint16 >/dev/null 2>&1
+out=$("$bin" --box 8,8,8,24,24,24 "$tmp/h.nrrd" 2>&1); rc=$?
 [[ $rc == 0 && $out == *"8192 bytes read"* ]] \
   && pass volume_cli_box "16^3 box of uint16 reads 8192 bytes" || fail volume_cli_box "rc $rc: $out"
 
@@ -42,7 +44,7 @@ for arg in "$tmp/trunc.nrrd" "$tmp/huge.nrrd" "$tmp/missing.mhd" "$tmp/x.unknown
   fi
 done
 # The check must be able to fail: a good file does not pass as bad.
-"$bin" "$data/headsq.nhdr" >/dev/null 2>&1 && ok_good=1 || ok_good=0
+"$bin" "$data/headsq.nrrd" >/dev/null 2>&1 && ok_good=1 || ok_good=0
 ((bad == 0 && ok_good == 1)) && pass volume_cli_bad "$n bad inputs: exit 1, one stderr line naming the input (a good file exits 0)" \
   || fail volume_cli_bad "$bad of $n bad inputs misbehaved (good file exit ok: $ok_good)"
 finish

@@ -220,22 +220,10 @@ int sf_volume_probe(const char *path, sf_volume_info *info, sf_err *err)
     long long size;
     if (open_sized(path, "header", &fd, &size, err))
         return -1;
-    {
-        unsigned char head[1024];
-        size_t hn = size < (long long)sizeof head ? (size_t)size : sizeof head;
-        if (read_at(fd, head, hn, 0, path, err) || choose_format(path, head, hn, &fmt, err)) {
-            close(fd);
-            return -1;
-        }
-    }
-    if (fmt == SF_VOL_DICOM) {
-        close(fd);
-        return sf_dicom_probe(path, 0, info, err);
-    }
-    /* A small first read serves every real header; only a header that does not end
-     * within it is retried with the full limit. */
+    /* A small first read serves every real header (and tells the format); only a
+     * header that does not end within it is retried with the full limit. */
     size_t want = 16384;
-    int rc = -1;
+    int rc = -1, known = 0;
     for (;;) {
         size_t n = size < (long long)want ? (size_t)size : want;
         char *buf = malloc(n ? n : 1);
@@ -244,10 +232,19 @@ int sf_volume_probe(const char *path, sf_volume_info *info, sf_err *err)
             break;
         }
         rc = read_at(fd, buf, n, 0, path, err);
+        if (!rc && !known) {
+            rc = choose_format(path, buf, n, &fmt, err);
+            known = rc == 0;
+            if (known && fmt == SF_VOL_DICOM) {
+                free(buf);
+                close(fd);
+                return sf_dicom_probe(path, 0, info, err);
+            }
+        }
         if (!rc)
             rc = sf_volume_parse_header(fmt, path, buf, n, info, err);
         free(buf);
-        if (rc == 0 || (long long)n == size || want >= SF_VOLUME_MAX_HEADER)
+        if (rc == 0 || !known || (long long)n == size || want >= SF_VOLUME_MAX_HEADER)
             break;
         want = SF_VOLUME_MAX_HEADER;
     }
