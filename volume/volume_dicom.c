@@ -472,11 +472,12 @@ static int slice_step(const char *dir, const series *sr, double *dz, sf_err *err
     double nv[3];
     normal_of(s[0].iop, nv);
     double step = (s[n - 1].pos - s[0].pos) / (n - 1);
-    for (int i = 0; i + 1 < n; i++) {
-        double d = s[i + 1].pos - s[i].pos;
-        if (!(d > 1e-4 * (s[0].ps[0] > 1 ? s[0].ps[0] : 1)))
+    for (int i = 0; i + 1 < n; i++)
+        if (!(s[i + 1].pos - s[i].pos > 1e-4 * (s[0].ps[0] > 1 ? s[0].ps[0] : 1)))
             return sf_err_set(err, "%s: two slices at the same position (%s and %s, %g mm along the normal)", dir,
                               s[i].name, s[i + 1].name, s[i].pos);
+    for (int i = 0; i + 1 < n; i++) {
+        double d = s[i + 1].pos - s[i].pos;
         if (fabs(d - step) > 1e-2 * step)
             return sf_err_set(err, "%s: slice spacing is not even: %g mm between %s and %s, %g mm on average (a "
                               "slice missing?)", dir, d, s[i].name, s[i + 1].name, step);

@@ -52,7 +52,7 @@ case_() {
     echo "FAIL bad-input-$n: $class: $verdict; stderr: $(head -c 300 <<<"$msg")"
     status=1
   fi
-  printf '| %d | %s | `%s` | %s | %s |\n' "$n" "$class" "${shown//|/\\|}" "$code" "$(head -n1 <<<"${msg//|/\\|}" | sed "s|$D/||g")" >>"$table"
+  printf '| %d | %s | `%s` | %s | %s |\n' "$n" "$class" "${shown//|/\\|}" "$code" "$(head -n1 <<<"${msg//|/\\|}" | sed "s|$PWD/||g; s|$D/||g")" >>"$table"
 }
 
 # ---- the judge itself can fail ----
@@ -190,6 +190,43 @@ vcase "in.hex: a comment between vector lines" "in.hex" "sed -i '3i // late comm
 vcase "exp.hex: a blank line" "exp.hex" "sed -i '3i \\' exp.hex && sed -i '3s/.*//' exp.hex"
 vcase "meta.txt: a tree key in a chip set" "meta.txt" "echo 'N 3' >>meta.txt"
 vcase "in.hex: Windows line ends are fine, a NUL byte is not" "in.hex" "sed -i 's/\$/\\r/' exp.hex meta.txt && printf '// in\\r\\n1000000001_00000000_00000000\\r\\n000\\000101101_0000ffff_0000ffff\\r\\n0000000001_00000000_00000000\\r\\n' >in.hex"
+
+# ---- NIfTI and DICOM: semiframe volume_info (and one scene) ----
+N=$D/n
+mkdir -p "$N"
+# put FILE OFFSET PRINTF-BYTES: overwrite bytes of a file in place
+put() { printf "$3" | dd of="$1" bs=1 seek="$2" conv=notrunc 2>/dev/null; }
+nii() { "$volinfo" --synth ramp:a=1,b=3,c=9,d=13 --size 3x3x3 --write-nifti "$1" --type uint8 >/dev/null 2>&1; }
+nii "$N/good.nii"
+head -c 378 "$N/good.nii" >"$N/trunc.nii";                 case_ "NIfTI: truncated voxel data" "$N/trunc.nii" "$volinfo" "$N/trunc.nii"
+head -c 100 "$N/good.nii" >"$N/short.nii";                 case_ "NIfTI: header cut at 100 bytes" "$N/short.nii" "$volinfo" "$N/short.nii"
+cp "$N/good.nii" "$N/dim0.nii"; put "$N/dim0.nii" 40 '\x09\x00'; case_ "NIfTI: dim[0] 9" "$N/dim0.nii" "$volinfo" "$N/dim0.nii"
+cp "$N/good.nii" "$N/fourd.nii"; put "$N/fourd.nii" 40 '\x04\x00'; put "$N/fourd.nii" 48 '\x02\x00'
+case_ "NIfTI: 4-D data (2 volumes)" "$N/fourd.nii" "$volinfo" "$N/fourd.nii"
+cp "$N/good.nii" "$N/dt.nii"; put "$N/dt.nii" 70 '\x03\x00';  case_ "NIfTI: unknown datatype" "$N/dt.nii" "$volinfo" "$N/dt.nii"
+cp "$N/good.nii" "$N/f64.nii"; put "$N/f64.nii" 70 '\x40\x00\x40\x00'; case_ "NIfTI: datatype FLOAT64" "$N/f64.nii" "$volinfo" "$N/f64.nii"
+cp "$N/good.nii" "$N/nan.nii"; put "$N/nan.nii" 84 '\x00\x00\xc0\x7f'; case_ "NIfTI: NaN spacing (pixdim)" "$N/nan.nii" "$volinfo" "$N/nan.nii"
+cp "$N/good.nii" "$N/huge.nii"; put "$N/huge.nii" 42 '\x30\x75\x30\x75\x30\x75'
+case_ "NIfTI: 30000^3 voxels in a 379-byte file" "$N/huge.nii" "$volinfo" "$N/huge.nii"
+cp "$N/good.nii" "$N/pair.nii"; put "$N/pair.nii" 345 'i';  case_ "NIfTI: two-file header (ni1)" "$N/pair.nii" "$volinfo" "$N/pair.nii"
+nii "$N/good.nii.gz"; head -c 60 "$N/good.nii.gz" >"$N/cut.nii.gz"; printf 'garbage!' >>"$N/cut.nii.gz"
+case_ "NIfTI: corrupt gzip stream" "$N/cut.nii.gz" "$volinfo" "$N/cut.nii.gz"
+cp "$N/good.nii" "$N/lies.nrrd";                           case_ "NIfTI content named .nrrd (a lying extension)" "$N/lies.nrrd" "$volinfo" "$N/lies.nrrd"
+dcm() { "$volinfo" --synth ramp:a=1,b=3,c=9,d=13 --size 3x3x4 --write-dicom "$1" --type uint16 >/dev/null 2>&1; }
+mkdir -p "$N/empty";                                       case_ "DICOM: empty directory" "$N/empty" "$volinfo" "$N/empty"
+mkdir -p "$N/text"; printf 'not dicom\n' >"$N/text/a.txt"; case_ "DICOM: a directory without DICOM files" "$N/text" "$volinfo" "$N/text"
+dcm "$N/mixed"; dcm "$N/other"; mv "$N/other/slice_0001.dcm" "$N/mixed/x_0001.dcm"
+case_ "DICOM: two series in one directory" "$N/mixed" "$volinfo" "$N/mixed"
+dcm "$N/gap"; rm "$N/gap/slice_0001.dcm";                  case_ "DICOM: a slice missing (uneven spacing)" "$N/gap" "$volinfo" "$N/gap"
+dcm "$N/dup"; cp "$N/dup/slice_0002.dcm" "$N/dup/slice_0002b.dcm"; case_ "DICOM: two slices at the same position" "$N/dup" "$volinfo" "$N/dup"
+dcm "$N/s"; head -c 900 "$N/s/slice_0000.dcm" >"$N/trunc.dcm"; case_ "DICOM: truncated file" "$N/trunc.dcm" "$volinfo" "$N/trunc.dcm"
+cp "$N/s/slice_0000.dcm" "$N/big.dcm"; perl -pi -e 's/\x10\x00\x10\x00PN\x00\x00/\x10\x00\x10\x00UT\x00\x00/' "$N/big.dcm"
+case_ "DICOM: an element claiming more bytes than the file has" "$N/big.dcm" "$volinfo" "$N/big.dcm"
+cp "$N/s/slice_0000.dcm" "$N/b32.dcm"; perl -pi -e 's/\x28\x00\x00\x01US\x02\x00\x10\x00/\x28\x00\x00\x01US\x02\x00\x20\x00/' "$N/b32.dcm"
+case_ "DICOM: BitsAllocated 32" "$N/b32.dcm" "$volinfo" "$N/b32.dcm"
+cp "$N/s/slice_0000.dcm" "$N/lies.vtk";                    case_ "DICOM content named .vtk (a lying extension)" "$N/lies.vtk" "$volinfo" "$N/lies.vtk"
+printf '[volume]\nfile = nan.nii\n[transfer]\ncolor = 0 1 1 1\ncolor = 1 1 1 1\nalpha = 0 0\nalpha = 1 0.5\n[image]\nwidth = 16\nheight = 16\n' >"$N/nan.ini"
+case_ "scene: its NIfTI volume has a NaN spacing" "nan.nii" "$render" "$N/nan.ini" --out "$N/out"
 
 echo "(table of $n cases written to $table)"
 exit $status
