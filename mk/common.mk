@@ -119,7 +119,7 @@ deps-c:
 deps-hdl:
 	@scripts/deps.sh hdl
 
-DEPS_ALL := c hdl synth fuzz mpi plot waves valgrind install cocotb
+DEPS_ALL := c hdl synth fuzz mpi plot waves valgrind install cocotb teem
 
 # Verilator: one thin C++ main over C; the C library is linked in as an archive.
 VERILATOR   := verilator

@@ -37,3 +37,10 @@ bench-volume: $(BIN)/semiframe-volume_info
 	echo "box 128^3 of the raw NRRD:"; { time nice $$b --box 64,64,64,192,192,192 $$d/ml.nrrd | grep box; } 2>&1; \
 	rm -rf $$d
 HELP_LINES += "make bench-volume             reader throughput: 256^3 float NRRD raw/gzip load, 128^3 box read"
+
+# teem's NRRD reader against this one (not a test: the evidence for docs/volumes.md, "teem").
+.PHONY: eval-teem
+eval-teem: $(BIN)/semiframe-volume_info-san | deps-fuzz
+	@scripts/deps.sh teem
+	@tests/teem/eval_teem.sh $(or $(TEEM_FUZZ_SECS),60)
+HELP_LINES += "make eval-teem               teem's NRRD reader on features, bad inputs and a fuzz smoke (report on stdout)"
