@@ -54,6 +54,10 @@ static int tag_text(const sf_dcm *d, unsigned g, unsigned e, char *buf, size_t c
     size_t l = strlen(buf);
     while (l && (buf[l - 1] == ' ' || buf[l - 1] == '\0'))
         buf[--l] = '\0';
+    /* Values reach one-line messages: no control bytes. */
+    for (char *q = buf; *q; q++)
+        if ((unsigned char)*q < 0x20 || (unsigned char)*q >= 0x7f)
+            *q = '?';
     return (size_t)n >= cap ? -2 : 0;
 }
 
