@@ -217,7 +217,7 @@ static const key_def keys[] = {
     {"scene", "name", K_NAME, OFF(name), 0, 0, NULL, "scene name",
      "output folder name: letters, digits, `-_.` (default: the file's base name)"},
     {"volume", "file", K_SPECIAL, 0, 0, 0, NULL, "volume file",
-     "a volume file (.nrrd .nhdr .mhd .mha .vtk, or raw with `raw_dims`/`raw_type`), relative to the scene file's folder; `$SHARED_DATA/x` reads from the `SHARED_DATA` environment variable (docs/install.md)"},
+     "a volume file (.nrrd .nhdr .mhd .mha .vtk .nii .nii.gz .dcm, a DICOM series directory, or raw with `raw_dims`/`raw_type`; docs/volumes.md), relative to the scene file's folder (the shipped scenes read `../data/`); `$SHARED_DATA/x` reads from the `SHARED_DATA` environment variable (docs/install.md)"},
     {"volume", "synthetic", K_SPECIAL, 0, 0, 0, NULL, "synthetic volume",
      "`marschner-lobb`, `shepp-logan`, `shells`, `ramp` (volume/sf_synth.h), with `size`"},
     {"volume", "size", K_INT3, OFF(size), 2, SF_SCENE_MAX_DIM, NULL, "synthetic volume size",

@@ -85,8 +85,10 @@ echo
 echo "## 3. libFuzzer on teem's nrrdRead, ${secs} s (limits as make fuzz)"
 echo
 execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$B/fuzz.log" | tail -n1)
+[[ -n $execs ]] || execs=$(sed -n 's/^#\([0-9]*\).*/\1/p' "$B/fuzz.log" | tail -n1)
 if ((frc == 0)); then echo "clean: ${execs:-?} executions"
 else
   echo "stopped after ${execs:-?} executions: $(grep -m1 -E 'ERROR|SUMMARY' "$B/fuzz.log" | sed 's/==[0-9]*==//' | cut -c1-160)"
-  grep -m1 -E '^    #[0-9]+ .* in [a-zA-Z_]*nrrd|^    #[0-9]+ .* in _nrrd|^    #[0-9]+ .* in air' "$B/fuzz.log" | sed 's/(.*//' | cut -c1-160
+  echo
+  echo "first frames in teem: $(grep -E '^    #[0-9]+ .* in [a-zA-Z_]+ \(/(usr/)?lib/libteem' "$B/fuzz.log" | head -3 | sed 's/.* in \([a-zA-Z_]*\) .*/\1/' | tr '\n' ' ')"
 fi
