@@ -5,7 +5,7 @@
 #   util      errors, files, clocks, option parsing, the check reporter
 #   cmodel    the chip's arithmetic, frames, k-d hierarchy, tree, background composite
 #   vectors   test-vector sets of the chip and of trees: reader, writer, scenarios
-#   volume    volume files in (NRRD, MetaImage, VTK, raw) and out, synthetic volumes
+#   volume    volume files in (NRRD, MetaImage, VTK, raw, NIfTI, DICOM) and out, synthetic volumes
 #   renderer  the ray caster: blocks, cameras, transfer functions, quantization
 #   scene     scene files and the one pipeline every program runs, its outputs
 #   study     measurements over the pipeline: the speed-for-accuracy study, the renderer benchmark
