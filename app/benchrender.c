@@ -26,10 +26,10 @@
 static struct {
     const char *data, *outdir, *only, *config;
     int size, image, repeats, threads, brick, progress;
-} bo = {"../shared/data", "build/bench", NULL, NULL, 256, 512, 3, 1, 0, 0};
+} bo = {"data", "build/bench", NULL, NULL, 256, 512, 3, 1, 0, 0};
 
 static const sf_opt opts[] = {
-    {"data", 0, SF_OPT_STR, &bo.data, "DIR", "sample volumes (headsq.nhdr); default ../shared/data", 0, 0, NULL},
+    {"data", 0, SF_OPT_STR, &bo.data, "DIR", "sample volumes (headsq.nrrd); default data (the shipped ones)", 0, 0, NULL},
     {"size", 0, SF_OPT_INT, &bo.size, "N", "synthetic volume edge (256)", 2, 1024, NULL},
     {"image", 0, SF_OPT_INT, &bo.image, "N", "image edge in pixels (512)", 1, 8192, NULL},
     {"repeats", 0, SF_OPT_INT, &bo.repeats, "R", "frames timed per configuration, median reported (3)", 1, 100, NULL},
@@ -261,7 +261,7 @@ int main(int argc, char **argv)
             }
         } else {
             char path[4200];
-            snprintf(path, sizeof path, "%s/headsq.nhdr", data);
+            snprintf(path, sizeof path, "%s/headsq.nrrd", data);
             sf_volume ct;
             if (sf_volume_load(path, &ct, &err)) {
                 fprintf(stderr, "benchrender: %s\n", err.msg);

@@ -17,7 +17,7 @@ HELP_LINES += "make test-extremes-render      ray caster at the extremes: opacit
 # The benchmark: 256^3 synthetic volumes and the CT head into 512x512 (docs/renderer.md).
 BENCH_RENDER_ARGS ?=
 bench-render: $(BIN)/semiframe-benchrender
-	nice $(BIN)/semiframe-benchrender --data $(SHARED_DATA) $(BENCH_RENDER_ARGS)
+	nice $(BIN)/semiframe-benchrender --data data $(BENCH_RENDER_ARGS)
 HELP_LINES += "make bench-render               ms/frame and samples/s of the ray caster, 256^3 -> 512x512"
 
 # Lint: the ray caster's sources also pass -Wpedantic -Wconversion (syntax only, fast).

@@ -28,11 +28,24 @@ out=$("$bin" "$tmp/s.nrrd" 2>&1); rc=$?
   && pass volume_cli_export "synthetic shells written as gzip NRRD and read back; slice PNG written" \
   || fail volume_cli_export "rc $rc: $out"
 
+# NIfTI and DICOM written from the CT head and read back: format, axes, the same range.
+"$bin" "$data/headsq.nrrd" --write-nifti "$tmp/h.nii.gz" --type uint16 --axes LPS >/dev/null 2>&1
+out=$("$bin" "$tmp/h.nii.gz" 2>&1); rc=$?
+[[ $rc == 0 && $out == *"NIfTI-1, uint16, gzip"* && $out == *"axes LPS (from sform)"* && $out == *"0 .. 3926, mean 507.687324"* ]] \
+  && pass volume_cli_nifti "NIfTI-1 .nii.gz stored LPS: read, reoriented, same range and mean" || fail volume_cli_nifti "rc $rc: $out"
+"$bin" "$data/headsq.nrrd" --write-dicom "$tmp/hd" --intercept -1024 >/dev/null 2>&1
+out=$("$bin" "$tmp/hd" 2>&1); rc=$?
+[[ $rc == 0 && $out == *"DICOM, 93 slice files, uint16"* && $out == *"+ -1024"* && $out == *"0 .. 3926, mean 507.687324"* ]] \
+  && pass volume_cli_dicom "a 93-file DICOM series with Rescale Intercept -1024: same range and mean" || fail volume_cli_dicom "rc $rc: $out"
+
 # Bad inputs: exit 1, one line on stderr, naming the input.
 printf 'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 4 4\nencoding: raw\n\nshort' >"$tmp/trunc.nrrd"
 printf 'NRRD0004\ntype: uchar\ndimension: 3\nsizes: 100000 100000 100000\nencoding: raw\n\n' >"$tmp/huge.nrrd"
+head -c 500 "$tmp/hd/slice_0000.dcm" >"$tmp/cut.dcm"; mkdir -p "$tmp/nodcm"
+"$bin" "$data/headsq.nrrd" --write-nifti "$tmp/h.nii" --type uint16 >/dev/null 2>&1; head -c 1000 "$tmp/h.nii" >"$tmp/cut.nii"
 n=0 bad=0
-for arg in "$tmp/trunc.nrrd" "$tmp/huge.nrrd" "$tmp/missing.mhd" "$tmp/x.unknown" "$tmp/trunc.nrrd:4x4x4:int64"; do
+for arg in "$tmp/trunc.nrrd" "$tmp/huge.nrrd" "$tmp/missing.mhd" "$tmp/x.unknown" "$tmp/trunc.nrrd:4x4x4:int64" \
+           "$tmp/cut.nii" "$tmp/cut.dcm" "$tmp/nodcm"; do
   n=$((n + 1))
   err=$("$bin" "$arg" 2>&1 >/dev/null); rc=$?
   name=$(basename "${arg%%:*}")
