@@ -19,7 +19,9 @@ lint-volume: | deps-c
 	@if command -v clang >/dev/null; then \
 	  for f in $(wildcard volume/*.c) $(wildcard tests/test_volume*.c); do \
 	    clang $(CSTD) $(WARN) $(ALL_INC) -Itests $(PKG_CFLAGS) -fsyntax-only $$f || exit 1; done; \
-	  echo "lint-volume: gcc and clang -Wall -Wextra -Werror clean"; \
+	  for f in $(wildcard volume/*.cpp); do \
+	    clang++ -std=c++14 $(CXXWARN) $(ALL_INC) $(GDCM_CFLAGS) -fsyntax-only $$f || exit 1; done; \
+	  echo "lint-volume: gcc and clang -Wall -Wextra -Werror clean (C and the C++ shim)"; \
 	else echo "lint-volume: gcc -Wall -Wextra -Werror clean (clang not installed)"; fi
 
 # Reader throughput on a 256^3 float32 Marschner-Lobb volume (not a test): generate,

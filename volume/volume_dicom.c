@@ -252,7 +252,7 @@ static int open_checked(const char *label, const unsigned char *buf, size_t len,
     char msg[256] = "";
     if (sf_dicom_guard(label, buf, len, &lay, err))
         return -1;
-    sf_dcm *d = sf_dcm_open(NULL, buf, len, 0, msg, sizeof msg);
+    sf_dcm *d = sf_dcm_open(buf, len, 0, msg, sizeof msg);
     if (!d)
         return sf_err_set(err, "%s: %s", label, msg);
     memset(h, 0, sizeof *h);
@@ -283,7 +283,7 @@ static int open_checked(const char *label, const unsigned char *buf, size_t len,
         return 0;
     }
     /* Compressed: GDCM's decoders (JPEG, JPEG-LS, JPEG 2000, RLE). */
-    d = sf_dcm_open(NULL, buf, len, 1, msg, sizeof msg);
+    d = sf_dcm_open(buf, len, 1, msg, sizeof msg);
     if (!d)
         return sf_err_set(err, "%s: %s", label, msg);
     int dims[3], bits, is_signed, samples;

@@ -45,21 +45,15 @@ static void say(char *msg, size_t cap, const char *what)
         std::snprintf(msg, cap, "%s", what);
 }
 
-extern "C" sf_dcm *sf_dcm_open(const char *path, const void *buf, size_t len, int want_pixels, char *msg,
-                               size_t cap)
+extern "C" sf_dcm *sf_dcm_open(const void *buf, size_t len, int want_pixels, char *msg, size_t cap)
 {
     try {
         quiet();
         sf_dcm *d = new sf_dcm;
-        std::istringstream is;
-        if (!path)
-            is.str(std::string(static_cast<const char *>(buf), len));
+        std::istringstream is(std::string(static_cast<const char *>(buf), len));
         if (want_pixels) {
             gdcm::ImageReader r;
-            if (path)
-                r.SetFileName(path);
-            else
-                r.SetStream(is);
+            r.SetStream(is);
             if (!r.Read()) {
                 delete d;
                 say(msg, cap, "GDCM cannot read it as a DICOM image");
@@ -86,10 +80,7 @@ extern "C" sf_dcm *sf_dcm_open(const char *path, const void *buf, size_t len, in
             d->have_px = true;
         } else {
             gdcm::Reader r;
-            if (path)
-                r.SetFileName(path);
-            else
-                r.SetStream(is);
+            r.SetStream(is);
             std::set<gdcm::Tag> skip;
             if (!r.ReadUpToTag(gdcm::Tag(0x7fe0, 0x0010), skip)) {
                 delete d;

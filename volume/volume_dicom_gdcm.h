@@ -3,8 +3,9 @@
  * slice. Everything that decides anything (which tags, their meaning, sorting,
  * checks, conversion) is C, in volume_dicom.c.
  *
- * Messages written into msg are GDCM's or the shim's, without the file name (the C
- * caller prefixes it). No function throws: every C++ exception is caught here.
+ * Messages written into msg are the shim's, without the file name (the C caller
+ * prefixes it); GDCM's own warnings and errors on stderr are switched off. No function
+ * throws: every C++ exception is caught here.
  */
 #ifndef SF_VOLUME_DICOM_GDCM_H
 #define SF_VOLUME_DICOM_GDCM_H
@@ -17,9 +18,10 @@ extern "C" {
 
 typedef struct sf_dcm sf_dcm; /* one file as GDCM read it */
 
-/* Read path, or (path NULL) the len bytes at buf. want_pixels: also decode the pixel
- * data (any transfer syntax GDCM decodes); else stop before it. NULL on failure. */
-sf_dcm *sf_dcm_open(const char *path, const void *buf, size_t len, int want_pixels, char *msg, size_t cap);
+/* Read the len bytes at buf (a whole file, already checked by volume_dicom_guard.c).
+ * want_pixels: also decode the pixel data (any transfer syntax GDCM decodes); else stop
+ * before it. NULL on failure. */
+sf_dcm *sf_dcm_open(const void *buf, size_t len, int want_pixels, char *msg, size_t cap);
 /* The value of tag (group,element) as GDCM's StringFilter gives it (binary numbers in
  * decimal, several values separated by '\\'). Returns its length in bytes (at most
  * cap-1 of them copied, NUL-terminated), or -1 when the file does not have the tag. */
