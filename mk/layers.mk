@@ -6,7 +6,7 @@
 #   cmodel    the chip's arithmetic, frames, k-d hierarchy, tree, background composite
 #   vectors   test-vector sets of the chip and of trees: reader, writer, scenarios
 #   fault     gate-level netlists, stuck-at faults and their simulation over vector sets
-#   volume    volume files in (NRRD, MetaImage, VTK, raw) and out, synthetic volumes
+#   volume    volume files in (NRRD, MetaImage, VTK, raw, NIfTI, DICOM) and out, synthetic volumes
 #   renderer  the ray caster: blocks, cameras, transfer functions, quantization
 #   scene     scene files and the one pipeline every program runs, its outputs
 #   study     measurements over the pipeline: the speed-for-accuracy study, the renderer benchmark
