@@ -30,7 +30,8 @@ lint-render: | deps-c
 # The ray loop and the block copy are the renderer's hot code: -O3 (later flags win)
 # buys ~10 % per frame there (docs/renderer.md, "Performance"). Same results: no
 # -ffast-math, IEEE double throughout.
-$(addprefix $(BUILD)/obj/renderer/,raycast.o block.o render_blocks.o camera.o tf.o): OPT += -O3
+$(addprefix $(BUILD)/obj/renderer/,raycast.o raycast_single.o block.o render_blocks.o camera.o tf.o): OPT += -O3
 # sqrt() inline (no errno to set: the results are the same; errno is never read); no SLP
 # vectorizer there: the four-ray lanes are written with explicit vectors.
 $(BUILD)/obj/renderer/raycast.o: OPT += -fno-math-errno -fno-tree-slp-vectorize
+$(BUILD)/obj/renderer/raycast_single.o: OPT += -fno-math-errno -g

@@ -27,7 +27,61 @@ void sf_block_data_free(sf_block_data *b)
     free(b->bx);
     free(b->by);
     free(b->bz);
+    free(b->svox);
+    free(b->sbrick);
     free(b);
+}
+
+/* Precision single: the copy in bricks of the skipping bricks' cells, each with the
+ * voxel layer after it (render_internal.h), made from the copy (the same values and
+ * gradients). A brick is stored when a sample may read it: every brick with
+ * skipping off, the non-empty ones with it on (a lane in an empty brick reads a
+ * live lane's cell). A voxel of a stored brick past the volume's edge or the
+ * copy's gets the nearest one inside (the edge's value is the clamp of i1; past the
+ * copy nothing is read). */
+int sf_block_single_make(const sf_renderer *r, sf_block_data *b)
+{
+    const int B = b->bsize, vs = b->vstride;
+    int E[3];
+    for (int a = 0; a < 3; a++) /* a brick larger than the block is stored as large as the block */
+        E[a] = b->sedge[a];
+    size_t nb = (size_t)b->bdims[0] * (size_t)b->bdims[1] * (size_t)b->bdims[2], nstored = 0;
+    const size_t bfloats = (size_t)E[0] * (size_t)E[1] * (size_t)E[2] * (size_t)vs;
+    b->sbrick = malloc(nb * sizeof *b->sbrick);
+    if (!b->sbrick)
+        return -1;
+    for (size_t i = 0; i < nb; i++) {
+        int keep = !r->o.empty_skip || !b->bempty[i];
+        b->sbrick[i] = keep ? (ptrdiff_t)(nstored++ * bfloats) : -1;
+    }
+    b->svox = malloc((nstored ? nstored : 1) * bfloats * sizeof *b->svox);
+    if (!b->svox)
+        return -1;
+    for (int bz = 0; bz < b->bdims[2]; bz++)
+        for (int by = 0; by < b->bdims[1]; by++)
+            for (int bx = 0; bx < b->bdims[0]; bx++) {
+                size_t id = (size_t)bx + (size_t)b->bdims[0] * ((size_t)by + (size_t)b->bdims[1] * (size_t)bz);
+                if (b->sbrick[id] < 0)
+                    continue;
+                float *dst = b->svox + b->sbrick[id];
+                int bi[3] = {bx, by, bz};
+                ptrdiff_t src[3][1025];
+                for (int a = 0; a < 3; a++)
+                    for (int q = 0; q < E[a]; q++) {
+                        int g = b->lo[a] + bi[a] * B + q, top = b->clo[a] + b->cdims[a] - 1;
+                        top = top < r->dims[a] - 1 ? top : r->dims[a] - 1;
+                        g = g < top ? g : top;
+                        src[a][q] = b->off[a][g - b->clo[a]];
+                    }
+                for (int z = 0; z < E[2]; z++)
+                    for (int y = 0; y < E[1]; y++)
+                        for (int x = 0; x < E[0]; x++) {
+                            const float *s = b->vox + src[0][x] + src[1][y] + src[2][z];
+                            memcpy(dst, s, (size_t)vs * sizeof *dst);
+                            dst += vs;
+                        }
+            }
+    return 0;
 }
 
 /* Central differences (paper eq. 3) at every voxel of the copy, world units:
@@ -235,6 +289,10 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
         nb *= (size_t)b->bdims[a];
     }
     b->bempty = malloc(nb);
+    for (int a = 0; a < 3; a++) { /* precision single's stored brick edge (voxels) */
+        int cells = b->hi[a] - b->lo[a] > 0 ? b->hi[a] - b->lo[a] : 1;
+        b->sedge[a] = (B < cells ? B : cells) + 1;
+    }
     int *tab[3];
     for (int a = 0; a < 3; a++) {
         int cells = b->hi[a] - b->lo[a] > 0 ? b->hi[a] - b->lo[a] : 1;
@@ -298,7 +356,8 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
                             mx = val > mx ? val : mx;
                         }
                     }
-                int be = sf_tf_lut_range_empty(&r->lut, mn, mx);
+                int be = r->single ? sf_tf_lut_range_empty_single(&r->lut, mn, mx)
+                                   : sf_tf_lut_range_empty(&r->lut, mn, mx);
                 b->bempty[(size_t)bx + (size_t)b->bdims[0] * ((size_t)by + (size_t)b->bdims[1] * (size_t)bz)] =
                     (unsigned char)be;
                 /* Gradients are read only where the opacity is not zero, i.e. at the
@@ -323,6 +382,10 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
         make_gradients(b, &gt, q0, q1);
     }
     grad_tabs_free(&gt);
+    if (r->single && b->nonempty_box && sf_block_single_make(r, b)) {
+        sf_block_data_free(b);
+        return sf_err_set(err, "block %d: out of memory for the single-precision copy", block);
+    }
     if (!b->nonempty_box) {
         b->empty = 1;
     } else if (r->o.mode == SF_MODE_Z) {
@@ -338,7 +401,8 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
                 }
         b->empty = !(mn < r->o.isovalue && mx >= r->o.isovalue);
     } else {
-        b->empty = sf_tf_lut_range_empty(&r->lut, b->fmin, b->fmax);
+        b->empty = r->single ? sf_tf_lut_range_empty_single(&r->lut, (float)b->fmin, (float)b->fmax)
+                             : sf_tf_lut_range_empty(&r->lut, b->fmin, b->fmax);
     }
     *out = b;
     return 0;

@@ -135,46 +135,11 @@ static int clip_box(const sf_block_data *b, const double ov[3], const double dv[
     return lo <= hi;
 }
 
-/* Ray parameter where the ray leaves the cube of empty bricks around the brick
- * holding cell c (the brick itself and every brick within bdist-1 of it, clipped to
- * the block; idv = 1/dv, 0 for an axis the ray does not move along). */
-static inline double brick_exit(const sf_block_data *b, const int c[3], size_t brick, const double ov[3],
-                                const double dv[3], const double idv[3], int extra)
-{
-    double te = INFINITY;
-    int reach = b->bdist[brick] - 1 + extra, B = b->bsize;
-    for (int a = 0; a < 3; a++) {
-        if (dv[a] == 0.0)
-            continue;
-        int bi = b->bix[a][c[a] - b->lo[a]], plane;
-        if (dv[a] > 0.0) {
-            plane = b->lo[a] + (bi + reach + 1) * B;
-            plane = plane < b->hi[a] ? plane : b->hi[a];
-        } else {
-            plane = b->lo[a] + (bi - reach) * B;
-            plane = plane > b->lo[a] ? plane : b->lo[a];
-        }
-        double t = ((double)plane - ov[a]) * idv[a];
-        te = t < te ? t : te;
-    }
-    return te;
-}
-
-/* floor() without the libm call (x may be negative; |x| < 2^62 here). */
-static inline double fast_floor(double x)
-{
-    double t = (double)(long long)x;
-    return t > x ? t - 1.0 : t;
-}
-
-/* One ray's owned run of lattice points [k0, k1] through a block, in voxel
- * coordinates (idv = 1/dv, 0 for an axis the ray does not move along). */
-typedef struct ray_span {
-    double ov[3], dv[3], idv[3];
-    double d[3]; /* unit direction, world */
-    double tb, step;
-    long long k0, k1;
-} ray_span;
+/* The leap target and floor are shared with the single-precision march
+ * (render_internal.h). */
+#define brick_exit sf_brick_exit
+#define fast_floor sf_fast_floor
+typedef sf_ray_span ray_span;
 
 enum { MARCH_GENERIC, MARCH_VALUE, MARCH_VALUE_GRADIENT };
 
@@ -343,6 +308,12 @@ static int ray_narrow(const sf_block_data *b, const sf_view *v, ray_span *rs)
     rs->k0 = k0;
     rs->k1 = k1;
     return 1;
+}
+
+int sf_ray_span_make(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, sf_ray_span *rs,
+                     sf_render_stats *st)
+{
+    return ray_begin(r, b, v, x, y, rs, st) && ray_narrow(b, v, rs);
 }
 
 /* Isosurface mode: the first lattice interval whose values straddle the isovalue. */

@@ -112,6 +112,8 @@ static int check_opts(const sf_render_opts *o, sf_err *err)
         return sf_err_set(err, "znear %g zfar %g: need zfar > znear (or both 0 for auto)", o->znear, o->zfar);
     if (o->brick < 1 || o->brick > 1024)
         return sf_err_set(err, "brick %d: must be 1..1024 voxels", o->brick);
+    if (o->precision != SF_PRECISION_DOUBLE && o->precision != SF_PRECISION_SINGLE)
+        return sf_err_set(err, "precision %d: must be double (0) or single (1)", (int)o->precision);
     if (o->threads < 0 || o->threads > 1024)
         return sf_err_set(err, "threads %d: must be 0..1024 (0 = all CPUs)", o->threads);
     for (int a = 0; a < 3; a++)
@@ -169,6 +171,12 @@ int sf_renderer_new(const sf_volume *v, const sf_tf *tf, const sf_render_opts *o
     r->gref_inv = 1.0 / r->o.gradient_ref;
     r->need_grad = r->o.shading || r->o.gradient_opacity;
     r->simd_avx2 = sf_cpu_avx2() && !getenv("SF_RENDER_NO_AVX2");
+    r->tile[0] = r->tile[1] = TILE;
+    if (getenv("SF_TILE_EXP"))
+        sscanf(getenv("SF_TILE_EXP"), "%dx%d", &r->tile[0], &r->tile[1]);
+    /* precision single covers the lean volume-mode march (raycast_single.c) */
+    r->single = r->o.precision == SF_PRECISION_SINGLE && r->o.mode == SF_MODE_VOLUME &&
+                r->o.interp == SF_INTERP_TRILINEAR && r->o.classify == SF_CLASSIFY_POST && !r->o.gradient_opacity;
     sf_tf_color(tf, r->o.isovalue, r->iso_rgb);
     r->shade.ka = r->o.ka;
     r->shade.kd = r->o.kd;
@@ -297,8 +305,22 @@ static void *worker(void *p)
         sf_fframe *f = &j->frames[blk];
         const sf_block_data *b = j->bds[blk];
         int x0 = j->item_x0[it], y0 = j->item_y0[it];
-        int x1 = x0 + TILE < f->rect[2] ? x0 + TILE : f->rect[2];
-        int y1 = y0 + TILE < f->rect[3] ? y0 + TILE : f->rect[3];
+        const int TW = j->r->tile[0], TH = j->r->tile[1];
+        int x1 = x0 + TW < f->rect[2] ? x0 + TW : f->rect[2];
+        int y1 = y0 + TH < f->rect[3] ? y0 + TH : f->rect[3];
+        if (j->r->single) { /* 4x2 groups of pixels, eight rays a vector */
+            for (int y = y0; y < y1; y += 2)
+                for (int x = x0; x < x1; x += 4) {
+                    int nx = x1 - x < 4 ? x1 - x : 4, ny = y + 1 < y1 ? 2 : 1;
+                    double *px[8];
+                    for (int q = 0; q < 8; q++)
+                        px[q] = q % 4 < nx && q / 4 < ny ? sf_fframe_pixel(f, x + q % 4, y + q / 4) : NULL;
+                    sf_cast_oct(j->r, b, j->view, x, y, nx, ny, px, st);
+                }
+            atomic_fetch_add(&j->done, 1);
+            progress(j, 0);
+            continue;
+        }
         for (int y = y0; y < y1; y += 2)
             for (int x = x0; x < x1; x += 2) {
                 int nx = x + 1 < x1 ? 2 : 1, ny = y + 1 < y1 ? 2 : 1;
@@ -424,7 +446,8 @@ int sf_render_blocks(sf_renderer *r, const sf_camera *c, const unsigned char *ke
             wb[a] = (double)bd->shi[a] * r->sp[a];
         }
         sf_view_rect(&view, wa, wb, f->rect);
-        nitems += ((f->rect[3] - f->rect[1] + TILE - 1) / TILE) * ((f->rect[2] - f->rect[0] + TILE - 1) / TILE);
+        nitems += ((f->rect[3] - f->rect[1] + r->tile[1] - 1) / r->tile[1]) *
+                  ((f->rect[2] - f->rect[0] + r->tile[0] - 1) / r->tile[0]);
     }
     if (rc) {
         for (int b = 0; b < r->nblocks; b++)
@@ -443,8 +466,8 @@ int sf_render_blocks(sf_renderer *r, const sf_camera *c, const unsigned char *ke
         for (int b = 0; b < r->nblocks; b++) {
             if (!frames[b].px)
                 continue;
-            for (int y = frames[b].rect[1]; y < frames[b].rect[3]; y += TILE)
-                for (int x = frames[b].rect[0]; x < frames[b].rect[2]; x += TILE) {
+            for (int y = frames[b].rect[1]; y < frames[b].rect[3]; y += r->tile[1])
+                for (int x = frames[b].rect[0]; x < frames[b].rect[2]; x += r->tile[0]) {
                     j.item_block[it] = b;
                     j.item_x0[it] = x;
                     j.item_y0[it++] = y;

@@ -25,12 +25,17 @@ typedef struct sf_tf_lut {
                                entry n repeats entry n-1, so a lookup may always
                                read entries i and i+1 */
     int *nonzero;           /* n+1 prefix counts of entries with opacity > 0 */
+    float *frgba;           /* the same entries rounded to float (precision single) */
+    float d0f, scalef;      /* d0 and scale rounded to float (precision single) */
 } sf_tf_lut;
 
 int sf_tf_lut_build(const sf_tf *tf, int n, sf_tf_lut *lut, sf_err *err);
 void sf_tf_lut_free(sf_tf_lut *lut);
 /* 1 when every value in [lo, hi] classifies to zero opacity. */
 int sf_tf_lut_range_empty(const sf_tf_lut *lut, double lo, double hi);
+/* The same test for precision single's lookup (x = (v - d0f) * scalef in float). A
+ * single-precision renderer judges its bricks and blocks with it. */
+int sf_tf_lut_range_empty_single(const sf_tf_lut *lut, float lo, float hi);
 
 static inline void sf_lut_index(const sf_tf_lut *lut, double v, int *i, double *f)
 {
@@ -113,6 +118,17 @@ typedef struct sf_block_data {
                                empty, which a ray may leap across in one jump */
     double fmin, fmax;      /* value range of the footprint of the whole block */
     int empty;              /* sf_render_block_is_empty */
+    /* Precision single: the copy again, in bricks of the skipping bricks' cells (edge
+     * bsize, aligned at lo) each stored with one more voxel a side (E = sedge
+     * voxels an axis, x fastest, vstride floats a voxel), so the eight corners of any
+     * cell of the brick sit at fixed displacements from its first corner and (x0, x1)
+     * are adjacent. sbrick[brick] is the float offset of a brick's data, or -1 for a
+     * brick with skipping on that is empty (never read: the emptiness test and the
+     * base offset are one load). Voxels past the volume's edge hold the edge's value
+     * (the clamp i1 = min(i0 + 1, N-1)). */
+    float *svox;
+    ptrdiff_t *sbrick;
+    int sedge[3];           /* E per axis: min(bsize, the block's cells) + 1 */
 } sf_block_data;
 
 struct sf_renderer {
@@ -138,6 +154,10 @@ struct sf_renderer {
                                    b's lattice by (b+1) times this,
                                    the deliberately wrong variant of the decomposition test */
     int test_skip_extra;        /* tests only: leap this many bricks too far (wrong skipping) */
+    int tile[2];                /* work items: tiles of this many pixels (x, y) */
+    int single;                 /* precision single and a setting it covers: sf_cast_oct */
+    int test_coarse_weights;    /* tests only: single precision with the trilinear weights
+                                   rounded to 1/256 (a variant that breaks the error bound) */
     int simd_avx2;              /* the quad march's AVX2 build may run here: the CPU has AVX2
                                    and SF_RENDER_NO_AVX2 is not set in the environment (the
                                    baseline build gives the same bits; the switch is there to
@@ -165,6 +185,52 @@ void sf_view_ray(const sf_view *v, int x, int y, double o[3], double d[3]);
  * whole image when part of the box is not in front of a perspective eye. */
 void sf_view_rect(const sf_view *v, const double a[3], const double b[3], int rect[4]);
 
+/* One ray's owned run of lattice points [k0, k1] through a block, in voxel
+ * coordinates (idv = 1/dv, 0 for an axis the ray does not move along). */
+typedef struct sf_ray_span {
+    double ov[3], dv[3], idv[3];
+    double d[3]; /* unit direction, world */
+    double tb, step;
+    long long k0, k1;
+} sf_ray_span;
+
+/* The ray of pixel (x, y) against block b: its set-up and its owned run (raycast.c,
+ * ray_begin and ray_narrow). 0: the block owns none of its lattice points. */
+int sf_ray_span_make(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, sf_ray_span *rs,
+                     sf_render_stats *st);
+
+/* floor() without the libm call (x may be negative; |x| < 2^62 here). */
+static inline double sf_fast_floor(double x)
+{
+    double t = (double)(long long)x;
+    return t > x ? t - 1.0 : t;
+}
+
+/* Ray parameter where the ray leaves the cube of empty bricks around the brick
+ * holding cell c (the brick itself and every brick within bdist-1 of it, clipped to
+ * the block; idv = 1/dv, 0 for an axis the ray does not move along). */
+static inline double sf_brick_exit(const sf_block_data *b, const int c[3], size_t brick, const double ov[3],
+                                   const double dv[3], const double idv[3], int extra)
+{
+    double te = INFINITY;
+    int reach = b->bdist[brick] - 1 + extra, B = b->bsize;
+    for (int a = 0; a < 3; a++) {
+        if (dv[a] == 0.0)
+            continue;
+        int bi = b->bix[a][c[a] - b->lo[a]], plane;
+        if (dv[a] > 0.0) {
+            plane = b->lo[a] + (bi + reach + 1) * B;
+            plane = plane < b->hi[a] ? plane : b->hi[a];
+        } else {
+            plane = b->lo[a] + (bi - reach) * B;
+            plane = plane > b->lo[a] ? plane : b->lo[a];
+        }
+        double t = ((double)plane - ov[a]) * idv[a];
+        te = t < te ? t : te;
+    }
+    return te;
+}
+
 /* Cast the ray of pixel (x, y) through block b; out gets the four lanes. */
 void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, double out[4],
                  sf_render_stats *st);
@@ -176,6 +242,14 @@ void sf_cast_ray(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
 int sf_cpu_avx2(void);
 void sf_cast_quad(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, int nx, int ny,
                   double *out[4], sf_render_stats *st);
+
+/* Precision single (r->single): the 4x2 pixels (x, y) .. (x+nx-1, y+ny-1), nx in
+ * 1..4, ny in 1..2, in 8 float lanes; out[j] is pixel (x + j % 4, y + j / 4). Each
+ * ray's result depends on that ray alone (raycast_single.c). */
+void sf_cast_oct(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, int nx, int ny,
+                 double *out[8], sf_render_stats *st);
+/* Make the single-precision copy of block b (svox, sbrick) from its copy. */
+int sf_block_single_make(const sf_renderer *r, sf_block_data *b);
 
 static inline void sf_render_stats_add(sf_render_stats *a, const sf_render_stats *b)
 {

@@ -101,6 +101,7 @@ void sf_camera_kd_fronts(const sf_camera *c, const sf_kd *kd, const int dims[3],
 
 typedef enum { SF_INTERP_TRILINEAR = 0, SF_INTERP_NEAREST = 1 } sf_interp;
 typedef enum { SF_CLASSIFY_POST = 0, SF_CLASSIFY_PRE = 1 } sf_classify;
+typedef enum { SF_PRECISION_DOUBLE = 0, SF_PRECISION_SINGLE = 1 } sf_precision;
 
 /* Every knob of the renderer. sf_render_opts_default() fills the defaults given here;
  * a scene's keys default to them (scene/sf_scene.c). */
@@ -136,6 +137,14 @@ typedef struct sf_render_opts {
     int volume_dims[3];       /* the full volume's dims when the sf_volume passed in is a
                                  sub-box (v->lo != 0); zeros = the volume is whole */
     int progress;             /* print a progress line to stderr (the program decides) */
+    sf_precision precision;   /* double (default): IEEE double sampling, classification and
+                                 compositing, the ground truth's arithmetic. single: float
+                                 weights, reconstruction, tables, shading and compositing,
+                                 eight rays a vector (docs/error-model.md bounds the
+                                 difference); applies to trilinear post-classified volume
+                                 mode without gradient opacity, every other setting renders
+                                 in double. Thread count, blocks and skipping never change a
+                                 bit in either precision (double) */
 } sf_render_opts;
 
 void sf_render_opts_default(sf_render_opts *o);

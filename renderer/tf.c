@@ -143,6 +143,15 @@ int sf_tf_lut_build(const sf_tf *tf, int n, sf_tf_lut *lut, sf_err *err)
         lut->nonzero[i + 1] = lut->nonzero[i] + (e[3] > 0.0);
     }
     memcpy(lut->rgba + 4 * (size_t)n, lut->rgba + 4 * ((size_t)n - 1), 4 * sizeof *lut->rgba);
+    lut->frgba = malloc(((size_t)n + 1) * 4 * sizeof *lut->frgba);
+    if (!lut->frgba) {
+        sf_tf_lut_free(lut);
+        return sf_err_set(err, "transfer function: out of memory for a %d-entry table", n);
+    }
+    for (size_t i = 0; i < ((size_t)n + 1) * 4; i++) /* rounded to nearest: zero stays zero */
+        lut->frgba[i] = (float)lut->rgba[i];
+    lut->d0f = (float)lut->d0;
+    lut->scalef = (float)lut->scale;
     return 0;
 }
 
@@ -150,6 +159,7 @@ void sf_tf_lut_free(sf_tf_lut *lut)
 {
     free(lut->rgba);
     free(lut->nonzero);
+    free(lut->frgba);
     memset(lut, 0, sizeof *lut);
 }
 
@@ -161,5 +171,15 @@ int sf_tf_lut_range_empty(const sf_tf_lut *lut, double lo, double hi)
     double x0 = (lo - lut->d0) * lut->scale, x1 = (hi - lut->d0) * lut->scale, top = (double)(lut->n - 1);
     int i0 = !(x0 > 0.0) ? 0 : x0 >= top ? lut->n - 1 : (int)floor(x0);
     int i1 = !(x1 > 0.0) ? 0 : x1 >= top ? lut->n - 1 : (int)ceil(x1);
+    return lut->nonzero[i1 + 1] - lut->nonzero[i0] == 0;
+}
+
+int sf_tf_lut_range_empty_single(const sf_tf_lut *lut, float lo, float hi)
+{
+    /* The same for precision single's lookup: x in float, (v - d0) * scale with
+     * both rounded to float, monotone in v. */
+    float x0 = (lo - lut->d0f) * lut->scalef, x1 = (hi - lut->d0f) * lut->scalef, top = (float)(lut->n - 1);
+    int i0 = !(x0 > 0.0f) ? 0 : x0 >= top ? lut->n - 1 : (int)floorf(x0);
+    int i1 = !(x1 > 0.0f) ? 0 : x1 >= top ? lut->n - 1 : (int)ceilf(x1);
     return lut->nonzero[i1 + 1] - lut->nonzero[i0] == 0;
 }

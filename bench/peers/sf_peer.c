@@ -7,7 +7,7 @@
  *       frames' cameras (NAME.cam: one parallel camera a line, "eye target up
  *       view_height", 1 degree apart about the up axis).
  *   sf_peer render --case DIR/NAME --shade 0|1 --threads T [--frames F]
- *                  [--save DIR --save-frames LIST]
+ *                  [--save DIR --save-frames LIST] [--precision double|single]
  *       Render the F frames (after one untimed warm-up frame) and print
  *       "ms_per_frame X" (wall) and "cpu_ms_per_frame X" (all threads); save chosen frames as 8-bit PPM (display over black),
  *       with --raw 1 also the float semiframe (frameNNN.f64, RGBA doubles).
@@ -42,7 +42,7 @@ static void usage(FILE *f)
 {
     fprintf(f, "usage: sf_peer prep --data DIR --out DIR [--size N] [--volume PATH]...\n"
                "       sf_peer render --case DIR/NAME --shade 0|1 --threads T [--frames F] [--save DIR "
-               "--save-frames 0,10] [--raw 1]\n"
+               "--save-frames 0,10] [--raw 1] [--precision double|single]\n"
                "       sf_peer truth --case DIR/NAME --shade 0|1 --frame I --out FILE\n"
                "       sf_peer psnr TRUTH IMAGE.ppm\n");
 }
@@ -315,7 +315,7 @@ static int in_list(const char *list, int i)
 static int render(int argc, char **argv)
 {
     const char *cs = NULL, *save = NULL, *saves = "";
-    int shade = -1, threads = 1, frames = 20, raw = 0, brick = 0, lut = 0;
+    int shade = -1, threads = 1, frames = 20, raw = 0, brick = 0, lut = 0, single = 0;
     for (int i = 0; i + 1 < argc; i += 2) {
         if (!strcmp(argv[i], "--case"))
             cs = argv[i + 1];
@@ -335,6 +335,8 @@ static int render(int argc, char **argv)
             brick = atoi(argv[i + 1]);
         else if (!strcmp(argv[i], "--lut"))
             lut = atoi(argv[i + 1]);
+        else if (!strcmp(argv[i], "--precision") && (!strcmp(argv[i + 1], "double") || !strcmp(argv[i + 1], "single")))
+            single = !strcmp(argv[i + 1], "single");
         else
             return usage(stderr), 2;
     }
@@ -351,6 +353,7 @@ static int render(int argc, char **argv)
         o.brick = brick;
     if (lut > 0)
         o.lut_size = lut;
+    o.precision = single ? SF_PRECISION_SINGLE : SF_PRECISION_DOUBLE;
     sf_renderer *r;
     sf_err err;
     if (sf_renderer_new(&pc.v, &tf, &o, &r, &err))

@@ -1,0 +1,529 @@
+/* raycast_single.c — precision single: the rays of a 4x2 pixel group in eight
+ * float lanes (docs/renderer.md "Precision single", docs/error-model.md for the
+ * bound against precision double).
+ *
+ * What stays as in precision double: the lattice (t = t_base + k step and the
+ * sample position o + t d are computed in double, with the same operations, so
+ * every sample sits where it sits in double and belongs to the same block), each
+ * ray's owned run, the empty-brick test and the leaps. What is float: the
+ * trilinear weights (the double fraction p - floor(p) rounded once), the
+ * reconstruction of the value and the gradient, the table entries and their
+ * interpolation, Blinn-Phong, and the compositing C += T a c, T *= 1 - a.
+ *
+ * Every lane is one ray and does the same float operations whatever the other
+ * lanes do: a lane that does not take part at k, or whose point lies in an empty
+ * brick, is composited with opacity 0 and colour 0 (exact: C + (T 0) 0 = C,
+ * T (1 - 0) = T) and reads the cell of a lane that does, so a ray's bits depend
+ * on that ray alone — not on its neighbours, the tile, the block's rectangle or
+ * the thread. The table index is taken in double from the float value clamped to
+ * its cell's corner range (the trilinear value lies in that range exactly), so a
+ * sample in a brick the exact empty test calls empty reads only zero-opacity
+ * entries and gets opacity exactly 0: skipping never changes a bit here either.
+ *
+ * Built twice, for AVX2 (the gathers of corner pairs and table entries with AVX
+ * loads and transposes) and for the baseline (plain C element moves); the
+ * arithmetic is the same C vector code in both, no FMA, no contraction (the C
+ * standard mode), sqrt and division correctly rounded: the same bits.
+ */
+#include <limits.h>
+#include <math.h>
+#include <string.h>
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__)
+#define SF_HAVE_AVX2_FN 1
+#include <immintrin.h>
+#else
+#define SF_HAVE_AVX2_FN 0
+#endif
+
+#include "render_internal.h"
+#include "sf_shade.h"
+
+/* Every function here is static: the note that AVX vectors are passed differently
+ * with and without AVX concerns no interface. */
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+typedef float sf_f8 __attribute__((vector_size(32)));
+typedef int sf_i8 __attribute__((vector_size(32)));
+typedef double sf_d4 __attribute__((vector_size(32)));
+typedef long long sf_l4 __attribute__((vector_size(32)));
+typedef int sf_i4 __attribute__((vector_size(16)));
+typedef float sf_f4 __attribute__((vector_size(16)));
+
+#define F8(x) ((sf_f8){(x), (x), (x), (x), (x), (x), (x), (x)})
+#define I8(x) ((sf_i8){(x), (x), (x), (x), (x), (x), (x), (x)})
+#define D4(x) ((sf_d4){(x), (x), (x), (x)})
+#define F8SEL(m, a, b) ((sf_f8)((((sf_i8)(a)) & (m)) | (((sf_i8)(b)) & ~(m))))
+#define D4SEL(m, a, b) ((sf_d4)((((sf_l4)(a)) & (m)) | (((sf_l4)(b)) & ~(m))))
+
+static const sf_i8 LANEBIT = {1, 2, 4, 8, 16, 32, 64, 128};
+static inline sf_i8 mask8(unsigned bits) { return (I8((int)bits) & LANEBIT) != I8(0); }
+static inline sf_l4 mask4(unsigned bits)
+{
+    const sf_l4 bit = {1, 2, 4, 8};
+    sf_l4 m = {(long long)bits, (long long)bits, (long long)bits, (long long)bits};
+    return (m & bit) != (sf_l4){0, 0, 0, 0};
+}
+
+static inline sf_f8 f8_join(sf_d4 lo, sf_d4 hi)
+{
+    sf_f4 a = __builtin_convertvector(lo, sf_f4), b = __builtin_convertvector(hi, sf_f4);
+    return __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7);
+}
+
+static inline sf_i8 i8_join(sf_i4 a, sf_i4 b) { return __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7); }
+
+/* ------------------------------------------------------------ lane gathers
+ * Pure data moves (the same values in both builds), lane j reading at p[j] + d.
+ * pairs8: X0[j] = p[j][d], X1[j] = p[j][d + 1]. rows8: the eight floats at
+ * p[j] + d, transposed: out[m][j] = p[j][d + m]. */
+static inline __attribute__((always_inline)) void pairs8_c(const float *const p[8], ptrdiff_t d, sf_f8 *X0,
+                                                           sf_f8 *X1)
+{
+    for (int j = 0; j < 8; j++) {
+        (*X0)[j] = p[j][d];
+        (*X1)[j] = p[j][d + 1];
+    }
+}
+
+static inline __attribute__((always_inline)) void rows8_c(const float *const p[8], ptrdiff_t d, sf_f8 out[8])
+{
+    for (int j = 0; j < 8; j++)
+        for (int m = 0; m < 8; m++)
+            out[m][j] = p[j][d + m];
+}
+
+/* the lanes of a mask as bits */
+static inline __attribute__((always_inline)) unsigned bits8_c(sf_i8 m)
+{
+    unsigned r = 0;
+    for (int j = 0; j < 8; j++)
+        r |= (unsigned)(m[j] != 0) << j;
+    return r;
+}
+
+#if SF_HAVE_AVX2_FN
+__attribute__((target("avx2"))) static inline __m128 pair2(const float *a, const float *b)
+{
+    __m128 x = _mm_loadl_pi(_mm_setzero_ps(), (const __m64 *)(const void *)a);
+    return _mm_loadh_pi(x, (const __m64 *)(const void *)b);
+}
+
+__attribute__((target("avx2"))) static inline void pairs8_avx(const float *const p[8], ptrdiff_t d,
+                                                                             sf_f8 *X0, sf_f8 *X1)
+{
+    __m128 a = pair2(p[0] + d, p[1] + d), bb = pair2(p[2] + d, p[3] + d), c = pair2(p[4] + d, p[5] + d),
+           e = pair2(p[6] + d, p[7] + d);
+    __m256 ac = _mm256_insertf128_ps(_mm256_castps128_ps256(a), c, 1);
+    __m256 bd = _mm256_insertf128_ps(_mm256_castps128_ps256(bb), e, 1);
+    *X0 = (sf_f8)_mm256_shuffle_ps(ac, bd, 0x88);
+    *X1 = (sf_f8)_mm256_shuffle_ps(ac, bd, 0xDD);
+}
+
+__attribute__((target("avx2"))) static inline void rows8_avx(const float *const p[8], ptrdiff_t d,
+                                                                            sf_f8 out[8])
+{
+    __m256 r[8];
+    for (int j = 0; j < 8; j++)
+        r[j] = _mm256_loadu_ps(p[j] + d);
+    __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
+    __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
+    __m256 t4 = _mm256_unpacklo_ps(r[4], r[5]), t5 = _mm256_unpackhi_ps(r[4], r[5]);
+    __m256 t6 = _mm256_unpacklo_ps(r[6], r[7]), t7 = _mm256_unpackhi_ps(r[6], r[7]);
+    __m256 u0 = _mm256_shuffle_ps(t0, t2, 0x44), u1 = _mm256_shuffle_ps(t0, t2, 0xEE);
+    __m256 u2 = _mm256_shuffle_ps(t1, t3, 0x44), u3 = _mm256_shuffle_ps(t1, t3, 0xEE);
+    __m256 u4 = _mm256_shuffle_ps(t4, t6, 0x44), u5 = _mm256_shuffle_ps(t4, t6, 0xEE);
+    __m256 u6 = _mm256_shuffle_ps(t5, t7, 0x44), u7 = _mm256_shuffle_ps(t5, t7, 0xEE);
+    out[0] = (sf_f8)_mm256_permute2f128_ps(u0, u4, 0x20);
+    out[1] = (sf_f8)_mm256_permute2f128_ps(u1, u5, 0x20);
+    out[2] = (sf_f8)_mm256_permute2f128_ps(u2, u6, 0x20);
+    out[3] = (sf_f8)_mm256_permute2f128_ps(u3, u7, 0x20);
+    out[4] = (sf_f8)_mm256_permute2f128_ps(u0, u4, 0x31);
+    out[5] = (sf_f8)_mm256_permute2f128_ps(u1, u5, 0x31);
+    out[6] = (sf_f8)_mm256_permute2f128_ps(u2, u6, 0x31);
+    out[7] = (sf_f8)_mm256_permute2f128_ps(u3, u7, 0x31);
+}
+
+__attribute__((target("avx2"))) static inline unsigned bits8_avx(sf_i8 m)
+{
+    return (unsigned)_mm256_movemask_ps((__m256)m);
+}
+#else
+static inline void pairs8_avx(const float *const p[8], ptrdiff_t d, sf_f8 *X0, sf_f8 *X1) { pairs8_c(p, d, X0, X1); }
+static inline void rows8_avx(const float *const p[8], ptrdiff_t d, sf_f8 out[8]) { rows8_c(p, d, out); }
+static inline unsigned bits8_avx(sf_i8 m) { return bits8_c(m); }
+#endif
+
+#define PAIRS8(p, d, X0, X1) (avx ? pairs8_avx((p), (d), (X0), (X1)) : pairs8_c((p), (d), (X0), (X1)))
+#define ROWS8(p, d, out) (avx ? rows8_avx((p), (d), (out)) : rows8_c((p), (d), (out)))
+#define BITS8(m) (avx ? bits8_avx(m) : bits8_c(m))
+
+static inline __attribute__((always_inline)) sf_f8 lerp8(sf_f8 a, sf_f8 b, sf_f8 f) { return a + f * (b - a); }
+
+static inline __attribute__((always_inline)) sf_f8 min8(sf_f8 a, sf_f8 b) { return F8SEL(a < b, a, b); }
+static inline __attribute__((always_inline)) sf_f8 max8(sf_f8 a, sf_f8 b) { return F8SEL(a > b, a, b); }
+
+/* ------------------------------------------------------------ the march */
+
+static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r, const sf_block_data *b,
+                                                            const sf_ray_span rs[8], unsigned alive,
+                                                            double *out[8], sf_render_stats *st, const int shading,
+                                                            const int avx)
+{
+    const double tb = rs[0].tb, step = rs[0].step, thr = r->o.et_threshold;
+    /* T < thr as a float comparison: the smallest float >= thr (no float lies
+     * between thr and it) */
+    float thrf = (float)thr;
+    if ((double)thrf < thr)
+        thrf = nextafterf(thrf, INFINITY);
+    const float *svox = b->svox;
+    const ptrdiff_t *sbrick = b->sbrick;
+    const sf_tf_lut *lut = &r->lut;
+    const float *frgba = lut->frgba;
+    const float d0f = lut->d0f, scalef = lut->scalef, topf = (float)(lut->n - 1);
+    const int skip = r->o.empty_skip, coarse = r->test_coarse_weights;
+    const double alpha_exp = r->alpha_exp;
+    const sf_shade_params *sp = &r->shade;
+    /* the stored bricks: edge B cells from lo, sedge voxels an axis */
+    const int B = b->bsize, E0 = b->sedge[0], E1 = b->sedge[1], vs = b->vstride;
+    const float invB = 1.0f / (float)B;
+    const ptrdiff_t DY = (ptrdiff_t)E0 * vs, DZ = (ptrdiff_t)E0 * E1 * vs;
+    const sf_i8 LO0 = I8(b->lo[0]), LO1 = I8(b->lo[1]), LO2 = I8(b->lo[2]);
+    const sf_i8 NB0 = I8(b->bdims[0]), NB1 = I8(b->bdims[1]);
+    sf_d4 OV[2][3], DV[2][3], IDV[2][3];
+    sf_l4 DPOS[2][3], DZERO[2][3];
+    sf_f8 D[3], L[3], H[3], HN;
+    sf_shade_ray sr[8];
+    for (int j = 0; j < 8; j++)
+        sf_shade_ray_init(sp, rs[j].d, &sr[j]);
+    for (int a = 0; a < 3; a++) {
+        for (int h = 0; h < 2; h++) {
+            OV[h][a] = (sf_d4){rs[4 * h].ov[a], rs[4 * h + 1].ov[a], rs[4 * h + 2].ov[a], rs[4 * h + 3].ov[a]};
+            DV[h][a] = (sf_d4){rs[4 * h].dv[a], rs[4 * h + 1].dv[a], rs[4 * h + 2].dv[a], rs[4 * h + 3].dv[a]};
+            IDV[h][a] = (sf_d4){rs[4 * h].idv[a], rs[4 * h + 1].idv[a], rs[4 * h + 2].idv[a], rs[4 * h + 3].idv[a]};
+            DPOS[h][a] = DV[h][a] > D4(0.0);
+            DZERO[h][a] = DV[h][a] == D4(0.0);
+        }
+        for (int j = 0; j < 8; j++) {
+            D[a][j] = (float)rs[j].d[a];
+            L[a][j] = (float)sr[j].l[a];
+            H[a][j] = (float)sr[j].h[a];
+        }
+    }
+    for (int j = 0; j < 8; j++)
+        HN[j] = (float)sr[j].hn;
+    const int ipow = sr[0].ipow; /* the renderer's shininess: the same in every lane */
+    const float ka = (float)sp->ka, kd = (float)sp->kd, ks = (float)sp->ks, kakd = (float)(sp->ka + sp->kd);
+    const sf_i8 NONE = I8(0), SPON = sp->ks > 0.0 ? (HN > F8(0.0f)) : NONE;
+    sf_f8 C0 = F8(0.0f), C1 = F8(0.0f), C2 = F8(0.0f), T = F8(1.0f);
+    sf_i8 NCLS = I8(0);
+    long long k0[8], k1[8], stop[8], k = LLONG_MAX, kend = LLONG_MIN;
+    for (int j = 0; j < 8; j++) {
+        k0[j] = rs[j].k0;
+        k1[j] = rs[j].k1;
+        stop[j] = k1[j];
+        if (alive >> j & 1) {
+            k = k0[j] < k ? k0[j] : k;
+            kend = k1[j] > kend ? k1[j] : kend;
+        }
+    }
+    unsigned done = ~alive & 0xffu, am = 0;
+    /* the lanes taking part (k in their run, not stopped) change only at a run's
+     * ends, a stop or a leap: am is recomputed when k reaches kev, the next end */
+    long long kev = LLONG_MIN;
+    while (k <= kend) {
+        if (k >= kev) {
+            am = 0;
+            kev = LLONG_MAX;
+            for (int j = 0; j < 8; j++) {
+                if (done >> j & 1)
+                    continue;
+                am |= (unsigned)(k >= k0[j] && k <= k1[j]) << j;
+                long long e = k < k0[j] ? k0[j] : k <= k1[j] ? k1[j] + 1 : LLONG_MAX;
+                kev = e < kev ? e : kev;
+            }
+        }
+        if (!am) { /* between runs: on to the next one that starts */
+            long long kn = LLONG_MAX;
+            for (int j = 0; j < 8; j++)
+                if (!(done >> j & 1) && k0[j] > k && k0[j] < kn)
+                    kn = k0[j];
+            if (kn == LLONG_MAX)
+                break;
+            k = kn;
+            kev = LLONG_MIN;
+            continue;
+        }
+        const int ref = __builtin_ctz(am);
+        const double t = tb + (double)k * step;
+        /* positions in double (precision double's formula), lanes not taking part at
+         * the first one's; cells and weights */
+        sf_i8 Cc[3];
+        sf_f8 F[3];
+        {
+            const sf_l4 ACT0 = mask4(am & 15u), ACT1 = mask4(am >> 4);
+            for (int a = 0; a < 3; a++) {
+                sf_d4 P0 = OV[0][a] + D4(t) * DV[0][a], P1 = OV[1][a] + D4(t) * DV[1][a];
+                if (am != 0xffu) {
+                    double pr = ref < 4 ? P0[ref] : P1[ref - 4];
+                    P0 = D4SEL(ACT0, P0, D4(pr));
+                    P1 = D4SEL(ACT1, P1, D4(pr));
+                }
+                sf_i4 c0 = __builtin_convertvector(P0, sf_i4), c1 = __builtin_convertvector(P1, sf_i4); /* floor */
+                Cc[a] = i8_join(c0, c1);
+                F[a] = f8_join(P0 - __builtin_convertvector(c0, sf_d4), P1 - __builtin_convertvector(c1, sf_d4));
+                if (coarse)
+                    F[a] = __builtin_convertvector(__builtin_convertvector(F[a] * F8(256.0f), sf_i8), sf_f8) *
+                           F8(1.0f / 256.0f);
+            }
+        }
+        /* stored brick and the cell's place in it: q = l mod B, l / B exactly
+         * (l < 2^20: (l + 1/2) / B is at least 1/(2B) from an integer, the float
+         * product's error below 2^-3 / B) */
+        sf_i8 BID, IOFF, SB[3];
+        {
+            sf_i8 Lc[3] = {Cc[0] - LO0, Cc[1] - LO1, Cc[2] - LO2}, Q[3];
+            for (int a = 0; a < 3; a++) {
+                SB[a] = __builtin_convertvector((__builtin_convertvector(Lc[a], sf_f8) + F8(0.5f)) * F8(invB), sf_i8);
+                Q[a] = Lc[a] - SB[a] * I8(B);
+            }
+            BID = SB[0] + NB0 * (SB[1] + NB1 * SB[2]);
+            IOFF = (Q[0] + I8(E0) * (Q[1] + I8(E1) * Q[2])) * I8(vs);
+        }
+        /* each lane's brick entry (offset of its data, or -1: empty) and first corner */
+        const sf_l4 EN0 = {sbrick[BID[0]], sbrick[BID[1]], sbrick[BID[2]], sbrick[BID[3]]},
+                    EN1 = {sbrick[BID[4]], sbrick[BID[5]], sbrick[BID[6]], sbrick[BID[7]]};
+        unsigned lm = am;
+        if (skip)
+            lm &= ~(BITS8(i8_join(__builtin_convertvector(EN0 < (sf_l4){0, 0, 0, 0}, sf_i4),
+                                  __builtin_convertvector(EN1 < (sf_l4){0, 0, 0, 0}, sf_i4))));
+        if (!lm) { /* every lane taking part is in an empty brick: leap (sf_brick_exit, lane by lane
+                      in vectors, to the nearest of the lanes' targets) */
+            const unsigned char *bd = b->bdist;
+            const sf_i8 REACH = (sf_i8){bd[BID[0]], bd[BID[1]], bd[BID[2]], bd[BID[3]], bd[BID[4]], bd[BID[5]],
+                                        bd[BID[6]], bd[BID[7]]} +
+                                I8(r->test_skip_extra - 1);
+            sf_d4 TE[2] = {D4(INFINITY), D4(INFINITY)};
+            for (int a = 0; a < 3; a++) {
+                const sf_i8 LOa = I8(b->lo[a]), HIa = I8(b->hi[a]);
+                sf_i8 up = LOa + (SB[a] + REACH + I8(1)) * I8(B), dn = LOa + (SB[a] - REACH) * I8(B);
+                up = (sf_i8)F8SEL(up < HIa, (sf_f8)up, (sf_f8)HIa);
+                dn = (sf_i8)F8SEL(dn > LOa, (sf_f8)dn, (sf_f8)LOa);
+                for (int h = 0; h < 2; h++) {
+                    sf_i4 u4 = h ? __builtin_shufflevector(up, up, 4, 5, 6, 7) : __builtin_shufflevector(up, up, 0, 1, 2, 3);
+                    sf_i4 d4 = h ? __builtin_shufflevector(dn, dn, 4, 5, 6, 7) : __builtin_shufflevector(dn, dn, 0, 1, 2, 3);
+                    sf_d4 plane = D4SEL(DPOS[h][a], __builtin_convertvector(u4, sf_d4), __builtin_convertvector(d4, sf_d4));
+                    sf_d4 tt = D4SEL(DZERO[h][a], D4(INFINITY), (plane - OV[h][a]) * IDV[h][a]);
+                    TE[h] = D4SEL(tt < TE[h], tt, TE[h]);
+                }
+            }
+            long long kn = LLONG_MAX;
+            for (int j = 0; j < 8; j++) {
+                if (am >> j & 1) {
+                    double u = (TE[j >> 2][j & 3] - tb) / step - 1e-6;
+                    if (!(u < (double)k1[j])) { /* the rest of the run is empty */
+                        done |= 1u << j;
+                        continue;
+                    }
+                    double kk = -sf_fast_floor(-u); /* ceil */
+                    long long kt = kk > (double)(k + 1) ? (long long)kk : k + 1;
+                    kn = kt < kn ? kt : kn;
+                } else if (!(done >> j & 1) && k0[j] > k && k0[j] < kn) {
+                    kn = k0[j];
+                }
+            }
+            if (kn == LLONG_MAX)
+                break;
+            k = kn;
+            kev = LLONG_MIN;
+            continue;
+        }
+        const float *pv[8];
+        {
+            const sf_l4 SV = {(long long)(size_t)svox, (long long)(size_t)svox, (long long)(size_t)svox,
+                              (long long)(size_t)svox};
+            const sf_l4 FOUR = {4, 4, 4, 4};
+            const sf_l4 PV[2] = {
+                SV + (EN0 + __builtin_convertvector(__builtin_shufflevector(IOFF, IOFF, 0, 1, 2, 3), sf_l4)) * FOUR,
+                SV + (EN1 + __builtin_convertvector(__builtin_shufflevector(IOFF, IOFF, 4, 5, 6, 7), sf_l4)) * FOUR};
+            memcpy(pv, PV, sizeof pv);
+            if (lm != am) { /* lanes in empty bricks read a live lane's cell */
+                const float *pr = pv[__builtin_ctz(lm)];
+                for (int j = 0; j < 8; j++)
+                    if (!(lm >> j & 1))
+                        pv[j] = pr;
+            }
+        }
+        const sf_i8 LIVE = lm == 0xffu ? I8(-1) : mask8(lm);
+        /* reconstruction: corners (x, y, z) at pv + x vs + y DY + z DZ */
+        sf_f8 V, G[3] = {F8(0.0f), F8(0.0f), F8(0.0f)}, VMIN, VMAX;
+        if (!shading) {
+            sf_f8 c[8]; /* c[x + 2y + 4z] */
+            PAIRS8(pv, 0, &c[0], &c[1]);
+            PAIRS8(pv, DY, &c[2], &c[3]);
+            PAIRS8(pv, DZ, &c[4], &c[5]);
+            PAIRS8(pv, DY + DZ, &c[6], &c[7]);
+            sf_f8 x00 = lerp8(c[0], c[1], F[0]), x10 = lerp8(c[2], c[3], F[0]);
+            sf_f8 x01 = lerp8(c[4], c[5], F[0]), x11 = lerp8(c[6], c[7], F[0]);
+            V = lerp8(lerp8(x00, x10, F[1]), lerp8(x01, x11, F[1]), F[2]);
+            VMIN = min8(min8(min8(c[0], c[1]), min8(c[2], c[3])), min8(min8(c[4], c[5]), min8(c[6], c[7])));
+            VMAX = max8(max8(max8(c[0], c[1]), max8(c[2], c[3])), max8(max8(c[4], c[5]), max8(c[6], c[7])));
+        } else {
+            sf_f8 y[2][4]; /* (value, gx, gy, gz) lerped in x and y, at z0 and z1 */
+            sf_f8 lo = F8(INFINITY), hi = F8(-INFINITY);
+            for (int z = 0; z < 2; z++) {
+                sf_f8 m0[8], m1[8]; /* (v, gx, gy, gz) at x0, then at x1; at y0 and y1 */
+                ROWS8(pv, z ? DZ : 0, m0);
+                ROWS8(pv, (z ? DZ : 0) + DY, m1);
+                lo = min8(lo, min8(min8(m0[0], m0[4]), min8(m1[0], m1[4])));
+                hi = max8(hi, max8(max8(m0[0], m0[4]), max8(m1[0], m1[4])));
+                for (int l = 0; l < 4; l++)
+                    y[z][l] = lerp8(lerp8(m0[l], m0[l + 4], F[0]), lerp8(m1[l], m1[l + 4], F[0]), F[1]);
+            }
+            V = lerp8(y[0][0], y[1][0], F[2]);
+            for (int a = 0; a < 3; a++)
+                G[a] = lerp8(y[0][a + 1], y[1][a + 1], F[2]);
+            VMIN = lo;
+            VMAX = hi;
+        }
+        /* the value inside its cell's corner range (where the exact one lies) */
+        V = min8(max8(V, VMIN), VMAX);
+        /* classification: the table index and weight in float, the function a
+         * single-precision renderer's empty test uses (sf_tf_lut_range_empty_single) */
+        sf_f8 A, R[3];
+        {
+            const sf_f8 X = (V - F8(d0f)) * F8(scalef);
+            /* as sf_lut_index: inside (0, n-1) entry floor(x) and weight x - floor(x);
+             * at or below 0 (and NaN) entry 0, at or above n-1 entry n-1, weight 0 */
+            const sf_i8 IN = (X > F8(0.0f)) & (X < F8(topf)), HI = X >= F8(topf);
+            const sf_f8 XI = F8SEL(IN, X, F8(0.0f));
+            const sf_i8 I = __builtin_convertvector(XI, sf_i8);
+            const sf_f8 FR = F8SEL(IN, XI - __builtin_convertvector(I, sf_f8), F8(0.0f));
+            const sf_i8 IDX = ((I & IN) | (I8(lut->n - 1) & HI & ~IN)) * I8(4);
+            const float *pe[8];
+            for (int j = 0; j < 8; j++)
+                pe[j] = frgba + IDX[j];
+            sf_f8 e[8]; /* r, g, b, a of entry idx, then of idx + 1 */
+            ROWS8(pe, 0, e);
+            A = F8SEL(LIVE, lerp8(e[3], e[7], FR), F8(0.0f));
+            for (int ch = 0; ch < 3; ch++)
+                R[ch] = F8SEL(LIVE, lerp8(e[ch], e[ch + 4], FR), F8(0.0f));
+        }
+        if (alpha_exp != 1.0) /* a' = 1 - (1-a)^(step/step0), in double from the float a */
+            for (int j = 0; j < 8; j++)
+                if (A[j] > 0.0f)
+                    A[j] = A[j] >= 1.0f ? 1.0f : (float)-expm1(alpha_exp * log1p(-(double)A[j]));
+        if (shading) { /* sf_shade_sample in float, lane by lane in vectors */
+            sf_f8 GG = G[0] * G[0] + G[1] * G[1] + G[2] * G[2];
+            sf_i8 HAS = GG > F8(0.0f);
+            sf_f8 GS = F8SEL(HAS, GG, F8(1.0f)), SQ;
+            for (int j = 0; j < 8; j++)
+                SQ[j] = __builtin_sqrtf(GS[j]);
+            sf_f8 INV = F8(1.0f) / SQ;
+            sf_f8 N[3] = {G[0] * INV, G[1] * INV, G[2] * INV};
+            sf_i8 FLIP = N[0] * D[0] + N[1] * D[1] + N[2] * D[2] > F8(0.0f); /* face the viewer */
+            for (int a = 0; a < 3; a++)
+                N[a] = F8SEL(FLIP, -N[a], N[a]);
+            sf_f8 NDL = N[0] * L[0] + N[1] * L[1] + N[2] * L[2];
+            sf_f8 LIT = F8SEL(HAS, F8(ka) + F8(kd) * F8SEL(NDL > F8(0.0f), NDL, F8(0.0f)), F8(kakd));
+            sf_f8 NDH = (N[0] * H[0] + N[1] * H[1] + N[2] * H[2]) / F8SEL(SPON, HN, F8(1.0f));
+            sf_i8 SP = HAS & SPON & (NDH > F8(0.0f));
+            sf_f8 SPEC = F8(0.0f);
+            if (ipow >= 0) { /* sf_shade_powi's sequence */
+                sf_f8 RR = F8(1.0f), BB = NDH;
+                for (int n = ipow; n; n >>= 1) {
+                    if (n & 1)
+                        RR = RR * BB;
+                    BB = BB * BB;
+                }
+                SPEC = F8SEL(SP, F8(ks) * RR, F8(0.0f));
+            } else {
+                for (int j = 0; j < 8; j++)
+                    SPEC[j] = SP[j] ? ks * (float)pow((double)NDH[j], sp->shininess) : 0.0f;
+            }
+            for (int ch = 0; ch < 3; ch++) {
+                sf_f8 v = R[ch] * LIT + SPEC;
+                R[ch] = F8SEL(v < F8(1.0f), F8SEL(v > F8(0.0f), v, F8(0.0f)), F8(1.0f));
+            }
+        }
+        /* compositing, eqs. 4 and 5 */
+        sf_f8 W = T * A;
+        C0 += W * R[0];
+        C1 += W * R[1];
+        C2 += W * R[2];
+        T = T * (F8(1.0f) - A);
+        NCLS -= LIVE;
+        const unsigned stopm = BITS8(T < F8(thrf)) & lm;
+        if (stopm) {
+            for (int j = 0; j < 8; j++)
+                if (stopm >> j & 1) {
+                    stop[j] = k;
+                    st->terminated++;
+                }
+            done |= stopm;
+            am &= ~stopm;
+        }
+        k++;
+    }
+    for (int j = 0; j < 8; j++) {
+        if (!(alive >> j & 1))
+            continue;
+        out[j][0] = (double)C0[j];
+        out[j][1] = (double)C1[j];
+        out[j][2] = (double)C2[j];
+        out[j][3] = (double)T[j];
+        long long nsmp = stop[j] - k0[j] + 1;
+        st->samples += nsmp;
+        st->skipped += nsmp - NCLS[j];
+        st->classified += NCLS[j];
+    }
+}
+
+static void oct_base(const sf_renderer *r, const sf_block_data *b, const sf_ray_span rs[8], unsigned alive,
+                     double *out[8], sf_render_stats *st)
+{
+    if (b->vstride == 4)
+        march_oct(r, b, rs, alive, out, st, 1, 0);
+    else
+        march_oct(r, b, rs, alive, out, st, 0, 0);
+}
+
+#if SF_HAVE_AVX2_FN
+__attribute__((target("avx2"))) static void oct_avx2(const sf_renderer *r, const sf_block_data *b,
+                                                     const sf_ray_span rs[8], unsigned alive, double *out[8],
+                                                     sf_render_stats *st)
+{
+    if (b->vstride == 4)
+        march_oct(r, b, rs, alive, out, st, 1, 1);
+    else
+        march_oct(r, b, rs, alive, out, st, 0, 1);
+}
+#endif
+
+void sf_cast_oct(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, int nx, int ny,
+                 double *out[8], sf_render_stats *st)
+{
+    sf_ray_span rs[8];
+    unsigned alive = 0;
+    for (int j = 0; j < 8; j++) {
+        if (!(j % 4 < nx && j / 4 < ny))
+            continue;
+        out[j][0] = out[j][1] = out[j][2] = 0.0;
+        out[j][3] = 1.0;
+        if (sf_ray_span_make(r, b, v, x + j % 4, y + j / 4, &rs[j], st))
+            alive |= 1u << j;
+    }
+    if (!alive)
+        return;
+    const int first = __builtin_ctz(alive);
+    for (int j = 0; j < 8; j++) /* lanes without a run still read valid (unused) values */
+        if (!(alive >> j & 1))
+            rs[j] = rs[first];
+#if SF_HAVE_AVX2_FN
+    if (r->simd_avx2) {
+        oct_avx2(r, b, rs, alive, out, st);
+        return;
+    }
+#endif
+    oct_base(r, b, rs, alive, out, st);
+}
