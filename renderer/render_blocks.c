@@ -172,8 +172,6 @@ int sf_renderer_new(const sf_volume *v, const sf_tf *tf, const sf_render_opts *o
     r->need_grad = r->o.shading || r->o.gradient_opacity;
     r->simd_avx2 = sf_cpu_avx2() && !getenv("SF_RENDER_NO_AVX2");
     r->tile[0] = r->tile[1] = TILE;
-    if (getenv("SF_TILE_EXP"))
-        sscanf(getenv("SF_TILE_EXP"), "%dx%d", &r->tile[0], &r->tile[1]);
     /* precision single covers the lean volume-mode march (raycast_single.c) */
     r->single = r->o.precision == SF_PRECISION_SINGLE && r->o.mode == SF_MODE_VOLUME &&
                 r->o.interp == SF_INTERP_TRILINEAR && r->o.classify == SF_CLASSIFY_POST && !r->o.gradient_opacity;
