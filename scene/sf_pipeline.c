@@ -103,6 +103,7 @@ static void make_opts(const sf_scene *s, const sf_volume *v, const sf_camera *ca
     o->step = s->step * smin; /* the scene's step is in voxels */
     o->et_threshold = s->early_termination;
     o->interp = s->trilinear ? SF_INTERP_TRILINEAR : SF_INTERP_NEAREST;
+    o->precision = s->precision ? SF_PRECISION_SINGLE : SF_PRECISION_DOUBLE;
     o->classify = s->classify_pre ? SF_CLASSIFY_PRE : SF_CLASSIFY_POST;
     o->gradient_opacity = s->gradient_opacity;
     o->shading = s->shading;

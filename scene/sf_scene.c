@@ -117,6 +117,7 @@ static void scene_builtin(sf_scene *s)
     s->step = 1.0;     /* the renderer's step 0: one voxel of the smallest spacing */
     s->early_termination = o.et_threshold;
     s->trilinear = o.interp == SF_INTERP_TRILINEAR;
+    s->precision = (int)o.precision;
     s->classify_pre = o.classify == SF_CLASSIFY_PRE;
     s->gradient_opacity = o.gradient_opacity;
     s->shading = o.shading;
@@ -210,6 +211,7 @@ static const char *const proj_names[] = {"parallel", "perspective", NULL};
 static const char *const mode_names[] = {"volume", "isosurface", NULL};
 static const char *const interp_names[] = {"nearest", "trilinear", NULL};
 static const char *const classify_names[] = {"post", "pre", NULL};
+static const char *const precision_names[] = {"double", "single", NULL};
 static const char *const raw_type_names[] = {"uint8", "uint16", "int16", "float32", NULL};
 static const char *const endian_names[] = {"little", "big", NULL};
 
@@ -270,6 +272,8 @@ static const key_def keys[] = {
      "stop a ray when T falls below this; 0 = never"},
     {"render", "interpolation", K_ENUM, OFF(trilinear), 0, 0, interp_names, "interpolation",
      "`trilinear` or `nearest`"},
+    {"render", "precision", K_ENUM, OFF(precision), 0, 0, precision_names, "precision",
+     "`double` (the ground truth's arithmetic) or `single` (float lanes, eight rays a vector; within the bound of docs/error-model.md; trilinear post-classified volume mode without gradient opacity, other settings render in double)"},
     {"render", "shading", K_BOOL, OFF(shading), 0, 0, NULL, NULL,
      "`on`/`off`: Blinn-Phong shading"},
     {"render", "light", K_DOUBLE3, OFF(light), -1e6, 1e6, NULL, "light direction",
@@ -853,10 +857,10 @@ int sf_scene_format(const sf_scene *s, char *buf, unsigned long len, sf_err *err
     PUT("\n[render]\nmode = %s\n", mode_names[s->mode]);
     if (isfinite(s->isovalue))
         PUT("isovalue = %.17g\n", s->isovalue);
-    PUT("step = %.17g\nearly_termination = %.17g\ninterpolation = %s\n"
+    PUT("step = %.17g\nearly_termination = %.17g\ninterpolation = %s\nprecision = %s\n"
         "shading = %s\nlight = %.17g %.17g %.17g\nambient = %.17g\ndiffuse = %.17g\nspecular = %.17g\n"
         "shininess = %.17g\nthreads = %d\n",
-        s->step, s->early_termination, interp_names[s->trilinear],
+        s->step, s->early_termination, interp_names[s->trilinear], precision_names[s->precision],
         s->shading ? "on" : "off", s->light[0], s->light[1], s->light[2], s->ambient, s->diffuse, s->specular,
         s->shininess, s->threads);
     PUT("\n[blocks]\ngrid = %d %d %d\n\n[chip]\nW = %d\nround = %d\n", s->grid[0], s->grid[1], s->grid[2], s->w,

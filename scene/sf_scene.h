@@ -69,6 +69,7 @@ typedef struct sf_scene {
     double step;          /* sample spacing along a ray, voxels */
     double early_termination; /* stop a ray when T falls below this (0 = never) */
     int trilinear;        /* 1 trilinear, 0 nearest */
+    int precision;        /* sf_precision: 0 double, 1 single */
     int shading;          /* Blinn-Phong on/off */
     double light[3];      /* direction towards the light, camera-relative: x right, y up,
                              z towards the viewer; 0 0 0 = headlight */

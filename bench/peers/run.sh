@@ -4,10 +4,11 @@
 # printed as the markdown tables of docs/renderer.md ("Against VTK and VolPack"), and
 # written to OUT/table.md.
 #
-# For every case (volume), shading off/on and 1 and 2 threads, each renderer renders
+# For every case (volume), shading off/on and 1 and 2 threads, each renderer (semiframe in
+# precision double and in precision single, VTK, VolPack) renders
 # FRAMES frames 1 degree apart after one untimed frame; a run reports its mean wall
 # ms per frame (and CPU ms over all threads: on a shared machine the wall clock also
-# measures the waits for a core) and the table gives the median over REPS runs, the runs of the three renderers
+# measures the waits for a core) and the table gives the median over REPS runs, the runs of the four renderers
 # interleaved (the order rotates every repeat) so that a change in the machine's load
 # hits them alike. Image error: PSNR (peak 1, R, G, B) of each renderer's 8-bit frames
 # PSNR_FRAMES against the ground truth (sf_peer truth: one block, double, step 1/8
@@ -47,21 +48,23 @@ run() {
   case $r in
     semiframe) out=$("$SF_PEER" render --case "$c" --shade "$s" --threads "$t" --frames "$FRAMES" \
                        --save "${save:-$OUT/img}" --save-frames "${saves:--1}") ;;
+    single)    out=$("$SF_PEER" render --case "$c" --shade "$s" --threads "$t" --frames "$FRAMES" --precision single \
+                       --save "${save:-$OUT/img}" --save-frames "${saves:--1}") ;;
     vtk)       out=$("$PY" "$here/vtk_peer.py" "$c" "$s" "$t" "$FRAMES" "${save:-$OUT/img}" "${saves}") ;;
     volpack)   out=$("$VOLPACK_PEER" "$c" "$s" "$FRAMES" "${save:-$OUT/img}" "${saves:--1}") ;;
   esac
   awk '$1 == "ms_per_frame" { w = $2 } $1 == "cpu_ms_per_frame" { c = $2 } END { print w "\t" c }' <<<"$out"
 }
 
-renderers=(semiframe vtk volpack)
+renderers=(semiframe single vtk volpack) # semiframe: precision double; single: precision single
 times=$OUT/times.tsv
 : >"$times"
 for ((rep = 0; rep < REPS; rep++)); do
   for c in "${cases[@]}"; do
     for s in 0 1; do
       for t in $THREADS; do
-        for ((k = 0; k < 3; k++)); do
-          r=${renderers[$(((k + rep) % 3))]}
+        for ((k = 0; k < 4; k++)); do
+          r=${renderers[$(((k + rep) % 4))]}
           [[ $r == volpack && $t != 1 ]] && continue
           save=""
           ((rep == 0)) && save=$OUT/img/$c-s$s-t$t-$r
@@ -94,33 +97,38 @@ median() { sort -g | awk '{ v[NR] = $1 } END { if (NR % 2) print v[(NR + 1) / 2]
 med() { awk -F'\t' -v c="$1" -v s="$2" -v t="$3" -v r="$4" -v f="$5" '$1 == c && $2 == s && $3 == t && $4 == r { print $f }' "$times" | median; }
 
 exec > >(tee "$OUT/table.md") # the tables also go to OUT/table.md
-echo "| volume | shading | threads | semiframe ms | VTK ms | VolPack ms | semiframe / VTK | semiframe / VolPack | CPU ms semiframe / VTK | PSNR semiframe dB | PSNR VTK dB | PSNR VolPack dB |"
-echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+echo "| volume | shading | threads | semiframe double ms | semiframe single ms | VTK ms | VolPack ms | double / VTK | single / VTK | single / VolPack | CPU ms double / single / VTK | PSNR double dB | PSNR single dB | PSNR VTK dB | PSNR VolPack dB |"
+echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 for c in "${cases[@]}"; do
   for s in 0 1; do
     for t in $THREADS; do
-      sf=$(med "$c" "$s" "$t" semiframe 5); vt=$(med "$c" "$s" "$t" vtk 5); vp=$(med "$c" "$s" 1 volpack 5)
-      sfc=$(med "$c" "$s" "$t" semiframe 6); vtc=$(med "$c" "$s" "$t" vtk 6)
+      sf=$(med "$c" "$s" "$t" semiframe 5); sg=$(med "$c" "$s" "$t" single 5); vt=$(med "$c" "$s" "$t" vtk 5)
+      vp=$(med "$c" "$s" 1 volpack 5)
+      sfc=$(med "$c" "$s" "$t" semiframe 6); sgc=$(med "$c" "$s" "$t" single 6); vtc=$(med "$c" "$s" "$t" vtk 6)
       p_sf=$(psnr_of "$c" "$s" "$OUT/img/$c-s$s-t$t-semiframe")
+      p_sg=$(psnr_of "$c" "$s" "$OUT/img/$c-s$s-t$t-single")
       p_vt=$(psnr_of "$c" "$s" "$OUT/img/$c-s$s-t$t-vtk")
       p_vp=$(psnr_of "$c" "$s" "$OUT/img/$c-s$s-t1-volpack")
-      awk -v c="$c" -v s="$s" -v t="$t" -v sf="$sf" -v vt="$vt" -v vp="$vp" -v sfc="$sfc" -v vtc="$vtc" \
-        -v a="$p_sf" -v b="$p_vt" -v d="$p_vp" \
-        'BEGIN { printf "| %s | %s | %s | %.1f | %.1f | %.1f%s | %.2f | %.1f | %.0f / %.0f | %s | %s | %s |\n", c,
-                 s ? "on" : "off", t, sf, vt, vp, t == 1 ? "" : " (1 thread)", sf / vt, sf / vp, sfc, vtc, a, b, d }'
+      awk -v c="$c" -v s="$s" -v t="$t" -v sf="$sf" -v sg="$sg" -v vt="$vt" -v vp="$vp" -v sfc="$sfc" -v sgc="$sgc" \
+        -v vtc="$vtc" -v a="$p_sf" -v g="$p_sg" -v b="$p_vt" -v d="$p_vp" \
+        'BEGIN { printf "| %s | %s | %s | %.1f | %.1f | %.1f | %.1f%s | %.2f | %.2f | %.1f | %.0f / %.0f / %.0f | %s | %s | %s | %s |\n",
+                 c, s ? "on" : "off", t, sf, sg, vt, vp, t == 1 ? "" : " (1 thread)", sf / vt, sg / vt, sg / vp, sfc,
+                 sgc, vtc, a, g, b, d }'
     done
   done
 done
 # Thread scaling of each renderer (1 -> 2 threads, same run).
 if [[ " $THREADS " == *" 1 "* && " $THREADS " == *" 2 "* ]]; then
   echo
-  echo "| volume | shading | semiframe 1 -> 2 threads | VTK 1 -> 2 threads |"
-  echo "|---|---|---:|---:|"
+  echo "| volume | shading | double 1 -> 2 threads | single 1 -> 2 threads | VTK 1 -> 2 threads | single CPU ms per frame, 1 / 2 threads |"
+  echo "|---|---|---:|---:|---:|---:|"
   for c in "${cases[@]}"; do
     for s in 0 1; do
       awk -v c="$c" -v s="$s" -v a="$(med "$c" "$s" 1 semiframe 5)" -v b="$(med "$c" "$s" 2 semiframe 5)" \
+        -v e="$(med "$c" "$s" 1 single 5)" -v f="$(med "$c" "$s" 2 single 5)" \
+        -v g="$(med "$c" "$s" 1 single 6)" -v h="$(med "$c" "$s" 2 single 6)" \
         -v x="$(med "$c" "$s" 1 vtk 5)" -v y="$(med "$c" "$s" 2 vtk 5)" \
-        'BEGIN { printf "| %s | %s | %.2fx | %.2fx |\n", c, s ? "on" : "off", a / b, x / y }'
+        'BEGIN { printf "| %s | %s | %.2fx | %.2fx | %.2fx | %.0f / %.0f |\n", c, s ? "on" : "off", a / b, e / f, x / y, g, h }'
     done
   done
 fi
