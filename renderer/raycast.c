@@ -316,6 +316,8 @@ int sf_ray_span_make(const sf_renderer *r, const sf_block_data *b, const sf_view
     return ray_begin(r, b, v, x, y, rs, st) && ray_narrow(b, v, rs);
 }
 
+int sf_ray_span_narrow(const sf_block_data *b, const sf_view *v, sf_ray_span *rs) { return ray_narrow(b, v, rs); }
+
 /* Isosurface mode: the first lattice interval whose values straddle the isovalue. */
 static void cast_iso(const sf_renderer *r, const sf_block_data *b, const sf_view *v, const ray_span *rs,
                      double out[4], sf_render_stats *st)

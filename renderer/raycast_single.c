@@ -500,19 +500,85 @@ __attribute__((target("avx2"))) static void oct_avx2(const sf_renderer *r, const
 }
 #endif
 
+/* Parallel views: ray_begin for the group's rays, the origins, voxel coordinates
+ * and the slab clip four lanes a vector with its operations (so the same spans;
+ * the direction is the view's, the same in every lane), then each lane's run
+ * narrowed as sf_ray_span_make narrows it. */
+static unsigned oct_spans_parallel(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y,
+                                   int nx, int ny, sf_ray_span rs[8], sf_render_stats *st)
+{
+    if (!b->nonempty_box)
+        return 0;
+    double dv[3], idv[3];
+    for (int a = 0; a < 3; a++) {
+        dv[a] = v->fwd[a] / r->sp[a];
+        idv[a] = dv[a] != 0.0 ? 1.0 / dv[a] : 0.0;
+    }
+    const double step = r->o.step,
+                 tb = v->t_base + (r->nblocks > 1 ? r->test_lattice_offset * (double)(b->block + 1) : 0.0);
+    unsigned alive = 0;
+    const sf_d4 XS = {(double)x, (double)(x + 1), (double)(x + 2), (double)(x + 3)};
+    const sf_d4 SX = (XS + D4(0.5) - D4(0.5 * (double)v->width)) * D4(v->pix);
+    for (int h = 0; h < ny; h++) {
+        const double sy = (0.5 * (double)v->height - ((double)(y + h) + 0.5)) * v->pix;
+        sf_d4 OV[3], LO = D4(-INFINITY), HI = D4(INFINITY);
+        sf_l4 OK = {-1, -1, -1, -1};
+        for (int a = 0; a < 3; a++) {
+            OV[a] = (D4(v->eye[a]) + SX * D4(v->right[a]) + D4(sy) * D4(v->upv[a])) / D4(r->sp[a]);
+            const sf_d4 BL = D4((double)b->lo[a]), BH = D4((double)b->shi[a]);
+            if (dv[a] == 0.0) {
+                OK &= (OV[a] >= BL) & (OV[a] <= BH);
+                continue;
+            }
+            sf_d4 ta = (BL - OV[a]) / D4(dv[a]), tc = (BH - OV[a]) / D4(dv[a]);
+            const sf_l4 SW = ta > tc;
+            const sf_d4 TA = D4SEL(SW, tc, ta), TC = D4SEL(SW, ta, tc);
+            LO = D4SEL(TA > LO, TA, LO);
+            HI = D4SEL(TC < HI, TC, HI);
+        }
+        OK &= LO <= HI;
+        for (int l = 0; l < nx; l++) {
+            const int j = 4 * h + l;
+            if (!OK[l])
+                continue;
+            double kf0 = ceil((LO[l] - tb) / step) - 1.0, kf1 = floor((HI[l] - tb) / step) + 1.0;
+            if (!(kf0 <= kf1))
+                continue;
+            sf_ray_span *q = &rs[j];
+            for (int a = 0; a < 3; a++) {
+                q->ov[a] = OV[a][l];
+                q->dv[a] = dv[a];
+                q->idv[a] = idv[a];
+                q->d[a] = v->fwd[a];
+            }
+            q->tb = tb;
+            q->step = step;
+            q->k0 = (long long)kf0;
+            q->k1 = (long long)kf1;
+            st->rays++;
+            if (sf_ray_span_narrow(b, v, q))
+                alive |= 1u << j;
+        }
+    }
+    return alive;
+}
+
 void sf_cast_oct(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, int nx, int ny,
                  double *out[8], sf_render_stats *st)
 {
     sf_ray_span rs[8];
     unsigned alive = 0;
-    for (int j = 0; j < 8; j++) {
-        if (!(j % 4 < nx && j / 4 < ny))
-            continue;
-        out[j][0] = out[j][1] = out[j][2] = 0.0;
-        out[j][3] = 1.0;
-        if (sf_ray_span_make(r, b, v, x + j % 4, y + j / 4, &rs[j], st))
-            alive |= 1u << j;
-    }
+    for (int j = 0; j < 8; j++)
+        if (j % 4 < nx && j / 4 < ny) {
+            out[j][0] = out[j][1] = out[j][2] = 0.0;
+            out[j][3] = 1.0;
+        }
+    if (!v->perspective)
+        alive = oct_spans_parallel(r, b, v, x, y, nx, ny, rs, st);
+    else
+        for (int j = 0; j < 8; j++)
+            if (j % 4 < nx && j / 4 < ny && sf_ray_span_make(r, b, v, x + j % 4, y + j / 4, &rs[j], st))
+                alive |= 1u << j;
     if (!alive)
         return;
     const int first = __builtin_ctz(alive);

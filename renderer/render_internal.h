@@ -198,6 +198,8 @@ typedef struct sf_ray_span {
  * ray_begin and ray_narrow). 0: the block owns none of its lattice points. */
 int sf_ray_span_make(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, sf_ray_span *rs,
                      sf_render_stats *st);
+/* The narrowing alone, for a span set up as ray_begin sets it up. */
+int sf_ray_span_narrow(const sf_block_data *b, const sf_view *v, sf_ray_span *rs);
 
 /* floor() without the libm call (x may be negative; |x| < 2^62 here). */
 static inline double sf_fast_floor(double x)

@@ -398,6 +398,8 @@ static void bound_of(const sf_renderer *r, const sf_volume *v, bound_in *b)
 typedef struct vs_result {
     double worst, worst_ratio; /* max |single - double|, and its largest ratio to the pixel's bound */
     long pixels;
+    int same_runs;             /* rays and lattice points counted alike (the same runs without
+                                  early termination) */
 } vs_result;
 
 /* single (possibly coarse) against double, one block: per pixel the bound from its
@@ -413,6 +415,10 @@ static void versus(const sf_volume *v, const sf_tf *tf, const sf_render_opts *os
         return;
     rs->test_coarse_weights = coarse;
     sf_fframe *fs = render(rs, cam), *fd = render(rd, cam);
+    sf_render_stats ss, sd;
+    sf_renderer_stats(rs, &ss);
+    sf_renderer_stats(rd, &sd);
+    res->same_runs = ss.rays == sd.rays && (os->et_threshold > 0.0 || ss.samples == sd.samples);
     bound_in bi;
     bound_of(rs, v, &bi);
     double per = sample_bound(&bi, NULL, NULL);
@@ -448,7 +454,7 @@ static void versus(const sf_volume *v, const sf_tf *tf, const sf_render_opts *os
 static void against_double(void)
 {
     double worst_ratio[2] = {0, 0}, worst[2] = {0, 0}, coarse_ratio = INFINITY, shaded = 0.0, coarse_shaded = 0.0;
-    long pixels = 0;
+    long pixels = 0, runs_differ = 0, runs = 0;
     double per_sample = 0.0, ea = 0.0, ec = 0.0;
     for (int kind = 0; kind < 2; kind++) {
         sf_volume v;
@@ -470,6 +476,8 @@ static void against_double(void)
                 worst_ratio[et] = fmax(worst_ratio[et], res.worst_ratio);
                 worst[et] = fmax(worst[et], res.worst);
                 pixels += res.pixels;
+                runs_differ += !res.same_runs;
+                runs++;
                 if (!et) { /* the coarse variant: its largest ratio over the same renders */
                     vs_result c;
                     versus(&v, &tf, &o, &cam, 1, &c);
@@ -497,6 +505,8 @@ static void against_double(void)
           "unshaded, no early termination, %ld pixels over 2 volumes x 2 steps x 2 projections: max |single - double| "
           "%.3g, at most %.3g of the pixel's bound n (2 ea + ec + 5u) (ML: ea %.3g, ec %.3g, %.3g a sample)",
           pixels, worst[0], worst_ratio[0], ea, ec, per_sample);
+    check(runs_differ == 0, "single_runs", "%ld renders: the rays and their runs of lattice points are precision "
+          "double's in %ld", runs, runs - runs_differ);
     check(worst_ratio[1] <= 1.0, "single_bound_et",
           "unshaded, early termination at 0.02: max |single - double| %.3g, at most %.3g of 2B + theta", worst[1],
           worst_ratio[1]);
