@@ -120,28 +120,26 @@ __attribute__((target("avx2"))) static inline void pairs8_avx(const float *const
     *X1 = (sf_f8)_mm256_shuffle_ps(ac, bd, 0xDD);
 }
 
-__attribute__((target("avx2"))) static inline void rows8_avx(const float *const p[8], ptrdiff_t d,
-                                                                            sf_f8 out[8])
+/* Each lane's two 128-bit halves paired with those of the lane four further on
+ * as they are loaded (lane j low, lane j + 4 high), then two 4x4 transposes
+ * within the 128-bit halves: no cross-half shuffle. */
+__attribute__((target("avx2"))) static inline void rows8_avx(const float *const p[8], ptrdiff_t d, sf_f8 out[8])
 {
-    __m256 r[8];
-    for (int j = 0; j < 8; j++)
-        r[j] = _mm256_loadu_ps(p[j] + d);
-    __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
-    __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
-    __m256 t4 = _mm256_unpacklo_ps(r[4], r[5]), t5 = _mm256_unpackhi_ps(r[4], r[5]);
-    __m256 t6 = _mm256_unpacklo_ps(r[6], r[7]), t7 = _mm256_unpackhi_ps(r[6], r[7]);
-    __m256 u0 = _mm256_shuffle_ps(t0, t2, 0x44), u1 = _mm256_shuffle_ps(t0, t2, 0xEE);
-    __m256 u2 = _mm256_shuffle_ps(t1, t3, 0x44), u3 = _mm256_shuffle_ps(t1, t3, 0xEE);
-    __m256 u4 = _mm256_shuffle_ps(t4, t6, 0x44), u5 = _mm256_shuffle_ps(t4, t6, 0xEE);
-    __m256 u6 = _mm256_shuffle_ps(t5, t7, 0x44), u7 = _mm256_shuffle_ps(t5, t7, 0xEE);
-    out[0] = (sf_f8)_mm256_permute2f128_ps(u0, u4, 0x20);
-    out[1] = (sf_f8)_mm256_permute2f128_ps(u1, u5, 0x20);
-    out[2] = (sf_f8)_mm256_permute2f128_ps(u2, u6, 0x20);
-    out[3] = (sf_f8)_mm256_permute2f128_ps(u3, u7, 0x20);
-    out[4] = (sf_f8)_mm256_permute2f128_ps(u0, u4, 0x31);
-    out[5] = (sf_f8)_mm256_permute2f128_ps(u1, u5, 0x31);
-    out[6] = (sf_f8)_mm256_permute2f128_ps(u2, u6, 0x31);
-    out[7] = (sf_f8)_mm256_permute2f128_ps(u3, u7, 0x31);
+    __m256 lo[4], hi[4];
+    for (int j = 0; j < 4; j++) {
+        lo[j] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p[j] + d)), _mm_loadu_ps(p[j + 4] + d), 1);
+        hi[j] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p[j] + d + 4)), _mm_loadu_ps(p[j + 4] + d + 4),
+                                     1);
+    }
+    for (int h = 0; h < 2; h++) {
+        const __m256 *r = h ? hi : lo;
+        __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
+        __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
+        out[4 * h + 0] = (sf_f8)_mm256_shuffle_ps(t0, t2, 0x44);
+        out[4 * h + 1] = (sf_f8)_mm256_shuffle_ps(t0, t2, 0xEE);
+        out[4 * h + 2] = (sf_f8)_mm256_shuffle_ps(t1, t3, 0x44);
+        out[4 * h + 3] = (sf_f8)_mm256_shuffle_ps(t1, t3, 0xEE);
+    }
 }
 
 __attribute__((target("avx2"))) static inline unsigned bits8_avx(sf_i8 m)
@@ -479,32 +477,11 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
     }
 }
 
-static void oct_base(const sf_renderer *r, const sf_block_data *b, const sf_ray_span rs[8], unsigned alive,
-                     double *out[8], sf_render_stats *st)
-{
-    if (b->vstride == 4)
-        march_oct(r, b, rs, alive, out, st, 1, 0);
-    else
-        march_oct(r, b, rs, alive, out, st, 0, 0);
-}
-
-#if SF_HAVE_AVX2_FN
-__attribute__((target("avx2"))) static void oct_avx2(const sf_renderer *r, const sf_block_data *b,
-                                                     const sf_ray_span rs[8], unsigned alive, double *out[8],
-                                                     sf_render_stats *st)
-{
-    if (b->vstride == 4)
-        march_oct(r, b, rs, alive, out, st, 1, 1);
-    else
-        march_oct(r, b, rs, alive, out, st, 0, 1);
-}
-#endif
-
 /* Parallel views: ray_begin for the group's rays, the origins, voxel coordinates
  * and the slab clip four lanes a vector with its operations (so the same spans;
  * the direction is the view's, the same in every lane), then each lane's run
  * narrowed as sf_ray_span_make narrows it. */
-static unsigned oct_spans_parallel(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y,
+static inline __attribute__((always_inline)) unsigned oct_spans_parallel(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y,
                                    int nx, int ny, sf_ray_span rs[8], sf_render_stats *st)
 {
     if (!b->nonempty_box)
@@ -537,12 +514,33 @@ static unsigned oct_spans_parallel(const sf_renderer *r, const sf_block_data *b,
             HI = D4SEL(TC < HI, TC, HI);
         }
         OK &= LO <= HI;
+        /* ray_begin's margin: ceil and floor without the libm call (|x| < 2^62) */
+        sf_d4 KF0, KF1;
+        for (int l = 0; l < 4; l++) {
+            KF0[l] = -sf_fast_floor(-((LO[l] - tb) / step)) - 1.0;
+            KF1[l] = sf_fast_floor((HI[l] - tb) / step) + 1.0;
+        }
+        OK &= KF0 <= KF1;
+        /* ray_narrow's first tests, four lanes at once: whether the block owns the
+         * points k0, k0 + 1, k1 - 1 and k1 (positions as sf_ray_span_make computes
+         * them); a lane owning none of the two at an end is narrowed one point at a
+         * time as ray_narrow does */
+        sf_l4 OWN[4];
+        {
+            const sf_d4 KS[4] = {KF0, KF0 + D4(1.0), KF1 - D4(1.0), KF1};
+            for (int q = 0; q < 4; q++) {
+                const sf_d4 TQ = D4(tb) + KS[q] * D4(step);
+                sf_l4 own = OK;
+                for (int a = 0; a < 3; a++) {
+                    const sf_d4 P = OV[a] + TQ * D4(dv[a]);
+                    own &= (P >= D4(b->dlo[a])) & (P < D4(b->dhi[a])) & (P <= D4(b->dtop[a]));
+                }
+                OWN[q] = own;
+            }
+        }
         for (int l = 0; l < nx; l++) {
             const int j = 4 * h + l;
             if (!OK[l])
-                continue;
-            double kf0 = ceil((LO[l] - tb) / step) - 1.0, kf1 = floor((HI[l] - tb) / step) + 1.0;
-            if (!(kf0 <= kf1))
                 continue;
             sf_ray_span *q = &rs[j];
             for (int a = 0; a < 3; a++) {
@@ -553,9 +551,18 @@ static unsigned oct_spans_parallel(const sf_renderer *r, const sf_block_data *b,
             }
             q->tb = tb;
             q->step = step;
-            q->k0 = (long long)kf0;
-            q->k1 = (long long)kf1;
+            long long k0 = (long long)KF0[l], k1 = (long long)KF1[l];
             st->rays++;
+            long long n0 = OWN[0][l] ? k0 : OWN[1][l] && k0 + 1 <= k1 ? k0 + 1 : LLONG_MIN;
+            long long n1 = OWN[3][l] ? k1 : OWN[2][l] && k1 - 1 >= k0 ? k1 - 1 : LLONG_MIN;
+            if (n0 != LLONG_MIN && n1 != LLONG_MIN) {
+                q->k0 = n0;
+                q->k1 = n1;
+                alive |= 1u << j;
+                continue;
+            }
+            q->k0 = k0;
+            q->k1 = k1;
             if (sf_ray_span_narrow(b, v, q))
                 alive |= 1u << j;
         }
@@ -563,8 +570,10 @@ static unsigned oct_spans_parallel(const sf_renderer *r, const sf_block_data *b,
     return alive;
 }
 
-void sf_cast_oct(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, int nx, int ny,
-                 double *out[8], sf_render_stats *st)
+/* One group: the spans, then the march; compiled for AVX2 and for the baseline. */
+static inline __attribute__((always_inline)) void oct_cast(const sf_renderer *r, const sf_block_data *b,
+                                                           const sf_view *v, int x, int y, int nx, int ny,
+                                                           double *out[8], sf_render_stats *st, const int avx)
 {
     sf_ray_span rs[8];
     unsigned alive = 0;
@@ -585,11 +594,35 @@ void sf_cast_oct(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
     for (int j = 0; j < 8; j++) /* lanes without a run still read valid (unused) values */
         if (!(alive >> j & 1))
             rs[j] = rs[first];
+    if (b->vstride == 4)
+        march_oct(r, b, rs, alive, out, st, 1, avx);
+    else
+        march_oct(r, b, rs, alive, out, st, 0, avx);
+}
+
+static void oct_base(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, int nx, int ny,
+                     double *out[8], sf_render_stats *st)
+{
+    oct_cast(r, b, v, x, y, nx, ny, out, st, 0);
+}
+
+#if SF_HAVE_AVX2_FN
+__attribute__((target("avx2"))) static void oct_avx2(const sf_renderer *r, const sf_block_data *b, const sf_view *v,
+                                                     int x, int y, int nx, int ny, double *out[8],
+                                                     sf_render_stats *st)
+{
+    oct_cast(r, b, v, x, y, nx, ny, out, st, 1);
+}
+#endif
+
+void sf_cast_oct(const sf_renderer *r, const sf_block_data *b, const sf_view *v, int x, int y, int nx, int ny,
+                 double *out[8], sf_render_stats *st)
+{
 #if SF_HAVE_AVX2_FN
     if (r->simd_avx2) {
-        oct_avx2(r, b, rs, alive, out, st);
+        oct_avx2(r, b, v, x, y, nx, ny, out, st);
         return;
     }
 #endif
-    oct_base(r, b, rs, alive, out, st);
+    oct_base(r, b, v, x, y, nx, ny, out, st);
 }

@@ -358,7 +358,7 @@ static int render(int argc, char **argv)
     sf_err err;
     if (sf_renderer_new(&pc.v, &tf, &o, &r, &err))
         return fail(err.msg);
-    double total = 0.0, cpu_total = 0.0;
+    double total = 0.0, cpu_total = 0.0, cpu_min = INFINITY;
     sf_render_stats sum;
     memset(&sum, 0, sizeof sum);
     for (int i = 0; i <= frames; i++) { /* frame 0: warm-up (makes the block copy) */
@@ -372,6 +372,7 @@ static int render(int argc, char **argv)
             sf_renderer_stats(r, &st);
             total += t;
             cpu_total += ct;
+            cpu_min = ct < cpu_min ? ct : cpu_min;
             sum.rays += st.rays;
             sum.samples += st.samples;
             sum.classified += st.classified;
@@ -393,7 +394,8 @@ static int render(int argc, char **argv)
         }
         sf_fframe_free(&f);
     }
-    printf("ms_per_frame %.3f\ncpu_ms_per_frame %.3f\n", total / frames, cpu_total / frames);
+    printf("ms_per_frame %.3f\ncpu_ms_per_frame %.3f\ncpu_ms_min_frame %.3f\n", total / frames, cpu_total / frames,
+           cpu_min);
     printf("per_frame rays %lld lattice_points %lld classified %lld skipped %lld terminated %lld\n",
            sum.rays / frames, sum.samples / frames, sum.classified / frames, sum.skipped / frames,
            sum.terminated / frames);
