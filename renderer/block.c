@@ -27,6 +27,8 @@ void sf_block_data_free(sf_block_data *b)
     free(b->bx);
     free(b->by);
     free(b->bz);
+    if (b->sval != b->svox)
+        free(b->sval);
     free(b->svox);
     free(b->sbrick);
     free(b);
@@ -57,13 +59,19 @@ int sf_block_single_make(const sf_renderer *r, sf_block_data *b)
     b->svox = malloc((nstored ? nstored : 1) * bfloats * sizeof *b->svox);
     if (!b->svox)
         return -1;
+    b->sval = b->svox;
+    if (vs > 1) { /* with gradients, the values once more on their own */
+        b->sval = malloc((nstored ? nstored : 1) * (bfloats / (size_t)vs) * sizeof *b->sval);
+        if (!b->sval)
+            return -1;
+    }
     for (int bz = 0; bz < b->bdims[2]; bz++)
         for (int by = 0; by < b->bdims[1]; by++)
             for (int bx = 0; bx < b->bdims[0]; bx++) {
                 size_t id = (size_t)bx + (size_t)b->bdims[0] * ((size_t)by + (size_t)b->bdims[1] * (size_t)bz);
                 if (b->sbrick[id] < 0)
                     continue;
-                float *dst = b->svox + b->sbrick[id];
+                float *dst = b->svox + b->sbrick[id], *dval = b->sval + b->sbrick[id] / vs;
                 int bi[3] = {bx, by, bz};
                 ptrdiff_t src[3][1025];
                 for (int a = 0; a < 3; a++)
@@ -79,6 +87,8 @@ int sf_block_single_make(const sf_renderer *r, sf_block_data *b)
                             const float *s = b->vox + src[0][x] + src[1][y] + src[2][z];
                             memcpy(dst, s, (size_t)vs * sizeof *dst);
                             dst += vs;
+                            if (vs > 1)
+                                *dval++ = s[0];
                         }
             }
     return 0;

@@ -185,7 +185,8 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
     /* the stored bricks: edge B cells from lo, sedge voxels an axis */
     const int B = b->bsize, E0 = b->sedge[0], E1 = b->sedge[1], vs = b->vstride;
     const float invB = 1.0f / (float)B;
-    const ptrdiff_t DY = (ptrdiff_t)E0 * vs, DZ = (ptrdiff_t)E0 * E1 * vs;
+    const ptrdiff_t DY = (ptrdiff_t)E0 * vs, DZ = (ptrdiff_t)E0 * E1 * vs, DY1 = E0, DZ1 = (ptrdiff_t)E0 * E1;
+    const float *sval = b->sval;
     const sf_i8 LO0 = I8(b->lo[0]), LO1 = I8(b->lo[1]), LO2 = I8(b->lo[2]);
     const sf_i8 NB0 = I8(b->bdims[0]), NB1 = I8(b->bdims[1]);
     sf_d4 OV[2][3], DV[2][3], IDV[2][3];
@@ -278,7 +279,7 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
         /* stored brick and the cell's place in it: q = l mod B, l / B exactly
          * (l < 2^20: (l + 1/2) / B is at least 1/(2B) from an integer, the float
          * product's error below 2^-3 / B) */
-        sf_i8 BID, IOFF, SB[3];
+        sf_i8 BID, IOFF, SB[3]; /* IOFF: in voxels */
         {
             sf_i8 Lc[3] = {Cc[0] - LO0, Cc[1] - LO1, Cc[2] - LO2}, Q[3];
             for (int a = 0; a < 3; a++) {
@@ -286,7 +287,7 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
                 Q[a] = Lc[a] - SB[a] * I8(B);
             }
             BID = SB[0] + NB0 * (SB[1] + NB1 * SB[2]);
-            IOFF = (Q[0] + I8(E0) * (Q[1] + I8(E1) * Q[2])) * I8(vs);
+            IOFF = Q[0] + I8(E0) * (Q[1] + I8(E1) * Q[2]);
         }
         /* each lane's brick entry (offset of its data, or -1: empty) and first corner */
         const sf_l4 EN0 = {sbrick[BID[0]], sbrick[BID[1]], sbrick[BID[2]], sbrick[BID[3]]},
@@ -336,53 +337,46 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
             kev = LLONG_MIN;
             continue;
         }
-        const float *pv[8];
+        /* each lane's first corner in the values (pv) and in the values with gradients (pg) */
+        const float *pv[8], *pg[8];
         {
-            const sf_l4 SV = {(long long)(size_t)svox, (long long)(size_t)svox, (long long)(size_t)svox,
-                              (long long)(size_t)svox};
-            const sf_l4 FOUR = {4, 4, 4, 4};
-            const sf_l4 PV[2] = {
-                SV + (EN0 + __builtin_convertvector(__builtin_shufflevector(IOFF, IOFF, 0, 1, 2, 3), sf_l4)) * FOUR,
-                SV + (EN1 + __builtin_convertvector(__builtin_shufflevector(IOFF, IOFF, 4, 5, 6, 7), sf_l4)) * FOUR};
+            const sf_l4 E0L = __builtin_convertvector(__builtin_shufflevector(IOFF, IOFF, 0, 1, 2, 3), sf_l4),
+                        E1L = __builtin_convertvector(__builtin_shufflevector(IOFF, IOFF, 4, 5, 6, 7), sf_l4);
+            const sf_l4 VS = {vs, vs, vs, vs}, FOUR = {4, 4, 4, 4};
+            const sf_l4 SV = {(long long)(size_t)sval, (long long)(size_t)sval, (long long)(size_t)sval,
+                              (long long)(size_t)sval};
+            const sf_l4 PV[2] = {SV + (EN0 / VS + E0L) * FOUR, SV + (EN1 / VS + E1L) * FOUR};
             memcpy(pv, PV, sizeof pv);
+            if (shading) {
+                const sf_l4 SG = {(long long)(size_t)svox, (long long)(size_t)svox, (long long)(size_t)svox,
+                                  (long long)(size_t)svox};
+                const sf_l4 PG[2] = {SG + (EN0 + E0L * VS) * FOUR, SG + (EN1 + E1L * VS) * FOUR};
+                memcpy(pg, PG, sizeof pg);
+            }
             if (lm != am) { /* lanes in empty bricks read a live lane's cell */
-                const float *pr = pv[__builtin_ctz(lm)];
+                const int rl = __builtin_ctz(lm);
                 for (int j = 0; j < 8; j++)
-                    if (!(lm >> j & 1))
-                        pv[j] = pr;
+                    if (!(lm >> j & 1)) {
+                        pv[j] = pv[rl];
+                        if (shading)
+                            pg[j] = pg[rl];
+                    }
             }
         }
         const sf_i8 LIVE = lm == 0xffu ? I8(-1) : mask8(lm);
-        /* reconstruction: corners (x, y, z) at pv + x vs + y DY + z DZ */
+        /* the value: corners (x, y, z) at pv + x + y DY1 + z DZ1 */
         sf_f8 V, G[3] = {F8(0.0f), F8(0.0f), F8(0.0f)}, VMIN, VMAX;
-        if (!shading) {
+        {
             sf_f8 c[8]; /* c[x + 2y + 4z] */
             PAIRS8(pv, 0, &c[0], &c[1]);
-            PAIRS8(pv, DY, &c[2], &c[3]);
-            PAIRS8(pv, DZ, &c[4], &c[5]);
-            PAIRS8(pv, DY + DZ, &c[6], &c[7]);
+            PAIRS8(pv, DY1, &c[2], &c[3]);
+            PAIRS8(pv, DZ1, &c[4], &c[5]);
+            PAIRS8(pv, DY1 + DZ1, &c[6], &c[7]);
             sf_f8 x00 = lerp8(c[0], c[1], F[0]), x10 = lerp8(c[2], c[3], F[0]);
             sf_f8 x01 = lerp8(c[4], c[5], F[0]), x11 = lerp8(c[6], c[7], F[0]);
             V = lerp8(lerp8(x00, x10, F[1]), lerp8(x01, x11, F[1]), F[2]);
             VMIN = min8(min8(min8(c[0], c[1]), min8(c[2], c[3])), min8(min8(c[4], c[5]), min8(c[6], c[7])));
             VMAX = max8(max8(max8(c[0], c[1]), max8(c[2], c[3])), max8(max8(c[4], c[5]), max8(c[6], c[7])));
-        } else {
-            sf_f8 y[2][4]; /* (value, gx, gy, gz) lerped in x and y, at z0 and z1 */
-            sf_f8 lo = F8(INFINITY), hi = F8(-INFINITY);
-            for (int z = 0; z < 2; z++) {
-                sf_f8 m0[8], m1[8]; /* (v, gx, gy, gz) at x0, then at x1; at y0 and y1 */
-                ROWS8(pv, z ? DZ : 0, m0);
-                ROWS8(pv, (z ? DZ : 0) + DY, m1);
-                lo = min8(lo, min8(min8(m0[0], m0[4]), min8(m1[0], m1[4])));
-                hi = max8(hi, max8(max8(m0[0], m0[4]), max8(m1[0], m1[4])));
-                for (int l = 0; l < 4; l++)
-                    y[z][l] = lerp8(lerp8(m0[l], m0[l + 4], F[0]), lerp8(m1[l], m1[l + 4], F[0]), F[1]);
-            }
-            V = lerp8(y[0][0], y[1][0], F[2]);
-            for (int a = 0; a < 3; a++)
-                G[a] = lerp8(y[0][a + 1], y[1][a + 1], F[2]);
-            VMIN = lo;
-            VMAX = hi;
         }
         /* the value inside its cell's corner range (where the exact one lies) */
         V = min8(max8(V, VMIN), VMAX);
@@ -406,6 +400,23 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
             A = F8SEL(LIVE, lerp8(e[3], e[7], FR), F8(0.0f));
             for (int ch = 0; ch < 3; ch++)
                 R[ch] = F8SEL(LIVE, lerp8(e[ch], e[ch + 4], FR), F8(0.0f));
+        }
+        NCLS -= LIVE;
+        if (!BITS8(A > F8(0.0f))) { /* every lane transparent: C and T stay as they are */
+            k++;
+            continue;
+        }
+        if (shading) { /* the gradient: corners (x, y, z) at pg + x vs + y DY + z DZ */
+            sf_f8 y[2][3]; /* gx, gy, gz lerped in x and y, at z0 and z1 */
+            for (int z = 0; z < 2; z++) {
+                sf_f8 m0[8], m1[8]; /* (v, gx, gy, gz) at x0, then at x1; at y0 and y1 */
+                ROWS8(pg, z ? DZ : 0, m0);
+                ROWS8(pg, (z ? DZ : 0) + DY, m1);
+                for (int l = 0; l < 3; l++)
+                    y[z][l] = lerp8(lerp8(m0[l + 1], m0[l + 5], F[0]), lerp8(m1[l + 1], m1[l + 5], F[0]), F[1]);
+            }
+            for (int a = 0; a < 3; a++)
+                G[a] = lerp8(y[0][a], y[1][a], F[2]);
         }
         if (alpha_exp != 1.0) /* a' = 1 - (1-a)^(step/step0), in double from the float a */
             for (int j = 0; j < 8; j++)
@@ -450,7 +461,6 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
         C1 += W * R[1];
         C2 += W * R[2];
         T = T * (F8(1.0f) - A);
-        NCLS -= LIVE;
         const unsigned stopm = BITS8(T < F8(thrf)) & lm;
         if (stopm) {
             for (int j = 0; j < 8; j++)

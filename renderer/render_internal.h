@@ -127,6 +127,8 @@ typedef struct sf_block_data {
      * base offset are one load). Voxels past the volume's edge hold the edge's value
      * (the clamp i1 = min(i0 + 1, N-1)). */
     float *svox;
+    float *sval;            /* the values alone (vstride 1, offsets sbrick / vstride): the
+                               same as svox without gradients */
     ptrdiff_t *sbrick;
     int sedge[3];           /* E per axis: min(bsize, the block's cells) + 1 */
 } sf_block_data;
