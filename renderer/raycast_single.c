@@ -193,7 +193,8 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
     sf_l4 DPOS[2][3], DZERO[2][3];
     sf_f8 D[3], L[3], H[3], HN;
     sf_shade_ray sr[8];
-    for (int j = 0; j < 8; j++)
+    memset(sr, 0, sizeof sr);
+    for (int j = 0; shading && j < 8; j++)
         sf_shade_ray_init(sp, rs[j].d, &sr[j]);
     for (int a = 0; a < 3; a++) {
         for (int h = 0; h < 2; h++) {
@@ -271,10 +272,11 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
                 sf_i4 c0 = __builtin_convertvector(P0, sf_i4), c1 = __builtin_convertvector(P1, sf_i4); /* floor */
                 Cc[a] = i8_join(c0, c1);
                 F[a] = f8_join(P0 - __builtin_convertvector(c0, sf_d4), P1 - __builtin_convertvector(c1, sf_d4));
-                if (coarse)
+            }
+            if (coarse)
+                for (int a = 0; a < 3; a++)
                     F[a] = __builtin_convertvector(__builtin_convertvector(F[a] * F8(256.0f), sf_i8), sf_f8) *
                            F8(1.0f / 256.0f);
-            }
         }
         /* stored brick and the cell's place in it: q = l mod B, l / B exactly
          * (l < 2^20: (l + 1/2) / B is at least 1/(2B) from an integer, the float
@@ -290,8 +292,14 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
             IOFF = Q[0] + I8(E0) * (Q[1] + I8(E1) * Q[2]);
         }
         /* each lane's brick entry (offset of its data, or -1: empty) and first corner */
-        const sf_l4 EN0 = {sbrick[BID[0]], sbrick[BID[1]], sbrick[BID[2]], sbrick[BID[3]]},
-                    EN1 = {sbrick[BID[4]], sbrick[BID[5]], sbrick[BID[6]], sbrick[BID[7]]};
+        sf_l4 EN0, EN1;
+        if (BITS8(BID == I8(BID[0])) == 0xffu) { /* one brick (the usual case) */
+            const long long e = sbrick[BID[0]];
+            EN0 = EN1 = (sf_l4){e, e, e, e};
+        } else {
+            EN0 = (sf_l4){sbrick[BID[0]], sbrick[BID[1]], sbrick[BID[2]], sbrick[BID[3]]};
+            EN1 = (sf_l4){sbrick[BID[4]], sbrick[BID[5]], sbrick[BID[6]], sbrick[BID[7]]};
+        }
         unsigned lm = am;
         if (skip)
             lm &= ~(BITS8(i8_join(__builtin_convertvector(EN0 < (sf_l4){0, 0, 0, 0}, sf_i4),
@@ -343,9 +351,10 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
             const sf_l4 E0L = __builtin_convertvector(__builtin_shufflevector(IOFF, IOFF, 0, 1, 2, 3), sf_l4),
                         E1L = __builtin_convertvector(__builtin_shufflevector(IOFF, IOFF, 4, 5, 6, 7), sf_l4);
             const sf_l4 VS = {vs, vs, vs, vs}, FOUR = {4, 4, 4, 4};
+            const int vsh = vs == 4 ? 2 : 0; /* vstride 1 or 4: the values' offset is the entry's >> vsh */
             const sf_l4 SV = {(long long)(size_t)sval, (long long)(size_t)sval, (long long)(size_t)sval,
                               (long long)(size_t)sval};
-            const sf_l4 PV[2] = {SV + (EN0 / VS + E0L) * FOUR, SV + (EN1 / VS + E1L) * FOUR};
+            const sf_l4 PV[2] = {SV + ((EN0 >> vsh) + E0L) * FOUR, SV + ((EN1 >> vsh) + E1L) * FOUR};
             memcpy(pv, PV, sizeof pv);
             if (shading) {
                 const sf_l4 SG = {(long long)(size_t)svox, (long long)(size_t)svox, (long long)(size_t)svox,
