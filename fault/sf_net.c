@@ -105,10 +105,12 @@ int sf_net_out_port(const sf_net *n, const char *name)
 
 typedef struct rd_ctx {
     const char *path;
+    const char *clock;  /* the clock input's name */
+    int clock_bit;      /* its net, -1 before the ports are read */
     sf_net *n;
-    int *bitmap; /* Yosys bit number -> net, -1 = not yet seen */
+    int *bitmap;        /* Yosys bit number -> net, -1 = not yet seen */
     int nbits;
-    int cap_nets;
+    int cap_nets, cap_pi, cap_po, cap_g, cap_f; /* allocated lengths */
     sf_err *err;
 } rd_ctx;
 
@@ -262,65 +264,48 @@ static int name_nets(rd_ctx *c, json_t *netnames)
     return 0;
 }
 
-int sf_net_read_json(const char *path, const char *top, const char *clock, sf_net *n, sf_err *err)
+/* The module to read: TOP, or the one marked top, or the only one. */
+static json_t *find_module(rd_ctx *c, json_t *root, const char *top, const char **mname)
 {
-    memset(n, 0, sizeof *n);
-    if (!clock)
-        clock = "clk";
-    unsigned char *buf = NULL;
-    size_t len = 0;
-    if (sf_file_read(path, &buf, &len, err))
-        return -1;
-    json_error_t je;
-    json_t *root = json_loadb((const char *)buf, len, 0, &je);
-    free(buf);
-    if (!root)
-        return sf_err_set(err, "%s:%d: not JSON: %s", path, je.line, je.text);
-    rd_ctx c = {path, n, NULL, 0, 0, err};
-    int rc = -1;
-    int *indeg = NULL, *order = NULL, *stack = NULL;
-    sf_gate *g0 = NULL;
     json_t *mods = json_object_get(root, "modules");
     if (!json_is_object(mods) || json_object_size(mods) == 0) {
-        sf_err_set(err, "%s: no \"modules\" (a Yosys write_json netlist?)", path);
-        goto out;
+        sf_err_set(c->err, "%s: no \"modules\" (a Yosys write_json netlist?)", c->path);
+        return NULL;
     }
-    json_t *mod = NULL;
-    const char *mname = NULL, *key;
-    json_t *v;
     if (top) {
-        mod = json_object_get(mods, top);
-        mname = top;
-        if (!mod) {
-            sf_err_set(err, "%s: no module '%s'", path, top);
-            goto out;
-        }
-    } else {
-        json_object_foreach(mods, key, v) {
-            json_t *attr = json_object_get(v, "attributes");
-            json_t *t = attr ? json_object_get(attr, "top") : NULL;
-            int is_top = t && ((json_is_string(t) && strtol(json_string_value(t), NULL, 2) != 0) ||
-                               (json_is_integer(t) && json_integer_value(t)));
-            if (is_top || json_object_size(mods) == 1) {
-                mod = v;
-                mname = key;
-            }
-        }
-        if (!mod) {
-            sf_err_set(err, "%s: %zu modules and none marked top (give the module)", path, json_object_size(mods));
-            goto out;
+        json_t *mod = json_object_get(mods, top);
+        *mname = top;
+        if (!mod)
+            sf_err_set(c->err, "%s: no module '%s'", c->path, top);
+        return mod;
+    }
+    json_t *mod = NULL, *v;
+    const char *key;
+    json_object_foreach(mods, key, v) {
+        json_t *attr = json_object_get(v, "attributes");
+        json_t *t = attr ? json_object_get(attr, "top") : NULL;
+        int is_top = t && ((json_is_string(t) && strtol(json_string_value(t), NULL, 2) != 0) ||
+                           (json_is_integer(t) && json_integer_value(t)));
+        if (is_top || json_object_size(mods) == 1) {
+            mod = v;
+            *mname = key;
         }
     }
-    n->top = dupstr(mname);
-    /* the constants */
-    if (grow((void **)&n->drv_kind, &c.cap_nets, 3, 1) ||
-        !(n->drv_idx = realloc(n->drv_idx, (size_t)c.cap_nets * sizeof *n->drv_idx)) ||
-        !(n->net_name = realloc(n->net_name, (size_t)c.cap_nets * sizeof *n->net_name)) ||
-        !(n->net_public = realloc(n->net_public, (size_t)c.cap_nets * sizeof *n->net_public)) ||
-        !(n->ybit = realloc(n->ybit, (size_t)c.cap_nets * sizeof *n->ybit))) {
-        sf_err_set(err, "%s: out of memory", path);
-        goto out;
-    }
+    if (!mod)
+        sf_err_set(c->err, "%s: %zu modules and none marked top (give the module)", c->path, json_object_size(mods));
+    return mod;
+}
+
+/* Nets 0, 1, 2: the constants 0, 1 and x. */
+static int add_constants(rd_ctx *c)
+{
+    sf_net *n = c->n;
+    if (grow((void **)&n->drv_kind, &c->cap_nets, 3, 1) ||
+        !(n->drv_idx = realloc(n->drv_idx, (size_t)c->cap_nets * sizeof *n->drv_idx)) ||
+        !(n->net_name = realloc(n->net_name, (size_t)c->cap_nets * sizeof *n->net_name)) ||
+        !(n->net_public = realloc(n->net_public, (size_t)c->cap_nets * sizeof *n->net_public)) ||
+        !(n->ybit = realloc(n->ybit, (size_t)c->cap_nets * sizeof *n->ybit)))
+        return sf_err_set(c->err, "%s: out of memory", c->path);
     for (int k = 0; k < 3; k++) {
         n->drv_kind[k] = SF_DRV_CONST;
         n->drv_idx[k] = k;
@@ -329,40 +314,57 @@ int sf_net_read_json(const char *path, const char *top, const char *clock, sf_ne
         n->ybit[k] = -1;
     }
     n->nnets = 3;
-    /* ports */
-    json_t *ports = json_object_get(mod, "ports");
-    int clock_bit = -1, cap_pi = 0, cap_po = 0;
-    json_object_foreach(ports, key, v) {
+    return 0;
+}
+
+/* One bit of a port: a primary input (driving its net) or output. */
+static int port_bit(rd_ctx *c, int in, json_t *b, const char *where)
+{
+    sf_net *n = c->n;
+    int net = bit_net(c, b, where);
+    if (net < 0)
+        return -1;
+    if (in) {
+        if (grow((void **)&n->pi_net, &c->cap_pi, n->npi + 1, sizeof *n->pi_net))
+            return sf_err_set(c->err, "%s: out of memory", c->path);
+        if (set_driver(c, net, SF_DRV_PI, n->npi, where))
+            return -1;
+        n->pi_net[n->npi++] = net;
+    } else {
+        if (grow((void **)&n->po_net, &c->cap_po, n->npo + 1, sizeof *n->po_net))
+            return sf_err_set(c->err, "%s: out of memory", c->path);
+        n->po_net[n->npo++] = net;
+    }
+    return 0;
+}
+
+/* The module's ports: the clock (one bit, remembered), the others as port lists. */
+static int read_ports(rd_ctx *c, json_t *mod)
+{
+    sf_net *n = c->n;
+    const char *key;
+    json_t *v;
+    json_object_foreach(json_object_get(mod, "ports"), key, v) {
         const char *dir = json_string_value(json_object_get(v, "direction"));
         json_t *bits = json_object_get(v, "bits");
-        if (!dir || !json_is_array(bits)) {
-            sf_err_set(err, "%s: port %s: no direction or bits", path, key);
-            goto out;
-        }
+        if (!dir || !json_is_array(bits))
+            return sf_err_set(c->err, "%s: port %s: no direction or bits", c->path, key);
         int in = !strcmp(dir, "input"), outp = !strcmp(dir, "output");
-        if (!in && !outp) {
-            sf_err_set(err, "%s: port %s: direction '%s' (inputs and outputs only)", path, key, dir);
-            goto out;
-        }
+        if (!in && !outp)
+            return sf_err_set(c->err, "%s: port %s: direction '%s' (inputs and outputs only)", c->path, key, dir);
         int w = (int)json_array_size(bits);
-        if (in && !strcmp(key, clock)) {
-            if (w != 1) {
-                sf_err_set(err, "%s: clock %s has %d bits", path, key, w);
-                goto out;
-            }
-            int net = bit_net(&c, json_array_get(bits, 0), key);
-            if (net < 0)
-                goto out;
-            clock_bit = net;
+        if (in && !strcmp(key, c->clock)) {
+            if (w != 1)
+                return sf_err_set(c->err, "%s: clock %s has %d bits", c->path, key, w);
+            if ((c->clock_bit = bit_net(c, json_array_get(bits, 0), key)) < 0)
+                return -1;
             continue;
         }
         sf_port **pl = in ? &n->in_port : &n->out_port;
         int *np = in ? &n->nin_ports : &n->nout_ports;
         sf_port *q = realloc(*pl, (size_t)(*np + 1) * sizeof **pl);
-        if (!q) {
-            sf_err_set(err, "%s: out of memory", path);
-            goto out;
-        }
+        if (!q)
+            return sf_err_set(c->err, "%s: out of memory", c->path);
         *pl = q;
         q[*np].name = dupstr(key);
         q[*np].width = w;
@@ -371,132 +373,127 @@ int sf_net_read_json(const char *path, const char *top, const char *clock, sf_ne
         for (int i = 0; i < w; i++) {
             char where[300];
             snprintf(where, sizeof where, "port %.200s bit %d", key, i);
-            int net = bit_net(&c, json_array_get(bits, i), where);
-            if (net < 0)
-                goto out;
-            if (in) {
-                if (grow((void **)&n->pi_net, &cap_pi, n->npi + 1, sizeof *n->pi_net)) {
-                    sf_err_set(err, "%s: out of memory", path);
-                    goto out;
-                }
-                if (set_driver(&c, net, SF_DRV_PI, n->npi, where))
-                    goto out;
-                n->pi_net[n->npi++] = net;
-            } else {
-                if (grow((void **)&n->po_net, &cap_po, n->npo + 1, sizeof *n->po_net)) {
-                    sf_err_set(err, "%s: out of memory", path);
-                    goto out;
-                }
-                n->po_net[n->npo++] = net;
-            }
+            if (port_bit(c, in, json_array_get(bits, i), where))
+                return -1;
         }
     }
-    /* cells */
-    json_t *cells = json_object_get(mod, "cells");
-    int ncell = (int)json_object_size(cells), cap_g = 0, cap_f = 0;
-    n->cell_name = calloc((size_t)(ncell ? ncell : 1), sizeof *n->cell_name);
-    if (!n->cell_name) {
-        sf_err_set(err, "%s: out of memory", path);
-        goto out;
+    return 0;
+}
+
+/* The net on one single-bit pin of a cell. */
+static int pin_net(rd_ctx *c, json_t *conn, const char *cell, const char *pin)
+{
+    char where[600];
+    snprintf(where, sizeof where, "cell %.400s pin %s", cell, pin);
+    json_t *b = json_object_get(conn, pin);
+    if (!json_is_array(b) || json_array_size(b) != 1)
+        return sf_err_set(c->err, "%s: %s: missing or not one bit", c->path, where);
+    return bit_net(c, json_array_get(b, 0), where);
+}
+
+/* A $_DFF_P_ on the clock input. */
+static int read_ff(rd_ctx *c, const char *key, json_t *conn, int ci)
+{
+    sf_net *n = c->n;
+    static const char *const FP[3] = {"C", "D", "Q"};
+    int pins[3];
+    for (int k = 0; k < 3; k++)
+        if ((pins[k] = pin_net(c, conn, key, FP[k])) < 0)
+            return -1;
+    if (pins[0] != c->clock_bit)
+        return sf_err_set(c->err, "%s: cell %s: clocked by another net than the clock input %s", c->path, key,
+                          c->clock);
+    if (grow((void **)&n->ff, &c->cap_f, n->nffs + 1, sizeof *n->ff))
+        return sf_err_set(c->err, "%s: out of memory", c->path);
+    char where[600];
+    snprintf(where, sizeof where, "flip-flop %.400s", key);
+    if (set_driver(c, pins[2], SF_DRV_FF, n->nffs, where))
+        return -1;
+    n->ff[n->nffs++] = (sf_ff){pins[1], pins[2], ci};
+    return 0;
+}
+
+/* A simple gate of type t. */
+static int read_gate(rd_ctx *c, const char *key, json_t *conn, int ci, int t)
+{
+    sf_net *n = c->n;
+    sf_gate g;
+    memset(&g, 0, sizeof g);
+    g.type = (uint8_t)t;
+    g.nin = (uint8_t)TYPE_NIN[t];
+    g.cell = ci;
+    for (int k = 0; k <= g.nin; k++) {
+        const char *pn = k < g.nin ? pin_name(t, k) : "Y";
+        int net = pin_net(c, conn, key, pn);
+        if (net < 0)
+            return -1;
+        if (net == c->clock_bit && c->clock_bit >= 0)
+            return sf_err_set(c->err, "%s: cell %.400s pin %s: the clock used as logic", c->path, key, pn);
+        if (k < g.nin)
+            g.in[k] = net;
+        else
+            g.out = net;
     }
+    if (grow((void **)&n->gate, &c->cap_g, n->ngates + 1, sizeof *n->gate))
+        return sf_err_set(c->err, "%s: out of memory", c->path);
+    char where[600];
+    snprintf(where, sizeof where, "cell %.400s", key);
+    if (set_driver(c, g.out, SF_DRV_GATE, n->ngates, where))
+        return -1;
+    n->gate[n->ngates++] = g;
+    return 0;
+}
+
+/* The module's cells: flip-flops and simple gates, nothing else. */
+static int read_cells(rd_ctx *c, json_t *mod)
+{
+    sf_net *n = c->n;
+    json_t *cells = json_object_get(mod, "cells");
+    int ncell = (int)json_object_size(cells);
+    n->cell_name = calloc((size_t)(ncell ? ncell : 1), sizeof *n->cell_name);
+    if (!n->cell_name)
+        return sf_err_set(c->err, "%s: out of memory", c->path);
+    const char *key;
+    json_t *v;
     json_object_foreach(cells, key, v) {
         const char *type = json_string_value(json_object_get(v, "type"));
         json_t *conn = json_object_get(v, "connections");
-        if (!type || !json_is_object(conn)) {
-            sf_err_set(err, "%s: cell %s: no type or connections", path, key);
-            goto out;
-        }
+        if (!type || !json_is_object(conn))
+            return sf_err_set(c->err, "%s: cell %s: no type or connections", c->path, key);
         int ci = n->ncells++;
         n->cell_name[ci] = dupstr(key);
-        char where[600];
-        int t = type_of(type);
         if (!strcmp(type, "$_DFF_P_")) {
-            int pins[3];
-            static const char *const FP[3] = {"C", "D", "Q"};
-            for (int k = 0; k < 3; k++) {
-                json_t *b = json_object_get(conn, FP[k]);
-                snprintf(where, sizeof where, "cell %.400s pin %s", key, FP[k]);
-                if (!json_is_array(b) || json_array_size(b) != 1) {
-                    sf_err_set(err, "%s: %s: missing or not one bit", path, where);
-                    goto out;
-                }
-                if ((pins[k] = bit_net(&c, json_array_get(b, 0), where)) < 0)
-                    goto out;
-            }
-            if (pins[0] != clock_bit) {
-                sf_err_set(err, "%s: cell %s: clocked by another net than the clock input %s", path, key, clock);
-                goto out;
-            }
-            if (grow((void **)&n->ff, &cap_f, n->nffs + 1, sizeof *n->ff)) {
-                sf_err_set(err, "%s: out of memory", path);
-                goto out;
-            }
-            snprintf(where, sizeof where, "flip-flop %.400s", key);
-            if (set_driver(&c, pins[2], SF_DRV_FF, n->nffs, where))
-                goto out;
-            n->ff[n->nffs++] = (sf_ff){pins[1], pins[2], ci};
+            if (read_ff(c, key, conn, ci))
+                return -1;
             continue;
         }
-        if (t < 0) {
-            sf_err_set(err, "%s: cell %s: type %s is not a simple gate or $_DFF_P_ (map the netlist with "
-                       "syn/sf_gates.sh)", path, key, type);
-            goto out;
-        }
-        sf_gate g;
-        memset(&g, 0, sizeof g);
-        g.type = (uint8_t)t;
-        g.nin = (uint8_t)TYPE_NIN[t];
-        g.cell = ci;
-        for (int k = 0; k <= g.nin; k++) {
-            const char *pn = k < g.nin ? pin_name(t, k) : "Y";
-            json_t *b = json_object_get(conn, pn);
-            snprintf(where, sizeof where, "cell %.400s pin %s", key, pn);
-            if (!json_is_array(b) || json_array_size(b) != 1) {
-                sf_err_set(err, "%s: %s: missing or not one bit", path, where);
-                goto out;
-            }
-            int net = bit_net(&c, json_array_get(b, 0), where);
-            if (net < 0)
-                goto out;
-            if (net == clock_bit && clock_bit >= 0) {
-                sf_err_set(err, "%s: %s: the clock used as logic", path, where);
-                goto out;
-            }
-            if (k < g.nin)
-                g.in[k] = net;
-            else
-                g.out = net;
-        }
-        if (grow((void **)&n->gate, &cap_g, n->ngates + 1, sizeof *n->gate)) {
-            sf_err_set(err, "%s: out of memory", path);
-            goto out;
-        }
-        snprintf(where, sizeof where, "cell %.400s", key);
-        if (set_driver(&c, g.out, SF_DRV_GATE, n->ngates, where))
-            goto out;
-        n->gate[n->ngates++] = g;
+        int t = type_of(type);
+        if (t < 0)
+            return sf_err_set(c->err,
+                              "%s: cell %s: type %s is not a simple gate or $_DFF_P_ (map the netlist with "
+                              "syn/sf_gates.sh)", c->path, key, type);
+        if (read_gate(c, key, conn, ci, t))
+            return -1;
     }
     for (int i = 0; i < n->npo; i++)
-        if (n->po_net[i] == clock_bit) {
-            sf_err_set(err, "%s: an output is the clock", path);
-            goto out;
-        }
-    if (name_nets(&c, json_object_get(mod, "netnames")))
-        goto out;
-    /* undriven nets (not constants) read as x: make them explicit */
-    for (int i = 3; i < n->nnets; i++)
-        if (n->drv_kind[i] == SF_DRV_CONST && n->drv_idx[i] == -1 && i != clock_bit)
-            n->drv_idx[i] = SF_NET_CX;
+        if (n->po_net[i] == c->clock_bit)
+            return sf_err_set(c->err, "%s: an output is the clock", c->path);
+    return 0;
+}
 
-    /* topological order (Kahn); a gate left over sits on a combinational loop */
-    indeg = calloc((size_t)n->ngates + 1, sizeof *indeg);
-    order = malloc(((size_t)n->ngates + 1) * sizeof *order);
-    stack = malloc(((size_t)n->ngates + 1) * sizeof *stack);
-    int *gstart = calloc((size_t)n->nnets + 1, sizeof *gstart), *glist = malloc(((size_t)n->ngates * 4 + 1) * sizeof *glist);
-    if (!indeg || !order || !stack || !gstart || !glist) {
-        free(gstart);
-        free(glist);
-        sf_err_set(err, "%s: out of memory", path);
+/* Each gate's level (1 + the deepest gate feeding it) in a topological order (Kahn's);
+ * order[] gets that order. A gate left over sits on a combinational loop. */
+static int topo_order(rd_ctx *c, int *order)
+{
+    sf_net *n = c->n;
+    int rc = -1;
+    int *indeg = calloc((size_t)n->ngates + 1, sizeof *indeg);
+    int *stack = malloc(((size_t)n->ngates + 1) * sizeof *stack);
+    int *gstart = calloc((size_t)n->nnets + 1, sizeof *gstart);
+    int *glist = malloc(((size_t)n->ngates * 4 + 1) * sizeof *glist);
+    int *fill = calloc((size_t)n->nnets + 1, sizeof *fill);
+    if (!indeg || !stack || !gstart || !glist || !fill) {
+        sf_err_set(c->err, "%s: out of memory", c->path);
         goto out;
     }
     for (int g = 0; g < n->ngates; g++)
@@ -509,22 +506,12 @@ int sf_net_read_json(const char *path, const char *top, const char *clock, sf_ne
         }
     for (int i = 0; i < n->nnets; i++)
         gstart[i + 1] += gstart[i];
-    {
-        int *fill = calloc((size_t)n->nnets + 1, sizeof *fill);
-        if (!fill) {
-            free(gstart);
-            free(glist);
-            sf_err_set(err, "%s: out of memory", path);
-            goto out;
+    for (int g = 0; g < n->ngates; g++)
+        for (int k = 0; k < n->gate[g].nin; k++) {
+            int in = n->gate[g].in[k];
+            if (n->drv_kind[in] == SF_DRV_GATE)
+                glist[gstart[in] + fill[in]++] = g;
         }
-        for (int g = 0; g < n->ngates; g++)
-            for (int k = 0; k < n->gate[g].nin; k++) {
-                int in = n->gate[g].in[k];
-                if (n->drv_kind[in] == SF_DRV_GATE)
-                    glist[gstart[in] + fill[in]++] = g;
-            }
-        free(fill);
-    }
     int sp = 0, no = 0;
     for (int g = 0; g < n->ngates; g++) {
         n->gate[g].level = 1;
@@ -543,38 +530,60 @@ int sf_net_read_json(const char *path, const char *top, const char *clock, sf_ne
                 stack[sp++] = h;
         }
     }
-    free(gstart);
-    free(glist);
     if (no != n->ngates) {
         int g = 0;
         while (g < n->ngates && !indeg[g])
             g++;
-        sf_err_set(err, "%s: a combinational loop through cell %s", path, n->cell_name[n->gate[g].cell]);
+        sf_err_set(c->err, "%s: a combinational loop through cell %s", c->path, n->cell_name[n->gate[g].cell]);
         goto out;
     }
-    /* gates sorted by level (stable in the topological order), renumbered */
-    g0 = malloc(((size_t)n->ngates + 1) * sizeof *g0);
-    if (!g0) {
-        sf_err_set(err, "%s: out of memory", path);
-        goto out;
+    rc = 0;
+out:
+    free(indeg);
+    free(stack);
+    free(gstart);
+    free(glist);
+    free(fill);
+    return rc;
+}
+
+/* The gates sorted by level (stable in the topological order) and renumbered. */
+static int sort_by_level(rd_ctx *c)
+{
+    sf_net *n = c->n;
+    int *order = malloc(((size_t)n->ngates + 1) * sizeof *order);
+    sf_gate *g0 = malloc(((size_t)n->ngates + 1) * sizeof *g0);
+    if (!order || !g0) {
+        free(order);
+        free(g0);
+        return sf_err_set(c->err, "%s: out of memory", c->path);
+    }
+    if (topo_order(c, order)) {
+        free(order);
+        free(g0);
+        return -1;
     }
     n->maxlevel = 0;
     for (int i = 0; i < n->ngates; i++)
         if (n->gate[i].level > n->maxlevel)
             n->maxlevel = n->gate[i].level;
-    {
-        int k = 0;
-        for (int l = 1; l <= n->maxlevel; l++)
-            for (int i = 0; i < no; i++)
-                if (n->gate[order[i]].level == l)
-                    g0[k++] = n->gate[order[i]];
-    }
+    int k = 0;
+    for (int l = 1; l <= n->maxlevel; l++)
+        for (int i = 0; i < n->ngates; i++)
+            if (n->gate[order[i]].level == l)
+                g0[k++] = n->gate[order[i]];
+    free(order);
     free(n->gate);
     n->gate = g0;
-    g0 = NULL;
     for (int g = 0; g < n->ngates; g++)
         n->drv_idx[n->gate[g].out] = g;
-    /* readers */
+    return 0;
+}
+
+/* Every net's readers (gate inputs, flip-flop D pins, outputs), in one array. */
+static int build_readers(rd_ctx *c)
+{
+    sf_net *n = c->n;
     n->rd_start = calloc((size_t)n->nnets + 1, sizeof *n->rd_start);
     int nrd = 0;
     for (int g = 0; g < n->ngates; g++)
@@ -584,8 +593,7 @@ int sf_net_read_json(const char *path, const char *top, const char *clock, sf_ne
     int *fill = calloc((size_t)n->nnets + 1, sizeof *fill);
     if (!n->rd_start || !n->rd || !fill) {
         free(fill);
-        sf_err_set(err, "%s: out of memory", path);
-        goto out;
+        return sf_err_set(c->err, "%s: out of memory", c->path);
     }
     for (int g = 0; g < n->ngates; g++)
         for (int k = 0; k < n->gate[g].nin; k++)
@@ -610,47 +618,72 @@ int sf_net_read_json(const char *path, const char *top, const char *clock, sf_ne
         n->rd[n->rd_start[o] + fill[o]++] = (sf_reader){SF_RD_PO, 0, p};
     }
     free(fill);
-    /* names for unnamed or generated nets: the cone they belong to, "~" + the named net
-     * they feed (in reverse topological order, so a reader's name is there first) */
-    {
-        char nb[700];
-        for (int g = n->ngates - 1; g >= 0; g--) {
-            int net = n->gate[g].out;
-            if (n->net_public[net] || net <= SF_NET_CX)
-                continue;
-            const char *feed = NULL;
-            for (int j = n->rd_start[net]; j < n->rd_start[net + 1] && !feed; j++) {
-                sf_reader r = n->rd[j];
-                if (r.kind == SF_RD_FF)
-                    feed = n->net_name[n->ff[r.idx].q];
-                else if (r.kind == SF_RD_GATE)
-                    feed = n->net_name[n->gate[r.idx].out];
-            }
-            const char *base = feed ? feed : n->net_name[net] ? n->net_name[net] : "net";
-            const char *t = strchr(base, '~');
-            if (t)
-                base = t + 1;
-            snprintf(nb, sizeof nb, "n%d~%.600s", net, base);
-            char *d = dupstr(nb);
-            if (!d) {
-                sf_err_set(err, "%s: out of memory", path);
-                goto out;
-            }
-            free(n->net_name[net]);
-            n->net_name[net] = d;
+    return 0;
+}
+
+/* Names for unnamed or generated nets: the cone they belong to, "~" + the named net they
+ * feed (in reverse topological order, so a reader's name is there first). */
+static int name_generated(rd_ctx *c)
+{
+    sf_net *n = c->n;
+    char nb[700];
+    for (int g = n->ngates - 1; g >= 0; g--) {
+        int net = n->gate[g].out;
+        if (n->net_public[net] || net <= SF_NET_CX)
+            continue;
+        const char *feed = NULL;
+        for (int j = n->rd_start[net]; j < n->rd_start[net + 1] && !feed; j++) {
+            sf_reader r = n->rd[j];
+            if (r.kind == SF_RD_FF)
+                feed = n->net_name[n->ff[r.idx].q];
+            else if (r.kind == SF_RD_GATE)
+                feed = n->net_name[n->gate[r.idx].out];
         }
-        for (int i = 3; i < n->nnets; i++)
-            if (!n->net_name[i]) {
-                snprintf(nb, sizeof nb, "n%d", i);
-                n->net_name[i] = dupstr(nb);
-            }
+        const char *base = feed ? feed : n->net_name[net] ? n->net_name[net] : "net";
+        const char *t = strchr(base, '~');
+        if (t)
+            base = t + 1;
+        snprintf(nb, sizeof nb, "n%d~%.600s", net, base);
+        char *d = dupstr(nb);
+        if (!d)
+            return sf_err_set(c->err, "%s: out of memory", c->path);
+        free(n->net_name[net]);
+        n->net_name[net] = d;
     }
-    rc = 0;
-out:
-    free(indeg);
-    free(order);
-    free(stack);
-    free(g0);
+    for (int i = 3; i < n->nnets; i++)
+        if (!n->net_name[i]) {
+            snprintf(nb, sizeof nb, "n%d", i);
+            n->net_name[i] = dupstr(nb);
+        }
+    return 0;
+}
+
+int sf_net_read_json(const char *path, const char *top, const char *clock, sf_net *n, sf_err *err)
+{
+    memset(n, 0, sizeof *n);
+    unsigned char *buf = NULL;
+    size_t len = 0;
+    if (sf_file_read(path, &buf, &len, err))
+        return -1;
+    json_error_t je;
+    json_t *root = json_loadb((const char *)buf, len, 0, &je);
+    free(buf);
+    if (!root)
+        return sf_err_set(err, "%s:%d: not JSON: %s", path, je.line, je.text);
+    rd_ctx c = {.path = path, .clock = clock ? clock : "clk", .clock_bit = -1, .n = n, .err = err};
+    const char *mname = NULL;
+    json_t *mod = find_module(&c, root, top, &mname);
+    int rc = -1;
+    if (mod && (n->top = dupstr(mname)) && !add_constants(&c) && !read_ports(&c, mod) && !read_cells(&c, mod) &&
+        !name_nets(&c, json_object_get(mod, "netnames"))) {
+        /* undriven nets (not constants) read as x: make them explicit */
+        for (int i = 3; i < n->nnets; i++)
+            if (n->drv_kind[i] == SF_DRV_CONST && n->drv_idx[i] == -1 && i != c.clock_bit)
+                n->drv_idx[i] = SF_NET_CX;
+        rc = sort_by_level(&c) || build_readers(&c) || name_generated(&c) ? -1 : 0;
+    } else if (mod && !n->top) {
+        sf_err_set(err, "%s: out of memory", path);
+    }
     free(c.bitmap);
     json_decref(root);
     if (rc)

@@ -100,27 +100,172 @@ static int parse_vector(char **s, double out[3])
     return 0;
 }
 
-int sf_nrrd_parse(const char *name, const char *buf, size_t len, sf_volume_info *info, sf_err *err)
+/* What the header has said so far, beyond the volume info itself. */
+typedef struct nrrd_hdr {
+    int have_type, have_dim, have_sizes, have_enc, have_endian, have_dirs;
+    long long byte_skip, line_skip;
+    char datafile[4096];
+} nrrd_hdr;
+
+static int field_sizes(const char *name, char *val, sf_volume_info *info, sf_err *err)
 {
-    sf_info_init(info, SF_VOL_NRRD);
-    sf_lines c = {buf, len, 0};
+    char *tok[8];
+    long long d[3];
+    if (sf_split(val, tok, 3) != 3)
+        return sf_err_set(err, "%s: sizes: need exactly 3 sizes", name);
+    for (int i = 0; i < 3; i++)
+        if (sf_parse_ll(tok[i], LLONG_MIN, LLONG_MAX, &d[i]))
+            return sf_err_set(err, "%s: sizes: '%.40s' is not an integer", name, tok[i]);
+    return sf_check_dims(name, d, info->dims, err);
+}
+
+static int field_endian(const char *name, char *val, sf_volume_info *info, sf_err *err)
+{
+    normalize(val);
+    if (!strcmp(val, "little"))
+        info->big_endian = 0;
+    else if (!strcmp(val, "big"))
+        info->big_endian = 1;
+    else
+        return sf_err_set(err, "%s: endian '%.40s' is not little or big", name, val);
+    return 0;
+}
+
+static int field_encoding(const char *name, char *val, sf_volume_info *info, sf_err *err)
+{
+    normalize(val);
+    if (!strcmp(val, "raw"))
+        info->encoding = SF_ENC_RAW;
+    else if (!strcmp(val, "gzip") || !strcmp(val, "gz"))
+        info->encoding = SF_ENC_GZIP;
+    else if (!strcmp(val, "ascii") || !strcmp(val, "text") || !strcmp(val, "txt"))
+        info->encoding = SF_ENC_ASCII;
+    else if (!strcmp(val, "bzip2") || !strcmp(val, "bz2") || !strcmp(val, "hex") || !strcmp(val, "zrl"))
+        return sf_err_set(err, "%s: encoding '%s' is not supported (raw, gzip, ascii are)", name, val);
+    else
+        return sf_err_set(err, "%s: unknown encoding '%.40s'", name, val);
+    return 0;
+}
+
+static int field_spacings(const char *name, char *val, sf_volume_info *info, const nrrd_hdr *h, sf_err *err)
+{
+    char *tok[8];
+    double s[3];
+    if (sf_split(val, tok, 3) != 3)
+        return sf_err_set(err, "%s: spacings: need exactly 3 values", name);
+    for (int i = 0; i < 3; i++)
+        if (sf_parse_double(tok[i], &s[i]))
+            return sf_err_set(err, "%s: spacings: '%.40s' is not a finite number", name, tok[i]);
+    if (sf_check_spacing(name, "spacings", s, err))
+        return -1;
+    if (!h->have_dirs) /* space directions win */
+        memcpy(info->spacing, s, sizeof s);
+    return 0;
+}
+
+static int field_space_directions(const char *name, char *val, sf_volume_info *info, sf_err *err)
+{
+    double m[3][3], s[3];
+    char *p = val;
+    for (int i = 0; i < 3; i++)
+        if (parse_vector(&p, m[i]))
+            return sf_err_set(err, "%s: space directions: need three vectors (a,b,c)", name);
+    while (*p == ' ' || *p == '\t')
+        p++;
+    if (*p)
+        return sf_err_set(err, "%s: space directions: unexpected '%.20s'", name, p);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            if (i != j && m[i][j] != 0.0)
+                return sf_err_set(err, "%s: space directions are not diagonal (oblique volumes are not "
+                                  "supported)", name);
+    for (int i = 0; i < 3; i++)
+        s[i] = m[i][i] < 0 ? -m[i][i] : m[i][i];
+    if (sf_check_spacing(name, "space directions", s, err))
+        return -1;
+    memcpy(info->spacing, s, sizeof s);
+    return 0;
+}
+
+/* One "field: value" line (FIELD normalized). Fields the renderer does not use (kinds,
+ * space, centers, labels, units, ...) are accepted and change nothing. */
+static int parse_field(const char *name, const char *field, char *val, sf_volume_info *info, nrrd_hdr *h,
+                       sf_err *err)
+{
+    if (!strcmp(field, "type")) {
+        h->have_type = 1;
+        return parse_type(name, val, &info->type, err);
+    }
+    if (!strcmp(field, "dimension")) {
+        long long d;
+        if (sf_parse_ll(val, LLONG_MIN, LLONG_MAX, &d))
+            return sf_err_set(err, "%s: dimension: '%.40s' is not an integer", name, val);
+        if (d != 3)
+            return sf_err_set(err, "%s: dimension %lld is not supported (3 only)", name, d);
+        h->have_dim = 1;
+        return 0;
+    }
+    if (!strcmp(field, "sizes")) {
+        h->have_sizes = 1;
+        return field_sizes(name, val, info, err);
+    }
+    if (!strcmp(field, "endian")) {
+        h->have_endian = 1;
+        return field_endian(name, val, info, err);
+    }
+    if (!strcmp(field, "encoding")) {
+        h->have_enc = 1;
+        return field_encoding(name, val, info, err);
+    }
+    if (!strcmp(field, "spacings"))
+        return field_spacings(name, val, info, h, err);
+    if (!strcmp(field, "space directions")) {
+        h->have_dirs = 1;
+        return field_space_directions(name, val, info, err);
+    }
+    if (!strcmp(field, "space origin")) {
+        char *p = val;
+        if (parse_vector(&p, info->origin))
+            return sf_err_set(err, "%s: space origin: need a vector (x,y,z)", name);
+        return 0;
+    }
+    if (!strcmp(field, "data file") || !strcmp(field, "datafile")) {
+        if (!val[0])
+            return sf_err_set(err, "%s: data file: empty", name);
+        if (sf_multi_file(val))
+            return sf_err_set(err, "%s: data file: multi-file data (LIST or a file pattern) is not supported",
+                              name);
+        snprintf(h->datafile, sizeof h->datafile, "%s", val); /* a name may hold spaces */
+        return 0;
+    }
+    if (!strcmp(field, "byte skip") || !strcmp(field, "byteskip")) {
+        if (sf_parse_ll(val, -1, LLONG_MAX / 2, &h->byte_skip))
+            return sf_err_set(err, "%s: byte skip: '%.40s' is not an integer >= -1", name, val);
+        return 0;
+    }
+    if (!strcmp(field, "line skip") || !strcmp(field, "lineskip")) {
+        if (sf_parse_ll(val, 0, INT_MAX, &h->line_skip))
+            return sf_err_set(err, "%s: line skip: '%.40s' is not an integer >= 0", name, val);
+        return 0;
+    }
+    return 0;
+}
+
+/* The header lines after the magic, up to the blank line that ends it (*ended = 1) or
+ * the end of the buffer. */
+static int parse_header(const char *name, sf_lines *c, sf_volume_info *info, nrrd_hdr *h, int *ended,
+                        sf_err *err)
+{
     const char *line;
     size_t n;
-    int nl;
-    if (!sf_line_next(&c, &line, &n, &nl) || n != 8 || memcmp(line, "NRRD000", 7) ||
-        line[7] < '1' || line[7] > '5')
-        return sf_err_set(err, "%s: not a NRRD file (first line must be NRRD0001 .. NRRD0005)", name);
-
-    int have_type = 0, have_dim = 0, have_sizes = 0, have_enc = 0, have_endian = 0;
-    int have_dirs = 0, ended = 0, lineno = 1;
-    long long byte_skip = 0, line_skip = 0;
-    char datafile[4096] = "";
+    int nl, lineno = 1;
     char text[8192];
-    while (sf_line_next(&c, &line, &n, &nl)) {
+    *ended = 0;
+    while (sf_line_next(c, &line, &n, &nl)) {
         lineno++;
         if (n == 0) {
-            ended = 1;
-            break;
+            *ended = 1;
+            return 0;
         }
         if (line[0] == '#')
             continue;
@@ -132,8 +277,8 @@ int sf_nrrd_parse(const char *name, const char *buf, size_t len, sf_volume_info 
             continue; /* key/value pair: metadata only */
         if (!colon) {
             if (!text[0]) { /* a line of blanks also ends the header */
-                ended = 1;
-                break;
+                *ended = 1;
+                return 0;
             }
             return sf_err_set(err, "%s: line %d '%.40s' is not 'field: value'", name, lineno, text);
         }
@@ -142,147 +287,78 @@ int sf_nrrd_parse(const char *name, const char *buf, size_t len, sf_volume_info 
         while (*val == ' ' || *val == '\t')
             val++;
         normalize(field);
-        char *tok[8];
-        if (!strcmp(field, "type")) {
-            if (parse_type(name, val, &info->type, err))
-                return -1;
-            have_type = 1;
-        } else if (!strcmp(field, "dimension")) {
-            long long d;
-            if (sf_parse_ll(val, LLONG_MIN, LLONG_MAX, &d))
-                return sf_err_set(err, "%s: dimension: '%.40s' is not an integer", name, val);
-            if (d != 3)
-                return sf_err_set(err, "%s: dimension %lld is not supported (3 only)", name, d);
-            have_dim = 1;
-        } else if (!strcmp(field, "sizes")) {
-            long long d[3];
-            if (sf_split(val, tok, 3) != 3)
-                return sf_err_set(err, "%s: sizes: need exactly 3 sizes", name);
-            for (int i = 0; i < 3; i++)
-                if (sf_parse_ll(tok[i], LLONG_MIN, LLONG_MAX, &d[i]))
-                    return sf_err_set(err, "%s: sizes: '%.40s' is not an integer", name, tok[i]);
-            if (sf_check_dims(name, d, info->dims, err))
-                return -1;
-            have_sizes = 1;
-        } else if (!strcmp(field, "endian")) {
-            normalize(val);
-            if (!strcmp(val, "little"))
-                info->big_endian = 0;
-            else if (!strcmp(val, "big"))
-                info->big_endian = 1;
-            else
-                return sf_err_set(err, "%s: endian '%.40s' is not little or big", name, val);
-            have_endian = 1;
-        } else if (!strcmp(field, "encoding")) {
-            normalize(val);
-            if (!strcmp(val, "raw"))
-                info->encoding = SF_ENC_RAW;
-            else if (!strcmp(val, "gzip") || !strcmp(val, "gz"))
-                info->encoding = SF_ENC_GZIP;
-            else if (!strcmp(val, "ascii") || !strcmp(val, "text") || !strcmp(val, "txt"))
-                info->encoding = SF_ENC_ASCII;
-            else if (!strcmp(val, "bzip2") || !strcmp(val, "bz2") || !strcmp(val, "hex") ||
-                     !strcmp(val, "zrl"))
-                return sf_err_set(err, "%s: encoding '%s' is not supported (raw, gzip, ascii are)",
-                                  name, val);
-            else
-                return sf_err_set(err, "%s: unknown encoding '%.40s'", name, val);
-            have_enc = 1;
-        } else if (!strcmp(field, "spacings")) {
-            double s[3];
-            if (sf_split(val, tok, 3) != 3)
-                return sf_err_set(err, "%s: spacings: need exactly 3 values", name);
-            for (int i = 0; i < 3; i++)
-                if (sf_parse_double(tok[i], &s[i]))
-                    return sf_err_set(err, "%s: spacings: '%.40s' is not a finite number", name,
-                                      tok[i]);
-            if (sf_check_spacing(name, "spacings", s, err))
-                return -1;
-            if (!have_dirs)
-                memcpy(info->spacing, s, sizeof s);
-        } else if (!strcmp(field, "space directions")) {
-            double m[3][3], s[3];
-            char *p = val;
-            for (int i = 0; i < 3; i++)
-                if (parse_vector(&p, m[i]))
-                    return sf_err_set(err, "%s: space directions: need three vectors (a,b,c)", name);
-            while (*p == ' ' || *p == '\t')
-                p++;
-            if (*p)
-                return sf_err_set(err, "%s: space directions: unexpected '%.20s'", name, p);
-            for (int i = 0; i < 3; i++)
-                for (int j = 0; j < 3; j++)
-                    if (i != j && m[i][j] != 0.0)
-                        return sf_err_set(err, "%s: space directions are not diagonal (oblique "
-                                          "volumes are not supported)", name);
-            for (int i = 0; i < 3; i++)
-                s[i] = m[i][i] < 0 ? -m[i][i] : m[i][i];
-            if (sf_check_spacing(name, "space directions", s, err))
-                return -1;
-            memcpy(info->spacing, s, sizeof s);
-            have_dirs = 1;
-        } else if (!strcmp(field, "space origin")) {
-            char *p = val;
-            if (parse_vector(&p, info->origin))
-                return sf_err_set(err, "%s: space origin: need a vector (x,y,z)", name);
-        } else if (!strcmp(field, "data file") || !strcmp(field, "datafile")) {
-            if (!val[0])
-                return sf_err_set(err, "%s: data file: empty", name);
-            if (sf_multi_file(val))
-                return sf_err_set(err, "%s: data file: multi-file data (LIST or a file pattern) is "
-                                  "not supported", name);
-            snprintf(datafile, sizeof datafile, "%s", val); /* a name may hold spaces */
-        } else if (!strcmp(field, "byte skip") || !strcmp(field, "byteskip")) {
-            if (sf_parse_ll(val, -1, LLONG_MAX / 2, &byte_skip))
-                return sf_err_set(err, "%s: byte skip: '%.40s' is not an integer >= -1", name, val);
-        } else if (!strcmp(field, "line skip") || !strcmp(field, "lineskip")) {
-            if (sf_parse_ll(val, 0, INT_MAX, &line_skip))
-                return sf_err_set(err, "%s: line skip: '%.40s' is not an integer >= 0", name, val);
-        }
-        /* Any other field (kinds, space, centers, labels, units, ...) changes nothing
-         * the renderer uses. */
+        if (parse_field(name, field, val, info, h, err))
+            return -1;
     }
+    return 0;
+}
 
-    if (!have_type)
+/* The required fields, and the combinations of encoding and skips that are supported. */
+static int check_header(const char *name, sf_volume_info *info, const nrrd_hdr *h, sf_err *err)
+{
+    if (!h->have_type)
         return sf_err_set(err, "%s: missing required field 'type'", name);
-    if (!have_dim)
+    if (!h->have_dim)
         return sf_err_set(err, "%s: missing required field 'dimension'", name);
-    if (!have_sizes)
+    if (!h->have_sizes)
         return sf_err_set(err, "%s: missing required field 'sizes'", name);
-    if (!have_enc)
+    if (!h->have_enc)
         return sf_err_set(err, "%s: missing required field 'encoding'", name);
-    if (!have_endian && sf_voxel_size(info->type) > 1 && info->encoding != SF_ENC_ASCII)
+    if (!h->have_endian && sf_voxel_size(info->type) > 1 && info->encoding != SF_ENC_ASCII)
         return sf_err_set(err, "%s: missing required field 'endian'", name);
     info->gzip = info->encoding == SF_ENC_GZIP;
-    if (byte_skip == -1 && info->encoding != SF_ENC_RAW)
+    if (h->byte_skip == -1 && info->encoding != SF_ENC_RAW)
         return sf_err_set(err, "%s: byte skip -1 needs raw encoding", name);
-    if (byte_skip > 0 && info->encoding != SF_ENC_RAW)
+    if (h->byte_skip > 0 && info->encoding != SF_ENC_RAW)
         return sf_err_set(err, "%s: byte skip with %s encoding is not supported", name,
                           info->encoding == SF_ENC_GZIP ? "gzip" : "ascii");
+    return 0;
+}
 
-    if (datafile[0]) {
-        if (line_skip)
+/* Where the voxels are: a detached file, or this file after the header and the skips. */
+static int locate_data(const char *name, const char *buf, size_t len, size_t pos, int ended,
+                       sf_volume_info *info, const nrrd_hdr *h, sf_err *err)
+{
+    if (h->datafile[0]) {
+        if (h->line_skip)
             return sf_err_set(err, "%s: line skip in a detached data file is not supported", name);
-        if (sf_resolve_path(name, datafile, info->data_path, sizeof info->data_path, name, err))
+        if (sf_resolve_path(name, h->datafile, info->data_path, sizeof info->data_path, name, err))
             return -1;
         info->attached = 0;
-        info->data_offset = byte_skip;
+        info->data_offset = h->byte_skip;
         return 0;
     }
     if (!ended)
         return sf_err_set(err, "%s: missing data: no blank line ends the header and there is no "
                           "'data file' field", name);
-    size_t pos = c.pos;
-    for (long long i = 0; i < line_skip; i++) {
+    for (long long i = 0; i < h->line_skip; i++) {
         const char *nlp = pos < len ? memchr(buf + pos, '\n', len - pos) : NULL;
         if (!nlp)
-            return sf_err_set(err, "%s: truncated data: line skip %lld passes the end of the file",
-                              name, line_skip);
+            return sf_err_set(err, "%s: truncated data: line skip %lld passes the end of the file", name,
+                              h->line_skip);
         pos = (size_t)(nlp - buf) + 1;
     }
     if (snprintf(info->data_path, sizeof info->data_path, "%s", name) >= (int)sizeof info->data_path)
         return sf_err_set(err, "%.200s...: path too long", name);
     info->attached = 1;
-    info->data_offset = byte_skip == -1 ? -1 : (long long)pos + byte_skip;
+    info->data_offset = h->byte_skip == -1 ? -1 : (long long)pos + h->byte_skip;
     return 0;
+}
+
+int sf_nrrd_parse(const char *name, const char *buf, size_t len, sf_volume_info *info, sf_err *err)
+{
+    sf_info_init(info, SF_VOL_NRRD);
+    sf_lines c = {buf, len, 0};
+    const char *line;
+    size_t n;
+    int nl;
+    if (!sf_line_next(&c, &line, &n, &nl) || n != 8 || memcmp(line, "NRRD000", 7) ||
+        line[7] < '1' || line[7] > '5')
+        return sf_err_set(err, "%s: not a NRRD file (first line must be NRRD0001 .. NRRD0005)", name);
+    nrrd_hdr h;
+    memset(&h, 0, sizeof h);
+    int ended;
+    if (parse_header(name, &c, info, &h, &ended, err) || check_header(name, info, &h, err))
+        return -1;
+    return locate_data(name, buf, len, c.pos, ended, info, &h, err);
 }

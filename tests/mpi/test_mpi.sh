@@ -113,31 +113,36 @@ SAN=1 mpi ml_leaves 3 default --assign roundrobin --write-leaves && {
   same_frame ml_leaves 0 ml_a35
 }
 
-# ---- CT head (real NRRD, uint16): 2x2x3 on 1..4 ranks, 5 blocks on 3 ranks, scattered maps
-ct=scenes/ct_head.ini
+# ---- CT head: 2x2x3 on 1..4 ranks, 5 blocks on 3 ranks, scattered maps. The shipped
+# data/headsq.nrrd is gzip, which a rank can only inflate from the start: staged here as
+# a raw float32 NRRD (the same values, exact in float) so that each rank reads its box only.
+"$BIN/semiframe-volume_info" data/headsq.nrrd --write-nrrd "$D/headsq_raw.nrrd" >"$D/stage_ct.log" 2>&1
+check "CT head staged as raw NRRD" $? "$(tail -1 "$D/stage_ct.log")"
+sed 's|^file = .*|file = headsq_raw.nrrd|' scenes/ct_head.ini >"$D/ct_head.ini"
+ct=$D/ct_head.ini
 ref ct "$ct"
 ref ct5 "$ct" --set "blocks.grid=5 1 1"
 for n in 1 2 3 4; do
   mpi ct_p$n "$n" "$ct" || continue
   same_frame ct_p$n 0 ct
-  bytes_check ct_p$n 2 2 3 64 64 93 2 1 2
+  bytes_check ct_p$n 2 2 3 64 64 93 4 1 2
   check "ct_p$n per-rank bytes read == blocks + ghosts (first principles), < whole file" $?
 done
 mpi ct5_p3 3 "$ct" --set "blocks.grid=5 1 1" && {
   same_frame ct5_p3 0 ct5
-  bytes_check ct5_p3 5 1 1 64 64 93 2 1 2
+  bytes_check ct5_p3 5 1 1 64 64 93 4 1 2
   check "ct5_p3 (5 blocks on 3 ranks) bytes read == blocks + ghosts" $?
 }
 mpi ct5_map 3 "$ct" --set "blocks.grid=5 1 1" --assign 2,0,1,0,2 && {
   same_frame ct5_map 0 ct5
-  bytes_check ct5_map 5 1 1 64 64 93 2 1 2
+  bytes_check ct5_map 5 1 1 64 64 93 4 1 2
   check "ct5_map (blocks 2,0,1,0,2) bytes read == blocks + ghosts" $?
 }
 mpi ct_st4 4 "$ct" --assign subtree && {
   same_frame ct_st4 0 ct
   awk -F'\t' 'NR > 1 { n += $15 } END { exit n == 3 ? 0 : 1 }' "$D/ct_st4/mpi_report.tsv"
   check "ct_st4 (--assign subtree): exactly P-1 = 3 semiframes cross ranks" $?
-  bytes_check ct_st4 2 2 3 64 64 93 2 1 2
+  bytes_check ct_st4 2 2 3 64 64 93 4 1 2
   check "ct_st4 bytes read == blocks + ghosts" $?
 }
 SAN=1 mpi ct_rr4 4 "$ct" --assign roundrobin --check && {
@@ -146,14 +151,18 @@ SAN=1 mpi ct_rr4 4 "$ct" --assign roundrobin --check && {
   check "ct_rr4 --check: rank 0's C model tree over the gathered leaves == the distributed root" $?
 }
 
-# ---- MR head: isosurface (chip Z mode), perspective, uint8 MetaImage, uneven map
-ref mr scenes/mr_head.ini
-mpi mr_p2 2 scenes/mr_head.ini --assign 1,1,1,1,1,1,1,0 && same_frame mr_p2 0 mr
-SAN=1 mpi mr_p3 3 scenes/mr_head.ini && {
+# ---- MR head: isosurface (chip Z mode), perspective, uneven map; staged as the CT head is
+"$BIN/semiframe-volume_info" data/HeadMRVolume.nrrd --write-nrrd "$D/mr_raw.nrrd" >"$D/stage_mr.log" 2>&1
+check "MR head staged as raw NRRD" $? "$(tail -1 "$D/stage_mr.log")"
+sed 's|^file = .*|file = mr_raw.nrrd|' scenes/mr_head.ini >"$D/mr_head.ini"
+mr=$D/mr_head.ini
+ref mr "$mr"
+mpi mr_p2 2 "$mr" --assign 1,1,1,1,1,1,1,0 && same_frame mr_p2 0 mr
+SAN=1 mpi mr_p3 3 "$mr" && {
   same_frame mr_p3 0 mr
-  # 48x62x42 uint8; isosurface ghosts: gradients (1 below, 2 above) plus the step back
+  # 48x62x42 float32; isosurface ghosts: gradients (1 below, 2 above) plus the step back
   # to the previous sample, ceil(step/spacing) + 1 = 2, on both sides (sf_render.h)
-  bytes_check mr_p3 2 2 2 48 62 42 1 3 4
+  bytes_check mr_p3 2 2 2 48 62 42 4 3 4
   check "mr_p3 (isosurface ghosts) bytes read == blocks + ghosts" $?
 }
 
@@ -170,7 +179,7 @@ rc=$?
 [[ $rc != 0 ]] && grep -q 'DIFFERS FROM' "$D/ml_fault_check.log"
 check "canary: --check fails (non-zero exit) on a flipped root front bit" $?
 mpi ct_fault_ghost 3 "$ct" --fault ghost && {
-  bytes_check ct_fault_ghost 2 2 3 64 64 93 2 1 2
+  bytes_check ct_fault_ghost 2 2 3 64 64 93 4 1 2
   check "canary: reading one voxel more than the ghosts fails the byte check" $((! $?))
 }
 mpi ml_fault_reload 2 default --orbit 2 --fault reload && {
