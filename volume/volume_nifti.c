@@ -183,6 +183,104 @@ static uint32_t rd32(const unsigned char *p, int be)
               : (uint32_t)p[3] << 24 | (uint32_t)p[2] << 16 | (uint32_t)p[1] << 8 | p[0];
 }
 
+/* sizeof_hdr says the version (1 or 2, into *version) and the byte order (1 for
+ * big-endian, into *be); the magic must agree and name a single-file NIfTI. */
+static int header_version(const char *name, const unsigned char *buf, size_t len, int gz, int *version,
+                          int *be, sf_err *err)
+{
+    if (len < 4)
+        return sf_err_set(err, "%s: truncated data: %zu bytes, shorter than a NIfTI header", name, len);
+    *be = -1;
+    *version = 0;
+    for (int b = 0; b < 2 && !*version; b++) {
+        uint32_t sz = rd32(buf, b);
+        if (sz == 348 || sz == 540) {
+            *version = sz == 348 ? 1 : 2;
+            *be = b;
+        }
+    }
+    int v = *version;
+    if (!v)
+        return sf_err_set(err, "%s: not a NIfTI file (sizeof_hdr is %u, not 348 or 540)", name,
+                          (unsigned)rd32(buf, 0));
+    size_t hsize = v == 1 ? 348 : 540;
+    if (len < hsize)
+        return sf_err_set(err, "%s: truncated data: %zu bytes, shorter than the %zu-byte NIfTI-%d header%s",
+                          name, len, hsize, v, gz ? " (inflated)" : "");
+    const unsigned char *magic = v == 1 ? buf + 344 : buf + 4;
+    /* NIfTI-2's magic is "n+2\0\r\n\032\n"; its last four bytes are not checked, as
+     * nifticlib does not (its 3.0.1 writes zeros there). */
+    if (magic[0] != 'n' || magic[2] != '0' + v || magic[3] != '\0' || (magic[1] != '+' && magic[1] != 'i'))
+        return sf_err_set(err, "%s: not a NIfTI-%d file (no 'n+%d' magic at byte %d%s)", name, v, v,
+                          v == 1 ? 344 : 4, v == 1 ? "; an Analyze 7.5 header is not supported" : "");
+    if (magic[1] == 'i')
+        return sf_err_set(err, "%s: a two-file NIfTI-%d header (.hdr + .img) is not supported (single "
+                          ".nii files are)", name, v);
+    return 0;
+}
+
+/* The checked header through nifticlib: it makes the qform matrix (quaternion,
+ * offsets, pixdim, qfac) or, with qform_code 0, the pixdim diagonal; the sform is
+ * srow as given. It cannot fail on a header that passed check_fields, except by
+ * running out of memory. h1s (version 1) or h2s (version 2) is the header in this
+ * machine's byte order; an axis beyond dim[0] whose pixdim is unusable gets pixdim 1
+ * here (such an axis has one voxel and its pixdim means nothing). */
+static int header_orientation(const char *name, int version, nifti_1_header *h1s, nifti_2_header *h2s,
+                              const nii_fields *f, sf_volume_info *info, sf_err *err)
+{
+    for (int i = (int)f->dim[0] + 1; i <= 3; i++)
+        if (!(isfinite(f->pixdim[i]) && f->pixdim[i] > 0)) {
+            if (version == 1)
+                h1s->pixdim[i] = 1;
+            else
+                h2s->pixdim[i] = 1;
+        }
+    nifti_set_debug_level(0);
+    nifti_image *nim =
+        version == 1 ? nifti_convert_n1hdr2nim(*h1s, NULL) : nifti_convert_n2hdr2nim(*h2s, NULL);
+    if (!nim)
+        return sf_err_set(err, "%s: nifticlib could not read the header", name);
+    const nifti_dmat44 *x = f->sform_code > 0 ? &nim->sto_xyz : &nim->qto_xyz;
+    const char *what = f->sform_code > 0 ? "sform" : f->qform_code > 0 ? "qform" : "pixdim";
+    double m[3][3], t[3];
+    for (int r = 0; r < 3; r++) {
+        for (int c = 0; c < 3; c++)
+            m[r][c] = x->m[r][c];
+        t[r] = x->m[r][3];
+    }
+    nifti_image_free(nim);
+    snprintf(info->xform, sizeof info->xform, "%s", f->sform_code > 0 || f->qform_code > 0 ? what : "none");
+    if (sf_orient_from_matrix(name, what, m, info, err))
+        return -1;
+    if (f->sform_code == 0 && f->qform_code == 0)
+        info->file_axes[0] = '\0'; /* "Method 1": the file does not say where its axes point */
+    sf_orient_origin(m, t, info);
+    return 0;
+}
+
+/* Where the voxels are: in the file itself (name) at vox_offset, or, gzipped, at
+ * vox_offset of the inflated stream; and the scaling the header gives them. */
+static int data_location(const char *name, int gz, const nii_fields *f, sf_volume_info *info, sf_err *err)
+{
+    if (f->slope != 0 && !(f->slope == 1 && f->inter == 0)) {
+        info->scaled = 1;
+        info->slope = f->slope;
+        info->inter = f->inter;
+    }
+    if (snprintf(info->data_path, sizeof info->data_path, "%s", name) >= (int)sizeof info->data_path)
+        return sf_err_set(err, "%.200s...: path too long", name);
+    info->attached = 1;
+    if (gz) {
+        info->encoding = SF_ENC_GZIP;
+        info->gzip = 1;
+        info->data_offset = 0;
+        info->inflate_skip = (long long)f->vox_offset;
+    } else {
+        info->data_offset = (long long)f->vox_offset;
+    }
+    return 0;
+}
+
 int sf_nifti_parse(const char *name, const void *buf_in, size_t len, sf_volume_info *info, sf_err *err)
 {
     sf_info_init(info, SF_VOL_NIFTI);
@@ -196,35 +294,9 @@ int sf_nifti_parse(const char *name, const void *buf_in, size_t len, sf_volume_i
         buf = inflated;
         len = (size_t)got;
     }
-    if (len < 4)
-        return sf_err_set(err, "%s: truncated data: %zu bytes, shorter than a NIfTI header", name, len);
-    /* sizeof_hdr says the version and the byte order. */
     int be = -1, version = 0;
-    for (int b = 0; b < 2 && !version; b++) {
-        uint32_t sz = rd32(buf, b);
-        if (sz == 348 || sz == 540) {
-            version = sz == 348 ? 1 : 2;
-            be = b;
-        }
-    }
-    if (!version)
-        return sf_err_set(err, "%s: not a NIfTI file (sizeof_hdr is %u, not 348 or 540)", name,
-                          (unsigned)rd32(buf, 0));
-    size_t hsize = version == 1 ? 348 : 540;
-    if (len < hsize)
-        return sf_err_set(err, "%s: truncated data: %zu bytes, shorter than the %zu-byte NIfTI-%d header%s",
-                          name, len, hsize, version, gz ? " (inflated)" : "");
-    const unsigned char *magic = version == 1 ? buf + 344 : buf + 4;
-    /* NIfTI-2's magic is "n+2\0\r\n\032\n"; its last four bytes are not checked, as
-     * nifticlib does not (its 3.0.1 writes zeros there). */
-    if (magic[0] != 'n' || magic[2] != '0' + version || magic[3] != '\0' ||
-        (magic[1] != '+' && magic[1] != 'i'))
-        return sf_err_set(err, "%s: not a NIfTI-%d file (no 'n+%d' magic at byte %d%s)", name, version,
-                          version, version == 1 ? 344 : 4,
-                          version == 1 ? "; an Analyze 7.5 header is not supported" : "");
-    if (magic[1] == 'i')
-        return sf_err_set(err, "%s: a two-file NIfTI-%d header (.hdr + .img) is not supported (single "
-                          ".nii files are)", name, version);
+    if (header_version(name, buf, len, gz, &version, &be, err))
+        return -1;
 
     int swapped = be != host_big_endian();
     nifti_1_header h1s;
@@ -244,58 +316,9 @@ int sf_nifti_parse(const char *name, const void *buf_in, size_t len, sf_volume_i
     f.swapped = swapped;
     if (check_fields(name, &f, info, err))
         return -1;
-
-    /* The checked header through nifticlib: it makes the qform matrix (quaternion,
-     * offsets, pixdim, qfac) or, with qform_code 0, the pixdim diagonal; the sform
-     * is srow as given. It cannot fail on a header that passed the checks above,
-     * except by running out of memory. */
-    /* It is given the header in this machine's byte order, with pixdim 1 on an axis
-     * beyond dim[0] whose pixdim is unusable (such an axis has one voxel and its
-     * pixdim means nothing). */
-    for (int i = (int)f.dim[0] + 1; i <= 3; i++)
-        if (!(isfinite(f.pixdim[i]) && f.pixdim[i] > 0)) {
-            if (version == 1)
-                h1s.pixdim[i] = 1;
-            else
-                h2s.pixdim[i] = 1;
-        }
-    nifti_set_debug_level(0);
-    nifti_image *nim = version == 1 ? nifti_convert_n1hdr2nim(h1s, NULL) : nifti_convert_n2hdr2nim(h2s, NULL);
-    if (!nim)
-        return sf_err_set(err, "%s: nifticlib could not read the header", name);
-    const nifti_dmat44 *x = f.sform_code > 0 ? &nim->sto_xyz : &nim->qto_xyz;
-    const char *what = f.sform_code > 0 ? "sform" : f.qform_code > 0 ? "qform" : "pixdim";
-    double m[3][3], t[3];
-    for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++)
-            m[r][c] = x->m[r][c];
-        t[r] = x->m[r][3];
-    }
-    nifti_image_free(nim);
-    snprintf(info->xform, sizeof info->xform, "%s", f.sform_code > 0 || f.qform_code > 0 ? what : "none");
-    if (sf_orient_from_matrix(name, what, m, info, err))
+    if (header_orientation(name, version, &h1s, &h2s, &f, info, err))
         return -1;
-    if (f.sform_code == 0 && f.qform_code == 0)
-        info->file_axes[0] = '\0'; /* "Method 1": the file does not say where its axes point */
-    sf_orient_origin(m, t, info);
-
     info->version = version;
     info->big_endian = be;
-    if (f.slope != 0 && !(f.slope == 1 && f.inter == 0)) {
-        info->scaled = 1;
-        info->slope = f.slope;
-        info->inter = f.inter;
-    }
-    if (snprintf(info->data_path, sizeof info->data_path, "%s", name) >= (int)sizeof info->data_path)
-        return sf_err_set(err, "%.200s...: path too long", name);
-    info->attached = 1;
-    if (gz) {
-        info->encoding = SF_ENC_GZIP;
-        info->gzip = 1;
-        info->data_offset = 0;
-        info->inflate_skip = (long long)f.vox_offset;
-    } else {
-        info->data_offset = (long long)f.vox_offset;
-    }
-    return 0;
+    return data_location(name, gz, &f, info, err);
 }
