@@ -348,16 +348,15 @@ static int has_dicm(const char *path, long long *size)
     return n == sizeof b && !memcmp(b + 128, "DICM", 4);
 }
 
-/* The files of a directory that look like DICOM, their headers read (not their
- * pixels), checked against each other and sorted along the normal. */
-static int scan_dir(const char *dir, series *out, sf_err *err)
+/* The names of the regular files of dir with 'DICM' at byte 128, sorted, into
+ * *names (*nn of them; the caller frees them, also on an error); their sizes add up
+ * in out->bytes. */
+static int list_dicom_files(const char *dir, series *out, char ***names, int *nn, sf_err *err)
 {
-    memset(out, 0, sizeof *out);
     DIR *dp = opendir(dir);
     if (!dp)
         return sf_err_set(err, "%s: cannot open the directory: %s", dir, strerror(errno));
-    char **names = NULL;
-    int nn = 0, cap = 0, total = 0, rc = 0;
+    int cap = 0, total = 0, rc = 0;
     struct dirent *e;
     while ((e = readdir(dp))) {
         if (e->d_name[0] == '.' || !strcmp(e->d_name, "DICOMDIR"))
@@ -374,31 +373,38 @@ static int scan_dir(const char *dir, series *out, sf_err *err)
             rc = sf_err_set(err, "%s: file name '%.40s...' is too long", dir, e->d_name);
             break;
         }
-        if (nn == cap) {
+        if (*nn == cap) {
             cap = cap ? 2 * cap : 64;
-            char **nb = realloc(names, (size_t)cap * sizeof *nb);
+            char **nb = realloc(*names, (size_t)cap * sizeof *nb);
             if (!nb) {
                 rc = sf_err_set(err, "%s: out of memory listing the directory", dir);
                 break;
             }
-            names = nb;
+            *names = nb;
         }
-        if (!(names[nn] = strdup(e->d_name))) {
+        if (!((*names)[*nn] = strdup(e->d_name))) {
             rc = sf_err_set(err, "%s: out of memory listing the directory", dir);
             break;
         }
-        nn++;
+        (*nn)++;
         out->bytes += sz;
     }
     closedir(dp);
-    if (!rc && nn == 0)
+    if (!rc && *nn == 0)
         rc = total ? sf_err_set(err, "%s: no DICOM files in the directory (%d files, none with 'DICM' at byte "
                                 "128)", dir, total)
                    : sf_err_set(err, "%s: no DICOM files in the directory (it is empty)", dir);
     if (!rc)
-        qsort(names, (size_t)nn, sizeof *names, cmp_name);
-    if (!rc && !(out->s = calloc((size_t)nn, sizeof *out->s)))
-        rc = sf_err_set(err, "%s: out of memory for %d slice headers", dir, nn);
+        qsort(*names, (size_t)*nn, sizeof **names, cmp_name);
+    return rc;
+}
+
+/* The headers of the nn files names of dir, into out->s (out->n of them read). */
+static int read_headers(const char *dir, char **names, int nn, series *out, sf_err *err)
+{
+    if (!(out->s = calloc((size_t)nn, sizeof *out->s)))
+        return sf_err_set(err, "%s: out of memory for %d slice headers", dir, nn);
+    int rc = 0;
     for (int i = 0; !rc && i < nn; i++) {
         char p[8192];
         snprintf(p, sizeof p, "%s/%s", dir, names[i]);
@@ -407,55 +413,67 @@ static int scan_dir(const char *dir, series *out, sf_err *err)
         snprintf(h->name, sizeof h->name, "%s", names[i]);
         out->n = i + 1;
     }
-    for (int i = 0; i < nn; i++)
-        free(names[i]);
-    free(names);
-    if (rc) {
-        free(out->s);
-        out->s = NULL;
-        return -1;
-    }
-    /* One series, one geometry. */
-    const slice_hdr *a = &out->s[0];
+    return rc;
+}
+
+/* One series, one geometry: every slice has the first one's Series Instance UID,
+ * size, pixel format, PixelSpacing and ImageOrientationPatient. */
+static int check_one_series(const char *dir, const series *sr, sf_err *err)
+{
+    const slice_hdr *a = &sr->s[0];
     int other = -1, count_a = 0;
-    for (int i = 0; i < out->n; i++) {
-        if (!strcmp(out->s[i].series, a->series))
+    for (int i = 0; i < sr->n; i++) {
+        if (!strcmp(sr->s[i].series, a->series))
             count_a++;
         else if (other < 0)
             other = i;
     }
-    if (other >= 0) {
-        rc = sf_err_set(err, "%s: mixed series: Series Instance UID '%.64s' (%d files, e.g. %.60s) and '%.64s' "
-                        "(%.60s); give a directory holding one series", dir, a->series, count_a, a->name,
-                        out->s[other].series, out->s[other].name);
-    }
-    for (int i = 1; !rc && i < out->n; i++) {
-        const slice_hdr *b = &out->s[i];
+    if (other >= 0)
+        return sf_err_set(err, "%s: mixed series: Series Instance UID '%.64s' (%d files, e.g. %.60s) and '%.64s' "
+                          "(%.60s); give a directory holding one series", dir, a->series, count_a, a->name,
+                          sr->s[other].series, sr->s[other].name);
+    for (int i = 1; i < sr->n; i++) {
+        const slice_hdr *b = &sr->s[i];
         if (b->rows != a->rows || b->cols != a->cols)
-            rc = sf_err_set(err, "%s: slices differ in size: %s is %d x %d, %s %d x %d", dir, a->name, a->cols,
-                            a->rows, b->name, b->cols, b->rows);
-        else if (b->bits != a->bits || b->is_signed != a->is_signed || b->stored != a->stored)
-            rc = sf_err_set(err, "%s: slices differ in pixel format: %s %d bits (%d stored, %s), %s %d (%d, %s)",
-                            dir, a->name, a->bits, a->stored, a->is_signed ? "signed" : "unsigned", b->name, b->bits,
-                            b->stored, b->is_signed ? "signed" : "unsigned");
-        else if (fabs(b->ps[0] - a->ps[0]) > 1e-4 * a->ps[0] || fabs(b->ps[1] - a->ps[1]) > 1e-4 * a->ps[1])
-            rc = sf_err_set(err, "%s: slices differ in PixelSpacing: %s %g\\%g, %s %g\\%g", dir, a->name, a->ps[0],
-                            a->ps[1], b->name, b->ps[0], b->ps[1]);
-        else
-            for (int k = 0; k < 6; k++)
-                if (fabs(b->iop[k] - a->iop[k]) > 1e-4) {
-                    rc = sf_err_set(err, "%s: slices differ in ImageOrientationPatient: %s and %s", dir, a->name,
-                                    b->name);
-                    break;
-                }
+            return sf_err_set(err, "%s: slices differ in size: %s is %d x %d, %s %d x %d", dir, a->name, a->cols,
+                              a->rows, b->name, b->cols, b->rows);
+        if (b->bits != a->bits || b->is_signed != a->is_signed || b->stored != a->stored)
+            return sf_err_set(err, "%s: slices differ in pixel format: %s %d bits (%d stored, %s), %s %d (%d, %s)",
+                              dir, a->name, a->bits, a->stored, a->is_signed ? "signed" : "unsigned", b->name,
+                              b->bits, b->stored, b->is_signed ? "signed" : "unsigned");
+        if (fabs(b->ps[0] - a->ps[0]) > 1e-4 * a->ps[0] || fabs(b->ps[1] - a->ps[1]) > 1e-4 * a->ps[1])
+            return sf_err_set(err, "%s: slices differ in PixelSpacing: %s %g\\%g, %s %g\\%g", dir, a->name,
+                              a->ps[0], a->ps[1], b->name, b->ps[0], b->ps[1]);
+        for (int k = 0; k < 6; k++)
+            if (fabs(b->iop[k] - a->iop[k]) > 1e-4)
+                return sf_err_set(err, "%s: slices differ in ImageOrientationPatient: %s and %s", dir, a->name,
+                                  b->name);
     }
+    return 0;
+}
+
+/* The files of a directory that look like DICOM, their headers read (not their
+ * pixels), checked against each other and sorted along the normal. */
+static int scan_dir(const char *dir, series *out, sf_err *err)
+{
+    memset(out, 0, sizeof *out);
+    char **names = NULL;
+    int nn = 0;
+    int rc = list_dicom_files(dir, out, &names, &nn, err);
+    if (!rc)
+        rc = read_headers(dir, names, nn, out, err);
+    for (int i = 0; i < nn; i++)
+        free(names[i]);
+    free(names);
+    if (!rc)
+        rc = check_one_series(dir, out, err);
     if (rc) {
         free(out->s);
         out->s = NULL;
         return -1;
     }
     double n[3];
-    normal_of(a->iop, n);
+    normal_of(out->s[0].iop, n);
     for (int i = 0; i < out->n; i++) {
         const double *p = out->s[i].ipp;
         out->s[i].pos = p[0] * n[0] + p[1] * n[1] + p[2] * n[2];
