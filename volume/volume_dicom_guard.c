@@ -166,99 +166,135 @@ static int fragments(walk *w, size_t pos, size_t *stop)
     }
 }
 
+/* One data element as its header gives it. */
+typedef struct elem {
+    size_t at;                   /* its first byte */
+    unsigned g, e;               /* its tag */
+    const struct known_tag *kt;  /* its dictionary entry, or NULL */
+    const unsigned char *vr;     /* the explicit VR, else the dictionary's, else NULL */
+    int sq, un;                  /* an explicit VR of SQ / UN */
+    uint32_t l;                  /* the value length (0xffffffff: undefined) */
+} elem;
+
+/* The VR (explicit: checked against the dictionary) and the value length of el,
+ * whose tag ends at *pos; *pos moves to the value. */
+static int vr_and_length(walk *w, size_t *pos, size_t end, elem *el)
+{
+    el->kt = find_tag(el->g, el->e);
+    el->vr = el->kt ? (const unsigned char *)el->kt->vr : NULL;
+    if (w->implicit) {
+        el->l = rd32(w, *pos, w->big);
+        *pos += 4;
+        return 0;
+    }
+    const unsigned char *b = w->b + *pos;
+    if (el->kt && (b[0] != el->kt->vr[0] || b[1] != el->kt->vr[1]))
+        return sf_err_set(w->err, "%s: malformed DICOM at byte %zu: (%04X,%04X) has VR '%c%c', the "
+                          "dictionary's is %s", w->name, el->at, el->g, el->e, b[0] >= 32 && b[0] < 127 ? b[0] : '?',
+                          b[1] >= 32 && b[1] < 127 ? b[1] : '?', el->kt->vr);
+    el->vr = b;
+    if (!known_vr(b))
+        return fail(w, el->at, "an unknown value representation");
+    el->sq = b[0] == 'S' && b[1] == 'Q';
+    el->un = b[0] == 'U' && b[1] == 'N';
+    if (long_vr(b)) {
+        if (end - *pos < 8)
+            return fail(w, el->at, "truncated element header");
+        el->l = rd32(w, *pos + 4, w->big);
+        *pos += 8;
+    } else {
+        el->l = rd16(w, *pos + 2, w->big);
+        *pos += 4;
+    }
+    return 0;
+}
+
+/* The items of a sequence in [pos, end) (undefined: up to its delimiter); a UN
+ * element's items are read as implicit-VR little-endian. */
+static int sequence(walk *w, size_t pos, size_t end, int depth, int undefined, int un, size_t *stop)
+{
+    int big = w->big, imp = w->implicit;
+    if (un)
+        w->implicit = 1, w->big = 0;
+    int rc = items(w, pos, end, depth, undefined, w->big, stop);
+    w->implicit = imp, w->big = big;
+    return rc;
+}
+
+/* An element of undefined length whose value starts at *pos: encapsulated pixel
+ * data or a sequence; *pos moves past it. */
+static int undefined_length(walk *w, size_t *pos, int depth, int pixel, const elem *el)
+{
+    if (pixel) {
+        w->out->encapsulated = 1;
+        w->out->have_pixels = 1;
+        return fragments(w, *pos, pos);
+    }
+    /* UN of undefined length is an implicit-VR little-endian sequence. */
+    if (el->sq || el->un || w->implicit)
+        return sequence(w, *pos, w->len, depth + 1, 1, el->un, pos);
+    return fail(w, el->at, "an undefined length on an element that is not a sequence");
+}
+
+/* A value of known VR at pos: a whole number of binary values, and no more values
+ * than the dictionary allows. */
+static int check_values(const walk *w, size_t pos, const elem *el)
+{
+    if (!el->vr)
+        return 0;
+    int unit = vr_unit(el->vr);
+    if (unit && el->l % (uint32_t)unit)
+        return fail(w, el->at, "a binary value whose length is not a whole number of values");
+    if (el->kt) {
+        int vm = unit ? (int)(el->l / (uint32_t)unit) : 1;
+        if (!unit)
+            for (uint32_t i = 0; i < el->l; i++)
+                vm += w->b[pos + i] == '\\';
+        if (el->l && vm > el->kt->vm)
+            return sf_err_set(w->err, "%s: malformed DICOM at byte %zu: (%04X,%04X) holds %d values, at most "
+                              "%d expected", w->name, el->at, el->g, el->e, vm, el->kt->vm);
+    }
+    return 0;
+}
+
 static int elements(walk *w, size_t pos, size_t end, int depth, int until_delim, size_t *stop)
 {
     if (depth > MAX_DEPTH)
         return fail(w, pos, "items nested more than 16 deep");
     while (pos < end) {
-        size_t at = pos;
+        elem el = {.at = pos};
         if (end - pos < 8)
             return fail(w, pos, "truncated element header");
-        unsigned g = rd16(w, pos, w->big), e = rd16(w, pos + 2, w->big);
+        el.g = rd16(w, pos, w->big), el.e = rd16(w, pos + 2, w->big);
         pos += 4;
-        if (g == 0xfffe) {
+        if (el.g == 0xfffe) {
             uint32_t l = rd32(w, pos, w->big);
-            if (e == 0xe00d && until_delim && l == 0) {
+            if (el.e == 0xe00d && until_delim && l == 0) {
                 *stop = pos + 4;
                 return 0;
             }
-            return fail(w, at, "unexpected item or delimiter tag");
+            return fail(w, el.at, "unexpected item or delimiter tag");
         }
-        uint32_t l;
-        int sq = 0, un = 0;
-        const struct known_tag *kt = find_tag(g, e);
-        const unsigned char *vr = kt ? (const unsigned char *)kt->vr : NULL;
-        if (w->implicit) {
-            l = rd32(w, pos, w->big);
-            pos += 4;
-        } else {
-            if (kt && (w->b[pos] != kt->vr[0] || w->b[pos + 1] != kt->vr[1]))
-                return sf_err_set(w->err, "%s: malformed DICOM at byte %zu: (%04X,%04X) has VR '%c%c', the "
-                                  "dictionary's is %s", w->name, at, g, e, w->b[pos] >= 32 && w->b[pos] < 127 ? w->b[pos] : '?',
-                                  w->b[pos + 1] >= 32 && w->b[pos + 1] < 127 ? w->b[pos + 1] : '?', kt->vr);
-            vr = w->b + pos;
-            if (!known_vr(vr))
-                return fail(w, at, "an unknown value representation");
-            sq = vr[0] == 'S' && vr[1] == 'Q';
-            un = vr[0] == 'U' && vr[1] == 'N';
-            if (long_vr(vr)) {
-                if (end - pos < 8)
-                    return fail(w, at, "truncated element header");
-                l = rd32(w, pos + 4, w->big);
-                pos += 8;
-            } else {
-                l = rd16(w, pos + 2, w->big);
-                pos += 4;
-            }
-        }
-        int pixel = g == 0x7fe0 && e == 0x0010 && depth == 0;
-        if (l == 0xffffffffu) {
-            if (pixel) {
-                w->out->encapsulated = 1;
-                w->out->have_pixels = 1;
-                if (fragments(w, pos, &pos))
-                    return -1;
-            } else if (sq || un || w->implicit) {
-                /* UN of undefined length is an implicit-VR little-endian sequence. */
-                int big = w->big, imp = w->implicit;
-                if (un)
-                    w->implicit = 1, w->big = 0;
-                int rc = items(w, pos, w->len, depth + 1, 1, w->big, &pos);
-                w->implicit = imp, w->big = big;
-                if (rc)
-                    return -1;
-            } else {
-                return fail(w, at, "an undefined length on an element that is not a sequence");
-            }
+        if (vr_and_length(w, &pos, end, &el))
+            return -1;
+        int pixel = el.g == 0x7fe0 && el.e == 0x0010 && depth == 0;
+        if (el.l == 0xffffffffu) {
+            if (undefined_length(w, &pos, depth, pixel, &el))
+                return -1;
             continue;
         }
+        uint32_t l = el.l;
         if (l > end - pos)
             return sf_err_set(w->err, "%s: malformed DICOM at byte %zu: element (%04X,%04X) claims %lu bytes, %zu "
-                              "remain", w->name, at, g, e, (unsigned long)l, end - pos);
-        if (vr && l != 0xffffffffu) {
-            int unit = vr_unit(vr);
-            if (unit && l % (uint32_t)unit)
-                return fail(w, at, "a binary value whose length is not a whole number of values");
-            if (kt) {
-                int vm = unit ? (int)(l / (uint32_t)unit) : 1;
-                if (!unit)
-                    for (uint32_t i = 0; i < l; i++)
-                        vm += w->b[pos + i] == '\\';
-                if (l && vm > kt->vm)
-                    return sf_err_set(w->err, "%s: malformed DICOM at byte %zu: (%04X,%04X) holds %d values, at most "
-                                      "%d expected", w->name, at, g, e, vm, kt->vm);
-            }
-        }
+                              "remain", w->name, el.at, el.g, el.e, (unsigned long)l, end - pos);
+        if (check_values(w, pos, &el))
+            return -1;
+        int sq = el.sq, un = el.un;
         int looks_seq = l >= 8 && rd16(w, pos, sq ? w->big : 0) == 0xfffe && rd16(w, pos + 2, sq ? w->big : 0) == 0xe000;
         if (sq || ((w->implicit || un) && looks_seq)) {
             /* A sequence, or what GDCM may read as one (implicit VR, UN). */
-            int big = w->big, imp = w->implicit;
-            if (un)
-                w->implicit = 1, w->big = 0;
             size_t s;
-            int rc = items(w, pos, pos + l, depth + 1, 0, w->big, &s);
-            w->implicit = imp, w->big = big;
-            if (rc)
+            if (sequence(w, pos, pos + l, depth + 1, 0, un, &s))
                 return -1;
         }
         if (pixel) {
