@@ -1107,23 +1107,38 @@ static int trace_begin(const opts *o, tree_tb_model *m, int *tracing, int *trace
     return 0;
 }
 
-static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame *root_out)
+/* The leaves' states before the first cycle (NULL when out of memory). */
+static leaf_state *leaf_states(const tb *t)
 {
-    opts *o = &t->o;
-    int n = t->n;
-    size_t total = t->foff[t->nframes];
-    leaf_state *ls = calloc((size_t)n, sizeof *ls);
+    leaf_state *ls = calloc((size_t)t->n, sizeof *ls);
     if (!ls)
-        return -1;
-    for (int i = 0; i < n; i++) {
+        return NULL;
+    for (int i = 0; i < t->n; i++) {
         ls[i].first_fire = -1;
         ls[i].base = t->leaf[i]->px;
         ls[i].width = t->cfg[0].width;
         ls[i].P = t->foff[1];
     }
+    return ls;
+}
+
+/* The statistics of a run before its first cycle: nothing counted, no cycle seen. */
+static void stats_begin(run_stats *rs)
+{
     memset(rs, 0, sizeof *rs);
     rs->first_out = rs->last_out = -1;
     rs->trace_start = rs->trace_root = -1;
+}
+
+static int run(tb *t, tree_tb_io *io, tree_tb_model *m, run_stats *rs, sf_frame *root_out)
+{
+    opts *o = &t->o;
+    int n = t->n;
+    size_t total = t->foff[t->nframes];
+    leaf_state *ls = leaf_states(t);
+    if (!ls)
+        return -1;
+    stats_begin(rs);
     uint64_t rng = o->seed * 0xA24BAED4963EE407ull + 12345u;
     /* probabilities as 32-bit thresholds: a draw below the threshold means "stall" */
     uint32_t gap_th = (uint32_t)(o->p_gap * 4294967296.0), bp_th = (uint32_t)(o->p_bp * 4294967296.0);
