@@ -193,16 +193,206 @@ static void roundtrip(tally *t, const char *label, const char *path, const int d
     }
 }
 
+/* One generated volume: the values of a type, encoded in one byte order. */
+typedef struct {
+    tally *t;
+    sf_voxel_type ty;
+    int be;                   /* the byte order of raw (1: big-endian) */
+    const char *en;           /* "big" or "little" */
+    const unsigned char *raw; /* the values encoded, nb bytes */
+    size_t nb;
+    const float *vals;        /* the values */
+    const int *dims;
+    const double *sp;
+} gen_case;
+
+static void gen_roundtrip(const gen_case *g, const char *label, const char *path, int also_memory)
+{
+    roundtrip(g->t, label, path, g->dims, g->sp, g->vals, also_memory);
+}
+
+/* NRRD: attached raw and gzip, detached with a byte skip. */
+static void gen_nrrd(const gen_case *g)
+{
+    char path[512], dpath[512], hdr[1024], label[128];
+    unsigned char z[GN * 4 + 256];
+    /* NRRD attached raw */
+    snprintf(label, sizeof label, "nrrd raw %s %s", nrrd_type(g->ty), g->en);
+    path_in(path, sizeof path, tmpdir, "a.nrrd");
+    int hn = snprintf(hdr, sizeof hdr,
+                      "NRRD0004\n# a comment\ntype: %s\ndimension: 3\nsizes: %d %d %d\n"
+                      "spacings: %g %g %g\nendian: %s\nencoding: raw\nkey:=value\n\n",
+                      nrrd_type(g->ty), GX, GY, GZ, g->sp[0], g->sp[1], g->sp[2], g->en);
+    write_file(path, hdr, (size_t)hn, g->raw, g->nb);
+    gen_roundtrip(g, label, path, 1);
+
+    /* NRRD attached gzip, CRLF line ends, space directions instead of spacings */
+    snprintf(label, sizeof label, "nrrd gzip %s %s", nrrd_type(g->ty), g->en);
+    size_t zn = deflate_buf(g->raw, g->nb, z, sizeof z, 1);
+    hn = snprintf(hdr, sizeof hdr,
+                  "NRRD0005\r\ntype: %s\r\ndimension: 3\r\nspace: left-posterior-superior\r\n"
+                  "sizes: %d %d %d\r\nspace directions: (%g,0,0) (0,-%g,0) (0,0,%g)\r\n"
+                  "endian: %s\r\nencoding: gzip\r\n\r\n",
+                  nrrd_type(g->ty), GX, GY, GZ, g->sp[0], g->sp[1], g->sp[2], g->en);
+    write_file(path, hdr, (size_t)hn, z, zn);
+    gen_roundtrip(g, label, path, 1);
+
+    /* NHDR detached, byte skip (16 bytes of junk first), relative data file */
+    snprintf(label, sizeof label, "nhdr raw byte-skip %s %s", nrrd_type(g->ty), g->en);
+    path_in(path, sizeof path, tmpdir, "d.nhdr");
+    path_in(dpath, sizeof dpath, tmpdir, "d.raw");
+    unsigned char junk[16 + GN * 4];
+    memset(junk, 0xAB, 16);
+    memcpy(junk + 16, g->raw, g->nb);
+    write_file(dpath, junk, 16 + g->nb, NULL, 0);
+    hn = snprintf(hdr, sizeof hdr,
+                  "NRRD0004\ntype: %s\ndimension: 3\nsizes: %d %d %d\nspacings: %g %g %g\n"
+                  "endian: %s\nencoding: raw\nbyte skip: 16\ndata file: d.raw\n",
+                  nrrd_type(g->ty), GX, GY, GZ, g->sp[0], g->sp[1], g->sp[2], g->en);
+    write_file(path, hdr, (size_t)hn, NULL, 0);
+    gen_roundtrip(g, label, path, 0);
+
+    /* NHDR detached, byte skip -1 (voxels are the file's last bytes) */
+    snprintf(label, sizeof label, "nhdr raw byte-skip -1 %s %s", nrrd_type(g->ty), g->en);
+    hn = snprintf(hdr, sizeof hdr,
+                  "NRRD0004\ntype: %s\ndimension: 3\nsizes: %d %d %d\nspacings: %g %g %g\n"
+                  "endian: %s\nencoding: raw\nbyte skip: -1\ndatafile: ./d.raw\n",
+                  nrrd_type(g->ty), GX, GY, GZ, g->sp[0], g->sp[1], g->sp[2], g->en);
+    write_file(path, hdr, (size_t)hn, NULL, 0);
+    gen_roundtrip(g, label, path, 0);
+}
+
+/* MetaImage: detached, LOCAL zlib-compressed, LOCAL uncompressed. */
+static void gen_metaimage(const gen_case *g)
+{
+    char path[512], dpath[512], hdr[1024], label[128];
+    unsigned char z[GN * 4 + 256];
+    /* MetaImage detached */
+    snprintf(label, sizeof label, "mhd raw %s %s", met_type(g->ty), g->en);
+    path_in(path, sizeof path, tmpdir, "m.mhd");
+    path_in(dpath, sizeof dpath, tmpdir, "m.raw");
+    write_file(dpath, g->raw, g->nb, NULL, 0);
+    int hn = snprintf(hdr, sizeof hdr,
+                  "ObjectType = Image\nNDims = 3\nDimSize = %d %d %d\nElementType = %s\n"
+                  "ElementSpacing = %g %g %g\nTransformMatrix = 1 0 0 0 1 0 0 0 1\n"
+                  "BinaryData = True\n%s = %s\nElementDataFile = m.raw\n",
+                  GX, GY, GZ, met_type(g->ty), g->sp[0], g->sp[1], g->sp[2],
+                  g->be ? "BinaryDataByteOrderMSB" : "ElementByteOrderMSB", g->be ? "True" : "False");
+    write_file(path, hdr, (size_t)hn, NULL, 0);
+    gen_roundtrip(g, label, path, 0);
+
+    /* MetaImage LOCAL (.mha), zlib-compressed */
+    snprintf(label, sizeof label, "mha zlib %s %s", met_type(g->ty), g->en);
+    path_in(path, sizeof path, tmpdir, "m.mha");
+    size_t zn = deflate_buf(g->raw, g->nb, z, sizeof z, 0);
+    hn = snprintf(hdr, sizeof hdr,
+                  "NDims = 3\nDimSize = %d %d %d\nElementType = %s\nElementSize = %g %g %g\n"
+                  "ElementByteOrderMSB = %s\nCompressedData = True\nCompressedDataSize = %zu\n"
+                  "ElementDataFile = LOCAL\n",
+                  GX, GY, GZ, met_type(g->ty), g->sp[0], g->sp[1], g->sp[2], g->be ? "True" : "False", zn);
+    write_file(path, hdr, (size_t)hn, z, zn);
+    gen_roundtrip(g, label, path, 1);
+
+    /* MetaImage LOCAL uncompressed */
+    snprintf(label, sizeof label, "mha raw %s %s", met_type(g->ty), g->en);
+    hn = snprintf(hdr, sizeof hdr,
+                  "NDims = 3\nDimSize = %d %d %d\nElementType = %s\nElementSpacing = %g %g %g\n"
+                  "ElementByteOrderMSB = %s\nElementDataFile = LOCAL\n",
+                  GX, GY, GZ, met_type(g->ty), g->sp[0], g->sp[1], g->sp[2], g->be ? "True" : "False");
+    write_file(path, hdr, (size_t)hn, g->raw, g->nb);
+    gen_roundtrip(g, label, path, 1);
+}
+
+/* Raw with given dims, through sf_volume_load_raw and as a path:spec. */
+static void gen_raw(const gen_case *g)
+{
+    char dpath[512], label[128];
+    /* Raw with given dims */
+    snprintf(label, sizeof label, "raw %s %s", sf_voxel_type_name(g->ty), g->en);
+    path_in(dpath, sizeof dpath, tmpdir, "r.raw");
+    write_file(dpath, g->raw, g->nb, NULL, 0);
+    sf_volume v;
+    sf_err e = {""};
+    g->t->files++;
+    if (sf_volume_load_raw(dpath, g->dims, g->ty, g->be, g->sp, &v, &e) ||
+        mismatches(&v, g->dims, g->sp, g->vals)) {
+        g->t->failed++;
+        check(0, "volume_generated", "%s: %s", label, e.msg);
+    } else
+        sf_volume_free(&v);
+    char spec[600];
+    snprintf(spec, sizeof spec, "%s:%dx%dx%d:%s%s:%gx%gx%g", dpath, GX, GY, GZ,
+             sf_voxel_type_name(g->ty), g->be ? "be" : "", g->sp[0], g->sp[1], g->sp[2]);
+    g->t->files++;
+    if (sf_volume_load_any(spec, &v, &e) || mismatches(&v, g->dims, g->sp, g->vals)) {
+        g->t->failed++;
+        check(0, "volume_generated", "raw spec %s: %s", spec, e.msg);
+    } else
+        sf_volume_free(&v);
+}
+
+/* VTK binary (big-endian by the spec, so g is). */
+static void gen_vtk_binary(const gen_case *g)
+{
+    char path[512], hdr[1024], label[128];
+    snprintf(label, sizeof label, "vtk binary %s", vtk_type(g->ty));
+    path_in(path, sizeof path, tmpdir, "v.vtk");
+    int hn = snprintf(hdr, sizeof hdr,
+                      "# vtk DataFile Version 3.0\ngenerated\nBINARY\nDATASET STRUCTURED_POINTS\n"
+                      "DIMENSIONS %d %d %d\nORIGIN 1 2 3\nSPACING %g %g %g\nPOINT_DATA %d\n"
+                      "SCALARS density %s 1\nLOOKUP_TABLE default\n",
+                      GX, GY, GZ, g->sp[0], g->sp[1], g->sp[2], GN, vtk_type(g->ty));
+    /* A second attribute section after the data is legal VTK and ignored. */
+    unsigned char tailed[GN * 4 + 64];
+    memcpy(tailed, g->raw, g->nb);
+    static const char more[] = "\nSCALARS other unsigned_char\n";
+    memcpy(tailed + g->nb, more, sizeof more - 1);
+    write_file(path, hdr, (size_t)hn, tailed, g->nb + sizeof more - 1);
+    gen_roundtrip(g, label, path, 1);
+}
+
+/* The byte-order-free text encodings: VTK, NRRD and MetaImage ascii. */
+static void gen_ascii(const gen_case *g)
+{
+    char path[512], hdr[1024], label[128];
+    char text[GN * 20];
+    path_in(path, sizeof path, tmpdir, "v.vtk");
+    snprintf(label, sizeof label, "vtk ascii %s (ASPECT_RATIO, no LOOKUP_TABLE)", vtk_type(g->ty));
+    size_t an = ascii_values(g->ty, g->vals, text, sizeof text);
+    int hn = snprintf(hdr, sizeof hdr,
+                  "# vtk DataFile Version 2.0\ngenerated\nASCII\n\nDATASET STRUCTURED_POINTS\n"
+                  "DIMENSIONS %d %d %d\nASPECT_RATIO %g %g %g\n\nPOINT_DATA %d\nSCALARS s %s\n",
+                  GX, GY, GZ, g->sp[0], g->sp[1], g->sp[2], GN, vtk_type(g->ty));
+    write_file(path, hdr, (size_t)hn, text, an);
+    gen_roundtrip(g, label, path, 1);
+
+    snprintf(label, sizeof label, "nrrd ascii %s", nrrd_type(g->ty));
+    path_in(path, sizeof path, tmpdir, "t.nrrd");
+    hn = snprintf(hdr, sizeof hdr,
+                  "NRRD0001\ntype: %s\ndimension: 3\nsizes: %d %d %d\nspacings: %g %g %g\n"
+                  "encoding: text\n\n",
+                  nrrd_type(g->ty), GX, GY, GZ, g->sp[0], g->sp[1], g->sp[2]);
+    write_file(path, hdr, (size_t)hn, text, an);
+    gen_roundtrip(g, label, path, 1);
+
+    snprintf(label, sizeof label, "mha ascii %s", met_type(g->ty));
+    path_in(path, sizeof path, tmpdir, "a.mha");
+    hn = snprintf(hdr, sizeof hdr,
+                  "NDims = 3\nDimSize = %d %d %d\nElementType = %s\nElementSpacing = %g %g %g\n"
+                  "BinaryData = False\nElementDataFile = LOCAL\n",
+                  GX, GY, GZ, met_type(g->ty), g->sp[0], g->sp[1], g->sp[2]);
+    write_file(path, hdr, (size_t)hn, text, an);
+    gen_roundtrip(g, label, path, 1);
+}
+
 static void test_generated(void)
 {
     static const sf_voxel_type types[4] = {SF_VOX_U8, SF_VOX_U16, SF_VOX_I16, SF_VOX_F32};
     const int dims[3] = {GX, GY, GZ};
     const double sp[3] = {0.5, 1.25, 3.0};
     tally t = {0, 0};
-    char path[512], dpath[512], hdr[1024];
     float vals[GN];
-    unsigned char raw[GN * 4], z[GN * 4 + 256];
-    char text[GN * 20];
+    unsigned char raw[GN * 4];
 
     for (int ti = 0; ti < 4; ti++) {
         sf_voxel_type ty = types[ti];
@@ -210,156 +400,17 @@ static void test_generated(void)
         size_t nb = GN * tsize(ty);
         for (int be = 0; be < 2; be++) {
             encode(ty, be, vals, raw);
-            const char *en = be ? "big" : "little";
-            char label[128];
-
-            /* NRRD attached raw */
-            snprintf(label, sizeof label, "nrrd raw %s %s", nrrd_type(ty), en);
-            path_in(path, sizeof path, tmpdir, "a.nrrd");
-            int hn = snprintf(hdr, sizeof hdr,
-                              "NRRD0004\n# a comment\ntype: %s\ndimension: 3\nsizes: %d %d %d\n"
-                              "spacings: %g %g %g\nendian: %s\nencoding: raw\nkey:=value\n\n",
-                              nrrd_type(ty), GX, GY, GZ, sp[0], sp[1], sp[2], en);
-            write_file(path, hdr, (size_t)hn, raw, nb);
-            roundtrip(&t, label, path, dims, sp, vals, 1);
-
-            /* NRRD attached gzip, CRLF line ends, space directions instead of spacings */
-            snprintf(label, sizeof label, "nrrd gzip %s %s", nrrd_type(ty), en);
-            size_t zn = deflate_buf(raw, nb, z, sizeof z, 1);
-            hn = snprintf(hdr, sizeof hdr,
-                          "NRRD0005\r\ntype: %s\r\ndimension: 3\r\nspace: left-posterior-superior\r\n"
-                          "sizes: %d %d %d\r\nspace directions: (%g,0,0) (0,-%g,0) (0,0,%g)\r\n"
-                          "endian: %s\r\nencoding: gzip\r\n\r\n",
-                          nrrd_type(ty), GX, GY, GZ, sp[0], sp[1], sp[2], en);
-            write_file(path, hdr, (size_t)hn, z, zn);
-            roundtrip(&t, label, path, dims, sp, vals, 1);
-
-            /* NHDR detached, byte skip (16 bytes of junk first), relative data file */
-            snprintf(label, sizeof label, "nhdr raw byte-skip %s %s", nrrd_type(ty), en);
-            path_in(path, sizeof path, tmpdir, "d.nhdr");
-            path_in(dpath, sizeof dpath, tmpdir, "d.raw");
-            unsigned char junk[16 + GN * 4];
-            memset(junk, 0xAB, 16);
-            memcpy(junk + 16, raw, nb);
-            write_file(dpath, junk, 16 + nb, NULL, 0);
-            hn = snprintf(hdr, sizeof hdr,
-                          "NRRD0004\ntype: %s\ndimension: 3\nsizes: %d %d %d\nspacings: %g %g %g\n"
-                          "endian: %s\nencoding: raw\nbyte skip: 16\ndata file: d.raw\n",
-                          nrrd_type(ty), GX, GY, GZ, sp[0], sp[1], sp[2], en);
-            write_file(path, hdr, (size_t)hn, NULL, 0);
-            roundtrip(&t, label, path, dims, sp, vals, 0);
-
-            /* NHDR detached, byte skip -1 (voxels are the file's last bytes) */
-            snprintf(label, sizeof label, "nhdr raw byte-skip -1 %s %s", nrrd_type(ty), en);
-            hn = snprintf(hdr, sizeof hdr,
-                          "NRRD0004\ntype: %s\ndimension: 3\nsizes: %d %d %d\nspacings: %g %g %g\n"
-                          "endian: %s\nencoding: raw\nbyte skip: -1\ndatafile: ./d.raw\n",
-                          nrrd_type(ty), GX, GY, GZ, sp[0], sp[1], sp[2], en);
-            write_file(path, hdr, (size_t)hn, NULL, 0);
-            roundtrip(&t, label, path, dims, sp, vals, 0);
-
-            /* MetaImage detached */
-            snprintf(label, sizeof label, "mhd raw %s %s", met_type(ty), en);
-            path_in(path, sizeof path, tmpdir, "m.mhd");
-            path_in(dpath, sizeof dpath, tmpdir, "m.raw");
-            write_file(dpath, raw, nb, NULL, 0);
-            hn = snprintf(hdr, sizeof hdr,
-                          "ObjectType = Image\nNDims = 3\nDimSize = %d %d %d\nElementType = %s\n"
-                          "ElementSpacing = %g %g %g\nTransformMatrix = 1 0 0 0 1 0 0 0 1\n"
-                          "BinaryData = True\n%s = %s\nElementDataFile = m.raw\n",
-                          GX, GY, GZ, met_type(ty), sp[0], sp[1], sp[2],
-                          be ? "BinaryDataByteOrderMSB" : "ElementByteOrderMSB", be ? "True" : "False");
-            write_file(path, hdr, (size_t)hn, NULL, 0);
-            roundtrip(&t, label, path, dims, sp, vals, 0);
-
-            /* MetaImage LOCAL (.mha), zlib-compressed */
-            snprintf(label, sizeof label, "mha zlib %s %s", met_type(ty), en);
-            path_in(path, sizeof path, tmpdir, "m.mha");
-            zn = deflate_buf(raw, nb, z, sizeof z, 0);
-            hn = snprintf(hdr, sizeof hdr,
-                          "NDims = 3\nDimSize = %d %d %d\nElementType = %s\nElementSize = %g %g %g\n"
-                          "ElementByteOrderMSB = %s\nCompressedData = True\nCompressedDataSize = %zu\n"
-                          "ElementDataFile = LOCAL\n",
-                          GX, GY, GZ, met_type(ty), sp[0], sp[1], sp[2], be ? "True" : "False", zn);
-            write_file(path, hdr, (size_t)hn, z, zn);
-            roundtrip(&t, label, path, dims, sp, vals, 1);
-
-            /* MetaImage LOCAL uncompressed */
-            snprintf(label, sizeof label, "mha raw %s %s", met_type(ty), en);
-            hn = snprintf(hdr, sizeof hdr,
-                          "NDims = 3\nDimSize = %d %d %d\nElementType = %s\nElementSpacing = %g %g %g\n"
-                          "ElementByteOrderMSB = %s\nElementDataFile = LOCAL\n",
-                          GX, GY, GZ, met_type(ty), sp[0], sp[1], sp[2], be ? "True" : "False");
-            write_file(path, hdr, (size_t)hn, raw, nb);
-            roundtrip(&t, label, path, dims, sp, vals, 1);
-
-            /* Raw with given dims */
-            snprintf(label, sizeof label, "raw %s %s", sf_voxel_type_name(ty), en);
-            path_in(dpath, sizeof dpath, tmpdir, "r.raw");
-            write_file(dpath, raw, nb, NULL, 0);
-            sf_volume v;
-            sf_err e = {""};
-            t.files++;
-            if (sf_volume_load_raw(dpath, dims, ty, be, sp, &v, &e) || mismatches(&v, dims, sp, vals)) {
-                t.failed++;
-                check(0, "volume_generated", "%s: %s", label, e.msg);
-            } else
-                sf_volume_free(&v);
-            char spec[600];
-            snprintf(spec, sizeof spec, "%s:%dx%dx%d:%s%s:%gx%gx%g", dpath, GX, GY, GZ,
-                     sf_voxel_type_name(ty), be ? "be" : "", sp[0], sp[1], sp[2]);
-            t.files++;
-            if (sf_volume_load_any(spec, &v, &e) || mismatches(&v, dims, sp, vals)) {
-                t.failed++;
-                check(0, "volume_generated", "raw spec %s: %s", spec, e.msg);
-            } else
-                sf_volume_free(&v);
+            gen_case g = {&t, ty, be, be ? "big" : "little", raw, nb, vals, dims, sp};
+            gen_nrrd(&g);
+            gen_metaimage(&g);
+            gen_raw(&g);
         }
 
         /* Byte-order-free encodings: VTK binary is big-endian by the spec. */
-        char label[128];
         encode(ty, 1, vals, raw);
-        snprintf(label, sizeof label, "vtk binary %s", vtk_type(ty));
-        path_in(path, sizeof path, tmpdir, "v.vtk");
-        int hn = snprintf(hdr, sizeof hdr,
-                          "# vtk DataFile Version 3.0\ngenerated\nBINARY\nDATASET STRUCTURED_POINTS\n"
-                          "DIMENSIONS %d %d %d\nORIGIN 1 2 3\nSPACING %g %g %g\nPOINT_DATA %d\n"
-                          "SCALARS density %s 1\nLOOKUP_TABLE default\n",
-                          GX, GY, GZ, sp[0], sp[1], sp[2], GN, vtk_type(ty));
-        /* A second attribute section after the data is legal VTK and ignored. */
-        unsigned char tailed[GN * 4 + 64];
-        memcpy(tailed, raw, nb);
-        static const char more[] = "\nSCALARS other unsigned_char\n";
-        memcpy(tailed + nb, more, sizeof more - 1);
-        write_file(path, hdr, (size_t)hn, tailed, nb + sizeof more - 1);
-        roundtrip(&t, label, path, dims, sp, vals, 1);
-
-        snprintf(label, sizeof label, "vtk ascii %s (ASPECT_RATIO, no LOOKUP_TABLE)", vtk_type(ty));
-        size_t an = ascii_values(ty, vals, text, sizeof text);
-        hn = snprintf(hdr, sizeof hdr,
-                      "# vtk DataFile Version 2.0\ngenerated\nASCII\n\nDATASET STRUCTURED_POINTS\n"
-                      "DIMENSIONS %d %d %d\nASPECT_RATIO %g %g %g\n\nPOINT_DATA %d\nSCALARS s %s\n",
-                      GX, GY, GZ, sp[0], sp[1], sp[2], GN, vtk_type(ty));
-        write_file(path, hdr, (size_t)hn, text, an);
-        roundtrip(&t, label, path, dims, sp, vals, 1);
-
-        snprintf(label, sizeof label, "nrrd ascii %s", nrrd_type(ty));
-        path_in(path, sizeof path, tmpdir, "t.nrrd");
-        hn = snprintf(hdr, sizeof hdr,
-                      "NRRD0001\ntype: %s\ndimension: 3\nsizes: %d %d %d\nspacings: %g %g %g\n"
-                      "encoding: text\n\n",
-                      nrrd_type(ty), GX, GY, GZ, sp[0], sp[1], sp[2]);
-        write_file(path, hdr, (size_t)hn, text, an);
-        roundtrip(&t, label, path, dims, sp, vals, 1);
-
-        snprintf(label, sizeof label, "mha ascii %s", met_type(ty));
-        path_in(path, sizeof path, tmpdir, "a.mha");
-        hn = snprintf(hdr, sizeof hdr,
-                      "NDims = 3\nDimSize = %d %d %d\nElementType = %s\nElementSpacing = %g %g %g\n"
-                      "BinaryData = False\nElementDataFile = LOCAL\n",
-                      GX, GY, GZ, met_type(ty), sp[0], sp[1], sp[2]);
-        write_file(path, hdr, (size_t)hn, text, an);
-        roundtrip(&t, label, path, dims, sp, vals, 1);
+        gen_case g = {&t, ty, 1, "big", raw, nb, vals, dims, sp};
+        gen_vtk_binary(&g);
+        gen_ascii(&g);
     }
     check(t.failed == 0, "volume_generated_roundtrip",
           "%d generated files (4 types x byte orders x raw/gzip/zlib/ascii x NRRD/NHDR/MHD/MHA/VTK/raw), "
@@ -518,6 +569,104 @@ static long long rchar_now(void)
     return v;
 }
 
+/* Where ironProt.vtk's n voxels start (the file at dp): right after the
+ * "LOOKUP_TABLE default" line, with one '\n' after them ending the file. */
+static long vtk_voxel_offset(const char *dp, size_t n)
+{
+    size_t len;
+    unsigned char *b = read_all(dp, &len);
+    static const char lt[] = "LOOKUP_TABLE default\n";
+    unsigned char *at = NULL;
+    for (size_t k = 0; b && !at && k + sizeof lt - 1 <= len && k < 400; k++)
+        if (!memcmp(b + k, lt, sizeof lt - 1))
+            at = b + k;
+    long off = at ? (long)(at - b) + (long)sizeof lt - 1 : -1;
+    check(at && (size_t)off + n + 1 == len && b[len - 1] == '\n', "volume_real_vtk_layout",
+          "ironProt.vtk: voxels at byte %ld, %zu bytes, then one trailing newline (file %zu "
+          "bytes)", off, n, len);
+    free(b);
+    return off;
+}
+
+/* headsq (v, its voxel sum from the raw bytes and slices 1..47's peak smax from
+ * them, its n voxels in the file dp): the README's figures, and the same bytes read
+ * big-endian caught. */
+static void headsq_spots(const sf_volume *v, double sum, double smax, size_t n, const char *dp)
+{
+    sf_err e = {""};
+    double got = vol_sum(v);
+    /* README: mean 507.7; slices 1..47 peak at 3789, the top 3926 is in slice 54. */
+    double mean = got / (double)n;
+    float top54 = 0, top47 = 0;
+    for (int z = 0; z < 93; z++)
+        for (int y = 0; y < 64; y++)
+            for (int x = 0; x < 64; x++) {
+                float s = sf_volume_at(v, x, y, z);
+                if (z == 53 && s > top54)
+                    top54 = s;
+                if (z < 47 && s > top47)
+                    top47 = s;
+            }
+    check(fabs(mean - 507.7) < 0.05 && top54 == 3926 && top47 == 3789 && smax == 3789,
+          "volume_real_headsq_spots", "mean %.2f (507.7), slice 54 max %g (3926), slices 1..47 "
+          "max %g (3789, raw bytes %g)", mean, top54, top47, smax);
+    /* Wrong variant: the same bytes read big-endian must be caught (README: 65289). */
+    char spec[600];
+    snprintf(spec, sizeof spec, "%s:64x64x93:uint16be", dp);
+    sf_volume w;
+    double wsum = -1, wmax = -1;
+    if (!sf_volume_load_any(spec, &w, &e)) {
+        wsum = vol_sum(&w);
+        wmax = w.vmax;
+        sf_volume_free(&w);
+    }
+    check(wsum != sum && wmax == 65289, "volume_real_wrong_variant",
+          "headsq.raw read big-endian: sum %.0f differs from %.0f, max %g (README 65289)", wsum,
+          sum, wmax);
+}
+
+/* Box read of headsq (the header hp, v its full load, data_size the data file's
+ * size): equal to the region of the full load, and it reads exactly the header
+ * plus the box's bytes (counted by the kernel, /proc/self/io rchar). */
+static void headsq_box(const char *hp, const sf_volume *v, long long data_size)
+{
+    sf_err e = {""};
+    int lo[3] = {10, 5, 20}, hi[3] = {50, 60, 80};
+    sf_volume b;
+    long long br = -1;
+    struct stat hs;
+    stat(hp, &hs);
+    long long ra = rchar_now();
+    long long r0 = rchar_now(); /* r0 - ra: what one look at /proc/self/io reads */
+    int rc = sf_volume_load_box(hp, lo, hi, &b, &br, &e);
+    long long r1 = rchar_now();
+    if (rc) {
+        check(0, "volume_box_real", "%s", e.msg);
+    } else {
+        long diff = 0, diff_shift = 0;
+        for (int z = 0; z < 60; z++)
+            for (int y = 0; y < 55; y++)
+                for (int x = 0; x < 40; x++) {
+                    float s = sf_volume_at(&b, x, y, z);
+                    diff += s != sf_volume_at(v, x + 10, y + 5, z + 20);
+                    diff_shift += s != sf_volume_at(v, x + 11, y + 5, z + 20);
+                }
+        long long want = 40LL * 55 * 60 * 2;
+        check(diff == 0 && b.lo[0] == 10 && b.lo[1] == 5 && b.lo[2] == 20 && b.dims[0] == 40,
+              "volume_box_real", "headsq box [10,50)x[5,60)x[20,80): %ld voxels differ from the "
+              "full load", diff);
+        check(diff_shift > 1000, "volume_box_wrong_variant",
+              "the same comparison against the region shifted by one voxel: %ld differ", diff_shift);
+        long long kern = r1 - r0 - (r0 - ra);
+        check(br == want && (r0 < 0 || llabs(kern - (want + (long long)hs.st_size)) <= 16),
+              "volume_box_bytes", "bytes_read %lld, box is %lld bytes; kernel read count %lld = "
+              "header %lld + box, +-16 (of a %lld-byte data file)", br, want, kern,
+              (long long)hs.st_size, data_size);
+        check(r0 >= 0, "volume_box_bytes_kernel", "/proc/self/io available for the read count");
+        sf_volume_free(&b);
+    }
+}
+
 static void test_real(void)
 {
     struct {
@@ -560,20 +709,8 @@ static void test_real(void)
         struct stat st;
         stat(dp, &st);
         long off = (long)st.st_size - (long)(n * (size_t)r[i].ts);
-        if (!strcmp(r[i].file, "ironProt.vtk")) {
-            size_t len;
-            unsigned char *b = read_all(dp, &len);
-            static const char lt[] = "LOOKUP_TABLE default\n";
-            unsigned char *at = NULL;
-            for (size_t k = 0; b && !at && k + sizeof lt - 1 <= len && k < 400; k++)
-                if (!memcmp(b + k, lt, sizeof lt - 1))
-                    at = b + k;
-            off = at ? (long)(at - b) + (long)sizeof lt - 1 : -1;
-            check(at && (size_t)off + n + 1 == len && b[len - 1] == '\n', "volume_real_vtk_layout",
-                  "ironProt.vtk: voxels at byte %ld, %zu bytes, then one trailing newline (file %zu "
-                  "bytes)", off, n, len);
-            free(b);
-        }
+        if (!strcmp(r[i].file, "ironProt.vtk"))
+            off = vtk_voxel_offset(dp, n);
         double sum = -1, mx, smax;
         size_t slice = (size_t)r[i].dims[0] * r[i].dims[1];
         raw_stats(dp, off, n, r[i].ts, 0, &sum, &mx, slice, 0, 47, &smax);
@@ -581,71 +718,8 @@ static void test_real(void)
         check(got == sum, "volume_real_sum", "%s: sum of voxels %.0f, from the raw bytes %.0f", r[i].file,
               got, sum);
         if (i == 0) {
-            /* README: mean 507.7; slices 1..47 peak at 3789, the top 3926 is in slice 54. */
-            double mean = got / (double)n;
-            float top54 = 0, top47 = 0;
-            for (int z = 0; z < 93; z++)
-                for (int y = 0; y < 64; y++)
-                    for (int x = 0; x < 64; x++) {
-                        float s = sf_volume_at(&v, x, y, z);
-                        if (z == 53 && s > top54)
-                            top54 = s;
-                        if (z < 47 && s > top47)
-                            top47 = s;
-                    }
-            check(fabs(mean - 507.7) < 0.05 && top54 == 3926 && top47 == 3789 && smax == 3789,
-                  "volume_real_headsq_spots", "mean %.2f (507.7), slice 54 max %g (3926), slices 1..47 "
-                  "max %g (3789, raw bytes %g)", mean, top54, top47, smax);
-            /* Wrong variant: the same bytes read big-endian must be caught (README: 65289). */
-            char spec[600];
-            snprintf(spec, sizeof spec, "%s:64x64x93:uint16be", dp);
-            sf_volume w;
-            double wsum = -1, wmax = -1;
-            if (!sf_volume_load_any(spec, &w, &e)) {
-                wsum = vol_sum(&w);
-                wmax = w.vmax;
-                sf_volume_free(&w);
-            }
-            check(wsum != sum && wmax == 65289, "volume_real_wrong_variant",
-                  "headsq.raw read big-endian: sum %.0f differs from %.0f, max %g (README 65289)", wsum,
-                  sum, wmax);
-
-            /* Box read: equal to the region of the full load, and it reads exactly the
-             * header plus the box's bytes (counted by the kernel, /proc/self/io rchar). */
-            int lo[3] = {10, 5, 20}, hi[3] = {50, 60, 80};
-            sf_volume b;
-            long long br = -1;
-            struct stat hs;
-            stat(hp, &hs);
-            long long ra = rchar_now();
-            long long r0 = rchar_now(); /* r0 - ra: what one look at /proc/self/io reads */
-            int rc = sf_volume_load_box(hp, lo, hi, &b, &br, &e);
-            long long r1 = rchar_now();
-            if (rc) {
-                check(0, "volume_box_real", "%s", e.msg);
-            } else {
-                long diff = 0, diff_shift = 0;
-                for (int z = 0; z < 60; z++)
-                    for (int y = 0; y < 55; y++)
-                        for (int x = 0; x < 40; x++) {
-                            float s = sf_volume_at(&b, x, y, z);
-                            diff += s != sf_volume_at(&v, x + 10, y + 5, z + 20);
-                            diff_shift += s != sf_volume_at(&v, x + 11, y + 5, z + 20);
-                        }
-                long long want = 40LL * 55 * 60 * 2;
-                check(diff == 0 && b.lo[0] == 10 && b.lo[1] == 5 && b.lo[2] == 20 && b.dims[0] == 40,
-                      "volume_box_real", "headsq box [10,50)x[5,60)x[20,80): %ld voxels differ from the "
-                      "full load", diff);
-                check(diff_shift > 1000, "volume_box_wrong_variant",
-                      "the same comparison against the region shifted by one voxel: %ld differ", diff_shift);
-                long long kern = r1 - r0 - (r0 - ra);
-                check(br == want && (r0 < 0 || llabs(kern - (want + (long long)hs.st_size)) <= 16),
-                      "volume_box_bytes", "bytes_read %lld, box is %lld bytes; kernel read count %lld = "
-                      "header %lld + box, +-16 (of a %lld-byte data file)", br, want, kern,
-                      (long long)hs.st_size, (long long)st.st_size);
-                check(r0 >= 0, "volume_box_bytes_kernel", "/proc/self/io available for the read count");
-                sf_volume_free(&b);
-            }
+            headsq_spots(&v, sum, smax, n, dp);
+            headsq_box(hp, &v, (long long)st.st_size);
         }
         sf_volume_free(&v);
     }
@@ -793,12 +867,19 @@ static void bad_case(const char *label, const char *name, const char *hdr, const
 }
 
 #define NH(body) "NRRD0004\ntype: uchar\ndimension: 3\n" body
-static void test_bad(void)
-{
-    unsigned char data[4096];
-    memset(data, 7, sizeof data);
-    char hdr[1024], path[512];
 
+/* Counts one bad input, failed when !ok; returns ok. */
+static int bad_counted(int ok)
+{
+    bad_total++;
+    if (!ok)
+        bad_failed++;
+    return ok;
+}
+
+/* NRRD headers (attached data of 7s): types, encodings, sizes, fields, ascii values. */
+static void bad_nrrd(const unsigned char *data)
+{
     bad_case("truncated raw", "trunc.nrrd", NH("sizes: 4 4 4\nencoding: raw\n\n"), data, 63, "truncated");
     bad_case("attached data too long", "long.nrrd", NH("sizes: 4 4 4\nencoding: raw\n\n"), data, 70,
              "disagree");
@@ -870,8 +951,11 @@ static void test_bad(void)
              "not a finite number");
     bad_case("ascii trailing values", "at.nrrd", NH("sizes: 2 1 1\nencoding: ascii\n\n"), "1 2 3", 5,
              "disagree");
+}
 
-    /* Float data with NaN / Inf, raw and ascii. */
+/* Float data with NaN / Inf, raw and ascii. */
+static void bad_float(void)
+{
     float fv[8] = {0, 1, 2, 3, 4, 5, 6, 7};
     fv[5] = NAN;
     const char *fh = "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: raw\n\n";
@@ -892,23 +976,36 @@ static void test_bad(void)
     bad_case("ascii nan in float data", "anan.nrrd",
              "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 1 1\nencoding: ascii\n\n", "1 nan", 5,
              "not a finite number");
+}
 
-    /* gzip: corrupt, truncated, too long. */
-    unsigned char raw[64], z[256];
+/* gzip: a good deflate stream of 64 bytes of 3s into z (its length returned) and a
+ * corrupt copy of it into zc. */
+static size_t gzip_inputs(unsigned char z[256], unsigned char zc[256])
+{
+    unsigned char raw[64];
     memset(raw, 3, sizeof raw);
-    size_t zn = deflate_buf(raw, 64, z, sizeof z, 1);
-    unsigned char zc[256];
+    size_t zn = deflate_buf(raw, 64, z, 256, 1);
     memcpy(zc, z, zn);
     zc[zn / 2] ^= 0x55;
     zc[zn / 2 + 1] ^= 0xff;
+    return zn;
+}
+
+/* gzip: corrupt, truncated, too long, too short. */
+static void bad_gzip(const unsigned char *z, const unsigned char *zc, size_t zn)
+{
     bad_case("corrupt gzip", "cz.nrrd", NH("sizes: 4 4 4\nencoding: gzip\n\n"), zc, zn, "corrupt");
     bad_case("truncated gzip", "tz.nrrd", NH("sizes: 4 4 4\nencoding: gzip\n\n"), z, zn - 6, "truncated");
     bad_case("gzip longer than header", "lz.nrrd", NH("sizes: 4 4 2\nencoding: gzip\n\n"), z, zn,
              "disagree");
     bad_case("gzip shorter than header", "sz.nrrd", NH("sizes: 4 4 8\nencoding: gzip\n\n"), z, zn,
              "truncated");
+}
 
-    /* Detached data: too short, too long; the message names the data file. */
+/* Detached data: too short, too long; the message names the data file. */
+static void bad_detached(const unsigned char *data)
+{
+    char path[512];
     path_in(path, sizeof path, tmpdir, "short.raw");
     write_file(path, data, 7, NULL, 0);
     bad_case("detached data truncated", "dshort.nhdr",
@@ -917,8 +1014,11 @@ static void test_bad(void)
     write_file(path, data, 9, NULL, 0);
     bad_case("detached data longer than header", "dlong.nhdr",
              NH("sizes: 2 2 2\nencoding: raw\ndata file: long.raw\n"), NULL, 0, "disagree");
+}
 
-    /* MetaImage */
+/* MetaImage (zc: corrupt zlib data of zn bytes). */
+static void bad_metaimage(const unsigned char *data, const unsigned char *zc, size_t zn)
+{
     bad_case("mhd unknown ElementType", "ut.mha",
              "NDims = 3\nDimSize = 2 2 2\nElementType = MET_FOO\nElementDataFile = LOCAL\n", data, 8,
              "unknown ElementType");
@@ -951,8 +1051,12 @@ static void test_bad(void)
              "NDims = 3\nDimSize = 4 4 4\nElementType = MET_UCHAR\nCompressedData = True\n"
              "ElementDataFile = LOCAL\n", zc, zn, "corrupt");
     bad_case("mhd not Key = Value", "kv.mha", "NDims 3\n", NULL, 0, "not 'Key = Value'");
+}
 
-    /* VTK */
+/* VTK structured points. */
+static void bad_vtk(const unsigned char *data)
+{
+    char hdr[1024];
     const char *vh = "# vtk DataFile Version 3.0\nt\nBINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 2\n";
     snprintf(hdr, sizeof hdr, "%sPOINT_DATA 9\nSCALARS s unsigned_char\nLOOKUP_TABLE default\n", vh);
     bad_case("vtk POINT_DATA disagrees with DIMENSIONS", "pd.vtk", hdr, data, 8, "disagree");
@@ -966,6 +1070,7 @@ static void test_bad(void)
     bad_case("vtk unknown scalar type", "ut.vtk", hdr, data, 8, "unknown SCALARS type");
     snprintf(hdr, sizeof hdr, "%sPOINT_DATA 8\nSCALARS s float\nLOOKUP_TABLE default\n", vh);
     unsigned char fbe[32];
+    uint32_t u;
     for (int i = 0; i < 8; i++) {
         float f = i == 3 ? NAN : (float)i;
         memcpy(&u, &f, 4);
@@ -988,76 +1093,69 @@ static void test_bad(void)
     bad_case("vtk ascii short", "as.vtk",
              "# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 1 1\n"
              "POINT_DATA 2\nSCALARS s short\n", "5\n", 2, "truncated");
+}
 
-    /* Other */
+/* A raw volume path:spec that must fail with keyword in a message naming spec.raw. */
+static void bad_raw_spec(const char *path, const char *spec_tail, const char *keyword, const char *what)
+{
+    char spec[600];
+    sf_volume v;
+    sf_err e = {""};
+    snprintf(spec, sizeof spec, "%s:%s", path, spec_tail);
+    int rc = sf_volume_load_any(spec, &v, &e);
+    if (rc == 0)
+        sf_volume_free(&v);
+    if (!bad_counted(bad_ok(rc, &e, "spec.raw", keyword)))
+        check(0, "volume_bad_input", "%s: '%s'", what, e.msg);
+}
+
+/* An unknown extension; raw specs against a 100-byte file; raw data from memory. */
+static void bad_other(const unsigned char *data)
+{
+    char path[512];
     bad_case("unknown extension", "vol.xyz", "whatever", NULL, 0, "unknown volume format");
     path_in(path, sizeof path, tmpdir, "spec.raw");
     write_file(path, data, 100, NULL, 0);
-    {
-        char spec[600];
+    bad_raw_spec(path, "4x4x4:uint8", "disagrees", "raw size vs dims");
+    bad_raw_spec(path, "4x4:uint8", "NXxNYxNZ", "raw spec dims");
+    bad_raw_spec(path, "4x4x4:int64", "type", "raw spec type");
+    bad_raw_spec(path, "4x4x8:uint8", "truncated", "raw short");
+    const int d0[3] = {0, 1, 1};
+    sf_volume v;
+    sf_err e = {""};
+    int rc = sf_volume_decode_raw("mem-raw", data, 1, d0, SF_VOX_U8, 0, NULL, &v, &e);
+    if (!bad_counted(bad_ok(rc, &e, "mem-raw", "at least 1")))
+        check(0, "volume_bad_input", "raw zero dims: '%s'", e.msg);
+}
+
+/* Not multi-file: a data file name with a space in it. */
+static void data_file_space(const unsigned char *data)
+{
+    char path[512];
+    char dp[512];
+    path_in(dp, sizeof dp, tmpdir, "my data.raw");
+    write_file(dp, data, 8, NULL, 0);
+    const char *hs[2] = {NH("sizes: 2 2 2\nencoding: raw\ndata file: my data.raw\n"),
+                         "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = my data.raw\n"};
+    const char *names[2] = {"space.nhdr", "space.mhd"};
+    for (int k = 0; k < 2; k++) {
+        path_in(path, sizeof path, tmpdir, names[k]);
+        write_file(path, hs[k], strlen(hs[k]), NULL, 0);
         sf_volume v;
         sf_err e = {""};
-        snprintf(spec, sizeof spec, "%s:4x4x4:uint8", path);
-        int rc = sf_volume_load_any(spec, &v, &e);
-        bad_total++;
-        if (!bad_ok(rc, &e, "spec.raw", "disagrees")) {
-            bad_failed++;
-            check(0, "volume_bad_input", "raw size vs dims: '%s'", e.msg);
-        }
-        snprintf(spec, sizeof spec, "%s:4x4:uint8", path);
-        rc = sf_volume_load_any(spec, &v, &e);
-        bad_total++;
-        if (!bad_ok(rc, &e, "spec.raw", "NXxNYxNZ")) {
-            bad_failed++;
-            check(0, "volume_bad_input", "raw spec dims: '%s'", e.msg);
-        }
-        snprintf(spec, sizeof spec, "%s:4x4x4:int64", path);
-        rc = sf_volume_load_any(spec, &v, &e);
-        bad_total++;
-        if (!bad_ok(rc, &e, "spec.raw", "type")) {
-            bad_failed++;
-            check(0, "volume_bad_input", "raw spec type: '%s'", e.msg);
-        }
-        snprintf(spec, sizeof spec, "%s:4x4x8:uint8", path);
-        rc = sf_volume_load_any(spec, &v, &e);
-        bad_total++;
-        if (!bad_ok(rc, &e, "spec.raw", "truncated")) {
-            bad_failed++;
-            check(0, "volume_bad_input", "raw short: '%s'", e.msg);
-        }
-        const int d0[3] = {0, 1, 1};
-        rc = sf_volume_decode_raw("mem-raw", data, 1, d0, SF_VOX_U8, 0, NULL, &v, &e);
-        bad_total++;
-        if (!bad_ok(rc, &e, "mem-raw", "at least 1")) {
-            bad_failed++;
-            check(0, "volume_bad_input", "raw zero dims: '%s'", e.msg);
-        }
+        int rc = sf_volume_load(path, &v, &e);
+        check(rc == 0 && v.dims[2] == 2 && v.data[7] == 7, "volume_data_file_space",
+              "%s naming 'my data.raw' loads (%s)", names[k], e.msg);
+        if (rc == 0)
+            sf_volume_free(&v);
     }
-    /* Not multi-file: a data file name with a space in it. */
-    {
-        char dp[512];
-        path_in(dp, sizeof dp, tmpdir, "my data.raw");
-        write_file(dp, data, 8, NULL, 0);
-        const char *hs[2] = {NH("sizes: 2 2 2\nencoding: raw\ndata file: my data.raw\n"),
-                             "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = my data.raw\n"};
-        const char *names[2] = {"space.nhdr", "space.mhd"};
-        for (int k = 0; k < 2; k++) {
-            path_in(path, sizeof path, tmpdir, names[k]);
-            write_file(path, hs[k], strlen(hs[k]), NULL, 0);
-            sf_volume v;
-            sf_err e = {""};
-            int rc = sf_volume_load(path, &v, &e);
-            check(rc == 0 && v.dims[2] == 2 && v.data[7] == 7, "volume_data_file_space",
-                  "%s naming 'my data.raw' loads (%s)", names[k], e.msg);
-            if (rc == 0)
-                sf_volume_free(&v);
-        }
-    }
-    check(bad_failed == 0, "volume_bad_input", "%d bad inputs (file and memory) each fail with one line "
-          "naming the input and the problem; %d did not", bad_total, bad_failed);
+}
 
-    /* The checker itself must be able to fail: a good file, a wrong keyword, a
-     * message without the file name are all rejected. */
+/* The checker itself must be able to fail: a good file, a wrong keyword, a
+ * message without the file name are all rejected. */
+static void bad_check_can_fail(const unsigned char *data)
+{
+    char path[512];
     path_in(path, sizeof path, tmpdir, "good.nrrd");
     write_file(path, NH("sizes: 2 2 2\nencoding: raw\n\n"), strlen(NH("sizes: 2 2 2\nencoding: raw\n\n")),
                data, 8);
@@ -1075,7 +1173,118 @@ static void test_bad(void)
           "the bad-input check rejects a good file, a message without the name, a two-line message");
 }
 
+static void test_bad(void)
+{
+    unsigned char data[4096];
+    memset(data, 7, sizeof data);
+    unsigned char z[256], zc[256];
+    size_t zn = gzip_inputs(z, zc);
+    bad_nrrd(data);
+    bad_float();
+    bad_gzip(z, zc, zn);
+    bad_detached(data);
+    bad_metaimage(data, zc, zn);
+    bad_vtk(data);
+    bad_other(data);
+    data_file_space(data);
+    check(bad_failed == 0, "volume_bad_input", "%d bad inputs (file and memory) each fail with one line "
+          "naming the input and the problem; %d did not", bad_total, bad_failed);
+    bad_check_can_fail(data);
+}
+
 /* The NRRD writer against the readers: float32 raw and gzip round-trip to the bit. */
+/* The volume at bp (bd voxels) gzip-compressed by the NRRD writer: a box read
+ * inflates it as a stream (several 1 MiB output chunks) and keeps only the box. */
+static void gzip_box_stream(const char *bp, const int bd[3])
+{
+    char zp[512];
+    path_in(zp, sizeof zp, tmpdir, "bigz.nrrd");
+    sf_volume full, b;
+    sf_err ze = {""};
+    const int lo[3] = {3, 5, 10}, hi[3] = {77, 66, 55};
+    long diff = -1, diff_shift = -1;
+    long long br = -1;
+    if (!sf_volume_load(bp, &full, &ze)) {
+        if (!sf_volume_write_nrrd(zp, &full, 1, &ze) &&
+            !sf_volume_load_box(zp, lo, hi, &b, &br, &ze)) {
+            sf_volume zfull;
+            long zd = -1;
+            if (!sf_volume_load(zp, &zfull, &ze)) {
+                const double one[3] = {1, 1, 1};
+                zd = mismatches(&zfull, bd, one, full.data);
+                sf_volume_free(&zfull);
+            }
+            check(zd == 0, "volume_load_gzip_chunks", "the whole gzip NRRD (several inflate "
+                  "chunks) equals the raw one: %ld differ", zd);
+            diff = diff_shift = 0;
+            for (int z = lo[2]; z < hi[2]; z++)
+                for (int y = lo[1]; y < hi[1]; y++)
+                    for (int x = lo[0]; x < hi[0]; x++) {
+                        float g = sf_volume_at(&b, x - lo[0], y - lo[1], z - lo[2]);
+                        diff += g != sf_volume_at(&full, x, y, z);
+                        diff_shift += g != sf_volume_at(&full, x, y + 1, z);
+                    }
+            sf_volume_free(&b);
+        }
+        sf_volume_free(&full);
+    }
+    struct stat zs;
+    long long zsize = stat(zp, &zs) ? -1 : (long long)zs.st_size;
+    check(diff == 0 && br > 0 && br < zsize, "volume_box_gzip_stream",
+          "box [3,77)x[5,66)x[10,55) of a 1.34 MB gzip NRRD: %ld voxels differ from the full "
+          "load; %lld compressed bytes read (file %lld) %s", diff, br, zsize, ze.msg);
+    check(diff_shift > 1000, "volume_box_gzip_stream_wrong_variant",
+          "against the region shifted by one row: %ld differ", diff_shift);
+}
+
+/* Larger than the loader's 1 MiB read chunk: 80x70x60 float32 = 1.34 MB, and a NaN
+ * beyond the first chunk is reported at its own voxel. */
+static void write_big_chunks(void)
+{
+    sf_err e = {""};
+    const int bd[3] = {80, 70, 60};
+    size_t nb = (size_t)bd[0] * bd[1] * bd[2];
+    float *fv = malloc(nb * sizeof *fv);
+    unsigned char *le = malloc(nb * 4);
+    for (size_t i = 0; i < nb; i++) {
+        fv[i] = (float)i * 0.25f - 1000.0f;
+        uint32_t u;
+        memcpy(&u, &fv[i], 4);
+        for (int b = 0; b < 4; b++)
+            le[4 * i + (size_t)b] = (unsigned char)(u >> (8 * b));
+    }
+    char bp[512], hdr[256];
+    path_in(bp, sizeof bp, tmpdir, "big.nrrd");
+    int hn = snprintf(hdr, sizeof hdr, "NRRD0004\ntype: float\ndimension: 3\nsizes: 80 70 60\n"
+                      "endian: little\nencoding: raw\n\n");
+    write_file(bp, hdr, (size_t)hn, le, nb * 4);
+    sf_volume r;
+    long bad = -2;
+    if (!sf_volume_load(bp, &r, &e)) {
+        const double one[3] = {1, 1, 1};
+        bad = mismatches(&r, bd, one, fv);
+        sf_volume_free(&r);
+    }
+    check(bad == 0, "volume_load_chunks", "80x70x60 float32 (1.34 MB, several read chunks): %ld "
+          "voxels differ %s", bad, e.msg);
+    gzip_box_stream(bp, bd);
+    float nanv = NAN;
+    uint32_t u;
+    memcpy(&u, &nanv, 4);
+    for (int b = 0; b < 4; b++)
+        le[4 * 300000 + (size_t)b] = (unsigned char)(u >> (8 * b));
+    write_file(bp, hdr, (size_t)hn, le, nb * 4);
+    sf_err ne = {""};
+    int rc = sf_volume_load(bp, &r, &ne);
+    if (rc == 0)
+        sf_volume_free(&r);
+    /* voxel 300000 = (300000 % 80, 3750 % 70, 3750 / 70) = (0, 40, 53) */
+    check(rc == -1 && strstr(ne.msg, "voxel (0,40,53) is NaN"), "volume_load_chunks_nan",
+          "NaN at linear voxel 300000 (second 1 MiB chunk): %s", ne.msg);
+    free(fv);
+    free(le);
+}
+
 static void test_write(void)
 {
     float vals[GN];
@@ -1102,93 +1311,7 @@ static void test_write(void)
         check(bad == 0, "volume_write_nrrd", "float32 %s NRRD written and read back: %ld voxels differ "
               "(spacing %.17g kept) %s", gz ? "gzip" : "raw", bad, sp[2], e.msg);
     }
-    /* Larger than the loader's 1 MiB read chunk: 80x70x60 float32 = 1.34 MB, and a NaN
-     * beyond the first chunk is reported at its own voxel. */
-    {
-        const int bd[3] = {80, 70, 60};
-        size_t nb = (size_t)bd[0] * bd[1] * bd[2];
-        e.msg[0] = '\0';
-        float *fv = malloc(nb * sizeof *fv);
-        unsigned char *le = malloc(nb * 4);
-        for (size_t i = 0; i < nb; i++) {
-            fv[i] = (float)i * 0.25f - 1000.0f;
-            uint32_t u;
-            memcpy(&u, &fv[i], 4);
-            for (int b = 0; b < 4; b++)
-                le[4 * i + (size_t)b] = (unsigned char)(u >> (8 * b));
-        }
-        char bp[512], hdr[256];
-        path_in(bp, sizeof bp, tmpdir, "big.nrrd");
-        int hn = snprintf(hdr, sizeof hdr, "NRRD0004\ntype: float\ndimension: 3\nsizes: 80 70 60\n"
-                          "endian: little\nencoding: raw\n\n");
-        write_file(bp, hdr, (size_t)hn, le, nb * 4);
-        sf_volume r;
-        long bad = -2;
-        if (!sf_volume_load(bp, &r, &e)) {
-            const double one[3] = {1, 1, 1};
-            bad = mismatches(&r, bd, one, fv);
-            sf_volume_free(&r);
-        }
-        check(bad == 0, "volume_load_chunks", "80x70x60 float32 (1.34 MB, several read chunks): %ld "
-              "voxels differ %s", bad, e.msg);
-        /* The same volume gzip-compressed by the NRRD writer: a box read inflates it as
-         * a stream (several 1 MiB output chunks) and keeps only the box. */
-        {
-            char zp[512];
-            path_in(zp, sizeof zp, tmpdir, "bigz.nrrd");
-            sf_volume full, b;
-            sf_err ze = {""};
-            const int lo[3] = {3, 5, 10}, hi[3] = {77, 66, 55};
-            long diff = -1, diff_shift = -1;
-            long long br = -1;
-            if (!sf_volume_load(bp, &full, &ze)) {
-                if (!sf_volume_write_nrrd(zp, &full, 1, &ze) &&
-                    !sf_volume_load_box(zp, lo, hi, &b, &br, &ze)) {
-                    sf_volume zfull;
-                    long zd = -1;
-                    if (!sf_volume_load(zp, &zfull, &ze)) {
-                        const double one[3] = {1, 1, 1};
-                        zd = mismatches(&zfull, bd, one, full.data);
-                        sf_volume_free(&zfull);
-                    }
-                    check(zd == 0, "volume_load_gzip_chunks", "the whole gzip NRRD (several inflate "
-                          "chunks) equals the raw one: %ld differ", zd);
-                    diff = diff_shift = 0;
-                    for (int z = lo[2]; z < hi[2]; z++)
-                        for (int y = lo[1]; y < hi[1]; y++)
-                            for (int x = lo[0]; x < hi[0]; x++) {
-                                float g = sf_volume_at(&b, x - lo[0], y - lo[1], z - lo[2]);
-                                diff += g != sf_volume_at(&full, x, y, z);
-                                diff_shift += g != sf_volume_at(&full, x, y + 1, z);
-                            }
-                    sf_volume_free(&b);
-                }
-                sf_volume_free(&full);
-            }
-            struct stat zs;
-            long long zsize = stat(zp, &zs) ? -1 : (long long)zs.st_size;
-            check(diff == 0 && br > 0 && br < zsize, "volume_box_gzip_stream",
-                  "box [3,77)x[5,66)x[10,55) of a 1.34 MB gzip NRRD: %ld voxels differ from the full "
-                  "load; %lld compressed bytes read (file %lld) %s", diff, br, zsize, ze.msg);
-            check(diff_shift > 1000, "volume_box_gzip_stream_wrong_variant",
-                  "against the region shifted by one row: %ld differ", diff_shift);
-        }
-        float nanv = NAN;
-        uint32_t u;
-        memcpy(&u, &nanv, 4);
-        for (int b = 0; b < 4; b++)
-            le[4 * 300000 + (size_t)b] = (unsigned char)(u >> (8 * b));
-        write_file(bp, hdr, (size_t)hn, le, nb * 4);
-        sf_err ne = {""};
-        int rc = sf_volume_load(bp, &r, &ne);
-        if (rc == 0)
-            sf_volume_free(&r);
-        /* voxel 300000 = (300000 % 80, 3750 % 70, 3750 / 70) = (0, 40, 53) */
-        check(rc == -1 && strstr(ne.msg, "voxel (0,40,53) is NaN"), "volume_load_chunks_nan",
-              "NaN at linear voxel 300000 (second 1 MiB chunk): %s", ne.msg);
-        free(fv);
-        free(le);
-    }
+    write_big_chunks();
     char path[512];
     path_in(path, sizeof path, tmpdir, "no/such/dir/w.nrrd");
     int rc = sf_volume_write_nrrd(path, &v, 0, &e);
