@@ -79,39 +79,113 @@ static int send_frame(MPI_Comm comm, const sf_frame *f, size_t len, int dest, in
     return 0;
 }
 
+/* What the nodes of one composite share on this rank. */
+typedef struct comp {
+    MPI_Comm comm;
+    int me, width, height;
+    sf_mode mode;
+    sf_chip_cfg cfg;
+    const int *where;     /* node -> the rank that produces its frame */
+    sf_frame *made;       /* chip results made here */
+    sf_frame *got;        /* frames received from other ranks */
+    const sf_frame **val; /* node -> its frame on this rank */
+    unsigned char *rbuf;  /* the receive buffer, len bytes: one stream */
+    size_t len;
+    sf_mpi_comp_stats *st;
+    sf_err *err;
+} comp;
+
+/* Node i, a chip of this rank: its two children's frames (made here or received)
+ * through the chip with front bit bf, into made[i]. */
+static int chip_node(const comp *c, const sf_kd_node *n, int i, int bf, int *any_sat)
+{
+    const sf_frame *in[2];
+    int kids[2] = {n->low, n->high};
+    for (int k = 0; k < 2; k++) {
+        int kid = kids[k], from = c->where[kid];
+        if (from == c->me) {
+            in[k] = c->val[kid];
+            continue;
+        }
+        /* tag = node index: unique within the frame's composite */
+        char name[64];
+        snprintf(name, sizeof name, "rank %d node %d", from, kid);
+        if (recv_frame(c->comm, c->rbuf, c->len, from, kid, name, &c->got[kid], c->st, c->err))
+            return -1;
+        in[k] = &c->got[kid];
+    }
+    if (sf_frame_init(&c->made[i], c->width, c->height, c->cfg.w, c->mode, c->err))
+        return -1;
+    c->made[i].block = -1;
+    double c0 = sf_mpi_thread_cpu_ms();
+    chip_frame(in[0], in[1], bf, c->mode, c->cfg, &c->made[i], any_sat);
+    c->st->chip_cpu_ms += sf_mpi_thread_cpu_ms() - c0;
+    c->st->chips++;
+    c->val[i] = &c->made[i];
+    return 0;
+}
+
+/* On the root rank: the root node's frame (made here or received) copied into *root. */
+static int root_frame(const comp *c, sf_frame *root)
+{
+    const sf_frame *r = NULL;
+    if (c->where[0] == c->me) {
+        r = c->val[0];
+    } else {
+        if (recv_frame(c->comm, c->rbuf, c->len, c->where[0], 0, "root", &c->got[0], c->st, c->err))
+            return -1;
+        r = &c->got[0];
+    }
+    if (sf_frame_init(root, c->width, c->height, c->cfg.w, c->mode, c->err))
+        return -1;
+    memcpy(root->px, r->px, sf_frame_pixels(root) * SF_LANES * sizeof *root->px);
+    root->block = -1;
+    return 0;
+}
+
+/* The size of every stream of a width x height frame (header + lanes of W bits),
+ * which must fit one MPI message. */
+static int stream_len(int width, int height, sf_mode mode, sf_chip_cfg cfg, size_t *len, sf_err *err)
+{
+    sf_frame tmpl = {0};
+    if (sf_frame_init(&tmpl, width, height, cfg.w, mode, err)) {
+        sf_frame_free(&tmpl);
+        return -1;
+    }
+    *len = sf_stream_size(&tmpl);
+    sf_frame_free(&tmpl);
+    if (*len > (size_t)0x7fffffff)
+        return sf_err_set(err, "mpi composite: a %dx%d semiframe stream exceeds one MPI message", width, height);
+    return 0;
+}
+
 int sf_mpi_composite(MPI_Comm comm, const sf_kd *kd, const int *owner, const sf_frame *frames,
                      const unsigned char *front, sf_mode mode, sf_chip_cfg cfg, int width, int height,
                      int root_rank, int flip_chip, sf_frame *root, int *sat, sf_mpi_comp_stats *st, sf_err *err)
 {
-    int me;
-    MPI_Comm_rank(comm, &me);
+    comp c = {.comm = comm, .width = width, .height = height, .mode = mode, .cfg = cfg, .st = st, .err = err};
+    MPI_Comm_rank(comm, &c.me);
+    int me = c.me;
     memset(st, 0, sizeof *st);
     memset(root, 0, sizeof *root);
     int nn = kd->nnodes, rc = -1, any_sat = 0;
     int *where = calloc((size_t)nn, sizeof *where);
-    sf_frame *made = calloc((size_t)nn, sizeof *made);      /* chip results made here */
-    sf_frame *got = calloc((size_t)nn, sizeof *got);        /* frames received from other ranks */
-    const sf_frame **val = calloc((size_t)nn, sizeof *val); /* node -> its frame on this rank */
+    c.where = where;
+    c.made = calloc((size_t)nn, sizeof *c.made);
+    c.got = calloc((size_t)nn, sizeof *c.got);
+    c.val = calloc((size_t)nn, sizeof *c.val);
     unsigned char **sbuf = calloc((size_t)nn, sizeof *sbuf);
     MPI_Request *req = calloc((size_t)nn + 1, sizeof *req);
-    unsigned char *rbuf = NULL;
     int nreq = 0;
-    sf_frame tmpl = {0};
-    if (!where || !made || !got || !val || !sbuf || !req) {
+    if (!where || !c.made || !c.got || !c.val || !sbuf || !req) {
         sf_err_set(err, "mpi composite: out of memory");
         goto done;
     }
     node_ranks(kd, owner, where);
-    /* every stream of this frame has the same size: header + lanes of W bits */
-    if (sf_frame_init(&tmpl, width, height, cfg.w, mode, err))
+    if (stream_len(width, height, mode, cfg, &c.len, err))
         goto done;
-    size_t len = sf_stream_size(&tmpl);
-    if (len > (size_t)0x7fffffff) {
-        sf_err_set(err, "mpi composite: a %dx%d semiframe stream exceeds one MPI message", width, height);
-        goto done;
-    }
-    rbuf = malloc(len);
-    if (!rbuf) {
+    c.rbuf = malloc(c.len);
+    if (!c.rbuf) {
         sf_err_set(err, "mpi composite: out of memory");
         goto done;
     }
@@ -120,74 +194,37 @@ int sf_mpi_composite(MPI_Comm comm, const sf_kd *kd, const int *owner, const sf_
         const sf_kd_node *n = &kd->node[i];
         if (where[i] != me)
             continue;
-        if (n->leaf) {
-            val[i] = &frames[n->block];
-        } else {
-            const sf_frame *in[2];
-            int kids[2] = {n->low, n->high};
-            for (int k = 0; k < 2; k++) {
-                int c = kids[k];
-                if (where[c] == me) {
-                    in[k] = val[c];
-                    continue;
-                }
-                /* tag = node index: unique within the frame's composite */
-                char name[64];
-                snprintf(name, sizeof name, "rank %d node %d", where[c], c);
-                if (recv_frame(comm, rbuf, len, where[c], c, name, &got[c], st, err))
-                    goto done;
-                in[k] = &got[c];
-            }
-            if (sf_frame_init(&made[i], width, height, cfg.w, mode, err))
-                goto done;
-            made[i].block = -1;
-            int bf = front[n->chip] ^ (n->chip == flip_chip);
-            double c0 = sf_mpi_thread_cpu_ms();
-            chip_frame(in[0], in[1], bf, mode, cfg, &made[i], &any_sat);
-            st->chip_cpu_ms += sf_mpi_thread_cpu_ms() - c0;
-            st->chips++;
-            val[i] = &made[i];
-        }
+        if (n->leaf)
+            c.val[i] = &frames[n->block];
+        else if (chip_node(&c, n, i, front[n->chip] ^ (n->chip == flip_chip), &any_sat))
+            goto done;
         /* the parent lives elsewhere (or this is the root and root_rank is elsewhere): send */
         int dest = n->parent >= 0 ? where[n->parent] : root_rank;
         if (dest != me) {
-            if (send_frame(comm, val[i], len, dest, i, &sbuf[i], &req[nreq], st, err))
+            if (send_frame(comm, c.val[i], c.len, dest, i, &sbuf[i], &req[nreq], st, err))
                 goto done;
             nreq++;
         }
     }
-    if (me == root_rank) {
-        const sf_frame *r = NULL;
-        if (where[0] == me) {
-            r = val[0];
-        } else {
-            if (recv_frame(comm, rbuf, len, where[0], 0, "root", &got[0], st, err))
-                goto done;
-            r = &got[0];
-        }
-        if (sf_frame_init(root, width, height, cfg.w, mode, err))
-            goto done;
-        memcpy(root->px, r->px, sf_frame_pixels(root) * SF_LANES * sizeof *root->px);
-        root->block = -1;
-    }
+    if (me == root_rank && root_frame(&c, root))
+        goto done;
     /* the saturation flags of every chip end on the root rank, like the RTL's ORed stat_sat */
     MPI_Reduce(&any_sat, sat, 1, MPI_INT, MPI_LOR, root_rank, comm);
     rc = 0;
 done:
     if (nreq)
         MPI_Waitall(nreq, req, MPI_STATUSES_IGNORE);
-    if (made && got && sbuf)
+    if (c.made && c.got && sbuf)
         for (int i = 0; i < nn; i++) {
-            sf_frame_free(&made[i]);
-            sf_frame_free(&got[i]);
+            sf_frame_free(&c.made[i]);
+            sf_frame_free(&c.got[i]);
             free(sbuf[i]);
         }
-    sf_frame_free(&tmpl);
-    free(rbuf);
+    free(c.rbuf);
     free(where);
-    free(made);
-    free(got);
-    free(val);
+    free(c.made);
+    free(c.got);
+    free(c.val);
     free(sbuf);
     free(req);
     return rc;
