@@ -53,7 +53,23 @@ static double urand(void)
     return (double)(rng >> 11) / 9007199254740992.0;
 }
 
-int main(void)
+static sf_synth synth_default(sf_synth_kind kind)
+{
+    sf_synth s;
+    sf_synth_defaults(&s, kind);
+    return s;
+}
+
+/* Marschner-Lobb with fM = 5 instead of 6: the wrong variant of its checks. */
+static sf_synth ml_wrong_fm(void)
+{
+    sf_synth s = synth_default(SF_SYNTH_ML);
+    s.ml_fm = 5;
+    return s;
+}
+
+/* Every voxel equals the analytic function at its voxel centre, for every kind. */
+static void test_voxel_centres(void)
 {
     static const sf_synth_kind kinds[4] = {SF_SYNTH_ML, SF_SYNTH_SHEPP_LOGAN, SF_SYNTH_SHELLS, SF_SYNTH_RAMP};
     const int dims[3] = {21, 17, 13};
@@ -79,13 +95,13 @@ int main(void)
               "(diff %g)", sf_synth_name(kinds[n]), ev);
         sf_volume_free(&v);
     }
+}
 
-    /* Hand values from the definitions (sf_synth.h cites them). */
-    sf_synth ml, sl, sh, rp;
-    sf_synth_defaults(&ml, SF_SYNTH_ML);
-    sf_synth_defaults(&sl, SF_SYNTH_SHEPP_LOGAN);
-    sf_synth_defaults(&sh, SF_SYNTH_SHELLS);
-    sf_synth_defaults(&rp, SF_SYNTH_RAMP);
+/* Hand values from the definitions (sf_synth.h cites them). */
+static void test_hand_values(void)
+{
+    sf_synth ml = synth_default(SF_SYNTH_ML), sl = synth_default(SF_SYNTH_SHEPP_LOGAN),
+             sh = synth_default(SF_SYNTH_SHELLS), rp = synth_default(SF_SYNTH_RAMP);
     struct {
         const char *what;
         const sf_synth *s;
@@ -122,13 +138,17 @@ int main(void)
     }
     check(bad == 0, "synth_hand_values", "%d values worked out by hand from the published definitions", nh);
     /* Wrong variant: ML with fM = 5 misses the hand value at cos(pi r/2) = 1/12. */
-    sf_synth ml5 = ml;
-    ml5.ml_fm = 5;
+    sf_synth ml5 = ml_wrong_fm();
     double g5 = sf_synth_eval(&ml5, 2.0 / M_PI * acos(1.0 / 12.0), 0, 0);
     check(fabs(g5 - 0.4) > 1e-3, "synth_hand_values_wrong_variant", "ML with fM=5 gives %.6f there, "
           "not 0.4", g5);
+}
 
-    /* Analytic gradients against central differences of the function (h = 1e-6). */
+/* Analytic gradients against central differences of the function (h = 1e-6). */
+static void test_gradients(void)
+{
+    sf_synth ml = synth_default(SF_SYNTH_ML), sl = synth_default(SF_SYNTH_SHEPP_LOGAN),
+             sh = synth_default(SF_SYNTH_SHELLS), rp = synth_default(SF_SYNTH_RAMP);
     const sf_synth *gs[3] = {&ml, &sh, &rp};
     for (int n = 0; n < 3; n++) {
         double worst = 0, worst_wrong = 0;
@@ -154,75 +174,82 @@ int main(void)
     double gdummy[3];
     check(sf_synth_gradient(&sl, 0, 0, 0, gdummy) == -1, "synth_gradient_shepp",
           "Shepp-Logan (piecewise constant) reports no gradient");
+}
 
-    /* Ramp on 33 x 17 x 65 (n-1 powers of two): every sample is a short binary
-     * fraction, so trilinear interpolation at dyadic points and central differences
-     * are exact to the bit. */
-    {
-        const int rd[3] = {33, 17, 65};
-        sf_volume v;
-        sf_err e;
-        if (sf_synth_make(&rp, rd, &v, &e)) {
-            check(0, "synth_ramp", "%s", e.msg);
-        } else {
-            double wi = 0, wg = 0, wg_wrong = 0;
-            for (int t = 0; t < 5000; t++) {
-                /* dyadic sample points, multiples of 1/64 voxel */
-                double x = floor(urand() * 32 * 64) / 64, y = floor(urand() * 16 * 64) / 64,
-                       z = floor(urand() * 64 * 64) / 64;
-                wi = fmax(wi, fabs(trilinear(&v, x, y, z) - sf_synth_eval_voxel(&rp, rd, x, y, z)));
-                int i = 1 + (int)(urand() * 31), j = 1 + (int)(urand() * 15), k = 1 + (int)(urand() * 63);
-                double g[3], cd[3] = {
-                    (sf_volume_at(&v, i + 1, j, k) - sf_volume_at(&v, i - 1, j, k)) / 2.0,
-                    (sf_volume_at(&v, i, j + 1, k) - sf_volume_at(&v, i, j - 1, k)) / 2.0,
-                    (sf_volume_at(&v, i, j, k + 1) - sf_volume_at(&v, i, j, k - 1)) / 2.0};
-                sf_synth_gradient_voxel(&rp, rd, i, j, k, g);
-                for (int a = 0; a < 3; a++) {
-                    wg = fmax(wg, fabs(cd[a] - g[a]));
-                    /* wrong variant: forgetting the chain rule dx/di = 2/(n-1) */
-                    wg_wrong = fmax(wg_wrong, fabs(cd[a] - rp.ramp[a]));
-                }
+/* Ramp on 33 x 17 x 65 (n-1 powers of two): every sample is a short binary
+ * fraction, so trilinear interpolation at dyadic points and central differences
+ * are exact to the bit. */
+static void test_ramp(void)
+{
+    sf_synth rp = synth_default(SF_SYNTH_RAMP);
+    const int rd[3] = {33, 17, 65};
+    sf_volume v;
+    sf_err e;
+    if (sf_synth_make(&rp, rd, &v, &e)) {
+        check(0, "synth_ramp", "%s", e.msg);
+    } else {
+        double wi = 0, wg = 0, wg_wrong = 0;
+        for (int t = 0; t < 5000; t++) {
+            /* dyadic sample points, multiples of 1/64 voxel */
+            double x = floor(urand() * 32 * 64) / 64, y = floor(urand() * 16 * 64) / 64,
+                   z = floor(urand() * 64 * 64) / 64;
+            wi = fmax(wi, fabs(trilinear(&v, x, y, z) - sf_synth_eval_voxel(&rp, rd, x, y, z)));
+            int i = 1 + (int)(urand() * 31), j = 1 + (int)(urand() * 15), k = 1 + (int)(urand() * 63);
+            double g[3], cd[3] = {
+                (sf_volume_at(&v, i + 1, j, k) - sf_volume_at(&v, i - 1, j, k)) / 2.0,
+                (sf_volume_at(&v, i, j + 1, k) - sf_volume_at(&v, i, j - 1, k)) / 2.0,
+                (sf_volume_at(&v, i, j, k + 1) - sf_volume_at(&v, i, j, k - 1)) / 2.0};
+            sf_synth_gradient_voxel(&rp, rd, i, j, k, g);
+            for (int a = 0; a < 3; a++) {
+                wg = fmax(wg, fabs(cd[a] - g[a]));
+                /* wrong variant: forgetting the chain rule dx/di = 2/(n-1) */
+                wg_wrong = fmax(wg_wrong, fabs(cd[a] - rp.ramp[a]));
             }
-            check(wi == 0, "synth_ramp_trilinear", "ramp 33x17x65: trilinear at 5000 dyadic points "
-                  "vs the analytic value: max error %g", wi);
-            check(wg == 0, "synth_ramp_gradient", "ramp: central differences vs the analytic gradient "
-                  "per voxel (a,b,c)*2/(n-1): max error %g", wg);
-            check(wg_wrong > 0.1, "synth_ramp_gradient_wrong_variant", "without the 2/(n-1) factor: %g",
-                  wg_wrong);
-            sf_volume_free(&v);
         }
+        check(wi == 0, "synth_ramp_trilinear", "ramp 33x17x65: trilinear at 5000 dyadic points "
+              "vs the analytic value: max error %g", wi);
+        check(wg == 0, "synth_ramp_gradient", "ramp: central differences vs the analytic gradient "
+              "per voxel (a,b,c)*2/(n-1): max error %g", wg);
+        check(wg_wrong > 0.1, "synth_ramp_gradient_wrong_variant", "without the 2/(n-1) factor: %g",
+              wg_wrong);
+        sf_volume_free(&v);
     }
+}
 
-    /* Marschner-Lobb on its standard 41^3 lattice: trilinear error, measured (the
-     * number the renderer's accuracy report starts from) and bounded by the signal
-     * range; the bound check must fail for a clearly wrong function. */
-    {
-        const int md[3] = {41, 41, 41};
-        sf_volume v;
-        sf_err e;
-        if (!sf_synth_make(&ml, md, &v, &e)) {
-            double rms = 0, rms_wrong = 0;
-            int n = 20000;
-            for (int t = 0; t < n; t++) {
-                double x = urand() * 40, y = urand() * 40, z = urand() * 40;
-                double d = trilinear(&v, x, y, z) - sf_synth_eval_voxel(&ml, md, x, y, z);
-                double dw = trilinear(&v, x, y, z) - sf_synth_eval_voxel(&ml5, md, x, y, z);
-                rms += d * d;
-                rms_wrong += dw * dw;
-            }
-            rms = sqrt(rms / n);
-            rms_wrong = sqrt(rms_wrong / n);
-            check(rms > 0.005 && rms < 0.1 && v.vmin >= 0 && v.vmax <= 1, "synth_ml_trilinear",
-                  "Marschner-Lobb 41^3: trilinear RMS error vs analytic %.4f of range [%.3f, %.3f]", rms,
-                  v.vmin, v.vmax);
-            check(rms_wrong > 2 * rms, "synth_ml_trilinear_wrong_variant",
-                  "against fM=5 instead: RMS %.4f", rms_wrong);
-            sf_volume_free(&v);
-        } else
-            check(0, "synth_ml_trilinear", "%s", e.msg);
-    }
+/* Marschner-Lobb on its standard 41^3 lattice: trilinear error, measured (the
+ * number the renderer's accuracy report starts from) and bounded by the signal
+ * range; the bound check must fail for a clearly wrong function. */
+static void test_ml_trilinear(void)
+{
+    sf_synth ml = synth_default(SF_SYNTH_ML), ml5 = ml_wrong_fm();
+    const int md[3] = {41, 41, 41};
+    sf_volume v;
+    sf_err e;
+    if (!sf_synth_make(&ml, md, &v, &e)) {
+        double rms = 0, rms_wrong = 0;
+        int n = 20000;
+        for (int t = 0; t < n; t++) {
+            double x = urand() * 40, y = urand() * 40, z = urand() * 40;
+            double d = trilinear(&v, x, y, z) - sf_synth_eval_voxel(&ml, md, x, y, z);
+            double dw = trilinear(&v, x, y, z) - sf_synth_eval_voxel(&ml5, md, x, y, z);
+            rms += d * d;
+            rms_wrong += dw * dw;
+        }
+        rms = sqrt(rms / n);
+        rms_wrong = sqrt(rms_wrong / n);
+        check(rms > 0.005 && rms < 0.1 && v.vmin >= 0 && v.vmax <= 1, "synth_ml_trilinear",
+              "Marschner-Lobb 41^3: trilinear RMS error vs analytic %.4f of range [%.3f, %.3f]", rms,
+              v.vmin, v.vmax);
+        check(rms_wrong > 2 * rms, "synth_ml_trilinear_wrong_variant",
+              "against fM=5 instead: RMS %.4f", rms_wrong);
+        sf_volume_free(&v);
+    } else
+        check(0, "synth_ml_trilinear", "%s", e.msg);
+}
 
-    /* Parsing and bad sizes. */
+/* Specs with parameters parse; bad specs fail naming the spec. */
+static void test_parse(void)
+{
     sf_synth p;
     sf_err e = {""};
     int ok = !sf_synth_parse("ml:fm=4,alpha=0.5", &p, &e) && p.kind == SF_SYNTH_ML && p.ml_fm == 4 &&
@@ -241,11 +268,28 @@ int main(void)
     }
     check(nbad == (int)(sizeof badspec / sizeof badspec[0]), "synth_parse_bad",
           "%d bad specs each fail with a message naming the spec", nbad);
+}
+
+/* A zero size and one beyond SF_SYNTH_MAX_DIM are refused. */
+static void test_bad_size(void)
+{
+    sf_synth ml = synth_default(SF_SYNTH_ML);
     const int zd[3] = {0, 4, 4}, hd[3] = {4, 4, SF_SYNTH_MAX_DIM + 1};
     sf_volume v;
     sf_err e1 = {""}, e2 = {""};
     int r1 = sf_synth_make(&ml, zd, &v, &e1), r2 = sf_synth_make(&ml, hd, &v, &e2);
     check(r1 == -1 && r2 == -1 && strstr(e1.msg, "synthetic") && strstr(e2.msg, "size along z"),
           "synth_bad_size", "%s | %s", e1.msg, e2.msg);
+}
+
+int main(void)
+{
+    test_voxel_centres();
+    test_hand_values();
+    test_gradients();
+    test_ramp();
+    test_ml_trilinear();
+    test_parse();
+    test_bad_size();
     return check_exit();
 }
