@@ -659,9 +659,10 @@ static void e_analyze(nifti_1_header *h) { memset(h->magic, 0, 4); }
 static void e_huge(nifti_1_header *h) { h->dim[1] = h->dim[2] = h->dim[3] = 30000; }
 static void e_code(nifti_1_header *h) { h->sform_code = 99; }
 
-static void test_bad(void)
+/* NIfTI: header fields (4x3x2 uint8 = 24 voxel bytes), a header cut at 100 bytes,
+ * a gzip stream of v (written with o) cut short, corrupt gzip. */
+static void bad_nifti(const sf_volume *v, const sf_write_opts *o)
 {
-    /* NIfTI: header fields. 4x3x2 uint8 = 24 voxel bytes. */
     n1_bad("trunc.nii", e_none, 23, 0);
     n1_bad("long.nii", e_none, 24, 5);
     n1_bad("dim0.nii", e_dim0, 24, 0);
@@ -686,14 +687,9 @@ static void test_bad(void)
     n1_header(&h);
     pth(p, sizeof p, "short.nii");
     write_file(p, &h, 100);
-    sf_volume v;
-    make_vol(&v, 4, 3, 2, 1, 1, 1, 0);
-    sf_write_opts o;
-    sf_write_opts_default(&o);
-    o.type = SF_VOX_U8;
     sf_err e;
     pth(p, sizeof p, "cut.nii.gz");
-    sf_volume_write_nifti(p, &v, &o, &e);
+    sf_volume_write_nifti(p, v, o, &e);
     size_t len;
     unsigned char *b = read_all(p, &len);
     write_file(p, b, len - 12);
@@ -727,10 +723,15 @@ static void test_bad(void)
     };
     for (size_t i = 0; i < sizeof nb / sizeof nb[0]; i++)
         expect_bad(&nb[i]);
+}
 
-    /* DICOM: series. */
-    char d[512];
-    o.type = SF_VOX_U16;
+/* DICOM series that are not one even stack (from v and a 4-slice volume, written
+ * with o): an empty directory, one without DICOM, two series, a missing slice, two
+ * slices at one position, different sizes, a gantry tilt. */
+static void bad_dicom_series(const sf_volume *v, const sf_write_opts *o)
+{
+    char d[512], p[512];
+    sf_err e;
     pth(d, sizeof d, "empty");
     mkdir(d, 0777);
     pth(d, sizeof d, "nodicom");
@@ -738,10 +739,10 @@ static void test_bad(void)
     pth(p, sizeof p, "nodicom/readme.txt");
     write_file(p, "hello", 5);
     pth(d, sizeof d, "mixed");
-    sf_volume_write_dicom(d, &v, &o, &e);
+    sf_volume_write_dicom(d, v, o, &e);
     char src[512], dst[512];
     pth(d, sizeof d, "mixed2");
-    sf_volume_write_dicom(d, &v, &o, &e);
+    sf_volume_write_dicom(d, v, o, &e);
     pth(src, sizeof src, "mixed2/slice_0000.dcm");
     pth(dst, sizeof dst, "mixed/other_0000.dcm");
     rename(src, dst);
@@ -749,15 +750,16 @@ static void test_bad(void)
     sf_volume v3;
     make_vol(&v3, 4, 3, 4, 1, 1, 1, 0);
     pth(d, sizeof d, "gap");
-    sf_volume_write_dicom(d, &v3, &o, &e);
+    sf_volume_write_dicom(d, &v3, o, &e);
     pth(p, sizeof p, "gap/slice_0001.dcm");
     unlink(p);
     /* two slices at one position: a copy of slice 0 under another name */
     pth(d, sizeof d, "dup");
-    sf_volume_write_dicom(d, &v, &o, &e);
+    sf_volume_write_dicom(d, v, o, &e);
     pth(src, sizeof src, "dup/slice_0000.dcm");
     pth(dst, sizeof dst, "dup/slice_0000b.dcm");
-    b = read_all(src, &len);
+    size_t len;
+    unsigned char *b = read_all(src, &len);
     write_file(dst, b, len);
     free(b);
     /* slices of different sizes, one series */
@@ -774,9 +776,19 @@ static void test_bad(void)
     write_slice(d, "a.dcm", 4, 3, px, ip0, ax, 1, 1, 1, 0, "1.9");
     write_slice(d, "b.dcm", 4, 3, px, ip1, ax, 1, 1, 1, 0, "1.9");
     write_slice(d, "c.dcm", 4, 3, px, ip2, ax, 1, 1, 1, 0, "1.9");
-    /* tag-level damage to single files of a good series */
+    sf_volume_free(&v3);
+}
+
+/* Tag-level damage to single files of a good series of v (written with o), and
+ * truncated pixel data. */
+static void bad_dicom_tags(const sf_volume *v, const sf_write_opts *o)
+{
+    char d[512], src[512], dst[512];
+    sf_err e;
+    size_t len;
+    unsigned char *b;
     pth(d, sizeof d, "good");
-    sf_volume_write_dicom(d, &v, &o, &e);
+    sf_volume_write_dicom(d, v, o, &e);
     struct {
         const char *name;
         const char *find, *repl;
@@ -802,6 +814,13 @@ static void test_bad(void)
     pth(dst, sizeof dst, "truncpx.dcm");
     write_file(dst, b, len - 4);
     free(b);
+}
+
+/* DICOM: series. */
+static void bad_dicom(const sf_volume *v, const sf_write_opts *o)
+{
+    bad_dicom_series(v, o);
+    bad_dicom_tags(v, o);
     const bad_case db[] = {
         {"DICOM: empty directory", "empty", "no DICOM files in the directory (it is empty)"},
         {"DICOM: directory without DICOM files", "nodicom", "none with 'DICM' at byte 128"},
@@ -820,10 +839,17 @@ static void test_bad(void)
     };
     for (size_t i = 0; i < sizeof db / sizeof db[0]; i++)
         expect_bad(&db[i]);
-    /* The judge can fail: a good file does not pass as bad. */
+}
+
+/* The judge can fail: a good file (v written with o) does not pass as bad; the
+ * summary of every bad input. */
+static void bad_judged(const sf_volume *v, const sf_write_opts *o)
+{
+    char p[512];
+    sf_err e;
     int before = bad_fail;
     pth(p, sizeof p, "good_copy.nii");
-    sf_volume_write_nifti(p, &v, &o, &e);
+    sf_volume_write_nifti(p, v, o, &e);
     bad_case good = {"a good file", "good_copy.nii", "truncated"};
     int save_count = bad_count;
     quiet = 1;
@@ -834,8 +860,20 @@ static void test_bad(void)
     check(bad_fail == 0 && canary, "volume_nd_bad", "%d bad NIfTI and DICOM inputs, file and memory: -1 and one line "
           "naming the input with the expected problem; a good file is not taken for bad: %s", bad_count,
           canary ? "yes" : "NO");
+}
+
+static void test_bad(void)
+{
+    sf_volume v;
+    make_vol(&v, 4, 3, 2, 1, 1, 1, 0);
+    sf_write_opts o;
+    sf_write_opts_default(&o);
+    o.type = SF_VOX_U8;
+    bad_nifti(&v, &o);
+    o.type = SF_VOX_U16;
+    bad_dicom(&v, &o);
+    bad_judged(&v, &o);
     sf_volume_free(&v);
-    sf_volume_free(&v3);
 }
 
 int main(void)
