@@ -33,15 +33,10 @@ static long diff_count(const void *got, const void *want, size_t n, int depth)
     return d;
 }
 
-int main(void)
+/* Random samples written to path and read back: a flipped, shifted or byte-swapped
+ * image cannot pass. */
+static void test_roundtrip(const char *path)
 {
-    char dir[] = "build/tests/tmp-png-XXXXXX";
-    if (!mkdtemp(dir)) {
-        check(0, "png_tmpdir", "cannot make %s", dir);
-        return check_exit();
-    }
-    char path[256];
-    snprintf(path, sizeof path, "%s/img.png", dir);
     struct {
         int w, h, ch, depth;
     } cases[] = {{37, 23, 3, 8}, {37, 23, 3, 16}, {19, 41, 4, 16}, {256, 256, 1, 16}, {5, 3, 4, 8},
@@ -83,8 +78,11 @@ int main(void)
         free(got);
         free(px);
     }
+}
 
-    /* The wrappers write what they say. */
+/* The wrappers write what they say. */
+static void test_wrappers(const char *path)
+{
     uint8_t rgb8[6] = {1, 2, 3, 250, 251, 252};
     uint16_t rgb16[6] = {0, 1, 65535, 256, 257, 4095}, rgba16[8] = {9, 8, 7, 65535, 1, 2, 3, 0};
     int ok = 1;
@@ -104,8 +102,11 @@ int main(void)
     if (ok)
         free(got);
     check(ok, "png_wrappers", "rgb8, rgb16, rgba16 wrappers round-trip (%s)", e.msg);
+}
 
-    /* Errors: one line naming the file. */
+/* Errors: one line naming the file (under dir). */
+static void test_write_errors(const char *dir)
+{
     struct {
         const char *what, *file, *keyword;
         int w, h, ch, depth;
@@ -129,8 +130,11 @@ int main(void)
             check(0, "png_write_errors", "%s: rc %d '%s'", bad[i].what, rc, be.msg);
     }
     check(nbad == nb, "png_write_errors", "%d bad writes fail with one line naming the file", nbad);
+}
 
-    /* Reading: not a PNG, and a PNG cut in half (libpng longjmps from inside). */
+/* Reading: not a PNG, and a PNG cut in half (libpng longjmps from inside). */
+static void test_read_errors(const char *dir)
+{
     char np[256], tp[256];
     snprintf(np, sizeof np, "%s/not.png", dir);
     FILE *f = fopen(np, "wb");
@@ -140,6 +144,7 @@ int main(void)
     for (size_t i = 0; i < sizeof big / sizeof big[0]; i++)
         big[i] = (uint16_t)next();
     snprintf(tp, sizeof tp, "%s/cut.png", dir);
+    sf_err e = {""};
     sf_png_write_rgb16(tp, 64, 64, big, &e);
     f = fopen(tp, "rb");
     unsigned char buf[40000];
@@ -150,12 +155,28 @@ int main(void)
     fclose(f);
     sf_err e1 = {""}, e2 = {""};
     void *g1 = NULL, *g2 = NULL;
+    int gw, gh, gch, gd;
     int r1 = sf_png_read(np, &gw, &gh, &gch, &gd, &g1, &e1);
     int r2 = sf_png_read(tp, &gw, &gh, &gch, &gd, &g2, &e2);
     check(r1 == -1 && strstr(e1.msg, "not.png") && strstr(e1.msg, "not a PNG"), "png_read_not_png", "%s",
           e1.msg);
     check(r2 == -1 && strstr(e2.msg, "cut.png") && !strchr(e2.msg, '\n') && g2 == NULL,
           "png_read_truncated", "a PNG cut to %zu of %zu bytes: %s", len / 2, len, e2.msg);
+}
+
+int main(void)
+{
+    char dir[] = "build/tests/tmp-png-XXXXXX";
+    if (!mkdtemp(dir)) {
+        check(0, "png_tmpdir", "cannot make %s", dir);
+        return check_exit();
+    }
+    char path[256];
+    snprintf(path, sizeof path, "%s/img.png", dir);
+    test_roundtrip(path);
+    test_wrappers(path);
+    test_write_errors(dir);
+    test_read_errors(dir);
 
     char cmd[300];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
