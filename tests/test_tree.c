@@ -447,127 +447,140 @@ static void fb_order(const sf_kd *kd, int k, const unsigned char *front, int *or
     fb_order(kd, f ? n->low : n->high, front, ord, no);
 }
 
-static void test_model(void)
-{
-    int W_[2] = {8, 16};
-    int flips8 = 0, flips8_changed = 0;
-    int cases = 0, bad_rec = 0, flips = 0, flips_changed = 0, zbad = 0, zcases = 0, sat_bad = 0, assoc_bad = 0;
-    uint64_t rs = 4242;
-    for (int g = 0; g < NGRIDS; g++)
-        for (int wi = 0; wi < 2; wi++)
-            for (int mode = 0; mode < 2; mode++) {
-                int w = W_[wi];
-                sf_kd kd;
-                sf_kd_build(&kd, GRIDS[g], NULL, NULL);
-                int n = kd.nleaves;
-                sf_frame *fr = calloc((size_t)n, sizeof *fr);
-                const sf_frame **lv = malloc((size_t)n * sizeof *lv);
-                for (int i = 0; i < n; i++) {
-                    sf_frame_random(&fr[i], 16, 8, w, (sf_mode)mode, sf_rand_next(&rs), kd.node[kd.leaf_node[i]].block,
-                                    NULL);
-                    lv[i] = &fr[i];
-                }
-                unsigned char *front = calloc((size_t)n, 1), *csat = calloc((size_t)n, 1);
-                for (int c = 0; c < kd.nchips; c++)
-                    front[c] = (unsigned char)sf_rand_below(&rs, 2);
-                sf_chip_cfg cfg = {w, 1};
-                sf_frame root;
-                int any = 0;
-                sf_tree_composite(&kd, lv, front, (sf_mode)mode, cfg, &root, csat, &any, NULL);
-                sat_bad += any != 0; /* valid leaves never saturate */
-                size_t np = sf_frame_pixels(&root);
-                for (size_t p = 0; p < np; p++) {
-                    uint32_t e[4];
-                    eval_rec(&kd, 0, lv, p, front, (sf_mode)mode, cfg, e);
-                    bad_rec += memcmp(e, root.px + p * 4, sizeof e) != 0;
-                }
-                cases++;
-                int *ord = malloc((size_t)n * sizeof *ord), no = 0;
-                fb_order(&kd, 0, front, ord, &no);
-                if (mode == SF_MODE_Z) {
-                    /* nearest Z wins, a tie goes to the frontmost leaf */
-                    for (size_t p = 0; p < np; p++) {
-                        int best = ord[0];
-                        for (int i = 1; i < n; i++)
-                            if (fr[ord[i]].px[p * 4 + 3] < fr[best].px[p * 4 + 3])
-                                best = ord[i];
-                        zbad += memcmp(fr[best].px + p * 4, root.px + p * 4, 16) != 0;
-                        zcases++;
-                    }
-                } else {
-                    /* the double tree equals sequential compositing in the same order */
-                    double **dl = malloc((size_t)n * sizeof *dl), *dt = malloc(np * 4 * sizeof *dt);
-                    for (int i = 0; i < n; i++) {
-                        dl[i] = malloc(np * 4 * sizeof **dl);
-                        sf_frame_to_double(&fr[i], dl[i]);
-                    }
-                    sf_tree_composite_ref(&kd, (const double *const *)dl, np, front, SF_MODE_VOLUME, dt, NULL);
-                    for (size_t p = 0; p < np; p++) {
-                        double acc[4] = {0, 0, 0, 1}, o[4];
-                        for (int i = 0; i < n; i++) {
-                            sf_over_ref(acc, dl[ord[i]] + p * 4, o);
-                            memcpy(acc, o, sizeof acc);
-                        }
-                        for (int k = 0; k < 4; k++)
-                            assoc_bad += fabs(acc[k] - dt[p * 4 + k]) > 1e-12;
-                    }
-                    for (int i = 0; i < n; i++)
-                        free(dl[i]);
-                    free(dl);
-                    free(dt);
-                }
-                /* every chip's front bit matters (volume mode). Random leaves make the
-                 * front of a big tree opaque, hiding what happens behind it, so this uses
-                 * nearly transparent leaves (T >= 15/16) where every chip shows. */
-                for (int i = 0; i < n && mode == SF_MODE_VOLUME; i++)
-                    for (size_t p = 0; p < np; p++) {
-                        uint32_t *q = fr[i].px + p * 4, mx = sf_max(w);
-                        q[3] = mx - sf_rand_below(&rs, mx / 16 + 1);
-                        for (int k = 0; k < 3; k++)
-                            q[k] = sf_rand_below(&rs, mx - q[3] + 1);
-                    }
-                if (mode == SF_MODE_VOLUME) {
-                    sf_frame_free(&root);
-                    sf_tree_composite(&kd, lv, front, (sf_mode)mode, cfg, &root, NULL, NULL, NULL);
-                }
-                for (int c = 0; c < kd.nchips && mode == SF_MODE_VOLUME; c++) {
-                    front[c] ^= 1;
-                    sf_frame r2;
-                    sf_tree_composite(&kd, lv, front, (sf_mode)mode, cfg, &r2, NULL, NULL, NULL);
-                    int changed = memcmp(r2.px, root.px, np * 16) != 0;
-                    if (w == 16) { /* at W=8 a deep chip's effect can round away */
-                        flips++;
-                        flips_changed += changed;
-                    } else {
-                        flips8++;
-                        flips8_changed += changed;
-                    }
-                    sf_frame_free(&r2);
-                    front[c] ^= 1;
-                }
-                free(ord);
-                sf_frame_free(&root);
-                for (int i = 0; i < n; i++)
-                    sf_frame_free(&fr[i]);
-                free(fr);
-                free(lv);
-                free(front);
-                free(csat);
-                sf_kd_free(&kd);
-            }
-    check(bad_rec == 0, "tree model bit-exact", "%d grid x W x mode cases: sf_tree_composite == independent recursive "
-          "evaluation on every pixel (%d differ)", cases, bad_rec);
-    check(flips > 0 && flips_changed == flips, "tree model wrong front bit changes the root",
-          "W=16: %d of %d single-chip flips change the bit-exact root (W=8: %d of %d)", flips_changed, flips,
-          flips8_changed, flips8);
-    check(zbad == 0, "tree model Z nearest", "%d Z-mode pixels: root = nearest leaf, ties to the frontmost; %d differ",
-          zcases, zbad);
-    check(assoc_bad == 0, "tree model double == sequential", "double tree composite equals sequential compositing in "
-          "the tree's front-to-back leaf order; %d lanes differ", assoc_bad);
-    check(sat_bad == 0, "tree model no saturation on valid leaves", "%d cases with C <= 1-T leaves, %d saturated",
-          cases, sat_bad);
+/* What the bit-exact model's grid x W x mode cases found. */
+typedef struct {
+    int cases, bad_rec, sat_bad;
+    int zcases, zbad;                                 /* Z mode: pixels; not the nearest leaf */
+    int assoc_bad;                                    /* volume mode: double lanes off sequential */
+    int flips, flips_changed, flips8, flips8_changed; /* single-chip front-bit flips, W=16 and W=8 */
+} model_tally;
 
-    /* saturation: an invalid leaf in front (C = 1.0 with T = 1.0) over a non-zero C */
+/* Z mode: nearest Z wins, a tie goes to the frontmost leaf (ord: the n leaves fr
+ * front to back). */
+static void check_z_nearest(const sf_frame *fr, int n, const int *ord, const sf_frame *root, model_tally *t)
+{
+    size_t np = sf_frame_pixels(root);
+    for (size_t p = 0; p < np; p++) {
+        int best = ord[0];
+        for (int i = 1; i < n; i++)
+            if (fr[ord[i]].px[p * 4 + 3] < fr[best].px[p * 4 + 3])
+                best = ord[i];
+        t->zbad += memcmp(fr[best].px + p * 4, root->px + p * 4, 16) != 0;
+        t->zcases++;
+    }
+}
+
+/* Volume mode: the double tree equals sequential compositing in the same order
+ * (ord: the n leaves fr, of np pixels, front to back). */
+static void check_double_sequential(const sf_kd *kd, const sf_frame *fr, int n, const int *ord,
+                                    const unsigned char *front, size_t np, model_tally *t)
+{
+    double **dl = malloc((size_t)n * sizeof *dl), *dt = malloc(np * 4 * sizeof *dt);
+    for (int i = 0; i < n; i++) {
+        dl[i] = malloc(np * 4 * sizeof **dl);
+        sf_frame_to_double(&fr[i], dl[i]);
+    }
+    sf_tree_composite_ref(kd, (const double *const *)dl, np, front, SF_MODE_VOLUME, dt, NULL);
+    for (size_t p = 0; p < np; p++) {
+        double acc[4] = {0, 0, 0, 1}, o[4];
+        for (int i = 0; i < n; i++) {
+            sf_over_ref(acc, dl[ord[i]] + p * 4, o);
+            memcpy(acc, o, sizeof acc);
+        }
+        for (int k = 0; k < 4; k++)
+            t->assoc_bad += fabs(acc[k] - dt[p * 4 + k]) > 1e-12;
+    }
+    for (int i = 0; i < n; i++)
+        free(dl[i]);
+    free(dl);
+    free(dt);
+}
+
+/* Volume mode: every chip's front bit matters. Random leaves make the front of a
+ * big tree opaque, hiding what happens behind it, so this uses nearly transparent
+ * leaves (T >= 15/16, written into fr) where every chip shows; *root is remade
+ * from them. */
+static void check_front_flips(const sf_kd *kd, sf_frame *fr, const sf_frame **lv, unsigned char *front,
+                              sf_chip_cfg cfg, sf_frame *root, uint64_t *rs, model_tally *t)
+{
+    int n = kd->nleaves, w = cfg.w;
+    size_t np = sf_frame_pixels(root);
+    for (int i = 0; i < n; i++)
+        for (size_t p = 0; p < np; p++) {
+            uint32_t *q = fr[i].px + p * 4, mx = sf_max(w);
+            q[3] = mx - sf_rand_below(rs, mx / 16 + 1);
+            for (int k = 0; k < 3; k++)
+                q[k] = sf_rand_below(rs, mx - q[3] + 1);
+        }
+    sf_frame_free(root);
+    sf_tree_composite(kd, lv, front, SF_MODE_VOLUME, cfg, root, NULL, NULL, NULL);
+    for (int c = 0; c < kd->nchips; c++) {
+        front[c] ^= 1;
+        sf_frame r2;
+        sf_tree_composite(kd, lv, front, SF_MODE_VOLUME, cfg, &r2, NULL, NULL, NULL);
+        int changed = memcmp(r2.px, root->px, np * 16) != 0;
+        if (w == 16) { /* at W=8 a deep chip's effect can round away */
+            t->flips++;
+            t->flips_changed += changed;
+        } else {
+            t->flips8++;
+            t->flips8_changed += changed;
+        }
+        sf_frame_free(&r2);
+        front[c] ^= 1;
+    }
+}
+
+/* One grid x W x mode case: random leaves and front bits through sf_tree_composite,
+ * against the recursive evaluation and the mode's own checks. */
+static void model_case(const int grid[3], int w, sf_mode mode, uint64_t *rs, model_tally *t)
+{
+    sf_kd kd;
+    sf_kd_build(&kd, grid, NULL, NULL);
+    int n = kd.nleaves;
+    sf_frame *fr = calloc((size_t)n, sizeof *fr);
+    const sf_frame **lv = malloc((size_t)n * sizeof *lv);
+    for (int i = 0; i < n; i++) {
+        sf_frame_random(&fr[i], 16, 8, w, mode, sf_rand_next(rs), kd.node[kd.leaf_node[i]].block, NULL);
+        lv[i] = &fr[i];
+    }
+    unsigned char *front = calloc((size_t)n, 1), *csat = calloc((size_t)n, 1);
+    for (int c = 0; c < kd.nchips; c++)
+        front[c] = (unsigned char)sf_rand_below(rs, 2);
+    sf_chip_cfg cfg = {w, 1};
+    sf_frame root;
+    int any = 0;
+    sf_tree_composite(&kd, lv, front, mode, cfg, &root, csat, &any, NULL);
+    t->sat_bad += any != 0; /* valid leaves never saturate */
+    size_t np = sf_frame_pixels(&root);
+    for (size_t p = 0; p < np; p++) {
+        uint32_t e[4];
+        eval_rec(&kd, 0, lv, p, front, mode, cfg, e);
+        t->bad_rec += memcmp(e, root.px + p * 4, sizeof e) != 0;
+    }
+    t->cases++;
+    int *ord = malloc((size_t)n * sizeof *ord), no = 0;
+    fb_order(&kd, 0, front, ord, &no);
+    if (mode == SF_MODE_Z) {
+        check_z_nearest(fr, n, ord, &root, t);
+    } else {
+        check_double_sequential(&kd, fr, n, ord, front, np, t);
+        check_front_flips(&kd, fr, lv, front, cfg, &root, rs, t);
+    }
+    free(ord);
+    sf_frame_free(&root);
+    for (int i = 0; i < n; i++)
+        sf_frame_free(&fr[i]);
+    free(fr);
+    free(lv);
+    free(front);
+    free(csat);
+    sf_kd_free(&kd);
+}
+
+/* Saturation: an invalid leaf in front (C = 1.0 with T = 1.0) over a non-zero C. */
+static void model_saturation(void)
+{
     sf_kd kd;
     int g3[3] = {3, 1, 1};
     sf_kd_build(&kd, g3, NULL, NULL);
@@ -591,8 +604,12 @@ static void test_model(void)
     for (int i = 0; i < 3; i++)
         sf_frame_free(&f[i]);
     sf_kd_free(&kd);
+}
 
-    /* sf_tree_fronts is the RTL's mux */
+/* sf_tree_fronts is the RTL's mux. */
+static void model_front_mux(uint64_t *rs)
+{
+    sf_kd kd;
     int fb = 0, fn = 0;
     for (int g = 0; g < NGRIDS; g++) {
         sf_kd_build(&kd, GRIDS[g], NULL, NULL);
@@ -601,7 +618,7 @@ static void test_model(void)
             int sign[3] = {s & 1, (s >> 1) & 1, (s >> 2) & 1};
             double dir[3] = {sign[0] ? -1 : 1, sign[1] ? -1 : 1, sign[2] ? -1 : 1};
             for (int c = 0; c < kd.nchips; c++)
-                nf[c] = (unsigned char)sf_rand_below(&rs, 2);
+                nf[c] = (unsigned char)sf_rand_below(rs, 2);
             sf_tree_fronts(&kd, sign, 0, nf, fr1);
             sf_kd_fronts(&kd, NULL, dir, NULL, fr2);
             fb += memcmp(fr1, fr2, (size_t)kd.nchips) != 0;
@@ -613,6 +630,30 @@ static void test_model(void)
     }
     check(fb == 0, "tree model front mux", "%d cases: persp_en=0 gives view_sign[axis] (== sf_kd_fronts of the view), "
           "persp_en=1 gives node_front", fn);
+}
+
+static void test_model(void)
+{
+    int W_[2] = {8, 16};
+    model_tally t = {0};
+    uint64_t rs = 4242;
+    for (int g = 0; g < NGRIDS; g++)
+        for (int wi = 0; wi < 2; wi++)
+            for (int mode = 0; mode < 2; mode++)
+                model_case(GRIDS[g], W_[wi], (sf_mode)mode, &rs, &t);
+    check(t.bad_rec == 0, "tree model bit-exact", "%d grid x W x mode cases: sf_tree_composite == independent recursive "
+          "evaluation on every pixel (%d differ)", t.cases, t.bad_rec);
+    check(t.flips > 0 && t.flips_changed == t.flips, "tree model wrong front bit changes the root",
+          "W=16: %d of %d single-chip flips change the bit-exact root (W=8: %d of %d)", t.flips_changed, t.flips,
+          t.flips8_changed, t.flips8);
+    check(t.zbad == 0, "tree model Z nearest", "%d Z-mode pixels: root = nearest leaf, ties to the frontmost; %d differ",
+          t.zcases, t.zbad);
+    check(t.assoc_bad == 0, "tree model double == sequential", "double tree composite equals sequential compositing in "
+          "the tree's front-to-back leaf order; %d lanes differ", t.assoc_bad);
+    check(t.sat_bad == 0, "tree model no saturation on valid leaves", "%d cases with C <= 1-T leaves, %d saturated",
+          t.cases, t.sat_bad);
+    model_saturation();
+    model_front_mux(&rs);
 }
 
 /* ------------------------------------------------------------------ culling */
