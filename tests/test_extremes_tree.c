@@ -426,6 +426,53 @@ typedef struct drift_stats {
     uint64_t lanes;
 } drift_stats;
 
+/* Leaves for the drift check: T in [0.99, 1], C up to 1-T, from seed. */
+static void drift_leaves(tree *t, int w, int npx, uint64_t seed)
+{
+    xr_rng r = {seed};
+    uint32_t m = sf_max(w);
+    for (int i = 0; i < t->kd.nleaves; i++)
+        for (int p = 0; p < npx; p++) {
+            uint32_t *px = leaf_px(t, i, p);
+            px[SF_LANE_T] = sf_unorm(0.99 + 0.01 * xr_unit(&r), w);
+            for (int c = 0; c < 3; c++)
+                px[c] = xr_upto(&r, m - px[SF_LANE_T]);
+        }
+}
+
+/* Node i at pixel p (its children done: nodes go from the last to the root): the
+ * exact value into ex, and the bounds B into bh (r = 1/2 LSB) and bo (r = ro, the
+ * rounding in use), all SF_LANES a node; m is the lanes' 1.0. */
+static void exact_node(tree *t, int i, int p, uint32_t m, long double *ex, double *bh, double *bo, double ro)
+{
+    const sf_kd_node *n = &t->kd.node[i];
+    const long double M = (long double)m;
+    const double rh = 0.5;
+    long double *e = ex + (size_t)i * SF_LANES;
+    double *h = bh + (size_t)i * SF_LANES, *o = bo + (size_t)i * SF_LANES;
+    if (n->leaf) {
+        for (int l = 0; l < SF_LANES; l++) {
+            e[l] = (long double)leaf_px(t, n->leaf_index, p)[l] / M;
+            h[l] = o[l] = 0.0;
+        }
+    } else {
+        int fi = t->front[n->chip] ? n->high : n->low, ki = t->front[n->chip] ? n->low : n->high;
+        const long double *ef = ex + (size_t)fi * SF_LANES, *ek = ex + (size_t)ki * SF_LANES;
+        const double *hf = bh + (size_t)fi * SF_LANES, *hk = bh + (size_t)ki * SF_LANES;
+        const double *of = bo + (size_t)fi * SF_LANES, *ok_ = bo + (size_t)ki * SF_LANES;
+        double tf = (double)node_out(t, fi)[SF_LANE_T] / (double)m; /* computed front T */
+        double tk = (double)ek[SF_LANE_T];
+        for (int c = 0; c < 3; c++) {
+            e[c] = ef[c] + ek[c] * ef[SF_LANE_T];
+            h[c] = hf[c] + tf * hk[c] + (double)ek[c] * hf[SF_LANE_T] + rh;
+            o[c] = of[c] + tf * ok_[c] + (double)ek[c] * of[SF_LANE_T] + ro;
+        }
+        e[SF_LANE_T] = ef[SF_LANE_T] * ek[SF_LANE_T];
+        h[SF_LANE_T] = tf * hk[SF_LANE_T] + tk * hf[SF_LANE_T] + rh;
+        o[SF_LANE_T] = tf * ok_[SF_LANE_T] + tk * of[SF_LANE_T] + ro;
+    }
+}
+
 /* For every pixel: the fixed-point tree (sf_tree_pixel), the exact tree in long double,
  * and two a-posteriori bounds on |fixed - exact| carried up the tree (in LSB):
  *   B_T = Tf*B_T(k) + tk*B_T(f) + r,  B_C = B_C(f) + Tf*B_C(k) + ck*B_T(f) + r
@@ -438,15 +485,8 @@ static drift_stats drift_case(const int grid[3], int w, int round, int npx, uint
     tree t;
     if (tree_open(&t, grid, NULL, npx))
         return s;
-    xr_rng r = {seed};
     uint32_t m = sf_max(w);
-    for (int i = 0; i < t.kd.nleaves; i++)
-        for (int p = 0; p < npx; p++) {
-            uint32_t *px = leaf_px(&t, i, p);
-            px[SF_LANE_T] = sf_unorm(0.99 + 0.01 * xr_unit(&r), w);
-            for (int c = 0; c < 3; c++)
-                px[c] = xr_upto(&r, m - px[SF_LANE_T]);
-        }
+    drift_leaves(&t, w, npx, seed);
     view_fronts(&t.kd, &VIEWS[6], t.front); /* a diagonal view: every split has a direction */
     size_t nn = (size_t)t.kd.nnodes;
     long double *ex = malloc(nn * SF_LANES * sizeof *ex);
@@ -467,37 +507,16 @@ static drift_stats drift_case(const int grid[3], int w, int round, int npx, uint
         ok = 0;
     }
     const long double M = (long double)m;
-    const double rh = 0.5, ro = round ? 0.5 : 2.0;
+    const double ro = round ? 0.5 : 2.0;
     sf_chip_cfg cfg = {w, round};
     double sum_c = 0, sum_t = 0, sabs_c = 0, sabs_t = 0;
     for (int p = 0; ok && p < npx; p++) {
         uint32_t root[SF_LANES];
         tree_run(&t, p, cfg, root);
         for (int i = (int)nn - 1; i >= 0; i--) {
-            const sf_kd_node *n = &t.kd.node[i];
-            long double *e = ex + (size_t)i * SF_LANES;
-            double *h = bh + (size_t)i * SF_LANES, *o = bo + (size_t)i * SF_LANES;
-            if (n->leaf) {
-                for (int l = 0; l < SF_LANES; l++) {
-                    e[l] = (long double)leaf_px(&t, n->leaf_index, p)[l] / M;
-                    h[l] = o[l] = 0.0;
-                }
-            } else {
-                int fi = t.front[n->chip] ? n->high : n->low, ki = t.front[n->chip] ? n->low : n->high;
-                const long double *ef = ex + (size_t)fi * SF_LANES, *ek = ex + (size_t)ki * SF_LANES;
-                const double *hf = bh + (size_t)fi * SF_LANES, *hk = bh + (size_t)ki * SF_LANES;
-                const double *of = bo + (size_t)fi * SF_LANES, *ok_ = bo + (size_t)ki * SF_LANES;
-                double tf = (double)node_out(&t, fi)[SF_LANE_T] / (double)m; /* computed front T */
-                double tk = (double)ek[SF_LANE_T];
-                for (int c = 0; c < 3; c++) {
-                    e[c] = ef[c] + ek[c] * ef[SF_LANE_T];
-                    h[c] = hf[c] + tf * hk[c] + (double)ek[c] * hf[SF_LANE_T] + rh;
-                    o[c] = of[c] + tf * ok_[c] + (double)ek[c] * of[SF_LANE_T] + ro;
-                }
-                e[SF_LANE_T] = ef[SF_LANE_T] * ek[SF_LANE_T];
-                h[SF_LANE_T] = tf * hk[SF_LANE_T] + tk * hf[SF_LANE_T] + rh;
-                o[SF_LANE_T] = tf * ok_[SF_LANE_T] + tk * of[SF_LANE_T] + ro;
-            }
+            exact_node(&t, i, p, m, ex, bh, bo, ro);
+            const long double *e = ex + (size_t)i * SF_LANES;
+            const double *h = bh + (size_t)i * SF_LANES, *o = bo + (size_t)i * SF_LANES;
             const uint32_t *fx = node_out(&t, i);
             for (int l = 0; l < SF_LANES; l++) {
                 double d = (double)((long double)fx[l] - e[l] * M); /* error in LSB */
