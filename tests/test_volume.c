@@ -829,6 +829,15 @@ static int bad_ok(int rc, const sf_err *e, const char *named, const char *keywor
     return rc == -1 && strstr(e->msg, named) && strstr(e->msg, keyword) && !strchr(e->msg, '\n');
 }
 
+/* Counts one bad input, failed when !ok; returns ok. */
+static int bad_counted(int ok)
+{
+    bad_total++;
+    if (!ok)
+        bad_failed++;
+    return ok;
+}
+
 /* Write header + data as file name, load it (as raw spec when spec is set), expect failure. */
 static void bad_case(const char *label, const char *name, const char *hdr, const void *data,
                      size_t dn, const char *keyword)
@@ -841,14 +850,11 @@ static void bad_case(const char *label, const char *name, const char *hdr, const
     int rc = sf_volume_load_any(path, &v, &e);
     if (rc == 0)
         sf_volume_free(&v);
-    bad_total++;
-    if (!bad_ok(rc, &e, name, keyword)) {
-        bad_failed++;
+    if (!bad_counted(bad_ok(rc, &e, name, keyword)))
         check(0, "volume_bad_input", "%s: rc %d, message '%s' (want the file name and '%s')", label, rc,
               e.msg, keyword);
-    } else {
+    else
         printf("     bad input %-40s -> %s\n", label, e.msg);
-    }
     /* The same bytes from memory give the same kind of message (attached formats). */
     size_t n;
     unsigned char *b = read_all(path, &n);
@@ -857,25 +863,13 @@ static void bad_case(const char *label, const char *name, const char *hdr, const
         int rc2 = sf_volume_decode(path, b, n, &v, &e2);
         if (rc2 == 0)
             sf_volume_free(&v);
-        bad_total++;
-        if (!bad_ok(rc2, &e2, name, keyword)) {
-            bad_failed++;
+        if (!bad_counted(bad_ok(rc2, &e2, name, keyword)))
             check(0, "volume_bad_input", "%s (from memory): rc %d, '%s'", label, rc2, e2.msg);
-        }
     }
     free(b);
 }
 
 #define NH(body) "NRRD0004\ntype: uchar\ndimension: 3\n" body
-
-/* Counts one bad input, failed when !ok; returns ok. */
-static int bad_counted(int ok)
-{
-    bad_total++;
-    if (!ok)
-        bad_failed++;
-    return ok;
-}
 
 /* NRRD headers (attached data of 7s): types, encodings, sizes, fields, ascii values. */
 static void bad_nrrd(const unsigned char *data)
