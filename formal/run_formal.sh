@@ -6,6 +6,8 @@
 #   --quick   only the proofs marked quick (the `make test` subset, ~1-2 min on 2 cores)
 #   --list    print the proof table and exit
 #   --summary-only   rewrite summary.md from an earlier run's results.txt
+#   --only NAME...   rerun only these proofs (with their reach and broken runs), replacing
+#                    their rows in an earlier run's results.txt (same chip revision only)
 #
 # Prints one "PASS name: ..." / "FAIL name: ..." line per proof and per broken variant, and
 # writes results.txt and summary.md (the report; `make formal` copies it to docs/formal.md)
@@ -15,19 +17,22 @@
 #   pipe    sf_mul is a free-running pipeline of L clocks: `sat -seq L+1 -prove-skip L` from a
 #           free initial state. Complete: it covers every clock of every run.
 #   bmc     the whole chip, reset in step 1, held stimulus (see sf_comp_props.v): `sat -seq N`,
-#           every step checked. Bounded; N is past the first output beat (LATENCY+2). A
+#           every step after the reset step checked (in step 1 the flip-flops still hold
+#           their power-up values, which are free: the RTL has none). Bounded; N is past the first output beat (LATENCY+2). A
 #           second run checks that an output beat is reachable (the proof is not vacuous).
 #   induct  `sat -tempinduct` on free inputs: unbounded. Its broken variant is run as a
 #           bounded search from the initial state, so the failure is a real trace.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 OUT=${SF_FORMAL_OUT:-build/formal}
-quick=0 list=0 summary_only=0
+quick=0 list=0 summary_only=0 only=""
 for a in "$@"; do
   case $a in
     --quick) quick=1 ;;
     --summary-only) summary_only=1 ;;
     --list) list=1 ;;
+    --only) only=" " ;;
+    [a-z]*) [[ -n $only ]] || { echo "run_formal.sh: $a: unknown option (try --help)" >&2; exit 2; }; only+="$a " ;;
     -h|--help) sed -n '2,/^set -uo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     *) echo "run_formal.sh: $a: unknown option (try --help)" >&2; exit 2 ;;
   esac
@@ -63,7 +68,16 @@ PROOFS=(
 
 if ((list)); then printf '%s\n' "${PROOFS[@]}" | column -t -s'|'; exit 0; fi
 mkdir -p "$OUT"
-if ((!summary_only)); then
+if [[ -n $only ]]; then
+  [[ $only != " " ]] || { echo "run_formal.sh: --only: no proof named" >&2; exit 2; }
+  for n in $only; do
+    printf '%s\n' "${PROOFS[@]}" | grep -q "^$n|" || { echo "run_formal.sh: --only $n: no such proof (--list)" >&2; exit 2; }
+  done
+  [[ -s $OUT/results.txt && "$(cat "$OUT/chip_rev.txt" 2>/dev/null)" == "$(scripts/chip_rev.sh)" ]] ||
+    { echo "run_formal.sh: --only: $OUT/results.txt is missing or from another chip revision: run every proof" >&2; exit 1; }
+  keep=$(grep -v -E "^($(tr ' ' '\n' <<<"$only" | sed '/^$/d' | paste -sd'|'))\|" "$OUT/results.txt")
+  printf '%s\n' "$keep" | sed '/^$/d' >"$OUT/results.txt"
+elif ((!summary_only)); then
   : >"$OUT/results.txt"
   scripts/chip_rev.sh >"$OUT/chip_rev.txt"
 fi
@@ -84,8 +98,8 @@ run_sat() {
   local sat L
   case $method/$mode in
     pipe/*)      L=$(mul_lat "$w"); sat="sat -seq $((L + 1)) -prove-skip $L -prove ok 1" ;;
-    bmc/prove)   sat="sat -seq $steps -set-at 1 rst 1 -set rst 0 -prove ok 1" ;;
-    bmc/falsify) sat="sat -seq $steps -set-at 1 rst 1 -set rst 0 -prove ok 1" ;;
+    bmc/prove)   sat="sat -seq $steps -set-at 1 rst 1 -set rst 0 -prove-skip 1 -prove ok 1" ;;
+    bmc/falsify) sat="sat -seq $steps -set-at 1 rst 1 -set rst 0 -prove-skip 1 -prove ok 1" ;;
     bmc/reach)   sat="sat -seq $steps -set-at 1 rst 1 -set rst 0 -set-at $steps fired 1" ;;
     induct/prove)   sat="sat -tempinduct -maxsteps $steps -prove ok 1" ;;
     induct/falsify) sat="sat -seq 24 -set-at 1 rst 1 -prove ok 1" ;;
@@ -111,6 +125,7 @@ for row in "${PROOFS[@]}"; do
   IFS='|' read -r name q top params method steps brk what <<<"$row"
   ((summary_only)) && break
   ((quick)) && [[ $q != q ]] && continue
+  [[ -n $only && $only != *" $name "* ]] && continue
   tmo=${SF_FORMAL_TIMEOUT:-1800}; [[ $q == l ]] && tmo=${SF_FORMAL_LONG_TIMEOUT:-600}
   read -r r dt < <(run_sat "$name" "$top" rtl/sf_mul.v "$params" "$method" "$steps" prove)
   if [[ $r == timeout && $q == l ]]; then echo "NOTE formal-$name: not proven within ${tmo}s (long proof; see lane-invariant for the arithmetic)"
@@ -136,6 +151,10 @@ for row in "${PROOFS[@]}"; do
   echo "$name|$method|$steps|$r|$dt|$vac|${brk#?=}|$br|$bdt|$what" >>"$OUT/results.txt"
 done
 
+# results.txt in the table's order (an --only run appends its rows)
+for row in "${PROOFS[@]}"; do grep "^${row%%|*}|" "$OUT/results.txt"; done >"$OUT/results.sorted" &&
+  mv "$OUT/results.sorted" "$OUT/results.txt"
+
 # The report (docs/formal.md).
 {
   echo "# sf_comp: formal proofs (Yosys \`sat\`, \`make formal\`)"
@@ -148,7 +167,7 @@ done
   echo "Each property is proved on the"
   echo "RTL and then on a deliberately broken variant, which must yield a counterexample. *pipe*:"
   echo "sf_mul alone, from a free state over its whole latency (complete); *bmc*: the whole chip"
-  echo "from reset, every step up to the bound checked, with a check that an output beat is reached;"
+  echo "from reset, every step after the reset step up to the bound checked, with a check that an output beat is reached;"
   echo "*induct*: temporal induction on free inputs (unbounded). Logs: one per proof, beside the"
   echo "run's results (build/formal/full/ for \`make formal\`)."
   echo
