@@ -13,18 +13,30 @@ VERSION  := $(shell cat VERSION)
 CSTD     := -std=c11 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -DSF_VERSION='"$(VERSION)"'
 WARN     := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror
 OPT      := -O2 -g
-PKGS     := libpng zlib inih
+PKGS     := libpng zlib inih jansson
 # The flags below are read from pkg-config while make parses this file, so the C
 # libraries must be there first: on a fresh machine this installs them (as root) or
 # prints the apt-get line, before any flag is computed. A no-op when they are present.
 DEPS_C_STATUS := $(shell scripts/deps.sh c 1>&2; echo $$?)
 PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+# Two libraries of the volume layer have no pkg-config module (Debian's libnifti2-dev
+# and libgdcm-dev): nifticlib for NIfTI headers (C), GDCM for DICOM through the layer's
+# one C++ file (volume/volume_dicom_gdcm.cpp), so every program links libstdc++ too.
+NIFTI_CFLAGS := -isystem /usr/include/nifti
+GDCM_CFLAGS  := $(patsubst %,-isystem %,$(firstword $(wildcard /usr/include/gdcm-*)))
+PKG_CFLAGS += $(NIFTI_CFLAGS)
+PKG_LIBS   += -lnifti2 -lznz -lgdcmMSFF -lgdcmDSED -lgdcmCommon -lstdc++
 LDLIBS   := $(PKG_LIBS) -lm -pthread
+# C++ (the GDCM shim only): the same warnings, the C++ standard GDCM's headers need.
+CXX      := g++
+CXXWARN  := -Wall -Wextra -Wshadow -Werror
 # Sanitized flavour, for every C test in `make test`.
 SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 CFLAGS     = $(CSTD) $(WARN) $(OPT) $(LAYER_INC) $(PKG_CFLAGS) -pthread
 CFLAGS_SAN = $(CSTD) $(WARN) -O1 -g $(LAYER_INC) $(PKG_CFLAGS) -pthread $(SAN)
+CXXFLAGS     = -std=c++14 $(CXXWARN) $(OPT) $(LAYER_INC) $(GDCM_CFLAGS) -pthread
+CXXFLAGS_SAN = -std=c++14 $(CXXWARN) -O1 -g $(LAYER_INC) $(GDCM_CFLAGS) -pthread $(SAN)
 # Every object's header dependencies, read back below.
 DEPFLAGS   := -MMD -MP
 
@@ -41,14 +53,21 @@ $(BUILD)/obj/%.o: %.c | deps-c
 $(BUILD)/obj-san/%.o: %.c | deps-c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_SAN) $(DEPFLAGS) -c $< -o $@
+$(BUILD)/obj/%.o: %.cpp | deps-c
+	@mkdir -p $(dir $@)
+	$(CXX) $(CXXFLAGS) $(DEPFLAGS) -c $< -o $@
+$(BUILD)/obj-san/%.o: %.cpp | deps-c
+	@mkdir -p $(dir $@)
+	$(CXX) $(CXXFLAGS_SAN) $(DEPFLAGS) -c $< -o $@
 
-# One library per layer.
-layer_srcs = $(wildcard $(1)/*.c)
+# One library per layer: its C files (and, in volume/, the one C++ shim over GDCM).
+layer_srcs = $(wildcard $(1)/*.c $(1)/*.cpp)
+src_objs = $(patsubst %.cpp,$(1)/%.o,$(patsubst %.c,$(1)/%.o,$(2)))
 define LAYER_LIB
-$(BUILD)/lib/libsf_$(1).a: $(patsubst %.c,$(BUILD)/obj/%.o,$(call layer_srcs,$(1)))
+$(BUILD)/lib/libsf_$(1).a: $(call src_objs,$(BUILD)/obj,$(call layer_srcs,$(1)))
 	@mkdir -p $$(dir $$@)
 	rm -f $$@ && ar rcs $$@ $$^
-$(BUILD)/lib-san/libsf_$(1).a: $(patsubst %.c,$(BUILD)/obj-san/%.o,$(call layer_srcs,$(1)))
+$(BUILD)/lib-san/libsf_$(1).a: $(call src_objs,$(BUILD)/obj-san,$(call layer_srcs,$(1)))
 	@mkdir -p $$(dir $$@)
 	rm -f $$@ && ar rcs $$@ $$^
 endef
@@ -100,7 +119,7 @@ deps-c:
 deps-hdl:
 	@scripts/deps.sh hdl
 
-DEPS_ALL := c hdl synth fuzz mpi plot waves valgrind install cocotb
+DEPS_ALL := c hdl synth fuzz mpi plot waves valgrind install cocotb teem
 
 # Verilator: one thin C++ main over C; the C library is linked in as an archive.
 VERILATOR   := verilator
