@@ -1,18 +1,18 @@
 # mk/renderer.mk — the ray caster (renderer/, docs/renderer.md): its tests, lint and
 # benchmark.
 
-RENDER_TESTS := test_render test_render_units test_render_quad test_render_single test_extremes_render
+RENDER_TESTS := test_render test_render_units test_render_quad test_render_single test_render_stats test_extremes_render
 $(foreach t,$(RENDER_TESTS),$(eval $(call C_TEST,$(t),renderer)))
 
 .PHONY: test-render test-extremes-render bench-render lint-render
 TESTS += test-render test-extremes-render
 # Both programs run even when the first fails, so one run shows every FAIL line.
 test-render: $(BUILD)/tests/test_render $(BUILD)/tests/test_render_units $(BUILD)/tests/test_render_quad \
-             $(BUILD)/tests/test_render_single
+             $(BUILD)/tests/test_render_single $(BUILD)/tests/test_render_stats
 	@rc=0; for t in $^; do $$t || rc=1; done; exit $$rc
 test-extremes-render: $(BUILD)/tests/test_extremes_render
 	@$<
-HELP_LINES += "make test-render                ray caster: decomposition exact, interpolation, threads, quantization, quads = one ray, precision single"
+HELP_LINES += "make test-render                ray caster: decomposition exact, interpolation, threads, quantization, quads = one ray, precision single, counters"
 HELP_LINES += "make test-extremes-render      ray caster at the extremes: opacity 1, alpha 1e-7 x 10^5, steps 1/64..8, corners"
 
 # The benchmark: 256^3 synthetic volumes and the CT head into 512x512 (docs/renderer.md).

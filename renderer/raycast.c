@@ -177,6 +177,7 @@ static inline __attribute__((always_inline)) void march(const sf_renderer *r, co
                  * rounding (1e-6 step): every point skipped lies in an empty brick,
                  * and the point at the exit is tested again, so skipping never
                  * changes the result. */
+                st->skipped += r->test_leap_count;
                 double te = brick_exit(b, c, brick, rs->ov, rs->dv, rs->idv, r->test_skip_extra);
                 double u = (te - tb) / step - 1e-6;
                 if (!(u < (double)k1)) { /* the brick reaches past the box */
@@ -574,6 +575,7 @@ static inline __attribute__((always_inline)) void march_quad(const sf_renderer *
                 lm &= ~((unsigned)bempty[brick[j]] << j);
         const sf_m4 LIVE = MASK[lm];
         if (!lm) { /* every lane taking part is in an empty brick: leap */
+            st->skipped += r->test_leap_count;
             long long kn = LLONG_MAX;
             for (int j = 0; j < 4; j++) {
                 if (am >> j & 1) {

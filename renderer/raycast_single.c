@@ -306,6 +306,7 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
                                   __builtin_convertvector(EN1 < (sf_l4){0, 0, 0, 0}, sf_i4))));
         if (!lm) { /* every lane taking part is in an empty brick: leap (sf_brick_exit, lane by lane
                       in vectors, to the nearest of the lanes' targets) */
+            st->skipped += r->test_leap_count;
             const unsigned char *bd = b->bdist;
             const sf_i8 REACH = (sf_i8){bd[BID[0]], bd[BID[1]], bd[BID[2]], bd[BID[3]], bd[BID[4]], bd[BID[5]],
                                         bd[BID[6]], bd[BID[7]]} +

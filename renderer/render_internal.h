@@ -156,6 +156,8 @@ struct sf_renderer {
                                    b's lattice by (b+1) times this,
                                    the deliberately wrong variant of the decomposition test */
     int test_skip_extra;        /* tests only: leap this many bricks too far (wrong skipping) */
+    int test_leap_count;        /* tests only: add this to `skipped` at every leap (a wrong
+                                   count, the deliberately wrong variant of the counters' test) */
     int tile[2];                /* work items: tiles of this many pixels (x, y) */
     int single;                 /* precision single and a setting it covers: sf_cast_oct */
     int test_coarse_weights;    /* tests only: single precision with the trilinear weights
