@@ -178,7 +178,7 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
     const ptrdiff_t *sbrick = b->sbrick;
     const sf_tf_lut *lut = &r->lut;
     const float *frgba = lut->frgba;
-    const float d0f = lut->d0f, scalef = lut->scalef, topf = (float)(lut->n - 1);
+    const float d0f = lut->d0f, scalef = lut->scalef, topf = (float)(lut->n - 1), zerof = lut->zero_below_f;
     const int skip = r->o.empty_skip, coarse = r->test_coarse_weights;
     const double alpha_exp = r->alpha_exp;
     const sf_shade_params *sp = &r->shade;
@@ -395,6 +395,14 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
         sf_f8 A, R[3];
         {
             const sf_f8 X = (V - F8(d0f)) * F8(scalef);
+            /* every live lane's index in the table's transparent prefix: its opacity is
+             * exactly 0 (entries floor(x) and floor(x)+1 of opacity 0, or entry 0), the step
+             * leaves C and T as they are, as below, without reading the entries */
+            if (BITS8((X < F8(zerof)) | ~LIVE) == 0xffu) {
+                NCLS -= LIVE;
+                k++;
+                continue;
+            }
             /* as sf_lut_index: inside (0, n-1) entry floor(x) and weight x - floor(x);
              * at or below 0 (and NaN) entry 0, at or above n-1 entry n-1, weight 0 */
             const sf_i8 IN = (X > F8(0.0f)) & (X < F8(topf)), HI = X >= F8(topf);

@@ -27,6 +27,9 @@ typedef struct sf_tf_lut {
     int *nonzero;           /* n+1 prefix counts of entries with opacity > 0 */
     float *frgba;           /* the same entries rounded to float (precision single) */
     float d0f, scalef;      /* d0 and scale rounded to float (precision single) */
+    float zero_below_f;     /* precision single: a float index x < this reads only entries
+                               of opacity 0 (the transparent prefix of the table; -inf when
+                               entry 0 is not transparent) */
 } sf_tf_lut;
 
 int sf_tf_lut_build(const sf_tf *tf, int n, sf_tf_lut *lut, sf_err *err);

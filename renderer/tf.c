@@ -152,6 +152,12 @@ int sf_tf_lut_build(const sf_tf *tf, int n, sf_tf_lut *lut, sf_err *err)
         lut->frgba[i] = (float)lut->rgba[i];
     lut->d0f = (float)lut->d0;
     lut->scalef = (float)lut->scale;
+    /* The float entries 0 .. z-1 all have opacity 0: a float index x < z - 1 reads two
+     * of them (or entry 0 alone), so its opacity is exactly 0. No such prefix: never. */
+    int z = 0;
+    while (z < n && lut->frgba[4 * (size_t)z + 3] == 0.0f)
+        z++;
+    lut->zero_below_f = z >= 1 ? (float)(z - 1) : -INFINITY;
     return 0;
 }
 
