@@ -151,9 +151,11 @@ for row in "${PROOFS[@]}"; do
   echo "$name|$method|$steps|$r|$dt|$vac|${brk#?=}|$br|$bdt|$what" >>"$OUT/results.txt"
 done
 
-# results.txt in the table's order (an --only run appends its rows)
-for row in "${PROOFS[@]}"; do grep "^${row%%|*}|" "$OUT/results.txt"; done >"$OUT/results.sorted" &&
-  mv "$OUT/results.sorted" "$OUT/results.txt"
+# an --only run appended its rows: results.txt back in the table's order
+if [[ -n $only ]]; then
+  for row in "${PROOFS[@]}"; do grep "^${row%%|*}|" "$OUT/results.txt"; done >"$OUT/results.sorted" &&
+    mv "$OUT/results.sorted" "$OUT/results.txt"
+fi
 
 # The report (docs/formal.md).
 {
