@@ -39,3 +39,12 @@ FAULT_TOPUP := $(CHIP_BUILD)/chip_topup
 $(FAULT_TOPUP): $(BUILD)/obj/tb/icarus/chip_topup.o $(BUILD)/obj/tb/icarus/chip_vec.o $(TB_LIBS)
 	@mkdir -p $(dir $@)
 	$(CC) -o $@ $^ -lm
+
+# A sampled cross-check on the real chip, kept under a minute: 12 fault classes on the
+# first 150 cycles of a chip_vecgen set (docs/fault.md, "Cross-check").
+TESTS += test-faultsim-chip
+test-faultsim-chip: $(FAULT_NET) $(FAULT_BIN) $(CHIP_VECGEN) $(BIN)/semiframe-vec | deps-synth deps-hdl
+	@d=$(FAULT_DIR)/test-chip && rm -rf $$d && mkdir -p $$d && \
+	  $(CHIP_VECGEN) --w $(FAULT_W) --round $(FAULT_R) --seed 5 --out $$d/full >/dev/null && \
+	  VECCHECK=$(BIN)/semiframe-vec scripts/fault/cut_set.sh $$d/full $$d/chip150 150 && \
+	  nice scripts/fault/xcheck.sh $(FAULT_BIN) $(FAULT_NET) $$d/chip150 12 3 $$d/xcheck 2
