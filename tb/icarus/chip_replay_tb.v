@@ -15,11 +15,14 @@
  * meta.txt's CYCLES and BEATS_OUT. Parameters W, ROUND, MUL_LEVELS, OUT_DEPTH, TAG_W,
  * PASS_W must be those in meta.txt (-P...; the bench checks). With -DSF_CHECKED the
  * chip is sf_comp_checked (protocol monitors on every port, framing checks off: the
- * vectors break framing on purpose to test stat_sync_err and stat_drop). With -DSF_GATE
- * the chip is a gate-level netlist module sf_comp without parameters (Yosys
- * write_verilog; the bench's parameters must still be the set's); -DSF_FAULT_SEL=N adds
- * the fault cross-check's selector (docs/fault.md): the netlist's N-bit wire fault_sel
- * is forced to the one-hot +fault=K (none without it).
+ * vectors break framing on purpose to test stat_sync_err and stat_drop); with
+ * -DSF_GATE_LEVEL it is a gate-level netlist of sf_comp (no parameters: the netlist's
+ * are the defaults, and the bench's must equal them); with -DSF_LOCKSTEP the RTL runs
+ * with a gate-level netlist renamed sf_comp_gate beside it, and every output of every
+ * cycle must agree between the two, X included. +xcheck adds the reset rule (no output
+ * X after reset; see check_x) as one more PASS/FAIL line "NAME xcheck". -DSF_FAULT_SEL=N
+ * (with -DSF_GATE_LEVEL) adds the fault cross-check's selector (docs/fault.md): the
+ * netlist's N-bit wire fault_sel is forced to the one-hot +fault=K (none without it).
  */
 
 `resetall
@@ -70,7 +73,9 @@ wire          stat_sat, stat_sync_err, stat_drop;
 `ifdef SF_CHECKED
 sf_comp_checked #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .OUT_DEPTH(OUT_DEPTH), .TAG_W(TAG_W),
                   .PASS_W(PASS_W), .CHECK_FATAL(0), .CHECK_FRAME(0)) dut (
-`elsif SF_GATE
+`elsif SF_GATE_LEVEL
+// a gate-level netlist of the chip: built for its default parameters, which the bench's
+// must then be (meta.txt is checked against them)
 sf_comp dut (
 `else
 sf_comp #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .OUT_DEPTH(OUT_DEPTH), .TAG_W(TAG_W),
@@ -85,6 +90,66 @@ sf_comp #(.W(W), .ROUND(ROUND), .MUL_LEVELS(MUL_LEVELS), .OUT_DEPTH(OUT_DEPTH), 
     .m_axis_tuser(m_tuser), .m_axis_tlast(m_tlast),
     .stat_sat(stat_sat), .stat_sync_err(stat_sync_err), .stat_drop(stat_drop)
 );
+
+`ifdef SF_LOCKSTEP
+// The gate-level netlist (its module renamed sf_comp_gate) beside the RTL, on the same
+// inputs: every output must agree with the RTL's bit for bit, X and Z included (===).
+wire [4*W-1:0] g_tdata;
+wire [TU-1:0]  g_tuser;
+wire           g_a_tready, g_b_tready, g_tvalid, g_tlast, g_sat, g_sync, g_drop;
+sf_comp_gate twin (
+    .clk(clk), .rst(rst),
+    .s_axis_a_tdata(a_tdata), .s_axis_a_tvalid(a_tvalid), .s_axis_a_tready(g_a_tready),
+    .s_axis_a_tuser(a_tuser), .s_axis_a_tlast(a_tlast),
+    .s_axis_b_tdata(b_tdata), .s_axis_b_tvalid(b_tvalid), .s_axis_b_tready(g_b_tready),
+    .s_axis_b_tuser(b_tuser), .s_axis_b_tlast(b_tlast),
+    .m_axis_tdata(g_tdata), .m_axis_tvalid(g_tvalid), .m_axis_tready(m_tready),
+    .m_axis_tuser(g_tuser), .m_axis_tlast(g_tlast),
+    .stat_sat(g_sat), .stat_sync_err(g_sync), .stat_drop(g_drop)
+);
+integer lockstep_bad = 0, lockstep_x = 0;
+task lockstep;
+    input integer cyc;
+    begin
+        if ({a_tready, b_tready, m_tvalid, m_tlast, stat_sat, stat_sync_err, stat_drop, m_tuser, m_tdata} !==
+            {g_a_tready, g_b_tready, g_tvalid, g_tlast, g_sat, g_sync, g_drop, g_tuser, g_tdata}) begin
+            if (lockstep_bad < 5)
+                $display("    cycle %0d: RTL %b %b %b %b %b %b %b %h %h, gates %b %b %b %b %b %b %b %h %h", cyc,
+                         a_tready, b_tready, m_tvalid, m_tlast, stat_sat, stat_sync_err, stat_drop, m_tuser, m_tdata,
+                         g_a_tready, g_b_tready, g_tvalid, g_tlast, g_sat, g_sync, g_drop, g_tuser, g_tdata);
+            lockstep_bad = lockstep_bad + 1;
+        end
+        if (^{m_tuser, m_tdata} === 1'bx) lockstep_x = lockstep_x + 1;
+    end
+endtask
+`endif
+
+// +xcheck: the reset rule of docs/chip.md ("Reset"), checked on the outputs themselves,
+// independent of the expected values (a set's don't-care rules tightened): from the
+// first cycle after a reset edge (a rising clk with rst high) on, s_axis_*_tready,
+// m_axis_tvalid and the three flags are 0 or 1 in every cycle, and m_axis_tlast,
+// m_axis_tuser and m_axis_tdata are 0 or 1 in every cycle from the first output beat
+// (m_axis_tvalid high) after that edge, whether valid or not. X or Z fails.
+reg     xcheck = 1'b0, reset_edge = 1'b0, beat_seen = 1'b0;
+integer xbad = 0, xcycles = 0;
+task check_x;
+    input integer cyc;
+    begin
+        if (reset_edge) begin
+            xcycles = xcycles + 1;
+            if (^{a_tready, b_tready, m_tvalid, stat_sat, stat_sync_err, stat_drop} === 1'bx ||
+                (beat_seen && ^{m_tlast, m_tuser, m_tdata} === 1'bx)) begin
+                if (xbad < 5)
+                    $display("    cycle %0d: X after reset: a_tready %b b_tready %b m_tvalid %b m_tlast %b stat_sat %b stat_sync_err %b stat_drop %b m_tuser %h m_tdata %h%0s",
+                             cyc, a_tready, b_tready, m_tvalid, m_tlast, stat_sat, stat_sync_err, stat_drop,
+                             m_tuser, m_tdata, beat_seen ? "" : " (payload not checked before the first beat)");
+                xbad = xbad + 1;
+            end
+            if (m_tvalid === 1'b1)
+                beat_seen = 1'b1;
+        end
+    end
+endtask
 
 // Field k of a line as meta.txt lists it (the order above).
 task bench_field;
@@ -166,6 +231,7 @@ end
 
 initial begin
     load_vectors("chip-icarus");
+    xcheck = $test$plusargs("xcheck");
 
     for (c = 0; c < ncyc; c = c + 1) begin
         // clk is low: apply this cycle's inputs.
@@ -192,9 +258,33 @@ initial begin
         check_bit(exp_digit(ev, 6), stat_drop, "stat_drop");
         check_field({{(128-4*TUD){1'b0}}, ev[E_USER +: 4*TUD]}, {{(128-TU){1'b0}}, m_tuser}, TU, "m_axis_tuser");
         check_field({{(128-4*W){1'b0}}, ev[E_DATA +: 4*W]}, {{(128-4*W){1'b0}}, m_tdata}, 4 * W, "m_axis_tdata");
+`ifdef SF_LOCKSTEP
+        lockstep(c);
+`endif
+        if (xcheck)
+            check_x(c);
+        if (rst === 1'b1)
+            reset_edge = 1'b1; // the edge at the end of this cycle resets the chip
         end_cycle(exp_digit(ev, 2));
     end
 
+    if (xcheck) begin
+        if (!reset_edge || xcycles == 0)
+            $display("FAIL %0s xcheck: the set has no reset edge followed by a cycle", name);
+        else if (xbad)
+            $display("FAIL %0s xcheck: an output is X or Z after reset in %0d of %0d cycles", name, xbad, xcycles);
+        else
+            $display("PASS %0s xcheck: no output X or Z in the %0d cycles after the first reset edge (payload from the first beat on)",
+                     name, xcycles);
+    end
+
+`ifdef SF_LOCKSTEP
+    if (lockstep_bad)
+        $display("FAIL %0s lockstep: RTL and gates differ (four-state) in %0d of %0d cycles", name, lockstep_bad, ncyc);
+    else
+        $display("PASS %0s lockstep: RTL and gates agree on every output in all %0d cycles, X included (%0d cycles with X on the payload while not valid)",
+                 name, ncyc, lockstep_x);
+`endif
     finish_run("output");
 end
 
