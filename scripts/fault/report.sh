@@ -95,7 +95,7 @@ for c in "$work"/*.curve; do
   plots+=("'$c' using 1:3 with steps lw 2 title '$n'")
 done
 gnuplot <<GP
-set terminal pngcairo size 900,540 font ",11"
+set terminal pngcairo size 900,540 font ",11" noenhanced
 set output '$png'
 set xlabel 'vector cycles'
 set ylabel 'stuck-at coverage (% of testable classes)'
