@@ -47,7 +47,7 @@ sec=$(mktemp)
   if [[ -f $work/xcheck/xcheck.sum ]]; then
     read -r _ n d bad fx ix bx uu <"$work/xcheck/xcheck.sum"
     echo "Cross-check (scripts/fault/xcheck.sh): $n fault classes drawn at random ($uu of them proven untestable)"
-    echo "graded on the production set's first $(kv "$work/xcheck/xcheck_set.summary" cycles 2>/dev/null || echo '?') cycles and replayed one by one in Icarus on the"
+    echo "graded (three-valued, without the power-up split, which Icarus's X power-up cannot replay) on the production set's first $(kv "$work/xcheck/xcheck_set.summary" cycles 2>/dev/null || echo '?') cycles and replayed one by one in Icarus on the"
     echo "Yosys-written Verilog netlist with the fault switched on: $d detected by faultsim; detected iff"
     echo "Icarus saw a definite mismatch for **$((n - bad)) of $n** ($bad disagreements);"
     echo "X at a compared output: faultsim $fx, Icarus $ix."
