@@ -55,6 +55,10 @@ sec=$(mktemp)
   fi
   echo "![coverage against vector cycles](img/$(basename "$png"))"
   echo
+  if [[ -f $work/prod_w16r1.curve && -f $work/all_w16r1.curve ]]; then
+    echo "(\`prod_w16r1\` begins with \`all_w16r1\`: up to cycle $(kv "$work/all_w16r1.summary" cycles) the two lines are one.)"
+    echo
+  fi
   f=$work/$prod.faults
   echo "### Undetected in \`$prod\`, by module and signal"
   echo
@@ -88,7 +92,8 @@ awk -v secf="$sec" '
   !skip { print }
   END { if (!done) printf "\n%s", sec }' "$doc" >"$doc.tmp" && mv "$doc.tmp" "$doc"
 rm -f "$sec"
-# the plot: coverage (% of testable classes) against cycles, one line per chip set
+# the plot: coverage (% of testable classes) against cycles, one line per chip set; below,
+# the same from 90 % to 100 %
 mkdir -p "$(dirname "$png")"
 plots=()
 for c in "$work"/*.curve; do
@@ -96,13 +101,17 @@ for c in "$work"/*.curve; do
   plots+=("'$c' using 1:3 with steps lw 2 title '$n'")
 done
 gnuplot <<GP
-set terminal pngcairo size 900,540 font ",11" noenhanced
+set terminal pngcairo size 900,800 font ",11" noenhanced
 set output '$png'
+set multiplot layout 2,1 title 'sf_comp W=16 ROUND=1, Yosys generic gates (chip revision $rev)'
 set xlabel 'vector cycles'
 set ylabel 'stuck-at coverage (% of testable classes)'
 set key bottom right
 set grid
 set yrange [0:100]
-set title 'sf_comp W=16 ROUND=1, Yosys generic gates (chip revision $rev)'
 plot $(IFS=,; echo "${plots[*]}")
+set yrange [90:100]
+set ylabel 'coverage, 90 to 100 %'
+plot $(IFS=,; echo "${plots[*]}")
+unset multiplot
 GP
