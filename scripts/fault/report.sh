@@ -5,7 +5,7 @@
 #   scripts/fault/report.sh WORK NET.json DOC.md PLOT.png
 #
 # WORK holds semiframe faultsim's <set>.summary, <set>.faults, <set>.curve and the
-# cross-check's xcheck/xcheck.sum. The section is everything from the line
+# cross-check's xcheck/xcheck.sum and the gate-level replay's gate_replay.txt. The section is everything from the line
 # "## Fault coverage" to the next "## " heading (or the end); it is replaced, or added at
 # the end. Records the chip revision (scripts/chip_rev.sh) and the netlist's cell counts.
 set -euo pipefail
@@ -51,6 +51,10 @@ sec=$(mktemp)
     echo "Yosys-written Verilog netlist with the fault switched on: $d detected by faultsim; detected iff"
     echo "Icarus saw a definite mismatch for **$((n - bad)) of $n** ($bad disagreements);"
     echo "X at a compared output: faultsim $fx, Icarus $ix."
+    echo
+  fi
+  if [[ -f $work/gate_replay.txt ]]; then
+    echo "Gate-level replay of \`prod_w16r1\` in Icarus (the graded netlist as Yosys write_verilog writes it, no fault): $(sed 's/^[A-Z]* [^:]*: //' "$work/gate_replay.txt") ($(cut -d' ' -f1 "$work/gate_replay.txt"))."
     echo
   fi
   echo "![coverage against vector cycles](img/$(basename "$png"))"
