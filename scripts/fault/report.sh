@@ -5,7 +5,7 @@
 #   scripts/fault/report.sh WORK NET.json DOC.md PLOT.png
 #
 # WORK holds semiframe faultsim's <set>.summary, <set>.faults, <set>.curve and the
-# cross-check's xcheck/xcheck.sum. The section is everything from the line
+# cross-check's xcheck/xcheck.sum and the gate-level replay's gate_replay.txt. The section is everything from the line
 # "## Fault coverage" to the next "## " heading (or the end); it is replaced, or added at
 # the end. Records the chip revision (scripts/chip_rev.sh) and the netlist's cell counts.
 set -euo pipefail
@@ -47,13 +47,22 @@ sec=$(mktemp)
   if [[ -f $work/xcheck/xcheck.sum ]]; then
     read -r _ n d bad fx ix bx uu <"$work/xcheck/xcheck.sum"
     echo "Cross-check (scripts/fault/xcheck.sh): $n fault classes drawn at random ($uu of them proven untestable)"
-    echo "graded on the production set's first $(kv "$work/xcheck/xcheck_set.summary" cycles 2>/dev/null || echo '?') cycles and replayed one by one in Icarus on the"
-    echo "Yosys-written Verilog netlist with the fault switched on: $d detected, **$bad disagreements**;"
+    echo "graded (three-valued, without the power-up split, which Icarus's X power-up cannot replay) on the production set's first $(kv "$work/xcheck/xcheck_set.summary" cycles 2>/dev/null || echo '?') cycles and replayed one by one in Icarus on the"
+    echo "Yosys-written Verilog netlist with the fault switched on: $d detected by faultsim; detected iff"
+    echo "Icarus saw a definite mismatch for **$((n - bad)) of $n** ($bad disagreements);"
     echo "X at a compared output: faultsim $fx, Icarus $ix."
+    echo
+  fi
+  if [[ -f $work/gate_replay.txt ]]; then
+    echo "Gate-level replay of \`prod_w16r1\` in Icarus (the graded netlist as Yosys write_verilog writes it, no fault): $(sed 's/^[A-Z]* [^:]*: //' "$work/gate_replay.txt") ($(cut -d' ' -f1 "$work/gate_replay.txt"))."
     echo
   fi
   echo "![coverage against vector cycles](img/$(basename "$png"))"
   echo
+  if [[ -f $work/prod_w16r1.curve && -f $work/all_w16r1.curve ]]; then
+    echo "(\`prod_w16r1\` begins with \`all_w16r1\`: up to cycle $(kv "$work/all_w16r1.summary" cycles) the two lines are one.)"
+    echo
+  fi
   f=$work/$prod.faults
   echo "### Undetected in \`$prod\`, by module and signal"
   echo
@@ -87,7 +96,8 @@ awk -v secf="$sec" '
   !skip { print }
   END { if (!done) printf "\n%s", sec }' "$doc" >"$doc.tmp" && mv "$doc.tmp" "$doc"
 rm -f "$sec"
-# the plot: coverage (% of testable classes) against cycles, one line per chip set
+# the plot: coverage (% of testable classes) against cycles, one line per chip set; below,
+# the same from 90 % to 100 %
 mkdir -p "$(dirname "$png")"
 plots=()
 for c in "$work"/*.curve; do
@@ -95,13 +105,17 @@ for c in "$work"/*.curve; do
   plots+=("'$c' using 1:3 with steps lw 2 title '$n'")
 done
 gnuplot <<GP
-set terminal pngcairo size 900,540 font ",11"
+set terminal pngcairo size 900,800 font ",11" noenhanced
 set output '$png'
+set multiplot layout 2,1 title 'sf_comp W=16 ROUND=1, Yosys generic gates (chip revision $rev)'
 set xlabel 'vector cycles'
 set ylabel 'stuck-at coverage (% of testable classes)'
 set key bottom right
 set grid
 set yrange [0:100]
-set title 'sf_comp W=16 ROUND=1, Yosys generic gates (chip revision $rev)'
 plot $(IFS=,; echo "${plots[*]}")
+set yrange [90:100]
+set ylabel 'coverage, 90 to 100 %'
+plot $(IFS=,; echo "${plots[*]}")
+unset multiplot
 GP
