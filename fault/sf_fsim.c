@@ -130,82 +130,85 @@ static void lane_push(worker *w, int k, uint32_t e)
     w->lbuf[k][w->llen[k]++] = e;
 }
 
-/* Simulate the group of m faults (local indices w->lane_li[0..m-1]) in cycle c. */
-static void run_group(worker *w, int m, long c)
+/* Place lane bit's fault F: a forced stem, a forced gate pin, or a forced flip-flop D or
+ * chip output (those two only seen at the cycle's end). */
+static inline void inject_fault(worker *w, const sf_fault *F, uint64_t bit)
 {
     const sf_net *n = w->sh->n;
-    const sf_flist *fl = w->sh->fl;
-    w->gid++;
-    w->nseeds = w->ndirty = w->nffchk = w->npochk = w->npf = 0;
-    int nxt = w->cur ^ 1;
-    for (int k = 0; k < m; k++) {
-        int li = w->lane_li[k];
-        const sf_fault *F = &fl->f[w->faults[li]];
-        uint64_t bit = 1ull << k;
-        if (F->kind == SF_F_STEM) {
-            int net = F->net;
-            if (w->fstamp[net] != w->gid) {
-                w->fstamp[net] = w->gid;
-                w->fm0[net] = w->fm1[net] = 0;
-            }
-            if (F->sa)
-                w->fm1[net] |= bit;
-            else
-                w->fm0[net] |= bit;
-            add_seed(w, net);
-        } else {
-            sf_reader r = n->rd[F->rd];
-            if (r.kind == SF_RD_GATE) {
-                int g = r.idx;
-                if (w->pfstamp[g] != w->gid) {
-                    w->pfstamp[g] = w->gid;
-                    w->pfslot[g] = w->npf;
-                    memset(&w->pf[w->npf++], 0, sizeof w->pf[0]);
-                }
-                pinforce *p = &w->pf[w->pfslot[g]];
-                if (F->sa)
-                    p->m1[r.pin] |= bit;
-                else
-                    p->m0[r.pin] |= bit;
-                schedule(w, g);
-            } else if (r.kind == SF_RD_FF) {
-                int f = r.idx;
-                if (w->dstamp[f] != w->gid) {
-                    w->dstamp[f] = w->gid;
-                    w->dm0[f] = w->dm1[f] = 0;
-                    w->ffchk[w->nffchk++] = f;
-                }
-                if (F->sa)
-                    w->dm1[f] |= bit;
-                else
-                    w->dm0[f] |= bit;
-            } else {
-                int p = r.idx;
-                if (w->pstamp[p] != w->gid) {
-                    w->pstamp[p] = w->gid;
-                    w->pm0[p] = w->pm1[p] = 0;
-                    w->pochk[w->npochk++] = p;
-                }
-                if (F->sa)
-                    w->pm1[p] |= bit;
-                else
-                    w->pm0[p] |= bit;
-            }
+    if (F->kind == SF_F_STEM) {
+        int net = F->net;
+        if (w->fstamp[net] != w->gid) {
+            w->fstamp[net] = w->gid;
+            w->fm0[net] = w->fm1[net] = 0;
         }
-        const uint32_t *d = w->arena[w->cur] + w->doff[li];
-        for (int j = 0; j < w->dcnt[li]; j++) {
-            int q = n->ff[d[j] >> 2].q;
-            if (w->nstamp[q] != w->gid) {
-                w->fz[q] = bc(w->gz[q]);
-                w->fo[q] = bc(w->go[q]);
-                w->nstamp[q] = w->gid;
-            }
-            w->fz[q] = (w->fz[q] & ~bit) | ((d[j] >> 1 & 1) ? bit : 0);
-            w->fo[q] = (w->fo[q] & ~bit) | ((d[j] & 1) ? bit : 0);
-            add_seed(w, q);
-        }
+        if (F->sa)
+            w->fm1[net] |= bit;
+        else
+            w->fm0[net] |= bit;
+        add_seed(w, net);
+        return;
     }
-    /* the seeds: sites and differing flip-flops */
+    sf_reader r = n->rd[F->rd];
+    if (r.kind == SF_RD_GATE) {
+        int g = r.idx;
+        if (w->pfstamp[g] != w->gid) {
+            w->pfstamp[g] = w->gid;
+            w->pfslot[g] = w->npf;
+            memset(&w->pf[w->npf++], 0, sizeof w->pf[0]);
+        }
+        pinforce *p = &w->pf[w->pfslot[g]];
+        if (F->sa)
+            p->m1[r.pin] |= bit;
+        else
+            p->m0[r.pin] |= bit;
+        schedule(w, g);
+    } else if (r.kind == SF_RD_FF) {
+        int f = r.idx;
+        if (w->dstamp[f] != w->gid) {
+            w->dstamp[f] = w->gid;
+            w->dm0[f] = w->dm1[f] = 0;
+            w->ffchk[w->nffchk++] = f;
+        }
+        if (F->sa)
+            w->dm1[f] |= bit;
+        else
+            w->dm0[f] |= bit;
+    } else {
+        int p = r.idx;
+        if (w->pstamp[p] != w->gid) {
+            w->pstamp[p] = w->gid;
+            w->pm0[p] = w->pm1[p] = 0;
+            w->pochk[w->npochk++] = p;
+        }
+        if (F->sa)
+            w->pm1[p] |= bit;
+        else
+            w->pm0[p] |= bit;
+    }
+}
+
+/* Load lane bit's flip-flops that differ from the good machine (local fault li). */
+static inline void load_state(worker *w, int li, uint64_t bit)
+{
+    const sf_net *n = w->sh->n;
+    const uint32_t *d = w->arena[w->cur] + w->doff[li];
+    for (int j = 0; j < w->dcnt[li]; j++) {
+        int q = n->ff[d[j] >> 2].q;
+        if (w->nstamp[q] != w->gid) {
+            w->fz[q] = bc(w->gz[q]);
+            w->fo[q] = bc(w->go[q]);
+            w->nstamp[q] = w->gid;
+        }
+        w->fz[q] = (w->fz[q] & ~bit) | ((d[j] >> 1 & 1) ? bit : 0);
+        w->fo[q] = (w->fo[q] & ~bit) | ((d[j] & 1) ? bit : 0);
+        add_seed(w, q);
+    }
+}
+
+/* The seeds: sites and differing flip-flops. */
+static inline void apply_seeds(worker *w)
+{
+    const sf_net *n = w->sh->n;
     for (int s = 0; s < w->nseeds; s++) {
         int net = w->seeds[s];
         if (n->drv_kind[net] == SF_DRV_GATE) {
@@ -220,7 +223,12 @@ static void run_group(worker *w, int m, long c)
         else
             w->nstamp[net] = 0;
     }
-    /* the gates, level by level */
+}
+
+/* The scheduled gates, level by level. */
+static inline void eval_levels(worker *w)
+{
+    const sf_net *n = w->sh->n;
     for (int l = 1; l <= n->maxlevel; l++) {
         int *b = w->bucket[l];
         for (int i = 0; i < w->bcnt[l]; i++) {
@@ -244,8 +252,14 @@ static void run_group(worker *w, int m, long c)
         w->evals += w->bcnt[l];
         w->bcnt[l] = 0;
     }
-    /* outputs */
-    uint64_t lanes = m == 64 ? ~0ull : (1ull << m) - 1, det = 0, pot = 0;
+}
+
+/* Compare the chip outputs of cycle c on the m lanes (mask lanes): record the lanes
+ * detected (returned) and those only potentially detected (an X against a 0 or 1). */
+static inline uint64_t grade_outputs(worker *w, int m, long c, uint64_t lanes)
+{
+    const sf_net *n = w->sh->n;
+    uint64_t det = 0, pot = 0;
     const int8_t *e = w->sh->exp + c * n->npo;
     for (int i = 0; i < w->ndirty; i++) {
         int net = w->dirty[i];
@@ -276,8 +290,13 @@ static void run_group(worker *w, int m, long c)
             w->sh->ipot[ii] = 1;
         }
     }
-    /* next states of the live lanes */
-    uint64_t live = lanes & ~det;
+    return det;
+}
+
+/* Next states of the live lanes: each lane's flip-flops that differ, into w->lbuf. */
+static inline void next_states(worker *w, uint64_t live)
+{
+    const sf_net *n = w->sh->n;
     for (int i = 0; i < w->ndirty; i++) {
         int net = w->dirty[i];
         for (int j = n->rd_start[net]; j < n->rd_start[net + 1]; j++)
@@ -299,6 +318,11 @@ static void run_group(worker *w, int m, long c)
             lane_push(w, k, (uint32_t)f << 2 | (uint32_t)(v.z >> k & 1) << 1 | (uint32_t)(v.o >> k & 1));
         }
     }
+}
+
+/* Move the m lanes' next states from w->lbuf into arena nxt; on no memory, w->oom. */
+static inline void store_states(worker *w, int m, int nxt)
+{
     for (int k = 0; k < m; k++) {
         int li = w->lane_li[k];
         size_t need = w->alen[nxt] + w->llen[k];
@@ -321,6 +345,26 @@ static void run_group(worker *w, int m, long c)
         w->alen[nxt] += w->llen[k];
         w->llen[k] = 0;
     }
+}
+
+/* Simulate the group of m faults (local indices w->lane_li[0..m-1]) in cycle c. */
+static void run_group(worker *w, int m, long c)
+{
+    const sf_flist *fl = w->sh->fl;
+    w->gid++;
+    w->nseeds = w->ndirty = w->nffchk = w->npochk = w->npf = 0;
+    for (int k = 0; k < m; k++) {
+        int li = w->lane_li[k];
+        uint64_t bit = 1ull << k;
+        inject_fault(w, &fl->f[w->faults[li]], bit);
+        load_state(w, li, bit);
+    }
+    apply_seeds(w);
+    eval_levels(w);
+    uint64_t lanes = m == 64 ? ~0ull : (1ull << m) - 1;
+    uint64_t det = grade_outputs(w, m, c, lanes);
+    next_states(w, lanes & ~det);
+    store_states(w, m, w->cur ^ 1);
 }
 
 static void good_eval(worker *w)
@@ -460,116 +504,143 @@ static int map_fields(const sf_net *n, const sf_vec_set *vs, int out, int *map, 
 }
 
 /* One pass over the set with the instances of sh (ninst of them) on T threads. */
-static int run_pass(shared *sh, int ninst, int T, sf_err *err)
+/* Worker w's per-net, per-gate, per-flip-flop and per-output arrays, and its level
+ * buckets (lvl_count[l] gates at level l); 0, or -1 when out of memory. */
+static int worker_alloc(worker *w, const int *lvl_count)
+{
+    const sf_net *n = w->sh->n;
+    size_t NN = (size_t)n->nnets, NG = (size_t)n->ngates + 1, NF = (size_t)n->nffs + 1, NP = (size_t)n->npo + 1;
+    w->fnet = malloc(((size_t)w->nf + 1) * sizeof(int));
+    w->fsa = malloc((size_t)w->nf + 1);
+    w->dead = calloc((size_t)w->nf + 1, 1);
+    w->doff = calloc((size_t)w->nf + 1, sizeof(int));
+    w->dcnt = calloc((size_t)w->nf + 1, sizeof(int));
+    w->gz = calloc(NN, 1);
+    w->go = calloc(NN, 1);
+    w->sz = calloc(NF, 1);
+    w->so = calloc(NF, 1);
+    w->fz = malloc(NN * 8);
+    w->fo = malloc(NN * 8);
+    w->nstamp = calloc(NN, sizeof(int));
+    w->fstamp = calloc(NN, sizeof(int));
+    w->fm0 = malloc(NN * 8);
+    w->fm1 = malloc(NN * 8);
+    w->seedstamp = calloc(NN, sizeof(int));
+    w->seeds = malloc(NN * sizeof(int));
+    w->dirty = malloc(NN * sizeof(int));
+    w->gsched = calloc(NG, sizeof(int));
+    w->pfstamp = calloc(NG, sizeof(int));
+    w->pfslot = calloc(NG, sizeof(int));
+    w->dstamp = calloc(NF, sizeof(int));
+    w->ffdone = calloc(NF, sizeof(int));
+    w->ffchk = malloc(2 * NF * sizeof(int));
+    w->dm0 = malloc(NF * 8);
+    w->dm1 = malloc(NF * 8);
+    w->pstamp = calloc(NP, sizeof(int));
+    w->pochk = malloc(NP * sizeof(int));
+    w->pm0 = malloc(NP * 8);
+    w->pm1 = malloc(NP * 8);
+    w->bucket = calloc((size_t)n->maxlevel + 2, sizeof(int *));
+    w->bcnt = calloc((size_t)n->maxlevel + 2, sizeof(int));
+    int ok = w->faults && w->fnet && w->fsa && w->dead && w->doff && w->dcnt && w->gz && w->go && w->sz &&
+             w->so && w->fz && w->fo && w->nstamp && w->fstamp && w->fm0 && w->fm1 && w->seedstamp &&
+             w->seeds && w->dirty && w->gsched && w->pfstamp && w->pfslot && w->dstamp && w->ffdone &&
+             w->ffchk && w->dm0 && w->dm1 && w->pstamp && w->pochk && w->pm0 && w->pm1 &&
+             w->bucket && w->bcnt;
+    for (int l = 1; ok && l <= n->maxlevel; l++)
+        ok = (w->bucket[l] = malloc(((size_t)lvl_count[l] + 1) * sizeof(int))) != NULL;
+    return ok ? 0 : -1;
+}
+
+/* The instances' power-up values: their flip-flop differences in cycle 0, into arena 0;
+ * 0, or -1 when out of memory. */
+static int worker_powerup(worker *w)
+{
+    const shared *sh = w->sh;
+    size_t ni = 0;
+    for (int i = 0; i < w->nf; i++)
+        ni += sh->icnt ? (size_t)sh->icnt[w->inst[i]] : 0;
+    if (!ni)
+        return 0;
+    w->arena[0] = malloc(ni * sizeof(uint32_t));
+    w->acap[0] = ni;
+    if (!w->arena[0])
+        return -1;
+    for (int i = 0; i < w->nf; i++) {
+        int ii = w->inst[i];
+        w->doff[i] = (int)w->alen[0];
+        w->dcnt[i] = sh->icnt[ii];
+        memcpy(w->arena[0] + w->alen[0], sh->iarena + sh->ioff[ii], (size_t)sh->icnt[ii] * sizeof(uint32_t));
+        w->alen[0] += (size_t)sh->icnt[ii];
+    }
+    return 0;
+}
+
+/* Set up thread t of T for the pass's ninst instances; 0, or -1 when out of memory. */
+static int worker_init(worker *w, shared *sh, int t, int ninst, int T, const int *lvl_count)
+{
+    const sf_flist *fl = sh->fl;
+    w->sh = sh;
+    w->tid = t;
+    w->faults = malloc(((size_t)ninst + 1) * sizeof(int));
+    w->inst = malloc(((size_t)ninst + 1) * sizeof(int));
+    if (!w->faults || !w->inst)
+        return -1;
+    /* blocks of 64 faults by turns: neighbours (similar cones) stay together */
+    for (int i = 0; i < ninst; i++)
+        if ((i / 64) % T == t) {
+            w->inst[w->nf] = i;
+            w->faults[w->nf++] = sh->ifault[i];
+        }
+    if (worker_alloc(w, lvl_count))
+        return -1;
+    for (int i = 0; i < w->nf; i++) {
+        w->fnet[i] = fl->f[w->faults[i]].net;
+        w->fsa[i] = fl->f[w->faults[i]].sa;
+    }
+    if (worker_powerup(w))
+        return -1;
+    /* constants; undriven nets and the flip-flops start X (z = o = 0) */
+    w->gz[SF_NET_C0] = 1;
+    w->go[SF_NET_C1] = 1;
+    return 0;
+}
+
+static void worker_free(worker *w, const sf_net *n)
+{
+    free(w->faults), free(w->inst), free(w->fnet), free(w->fsa), free(w->dead), free(w->doff), free(w->dcnt);
+    free(w->gz), free(w->go), free(w->sz), free(w->so), free(w->fz), free(w->fo), free(w->nstamp);
+    free(w->fstamp), free(w->fm0), free(w->fm1), free(w->seedstamp), free(w->seeds), free(w->dirty);
+    free(w->gsched), free(w->pfstamp), free(w->pfslot), free(w->dstamp), free(w->ffdone), free(w->ffchk);
+    free(w->dm0), free(w->dm1), free(w->pstamp), free(w->pochk), free(w->pm0), free(w->pm1);
+    for (int l = 0; w->bucket && l <= n->maxlevel; l++)
+        free(w->bucket[l]);
+    free(w->bucket), free(w->bcnt);
+    free(w->arena[0]), free(w->arena[1]);
+    for (int k = 0; k < 64; k++)
+        free(w->lbuf[k]);
+}
+
+/* Set up the T workers (the level histogram sizes their buckets); 0 or an error. */
+static int workers_init(shared *sh, worker *ws, int ninst, int T, sf_err *err)
 {
     const sf_net *n = sh->n;
-    const sf_flist *fl = sh->fl;
-    sf_fsim_result *r = sh->r;
-    atomic_store(&sh->detected, 0);
-    worker *ws = calloc((size_t)T, sizeof *ws);
-    pthread_t *th = calloc((size_t)T, sizeof *th);
-    int rc = 0;
-    if (!ws || !th) {
-        rc = sf_err_set(err, "fault simulation: out of memory");
-        goto out;
-    }
-    size_t NN = (size_t)n->nnets, NG = (size_t)n->ngates + 1, NF = (size_t)n->nffs + 1, NP = (size_t)n->npo + 1;
     int *lvl_count = calloc((size_t)n->maxlevel + 2, sizeof *lvl_count);
-    if (!lvl_count) {
-        rc = sf_err_set(err, "fault simulation: out of memory");
-        goto out;
-    }
+    if (!lvl_count)
+        return sf_err_set(err, "fault simulation: out of memory");
     for (int g = 0; g < n->ngates; g++)
         lvl_count[n->gate[g].level]++;
-    for (int t = 0; t < T; t++) {
-        worker *w = &ws[t];
-        w->sh = sh;
-        w->tid = t;
-        w->faults = malloc(((size_t)ninst + 1) * sizeof(int));
-        w->inst = malloc(((size_t)ninst + 1) * sizeof(int));
-        if (!w->faults || !w->inst) {
+    int rc = 0;
+    for (int t = 0; t < T && !rc; t++)
+        if (worker_init(&ws[t], sh, t, ninst, T, lvl_count))
             rc = sf_err_set(err, "fault simulation: out of memory");
-            break;
-        }
-        /* blocks of 64 faults by turns: neighbours (similar cones) stay together */
-        for (int i = 0; i < ninst; i++)
-            if ((i / 64) % T == t) {
-                w->inst[w->nf] = i;
-                w->faults[w->nf++] = sh->ifault[i];
-            }
-        w->fnet = malloc(((size_t)w->nf + 1) * sizeof(int));
-        w->fsa = malloc((size_t)w->nf + 1);
-        w->dead = calloc((size_t)w->nf + 1, 1);
-        w->doff = calloc((size_t)w->nf + 1, sizeof(int));
-        w->dcnt = calloc((size_t)w->nf + 1, sizeof(int));
-        w->gz = calloc(NN, 1);
-        w->go = calloc(NN, 1);
-        w->sz = calloc(NF, 1);
-        w->so = calloc(NF, 1);
-        w->fz = malloc(NN * 8);
-        w->fo = malloc(NN * 8);
-        w->nstamp = calloc(NN, sizeof(int));
-        w->fstamp = calloc(NN, sizeof(int));
-        w->fm0 = malloc(NN * 8);
-        w->fm1 = malloc(NN * 8);
-        w->seedstamp = calloc(NN, sizeof(int));
-        w->seeds = malloc(NN * sizeof(int));
-        w->dirty = malloc(NN * sizeof(int));
-        w->gsched = calloc(NG, sizeof(int));
-        w->pfstamp = calloc(NG, sizeof(int));
-        w->pfslot = calloc(NG, sizeof(int));
-        w->dstamp = calloc(NF, sizeof(int));
-        w->ffdone = calloc(NF, sizeof(int));
-        w->ffchk = malloc(2 * NF * sizeof(int));
-        w->dm0 = malloc(NF * 8);
-        w->dm1 = malloc(NF * 8);
-        w->pstamp = calloc(NP, sizeof(int));
-        w->pochk = malloc(NP * sizeof(int));
-        w->pm0 = malloc(NP * 8);
-        w->pm1 = malloc(NP * 8);
-        w->bucket = calloc((size_t)n->maxlevel + 2, sizeof(int *));
-        w->bcnt = calloc((size_t)n->maxlevel + 2, sizeof(int));
-        int ok = w->faults && w->fnet && w->fsa && w->dead && w->doff && w->dcnt && w->gz && w->go && w->sz &&
-                 w->so && w->fz && w->fo && w->nstamp && w->fstamp && w->fm0 && w->fm1 && w->seedstamp &&
-                 w->seeds && w->dirty && w->gsched && w->pfstamp && w->pfslot && w->dstamp && w->ffdone &&
-                 w->ffchk && w->dm0 && w->dm1 && w->pstamp && w->pochk && w->pm0 && w->pm1 &&
-                 w->bucket && w->bcnt;
-        for (int l = 1; ok && l <= n->maxlevel; l++)
-            ok = (w->bucket[l] = malloc(((size_t)lvl_count[l] + 1) * sizeof(int))) != NULL;
-        if (!ok) {
-            rc = sf_err_set(err, "fault simulation: out of memory");
-            break;
-        }
-        for (int i = 0; i < w->nf; i++) {
-            w->fnet[i] = fl->f[w->faults[i]].net;
-            w->fsa[i] = fl->f[w->faults[i]].sa;
-        }
-        /* the instances' power-up values: their flip-flop differences in cycle 0 */
-        size_t ni = 0;
-        for (int i = 0; i < w->nf; i++)
-            ni += sh->icnt ? (size_t)sh->icnt[w->inst[i]] : 0;
-        if (ni) {
-            w->arena[0] = malloc(ni * sizeof(uint32_t));
-            w->acap[0] = ni;
-            if (!w->arena[0]) {
-                rc = sf_err_set(err, "fault simulation: out of memory");
-                break;
-            }
-            for (int i = 0; i < w->nf; i++) {
-                int ii = w->inst[i];
-                w->doff[i] = (int)w->alen[0];
-                w->dcnt[i] = sh->icnt[ii];
-                memcpy(w->arena[0] + w->alen[0], sh->iarena + sh->ioff[ii], (size_t)sh->icnt[ii] * sizeof(uint32_t));
-                w->alen[0] += (size_t)sh->icnt[ii];
-            }
-        }
-        /* constants; undriven nets and the flip-flops start X (z = o = 0) */
-        w->gz[SF_NET_C0] = 1;
-        w->go[SF_NET_C1] = 1;
-    }
     free(lvl_count);
-    if (rc)
-        goto out;
+    return rc;
+}
+
+/* Run workers 1 .. T-1 on threads and worker 0 on this one; the last thread started. */
+static int workers_run(shared *sh, worker *ws, pthread_t *th, int T)
+{
     int started = 0;
     for (int t = 1; t < T; t++) {
         if (pthread_create(&th[t], NULL, work, &ws[t]))
@@ -581,6 +652,15 @@ static int run_pass(shared *sh, int ninst, int T, sf_err *err)
         pthread_join(th[t], NULL);
     if (sh->progress)
         fprintf(stderr, "\r%*s\r", 70, "");
+    return started;
+}
+
+/* The workers' counts into the result, and the first error (started: the last thread
+ * started); 0 or that error. */
+static int workers_collect(shared *sh, const worker *ws, int T, int started, sf_err *err)
+{
+    sf_fsim_result *r = sh->r;
+    int rc = 0;
     for (int t = 0; t < T; t++) {
         if (ws[t].oom && !rc)
             rc = sf_err_set(err, "fault simulation: out of memory");
@@ -594,21 +674,23 @@ static int run_pass(shared *sh, int ninst, int T, sf_err *err)
         r->good_mismatch = ws[0].good_mismatch;
         memcpy(r->first_mismatch, ws[0].first_mismatch, sizeof r->first_mismatch);
     }
-out:
-    for (int t = 0; ws && t < T; t++) {
-        worker *w = &ws[t];
-        free(w->faults), free(w->inst), free(w->fnet), free(w->fsa), free(w->dead), free(w->doff), free(w->dcnt);
-        free(w->gz), free(w->go), free(w->sz), free(w->so), free(w->fz), free(w->fo), free(w->nstamp);
-        free(w->fstamp), free(w->fm0), free(w->fm1), free(w->seedstamp), free(w->seeds), free(w->dirty);
-        free(w->gsched), free(w->pfstamp), free(w->pfslot), free(w->dstamp), free(w->ffdone), free(w->ffchk);
-        free(w->dm0), free(w->dm1), free(w->pstamp), free(w->pochk), free(w->pm0), free(w->pm1);
-        for (int l = 0; w->bucket && l <= n->maxlevel; l++)
-            free(w->bucket[l]);
-        free(w->bucket), free(w->bcnt);
-        free(w->arena[0]), free(w->arena[1]);
-        for (int k = 0; k < 64; k++)
-            free(w->lbuf[k]);
-    }
+    return rc;
+}
+
+static int run_pass(shared *sh, int ninst, int T, sf_err *err)
+{
+    atomic_store(&sh->detected, 0);
+    worker *ws = calloc((size_t)T, sizeof *ws);
+    pthread_t *th = calloc((size_t)T, sizeof *th);
+    int rc;
+    if (!ws || !th)
+        rc = sf_err_set(err, "fault simulation: out of memory");
+    else
+        rc = workers_init(sh, ws, ninst, T, err);
+    if (!rc)
+        rc = workers_collect(sh, ws, T, workers_run(sh, ws, th, T), err);
+    for (int t = 0; ws && t < T; t++)
+        worker_free(&ws[t], sh->n);
     free(ws);
     free(th);
     return rc;
@@ -621,112 +703,100 @@ out:
  * that leaves a memory bit holding its power-up value is caught by two reads that expect
  * different values, which no single three-valued run can show. */
 #define SPLIT_MAX 2
-static int split_pass(shared *sh, const int *which, int nwhich, int T, sf_err *err)
+
+/* The instances of the case split: instance i is fault ifault[i] with the power-up values
+ * iarena[ioff[i] .. + icnt[i]]; n of cap in use. */
+typedef struct split_set {
+    int *ifault, *ioff, *icnt;
+    uint32_t *iarena;
+    int n, cap;
+} split_set;
+
+/* Room for one more instance; 0, or -1 when out of memory (what was grown is kept). */
+static int split_set_grow(split_set *s)
 {
-    const sf_net *n = sh->n;
-    const sf_flist *fl = sh->fl;
-    sf_fsim_result *r = sh->r;
-    int cap = 1024, ninst = 0, rc = 0;
-    int *ifault = malloc((size_t)cap * sizeof *ifault), *ioff = malloc((size_t)cap * sizeof *ioff);
-    int *icnt = malloc((size_t)cap * sizeof *icnt);
-    uint32_t *iarena = malloc((size_t)cap * SPLIT_MAX * sizeof *iarena);
-    int *queue = malloc((size_t)n->nnets * sizeof *queue), *seen = calloc((size_t)n->nnets, sizeof *seen);
-    if (!ifault || !ioff || !icnt || !iarena || !queue || !seen) {
-        rc = sf_err_set(err, "fault simulation: out of memory");
-        goto out;
+    if (s->n < s->cap)
+        return 0;
+    s->cap *= 2;
+    int cap = s->cap;
+    int *p1 = realloc(s->ifault, (size_t)cap * sizeof *s->ifault), *p2 = realloc(s->ioff, (size_t)cap * sizeof *s->ioff);
+    int *p3 = realloc(s->icnt, (size_t)cap * sizeof *s->icnt);
+    uint32_t *p4 = realloc(s->iarena, (size_t)cap * SPLIT_MAX * sizeof *s->iarena);
+    if (p1)
+        s->ifault = p1;
+    if (p2)
+        s->ioff = p2;
+    if (p3)
+        s->icnt = p3;
+    if (p4)
+        s->iarena = p4;
+    return p1 && p2 && p3 && p4 ? 0 : -1;
+}
+
+/* The flip-flops in fault F's cone into ffs (SPLIT_MAX + 1 entries): their number, or 0
+ * for a fault at a chip output; over SPLIT_MAX when the cone holds more. queue and seen
+ * (stamped stamp) are per-net scratch. */
+static int split_cone(const sf_net *n, const sf_fault *F, int *queue, int *seen, int stamp, int *ffs)
+{
+    int nff = 0, qn = 0;
+    if (F->kind == SF_F_STEM) {
+        queue[qn++] = F->net;
+    } else {
+        sf_reader rd = n->rd[F->rd];
+        if (rd.kind == SF_RD_GATE)
+            queue[qn++] = n->gate[rd.idx].out;
+        else if (rd.kind == SF_RD_FF)
+            ffs[nff++] = rd.idx;
+        else
+            return 0;
     }
-    int stamp = 0;
-    for (int i = 0; i < nwhich; i++) {
-        int f = which[i];
-        if (r->det[f] >= 0 || !r->pot[f])
-            continue;
-        const sf_fault *F = &fl->f[f];
-        int ffs[SPLIT_MAX + 1], nff = 0, qn = 0;
-        stamp++;
-        if (F->kind == SF_F_STEM) {
-            queue[qn++] = F->net;
-        } else {
-            sf_reader rd = n->rd[F->rd];
-            if (rd.kind == SF_RD_GATE)
-                queue[qn++] = n->gate[rd.idx].out;
-            else if (rd.kind == SF_RD_FF)
-                ffs[nff++] = rd.idx;
-            else
-                continue;
-        }
-        for (int q = 0; q < qn && nff <= SPLIT_MAX && q < 256; q++) {
-            int net = queue[q];
-            for (int j = n->rd_start[net]; j < n->rd_start[net + 1] && nff <= SPLIT_MAX; j++) {
-                sf_reader rd = n->rd[j];
-                if (rd.kind == SF_RD_FF) {
-                    int dup = 0;
-                    for (int k = 0; k < nff; k++)
-                        dup |= ffs[k] == rd.idx;
-                    if (!dup)
-                        ffs[nff++] = rd.idx;
-                } else if (rd.kind == SF_RD_GATE) {
-                    int o = n->gate[rd.idx].out;
-                    if (seen[o] != stamp) {
-                        seen[o] = stamp;
-                        queue[qn++] = o;
-                    }
+    for (int q = 0; q < qn && nff <= SPLIT_MAX && q < 256; q++) {
+        int net = queue[q];
+        for (int j = n->rd_start[net]; j < n->rd_start[net + 1] && nff <= SPLIT_MAX; j++) {
+            sf_reader rd = n->rd[j];
+            if (rd.kind == SF_RD_FF) {
+                int dup = 0;
+                for (int k = 0; k < nff; k++)
+                    dup |= ffs[k] == rd.idx;
+                if (!dup)
+                    ffs[nff++] = rd.idx;
+            } else if (rd.kind == SF_RD_GATE) {
+                int o = n->gate[rd.idx].out;
+                if (seen[o] != stamp) {
+                    seen[o] = stamp;
+                    queue[qn++] = o;
                 }
             }
         }
-        if (nff == 0 || nff > SPLIT_MAX)
-            continue;
-        for (int a = 0; a < (1 << nff); a++) {
-            if (ninst == cap) {
-                cap *= 2;
-                int *p1 = realloc(ifault, (size_t)cap * sizeof *ifault), *p2 = realloc(ioff, (size_t)cap * sizeof *ioff);
-                int *p3 = realloc(icnt, (size_t)cap * sizeof *icnt);
-                uint32_t *p4 = realloc(iarena, (size_t)cap * SPLIT_MAX * sizeof *iarena);
-                if (p1)
-                    ifault = p1;
-                if (p2)
-                    ioff = p2;
-                if (p3)
-                    icnt = p3;
-                if (p4)
-                    iarena = p4;
-                if (!p1 || !p2 || !p3 || !p4) {
-                    rc = sf_err_set(err, "fault simulation: out of memory");
-                    goto out;
-                }
-            }
-            ifault[ninst] = f;
-            ioff[ninst] = ninst * SPLIT_MAX;
-            icnt[ninst] = nff;
-            for (int k = 0; k < nff; k++)
-                iarena[ninst * SPLIT_MAX + k] = (uint32_t)ffs[k] << 2 | ((a >> k & 1) ? 1u : 2u);
-            ninst++;
-        }
     }
-    if (!ninst)
-        goto out;
-    long *idet = malloc((size_t)ninst * sizeof *idet);
-    unsigned char *ipot = calloc((size_t)ninst, 1);
-    if (!idet || !ipot) {
-        free(idet);
-        free(ipot);
-        rc = sf_err_set(err, "fault simulation: out of memory");
-        goto out;
+    return nff;
+}
+
+/* One instance of fault f per assignment of the nff flip-flops ffs; 0 or an error. */
+static int split_add(split_set *s, int f, const int *ffs, int nff, sf_err *err)
+{
+    for (int a = 0; a < (1 << nff); a++) {
+        if (split_set_grow(s))
+            return sf_err_set(err, "fault simulation: out of memory");
+        int i = s->n;
+        s->ifault[i] = f;
+        s->ioff[i] = i * SPLIT_MAX;
+        s->icnt[i] = nff;
+        for (int k = 0; k < nff; k++)
+            s->iarena[i * SPLIT_MAX + k] = (uint32_t)ffs[k] << 2 | ((a >> k & 1) ? 1u : 2u);
+        s->n++;
     }
-    for (int i = 0; i < ninst; i++)
-        idet[i] = -1;
-    sh->ifault = ifault;
-    sh->ioff = ioff;
-    sh->icnt = icnt;
-    sh->iarena = iarena;
-    sh->idet = idet;
-    sh->ipot = ipot;
-    rc = run_pass(sh, ninst, T, err);
-    /* a fault is detected when each of its cases is, by the last case's cycle */
-    for (int i = 0; !rc && i < ninst;) {
-        int f = ifault[i], j = i;
+    return 0;
+}
+
+/* A fault is detected when each of its cases is, by the last case's cycle. */
+static void split_merge(sf_fsim_result *r, const split_set *s, const long *idet)
+{
+    for (int i = 0; i < s->n;) {
+        int f = s->ifault[i], j = i;
         long last = 0;
         int all = 1;
-        while (j < ninst && ifault[j] == f) {
+        while (j < s->n && s->ifault[j] == f) {
             all &= idet[j] >= 0;
             if (idet[j] > last)
                 last = idet[j];
@@ -739,15 +809,65 @@ static int split_pass(shared *sh, const int *which, int nwhich, int T, sf_err *e
         }
         i = j;
     }
+}
+
+/* Simulate the instances of s and merge their cases into the result; 0 or an error. */
+static int split_run(shared *sh, const split_set *s, int T, sf_err *err)
+{
+    long *idet = malloc((size_t)s->n * sizeof *idet);
+    unsigned char *ipot = calloc((size_t)s->n, 1);
+    if (!idet || !ipot) {
+        free(idet);
+        free(ipot);
+        return sf_err_set(err, "fault simulation: out of memory");
+    }
+    for (int i = 0; i < s->n; i++)
+        idet[i] = -1;
+    sh->ifault = s->ifault;
+    sh->ioff = s->ioff;
+    sh->icnt = s->icnt;
+    sh->iarena = s->iarena;
+    sh->idet = idet;
+    sh->ipot = ipot;
+    int rc = run_pass(sh, s->n, T, err);
+    if (!rc)
+        split_merge(sh->r, s, idet);
     free(idet);
     free(ipot);
-out:
+    return rc;
+}
+
+static int split_pass(shared *sh, const int *which, int nwhich, int T, sf_err *err)
+{
+    const sf_net *n = sh->n;
+    const sf_flist *fl = sh->fl;
+    sf_fsim_result *r = sh->r;
+    int rc = 0;
+    split_set s = {.cap = 1024};
+    s.ifault = malloc((size_t)s.cap * sizeof *s.ifault), s.ioff = malloc((size_t)s.cap * sizeof *s.ioff);
+    s.icnt = malloc((size_t)s.cap * sizeof *s.icnt);
+    s.iarena = malloc((size_t)s.cap * SPLIT_MAX * sizeof *s.iarena);
+    int *queue = malloc((size_t)n->nnets * sizeof *queue), *seen = calloc((size_t)n->nnets, sizeof *seen);
+    if (!s.ifault || !s.ioff || !s.icnt || !s.iarena || !queue || !seen)
+        rc = sf_err_set(err, "fault simulation: out of memory");
+    for (int i = 0, stamp = 0; !rc && i < nwhich; i++) {
+        int f = which[i];
+        if (r->det[f] >= 0 || !r->pot[f])
+            continue;
+        int ffs[SPLIT_MAX + 1];
+        int nff = split_cone(n, &fl->f[f], queue, seen, ++stamp, ffs);
+        if (nff == 0 || nff > SPLIT_MAX)
+            continue;
+        rc = split_add(&s, f, ffs, nff, err);
+    }
+    if (!rc && s.n)
+        rc = split_run(sh, &s, T, err);
     sh->ioff = sh->icnt = NULL;
     sh->iarena = NULL;
-    free(ifault);
-    free(ioff);
-    free(icnt);
-    free(iarena);
+    free(s.ifault);
+    free(s.ioff);
+    free(s.icnt);
+    free(s.iarena);
     free(queue);
     free(seen);
     return rc;
