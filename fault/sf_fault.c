@@ -274,25 +274,11 @@ static int blocked_enum(const sf_gate *G, int k, const int8_t *t, int *blocker)
     return 1;
 }
 
-int sf_fault_prove(const sf_net *n, sf_flist *fl, const char *reset, sf_err *err)
+/* The nets v under the states the chip can be in after the first reset cycle (reset pi
+ * rst_pi, or -1: none) from any state: every input X until the states st stop changing
+ * (each step can only turn a known flip-flop into X). */
+static void prove_fixpoint(const sf_net *n, sf_tv *v, sf_tv *st, int rst_pi)
 {
-    int rst_pi = -1;
-    if (reset) {
-        int p = sf_net_in_port(n, reset);
-        if (p < 0 || n->in_port[p].width != 1)
-            return sf_err_set(err, "%s: no one-bit input '%s' (the reset)", n->top, reset);
-        rst_pi = n->in_port[p].first;
-    }
-    sf_tv *v = malloc((size_t)n->nnets * sizeof *v);
-    sf_tv *st = malloc(((size_t)n->nffs + 1) * sizeof *st);
-    fl->tern = malloc((size_t)n->nnets * sizeof *fl->tern);
-    uint8_t *obs = calloc((size_t)n->nnets, 1);
-    if (!v || !st || !fl->tern || !obs) {
-        free(v);
-        free(st);
-        free(obs);
-        return sf_err_set(err, "fault analysis: out of memory");
-    }
     const sf_tv X = {0, 0}, C0 = {1, 0}, C1 = {0, 1};
     for (int i = 0; i < n->nnets; i++)
         v[i] = X;
@@ -300,8 +286,6 @@ int sf_fault_prove(const sf_net *n, sf_flist *fl, const char *reset, sf_err *err
     v[SF_NET_C1] = C1;
     for (int f = 0; f < n->nffs; f++)
         st[f] = X;
-    /* the first reset cycle from any state; then every input X until the states stop
-     * changing (each step can only turn a known flip-flop into X) */
     for (int it = 0;; it++) {
         for (int f = 0; f < n->nffs; f++)
             v[n->ff[f].q] = st[f];
@@ -327,12 +311,12 @@ int sf_fault_prove(const sf_net *n, sf_flist *fl, const char *reset, sf_err *err
         if (!changed || it > n->nffs + 2)
             break;
     }
-    /* v now holds the nets under the fixpoint states with every input X */
-    for (int i = 0; i < n->nnets; i++)
-        fl->tern[i] = tern_of(v[i]);
-    int8_t *t = fl->tern;
-    /* observability: backwards from the outputs through unblocked pins, and through
-     * flip-flops, to a fixpoint */
+}
+
+/* Observability obs[net]: backwards from the outputs through pins not blocked by the
+ * constants t, and through flip-flops, to a fixpoint. */
+static void prove_observable(const sf_net *n, const int8_t *t, uint8_t *obs)
+{
     for (int p = 0; p < n->npo; p++)
         obs[n->po_net[p]] = 1;
     for (int changed = 1; changed;) {
@@ -351,44 +335,50 @@ int sf_fault_prove(const sf_net *n, sf_flist *fl, const char *reset, sf_err *err
             if (obs[n->ff[f].q] && !obs[n->ff[f].d])
                 obs[n->ff[f].d] = 1, changed = 1;
     }
-    /* each fault */
-    for (int i = 0; i < fl->n; i++) {
-        sf_fault *F = &fl->f[i];
-        int net = F->net;
-        F->why = SF_WHY_NONE;
-        if (net <= SF_NET_CX || n->drv_kind[net] == SF_DRV_CONST) {
-            int c = net == SF_NET_C0 ? 0 : net == SF_NET_C1 ? 1 : -1;
-            if (c == F->sa)
-                F->why = SF_WHY_TIED;
-            continue;
-        }
-        if (t[net] == F->sa) {
-            F->why = SF_WHY_CONST;
-            continue;
-        }
-        if (t[net] >= 0)
-            continue; /* a constant flipped: not claimed */
-        if (F->kind == SF_F_STEM) {
-            if (!obs[net])
-                F->why = SF_WHY_UNOBS;
-            continue;
-        }
-        sf_reader r = n->rd[F->rd];
-        if (r.kind == SF_RD_GATE) {
-            const sf_gate *G = &n->gate[r.idx];
-            int b;
-            if (blocked_enum(G, r.pin, t, &b)) {
-                F->why = SF_WHY_BLOCKED;
-                F->blocker = b;
-            } else if (!obs[G->out]) {
-                F->why = SF_WHY_UNOBS;
-            }
-        } else if (r.kind == SF_RD_FF) {
-            if (!obs[n->ff[r.idx].q])
-                F->why = SF_WHY_UNOBS;
-        }
+}
+
+/* Why fault F is untestable (F->why, F->blocker), or SF_WHY_NONE. */
+static void prove_fault(const sf_net *n, const int8_t *t, const uint8_t *obs, sf_fault *F)
+{
+    int net = F->net;
+    F->why = SF_WHY_NONE;
+    if (net <= SF_NET_CX || n->drv_kind[net] == SF_DRV_CONST) {
+        int c = net == SF_NET_C0 ? 0 : net == SF_NET_C1 ? 1 : -1;
+        if (c == F->sa)
+            F->why = SF_WHY_TIED;
+        return;
     }
-    /* a class is proven when one of its members is (they are one machine) */
+    if (t[net] == F->sa) {
+        F->why = SF_WHY_CONST;
+        return;
+    }
+    if (t[net] >= 0)
+        return; /* a constant flipped: not claimed */
+    if (F->kind == SF_F_STEM) {
+        if (!obs[net])
+            F->why = SF_WHY_UNOBS;
+        return;
+    }
+    sf_reader r = n->rd[F->rd];
+    if (r.kind == SF_RD_GATE) {
+        const sf_gate *G = &n->gate[r.idx];
+        int b;
+        if (blocked_enum(G, r.pin, t, &b)) {
+            F->why = SF_WHY_BLOCKED;
+            F->blocker = b;
+        } else if (!obs[G->out]) {
+            F->why = SF_WHY_UNOBS;
+        }
+    } else if (r.kind == SF_RD_FF) {
+        if (!obs[n->ff[r.idx].q])
+            F->why = SF_WHY_UNOBS;
+    }
+}
+
+/* A class is proven when one of its members is (they are one machine); the number of
+ * classes proven. */
+static int prove_classes(sf_flist *fl)
+{
     for (int i = 0; i < fl->n; i++)
         if (fl->f[i].why != SF_WHY_NONE && fl->f[fl->f[i].rep].why == SF_WHY_NONE) {
             fl->f[fl->f[i].rep].why = fl->f[i].why;
@@ -397,6 +387,36 @@ int sf_fault_prove(const sf_net *n, sf_flist *fl, const char *reset, sf_err *err
     int proven = 0;
     for (int c = 0; c < fl->nclass; c++)
         proven += fl->f[fl->cls[c]].why != SF_WHY_NONE;
+    return proven;
+}
+
+int sf_fault_prove(const sf_net *n, sf_flist *fl, const char *reset, sf_err *err)
+{
+    int rst_pi = -1;
+    if (reset) {
+        int p = sf_net_in_port(n, reset);
+        if (p < 0 || n->in_port[p].width != 1)
+            return sf_err_set(err, "%s: no one-bit input '%s' (the reset)", n->top, reset);
+        rst_pi = n->in_port[p].first;
+    }
+    sf_tv *v = malloc((size_t)n->nnets * sizeof *v);
+    sf_tv *st = malloc(((size_t)n->nffs + 1) * sizeof *st);
+    fl->tern = malloc((size_t)n->nnets * sizeof *fl->tern);
+    uint8_t *obs = calloc((size_t)n->nnets, 1);
+    if (!v || !st || !fl->tern || !obs) {
+        free(v);
+        free(st);
+        free(obs);
+        return sf_err_set(err, "fault analysis: out of memory");
+    }
+    prove_fixpoint(n, v, st, rst_pi);
+    /* v now holds the nets under the fixpoint states with every input X */
+    for (int i = 0; i < n->nnets; i++)
+        fl->tern[i] = tern_of(v[i]);
+    prove_observable(n, fl->tern, obs);
+    for (int i = 0; i < fl->n; i++)
+        prove_fault(n, fl->tern, obs, &fl->f[i]);
+    int proven = prove_classes(fl);
     free(v);
     free(st);
     free(obs);
