@@ -719,7 +719,8 @@ static int split_set_grow(split_set *s)
         return 0;
     s->cap *= 2;
     int cap = s->cap;
-    int *p1 = realloc(s->ifault, (size_t)cap * sizeof *s->ifault), *p2 = realloc(s->ioff, (size_t)cap * sizeof *s->ioff);
+    int *p1 = realloc(s->ifault, (size_t)cap * sizeof *s->ifault);
+    int *p2 = realloc(s->ioff, (size_t)cap * sizeof *s->ioff);
     int *p3 = realloc(s->icnt, (size_t)cap * sizeof *s->icnt);
     uint32_t *p4 = realloc(s->iarena, (size_t)cap * SPLIT_MAX * sizeof *s->iarena);
     if (p1)
