@@ -167,6 +167,252 @@ static const char *base(const char *dir, char *buf, size_t len)
     return buf;
 }
 
+/* What grading a set needs: the netlist, its faults (proven untestable: proven), the
+ * --faults selection want and the classes simulated, which[0 .. nwhich-1]. */
+typedef struct grading {
+    const sf_net *n;
+    const sf_flist *fl;
+    const unsigned char *want;
+    const int *which;
+    int nwhich, proven;
+} grading;
+
+/* One set's outcome: its name, the simulation's result, and the counts of its line. */
+typedef struct graded {
+    const char *name;
+    sf_fsim_result r;
+    long det, pot;
+    int testable;
+    double cov;
+} graded;
+
+/* SET.summary: the set's counts, one "key value" a line; 0, or -1 with the error set. */
+static int write_summary(const grading *g, const graded *s, const char *path, sf_err *err)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return sf_err_set(err, "%s: cannot write", path);
+    const sf_fsim_result *r = &s->r;
+    fprintf(f, "set %s\ncycles %ld\nfaults %d\nclasses %d\nuntestable %d\ngraded %d\ndetected %ld\n"
+            "split_detected %ld\nx_at_output %ld\ncoverage %.4f\ngood_bits %ld\ngood_mismatch %ld\nseconds %.3f\n"
+            "gate_evals %lld\nfault_cycles %lld\nthreads %d\n",
+            s->name, r->cycles, g->fl->n, g->fl->nclass, g->proven, g->nwhich, s->det, r->split_detected, s->pot,
+            s->cov, r->good_bits, r->good_mismatch, r->seconds, r->gate_evals, r->fault_cycles, threads);
+    fclose(f);
+    return 0;
+}
+
+/* Class i's status in SET.faults and its first detecting cycle (-1: none). */
+static const char *fault_status(const grading *g, const sf_fsim_result *r, int i, long *cyc)
+{
+    const sf_fault *F = &g->fl->f[i];
+    *cyc = -1;
+    if (F->why)
+        return "untestable";
+    if (only && !g->want[i])
+        return "-";
+    if (r->det[i] >= 0) {
+        *cyc = r->det[i];
+        return "detected";
+    }
+    return r->pot[i] ? "x" : "undetected";
+}
+
+/* Class i's reason in SET.faults: why it is untestable, or that the case split found it. */
+static void fault_reason(const grading *g, const sf_fsim_result *r, int i, char *why, size_t len)
+{
+    const sf_flist *fl = g->fl;
+    why[0] = '\0';
+    if (fl->f[i].why == SF_WHY_BLOCKED && fl->f[i].blocker >= 0)
+        snprintf(why, len, "%s (%s = %d)", sf_fault_why(fl->f[i].why), sf_net_name(g->n, fl->f[i].blocker),
+                 fl->tern[fl->f[i].blocker]);
+    else if (fl->f[i].why)
+        snprintf(why, len, "%s", sf_fault_why(fl->f[i].why));
+    else if (r->split[i] && r->det[i] >= 0)
+        snprintf(why, len, "by the power-up case split");
+}
+
+/* SET.faults: every class, its members, status, cycle, signal, name and reason; 0, or -1
+ * with the error set. */
+static int write_faults(const grading *g, const graded *s, const char *path, sf_err *err)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return sf_err_set(err, "%s: cannot write", path);
+    const sf_flist *fl = g->fl;
+    fprintf(f, "# class\tmembers\tstatus\tcycle\tsignal\tname\treason\n");
+    int *members = calloc((size_t)fl->n + 1, sizeof *members);
+    for (int i = 0; members && i < fl->n; i++)
+        members[fl->f[i].rep]++;
+    char b1[800], b2[800], why[900];
+    for (int c = 0; c < fl->nclass; c++) {
+        int i = fl->cls[c];
+        long cyc;
+        const char *st = fault_status(g, &s->r, i, &cyc);
+        fault_reason(g, &s->r, i, why, sizeof why);
+        fprintf(f, "%d\t%d\t%s\t%ld\t%s\t%s\t%s\n", i, members ? members[i] : 1, st, cyc,
+                sf_fault_signal(g->n, fl, i, b1, sizeof b1), sf_fault_name(g->n, fl, i, b2, sizeof b2), why);
+    }
+    free(members);
+    fclose(f);
+    return 0;
+}
+
+/* SET.curve: classes detected and coverage by cycle (the cycles that detect, every 64th
+ * and the last); 0, or -1 with the error set. */
+static int write_curve(const grading *g, const graded *s, const char *path, sf_err *err)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return sf_err_set(err, "%s: cannot write", path);
+    const sf_fsim_result *r = &s->r;
+    long *per = calloc((size_t)r->cycles + 1, sizeof *per);
+    for (int i = 0; per && i < g->nwhich; i++)
+        if (r->det[g->which[i]] >= 0)
+            per[r->det[g->which[i]]]++;
+    fprintf(f, "# cycle\tdetected\tcoverage_percent\n");
+    long acc = 0;
+    for (long c = 0; per && c < r->cycles; c++) {
+        acc += per[c];
+        if (per[c] || c == r->cycles - 1 || c % 64 == 0)
+            fprintf(f, "%ld\t%ld\t%.4f\n", c + 1, acc, s->testable ? 100.0 * (double)acc / s->testable : 100.0);
+    }
+    free(per);
+    fclose(f);
+    return 0;
+}
+
+/* --out: OUTDIR/SET.summary, .faults and .curve; 0, or the exit status of the failures
+ * (each reported on a line). */
+static int write_outputs(const grading *g, const graded *s)
+{
+    static const char *const ext[3] = {"summary", "faults", "curve"};
+    int (*const writer[3])(const grading *, const graded *, const char *, sf_err *) = {write_summary, write_faults,
+                                                                                       write_curve};
+    int rc = 0;
+    for (int k = 0; k < 3; k++) {
+        char path[4096];
+        sf_err err;
+        snprintf(path, sizeof path, "%s/%s.%s", outdir, s->name, ext[k]);
+        if (writer[k](g, s, path, &err))
+            rc = sf_opt_fail(&cmd, &err);
+    }
+    return rc;
+}
+
+/* The set's line (and, on a good-machine mismatch, where it differs first). */
+static void print_line(const grading *g, const graded *s, const char *set)
+{
+    const sf_fsim_result *r = &s->r;
+    printf("%s: %ld cycles, %d faults, %d classes, %d untestable, %ld of %d detected (%.2f%%; %ld by the "
+           "power-up split), %ld undetected (%ld reach an output as X); good machine: %ld bits compared, %ld "
+           "mismatches; %.1f s\n",
+           set, r->cycles, g->fl->n, only ? g->nwhich : g->fl->nclass, only ? 0 : g->proven, s->det, s->testable,
+           s->cov, r->split_detected, (long)s->testable - s->det, s->pot, r->good_bits, r->good_mismatch, r->seconds);
+    if (r->good_mismatch)
+        printf("%s: the good machine differs from exp.hex first at %s\n", set, r->first_mismatch);
+}
+
+/* The classes detected and those that reach an output as X, and the coverage. */
+static void count_set(const grading *g, graded *s)
+{
+    s->det = s->pot = 0;
+    for (int i = 0; i < g->nwhich; i++) {
+        s->det += s->r.det[g->which[i]] >= 0;
+        s->pot += s->r.det[g->which[i]] < 0 && s->r.pot[g->which[i]];
+    }
+    s->testable = only ? g->nwhich : g->fl->nclass - g->proven;
+    s->cov = s->testable ? 100.0 * (double)s->det / s->testable : 100.0;
+}
+
+/* Grade the simulated set vs (directory set): its line, the good machine's check, the
+ * --out files; 0 or the exit status. */
+static int grade_sim(const grading *g, const sf_vec_set *vs, const char *set, const char *name)
+{
+    sf_err err;
+    sf_fsim_opts o = {threads, no_progress || quiet || !isatty(2) ? NULL : name, !no_split};
+    graded s = {.name = name};
+    if (sf_fsim_run(g->n, g->fl, g->which, g->nwhich, vs, &o, &s.r, &err))
+        return sf_opt_fail(&cmd, &err);
+    count_set(g, &s);
+    if (!quiet)
+        print_line(g, &s, set);
+    int rc = 0;
+    if (s.r.good_mismatch) {
+        sf_err_set(&err, "%s: the netlist does not reproduce exp.hex (%ld bits; first: %s)", set, s.r.good_mismatch,
+                   s.r.first_mismatch);
+        rc = sf_opt_fail(&cmd, &err);
+    }
+    if (outdir && write_outputs(g, &s))
+        rc = SF_EXIT_FAIL;
+    sf_fsim_result_free(&s.r);
+    return rc;
+}
+
+/* Load and grade one vector set (a tree set is skipped); 0 or the exit status. */
+static int grade_set(const grading *g, const char *set)
+{
+    sf_err err;
+    sf_vec_set vs;
+    if (sf_vec_load(set, &vs, &err))
+        return sf_opt_fail(&cmd, &err);
+    char name[256];
+    base(set, name, sizeof name);
+    int rc = 0;
+    if (vs.info.tree) {
+        if (!quiet)
+            printf("%s: a tree set, skipped (the netlist is one chip)\n", set);
+    } else {
+        rc = grade_sim(g, &vs, set, name);
+    }
+    sf_vec_free(&vs);
+    return rc;
+}
+
+/* The classes to simulate: not proven untestable, and with --faults among want (read
+ * from it); 0, or -1 with the error set. */
+static int select_faults(const sf_flist *fl, unsigned char *want, int *which, int *nwhich, sf_err *err)
+{
+    if (only && read_only(fl, want, err))
+        return -1;
+    *nwhich = 0;
+    for (int c = 0; c < fl->nclass; c++) {
+        int i = fl->cls[c];
+        if (fl->f[i].why == SF_WHY_NONE && (!only || want[i]))
+            which[(*nwhich)++] = i;
+    }
+    return 0;
+}
+
+/* After the fault list and its proofs: --list, the selection, then --inject or the
+ * grading of every set; the exit status. */
+static int run(const sf_net *n, const sf_flist *fl, int proven, const char **args, int nargs)
+{
+    sf_err err;
+    if (list_out && write_list(n, fl, &err))
+        return sf_opt_fail(&cmd, &err);
+    unsigned char *want = calloc((size_t)fl->n + 1, 1);
+    int *which = malloc(((size_t)fl->nclass + 1) * sizeof *which), nwhich = 0, rc = 0;
+    if (!want || !which) {
+        sf_err_set(&err, "out of memory");
+        rc = sf_opt_fail(&cmd, &err);
+    } else if (select_faults(fl, want, which, &nwhich, &err)) {
+        rc = sf_opt_fail(&cmd, &err);
+    } else if (inject) {
+        rc = do_inject(n, fl, &err) ? sf_opt_fail(&cmd, &err) : 0;
+    } else {
+        grading g = {n, fl, want, which, nwhich, proven};
+        for (int a = 0; a < nargs; a++) {
+            int r = grade_set(&g, args[a]);
+            if (r)
+                rc = r;
+        }
+    }
+    free(want);
+    free(which);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     const char *args[argc > 0 ? argc : 1];
@@ -189,154 +435,10 @@ int main(int argc, char **argv)
         return sf_opt_fail(&cmd, &err);
     }
     int proven = sf_fault_prove(&n, &fl, strcmp(reset, "none") ? reset : NULL, &err);
-    if (proven < 0) {
+    if (proven < 0)
         rc = sf_opt_fail(&cmd, &err);
-        goto done;
-    }
-    if (list_out && write_list(&n, &fl, &err)) {
-        rc = sf_opt_fail(&cmd, &err);
-        goto done;
-    }
-    unsigned char *want = calloc((size_t)fl.n + 1, 1);
-    int *which = malloc(((size_t)fl.nclass + 1) * sizeof *which), nwhich = 0;
-    if (!want || !which) {
-        free(want);
-        free(which);
-        sf_err_set(&err, "out of memory");
-        rc = sf_opt_fail(&cmd, &err);
-        goto done;
-    }
-    if (only && read_only(&fl, want, &err)) {
-        rc = sf_opt_fail(&cmd, &err);
-        free(want);
-        free(which);
-        goto done;
-    }
-    for (int c = 0; c < fl.nclass; c++) {
-        int i = fl.cls[c];
-        if (fl.f[i].why == SF_WHY_NONE && (!only || want[i]))
-            which[nwhich++] = i;
-    }
-    if (inject) {
-        rc = do_inject(&n, &fl, &err) ? sf_opt_fail(&cmd, &err) : 0;
-        free(want);
-        free(which);
-        goto done;
-    }
-    for (int a = 0; a < nargs; a++) {
-        sf_vec_set vs;
-        if (sf_vec_load(args[a], &vs, &err)) {
-            rc = sf_opt_fail(&cmd, &err);
-            continue;
-        }
-        char name[256];
-        base(args[a], name, sizeof name);
-        if (vs.info.tree) {
-            if (!quiet)
-                printf("%s: a tree set, skipped (the netlist is one chip)\n", args[a]);
-            sf_vec_free(&vs);
-            continue;
-        }
-        sf_fsim_opts o = {threads, no_progress || quiet || !isatty(2) ? NULL : name, !no_split};
-        sf_fsim_result r;
-        if (sf_fsim_run(&n, &fl, which, nwhich, &vs, &o, &r, &err)) {
-            rc = sf_opt_fail(&cmd, &err);
-            sf_vec_free(&vs);
-            continue;
-        }
-        long det = 0, pot = 0;
-        for (int i = 0; i < nwhich; i++) {
-            det += r.det[which[i]] >= 0;
-            pot += r.det[which[i]] < 0 && r.pot[which[i]];
-        }
-        int testable = only ? nwhich : fl.nclass - proven;
-        double cov = testable ? 100.0 * (double)det / testable : 100.0;
-        if (!quiet) {
-            printf("%s: %ld cycles, %d faults, %d classes, %d untestable, %ld of %d detected (%.2f%%; %ld by the "
-                   "power-up split), %ld undetected (%ld reach an output as X); good machine: %ld bits compared, %ld "
-                   "mismatches; %.1f s\n",
-                   args[a], r.cycles, fl.n, only ? nwhich : fl.nclass, only ? 0 : proven, det, testable, cov,
-                   r.split_detected, (long)testable - det, pot, r.good_bits, r.good_mismatch, r.seconds);
-            if (r.good_mismatch)
-                printf("%s: the good machine differs from exp.hex first at %s\n", args[a], r.first_mismatch);
-        }
-        if (r.good_mismatch) {
-            sf_err_set(&err, "%s: the netlist does not reproduce exp.hex (%ld bits; first: %s)", args[a],
-                       r.good_mismatch, r.first_mismatch);
-            rc = sf_opt_fail(&cmd, &err);
-        }
-        if (outdir) {
-            char path[4096], b1[800], b2[800];
-            snprintf(path, sizeof path, "%s/%s.summary", outdir, name);
-            FILE *f = fopen(path, "w");
-            if (!f) {
-                sf_err_set(&err, "%s: cannot write", path);
-                rc = sf_opt_fail(&cmd, &err);
-            } else {
-                fprintf(f, "set %s\ncycles %ld\nfaults %d\nclasses %d\nuntestable %d\ngraded %d\ndetected %ld\n"
-                        "split_detected %ld\nx_at_output %ld\ncoverage %.4f\ngood_bits %ld\ngood_mismatch %ld\nseconds %.3f\n"
-                        "gate_evals %lld\nfault_cycles %lld\nthreads %d\n",
-                        name, r.cycles, fl.n, fl.nclass, proven, nwhich, det, r.split_detected, pot, cov, r.good_bits, r.good_mismatch,
-                        r.seconds, r.gate_evals, r.fault_cycles, threads);
-                fclose(f);
-            }
-            snprintf(path, sizeof path, "%s/%s.faults", outdir, name);
-            f = fopen(path, "w");
-            if (f) {
-                fprintf(f, "# class\tmembers\tstatus\tcycle\tsignal\tname\treason\n");
-                int *members = calloc((size_t)fl.n + 1, sizeof *members);
-                for (int i = 0; members && i < fl.n; i++)
-                    members[fl.f[i].rep]++;
-                for (int c = 0; c < fl.nclass; c++) {
-                    int i = fl.cls[c];
-                    const char *st;
-                    long cyc = -1;
-                    if (fl.f[i].why)
-                        st = "untestable";
-                    else if (only && !want[i])
-                        st = "-";
-                    else if (r.det[i] >= 0)
-                        st = "detected", cyc = r.det[i];
-                    else
-                        st = r.pot[i] ? "x" : "undetected";
-                    char why[900] = "";
-                    if (fl.f[i].why == SF_WHY_BLOCKED && fl.f[i].blocker >= 0)
-                        snprintf(why, sizeof why, "%s (%s = %d)", sf_fault_why(fl.f[i].why),
-                                 sf_net_name(&n, fl.f[i].blocker), fl.tern[fl.f[i].blocker]);
-                    else if (fl.f[i].why)
-                        snprintf(why, sizeof why, "%s", sf_fault_why(fl.f[i].why));
-                    else if (r.split[i] && r.det[i] >= 0)
-                        snprintf(why, sizeof why, "by the power-up case split");
-                    fprintf(f, "%d\t%d\t%s\t%ld\t%s\t%s\t%s\n", i, members ? members[i] : 1, st, cyc,
-                            sf_fault_signal(&n, &fl, i, b1, sizeof b1), sf_fault_name(&n, &fl, i, b2, sizeof b2), why);
-                }
-                free(members);
-                fclose(f);
-            }
-            snprintf(path, sizeof path, "%s/%s.curve", outdir, name);
-            f = fopen(path, "w");
-            if (f) {
-                long *per = calloc((size_t)r.cycles + 1, sizeof *per);
-                for (int i = 0; per && i < nwhich; i++)
-                    if (r.det[which[i]] >= 0)
-                        per[r.det[which[i]]]++;
-                fprintf(f, "# cycle\tdetected\tcoverage_percent\n");
-                long acc = 0;
-                for (long c = 0; per && c < r.cycles; c++) {
-                    acc += per[c];
-                    if (per[c] || c == r.cycles - 1 || c % 64 == 0)
-                        fprintf(f, "%ld\t%ld\t%.4f\n", c + 1, acc, testable ? 100.0 * (double)acc / testable : 100.0);
-                }
-                free(per);
-                fclose(f);
-            }
-        }
-        sf_fsim_result_free(&r);
-        sf_vec_free(&vs);
-    }
-    free(want);
-    free(which);
-done:
+    else
+        rc = run(&n, &fl, proven, args, nargs);
     sf_fault_free(&fl);
     sf_net_free(&n);
     return rc;
