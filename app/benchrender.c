@@ -13,9 +13,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
+#include "sf_clock.h"
 #include "sf_file.h"
 #include "sf_opt.h"
 #include "sf_png.h"
@@ -49,22 +49,6 @@ static const sf_cmd cmd = {"benchrender", "[options]",
                            "Benchmark the ray caster: 256^3 synthetic volumes and the CT head into 512x512.\n", opts,
                            0, 0, NULL, NULL};
 
-static double now_ms(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return 1e3 * (double)t.tv_sec + 1e-6 * (double)t.tv_nsec;
-}
-
-/* CPU time of the whole process: with other jobs on the machine the wall clock
- * measures the machine's load as much as the renderer. */
-static double cpu_ms(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return 1e3 * (double)t.tv_sec + 1e-6 * (double)t.tv_nsec;
-}
-
 static int cmp_d(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -96,7 +80,9 @@ static void write_png(const char *dir, const char *name, const sf_fframe *f)
     free(rgb);
 }
 
-/* Time one configuration: the first frame and the median of `repeats` more. */
+/* Time one configuration: the first frame and the median of `repeats` more. CPU time is
+ * the whole process's (sf_process_cpu_ms): with other jobs on the machine the wall clock
+ * measures the machine's load as much as the renderer. */
 static int run(bench_vol *bv, const sf_render_opts *o, const char *label, int repeats, const char *outdir)
 {
     sf_err err;
@@ -108,24 +94,24 @@ static int run(bench_vol *bv, const sf_render_opts *o, const char *label, int re
     sf_camera cam;
     sf_camera_fit(bv->v.dims, bv->v.spacing, bv->dir, bv->up, 0, &cam);
     sf_fframe f;
-    double t0 = cpu_ms();
+    double t0 = sf_process_cpu_ms();
     if (sf_render_block(r, &cam, 0, &f, &err)) {
         fprintf(stderr, "benchrender: %s\n", err.msg);
         sf_renderer_free(r);
         return -1;
     }
-    double first = cpu_ms() - t0; /* CPU time, like cpu_ms: includes the block copy */
+    double first = sf_process_cpu_ms() - t0; /* CPU time, like cpu_ms: includes the block copy */
     if (outdir && strcmp(label, "default") == 0)
         write_png(outdir, bv->name, &f);
     sf_fframe_free(&f);
     double *ms = calloc((size_t)repeats, sizeof *ms), *cms = calloc((size_t)repeats, sizeof *cms);
     sf_render_stats st;
     for (int i = 0; i < repeats; i++) {
-        t0 = now_ms();
-        double c0 = cpu_ms();
+        t0 = sf_now_ms();
+        double c0 = sf_process_cpu_ms();
         sf_render_block(r, &cam, 0, &f, &err);
-        ms[i] = now_ms() - t0;
-        cms[i] = cpu_ms() - c0;
+        ms[i] = sf_now_ms() - t0;
+        cms[i] = sf_process_cpu_ms() - c0;
         sf_fframe_free(&f);
     }
     sf_renderer_stats(r, &st);
@@ -160,6 +146,138 @@ static void tf_ct(sf_tf *tf)
     sf_tf_add_alpha(tf, 3926, 0.9, NULL);
 }
 
+/* Marschner-Lobb: the default scene's f = 0.5 shell, thicker. */
+static void tf_ml(sf_tf *tf)
+{
+    sf_tf_add_color(tf, 0.0, 0.2, 0.4, 1.0, NULL);
+    sf_tf_add_color(tf, 0.5, 1.0, 0.85, 0.45, NULL);
+    sf_tf_add_color(tf, 1.0, 1.0, 0.2, 0.1, NULL);
+    sf_tf_add_alpha(tf, 0.0, 0.0, NULL);
+    sf_tf_add_alpha(tf, 0.40, 0.0, NULL);
+    sf_tf_add_alpha(tf, 0.50, 0.5, NULL);
+    sf_tf_add_alpha(tf, 0.60, 0.0, NULL);
+    sf_tf_add_alpha(tf, 1.0, 0.0, NULL);
+}
+
+/* Concentric shells: the outer parts of each shell. */
+static void tf_shells(sf_tf *tf)
+{
+    sf_tf_add_color(tf, 0.0, 0.3, 0.5, 1.0, NULL);
+    sf_tf_add_color(tf, 1.0, 1.0, 0.6, 0.3, NULL);
+    sf_tf_add_alpha(tf, 0.0, 0.0, NULL);
+    sf_tf_add_alpha(tf, 0.6, 0.0, NULL);
+    sf_tf_add_alpha(tf, 1.0, 0.08, NULL);
+}
+
+/* Synthetic volume k (0 Marschner-Lobb, 1 shells), size^3, and its transfer function. */
+static int make_synth(bench_vol *b, int k, int size, sf_err *err)
+{
+    int dims[3] = {size, size, size};
+    sf_synth s;
+    sf_synth_defaults(&s, k == 0 ? SF_SYNTH_ML : SF_SYNTH_SHELLS);
+    if (sf_synth_make(&s, dims, &b->v, err))
+        return -1;
+    memset(&b->tf, 0, sizeof b->tf);
+    if (k == 0) {
+        b->what = "Marschner-Lobb, f=0.5 layer";
+        tf_ml(&b->tf);
+    } else {
+        b->what = "4 concentric shells";
+        tf_shells(&b->tf);
+    }
+    return 0;
+}
+
+/* The CT head of data/headsq.nrrd, as stored (k 2) or resampled to size (k 3). */
+static int load_ct(bench_vol *b, int k, const char *data, int size, sf_err *err)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/headsq.nrrd", data);
+    sf_volume ct;
+    if (sf_volume_load(path, &ct, err))
+        return -1;
+    tf_ct(&b->tf);
+    /* Slice 1 is the crown (VTK shows headsq with view-up -z): face-on, from
+     * slightly above. */
+    b->dir[0] = 0.3;
+    b->dir[1] = -1.0;
+    b->dir[2] = -0.15;
+    b->up[2] = -1.0;
+    if (k == 2) {
+        b->v = ct;
+        b->what = "CT head 64x64x93 (3.2,3.2,1.5)";
+        return 0;
+    }
+    if (sf_volume_resample_iso(&ct, size, &b->v, err))
+        return -1;
+    sf_volume_free(&ct);
+    b->what = "CT head resampled";
+    return 0;
+}
+
+/* The volumes of --only (all four by default) into vols; how many, or -1 (reported). */
+static int load_vols(bench_vol *vols)
+{
+    static const double view[3] = {0.6, -0.7, 0.4};
+    const char *names[4] = {"ml", "shells", "ct", "ct256"};
+    int nv = 0;
+    for (int k = 0; k < 4; k++) {
+        if (bo.only && strcmp(bo.only, names[k]))
+            continue;
+        bench_vol *b = &vols[nv];
+        memset(b, 0, sizeof *b);
+        b->name = names[k];
+        memcpy(b->dir, view, sizeof b->dir);
+        b->up[2] = 1.0;
+        sf_err err;
+        if (k < 2 ? make_synth(b, k, bo.size, &err) : load_ct(b, k, bo.data, bo.size, &err)) {
+            fprintf(stderr, "benchrender: %s\n", err.msg);
+            return -1;
+        }
+        nv++;
+    }
+    return nv;
+}
+
+/* The header: the run's settings, each volume, the column names. */
+static void print_header(const bench_vol *vols, int nv)
+{
+    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    printf("# semiframe benchrender: %dx%d image, %d repeat(s), %d thread(s) (%ld CPUs online)\n", bo.image, bo.image,
+           bo.repeats, bo.threads, ncpu);
+    for (int k = 0; k < nv; k++)
+        printf("# %-7s %s: %dx%dx%d voxels, spacing %g %g %g\n", vols[k].name, vols[k].what, vols[k].v.dims[0],
+               vols[k].v.dims[1], vols[k].v.dims[2], vols[k].v.spacing[0], vols[k].v.spacing[1], vols[k].v.spacing[2]);
+    printf("%-8s %-22s %9s %9s %9s %8s %8s %7s %8s\n", "volume", "config", "first_cpu", "wall_ms", "cpu_ms", "Mpts/s",
+           "Msmp/s", "skip", "ET_rays");
+}
+
+/* Configuration c (0 default, 1 no early termination, 2 no empty-space skipping, 3
+ * neither) into o; its label. */
+static const char *config_opts(int c, sf_render_opts *o)
+{
+    sf_render_opts_default(o);
+    o->width = o->height = bo.image;
+    o->threads = bo.threads;
+    o->progress = bo.progress;
+    if (bo.brick)
+        o->brick = bo.brick;
+    if (c == 1) {
+        o->et_threshold = 0.0;
+        return "no-early-termination";
+    }
+    if (c == 2) {
+        o->empty_skip = 0;
+        return "no-empty-skip";
+    }
+    if (c == 3) {
+        o->et_threshold = 0.0;
+        o->empty_skip = 0;
+        return "brute-force";
+    }
+    return "default";
+}
+
 int main(int argc, char **argv)
 {
     bo.progress = isatty(2);
@@ -167,114 +285,22 @@ int main(int argc, char **argv)
     int nargs, prc = sf_opt_parse(&cmd, argc, argv, args, &nargs);
     if (prc)
         return sf_opt_exit(prc);
-    const char *data = bo.data, *outdir = bo.outdir, *only = bo.only, *config = bo.config;
-    int size = bo.size, image = bo.image, repeats = bo.repeats, threads = bo.threads, brick = bo.brick,
-        progress = bo.progress;
+    const char *outdir = bo.outdir;
     sf_err merr;
     if (sf_mkdir_p(outdir, &merr))
         outdir = NULL;
-
     bench_vol vols[4];
-    int nv = 0;
-    sf_err err;
-    int dims[3] = {size, size, size};
-    static const double view[3] = {0.6, -0.7, 0.4};
-    const char *names[4] = {"ml", "shells", "ct", "ct256"};
-    for (int k = 0; k < 4; k++) {
-        if (only && strcmp(only, names[k]))
-            continue;
-        bench_vol *b = &vols[nv];
-        memset(b, 0, sizeof *b);
-        b->name = names[k];
-        memcpy(b->dir, view, sizeof b->dir);
-        b->up[2] = 1.0;
-        if (k < 2) {
-            sf_synth s;
-            sf_synth_defaults(&s, k == 0 ? SF_SYNTH_ML : SF_SYNTH_SHELLS);
-            if (sf_synth_make(&s, dims, &b->v, &err)) {
-                fprintf(stderr, "benchrender: %s\n", err.msg);
-                return 1;
-            }
-            memset(&b->tf, 0, sizeof b->tf);
-            if (k == 0) { /* ML: the default scene's f = 0.5 shell, thicker */
-                b->what = "Marschner-Lobb, f=0.5 layer";
-                sf_tf_add_color(&b->tf, 0.0, 0.2, 0.4, 1.0, NULL);
-                sf_tf_add_color(&b->tf, 0.5, 1.0, 0.85, 0.45, NULL);
-                sf_tf_add_color(&b->tf, 1.0, 1.0, 0.2, 0.1, NULL);
-                sf_tf_add_alpha(&b->tf, 0.0, 0.0, NULL);
-                sf_tf_add_alpha(&b->tf, 0.40, 0.0, NULL);
-                sf_tf_add_alpha(&b->tf, 0.50, 0.5, NULL);
-                sf_tf_add_alpha(&b->tf, 0.60, 0.0, NULL);
-                sf_tf_add_alpha(&b->tf, 1.0, 0.0, NULL);
-            } else { /* shells: the outer parts of each shell */
-                b->what = "4 concentric shells";
-                sf_tf_add_color(&b->tf, 0.0, 0.3, 0.5, 1.0, NULL);
-                sf_tf_add_color(&b->tf, 1.0, 1.0, 0.6, 0.3, NULL);
-                sf_tf_add_alpha(&b->tf, 0.0, 0.0, NULL);
-                sf_tf_add_alpha(&b->tf, 0.6, 0.0, NULL);
-                sf_tf_add_alpha(&b->tf, 1.0, 0.08, NULL);
-            }
-        } else {
-            char path[4200];
-            snprintf(path, sizeof path, "%s/headsq.nrrd", data);
-            sf_volume ct;
-            if (sf_volume_load(path, &ct, &err)) {
-                fprintf(stderr, "benchrender: %s\n", err.msg);
-                return 1;
-            }
-            tf_ct(&b->tf);
-            /* Slice 1 is the crown (VTK shows headsq with view-up -z): face-on, from
-             * slightly above. */
-            b->dir[0] = 0.3;
-            b->dir[1] = -1.0;
-            b->dir[2] = -0.15;
-            b->up[2] = -1.0;
-            if (k == 2) {
-                b->v = ct;
-                b->what = "CT head 64x64x93 (3.2,3.2,1.5)";
-            } else {
-                if (sf_volume_resample_iso(&ct, size, &b->v, &err)) {
-                    fprintf(stderr, "benchrender: %s\n", err.msg);
-                    return 1;
-                }
-                sf_volume_free(&ct);
-                b->what = "CT head resampled";
-            }
-        }
-        nv++;
-    }
-    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
-    printf("# semiframe benchrender: %dx%d image, %d repeat(s), %d thread(s) (%ld CPUs online)\n", image, image,
-           repeats, threads, ncpu);
-    for (int k = 0; k < nv; k++)
-        printf("# %-7s %s: %dx%dx%d voxels, spacing %g %g %g\n", vols[k].name, vols[k].what, vols[k].v.dims[0],
-               vols[k].v.dims[1], vols[k].v.dims[2], vols[k].v.spacing[0], vols[k].v.spacing[1], vols[k].v.spacing[2]);
-    printf("%-8s %-22s %9s %9s %9s %8s %8s %7s %8s\n", "volume", "config", "first_cpu", "wall_ms", "cpu_ms", "Mpts/s",
-           "Msmp/s", "skip", "ET_rays");
+    int nv = load_vols(vols);
+    if (nv < 0)
+        return 1;
+    print_header(vols, nv);
     for (int k = 0; k < nv; k++) {
         for (int c = 0; c < 4; c++) {
             sf_render_opts o;
-            sf_render_opts_default(&o);
-            o.width = o.height = image;
-            o.threads = threads;
-            o.progress = progress;
-            if (brick)
-                o.brick = brick;
-            const char *label = "default";
-            if (c == 1) {
-                o.et_threshold = 0.0;
-                label = "no-early-termination";
-            } else if (c == 2) {
-                o.empty_skip = 0;
-                label = "no-empty-skip";
-            } else if (c == 3) {
-                o.et_threshold = 0.0;
-                o.empty_skip = 0;
-                label = "brute-force";
-            }
-            if (config && strcmp(config, label))
+            const char *label = config_opts(c, &o);
+            if (bo.config && strcmp(bo.config, label))
                 continue;
-            if (run(&vols[k], &o, label, repeats, outdir))
+            if (run(&vols[k], &o, label, bo.repeats, outdir))
                 return 1;
         }
         sf_volume_free(&vols[k].v);
