@@ -5,7 +5,8 @@
 # (tests/run_all.sh format).
 #
 #   for each variant: chip_vecgen -> (VECCHECK: semiframe vec, the set's format) ->
-#   iverilog -g2005 -Wall with the set's parameters (from its meta.txt) -> vvp
+#   iverilog -g2005 -Wall with the set's parameters (from its meta.txt) -> vvp (+xcheck:
+#   no output X after reset); one variant with every reset a single cycle
 #   W=16 with -DSF_CHECKED: the same vectors with the protocol monitors on every port
 #   canary: one expected tdata bit flipped -> the bench must report exactly that beat
 #   canary: an x digit on one input beat -> the bench must report X on m_axis_tdata
@@ -39,10 +40,12 @@ build() {
   fi
 }
 
-# replay DIR VVP NAME [BEATS]: run the bench, print its output; it counts the output
-# handshakes and fails unless they are the set's BEATS_OUT (or BEATS).
+# replay DIR VVP NAME [BEATS [PLUSARG...]]: run the bench, print its output; it counts the
+# output handshakes and fails unless they are the set's BEATS_OUT (or BEATS, if not empty).
 replay() {
-  vvp -n "$2" +vec="$1" +name="$3" ${4:++beats=$4}
+  local d=$1 v=$2 n=$3 b=${4:-}
+  shift $(($# < 4 ? $# : 4))
+  vvp -n "$v" +vec="$d" +name="$n" ${b:++beats=$b} "$@"
 }
 
 # variant NAME VECGEN-ARGS...: generate, check, build, replay
@@ -54,7 +57,8 @@ variant() {
     echo "FAIL chip-icarus $n: the vector set is malformed: $msg"; return
   fi
   build "$n" "$dir" "$dir/tb.vvp" || return
-  replay "$dir" "$dir/tb.vvp" "chip-icarus $n" | grep -E '^(PASS|FAIL|    )'
+  # +xcheck: also no output X or Z after the first reset edge (payload from the first beat)
+  replay "$dir" "$dir/tb.vvp" "chip-icarus $n" "" +xcheck | grep -E '^(PASS|FAIL|    )'
 }
 
 for w in 8 12 16 24; do
@@ -66,6 +70,8 @@ done
 variant w12r1-tag1-pass5 --w 12 --round 1 --tag-w 1 --pass-w 5 --seed 121
 variant w24r0-tag16-pass44 --w 24 --round 0 --tag-w 16 --pass-w 44 --seed 240
 variant w8r1-ml3-od20-tag2-pass3 --w 8 --round 1 --mul-levels 3 --out-depth 20 --tag-w 2 --pass-w 3 --seed 81
+# every reset a single cycle (the datasheet's minimum, docs/chip.md "Reset")
+variant w16r1-reset1 --w 16 --round 1 --reset-cycles 1 --seed 163
 
 # The same W=16 vectors with the reliability monitors (rtl/sf_comp_checked.v): they
 # must stay silent on legal traffic.

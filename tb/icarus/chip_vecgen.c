@@ -84,6 +84,7 @@ typedef struct gen {
     long x_inject;         /* canary: the a-beat (counted over the run) sent with an x digit */
     long a_made_total;
     long x_beat_cur;       /* a's current beat is the x one */
+    int reset_n;           /* --reset-cycles: every reset this many cycles (0: 3, 2 before a framing segment) */
 } gen;
 
 static void frame_cfg(const gen *g, const segment *sg, long f, int *z, int *bf)
@@ -229,7 +230,7 @@ static int run_segment(gen *g, const segment *sg, source *sa, source *sb, sf_err
         sf_chip_in in;
         memset(&in, 0, sizeof in);
         if (!reset_done && sa->made - made0 >= sg->reset_after && reset_left == 0)
-            reset_left = 3;
+            reset_left = g->reset_n ? g->reset_n : 3;
         in.rst = reset_left > 0;
         source *ss[2] = {sa, sb};
         double gap[2] = {sg->gap_a, sg->gap_b};
@@ -318,7 +319,7 @@ static void usage(FILE *f)
             "usage: chip_vecgen --out DIR [--w W] [--round R] [--mul-levels M] [--out-depth D]\n"
             "                   [--tag-w T] [--pass-w P] [--seed N] [--scale K]\n"
             "                   [--a A.sfs --b B.sfs [--b-front 0|1]]\n"
-            "                   [--flip-beat N] [--inject-x N]\n"
+            "                   [--flip-beat N] [--inject-x N] [--reset-cycles N]\n"
             "Writes DIR/in.hex, DIR/exp.hex, DIR/meta.txt: every input and expected output of one\n"
             "chip, one cycle a line, from the cycle-accurate C model (docs/vectors.md).\n"
             "  --tag-w T      the chip's TAG_W (frame tag bits, default 4)\n"
@@ -326,12 +327,14 @@ static void usage(FILE *f)
             "  --scale K      random segments K times longer (default 1: ~10^4 cycles)\n"
             "  --a/--b        the two input streams from stream files instead of the built-in scenario\n"
             "  --flip-beat N  canary: flip bit 0 of the expected tdata of the N-th line expecting m_tvalid\n"
-            "  --inject-x N   canary: input a's beat N carries an x digit (its output must be X)\n");
+            "  --inject-x N   canary: input a's beat N carries an x digit (its output must be X)\n"
+            "  --reset-cycles N  every reset N cycles long (default: 3 at the start and mid-frame, 2 before\n"
+            "                 a framing segment); 1 shows the datasheet's minimum reset\n");
 }
 
 int main(int argc, char **argv)
 {
-    long w = 16, round = 1, ml = 1, od = 0, seed = 1, scale = 1, flip = -1, xinj = -1, bfront = 0;
+    long w = 16, round = 1, ml = 1, od = 0, seed = 1, scale = 1, flip = -1, xinj = -1, bfront = 0, rstn = 0;
     long tag_w = SF_TAG_W_DEFAULT, pass_w = 0;
     const char *out = NULL, *pa = NULL, *pb = NULL;
     sf_err err;
@@ -371,6 +374,8 @@ int main(int argc, char **argv)
             bad = sf_parse_long(a, v, 0, 1L << 30, &flip, &err);
         } else if (!strcmp(a, "--inject-x")) {
             bad = sf_parse_long(a, v, 0, 1L << 30, &xinj, &err);
+        } else if (!strcmp(a, "--reset-cycles")) {
+            bad = sf_parse_long(a, v, 1, 64, &rstn, &err);
         } else if (!strcmp(a, "--b-front")) {
             bad = sf_parse_long(a, v, 0, 1, &bfront, &err);
         } else {
@@ -421,6 +426,7 @@ int main(int argc, char **argv)
     g.fa = &fa;
     g.fb = &fb;
     g.b_front_files = (int)bfront;
+    g.reset_n = (int)rstn;
 
     source sa, sb;
     memset(&sa, 0, sizeof sa);
@@ -441,7 +447,7 @@ int main(int argc, char **argv)
         {SEG_VALID, 4, 6, 2, 0.2, 0.2, 0.2, -1, 0, 0, 1, 1},
     };
     const segment files = {SEG_FILES, 1, 0, 0, 0.2, 0.2, 0.2, -1, 0, 0, 0, 0};
-    int rc = reset_cycles(&g, 3, &err);
+    int rc = reset_cycles(&g, g.reset_n ? g.reset_n : 3, &err);
     if (pa) {
         rc = rc ? rc : run_segment(&g, &files, &sa, &sb, &err);
     } else {
@@ -449,7 +455,7 @@ int main(int argc, char **argv)
             /* The framing segments start from a reset, so that their stat_sync_err and
              * stat_drop rise inside them. */
             if (scen[i].reset_before)
-                rc = drain(&g, 8, &err) || reset_cycles(&g, 2, &err);
+                rc = drain(&g, 8, &err) || reset_cycles(&g, g.reset_n ? g.reset_n : 2, &err);
             rc = rc ? rc : run_segment(&g, &scen[i], &sa, &sb, &err);
             rc = rc ? rc : check_segment(&g, &scen[i], (int)i, &err);
         }
