@@ -10,8 +10,7 @@
 #   make asic-gates       every chip vector set of `make vectors` replayed four-state on
 #                         the synthesized and the routed netlist of both libraries, the RTL
 #                         beside each in lockstep, canaries; the tree sets with every chip
-#                         a synthesized OSU 0.35 um netlist -> build/asic/gates.txt (read
-#                         by docs/asic.md's generator)
+#                         a synthesized OSU 0.35 um netlist -> build/asic/gates.txt
 #   make test-asic-gates  the fast gate-level check in `make test`: 400 cycles on the
 #                         synthesized OSU 0.35 um netlist, lockstep, canaries, the reset rule
 #
@@ -48,7 +47,7 @@ $(ASIC_TECHS:%=asic-%): asic-%: $(ASIC_OUT)/%.done
 
 # Gate-level replays of the vector sets on the flows' netlists (CPU hours on the shared
 # machine: two at a time). gates.txt: the PASS/FAIL lines, the run times and the md5 of
-# each netlist replayed (asic_report.sh checks they are the flows' current ones).
+# each netlist replayed (to tell which run of the flow they replayed).
 ASIC_GATE_SETS := $(VEC_OUT)/chip_w16r1 $(VEC_OUT)/scene_default $(VEC_OUT)/all_w16r1
 ASIC_GATE_RUNS := $(foreach t,$(ASIC_TECHS),$(t)-synth $(t)-routed)
 $(ASIC_OUT)/gates/%.txt: $(ASIC_TECHS:%=$(ASIC_OUT)/%.done) syn/asic/gate_sim.sh tb/icarus/chip_replay_tb.v | deps-asic deps-hdl
