@@ -2,7 +2,7 @@
 # pinout.sh DEF NETLIST [PACKAGE_PINS] — the chip's pin list and a suggested package
 # pin-out, as markdown, from one source: the routed layout (DEF: each I/O pin's position
 # on the die edge, as the placer put it) and its netlist (each port's direction and width).
-# docs/asic.md and the datasheet (docs/chip.md, "Pins and package") carry its output.
+# docs/asic.md carries its output (syn/asic/asic_report.sh, each technology's "Pins and package").
 #
 # Package: PACKAGE_PINS leads (default 256: four sides of 64), numbered counterclockwise
 # from the top of the left side (pin 1) as in a quad flat package seen from above. The
