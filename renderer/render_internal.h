@@ -27,6 +27,9 @@ typedef struct sf_tf_lut {
     int *nonzero;           /* n+1 prefix counts of entries with opacity > 0 */
     float *frgba;           /* the same entries rounded to float (precision single) */
     float d0f, scalef;      /* d0 and scale rounded to float (precision single) */
+    float zero_below_f;     /* precision single: a float index x < this reads only entries
+                               of opacity 0 (the transparent prefix of the table; -inf when
+                               entry 0 is not transparent) */
 } sf_tf_lut;
 
 int sf_tf_lut_build(const sf_tf *tf, int n, sf_tf_lut *lut, sf_err *err);
@@ -156,6 +159,8 @@ struct sf_renderer {
                                    b's lattice by (b+1) times this,
                                    the deliberately wrong variant of the decomposition test */
     int test_skip_extra;        /* tests only: leap this many bricks too far (wrong skipping) */
+    int test_leap_count;        /* tests only: add this to `skipped` at every leap (a wrong
+                                   count, the deliberately wrong variant of the counters' test) */
     int tile[2];                /* work items: tiles of this many pixels (x, y) */
     int single;                 /* precision single and a setting it covers: sf_cast_oct */
     int test_coarse_weights;    /* tests only: single precision with the trilinear weights
