@@ -85,6 +85,7 @@ typedef struct gen {
     long x_inject;         /* canary: the a-beat (counted over the run) sent with an x digit */
     long a_made_total;
     long x_beat_cur;       /* a's current beat is the x one */
+    int reset_n;           /* --reset-cycles: every reset this many cycles (0: 3, 2 before a framing segment) */
 } gen;
 
 static void frame_cfg(const gen *g, const segment *sg, long f, int *z, int *bf)
@@ -230,7 +231,7 @@ static int run_segment(gen *g, const segment *sg, source *sa, source *sb, sf_err
         sf_chip_in in;
         memset(&in, 0, sizeof in);
         if (!reset_done && sa->made - made0 >= sg->reset_after && reset_left == 0)
-            reset_left = 3;
+            reset_left = g->reset_n ? g->reset_n : 3;
         in.rst = reset_left > 0;
         source *ss[2] = {sa, sb};
         double gap[2] = {sg->gap_a, sg->gap_b};
@@ -314,9 +315,9 @@ static int reset_cycles(gen *g, int n, sf_err *err)
 }
 
 static struct {
-    long w, round, ml, od, seed, scale, flip, xinj, bfront, tag_w, pass_w;
+    long w, round, ml, od, seed, scale, flip, xinj, bfront, tag_w, pass_w, rstn;
     const char *out, *pa, *pb;
-} o = {16, 1, 1, 0, 1, 1, -1, -1, 0, SF_TAG_W_DEFAULT, 0, NULL, NULL, NULL};
+} o = {16, 1, 1, 0, 1, 1, -1, -1, 0, SF_TAG_W_DEFAULT, 0, 0, NULL, NULL, NULL};
 
 static const sf_opt opts[] = {
     {"out", 'o', SF_OPT_STR, &o.out, "DIR", "where the set goes (required)", 0, 0, NULL},
@@ -337,6 +338,8 @@ static const sf_opt opts[] = {
      "canary: flip bit 0 of the expected tdata of the N-th line expecting m_tvalid", 0, 1L << 30, NULL},
     {"inject-x", 0, SF_OPT_LONG, &o.xinj, "N", "canary: input a's beat N carries an x digit (its output must be X)",
      0, 1L << 30, NULL},
+    {"reset-cycles", 0, SF_OPT_LONG, &o.rstn, "N",
+     "every reset N cycles long (default: 3 at the start and mid-frame, 2 before a framing segment)", 1, 64, NULL},
     {0},
 };
 
@@ -381,7 +384,7 @@ static int run_scenario(gen *g, source *sa, source *sb, sf_err *err)
         /* The framing segments start from a reset, so that their stat_sync_err and
          * stat_drop rise inside them. */
         if (scen[i].reset_before)
-            rc = drain(g, 8, err) || reset_cycles(g, 2, err);
+            rc = drain(g, 8, err) || reset_cycles(g, g->reset_n ? g->reset_n : 2, err);
         rc = rc ? rc : run_segment(g, &scen[i], sa, sb, err);
         rc = rc ? rc : check_segment(g, &scen[i], (int)i, err);
     }
@@ -416,6 +419,7 @@ int main(int argc, char **argv)
     g.fa = &fa;
     g.fb = &fb;
     g.b_front_files = (int)o.bfront;
+    g.reset_n = (int)o.rstn;
 
     source sa, sb;
     memset(&sa, 0, sizeof sa);
@@ -423,7 +427,7 @@ int main(int argc, char **argv)
     sa.rng = g.rng ^ 0xaaaa;
     sb.rng = g.rng ^ 0xbbbb;
     const segment files = {SEG_FILES, 1, 0, 0, 0.2, 0.2, 0.2, -1, 0, 0, 0, 0};
-    rc = reset_cycles(&g, 3, &err);
+    rc = reset_cycles(&g, g.reset_n ? g.reset_n : 3, &err);
     rc = rc ? rc : o.pa ? run_segment(&g, &files, &sa, &sb, &err) : run_scenario(&g, &sa, &sb, &err);
     rc = rc ? rc : drain(&g, 16, &err);
     rc = rc ? rc : chip_vec_close(&g.v, &err);
