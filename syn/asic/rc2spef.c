@@ -305,6 +305,157 @@ static char *pin(const char *p, char *kind, const char *rc, long lineno)
     return r;
 }
 
+/* ------------------------------------------------------------------ one net */
+/* A net of the .rc file being converted: its driver, its receivers, its nodes (one
+ * capacitance each) and the resistances from each node to its parent. */
+typedef struct {
+    const char *rc, *netlist; /* the file names, for messages and netname() */
+    long lineno;
+    size_t pos;               /* next token of toks */
+    double scale;             /* --cap-scale */
+    char *net, *dname, dkind;
+    strset seen;              /* pins met on this line */
+    strvec cap_name, res_a, res_b, rcv;
+    double *cap_v, *res_v;
+    size_t ncap, nres, cv_cap, rv_cap;
+    char *rcv_kind;
+    size_t rk_cap;
+    strvec stack;             /* node names of the open nodes (not owned) */
+    long counter, nstub;
+} rcnet;
+
+static char *take(rcnet *n)
+{
+    if (n->pos >= toks.n)
+        die("%s:%ld: line ends early", n->rc, n->lineno);
+    return toks.v[n->pos++];
+}
+
+static long take_count(rcnet *n, const char *what)
+{
+    char *e;
+    long v = strtol(take(n), &e, 10);
+    if (*e)
+        die("%s:%ld: net %s: bad %s count", n->rc, n->lineno, n->net, what);
+    return v;
+}
+
+static double take_value(rcnet *n, const char *what)
+{
+    char *e;
+    double v = strtod(take(n), &e);
+    if (*e)
+        die("%s:%ld: net %s: bad %s", n->rc, n->lineno, n->net, what);
+    return v;
+}
+
+/* The node's own name: its new receiver pin, or NET:K for a wire node (a stub that names
+ * a pin already met, or ERROR, stays wire). */
+static char *node_name(rcnet *n)
+{
+    char *me = NULL;
+    const char *nx = n->pos < toks.n ? toks.v[n->pos] : NULL;
+    if (nx && strcmp(nx, "(") && strcmp(nx, ")") && strcmp(nx, ",")) {
+        n->pos++;
+        if (!strcmp(nx, "ERROR") || set_has(&n->seen, nx, strlen(nx))) {
+            n->nstub++;
+        } else {
+            char k;
+            set_add(&n->seen, nx, strlen(nx));
+            me = pin(nx, &k, n->rc, n->lineno);
+            if (n->rcv.n == n->rk_cap)
+                n->rcv_kind = xrealloc(n->rcv_kind, n->rk_cap = n->rk_cap ? 2 * n->rk_cap : 256);
+            n->rcv_kind[n->rcv.n] = k;
+            vec_push(&n->rcv, xstrndup(me, strlen(me)));
+        }
+    }
+    if (!me) {
+        size_t l = strlen(n->net) + 24;
+        me = xmalloc(l);
+        snprintf(me, l, "%s:%ld", n->net, ++n->counter);
+    }
+    return me;
+}
+
+/* "( R C [pin] ...": a node, its parent the open node (or the driver). */
+static void open_node(rcnet *n)
+{
+    const char *parent = n->stack.n ? n->stack.v[n->stack.n - 1] : n->dname;
+    double r = take_value(n, "resistance");
+    double c = take_value(n, "capacitance") * n->scale;
+    char *me = node_name(n);
+    if (n->ncap == n->cv_cap)
+        n->cap_v = xrealloc(n->cap_v, (n->cv_cap = n->cv_cap ? 2 * n->cv_cap : 256) * sizeof *n->cap_v);
+    n->cap_v[n->ncap++] = c;
+    vec_push(&n->cap_name, me);
+    if (n->nres == n->rv_cap)
+        n->res_v = xrealloc(n->res_v, (n->rv_cap = n->rv_cap ? 2 * n->rv_cap : 256) * sizeof *n->res_v);
+    n->res_v[n->nres++] = r > 1e-3 ? r : 1e-3;
+    vec_push(&n->res_a, xstrndup(parent, strlen(parent)));
+    vec_push(&n->res_b, xstrndup(me, strlen(me)));
+    vec_push(&n->stack, me);
+}
+
+/* One .rc line (tokenized): NET NDRV DRIVER NRCV followed by the node tree. */
+static void parse_net(rcnet *n)
+{
+    n->pos = 0;
+    const char *nn = netname(take(n), n->netlist);
+    n->net = xstrndup(nn, strlen(nn));
+    long ndrv = take_count(n, "driver");
+    if (ndrv != 1)
+        die("%s:%ld: net %s has %ld drivers", n->rc, n->lineno, n->net, ndrv);
+    const char *drv = take(n);
+    long nrcv = take_count(n, "receiver");
+    set_clear(&n->seen);
+    vec_clear(&n->cap_name);
+    vec_clear(&n->res_a);
+    vec_clear(&n->res_b);
+    vec_clear(&n->rcv);
+    n->ncap = n->nres = 0;
+    n->counter = n->nstub = 0;
+    n->dname = pin(drv, &n->dkind, n->rc, n->lineno);
+    set_add(&n->seen, drv, strlen(drv));
+    n->stack.n = 0;
+    while (n->pos < toks.n) {
+        char *t = take(n);
+        if (!strcmp(t, ",") && !n->stack.n)
+            continue;
+        if (!n->stack.n && strcmp(t, "("))
+            die("%s:%ld: expected '(' not '%s'", n->rc, n->lineno, t);
+        if (!strcmp(t, "("))
+            open_node(n);
+        else if (!strcmp(t, ")"))
+            n->stack.n--;
+        else if (strcmp(t, ","))
+            die("%s:%ld: unexpected '%s'", n->rc, n->lineno, t);
+    }
+    if (n->stack.n)
+        die("%s:%ld: net %s: %zu nodes not closed", n->rc, n->lineno, n->net, n->stack.n);
+    if ((long)n->rcv.n != nrcv)
+        die("%s:%ld: net %s: %zu receivers, the line says %ld", n->rc, n->lineno, n->net, n->rcv.n, nrcv);
+}
+
+/* The net as a SPEF *D_NET. */
+static void write_net(FILE *out, const rcnet *n)
+{
+    double total = 0;
+    for (size_t i = 0; i < n->ncap; i++)
+        total += n->cap_v[i];
+    fprintf(out, "*D_NET %s %.6g\n*CONN\n", n->net, total);
+    /* a port that drives the net is a chip input (I); a receiving port an output (O) */
+    fprintf(out, "*%c %s %c\n", n->dkind, n->dname, n->dkind == 'P' ? 'I' : 'O');
+    for (size_t i = 0; i < n->rcv.n; i++)
+        fprintf(out, "*%c %s %c\n", n->rcv_kind[i], n->rcv.v[i], n->rcv_kind[i] == 'P' ? 'O' : 'I');
+    fputs("*CAP\n", out);
+    for (size_t i = 0; i < n->ncap; i++)
+        fprintf(out, "%zu %s %.6g\n", i + 1, n->cap_name.v[i], n->cap_v[i]);
+    fputs("*RES\n", out);
+    for (size_t i = 0; i < n->nres; i++)
+        fprintf(out, "%zu %s %s %.6g\n", i + 1, n->res_a.v[i], n->res_b.v[i], n->res_v[i]);
+    fputs("*END\n\n", out);
+}
+
 int main(int argc, char **argv)
 {
     double scale = 1.0;
@@ -339,120 +490,19 @@ int main(int argc, char **argv)
 
     char *line = NULL;
     size_t lcap = 0;
-    long lineno = 0, nnets = 0, stubs = 0;
-    strset seen = {0};
-    strvec cap_name = {0}, res_a = {0}, res_b = {0}, rcv = {0};
-    double *cap_v = NULL, *res_v = NULL;
-    size_t cv_cap = 0, rv_cap = 0;
-    char *rcv_kind = NULL;
-    size_t rk_cap = 0;
-    strvec stack = {0}; /* node names of the open nodes (not owned) */
+    long nnets = 0, stubs = 0;
+    rcnet n = {.rc = rc, .netlist = netlist, .scale = scale};
     while (getline(&line, &lcap, in) > 0) {
-        lineno++;
+        n.lineno++;
         tokenize(line);
         if (!toks.n)
             continue;
-        size_t pos = 0;
-#define TAKE() (pos < toks.n ? toks.v[pos++] : (die("%s:%ld: line ends early", rc, lineno), (char *)NULL))
-        const char *nn = netname(TAKE(), netlist);
-        char *net = xstrndup(nn, strlen(nn));
-        char *e;
-        long ndrv = strtol(TAKE(), &e, 10);
-        if (*e)
-            die("%s:%ld: net %s: bad driver count", rc, lineno, net);
-        if (ndrv != 1)
-            die("%s:%ld: net %s has %ld drivers", rc, lineno, net, ndrv);
-        const char *drv = TAKE();
-        long nrcv = strtol(TAKE(), &e, 10);
-        if (*e)
-            die("%s:%ld: net %s: bad receiver count", rc, lineno, net);
-        set_clear(&seen);
-        vec_clear(&cap_name);
-        vec_clear(&res_a);
-        vec_clear(&res_b);
-        vec_clear(&rcv);
-        size_t ncap = 0, nres = 0;
-        long counter = 0, nstub = 0;
-        char dkind;
-        char *dname = pin(drv, &dkind, rc, lineno);
-        set_add(&seen, drv, strlen(drv));
-        stack.n = 0;
-        while (pos < toks.n) {
-            char *t = TAKE();
-            if (!strcmp(t, ",") && !stack.n)
-                continue;
-            if (!stack.n && strcmp(t, "("))
-                die("%s:%ld: expected '(' not '%s'", rc, lineno, t);
-            if (!strcmp(t, "(")) {
-                /* a node: R C [pin], its parent the open node (or the driver) */
-                const char *parent = stack.n ? stack.v[stack.n - 1] : dname;
-                double r = strtod(TAKE(), &e);
-                if (*e)
-                    die("%s:%ld: net %s: bad resistance", rc, lineno, net);
-                double c = strtod(TAKE(), &e) * scale;
-                if (*e)
-                    die("%s:%ld: net %s: bad capacitance", rc, lineno, net);
-                char *me = NULL;
-                const char *nx = pos < toks.n ? toks.v[pos] : NULL;
-                if (nx && strcmp(nx, "(") && strcmp(nx, ")") && strcmp(nx, ",")) {
-                    pos++;
-                    if (!strcmp(nx, "ERROR") || set_has(&seen, nx, strlen(nx))) {
-                        nstub++;
-                    } else {
-                        char k;
-                        set_add(&seen, nx, strlen(nx));
-                        me = pin(nx, &k, rc, lineno);
-                        if (rcv.n == rk_cap)
-                            rcv_kind = xrealloc(rcv_kind, rk_cap = rk_cap ? 2 * rk_cap : 256);
-                        rcv_kind[rcv.n] = k;
-                        vec_push(&rcv, xstrndup(me, strlen(me)));
-                    }
-                }
-                if (!me) {
-                    size_t l = strlen(net) + 24;
-                    me = xmalloc(l);
-                    snprintf(me, l, "%s:%ld", net, ++counter);
-                }
-                if (ncap == cv_cap)
-                    cap_v = xrealloc(cap_v, (cv_cap = cv_cap ? 2 * cv_cap : 256) * sizeof *cap_v);
-                cap_v[ncap++] = c;
-                vec_push(&cap_name, me);
-                if (nres == rv_cap)
-                    res_v = xrealloc(res_v, (rv_cap = rv_cap ? 2 * rv_cap : 256) * sizeof *res_v);
-                res_v[nres++] = r > 1e-3 ? r : 1e-3;
-                vec_push(&res_a, xstrndup(parent, strlen(parent)));
-                vec_push(&res_b, xstrndup(me, strlen(me)));
-                vec_push(&stack, me);
-            } else if (!strcmp(t, ")")) {
-                stack.n--;
-            } else if (strcmp(t, ",")) {
-                die("%s:%ld: unexpected '%s'", rc, lineno, t);
-            }
-        }
-        if (stack.n)
-            die("%s:%ld: net %s: %zu nodes not closed", rc, lineno, net, stack.n);
-#undef TAKE
-        stubs += nstub;
-        if ((long)rcv.n != nrcv)
-            die("%s:%ld: net %s: %zu receivers, the line says %ld", rc, lineno, net, rcv.n, nrcv);
-        double total = 0;
-        for (size_t i = 0; i < ncap; i++)
-            total += cap_v[i];
-        fprintf(out, "*D_NET %s %.6g\n*CONN\n", net, total);
-        /* a port that drives the net is a chip input (I); a receiving port an output (O) */
-        fprintf(out, "*%c %s %c\n", dkind, dname, dkind == 'P' ? 'I' : 'O');
-        for (size_t i = 0; i < rcv.n; i++)
-            fprintf(out, "*%c %s %c\n", rcv_kind[i], rcv.v[i], rcv_kind[i] == 'P' ? 'O' : 'I');
-        fputs("*CAP\n", out);
-        for (size_t i = 0; i < ncap; i++)
-            fprintf(out, "%zu %s %.6g\n", i + 1, cap_name.v[i], cap_v[i]);
-        fputs("*RES\n", out);
-        for (size_t i = 0; i < nres; i++)
-            fprintf(out, "%zu %s %s %.6g\n", i + 1, res_a.v[i], res_b.v[i], res_v[i]);
-        fputs("*END\n\n", out);
+        parse_net(&n);
+        stubs += n.nstub;
+        write_net(out, &n);
         nnets++;
-        free(dname);
-        free(net);
+        free(n.dname);
+        free(n.net);
     }
     if (ferror(in))
         die("%s: read error", rc);
