@@ -139,28 +139,158 @@ typedef struct {
     long long blocks_not_cast; /* empty blocks (skipping on) */
 } counts;
 
+/* What every ray of one block's count needs. */
+typedef struct walk {
+    const sf_render_opts *o;
+    sf_view v;
+    double sp[3], step, aexp, thr;
+    long long kmin, kmax;
+    int lo[3], hi[3], shi[3], nb[3];
+    const unsigned char *bempty; /* per brick of the block: empty */
+} walk;
+
+/* The block's bricks: empty when the brick's cells plus the +1 voxel are all 0. */
+static unsigned char *brick_emptiness(const walk *w)
+{
+    const int *lo = w->lo, *hi = w->hi, *nb = w->nb;
+    unsigned char *bempty = calloc((size_t)nb[0] * (size_t)nb[1] * (size_t)nb[2], 1);
+    if (!bempty)
+        return NULL;
+    for (int bz = 0; bz < nb[2]; bz++)
+        for (int by = 0; by < nb[1]; by++)
+            for (int bx = 0; bx < nb[0]; bx++) {
+                int bb[3] = {bx, by, bz}, a0[3], a1[3];
+                for (int a = 0; a < 3; a++) {
+                    a0[a] = lo[a] + BRICK * bb[a];
+                    int last_cell = lo[a] + BRICK * bb[a] + BRICK - 1;
+                    last_cell = last_cell < hi[a] - 1 ? last_cell : hi[a] - 1;
+                    a1[a] = last_cell + 1;
+                }
+                bempty[bx + nb[0] * (by + nb[1] * bz)] = (unsigned char)region_zero(a0, a1);
+            }
+    return bempty;
+}
+
+/* The ray's line meets the block's closed box. */
+static int meets_box(const walk *w, const double ov[3], const double dv[3])
+{
+    double t0 = -INFINITY, t1 = INFINITY;
+    for (int a = 0; a < 3; a++) {
+        if (dv[a] == 0.0) {
+            if (!(ov[a] >= (double)w->lo[a] && ov[a] <= (double)w->shi[a]))
+                return 0;
+            continue;
+        }
+        double ta = ((double)w->lo[a] - ov[a]) / dv[a], tb = ((double)w->shi[a] - ov[a]) / dv[a];
+        t0 = fmax(t0, fmin(ta, tb));
+        t1 = fmin(t1, fmax(ta, tb));
+    }
+    return t0 <= t1;
+}
+
+/* Every lattice point of one ray that the block owns, in order, counted. */
+static void walk_ray(const walk *w, const double ov[3], const double dv[3], counts *out)
+{
+    const int n[3] = {NX, NY, NZ};
+    double T = 1.0;
+    for (long long k = w->kmin; k <= w->kmax; k++) {
+        double t = w->v.t_base + (double)k * w->step, p[3];
+        if (w->v.perspective && !(t > 0.0))
+            continue;
+        int own = 1;
+        for (int a = 0; a < 3; a++) {
+            p[a] = ov[a] + t * dv[a];
+            own &= p[a] >= (double)w->lo[a] && p[a] < (double)w->hi[a] && p[a] <= (double)(n[a] - 1);
+        }
+        if (!own)
+            continue;
+        out->samples++;
+        int bb[3];
+        for (int a = 0; a < 3; a++)
+            bb[a] = ((int)floor(p[a]) - w->lo[a]) / BRICK;
+        if (w->o->empty_skip && w->bempty[bb[0] + w->nb[0] * (bb[1] + w->nb[1] * bb[2])]) {
+            out->skipped++;
+            continue;
+        }
+        out->classified++;
+        double a = tf_alpha(trilinear(p));
+        if (a > 0.0 && w->aexp != 1.0)
+            a = -expm1(w->aexp * log1p(-a));
+        T *= 1.0 - a;
+        if (w->thr > 0.0 && fabs(T - w->thr) <= 1e-3 * w->thr)
+            out->near_threshold++;
+        if (T < w->thr) {
+            out->terminated++;
+            break;
+        }
+    }
+}
+
+/* One block's count: every pixel's ray. Returns -1 on a failure (reported). */
+static int count_block(walk *w, const sf_block_data *b, const int below[3], const int above[3], counts *out)
+{
+    const int n[3] = {NX, NY, NZ};
+    int glo[3], ghi[3];
+    for (int a = 0; a < 3; a++) {
+        w->lo[a] = b->lo[a];
+        w->hi[a] = b->hi[a];
+        w->shi[a] = w->hi[a] < n[a] - 1 ? w->hi[a] : n[a] - 1;
+        glo[a] = w->lo[a] - below[a];
+        ghi[a] = w->hi[a] - 1 + above[a];
+        w->nb[a] = (w->hi[a] - w->lo[a] + BRICK - 1) / BRICK;
+    }
+    if (w->o->empty_skip && region_zero(glo, ghi)) { /* an empty block is not cast */
+        out->blocks_not_cast++;
+        return 0;
+    }
+    unsigned char *bempty = brick_emptiness(w);
+    if (!bempty) {
+        check(0, "counts_alloc", "out of memory");
+        return -1;
+    }
+    w->bempty = bempty;
+    for (int y = 0; y < w->o->height; y++)
+        for (int x = 0; x < w->o->width; x++) {
+            double ow[3], dw[3], ov[3], dv[3];
+            sf_view_ray(&w->v, x, y, ow, dw);
+            for (int a = 0; a < 3; a++) {
+                ov[a] = ow[a] / w->sp[a];
+                dv[a] = dw[a] / w->sp[a];
+            }
+            if (!meets_box(w, ov, dv))
+                continue;
+            out->rays++;
+            walk_ray(w, ov, dv, out);
+        }
+    free(bempty);
+    return 0;
+}
+
 /* The independent count of one render: renderer r (for its resolved options, its
  * blocks' boxes and its view of cam), threshold thr (0 = none). */
 static void count_independent(sf_renderer *r, const sf_camera *cam, double thr, counts *out)
 {
     memset(out, 0, sizeof *out);
-    const sf_render_opts *o = sf_renderer_opts(r);
-    sf_view v;
+    walk w;
+    memset(&w, 0, sizeof w);
+    w.o = sf_renderer_opts(r);
+    w.thr = thr;
     sf_err err;
-    if (sf_view_make(cam, r, &v, &err)) {
+    if (sf_view_make(cam, r, &w.v, &err)) {
         check(0, "counts_view", "%s", err.msg);
         return;
     }
-    const int n[3] = {NX, NY, NZ};
-    const double sp[3] = {r->sp[0], r->sp[1], r->sp[2]};
-    const double step = o->step, minsp = fmin(sp[0], fmin(sp[1], sp[2]));
-    const double aexp = step / minsp;
+    for (int a = 0; a < 3; a++)
+        w.sp[a] = r->sp[a];
+    w.step = w.o->step;
+    double minsp = fmin(w.sp[0], fmin(w.sp[1], w.sp[2]));
+    w.aexp = w.step / minsp;
     /* the lattice indices that can reach the volume: t_base is at the centre's depth
      * (parallel) or distance (perspective), so |t - t_base| < the diagonal covers it,
      * and in perspective every t > 0 before the centre */
-    double diam = sqrt(pow((NX - 1) * sp[0], 2) + pow((NY - 1) * sp[1], 2) + pow((NZ - 1) * sp[2], 2));
-    long long kmin = (long long)floor((-diam - (v.perspective ? v.t_base : 0.0)) / step) - 2;
-    long long kmax = (long long)ceil(diam / step) + 2;
+    double diam = sqrt(pow((NX - 1) * w.sp[0], 2) + pow((NY - 1) * w.sp[1], 2) + pow((NZ - 1) * w.sp[2], 2));
+    w.kmin = (long long)floor((-diam - (w.v.perspective ? w.v.t_base : 0.0)) / w.step) - 2;
+    w.kmax = (long long)ceil(diam / w.step) + 2;
     int below[3], above[3];
     sf_render_ghost(r, below, above);
     for (int bi = 0; bi < sf_renderer_nblocks(r); bi++) {
@@ -169,99 +299,8 @@ static void count_independent(sf_renderer *r, const sf_camera *cam, double thr, 
             check(0, "counts_blocks", "block %d has no copy after the render", bi);
             return;
         }
-        int lo[3], hi[3], shi[3];
-        for (int a = 0; a < 3; a++) {
-            lo[a] = b->lo[a];
-            hi[a] = b->hi[a];
-            shi[a] = hi[a] < n[a] - 1 ? hi[a] : n[a] - 1;
-        }
-        int glo[3], ghi[3];
-        for (int a = 0; a < 3; a++) {
-            glo[a] = lo[a] - below[a];
-            ghi[a] = hi[a] - 1 + above[a];
-        }
-        if (o->empty_skip && region_zero(glo, ghi)) { /* an empty block is not cast */
-            out->blocks_not_cast++;
-            continue;
-        }
-        /* its bricks: empty when the brick's cells plus the +1 voxel are all 0 */
-        int nb[3];
-        for (int a = 0; a < 3; a++)
-            nb[a] = (hi[a] - lo[a] + BRICK - 1) / BRICK;
-        unsigned char *bempty = calloc((size_t)nb[0] * (size_t)nb[1] * (size_t)nb[2], 1);
-        if (!bempty) {
-            check(0, "counts_alloc", "out of memory");
+        if (count_block(&w, b, below, above, out))
             return;
-        }
-        for (int bz = 0; bz < nb[2]; bz++)
-            for (int by = 0; by < nb[1]; by++)
-                for (int bx = 0; bx < nb[0]; bx++) {
-                    int bb[3] = {bx, by, bz}, a0[3], a1[3];
-                    for (int a = 0; a < 3; a++) {
-                        a0[a] = lo[a] + BRICK * bb[a];
-                        int last_cell = lo[a] + BRICK * bb[a] + BRICK - 1;
-                        last_cell = last_cell < hi[a] - 1 ? last_cell : hi[a] - 1;
-                        a1[a] = last_cell + 1;
-                    }
-                    bempty[bx + nb[0] * (by + nb[1] * bz)] = (unsigned char)region_zero(a0, a1);
-                }
-        for (int y = 0; y < o->height; y++)
-            for (int x = 0; x < o->width; x++) {
-                double ow[3], dw[3], ov[3], dv[3];
-                sf_view_ray(&v, x, y, ow, dw);
-                for (int a = 0; a < 3; a++) {
-                    ov[a] = ow[a] / sp[a];
-                    dv[a] = dw[a] / sp[a];
-                }
-                /* the ray: its line meets the closed box */
-                double t0 = -INFINITY, t1 = INFINITY;
-                int meets = 1;
-                for (int a = 0; a < 3 && meets; a++) {
-                    if (dv[a] == 0.0) {
-                        meets = ov[a] >= (double)lo[a] && ov[a] <= (double)shi[a];
-                        continue;
-                    }
-                    double ta = ((double)lo[a] - ov[a]) / dv[a], tb = ((double)shi[a] - ov[a]) / dv[a];
-                    t0 = fmax(t0, fmin(ta, tb));
-                    t1 = fmin(t1, fmax(ta, tb));
-                }
-                if (!meets || !(t0 <= t1))
-                    continue;
-                out->rays++;
-                double T = 1.0;
-                for (long long k = kmin; k <= kmax; k++) {
-                    double t = v.t_base + (double)k * step, p[3];
-                    if (v.perspective && !(t > 0.0))
-                        continue;
-                    int own = 1;
-                    for (int a = 0; a < 3; a++) {
-                        p[a] = ov[a] + t * dv[a];
-                        own &= p[a] >= (double)lo[a] && p[a] < (double)hi[a] && p[a] <= (double)(n[a] - 1);
-                    }
-                    if (!own)
-                        continue;
-                    out->samples++;
-                    int bb[3];
-                    for (int a = 0; a < 3; a++)
-                        bb[a] = ((int)floor(p[a]) - lo[a]) / BRICK;
-                    if (o->empty_skip && bempty[bb[0] + nb[0] * (bb[1] + nb[1] * bb[2])]) {
-                        out->skipped++;
-                        continue;
-                    }
-                    out->classified++;
-                    double a = tf_alpha(trilinear(p));
-                    if (a > 0.0 && aexp != 1.0)
-                        a = -expm1(aexp * log1p(-a));
-                    T *= 1.0 - a;
-                    if (thr > 0.0 && fabs(T - thr) <= 1e-3 * thr)
-                        out->near_threshold++;
-                    if (T < thr) {
-                        out->terminated++;
-                        break;
-                    }
-                }
-            }
-        free(bempty);
     }
 }
 
@@ -305,130 +344,164 @@ enum { PATH_QUAD, PATH_ONE_RAY, PATH_SINGLE, NPATHS };
 static const char *const path_name[NPATHS] = {"precision double, quad march", "precision double, one-ray loop",
                                               "precision single, 4x2 float march"};
 
+/* The tally of every render of one path. */
+typedef struct tally {
+    long runs[NPATHS], bad[NPATHS], leap_runs[NPATHS], caught[NPATHS];
+    long no_threshold;
+    counts tot[NPATHS];
+    char first_bad[NPATHS][300];
+    double thresholds_used[8];
+    int nthr;
+} tally;
+
+/* Run RUN's options: its path and bits of its configuration. */
+static void run_opts(int run, sf_render_opts *o, int *et, int *persp)
+{
+    int path = run / 64, cfg = run % 64;
+    int shade = cfg & 1, skip = !(cfg >> 2 & 1), grid = cfg >> 4 & 1, corrected = cfg >> 5 & 1;
+    *et = cfg >> 1 & 1;
+    *persp = cfg >> 3 & 1;
+    if (path == PATH_ONE_RAY)
+        *et = 0; /* nearest / pre-classification: the opacities are not this file's model */
+    sf_render_opts_default(o);
+    o->width = 48;
+    o->height = 40;
+    o->threads = 1 + ((cfg ^ cfg >> 3) & 1);
+    o->shading = shade;
+    o->empty_skip = skip;
+    o->step = corrected ? 0.7 : 0.0; /* 0.7: not step0, with opacity correction; 0: one voxel */
+    o->grid[0] = o->grid[1] = grid ? 2 : 1;
+    o->precision = path == PATH_SINGLE ? SF_PRECISION_SINGLE : SF_PRECISION_DOUBLE;
+    if (path == PATH_ONE_RAY) {
+        if (cfg & 2)
+            o->classify = SF_CLASSIFY_PRE;
+        else
+            o->interp = SF_INTERP_NEAREST;
+    }
+    o->et_threshold = 0.0;
+}
+
+/* The renderer of options o, rendered once (which makes its block copies); with early
+ * termination, again at a threshold no ray's T comes close to (*thr; 0 without). Returns
+ * 1 when no such threshold was found (r freed), -1 on a failure (reported). */
+static int renderer_for(const sf_volume *vol, const sf_tf *tf, sf_render_opts *o, int et, const sf_camera *cam,
+                        sf_renderer **r, sf_render_stats *st, double *thr, tally *t)
+{
+    sf_err err;
+    if (sf_renderer_new(vol, tf, o, r, &err))
+        return check(0, "counts_renderer", "%s", err.msg), -1;
+    if (render_stats(*r, cam, st))
+        return -1;
+    *thr = 0.0;
+    if (!et)
+        return 0;
+    *thr = pick_threshold(*r, cam);
+    sf_renderer_free(*r);
+    if (*thr < 0.0) {
+        t->no_threshold++;
+        return 1;
+    }
+    o->et_threshold = *thr;
+    if (sf_renderer_new(vol, tf, o, r, &err))
+        return check(0, "counts_renderer", "%s", err.msg), -1;
+    if (render_stats(*r, cam, st))
+        return -1;
+    int seen = 0;
+    for (int i = 0; i < t->nthr; i++)
+        seen |= t->thresholds_used[i] == *thr;
+    if (!seen && t->nthr < 8)
+        t->thresholds_used[t->nthr++] = *thr;
+    return 0;
+}
+
+/* The independent count beside the renderer's, and the wrong variant's. */
+static int compare_run(sf_renderer *r, const sf_camera *cam, double thr, int path, int cfg,
+                       const sf_render_stats *st, tally *t)
+{
+    counts c;
+    count_independent(r, cam, thr, &c);
+    t->runs[path]++;
+    t->tot[path].rays += c.rays;
+    t->tot[path].samples += c.samples;
+    t->tot[path].classified += c.classified;
+    t->tot[path].skipped += c.skipped;
+    t->tot[path].terminated += c.terminated;
+    t->tot[path].blocks_not_cast += c.blocks_not_cast;
+    if (!counts_equal(&c, st) && !t->bad[path]++)
+        snprintf(t->first_bad[path], sizeof t->first_bad[path],
+                 "cfg %d: rays %lld/%lld samples %lld/%lld classified %lld/%lld skipped %lld/%lld "
+                 "terminated %lld/%lld (renderer/independent)",
+                 cfg, st->rays, c.rays, st->samples, c.samples, st->classified, c.classified, st->skipped,
+                 c.skipped, st->terminated, c.terminated);
+    if (sf_renderer_opts(r)->empty_skip) { /* the wrong variant: one more `skipped` at every leap */
+        r->test_leap_count = 1;
+        sf_render_stats sm;
+        if (render_stats(r, cam, &sm))
+            return -1;
+        t->leap_runs[path]++;
+        t->caught[path] += !counts_equal(&c, &sm);
+    }
+    return 0;
+}
+
+static void report(const tally *t)
+{
+    const char *names[NPATHS] = {"counts_quad", "counts_one_ray", "counts_single"};
+    const char *detect[NPATHS] = {"counts_detect_quad", "counts_detect_one_ray", "counts_detect_single"};
+    for (int p = 0; p < NPATHS; p++) {
+        const counts *tot = &t->tot[p];
+        check(t->runs[p] > 0 && t->bad[p] == 0 && tot->skipped > 0 && tot->classified > 0 &&
+                  tot->blocks_not_cast > 0 && (p == PATH_ONE_RAY || tot->terminated > 0),
+              names[p],
+              "%s: %ld renders, every counter equals the independent count in %ld (totals: %lld rays, %lld "
+              "points visited, %lld skipped, %lld classified, %lld stopped early; %lld empty blocks not cast)%s%s",
+              path_name[p], t->runs[p], t->runs[p] - t->bad[p], tot->rays, tot->samples, tot->skipped,
+              tot->classified, tot->terminated, tot->blocks_not_cast, t->bad[p] ? "; first difference: " : "",
+              t->first_bad[p]);
+        check(t->leap_runs[p] > 0 && t->caught[p] == t->leap_runs[p], detect[p],
+              "%s with one more `skipped` a leap: %ld of %ld renders differ from the independent count (the "
+              "check can fail)",
+              path_name[p], t->caught[p], t->leap_runs[p]);
+    }
+    char thl[128] = "";
+    for (int i = 0; i < t->nthr; i++)
+        snprintf(thl + strlen(thl), sizeof thl - strlen(thl), "%s%g", i ? ", " : "", t->thresholds_used[i]);
+    check(t->no_threshold == 0 && t->nthr > 0, "counts_threshold",
+          "early termination at %s: no ray's T within 0.1 %% of the threshold (%ld renders without such a "
+          "threshold)",
+          thl, t->no_threshold);
+}
+
 int main(void)
 {
     sf_volume vol;
     make_volume(&vol);
     sf_tf tf;
     make_tf(&tf);
-    long runs[NPATHS] = {0}, bad[NPATHS] = {0}, leap_runs[NPATHS] = {0}, caught[NPATHS] = {0};
-    long no_threshold = 0;
-    counts tot[NPATHS];
-    memset(tot, 0, sizeof tot);
-    char first_bad[NPATHS][300];
-    memset(first_bad, 0, sizeof first_bad);
-    double thresholds_used[8];
-    int nthr = 0;
+    static tally t;
     for (int run = 0; run < 64 * NPATHS; run++) {
-        int path = run / 64, cfg = run % 64;
-        int shade = cfg & 1, et = cfg >> 1 & 1, skip = !(cfg >> 2 & 1), persp = cfg >> 3 & 1, grid = cfg >> 4 & 1,
-            corrected = cfg >> 5 & 1;
-        if (path == PATH_ONE_RAY)
-            et = 0; /* nearest / pre-classification: the opacities are not this file's model */
+        int path = run / 64, cfg = run % 64, et, persp;
         sf_render_opts o;
-        sf_render_opts_default(&o);
-        o.width = 48;
-        o.height = 40;
-        o.threads = 1 + ((cfg ^ cfg >> 3) & 1);
-        o.shading = shade;
-        o.empty_skip = skip;
-        o.step = corrected ? 0.7 : 0.0; /* 0.7: not step0, with opacity correction; 0: one voxel */
-        o.grid[0] = o.grid[1] = grid ? 2 : 1;
-        o.precision = path == PATH_SINGLE ? SF_PRECISION_SINGLE : SF_PRECISION_DOUBLE;
-        if (path == PATH_ONE_RAY) {
-            if (cfg & 2)
-                o.classify = SF_CLASSIFY_PRE;
-            else
-                o.interp = SF_INTERP_NEAREST;
-        }
-        o.et_threshold = 0.0;
+        run_opts(run, &o, &et, &persp);
         sf_camera cam;
         sf_camera_orbit(vol.dims, vol.spacing, 2 + run % 7, 13, 20.0 + (double)(run % 5) * 7.0, persp, &cam);
         sf_renderer *r;
-        sf_err err;
-        if (sf_renderer_new(&vol, &tf, &o, &r, &err)) {
-            check(0, "counts_renderer", "%s", err.msg);
-            return check_exit();
-        }
         sf_render_stats st;
-        if (render_stats(r, &cam, &st)) /* makes the block copies */
+        double thr;
+        int rc = renderer_for(&vol, &tf, &o, et, &cam, &r, &st, &thr, &t);
+        if (rc < 0)
             return check_exit();
-        double thr = 0.0;
-        if (et) {
-            thr = pick_threshold(r, &cam);
-            if (thr < 0.0) {
-                no_threshold++;
-                sf_renderer_free(r);
-                continue;
-            }
-            sf_renderer_free(r);
-            o.et_threshold = thr;
-            if (sf_renderer_new(&vol, &tf, &o, &r, &err)) {
-                check(0, "counts_renderer", "%s", err.msg);
-                return check_exit();
-            }
-            if (render_stats(r, &cam, &st))
-                return check_exit();
-            int seen = 0;
-            for (int i = 0; i < nthr; i++)
-                seen |= thresholds_used[i] == thr;
-            if (!seen && nthr < 8)
-                thresholds_used[nthr++] = thr;
-        }
+        if (rc > 0)
+            continue;
         if ((path == PATH_SINGLE) != (r->single != 0)) {
             check(0, "counts_path", "cfg %d: precision single's march %s", cfg, r->single ? "taken" : "not taken");
             sf_renderer_free(r);
             continue;
         }
-        counts c;
-        count_independent(r, &cam, thr, &c);
-        runs[path]++;
-        tot[path].rays += c.rays;
-        tot[path].samples += c.samples;
-        tot[path].classified += c.classified;
-        tot[path].skipped += c.skipped;
-        tot[path].terminated += c.terminated;
-        tot[path].blocks_not_cast += c.blocks_not_cast;
-        if (!counts_equal(&c, &st)) {
-            if (!bad[path]++)
-                snprintf(first_bad[path], sizeof first_bad[path],
-                         "cfg %d: rays %lld/%lld samples %lld/%lld classified %lld/%lld skipped %lld/%lld "
-                         "terminated %lld/%lld (renderer/independent)",
-                         cfg, st.rays, c.rays, st.samples, c.samples, st.classified, c.classified, st.skipped,
-                         c.skipped, st.terminated, c.terminated);
-        }
-        if (skip) { /* the wrong variant: one more `skipped` at every leap */
-            r->test_leap_count = 1;
-            sf_render_stats sm;
-            if (render_stats(r, &cam, &sm))
-                return check_exit();
-            leap_runs[path]++;
-            caught[path] += !counts_equal(&c, &sm);
-        }
+        if (compare_run(r, &cam, thr, path, cfg, &st, &t))
+            return check_exit();
         sf_renderer_free(r);
     }
-    const char *names[NPATHS] = {"counts_quad", "counts_one_ray", "counts_single"};
-    const char *detect[NPATHS] = {"counts_detect_quad", "counts_detect_one_ray", "counts_detect_single"};
-    for (int p = 0; p < NPATHS; p++) {
-        check(runs[p] > 0 && bad[p] == 0 && tot[p].skipped > 0 && tot[p].classified > 0 && tot[p].blocks_not_cast > 0 &&
-                  (p == PATH_ONE_RAY || tot[p].terminated > 0),
-              names[p],
-              "%s: %ld renders, every counter equals the independent count in %ld (totals: %lld rays, %lld "
-              "points visited, %lld skipped, %lld classified, %lld stopped early; %lld empty blocks not cast)%s%s",
-              path_name[p], runs[p], runs[p] - bad[p], tot[p].rays, tot[p].samples, tot[p].skipped,
-              tot[p].classified, tot[p].terminated, tot[p].blocks_not_cast, bad[p] ? "; first difference: " : "",
-              first_bad[p]);
-        check(leap_runs[p] > 0 && caught[p] == leap_runs[p], detect[p],
-              "%s with one more `skipped` a leap: %ld of %ld renders differ from the independent count (the "
-              "check can fail)",
-              path_name[p], caught[p], leap_runs[p]);
-    }
-    char thl[128] = "";
-    for (int i = 0; i < nthr; i++)
-        snprintf(thl + strlen(thl), sizeof thl - strlen(thl), "%s%g", i ? ", " : "", thresholds_used[i]);
-    check(no_threshold == 0 && nthr > 0, "counts_threshold",
-          "early termination at %s: no ray's T within 0.1 %% of the threshold (%ld renders without such a "
-          "threshold)",
-          thl, no_threshold);
+    report(&t);
     return check_exit();
 }
