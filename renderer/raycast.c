@@ -476,34 +476,239 @@ static inline void value_gradient4_avx(const float *vox, const ptrdiff_t o[4][8]
 }
 #endif
 
+/* The quad's rays as lane vectors: origins and directions in voxels, and for
+ * shading the view direction, light and half vectors. */
+typedef struct {
+    sf_v4 OV[3], DV[3], D[3], L[3], H[3], HN;
+    sf_m4 SPON; /* lanes with a specular term */
+    int ipow;   /* the renderer's shininess: the same in every lane */
+} quad_rays;
+
+static inline __attribute__((always_inline)) void quad_rays_make(const sf_shade_params *sp, const ray_span rs[4],
+                                                                 quad_rays *q)
+{
+    sf_shade_ray sr[4];
+    for (int j = 0; j < 4; j++)
+        sf_shade_ray_init(sp, rs[j].d, &sr[j]);
+    for (int a = 0; a < 3; a++) {
+        q->OV[a] = (sf_v4){rs[0].ov[a], rs[1].ov[a], rs[2].ov[a], rs[3].ov[a]};
+        q->DV[a] = (sf_v4){rs[0].dv[a], rs[1].dv[a], rs[2].dv[a], rs[3].dv[a]};
+        q->D[a] = (sf_v4){rs[0].d[a], rs[1].d[a], rs[2].d[a], rs[3].d[a]};
+        q->L[a] = (sf_v4){sr[0].l[a], sr[1].l[a], sr[2].l[a], sr[3].l[a]};
+        q->H[a] = (sf_v4){sr[0].h[a], sr[1].h[a], sr[2].h[a], sr[3].h[a]};
+    }
+    q->HN = (sf_v4){sr[0].hn, sr[1].hn, sr[2].hn, sr[3].hn};
+    q->ipow = sr[0].ipow;
+    const sf_m4 NONE = {0, 0, 0, 0};
+    q->SPON = sp->ks > 0.0 ? (sf_m4)(q->HN > V4(0.0)) : NONE;
+}
+
+/* The first start of a lane's run after k (LLONG_MAX: none). */
+static inline __attribute__((always_inline)) long long quad_next_start(long long k, const long long k0[4],
+                                                                       unsigned done)
+{
+    long long kn = LLONG_MAX;
+    for (int j = 0; j < 4; j++)
+        if (!(done >> j & 1) && k0[j] > k && k0[j] < kn)
+            kn = k0[j];
+    return kn;
+}
+
+/* The lanes' cells at t (a lane not taking part, not in ACT, reads the first one's,
+ * ref): the weights F, the cell coordinates ci, the bricks and, per lane, the eight
+ * corner offsets in sf_cellq_offsets' order. */
+static inline __attribute__((always_inline)) void quad_cells(const sf_cell_ent *const cell[3], const quad_rays *q,
+                                                             double t, sf_m4 ACT, int ref, sf_v4 F[3],
+                                                             int ci[3][4], size_t brick[4], ptrdiff_t o[4][8])
+{
+    sf_i4 c[3];
+    for (int a = 0; a < 3; a++) {
+        sf_v4 P = q->OV[a] + V4(t) * q->DV[a];
+        P = V4SEL(ACT, P, V4(P[ref]));
+        c[a] = __builtin_convertvector(P, sf_i4); /* floor: p >= 0 */
+        F[a] = P - __builtin_convertvector(c[a], sf_v4);
+    }
+    for (int a = 0; a < 3; a++)
+        memcpy(ci[a], &c[a], sizeof ci[a]);
+    for (int j = 0; j < 4; j++) {
+        const sf_cell_ent *ex = cell[0] + ci[0][j], *ey = cell[1] + ci[1][j], *ez = cell[2] + ci[2][j];
+        brick[j] = (size_t)(ex->brick + ey->brick + ez->brick);
+        ptrdiff_t x0 = ex->o0, x1 = x0 + ex->d1, y0 = ey->o0, y1 = y0 + ey->d1, z0 = ez->o0, z1 = z0 + ez->d1;
+        o[j][0] = x0 + y0 + z0;
+        o[j][1] = x1 + y0 + z0;
+        o[j][2] = x0 + y1 + z0;
+        o[j][3] = x1 + y1 + z0;
+        o[j][4] = x0 + y0 + z1;
+        o[j][5] = x1 + y0 + z1;
+        o[j][6] = x0 + y1 + z1;
+        o[j][7] = x1 + y1 + z1;
+    }
+}
+
+/* Every lane taking part (am) is in an empty brick: the leap to the nearest of the
+ * lanes' leap targets and of the runs not started yet. Lanes whose rest of the run
+ * is empty join *done; the result is the next k (LLONG_MAX: none). */
+static inline __attribute__((always_inline)) long long quad_leap(const sf_renderer *r, const sf_block_data *b,
+                                                                 const ray_span rs[4], const int ci[3][4],
+                                                                 const size_t brick[4], long long k, unsigned am,
+                                                                 const long long k0[4], const long long k1[4],
+                                                                 unsigned *done)
+{
+    const double tb = rs[0].tb, step = rs[0].step;
+    long long kn = LLONG_MAX;
+    for (int j = 0; j < 4; j++) {
+        if (am >> j & 1) {
+            int cj[3] = {ci[0][j], ci[1][j], ci[2][j]};
+            double te = brick_exit(b, cj, brick[j], rs[j].ov, rs[j].dv, rs[j].idv, r->test_skip_extra);
+            double u = (te - tb) / step - 1e-6;
+            if (!(u < (double)k1[j])) { /* the rest of the run is empty */
+                *done |= 1u << j;
+                continue;
+            }
+            double kk = -fast_floor(-u); /* ceil */
+            long long kt = kk > (double)(k + 1) ? (long long)kk : k + 1;
+            kn = kt < kn ? kt : kn;
+        } else if (!(*done >> j & 1) && k0[j] > k && k0[j] < kn) {
+            kn = k0[j];
+        }
+    }
+    return kn;
+}
+
+/* The value and the gradient of the four cells (sf_cellq_value_gradient's bits). */
+static inline __attribute__((always_inline)) void quad_value_gradient(const sf_block_data *b, const ptrdiff_t o[4][8],
+                                                                      const sf_v4 F[3], sf_v4 *V, sf_v4 G[3],
+                                                                      const int avx)
+{
+    if (avx) {
+        value_gradient4_avx(b->vox, o, F, V, G);
+        return;
+    }
+    double vg[4][4];
+    for (int j = 0; j < 4; j++) {
+        sf_cellq q;
+        for (int a = 0; a < 3; a++)
+            q.f[a] = F[a][j];
+        q.o[0][0] = o[j][0]; /* so that sf_cellq_offsets gives o[j] back */
+        q.o[0][1] = o[j][1];
+        q.o[1][0] = 0;
+        q.o[1][1] = o[j][2] - o[j][0];
+        q.o[2][0] = 0;
+        q.o[2][1] = o[j][4] - o[j][0];
+        sf_cellq_value_gradient(b, &q, vg[j]);
+    }
+    *V = (sf_v4){vg[0][0], vg[1][0], vg[2][0], vg[3][0]};
+    for (int a = 0; a < 3; a++)
+        G[a] = (sf_v4){vg[0][a + 1], vg[1][a + 1], vg[2][a + 1], vg[3][a + 1]};
+}
+
+/* The trilinear value of the four cells. */
+static inline __attribute__((always_inline)) void quad_value(const float *vox, const ptrdiff_t o[4][8],
+                                                             const sf_v4 F[3], sf_v4 *V)
+{
+#define CORNER(m) ((sf_v4){vox[o[0][m]], vox[o[1][m]], vox[o[2][m]], vox[o[3][m]]})
+    sf_v4 c0 = CORNER(0), c1 = CORNER(1), c2 = CORNER(2), c3 = CORNER(3), c4 = CORNER(4), c5 = CORNER(5),
+          c6 = CORNER(6), c7 = CORNER(7);
+#undef CORNER
+    sf_v4 x00 = c0 + F[0] * (c1 - c0), x10 = c2 + F[0] * (c3 - c2);
+    sf_v4 x01 = c4 + F[0] * (c5 - c4), x11 = c6 + F[0] * (c7 - c6);
+    sf_v4 y0 = x00 + F[1] * (x10 - x00), y1 = x01 + F[1] * (x11 - x01);
+    *V = y0 + F[2] * (y1 - y0);
+}
+
+/* Classification: lut_classify's entry and weight, both entries read; the opacity
+ * *A and colour R of the live lanes (0 elsewhere). */
+static inline __attribute__((always_inline)) void quad_classify(const sf_tf_lut *lut, sf_v4 V, sf_m4 LIVE, sf_v4 *A,
+                                                                sf_v4 R[3])
+{
+    const double d0 = lut->d0, scale = lut->scale, top = (double)(lut->n - 1);
+    sf_v4 X = (V - V4(d0)) * V4(scale);
+    /* per lane as sf_lut_index: inside (0, n-1) entry floor(x) and weight x - floor(x);
+     * at or below 0 (and NaN) entry 0, at or above n-1 entry n-1, weight 0 */
+    const sf_m4 IN = (X > V4(0.0)) & (X < V4(top)), HI = X >= V4(top);
+    const sf_v4 XI = V4SEL(IN, X, V4(0.0));
+    const sf_i4 I = __builtin_convertvector(XI, sf_i4);
+    const sf_v4 FR = V4SEL(IN, XI - __builtin_convertvector(I, sf_v4), V4(0.0));
+    sf_v4 rgba[4];
+    for (int j = 0; j < 4; j++) {
+        size_t idx = (size_t)(IN[j] ? I[j] : HI[j] ? lut->n - 1 : 0);
+        sf_v4 e0, e1; /* entries idx and idx+1, the four channels as one vector */
+        memcpy(&e0, lut->rgba + 4 * idx, sizeof e0);
+        memcpy(&e1, lut->rgba + 4 * idx + 4, sizeof e1);
+        rgba[j] = e0 + V4(FR[j]) * (e1 - e0);
+    }
+    *A = V4SEL(LIVE, ((sf_v4){rgba[0][3], rgba[1][3], rgba[2][3], rgba[3][3]}), V4(0.0));
+    for (int ch = 0; ch < 3; ch++)
+        R[ch] = V4SEL(LIVE, ((sf_v4){rgba[0][ch], rgba[1][ch], rgba[2][ch], rgba[3][ch]}), V4(0.0));
+}
+
+/* sf_shade_sample, lane by lane in vectors: the colour R shaded with the gradient G. */
+static inline __attribute__((always_inline)) void quad_shade(const quad_rays *q, const sf_shade_params *sp,
+                                                             const sf_v4 G[3], sf_v4 R[3])
+{
+    sf_v4 GG = G[0] * G[0] + G[1] * G[1] + G[2] * G[2];
+    sf_m4 HAS = GG > V4(0.0);
+    sf_v4 GS = V4SEL(HAS, GG, V4(1.0));
+    sf_v4 INV = V4(1.0) / (sf_v4){sqrt(GS[0]), sqrt(GS[1]), sqrt(GS[2]), sqrt(GS[3])};
+    sf_v4 N[3] = {G[0] * INV, G[1] * INV, G[2] * INV};
+    sf_m4 FLIP = N[0] * q->D[0] + N[1] * q->D[1] + N[2] * q->D[2] > V4(0.0); /* face the viewer */
+    for (int a = 0; a < 3; a++)
+        N[a] = V4SEL(FLIP, -N[a], N[a]);
+    sf_v4 NDL = N[0] * q->L[0] + N[1] * q->L[1] + N[2] * q->L[2];
+    sf_v4 LIT = V4SEL(HAS, V4(sp->ka) + V4(sp->kd) * V4SEL(NDL > V4(0.0), NDL, V4(0.0)), V4(sp->ka + sp->kd));
+    sf_v4 NDH = (N[0] * q->H[0] + N[1] * q->H[1] + N[2] * q->H[2]) / V4SEL(q->SPON, q->HN, V4(1.0));
+    sf_m4 SP = HAS & q->SPON & (NDH > V4(0.0));
+    sf_v4 SPEC = V4(0.0);
+    if (q->ipow >= 0) { /* sf_shade_powi's sequence */
+        sf_v4 RR = V4(1.0), BB = NDH;
+        for (int n = q->ipow; n; n >>= 1) {
+            if (n & 1)
+                RR = RR * BB;
+            BB = BB * BB;
+        }
+        SPEC = V4SEL(SP, V4(sp->ks) * RR, V4(0.0));
+    } else {
+        for (int j = 0; j < 4; j++)
+            SPEC[j] = SP[j] ? sp->ks * pow(NDH[j], sp->shininess) : 0.0;
+    }
+    for (int ch = 0; ch < 3; ch++) {
+        sf_v4 v = R[ch] * LIT + SPEC;
+        R[ch] = V4SEL(v < V4(1.0), V4SEL(v > V4(0.0), v, V4(0.0)), V4(1.0));
+    }
+}
+
+/* The live lanes' results and their counts. */
+static inline __attribute__((always_inline)) void quad_finish(const int alive[4], sf_v4 C0, sf_v4 C1, sf_v4 C2,
+                                                              sf_v4 T, const long long ncls[4],
+                                                              const long long k0[4], const long long stop[4],
+                                                              double *out[4], sf_render_stats *st)
+{
+    for (int j = 0; j < 4; j++) {
+        if (!alive[j])
+            continue;
+        out[j][0] = C0[j];
+        out[j][1] = C1[j];
+        out[j][2] = C2[j];
+        out[j][3] = T[j];
+        long long nsmp = stop[j] - k0[j] + 1;
+        st->samples += nsmp;
+        st->skipped += nsmp - ncls[j];
+        st->classified += ncls[j];
+    }
+}
+
 static inline __attribute__((always_inline)) void march_quad(const sf_renderer *r, const sf_block_data *b,
                                                              const ray_span rs[4], const int alive[4], double *out[4],
                                                              sf_render_stats *st, const int kind, const int avx)
 {
     const double tb = rs[0].tb, step = rs[0].step, thr = r->o.et_threshold;
-    const sf_cell_ent *cell[3] = {b->cell[0] - b->clo[0], b->cell[1] - b->clo[1], b->cell[2] - b->clo[2]};
+    const sf_cell_ent *const cell[3] = {b->cell[0] - b->clo[0], b->cell[1] - b->clo[1], b->cell[2] - b->clo[2]};
     const unsigned char *bempty = b->bempty;
-    const float *vox = b->vox;
-    const sf_tf_lut *lut = &r->lut;
-    const double d0 = lut->d0, scale = lut->scale, top = (double)(lut->n - 1);
     /* the lean kinds: with gradients exactly when shading (gradient opacity is generic) */
     const int skip = r->o.empty_skip, shading = kind == MARCH_VALUE_GRADIENT;
     const double alpha_exp = r->alpha_exp;
-    const sf_shade_params *sp = &r->shade;
-    sf_v4 OV[3], DV[3], D[3], L[3], H[3], HN;
-    sf_shade_ray sr[4];
-    for (int j = 0; j < 4; j++)
-        sf_shade_ray_init(sp, rs[j].d, &sr[j]);
-    for (int a = 0; a < 3; a++) {
-        OV[a] = (sf_v4){rs[0].ov[a], rs[1].ov[a], rs[2].ov[a], rs[3].ov[a]};
-        DV[a] = (sf_v4){rs[0].dv[a], rs[1].dv[a], rs[2].dv[a], rs[3].dv[a]};
-        D[a] = (sf_v4){rs[0].d[a], rs[1].d[a], rs[2].d[a], rs[3].d[a]};
-        L[a] = (sf_v4){sr[0].l[a], sr[1].l[a], sr[2].l[a], sr[3].l[a]};
-        H[a] = (sf_v4){sr[0].h[a], sr[1].h[a], sr[2].h[a], sr[3].h[a]};
-    }
-    HN = (sf_v4){sr[0].hn, sr[1].hn, sr[2].hn, sr[3].hn};
-    const int ipow = sr[0].ipow; /* the renderer's shininess: the same in every lane */
-    const sf_m4 NONE = {0, 0, 0, 0}, SPON = sp->ks > 0.0 ? (sf_m4)(HN > V4(0.0)) : NONE;
+    quad_rays q;
+    quad_rays_make(&r->shade, rs, &q);
     sf_v4 C0 = V4(0.0), C1 = V4(0.0), C2 = V4(0.0), T = V4(1.0);
     long long k0[4], k1[4], stop[4], k = LLONG_MAX, kend = LLONG_MIN;
     for (int j = 0; j < 4; j++) {
@@ -529,46 +734,18 @@ static inline __attribute__((always_inline)) void march_quad(const sf_renderer *
         for (int j = 0; j < 4; j++)
             am |= (unsigned)(k >= k0[j] && k <= k1[j]) << j;
         am &= ~done;
-        const sf_m4 ACT = MASK[am];
         if (!am) { /* between runs: on to the next one that starts */
-            long long kn = LLONG_MAX;
-            for (int j = 0; j < 4; j++)
-                if (!(done >> j & 1) && k0[j] > k && k0[j] < kn)
-                    kn = k0[j];
+            long long kn = quad_next_start(k, k0, done);
             if (kn == LLONG_MAX)
                 break;
             k = kn;
             continue;
         }
-        const int ref = __builtin_ctz((unsigned)am);
-        double t = tb + (double)k * step;
         sf_v4 F[3];
-        sf_i4 c[3];
-        for (int a = 0; a < 3; a++) {
-            /* a lane not taking part reads the first one's cell */
-            sf_v4 P = OV[a] + V4(t) * DV[a];
-            P = V4SEL(ACT, P, V4(P[ref]));
-            c[a] = __builtin_convertvector(P, sf_i4); /* floor: p >= 0 */
-            F[a] = P - __builtin_convertvector(c[a], sf_v4);
-        }
         int ci[3][4];
-        for (int a = 0; a < 3; a++)
-            memcpy(ci[a], &c[a], sizeof ci[a]);
         size_t brick[4];
         ptrdiff_t o[4][8]; /* per lane: the eight corner offsets, sf_cellq_offsets' order */
-        for (int j = 0; j < 4; j++) {
-            const sf_cell_ent *ex = cell[0] + ci[0][j], *ey = cell[1] + ci[1][j], *ez = cell[2] + ci[2][j];
-            brick[j] = (size_t)(ex->brick + ey->brick + ez->brick);
-            ptrdiff_t x0 = ex->o0, x1 = x0 + ex->d1, y0 = ey->o0, y1 = y0 + ey->d1, z0 = ez->o0, z1 = z0 + ez->d1;
-            o[j][0] = x0 + y0 + z0;
-            o[j][1] = x1 + y0 + z0;
-            o[j][2] = x0 + y1 + z0;
-            o[j][3] = x1 + y1 + z0;
-            o[j][4] = x0 + y0 + z1;
-            o[j][5] = x1 + y0 + z1;
-            o[j][6] = x0 + y1 + z1;
-            o[j][7] = x1 + y1 + z1;
-        }
+        quad_cells(cell, &q, tb + (double)k * step, MASK[am], __builtin_ctz(am), F, ci, brick, o);
         unsigned lm = am;
         if (skip)
             for (int j = 0; j < 4; j++)
@@ -576,115 +753,25 @@ static inline __attribute__((always_inline)) void march_quad(const sf_renderer *
         const sf_m4 LIVE = MASK[lm];
         if (!lm) { /* every lane taking part is in an empty brick: leap */
             st->skipped += r->test_leap_count;
-            long long kn = LLONG_MAX;
-            for (int j = 0; j < 4; j++) {
-                if (am >> j & 1) {
-                    int cj[3] = {ci[0][j], ci[1][j], ci[2][j]};
-                    double te = brick_exit(b, cj, brick[j], rs[j].ov, rs[j].dv, rs[j].idv, r->test_skip_extra);
-                    double u = (te - tb) / step - 1e-6;
-                    if (!(u < (double)k1[j])) { /* the rest of the run is empty */
-                        done |= 1u << j;
-                        continue;
-                    }
-                    double kk = -fast_floor(-u); /* ceil */
-                    long long kt = kk > (double)(k + 1) ? (long long)kk : k + 1;
-                    kn = kt < kn ? kt : kn;
-                } else if (!(done >> j & 1) && k0[j] > k && k0[j] < kn) {
-                    kn = k0[j];
-                }
-            }
+            long long kn = quad_leap(r, b, rs, (const int(*)[4])ci, brick, k, am, k0, k1, &done);
             if (kn == LLONG_MAX)
                 break;
             k = kn;
             continue;
         }
         /* reconstruction */
-        sf_v4 V, G[3] = {V4(0.0), V4(0.0), V4(0.0)};
-        if (kind == MARCH_VALUE_GRADIENT) {
-            if (avx) {
-                value_gradient4_avx(vox, (const ptrdiff_t(*)[8])o, F, &V, G);
-            } else {
-                double vg[4][4];
-                for (int j = 0; j < 4; j++) {
-                    sf_cellq q;
-                    for (int a = 0; a < 3; a++)
-                        q.f[a] = F[a][j];
-                    q.o[0][0] = o[j][0]; /* so that sf_cellq_offsets gives o[j] back */
-                    q.o[0][1] = o[j][1];
-                    q.o[1][0] = 0;
-                    q.o[1][1] = o[j][2] - o[j][0];
-                    q.o[2][0] = 0;
-                    q.o[2][1] = o[j][4] - o[j][0];
-                    sf_cellq_value_gradient(b, &q, vg[j]);
-                }
-                V = (sf_v4){vg[0][0], vg[1][0], vg[2][0], vg[3][0]};
-                for (int a = 0; a < 3; a++)
-                    G[a] = (sf_v4){vg[0][a + 1], vg[1][a + 1], vg[2][a + 1], vg[3][a + 1]};
-            }
-        } else {
-#define CORNER(m) ((sf_v4){vox[o[0][m]], vox[o[1][m]], vox[o[2][m]], vox[o[3][m]]})
-            sf_v4 c0 = CORNER(0), c1 = CORNER(1), c2 = CORNER(2), c3 = CORNER(3), c4 = CORNER(4), c5 = CORNER(5),
-                  c6 = CORNER(6), c7 = CORNER(7);
-#undef CORNER
-            sf_v4 x00 = c0 + F[0] * (c1 - c0), x10 = c2 + F[0] * (c3 - c2);
-            sf_v4 x01 = c4 + F[0] * (c5 - c4), x11 = c6 + F[0] * (c7 - c6);
-            sf_v4 y0 = x00 + F[1] * (x10 - x00), y1 = x01 + F[1] * (x11 - x01);
-            V = y0 + F[2] * (y1 - y0);
-        }
-        /* classification: lut_classify's entry and weight, both entries read */
-        sf_v4 X = (V - V4(d0)) * V4(scale), A, R[3];
-        /* per lane as sf_lut_index: inside (0, n-1) entry floor(x) and weight x - floor(x);
-         * at or below 0 (and NaN) entry 0, at or above n-1 entry n-1, weight 0 */
-        const sf_m4 IN = (X > V4(0.0)) & (X < V4(top)), HI = X >= V4(top);
-        const sf_v4 XI = V4SEL(IN, X, V4(0.0));
-        const sf_i4 I = __builtin_convertvector(XI, sf_i4);
-        const sf_v4 FR = V4SEL(IN, XI - __builtin_convertvector(I, sf_v4), V4(0.0));
-        sf_v4 rgba[4];
-        for (int j = 0; j < 4; j++) {
-            size_t idx = (size_t)(IN[j] ? I[j] : HI[j] ? lut->n - 1 : 0);
-            sf_v4 e0, e1; /* entries idx and idx+1, the four channels as one vector */
-            memcpy(&e0, lut->rgba + 4 * idx, sizeof e0);
-            memcpy(&e1, lut->rgba + 4 * idx + 4, sizeof e1);
-            rgba[j] = e0 + V4(FR[j]) * (e1 - e0);
-        }
-        A = V4SEL(LIVE, ((sf_v4){rgba[0][3], rgba[1][3], rgba[2][3], rgba[3][3]}), V4(0.0));
-        for (int ch = 0; ch < 3; ch++)
-            R[ch] = V4SEL(LIVE, ((sf_v4){rgba[0][ch], rgba[1][ch], rgba[2][ch], rgba[3][ch]}), V4(0.0));
+        sf_v4 V, A, R[3], G[3] = {V4(0.0), V4(0.0), V4(0.0)};
+        if (kind == MARCH_VALUE_GRADIENT)
+            quad_value_gradient(b, (const ptrdiff_t(*)[8])o, F, &V, G, avx);
+        else
+            quad_value(b->vox, (const ptrdiff_t(*)[8])o, F, &V);
+        quad_classify(&r->lut, V, LIVE, &A, R);
         if (alpha_exp != 1.0) /* a' = 1 - (1-a)^(step/step0) */
             for (int j = 0; j < 4; j++)
                 if (A[j] > 0.0)
                     A[j] = A[j] >= 1.0 ? 1.0 : -expm1(alpha_exp * log1p(-A[j]));
-        if (shading) { /* sf_shade_sample, lane by lane in vectors */
-            sf_v4 GG = G[0] * G[0] + G[1] * G[1] + G[2] * G[2];
-            sf_m4 HAS = GG > V4(0.0);
-            sf_v4 GS = V4SEL(HAS, GG, V4(1.0));
-            sf_v4 INV = V4(1.0) / (sf_v4){sqrt(GS[0]), sqrt(GS[1]), sqrt(GS[2]), sqrt(GS[3])};
-            sf_v4 N[3] = {G[0] * INV, G[1] * INV, G[2] * INV};
-            sf_m4 FLIP = N[0] * D[0] + N[1] * D[1] + N[2] * D[2] > V4(0.0); /* face the viewer */
-            for (int a = 0; a < 3; a++)
-                N[a] = V4SEL(FLIP, -N[a], N[a]);
-            sf_v4 NDL = N[0] * L[0] + N[1] * L[1] + N[2] * L[2];
-            sf_v4 LIT = V4SEL(HAS, V4(sp->ka) + V4(sp->kd) * V4SEL(NDL > V4(0.0), NDL, V4(0.0)), V4(sp->ka + sp->kd));
-            sf_v4 NDH = (N[0] * H[0] + N[1] * H[1] + N[2] * H[2]) / V4SEL(SPON, HN, V4(1.0));
-            sf_m4 SP = HAS & SPON & (NDH > V4(0.0));
-            sf_v4 SPEC = V4(0.0);
-            if (ipow >= 0) { /* sf_shade_powi's sequence */
-                sf_v4 RR = V4(1.0), BB = NDH;
-                for (int n = ipow; n; n >>= 1) {
-                    if (n & 1)
-                        RR = RR * BB;
-                    BB = BB * BB;
-                }
-                SPEC = V4SEL(SP, V4(sp->ks) * RR, V4(0.0));
-            } else {
-                for (int j = 0; j < 4; j++)
-                    SPEC[j] = SP[j] ? sp->ks * pow(NDH[j], sp->shininess) : 0.0;
-            }
-            for (int ch = 0; ch < 3; ch++) {
-                sf_v4 v = R[ch] * LIT + SPEC;
-                R[ch] = V4SEL(v < V4(1.0), V4SEL(v > V4(0.0), v, V4(0.0)), V4(1.0));
-            }
-        }
+        if (shading)
+            quad_shade(&q, &r->shade, G, R);
         /* compositing, eqs. 4 and 5 */
         sf_v4 W = T * A;
         C0 += W * R[0];
@@ -702,18 +789,7 @@ static inline __attribute__((always_inline)) void march_quad(const sf_renderer *
             }
         k++;
     }
-    for (int j = 0; j < 4; j++) {
-        if (!alive[j])
-            continue;
-        out[j][0] = C0[j];
-        out[j][1] = C1[j];
-        out[j][2] = C2[j];
-        out[j][3] = T[j];
-        long long nsmp = stop[j] - k0[j] + 1;
-        st->samples += nsmp;
-        st->skipped += nsmp - ncls[j];
-        st->classified += ncls[j];
-    }
+    quad_finish(alive, C0, C1, C2, T, ncls, k0, stop, out, st);
 }
 
 /* Compiled twice where the compiler and the C library can pick a clone at load
