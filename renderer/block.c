@@ -215,16 +215,15 @@ static int brick_distance(sf_block_data *b)
     return 0;
 }
 
-static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *err)
+/* The block's box, its bounds as doubles and the box of its copy (the box with its
+ * ghosts, clipped to the volume); *n: the copy's voxel count. Fails when the volume
+ * handed in does not hold the copy. */
+static int block_box(const sf_renderer *r, int block, sf_block_data *b, size_t *n, sf_err *err)
 {
     const sf_volume *v = r->vol;
-    sf_block_data *b = calloc(1, sizeof *b);
-    if (!b)
-        return sf_err_set(err, "block %d: out of memory", block);
-    b->block = block;
     sf_kd_block_box(r->o.grid, r->dims, block, b->lo, b->hi);
     b->nonempty_box = 1;
-    size_t n = 1;
+    *n = 1;
     for (int a = 0; a < 3; a++) {
         int N = r->dims[a];
         b->shi[a] = b->hi[a] < N - 1 ? b->hi[a] : N - 1;
@@ -243,14 +242,19 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
         b->clo[a] = c0;
         b->cdims[a] = c1 - c0;
         /* The volume handed in may itself be a sub-box; it must hold the copy. */
-        if (c0 < v->lo[a] || c1 > v->lo[a] + v->dims[a]) {
-            sf_block_data_free(b);
+        if (c0 < v->lo[a] || c1 > v->lo[a] + v->dims[a])
             return sf_err_set(err, "%s: block %d needs voxels [%d,%d) along %c but the volume holds [%d,%d)",
                               v->name, block, c0, c1, "xyz"[a], v->lo[a], v->lo[a] + v->dims[a]);
-        }
-        n *= (size_t)b->cdims[a];
+        *n *= (size_t)b->cdims[a];
     }
-    /* Bricked layout through per-axis offset tables (render_internal.h). */
+    return 0;
+}
+
+/* The copy of the block's n voxels in the bricked layout through per-axis offset
+ * tables (render_internal.h). */
+static int block_copy(const sf_renderer *r, int block, sf_block_data *b, size_t n, sf_err *err)
+{
+    const sf_volume *v = r->vol;
     const int VB = SF_VOX_BRICK;
     int nvb[3];
     for (int a = 0; a < 3; a++)
@@ -265,18 +269,14 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
     ptrdiff_t lstride[3] = {vs, vs * VB, vs * VB * VB};
     for (int a = 0; a < 3; a++) {
         b->off[a] = malloc((size_t)b->cdims[a] * sizeof *b->off[a]);
-        if (!b->off[a]) {
-            sf_block_data_free(b);
+        if (!b->off[a])
             return sf_err_set(err, "block %d: out of memory", block);
-        }
         for (int i = 0; i < b->cdims[a]; i++)
             b->off[a][i] = (i / VB) * bstride[a] + (i % VB) * lstride[a];
     }
     b->vox = calloc(nalloc, sizeof *b->vox);
-    if (!b->vox) {
-        sf_block_data_free(b);
+    if (!b->vox)
         return sf_err_set(err, "block %d: out of memory for %zu voxels", block, n);
-    }
     for (int z = 0; z < b->cdims[2]; z++)
         for (int y = 0; y < b->cdims[1]; y++) {
             const float *src = v->data + (size_t)(b->clo[0] - v->lo[0]) +
@@ -286,19 +286,25 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
             for (int x = 0; x < b->cdims[0]; x++)
                 dst[b->off[0][x]] = src[x];
         }
+    return 0;
+}
 
-    /* Bricks of the block's cells: a sample p with floor(p) in brick cells [c0, c1)
-     * reads voxels c0 .. c1 (the +1 of trilinear and of nearest rounding up, clipped
-     * at the volume edge), so that is the range a brick must be judged on. */
+/* Bricks of the block's cells: a sample p with floor(p) in brick cells [c0, c1)
+ * reads voxels c0 .. c1 (the +1 of trilinear and of nearest rounding up, clipped
+ * at the volume edge), so that is the range a brick must be judged on. Their
+ * counts, the per-axis brick tables, the cells' entries and the (unset) emptiness
+ * and distance arrays; *nb: the brick count. */
+static int block_bricks(const sf_renderer *r, int block, sf_block_data *b, size_t *nb, sf_err *err)
+{
     int B = r->o.brick;
     b->bsize = B;
-    size_t nb = 1;
+    *nb = 1;
     for (int a = 0; a < 3; a++) {
         int cells = b->hi[a] - b->lo[a];
         b->bdims[a] = cells > 0 ? (cells + B - 1) / B : 1;
-        nb *= (size_t)b->bdims[a];
+        *nb *= (size_t)b->bdims[a];
     }
-    b->bempty = malloc(nb);
+    b->bempty = malloc(*nb);
     for (int a = 0; a < 3; a++) { /* precision single's stored brick edge (voxels) */
         int cells = b->hi[a] - b->lo[a] > 0 ? b->hi[a] - b->lo[a] : 1;
         b->sedge[a] = (B < cells ? B : cells) + 1;
@@ -330,17 +336,17 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
             e->brick = g >= b->lo[a] && g < b->hi[a] ? tab[a][g - b->lo[a]] : 0;
         }
     }
-    b->bdist = malloc(nb);
-    if (!cells_ok || !b->bempty || !b->bdist || !b->bx || !b->by || !b->bz || !b->bix[0] || !b->bix[1] || !b->bix[2]) {
-        sf_block_data_free(b);
-        return sf_err_set(err, "block %d: out of memory for %zu bricks", block, nb);
-    }
-    grad_tabs gt;
-    memset(&gt, 0, sizeof gt);
-    if (r->need_grad && grad_tabs_make(r, b, &gt)) {
-        sf_block_data_free(b);
-        return sf_err_set(err, "block %d: out of memory for gradients", block);
-    }
+    b->bdist = malloc(*nb);
+    if (!cells_ok || !b->bempty || !b->bdist || !b->bx || !b->by || !b->bz || !b->bix[0] || !b->bix[1] || !b->bix[2])
+        return sf_err_set(err, "block %d: out of memory for %zu bricks", block, *nb);
+    return 0;
+}
+
+/* Each brick's value range over the voxels its cells read: whether it is empty, the
+ * block's range (fmin, fmax), and the gradients of the non-empty bricks. */
+static void block_judge_bricks(const sf_renderer *r, sf_block_data *b, const grad_tabs *gt)
+{
+    const int B = b->bsize;
     b->fmin = DBL_MAX;
     b->fmax = -DBL_MAX;
     for (int bz = 0; bz < b->bdims[2]; bz++)
@@ -374,28 +380,18 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
                  * corners of cells in non-empty bricks (volume mode): compute just
                  * those (the rest stay 0 and are never read). */
                 if (r->need_grad && !be && r->o.mode == SF_MODE_VOLUME)
-                    make_gradients(b, &gt, v0, v1);
+                    make_gradients(b, gt, v0, v1);
                 if (mn < b->fmin)
                     b->fmin = mn;
                 if (mx > b->fmax)
                     b->fmax = mx;
             }
-    if (brick_distance(b)) {
-        grad_tabs_free(&gt);
-        sf_block_data_free(b);
-        return sf_err_set(err, "block %d: out of memory for %zu bricks", block, nb);
-    }
-    if (r->need_grad && r->o.mode == SF_MODE_Z) {
-        /* The isosurface reads gradients wherever it hits, also between the block
-         * and the sample before it, in the ghosts. */
-        int q0[3] = {0, 0, 0}, q1[3] = {b->cdims[0] - 1, b->cdims[1] - 1, b->cdims[2] - 1};
-        make_gradients(b, &gt, q0, q1);
-    }
-    grad_tabs_free(&gt);
-    if (r->single && b->nonempty_box && sf_block_single_make(r, b)) {
-        sf_block_data_free(b);
-        return sf_err_set(err, "block %d: out of memory for the single-precision copy", block);
-    }
+}
+
+/* Whether the whole block is empty: an empty box; in Z mode no crossing of the
+ * isovalue in the copy; in volume mode a transparent value range. */
+static void block_judge(const sf_renderer *r, sf_block_data *b)
+{
     if (!b->nonempty_box) {
         b->empty = 1;
     } else if (r->o.mode == SF_MODE_Z) {
@@ -414,6 +410,45 @@ static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *er
         b->empty = r->single ? sf_tf_lut_range_empty_single(&r->lut, (float)b->fmin, (float)b->fmax)
                              : sf_tf_lut_range_empty(&r->lut, b->fmin, b->fmax);
     }
+}
+
+static int make(const sf_renderer *r, int block, sf_block_data **out, sf_err *err)
+{
+    sf_block_data *b = calloc(1, sizeof *b);
+    if (!b)
+        return sf_err_set(err, "block %d: out of memory", block);
+    b->block = block;
+    size_t n, nb;
+    int rc;
+    if ((rc = block_box(r, block, b, &n, err)) || (rc = block_copy(r, block, b, n, err)) ||
+        (rc = block_bricks(r, block, b, &nb, err))) {
+        sf_block_data_free(b);
+        return rc;
+    }
+    grad_tabs gt;
+    memset(&gt, 0, sizeof gt);
+    if (r->need_grad && grad_tabs_make(r, b, &gt)) {
+        sf_block_data_free(b);
+        return sf_err_set(err, "block %d: out of memory for gradients", block);
+    }
+    block_judge_bricks(r, b, &gt);
+    if (brick_distance(b)) {
+        grad_tabs_free(&gt);
+        sf_block_data_free(b);
+        return sf_err_set(err, "block %d: out of memory for %zu bricks", block, nb);
+    }
+    if (r->need_grad && r->o.mode == SF_MODE_Z) {
+        /* The isosurface reads gradients wherever it hits, also between the block
+         * and the sample before it, in the ghosts. */
+        int q0[3] = {0, 0, 0}, q1[3] = {b->cdims[0] - 1, b->cdims[1] - 1, b->cdims[2] - 1};
+        make_gradients(b, &gt, q0, q1);
+    }
+    grad_tabs_free(&gt);
+    if (r->single && b->nonempty_box && sf_block_single_make(r, b)) {
+        sf_block_data_free(b);
+        return sf_err_set(err, "block %d: out of memory for the single-precision copy", block);
+    }
+    block_judge(r, b);
     *out = b;
     return 0;
 }
