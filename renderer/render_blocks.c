@@ -368,67 +368,57 @@ static int run_job(job *j, int nthreads, sf_err *err)
     return 0;
 }
 
-int sf_render_blocks(sf_renderer *r, const sf_camera *c, const unsigned char *keep, sf_fframe *frames, sf_err *err)
+/* Phase 1: make the block copies of the blocks kept (once per renderer), in
+ * parallel too; the lowest failing block's message, whatever the threads. */
+static int prepare_blocks(job *j, const unsigned char *keep, sf_err *err)
 {
-    sf_view view;
-    memset(&r->stats, 0, sizeof r->stats);
-    if (sf_view_make(c, r, &view, err))
-        return -1;
-    sf_mode mode = r->o.mode;
-    job j;
-    memset(&j, 0, sizeof j);
-    j.r = r;
-    j.view = &view;
-    j.frames = frames;
-    j.bds = calloc((size_t)r->nblocks, sizeof *j.bds);
-    if (!j.bds)
-        return sf_err_set(err, "render: out of memory");
-    int nitems = 0, rc = 0;
-    pthread_mutex_init(&j.plock, NULL);
-    clock_gettime(CLOCK_MONOTONIC, &j.t0);
-    j.last = j.t0;
-    /* Phase 1: make the block copies (once per renderer), in parallel too. */
-    j.item_block = malloc((size_t)r->nblocks * sizeof *j.item_block);
-    j.prep_rc = calloc((size_t)r->nblocks, sizeof *j.prep_rc);
-    j.prep_err = calloc((size_t)r->nblocks, sizeof *j.prep_err);
-    if (!j.item_block || !j.prep_rc || !j.prep_err) {
+    sf_renderer *r = j->r;
+    int rc = 0;
+    j->item_block = malloc((size_t)r->nblocks * sizeof *j->item_block);
+    j->prep_rc = calloc((size_t)r->nblocks, sizeof *j->prep_rc);
+    j->prep_err = calloc((size_t)r->nblocks, sizeof *j->prep_err);
+    if (!j->item_block || !j->prep_rc || !j->prep_err) {
         rc = sf_err_set(err, "render: out of memory");
     } else {
         for (int b = 0; b < r->nblocks; b++)
             if (!keep || keep[b])
-                j.item_block[j.nitems++] = b;
-        j.prep = 1;
-        atomic_init(&j.next, 0);
-        atomic_init(&j.done, 0);
-        rc = run_job(&j, r->o.threads, err);
-        for (int i = 0; rc == 0 && i < j.nitems; i++)
-            if (j.prep_rc[i]) { /* the lowest failing block's message, whatever the threads */
-                *err = j.prep_err[i];
+                j->item_block[j->nitems++] = b;
+        j->prep = 1;
+        atomic_init(&j->next, 0);
+        atomic_init(&j->done, 0);
+        rc = run_job(j, r->o.threads, err);
+        for (int i = 0; rc == 0 && i < j->nitems; i++)
+            if (j->prep_rc[i]) {
+                *err = j->prep_err[i];
                 rc = -1;
             }
         memset(&r->stats, 0, sizeof r->stats);
     }
-    free(j.item_block);
-    free(j.prep_rc);
-    free(j.prep_err);
-    j.item_block = NULL;
-    j.prep = 0;
-    j.nitems = 0;
-    if (rc) {
-        pthread_mutex_destroy(&j.plock);
-        free(j.bds);
-        return -1;
-    }
+    free(j->item_block);
+    free(j->prep_rc);
+    free(j->prep_err);
+    j->item_block = NULL;
+    j->prep = 0;
+    j->nitems = 0;
+    return rc;
+}
+
+/* Each kept block's frame: cleared, its box and its screen rectangle (none when
+ * there is nothing to cast); *nitems: the tiles of all the rectangles. */
+static int frames_begin(job *j, const unsigned char *keep, int *nitems, sf_err *err)
+{
+    sf_renderer *r = j->r;
+    sf_fframe *frames = j->frames;
+    *nitems = 0;
     for (int b = 0; b < r->nblocks; b++) {
         memset(&frames[b], 0, sizeof frames[b]);
         if (keep && !keep[b])
             continue;
-        if (sf_block_data_get(r, b, &j.bds[b], err) || sf_fframe_init(&frames[b], r->o.width, r->o.height, mode, err)) {
-            rc = -1;
-            break;
-        }
+        if (sf_block_data_get(r, b, &j->bds[b], err) ||
+            sf_fframe_init(&frames[b], r->o.width, r->o.height, r->o.mode, err))
+            return -1;
         sf_fframe *f = &frames[b];
-        const sf_block_data *bd = j.bds[b];
+        const sf_block_data *bd = j->bds[b];
         f->block = b;
         memcpy(f->lo, bd->lo, sizeof f->lo);
         memcpy(f->hi, bd->hi, sizeof f->hi);
@@ -443,21 +433,23 @@ int sf_render_blocks(sf_renderer *r, const sf_camera *c, const unsigned char *ke
             wa[a] = (double)bd->lo[a] * r->sp[a];
             wb[a] = (double)bd->shi[a] * r->sp[a];
         }
-        sf_view_rect(&view, wa, wb, f->rect);
-        nitems += ((f->rect[3] - f->rect[1] + r->tile[1] - 1) / r->tile[1]) *
-                  ((f->rect[2] - f->rect[0] + r->tile[0] - 1) / r->tile[0]);
+        sf_view_rect(j->view, wa, wb, f->rect);
+        *nitems += ((f->rect[3] - f->rect[1] + r->tile[1] - 1) / r->tile[1]) *
+                   ((f->rect[2] - f->rect[0] + r->tile[0] - 1) / r->tile[0]);
     }
-    if (rc) {
-        for (int b = 0; b < r->nblocks; b++)
-            sf_fframe_free(&frames[b]);
-        pthread_mutex_destroy(&j.plock);
-        free(j.bds);
-        return -1;
-    }
-    j.item_block = malloc((size_t)(nitems > 0 ? nitems : 1) * sizeof *j.item_block);
-    j.item_x0 = malloc((size_t)(nitems > 0 ? nitems : 1) * sizeof *j.item_x0);
-    j.item_y0 = malloc((size_t)(nitems > 0 ? nitems : 1) * sizeof *j.item_y0);
-    if (!j.item_block || !j.item_x0 || !j.item_y0) {
+    return 0;
+}
+
+/* Phase 2: the nitems tiles of the frames' rectangles cast by the threads. */
+static int cast_tiles(job *j, int nitems, sf_err *err)
+{
+    sf_renderer *r = j->r;
+    const sf_fframe *frames = j->frames;
+    int rc = 0;
+    j->item_block = malloc((size_t)(nitems > 0 ? nitems : 1) * sizeof *j->item_block);
+    j->item_x0 = malloc((size_t)(nitems > 0 ? nitems : 1) * sizeof *j->item_x0);
+    j->item_y0 = malloc((size_t)(nitems > 0 ? nitems : 1) * sizeof *j->item_y0);
+    if (!j->item_block || !j->item_x0 || !j->item_y0) {
         rc = sf_err_set(err, "render: out of memory");
     } else {
         int it = 0;
@@ -466,22 +458,56 @@ int sf_render_blocks(sf_renderer *r, const sf_camera *c, const unsigned char *ke
                 continue;
             for (int y = frames[b].rect[1]; y < frames[b].rect[3]; y += r->tile[1])
                 for (int x = frames[b].rect[0]; x < frames[b].rect[2]; x += r->tile[0]) {
-                    j.item_block[it] = b;
-                    j.item_x0[it] = x;
-                    j.item_y0[it++] = y;
+                    j->item_block[it] = b;
+                    j->item_x0[it] = x;
+                    j->item_y0[it++] = y;
                 }
         }
-        j.nitems = nitems;
-        atomic_init(&j.next, 0);
-        atomic_init(&j.done, 0);
-        rc = run_job(&j, r->o.threads, err);
-        if (r->o.progress && since(&j.t0, &j.last) > 0.0)
-            progress(&j, 1);
+        j->nitems = nitems;
+        atomic_init(&j->next, 0);
+        atomic_init(&j->done, 0);
+        rc = run_job(j, r->o.threads, err);
+        if (r->o.progress && since(&j->t0, &j->last) > 0.0)
+            progress(j, 1);
     }
+    free(j->item_block);
+    free(j->item_x0);
+    free(j->item_y0);
+    return rc;
+}
+
+int sf_render_blocks(sf_renderer *r, const sf_camera *c, const unsigned char *keep, sf_fframe *frames, sf_err *err)
+{
+    sf_view view;
+    memset(&r->stats, 0, sizeof r->stats);
+    if (sf_view_make(c, r, &view, err))
+        return -1;
+    job j;
+    memset(&j, 0, sizeof j);
+    j.r = r;
+    j.view = &view;
+    j.frames = frames;
+    j.bds = calloc((size_t)r->nblocks, sizeof *j.bds);
+    if (!j.bds)
+        return sf_err_set(err, "render: out of memory");
+    int nitems = 0, rc = 0;
+    pthread_mutex_init(&j.plock, NULL);
+    clock_gettime(CLOCK_MONOTONIC, &j.t0);
+    j.last = j.t0;
+    if (prepare_blocks(&j, keep, err)) {
+        pthread_mutex_destroy(&j.plock);
+        free(j.bds);
+        return -1;
+    }
+    if (frames_begin(&j, keep, &nitems, err)) {
+        for (int b = 0; b < r->nblocks; b++)
+            sf_fframe_free(&frames[b]);
+        pthread_mutex_destroy(&j.plock);
+        free(j.bds);
+        return -1;
+    }
+    rc = cast_tiles(&j, nitems, err);
     pthread_mutex_destroy(&j.plock);
-    free(j.item_block);
-    free(j.item_x0);
-    free(j.item_y0);
     free(j.bds);
     if (rc)
         for (int b = 0; b < r->nblocks; b++)
