@@ -190,24 +190,18 @@ static void bits_within_single(void)
 }
 
 /* Blocks: a block whose neighbours are transparent equals the single-block render
- * bit for bit; a block from a sub-box volume equals the whole-volume render; the
- * composite of N blocks is within the compositing rounding of one block. */
-static void blocks(void)
+ * bit for bit (0; -1: a renderer could not be made, the rest of blocks() skipped). */
+static int blocks_one_of_two(const sf_volume *v, const sf_tf *tf)
 {
-    sf_volume v;
-    if (make_volume(0, &v))
-        return;
-    sf_tf tf;
-    make_tf(&tf);
     /* content only in x < 20: block 0 of a 2x1x1 grid holds all of it (its
      * neighbour's copy reaches one voxel back, to x = 19) */
-    sf_volume half = v;
-    half.data = malloc(sizeof *half.data * (size_t)v.dims[0] * (size_t)v.dims[1] * (size_t)v.dims[2]);
-    for (int z = 0; z < v.dims[2]; z++)
-        for (int y = 0; y < v.dims[1]; y++)
-            for (int x = 0; x < v.dims[0]; x++) {
-                size_t i = (size_t)x + (size_t)v.dims[0] * ((size_t)y + (size_t)v.dims[1] * (size_t)z);
-                half.data[i] = x < 19 ? v.data[i] : 0.0f;
+    sf_volume half = *v;
+    half.data = malloc(sizeof *half.data * (size_t)v->dims[0] * (size_t)v->dims[1] * (size_t)v->dims[2]);
+    for (int z = 0; z < v->dims[2]; z++)
+        for (int y = 0; y < v->dims[1]; y++)
+            for (int x = 0; x < v->dims[0]; x++) {
+                size_t i = (size_t)x + (size_t)v->dims[0] * ((size_t)y + (size_t)v->dims[1] * (size_t)z);
+                half.data[i] = x < 19 ? v->data[i] : 0.0f;
             }
     long bad = 0, pixels = 0, nonempty = 0;
     for (int shade = 0; shade < 2; shade++)
@@ -215,12 +209,12 @@ static void blocks(void)
             sf_render_opts o;
             opts_single(&o, shade);
             sf_camera cam;
-            sf_camera_orbit(v.dims, v.spacing, 5, 17, 25.0, persp, &cam);
-            sf_renderer *one = renderer(&half, &tf, &o);
+            sf_camera_orbit(v->dims, v->spacing, 5, 17, 25.0, persp, &cam);
+            sf_renderer *one = renderer(&half, tf, &o);
             o.grid[0] = 2;
-            sf_renderer *two = renderer(&half, &tf, &o);
+            sf_renderer *two = renderer(&half, tf, &o);
             if (!one || !two)
-                return;
+                return -1;
             sf_fframe *a = render(one, &cam), *b = render(two, &cam);
             if (a && b) {
                 nonempty += sf_render_block_is_empty(two, 1) != 1;
@@ -237,57 +231,66 @@ static void blocks(void)
           "block 0 of 2 (block 1 transparent) against the single-block render, its rays in other lane groups: "
           "%ld of %ld pixels differ in any bit",
           bad, pixels);
+    return 0;
+}
 
-    /* a block from a sub-box read */
-    {
-        sf_render_opts o;
-        opts_single(&o, 1);
-        o.grid[0] = 3;
-        o.grid[1] = o.grid[2] = 2;
-        sf_camera cam;
-        sf_camera_orbit(v.dims, v.spacing, 2, 17, 25.0, 0, &cam);
-        sf_renderer *r = renderer(&v, &tf, &o);
-        if (!r)
-            return;
-        int blk = 1 + 3 * 1 + 6 * 1;
-        sf_fframe whole, part;
-        sf_err err;
-        int below[3], above[3], lo[3], hi[3];
-        sf_render_ghost(r, below, above);
-        sf_kd_block_box(o.grid, v.dims, blk, lo, hi);
-        int ok = sf_render_block(r, &cam, blk, &whole, &err) == 0;
-        sf_renderer_free(r);
-        sf_volume sub;
-        memset(&sub, 0, sizeof sub);
-        size_t n = 1;
-        for (int a = 0; a < 3; a++) {
-            sub.lo[a] = lo[a] - below[a] < 0 ? 0 : lo[a] - below[a];
-            int h = hi[a] + above[a] > v.dims[a] ? v.dims[a] : hi[a] + above[a];
-            sub.dims[a] = h - sub.lo[a];
-            n *= (size_t)sub.dims[a];
-        }
-        memcpy(sub.spacing, v.spacing, sizeof sub.spacing);
-        snprintf(sub.name, sizeof sub.name, "sub-box");
-        sub.data = malloc(n * sizeof *sub.data);
-        for (int z = 0; z < sub.dims[2]; z++)
-            for (int y = 0; y < sub.dims[1]; y++)
-                for (int x = 0; x < sub.dims[0]; x++)
-                    sub.data[x + sub.dims[0] * (y + sub.dims[1] * z)] =
-                        sf_volume_at(&v, x + sub.lo[0], y + sub.lo[1], z + sub.lo[2]);
-        memcpy(o.volume_dims, v.dims, sizeof o.volume_dims);
-        if (ok && sf_renderer_new(&sub, &tf, &o, &r, &err) == 0 && sf_render_block(r, &cam, blk, &part, &err) == 0) {
-            check(differ(&whole, &part) == 0, "single_subbox", "block %d from a %dx%dx%d sub-box == whole volume", blk,
-                  sub.dims[0], sub.dims[1], sub.dims[2]);
-            sf_fframe_free(&part);
-        } else {
-            check(0, "single_subbox", "%s", err.msg);
-        }
-        sf_renderer_free(r);
-        if (ok)
-            sf_fframe_free(&whole);
-        free(sub.data);
+/* Blocks: a block from a sub-box volume equals the whole-volume render (0; -1: the
+ * renderer could not be made, the rest of blocks() skipped). */
+static int blocks_subbox(const sf_volume *v, const sf_tf *tf)
+{
+    sf_render_opts o;
+    opts_single(&o, 1);
+    o.grid[0] = 3;
+    o.grid[1] = o.grid[2] = 2;
+    sf_camera cam;
+    sf_camera_orbit(v->dims, v->spacing, 2, 17, 25.0, 0, &cam);
+    sf_renderer *r = renderer(v, tf, &o);
+    if (!r)
+        return -1;
+    int blk = 1 + 3 * 1 + 6 * 1;
+    sf_fframe whole, part;
+    sf_err err;
+    int below[3], above[3], lo[3], hi[3];
+    sf_render_ghost(r, below, above);
+    sf_kd_block_box(o.grid, v->dims, blk, lo, hi);
+    int ok = sf_render_block(r, &cam, blk, &whole, &err) == 0;
+    sf_renderer_free(r);
+    sf_volume sub;
+    memset(&sub, 0, sizeof sub);
+    size_t n = 1;
+    for (int a = 0; a < 3; a++) {
+        sub.lo[a] = lo[a] - below[a] < 0 ? 0 : lo[a] - below[a];
+        int h = hi[a] + above[a] > v->dims[a] ? v->dims[a] : hi[a] + above[a];
+        sub.dims[a] = h - sub.lo[a];
+        n *= (size_t)sub.dims[a];
     }
+    memcpy(sub.spacing, v->spacing, sizeof sub.spacing);
+    snprintf(sub.name, sizeof sub.name, "sub-box");
+    sub.data = malloc(n * sizeof *sub.data);
+    for (int z = 0; z < sub.dims[2]; z++)
+        for (int y = 0; y < sub.dims[1]; y++)
+            for (int x = 0; x < sub.dims[0]; x++)
+                sub.data[x + sub.dims[0] * (y + sub.dims[1] * z)] =
+                    sf_volume_at(v, x + sub.lo[0], y + sub.lo[1], z + sub.lo[2]);
+    memcpy(o.volume_dims, v->dims, sizeof o.volume_dims);
+    if (ok && sf_renderer_new(&sub, tf, &o, &r, &err) == 0 && sf_render_block(r, &cam, blk, &part, &err) == 0) {
+        check(differ(&whole, &part) == 0, "single_subbox", "block %d from a %dx%dx%d sub-box == whole volume", blk,
+              sub.dims[0], sub.dims[1], sub.dims[2]);
+        sf_fframe_free(&part);
+    } else {
+        check(0, "single_subbox", "%s", err.msg);
+    }
+    sf_renderer_free(r);
+    if (ok)
+        sf_fframe_free(&whole);
+    free(sub.data);
+    return 0;
+}
 
+/* Blocks: the composite of N blocks is within the compositing rounding of one block
+ * (0; -1: a renderer could not be made). */
+static int blocks_composite(const sf_volume *v, const sf_tf *tf)
+{
     /* N blocks composited against one block: ET off, so only the float rounding of
      * the compositing differs, at most 10 u a composited sample (error-model.md) */
     int grids[4][3] = {{2, 1, 1}, {2, 2, 2}, {3, 2, 1}, {4, 4, 4}};
@@ -298,12 +301,12 @@ static void blocks(void)
             opts_single(&o, 1);
             o.et_threshold = 0.0;
             sf_camera cam;
-            sf_camera_orbit(v.dims, v.spacing, 1 + gi, 17, 25.0, persp, &cam);
-            sf_renderer *one = renderer(&v, &tf, &o);
+            sf_camera_orbit(v->dims, v->spacing, 1 + gi, 17, 25.0, persp, &cam);
+            sf_renderer *one = renderer(v, tf, &o);
             memcpy(o.grid, grids[gi], sizeof o.grid);
-            sf_renderer *many = renderer(&v, &tf, &o);
+            sf_renderer *many = renderer(v, tf, &o);
             if (!one || !many)
-                return;
+                return -1;
             sf_fframe *a = render(one, &cam), *f = render(many, &cam);
             sf_render_stats st;
             sf_renderer_stats(one, &st);
@@ -311,14 +314,14 @@ static void blocks(void)
             sf_err err;
             sf_kd_build(&kd, o.grid, NULL, &err);
             unsigned char *front = calloc((size_t)kd.nchips + 1, 1);
-            sf_camera_kd_fronts(&cam, &kd, v.dims, v.spacing, front);
+            sf_camera_kd_fronts(&cam, &kd, v->dims, v->spacing, front);
             sf_fframe **leaves = calloc((size_t)kd.nleaves, sizeof *leaves);
             for (int i = 0; i < kd.nleaves; i++)
                 leaves[i] = &f[kd.node[kd.leaf_node[i]].block];
             sf_fframe comp;
             double nmax = 0.0; /* the longest run: the volume's diagonal in steps */
             for (int ax = 0; ax < 3; ax++)
-                nmax += (double)(v.dims[ax] * v.dims[ax]) * v.spacing[ax] * v.spacing[ax];
+                nmax += (double)(v->dims[ax] * v->dims[ax]) * v->spacing[ax] * v->spacing[ax];
             nmax = sqrt(nmax) / sf_renderer_opts(one)->step + 2.0;
             double bound = 10.0 * U * nmax;
             if (a && f && sf_fframe_composite(&kd, front, leaves, &comp, &err) == 0) {
@@ -341,6 +344,21 @@ static void blocks(void)
           "grids 2x1x1 2x2x2 3x2x1 4x4x4, parallel and perspective: composite vs one block max %.3g, %.3g of the "
           "bound 10 u n",
           worst, worst_ratio);
+    return 0;
+}
+
+/* Blocks: a block whose neighbours are transparent equals the single-block render
+ * bit for bit; a block from a sub-box volume equals the whole-volume render; the
+ * composite of N blocks is within the compositing rounding of one block. */
+static void blocks(void)
+{
+    sf_volume v;
+    if (make_volume(0, &v))
+        return;
+    sf_tf tf;
+    make_tf(&tf);
+    if (blocks_one_of_two(&v, &tf) || blocks_subbox(&v, &tf) || blocks_composite(&v, &tf))
+        return;
     sf_volume_free(&v);
 }
 
