@@ -236,6 +236,27 @@ static inline __attribute__((always_inline)) long long oct_next_start(long long 
     return kn;
 }
 
+/* The block's stored bricks as the march reads them, loaded once: edge B cells from
+ * lo, sedge (E0, E1) voxels an axis, bdims (NB0, NB1) bricks an axis. */
+typedef struct {
+    sf_i8 LO0, LO1, LO2, NB0, NB1;
+    int B, E0, E1;
+    float invB;
+} oct_block;
+
+static inline __attribute__((always_inline)) void oct_block_make(const sf_block_data *b, oct_block *k)
+{
+    k->B = b->bsize;
+    k->E0 = b->sedge[0];
+    k->E1 = b->sedge[1];
+    k->invB = 1.0f / (float)k->B;
+    k->LO0 = I8(b->lo[0]);
+    k->LO1 = I8(b->lo[1]);
+    k->LO2 = I8(b->lo[2]);
+    k->NB0 = I8(b->bdims[0]);
+    k->NB1 = I8(b->bdims[1]);
+}
+
 /* A sample's cell in every lane: its stored brick (SB: the brick's coordinates,
  * BID: its index), the cell's place in the brick (IOFF, in voxels) and the
  * trilinear weights F. */
@@ -248,12 +269,12 @@ typedef struct {
  * first one's (ref); cells and weights; then the stored brick and the cell's place
  * in it: q = l mod B, l / B exactly (l < 2^20: (l + 1/2) / B is at least 1/(2B)
  * from an integer, the float product's error below 2^-3 / B). */
-static inline __attribute__((always_inline)) void oct_cell_find(const oct_rays *o, const sf_block_data *b, double t,
+static inline __attribute__((always_inline)) void oct_cell_find(const oct_rays *o, const oct_block *bk, double t,
                                                                 unsigned am, const int coarse, oct_cell *c)
 {
     const int ref = __builtin_ctz(am);
-    const int B = b->bsize, E0 = b->sedge[0], E1 = b->sedge[1];
-    const float invB = 1.0f / (float)B;
+    const int B = bk->B, E0 = bk->E0, E1 = bk->E1;
+    const float invB = bk->invB;
     sf_i8 Cc[3];
     const sf_l4 ACT0 = mask4(am & 15u), ACT1 = mask4(am >> 4);
     for (int a = 0; a < 3; a++) {
@@ -271,13 +292,13 @@ static inline __attribute__((always_inline)) void oct_cell_find(const oct_rays *
         for (int a = 0; a < 3; a++)
             c->F[a] = __builtin_convertvector(__builtin_convertvector(c->F[a] * F8(256.0f), sf_i8), sf_f8) *
                       F8(1.0f / 256.0f);
-    const sf_i8 Lc[3] = {Cc[0] - I8(b->lo[0]), Cc[1] - I8(b->lo[1]), Cc[2] - I8(b->lo[2])};
+    const sf_i8 Lc[3] = {Cc[0] - bk->LO0, Cc[1] - bk->LO1, Cc[2] - bk->LO2};
     sf_i8 Q[3];
     for (int a = 0; a < 3; a++) {
         c->SB[a] = __builtin_convertvector((__builtin_convertvector(Lc[a], sf_f8) + F8(0.5f)) * F8(invB), sf_i8);
         Q[a] = Lc[a] - c->SB[a] * I8(B);
     }
-    c->BID = c->SB[0] + I8(b->bdims[0]) * (c->SB[1] + I8(b->bdims[1]) * c->SB[2]);
+    c->BID = c->SB[0] + bk->NB0 * (c->SB[1] + bk->NB1 * c->SB[2]);
     c->IOFF = Q[0] + I8(E0) * (Q[1] + I8(E1) * Q[2]);
 }
 
@@ -393,16 +414,29 @@ static inline __attribute__((always_inline)) sf_f8 oct_value(const float *const 
     return min8(max8(V, VMIN), VMAX);
 }
 
+/* The table as precision single reads it, loaded once. */
+typedef struct {
+    const float *frgba;
+    float d0f, scalef, topf, zerof;
+    int n;
+} oct_table;
+
+static inline __attribute__((always_inline)) oct_table oct_table_make(const sf_tf_lut *lut)
+{
+    oct_table t = {lut->frgba, lut->d0f, lut->scalef, (float)(lut->n - 1), lut->zero_below_f, lut->n};
+    return t;
+}
+
 /* Classification: the table index and weight in float, the function a
  * single-precision renderer's empty test uses (sf_tf_lut_range_empty_single); the
  * opacity *A and colour R of the live lanes (0 elsewhere). Returns 0 when every live
  * lane's index is in the table's transparent prefix: its opacity is exactly 0
  * (entries floor(x) and floor(x)+1 of opacity 0, or entry 0), the step leaves C and
  * T as they are, and the entries are not read (*A and R not set). */
-static inline __attribute__((always_inline)) int oct_classify(const sf_tf_lut *lut, sf_f8 V, sf_i8 LIVE, sf_f8 *A,
+static inline __attribute__((always_inline)) int oct_classify(const oct_table *lut, sf_f8 V, sf_i8 LIVE, sf_f8 *A,
                                                               sf_f8 R[3], const int avx)
 {
-    const float d0f = lut->d0f, scalef = lut->scalef, topf = (float)(lut->n - 1), zerof = lut->zero_below_f;
+    const float d0f = lut->d0f, scalef = lut->scalef, topf = lut->topf, zerof = lut->zerof;
     const sf_f8 X = (V - F8(d0f)) * F8(scalef);
     if (BITS8((X < F8(zerof)) | ~LIVE) == 0xffu)
         return 0;
@@ -516,6 +550,9 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
     const ptrdiff_t DY = (ptrdiff_t)E0 * vs, DZ = (ptrdiff_t)E0 * E1 * vs, DY1 = E0, DZ1 = (ptrdiff_t)E0 * E1;
     oct_rays o;
     oct_rays_make(&r->shade, rs, shading, &o);
+    oct_block bk;
+    oct_block_make(b, &bk);
+    const oct_table tab = oct_table_make(&r->lut);
     sf_f8 C0 = F8(0.0f), C1 = F8(0.0f), C2 = F8(0.0f), T = F8(1.0f);
     sf_i8 NCLS = I8(0);
     long long k0[8], k1[8], stop[8], k = LLONG_MAX, kend = LLONG_MIN;
@@ -544,7 +581,7 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
             continue;
         }
         oct_cell c;
-        oct_cell_find(&o, b, tb + (double)k * step, am, coarse, &c);
+        oct_cell_find(&o, &bk, tb + (double)k * step, am, coarse, &c);
         sf_l4 EN0, EN1;
         oct_entries(b->sbrick, c.BID, &EN0, &EN1, avx);
         unsigned lm = am;
@@ -565,7 +602,7 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
         const sf_i8 LIVE = lm == 0xffu ? I8(-1) : mask8(lm);
         const sf_f8 V = oct_value(pv, DY1, DZ1, c.F, avx);
         sf_f8 A, R[3], G[3] = {F8(0.0f), F8(0.0f), F8(0.0f)};
-        const int entries_read = oct_classify(&r->lut, V, LIVE, &A, R, avx);
+        const int entries_read = oct_classify(&tab, V, LIVE, &A, R, avx);
         NCLS -= LIVE;
         if (!entries_read || !BITS8(A > F8(0.0f))) { /* every lane transparent: C and T stay as they are */
             k++;
