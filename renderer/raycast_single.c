@@ -163,375 +163,6 @@ static inline __attribute__((always_inline)) sf_f8 max8(sf_f8 a, sf_f8 b) { retu
 
 /* ------------------------------------------------------------ the march */
 
-/* The group's rays as lane vectors: origins, directions and their inverses in voxels
- * (two halves of four doubles: the lattice is computed in double), the direction's
- * signs for the leaps, and for shading the view direction, light and half vectors
- * in float with the renderer's Blinn-Phong constants. */
-typedef struct {
-    sf_d4 OV[2][3], DV[2][3], IDV[2][3];
-    sf_l4 DPOS[2][3], DZERO[2][3];
-    sf_f8 D[3], L[3], H[3], HN;
-    sf_i8 SPON;                 /* lanes with a specular term */
-    int ipow;                   /* the renderer's shininess: the same in every lane */
-    float ka, kd, ks, kakd;
-} oct_rays;
-
-static inline __attribute__((always_inline)) void oct_rays_make(const sf_shade_params *sp, const sf_ray_span rs[8],
-                                                                const int shading, oct_rays *o)
-{
-    sf_shade_ray sr[8];
-    memset(sr, 0, sizeof sr);
-    for (int j = 0; shading && j < 8; j++)
-        sf_shade_ray_init(sp, rs[j].d, &sr[j]);
-    for (int a = 0; a < 3; a++) {
-        for (int h = 0; h < 2; h++) {
-            o->OV[h][a] = (sf_d4){rs[4 * h].ov[a], rs[4 * h + 1].ov[a], rs[4 * h + 2].ov[a], rs[4 * h + 3].ov[a]};
-            o->DV[h][a] = (sf_d4){rs[4 * h].dv[a], rs[4 * h + 1].dv[a], rs[4 * h + 2].dv[a], rs[4 * h + 3].dv[a]};
-            o->IDV[h][a] = (sf_d4){rs[4 * h].idv[a], rs[4 * h + 1].idv[a], rs[4 * h + 2].idv[a], rs[4 * h + 3].idv[a]};
-            o->DPOS[h][a] = o->DV[h][a] > D4(0.0);
-            o->DZERO[h][a] = o->DV[h][a] == D4(0.0);
-        }
-        for (int j = 0; j < 8; j++) {
-            o->D[a][j] = (float)rs[j].d[a];
-            o->L[a][j] = (float)sr[j].l[a];
-            o->H[a][j] = (float)sr[j].h[a];
-        }
-    }
-    for (int j = 0; j < 8; j++)
-        o->HN[j] = (float)sr[j].hn;
-    o->ipow = sr[0].ipow;
-    o->ka = (float)sp->ka;
-    o->kd = (float)sp->kd;
-    o->ks = (float)sp->ks;
-    o->kakd = (float)(sp->ka + sp->kd);
-    o->SPON = sp->ks > 0.0 ? (o->HN > F8(0.0f)) : I8(0);
-}
-
-/* The lanes taking part at k (k in their run, not done) and the next k where that
- * changes (a run's start or end): *kev. */
-static inline __attribute__((always_inline)) unsigned oct_lanes_at(long long k, const long long k0[8],
-                                                                   const long long k1[8], unsigned done,
-                                                                   long long *kev)
-{
-    unsigned am = 0;
-    *kev = LLONG_MAX;
-    for (int j = 0; j < 8; j++) {
-        if (done >> j & 1)
-            continue;
-        am |= (unsigned)(k >= k0[j] && k <= k1[j]) << j;
-        long long e = k < k0[j] ? k0[j] : k <= k1[j] ? k1[j] + 1 : LLONG_MAX;
-        *kev = e < *kev ? e : *kev;
-    }
-    return am;
-}
-
-/* The first start of a lane's run after k (LLONG_MAX: none). */
-static inline __attribute__((always_inline)) long long oct_next_start(long long k, const long long k0[8],
-                                                                      unsigned done)
-{
-    long long kn = LLONG_MAX;
-    for (int j = 0; j < 8; j++)
-        if (!(done >> j & 1) && k0[j] > k && k0[j] < kn)
-            kn = k0[j];
-    return kn;
-}
-
-/* The block's stored bricks as the march reads them, loaded once: edge B cells from
- * lo, sedge (E0, E1) voxels an axis, bdims (NB0, NB1) bricks an axis. */
-typedef struct {
-    sf_i8 LO0, LO1, LO2, NB0, NB1;
-    int B, E0, E1;
-    float invB;
-} oct_block;
-
-static inline __attribute__((always_inline)) void oct_block_make(const sf_block_data *b, oct_block *k)
-{
-    k->B = b->bsize;
-    k->E0 = b->sedge[0];
-    k->E1 = b->sedge[1];
-    k->invB = 1.0f / (float)k->B;
-    k->LO0 = I8(b->lo[0]);
-    k->LO1 = I8(b->lo[1]);
-    k->LO2 = I8(b->lo[2]);
-    k->NB0 = I8(b->bdims[0]);
-    k->NB1 = I8(b->bdims[1]);
-}
-
-/* A sample's cell in every lane: its stored brick (SB: the brick's coordinates,
- * BID: its index), the cell's place in the brick (IOFF, in voxels) and the
- * trilinear weights F. */
-typedef struct {
-    sf_i8 BID, IOFF, SB[3];
-    sf_f8 F[3];
-} oct_cell;
-
-/* Positions in double (precision double's formula), lanes not taking part at the
- * first one's (ref); cells and weights; then the stored brick and the cell's place
- * in it: q = l mod B, l / B exactly (l < 2^20: (l + 1/2) / B is at least 1/(2B)
- * from an integer, the float product's error below 2^-3 / B). */
-static inline __attribute__((always_inline)) void oct_cell_find(const oct_rays *o, const oct_block *bk, double t,
-                                                                unsigned am, const int coarse, oct_cell *c)
-{
-    const int ref = __builtin_ctz(am);
-    const int B = bk->B, E0 = bk->E0, E1 = bk->E1;
-    const float invB = bk->invB;
-    sf_i8 Cc[3];
-    const sf_l4 ACT0 = mask4(am & 15u), ACT1 = mask4(am >> 4);
-    for (int a = 0; a < 3; a++) {
-        sf_d4 P0 = o->OV[0][a] + D4(t) * o->DV[0][a], P1 = o->OV[1][a] + D4(t) * o->DV[1][a];
-        if (am != 0xffu) {
-            double pr = ref < 4 ? P0[ref] : P1[ref - 4];
-            P0 = D4SEL(ACT0, P0, D4(pr));
-            P1 = D4SEL(ACT1, P1, D4(pr));
-        }
-        sf_i4 c0 = __builtin_convertvector(P0, sf_i4), c1 = __builtin_convertvector(P1, sf_i4); /* floor */
-        Cc[a] = i8_join(c0, c1);
-        c->F[a] = f8_join(P0 - __builtin_convertvector(c0, sf_d4), P1 - __builtin_convertvector(c1, sf_d4));
-    }
-    if (coarse)
-        for (int a = 0; a < 3; a++)
-            c->F[a] = __builtin_convertvector(__builtin_convertvector(c->F[a] * F8(256.0f), sf_i8), sf_f8) *
-                      F8(1.0f / 256.0f);
-    const sf_i8 Lc[3] = {Cc[0] - bk->LO0, Cc[1] - bk->LO1, Cc[2] - bk->LO2};
-    sf_i8 Q[3];
-    for (int a = 0; a < 3; a++) {
-        c->SB[a] = __builtin_convertvector((__builtin_convertvector(Lc[a], sf_f8) + F8(0.5f)) * F8(invB), sf_i8);
-        Q[a] = Lc[a] - c->SB[a] * I8(B);
-    }
-    c->BID = c->SB[0] + bk->NB0 * (c->SB[1] + bk->NB1 * c->SB[2]);
-    c->IOFF = Q[0] + I8(E0) * (Q[1] + I8(E1) * Q[2]);
-}
-
-/* Each lane's brick entry (offset of its data, or -1: empty), lanes 0-3 in *EN0. */
-static inline __attribute__((always_inline)) void oct_entries(const ptrdiff_t *sbrick, sf_i8 BID, sf_l4 *EN0,
-                                                              sf_l4 *EN1, const int avx)
-{
-    if (BITS8(BID == I8(BID[0])) == 0xffu) { /* one brick (the usual case) */
-        const long long e = sbrick[BID[0]];
-        *EN0 = *EN1 = (sf_l4){e, e, e, e};
-    } else {
-        *EN0 = (sf_l4){sbrick[BID[0]], sbrick[BID[1]], sbrick[BID[2]], sbrick[BID[3]]};
-        *EN1 = (sf_l4){sbrick[BID[4]], sbrick[BID[5]], sbrick[BID[6]], sbrick[BID[7]]};
-    }
-}
-
-/* Every lane taking part (am) is in an empty brick: the leap (sf_brick_exit, lane by
- * lane in vectors, to the nearest of the lanes' targets). Lanes whose rest of the run
- * is empty join *done; the result is the next k (LLONG_MAX: none). */
-static inline __attribute__((always_inline)) long long oct_leap(const sf_renderer *r, const sf_block_data *b,
-                                                                const oct_rays *o, const oct_cell *c, long long k,
-                                                                unsigned am, const long long k0[8],
-                                                                const long long k1[8], unsigned *done, double tb,
-                                                                double step)
-{
-    const int B = b->bsize;
-    const unsigned char *bd = b->bdist;
-    const sf_i8 BID = c->BID;
-    const sf_i8 REACH = (sf_i8){bd[BID[0]], bd[BID[1]], bd[BID[2]], bd[BID[3]], bd[BID[4]], bd[BID[5]],
-                                bd[BID[6]], bd[BID[7]]} +
-                        I8(r->test_skip_extra - 1);
-    sf_d4 TE[2] = {D4(INFINITY), D4(INFINITY)};
-    for (int a = 0; a < 3; a++) {
-        const sf_i8 LOa = I8(b->lo[a]), HIa = I8(b->hi[a]);
-        sf_i8 up = LOa + (c->SB[a] + REACH + I8(1)) * I8(B), dn = LOa + (c->SB[a] - REACH) * I8(B);
-        up = (sf_i8)F8SEL(up < HIa, (sf_f8)up, (sf_f8)HIa);
-        dn = (sf_i8)F8SEL(dn > LOa, (sf_f8)dn, (sf_f8)LOa);
-        for (int h = 0; h < 2; h++) {
-            sf_i4 u4 = h ? __builtin_shufflevector(up, up, 4, 5, 6, 7) : __builtin_shufflevector(up, up, 0, 1, 2, 3);
-            sf_i4 d4 = h ? __builtin_shufflevector(dn, dn, 4, 5, 6, 7) : __builtin_shufflevector(dn, dn, 0, 1, 2, 3);
-            sf_d4 plane = D4SEL(o->DPOS[h][a], __builtin_convertvector(u4, sf_d4), __builtin_convertvector(d4, sf_d4));
-            sf_d4 tt = D4SEL(o->DZERO[h][a], D4(INFINITY), (plane - o->OV[h][a]) * o->IDV[h][a]);
-            TE[h] = D4SEL(tt < TE[h], tt, TE[h]);
-        }
-    }
-    long long kn = LLONG_MAX;
-    for (int j = 0; j < 8; j++) {
-        if (am >> j & 1) {
-            double u = (TE[j >> 2][j & 3] - tb) / step - 1e-6;
-            if (!(u < (double)k1[j])) { /* the rest of the run is empty */
-                *done |= 1u << j;
-                continue;
-            }
-            double kk = -sf_fast_floor(-u); /* ceil */
-            long long kt = kk > (double)(k + 1) ? (long long)kk : k + 1;
-            kn = kt < kn ? kt : kn;
-        } else if (!(*done >> j & 1) && k0[j] > k && k0[j] < kn) {
-            kn = k0[j];
-        }
-    }
-    return kn;
-}
-
-/* Each lane's first corner in the values (pv) and, shading, in the values with
- * gradients (pg); lanes in empty bricks (not in lm) read a live lane's cell. */
-static inline __attribute__((always_inline)) void oct_corners(const sf_block_data *b, sf_i8 IOFF, sf_l4 EN0,
-                                                              sf_l4 EN1, unsigned lm, unsigned am,
-                                                              const int shading, const float *pv[8],
-                                                              const float *pg[8])
-{
-    const int vs = b->vstride;
-    const float *sval = b->sval, *svox = b->svox;
-    const sf_l4 E0L = __builtin_convertvector(__builtin_shufflevector(IOFF, IOFF, 0, 1, 2, 3), sf_l4),
-                E1L = __builtin_convertvector(__builtin_shufflevector(IOFF, IOFF, 4, 5, 6, 7), sf_l4);
-    const sf_l4 VS = {vs, vs, vs, vs}, FOUR = {4, 4, 4, 4};
-    const int vsh = vs == 4 ? 2 : 0; /* vstride 1 or 4: the values' offset is the entry's >> vsh */
-    const sf_l4 SV = {(long long)(size_t)sval, (long long)(size_t)sval, (long long)(size_t)sval,
-                      (long long)(size_t)sval};
-    const sf_l4 PV[2] = {SV + ((EN0 >> vsh) + E0L) * FOUR, SV + ((EN1 >> vsh) + E1L) * FOUR};
-    memcpy(pv, PV, sizeof PV);
-    if (shading) {
-        const sf_l4 SG = {(long long)(size_t)svox, (long long)(size_t)svox, (long long)(size_t)svox,
-                          (long long)(size_t)svox};
-        const sf_l4 PG[2] = {SG + (EN0 + E0L * VS) * FOUR, SG + (EN1 + E1L * VS) * FOUR};
-        memcpy(pg, PG, sizeof PG);
-    }
-    if (lm != am) { /* lanes in empty bricks read a live lane's cell */
-        const int rl = __builtin_ctz(lm);
-        for (int j = 0; j < 8; j++)
-            if (!(lm >> j & 1)) {
-                pv[j] = pv[rl];
-                if (shading)
-                    pg[j] = pg[rl];
-            }
-    }
-}
-
-/* The value: corners (x, y, z) at pv + x + y DY1 + z DZ1, trilinear, inside its
- * cell's corner range (where the exact one lies). */
-static inline __attribute__((always_inline)) sf_f8 oct_value(const float *const pv[8], ptrdiff_t DY1, ptrdiff_t DZ1,
-                                                             const sf_f8 F[3], const int avx)
-{
-    sf_f8 c[8]; /* c[x + 2y + 4z] */
-    PAIRS8(pv, 0, &c[0], &c[1]);
-    PAIRS8(pv, DY1, &c[2], &c[3]);
-    PAIRS8(pv, DZ1, &c[4], &c[5]);
-    PAIRS8(pv, DY1 + DZ1, &c[6], &c[7]);
-    sf_f8 x00 = lerp8(c[0], c[1], F[0]), x10 = lerp8(c[2], c[3], F[0]);
-    sf_f8 x01 = lerp8(c[4], c[5], F[0]), x11 = lerp8(c[6], c[7], F[0]);
-    sf_f8 V = lerp8(lerp8(x00, x10, F[1]), lerp8(x01, x11, F[1]), F[2]);
-    sf_f8 VMIN = min8(min8(min8(c[0], c[1]), min8(c[2], c[3])), min8(min8(c[4], c[5]), min8(c[6], c[7])));
-    sf_f8 VMAX = max8(max8(max8(c[0], c[1]), max8(c[2], c[3])), max8(max8(c[4], c[5]), max8(c[6], c[7])));
-    return min8(max8(V, VMIN), VMAX);
-}
-
-/* The table as precision single reads it, loaded once. */
-typedef struct {
-    const float *frgba;
-    float d0f, scalef, topf, zerof;
-    int n;
-} oct_table;
-
-static inline __attribute__((always_inline)) oct_table oct_table_make(const sf_tf_lut *lut)
-{
-    oct_table t = {lut->frgba, lut->d0f, lut->scalef, (float)(lut->n - 1), lut->zero_below_f, lut->n};
-    return t;
-}
-
-/* Classification: the table index and weight in float, the function a
- * single-precision renderer's empty test uses (sf_tf_lut_range_empty_single); the
- * opacity *A and colour R of the live lanes (0 elsewhere). Returns 0 when every live
- * lane's index is in the table's transparent prefix: its opacity is exactly 0
- * (entries floor(x) and floor(x)+1 of opacity 0, or entry 0), the step leaves C and
- * T as they are, and the entries are not read (*A and R not set). */
-static inline __attribute__((always_inline)) int oct_classify(const oct_table *lut, sf_f8 V, sf_i8 LIVE, sf_f8 *A,
-                                                              sf_f8 R[3], const int avx)
-{
-    const float d0f = lut->d0f, scalef = lut->scalef, topf = lut->topf, zerof = lut->zerof;
-    const sf_f8 X = (V - F8(d0f)) * F8(scalef);
-    if (BITS8((X < F8(zerof)) | ~LIVE) == 0xffu)
-        return 0;
-    /* as sf_lut_index: inside (0, n-1) entry floor(x) and weight x - floor(x);
-     * at or below 0 (and NaN) entry 0, at or above n-1 entry n-1, weight 0 */
-    const sf_i8 IN = (X > F8(0.0f)) & (X < F8(topf)), HI = X >= F8(topf);
-    const sf_f8 XI = F8SEL(IN, X, F8(0.0f));
-    const sf_i8 I = __builtin_convertvector(XI, sf_i8);
-    const sf_f8 FR = F8SEL(IN, XI - __builtin_convertvector(I, sf_f8), F8(0.0f));
-    const sf_i8 IDX = ((I & IN) | (I8(lut->n - 1) & HI & ~IN)) * I8(4);
-    const float *pe[8];
-    for (int j = 0; j < 8; j++)
-        pe[j] = lut->frgba + IDX[j];
-    sf_f8 e[8]; /* r, g, b, a of entry idx, then of idx + 1 */
-    ROWS8(pe, 0, e);
-    *A = F8SEL(LIVE, lerp8(e[3], e[7], FR), F8(0.0f));
-    for (int ch = 0; ch < 3; ch++)
-        R[ch] = F8SEL(LIVE, lerp8(e[ch], e[ch + 4], FR), F8(0.0f));
-    return 1;
-}
-
-/* The gradient: corners (x, y, z) at pg + x vs + y DY + z DZ. */
-static inline __attribute__((always_inline)) void oct_gradient(const float *const pg[8], ptrdiff_t DY, ptrdiff_t DZ,
-                                                               const sf_f8 F[3], sf_f8 G[3], const int avx)
-{
-    sf_f8 y[2][3]; /* gx, gy, gz lerped in x and y, at z0 and z1 */
-    for (int z = 0; z < 2; z++) {
-        sf_f8 m0[8], m1[8]; /* (v, gx, gy, gz) at x0, then at x1; at y0 and y1 */
-        ROWS8(pg, z ? DZ : 0, m0);
-        ROWS8(pg, (z ? DZ : 0) + DY, m1);
-        for (int l = 0; l < 3; l++)
-            y[z][l] = lerp8(lerp8(m0[l + 1], m0[l + 5], F[0]), lerp8(m1[l + 1], m1[l + 5], F[0]), F[1]);
-    }
-    for (int a = 0; a < 3; a++)
-        G[a] = lerp8(y[0][a], y[1][a], F[2]);
-}
-
-/* sf_shade_sample in float, lane by lane in vectors: the colour R shaded with the
- * gradient G. */
-static inline __attribute__((always_inline)) void oct_shade(const oct_rays *o, double shininess, const sf_f8 G[3],
-                                                            sf_f8 R[3])
-{
-    sf_f8 GG = G[0] * G[0] + G[1] * G[1] + G[2] * G[2];
-    sf_i8 HAS = GG > F8(0.0f);
-    sf_f8 GS = F8SEL(HAS, GG, F8(1.0f)), SQ;
-    for (int j = 0; j < 8; j++)
-        SQ[j] = __builtin_sqrtf(GS[j]);
-    sf_f8 INV = F8(1.0f) / SQ;
-    sf_f8 N[3] = {G[0] * INV, G[1] * INV, G[2] * INV};
-    sf_i8 FLIP = N[0] * o->D[0] + N[1] * o->D[1] + N[2] * o->D[2] > F8(0.0f); /* face the viewer */
-    for (int a = 0; a < 3; a++)
-        N[a] = F8SEL(FLIP, -N[a], N[a]);
-    sf_f8 NDL = N[0] * o->L[0] + N[1] * o->L[1] + N[2] * o->L[2];
-    sf_f8 LIT = F8SEL(HAS, F8(o->ka) + F8(o->kd) * F8SEL(NDL > F8(0.0f), NDL, F8(0.0f)), F8(o->kakd));
-    sf_f8 NDH = (N[0] * o->H[0] + N[1] * o->H[1] + N[2] * o->H[2]) / F8SEL(o->SPON, o->HN, F8(1.0f));
-    sf_i8 SP = HAS & o->SPON & (NDH > F8(0.0f));
-    sf_f8 SPEC = F8(0.0f);
-    if (o->ipow >= 0) { /* sf_shade_powi's sequence */
-        sf_f8 RR = F8(1.0f), BB = NDH;
-        for (int n = o->ipow; n; n >>= 1) {
-            if (n & 1)
-                RR = RR * BB;
-            BB = BB * BB;
-        }
-        SPEC = F8SEL(SP, F8(o->ks) * RR, F8(0.0f));
-    } else {
-        for (int j = 0; j < 8; j++)
-            SPEC[j] = SP[j] ? o->ks * (float)pow((double)NDH[j], shininess) : 0.0f;
-    }
-    for (int ch = 0; ch < 3; ch++) {
-        sf_f8 v = R[ch] * LIT + SPEC;
-        R[ch] = F8SEL(v < F8(1.0f), F8SEL(v > F8(0.0f), v, F8(0.0f)), F8(1.0f));
-    }
-}
-
-/* The live lanes' results and their counts. */
-static inline __attribute__((always_inline)) void oct_finish(unsigned alive, sf_f8 C0, sf_f8 C1, sf_f8 C2, sf_f8 T,
-                                                             sf_i8 NCLS, const long long k0[8],
-                                                             const long long stop[8], double *out[8],
-                                                             sf_render_stats *st)
-{
-    for (int j = 0; j < 8; j++) {
-        if (!(alive >> j & 1))
-            continue;
-        out[j][0] = (double)C0[j];
-        out[j][1] = (double)C1[j];
-        out[j][2] = (double)C2[j];
-        out[j][3] = (double)T[j];
-        long long nsmp = stop[j] - k0[j] + 1;
-        st->samples += nsmp;
-        st->skipped += nsmp - NCLS[j];
-        st->classified += NCLS[j];
-    }
-}
-
 static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r, const sf_block_data *b,
                                                             const sf_ray_span rs[8], unsigned alive,
                                                             double *out[8], sf_render_stats *st, const int shading,
@@ -543,16 +174,47 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
     float thrf = (float)thr;
     if ((double)thrf < thr)
         thrf = nextafterf(thrf, INFINITY);
+    const float *svox = b->svox;
+    const ptrdiff_t *sbrick = b->sbrick;
+    const sf_tf_lut *lut = &r->lut;
+    const float *frgba = lut->frgba;
+    const float d0f = lut->d0f, scalef = lut->scalef, topf = (float)(lut->n - 1), zerof = lut->zero_below_f;
     const int skip = r->o.empty_skip, coarse = r->test_coarse_weights;
     const double alpha_exp = r->alpha_exp;
+    const sf_shade_params *sp = &r->shade;
     /* the stored bricks: edge B cells from lo, sedge voxels an axis */
-    const int E0 = b->sedge[0], E1 = b->sedge[1], vs = b->vstride;
+    const int B = b->bsize, E0 = b->sedge[0], E1 = b->sedge[1], vs = b->vstride;
+    const float invB = 1.0f / (float)B;
     const ptrdiff_t DY = (ptrdiff_t)E0 * vs, DZ = (ptrdiff_t)E0 * E1 * vs, DY1 = E0, DZ1 = (ptrdiff_t)E0 * E1;
-    oct_rays o;
-    oct_rays_make(&r->shade, rs, shading, &o);
-    oct_block bk;
-    oct_block_make(b, &bk);
-    const oct_table tab = oct_table_make(&r->lut);
+    const float *sval = b->sval;
+    const sf_i8 LO0 = I8(b->lo[0]), LO1 = I8(b->lo[1]), LO2 = I8(b->lo[2]);
+    const sf_i8 NB0 = I8(b->bdims[0]), NB1 = I8(b->bdims[1]);
+    sf_d4 OV[2][3], DV[2][3], IDV[2][3];
+    sf_l4 DPOS[2][3], DZERO[2][3];
+    sf_f8 D[3], L[3], H[3], HN;
+    sf_shade_ray sr[8];
+    memset(sr, 0, sizeof sr);
+    for (int j = 0; shading && j < 8; j++)
+        sf_shade_ray_init(sp, rs[j].d, &sr[j]);
+    for (int a = 0; a < 3; a++) {
+        for (int h = 0; h < 2; h++) {
+            OV[h][a] = (sf_d4){rs[4 * h].ov[a], rs[4 * h + 1].ov[a], rs[4 * h + 2].ov[a], rs[4 * h + 3].ov[a]};
+            DV[h][a] = (sf_d4){rs[4 * h].dv[a], rs[4 * h + 1].dv[a], rs[4 * h + 2].dv[a], rs[4 * h + 3].dv[a]};
+            IDV[h][a] = (sf_d4){rs[4 * h].idv[a], rs[4 * h + 1].idv[a], rs[4 * h + 2].idv[a], rs[4 * h + 3].idv[a]};
+            DPOS[h][a] = DV[h][a] > D4(0.0);
+            DZERO[h][a] = DV[h][a] == D4(0.0);
+        }
+        for (int j = 0; j < 8; j++) {
+            D[a][j] = (float)rs[j].d[a];
+            L[a][j] = (float)sr[j].l[a];
+            H[a][j] = (float)sr[j].h[a];
+        }
+    }
+    for (int j = 0; j < 8; j++)
+        HN[j] = (float)sr[j].hn;
+    const int ipow = sr[0].ipow; /* the renderer's shininess: the same in every lane */
+    const float ka = (float)sp->ka, kd = (float)sp->kd, ks = (float)sp->ks, kakd = (float)(sp->ka + sp->kd);
+    const sf_i8 NONE = I8(0), SPON = sp->ks > 0.0 ? (HN > F8(0.0f)) : NONE;
     sf_f8 C0 = F8(0.0f), C1 = F8(0.0f), C2 = F8(0.0f), T = F8(1.0f);
     sf_i8 NCLS = I8(0);
     long long k0[8], k1[8], stop[8], k = LLONG_MAX, kend = LLONG_MIN;
@@ -570,52 +232,247 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
      * ends, a stop or a leap: am is recomputed when k reaches kev, the next end */
     long long kev = LLONG_MIN;
     while (k <= kend) {
-        if (k >= kev)
-            am = oct_lanes_at(k, k0, k1, done, &kev);
+        if (k >= kev) {
+            am = 0;
+            kev = LLONG_MAX;
+            for (int j = 0; j < 8; j++) {
+                if (done >> j & 1)
+                    continue;
+                am |= (unsigned)(k >= k0[j] && k <= k1[j]) << j;
+                long long e = k < k0[j] ? k0[j] : k <= k1[j] ? k1[j] + 1 : LLONG_MAX;
+                kev = e < kev ? e : kev;
+            }
+        }
         if (!am) { /* between runs: on to the next one that starts */
-            long long kn = oct_next_start(k, k0, done);
+            long long kn = LLONG_MAX;
+            for (int j = 0; j < 8; j++)
+                if (!(done >> j & 1) && k0[j] > k && k0[j] < kn)
+                    kn = k0[j];
             if (kn == LLONG_MAX)
                 break;
             k = kn;
             kev = LLONG_MIN;
             continue;
         }
-        oct_cell c;
-        oct_cell_find(&o, &bk, tb + (double)k * step, am, coarse, &c);
+        const int ref = __builtin_ctz(am);
+        const double t = tb + (double)k * step;
+        /* positions in double (precision double's formula), lanes not taking part at
+         * the first one's; cells and weights */
+        sf_i8 Cc[3];
+        sf_f8 F[3];
+        {
+            const sf_l4 ACT0 = mask4(am & 15u), ACT1 = mask4(am >> 4);
+            for (int a = 0; a < 3; a++) {
+                sf_d4 P0 = OV[0][a] + D4(t) * DV[0][a], P1 = OV[1][a] + D4(t) * DV[1][a];
+                if (am != 0xffu) {
+                    double pr = ref < 4 ? P0[ref] : P1[ref - 4];
+                    P0 = D4SEL(ACT0, P0, D4(pr));
+                    P1 = D4SEL(ACT1, P1, D4(pr));
+                }
+                sf_i4 c0 = __builtin_convertvector(P0, sf_i4), c1 = __builtin_convertvector(P1, sf_i4); /* floor */
+                Cc[a] = i8_join(c0, c1);
+                F[a] = f8_join(P0 - __builtin_convertvector(c0, sf_d4), P1 - __builtin_convertvector(c1, sf_d4));
+            }
+            if (coarse)
+                for (int a = 0; a < 3; a++)
+                    F[a] = __builtin_convertvector(__builtin_convertvector(F[a] * F8(256.0f), sf_i8), sf_f8) *
+                           F8(1.0f / 256.0f);
+        }
+        /* stored brick and the cell's place in it: q = l mod B, l / B exactly
+         * (l < 2^20: (l + 1/2) / B is at least 1/(2B) from an integer, the float
+         * product's error below 2^-3 / B) */
+        sf_i8 BID, IOFF, SB[3]; /* IOFF: in voxels */
+        {
+            sf_i8 Lc[3] = {Cc[0] - LO0, Cc[1] - LO1, Cc[2] - LO2}, Q[3];
+            for (int a = 0; a < 3; a++) {
+                SB[a] = __builtin_convertvector((__builtin_convertvector(Lc[a], sf_f8) + F8(0.5f)) * F8(invB), sf_i8);
+                Q[a] = Lc[a] - SB[a] * I8(B);
+            }
+            BID = SB[0] + NB0 * (SB[1] + NB1 * SB[2]);
+            IOFF = Q[0] + I8(E0) * (Q[1] + I8(E1) * Q[2]);
+        }
+        /* each lane's brick entry (offset of its data, or -1: empty) and first corner */
         sf_l4 EN0, EN1;
-        oct_entries(b->sbrick, c.BID, &EN0, &EN1, avx);
+        if (BITS8(BID == I8(BID[0])) == 0xffu) { /* one brick (the usual case) */
+            const long long e = sbrick[BID[0]];
+            EN0 = EN1 = (sf_l4){e, e, e, e};
+        } else {
+            EN0 = (sf_l4){sbrick[BID[0]], sbrick[BID[1]], sbrick[BID[2]], sbrick[BID[3]]};
+            EN1 = (sf_l4){sbrick[BID[4]], sbrick[BID[5]], sbrick[BID[6]], sbrick[BID[7]]};
+        }
         unsigned lm = am;
         if (skip)
             lm &= ~(BITS8(i8_join(__builtin_convertvector(EN0 < (sf_l4){0, 0, 0, 0}, sf_i4),
                                   __builtin_convertvector(EN1 < (sf_l4){0, 0, 0, 0}, sf_i4))));
-        if (!lm) { /* every lane taking part is in an empty brick: leap */
+        if (!lm) { /* every lane taking part is in an empty brick: leap (sf_brick_exit, lane by lane
+                      in vectors, to the nearest of the lanes' targets) */
             st->skipped += r->test_leap_count;
-            long long kn = oct_leap(r, b, &o, &c, k, am, k0, k1, &done, tb, step);
+            const unsigned char *bd = b->bdist;
+            const sf_i8 REACH = (sf_i8){bd[BID[0]], bd[BID[1]], bd[BID[2]], bd[BID[3]], bd[BID[4]], bd[BID[5]],
+                                        bd[BID[6]], bd[BID[7]]} +
+                                I8(r->test_skip_extra - 1);
+            sf_d4 TE[2] = {D4(INFINITY), D4(INFINITY)};
+            for (int a = 0; a < 3; a++) {
+                const sf_i8 LOa = I8(b->lo[a]), HIa = I8(b->hi[a]);
+                sf_i8 up = LOa + (SB[a] + REACH + I8(1)) * I8(B), dn = LOa + (SB[a] - REACH) * I8(B);
+                up = (sf_i8)F8SEL(up < HIa, (sf_f8)up, (sf_f8)HIa);
+                dn = (sf_i8)F8SEL(dn > LOa, (sf_f8)dn, (sf_f8)LOa);
+                for (int h = 0; h < 2; h++) {
+                    sf_i4 u4 = h ? __builtin_shufflevector(up, up, 4, 5, 6, 7) : __builtin_shufflevector(up, up, 0, 1, 2, 3);
+                    sf_i4 d4 = h ? __builtin_shufflevector(dn, dn, 4, 5, 6, 7) : __builtin_shufflevector(dn, dn, 0, 1, 2, 3);
+                    sf_d4 plane = D4SEL(DPOS[h][a], __builtin_convertvector(u4, sf_d4), __builtin_convertvector(d4, sf_d4));
+                    sf_d4 tt = D4SEL(DZERO[h][a], D4(INFINITY), (plane - OV[h][a]) * IDV[h][a]);
+                    TE[h] = D4SEL(tt < TE[h], tt, TE[h]);
+                }
+            }
+            long long kn = LLONG_MAX;
+            for (int j = 0; j < 8; j++) {
+                if (am >> j & 1) {
+                    double u = (TE[j >> 2][j & 3] - tb) / step - 1e-6;
+                    if (!(u < (double)k1[j])) { /* the rest of the run is empty */
+                        done |= 1u << j;
+                        continue;
+                    }
+                    double kk = -sf_fast_floor(-u); /* ceil */
+                    long long kt = kk > (double)(k + 1) ? (long long)kk : k + 1;
+                    kn = kt < kn ? kt : kn;
+                } else if (!(done >> j & 1) && k0[j] > k && k0[j] < kn) {
+                    kn = k0[j];
+                }
+            }
             if (kn == LLONG_MAX)
                 break;
             k = kn;
             kev = LLONG_MIN;
             continue;
         }
+        /* each lane's first corner in the values (pv) and in the values with gradients (pg) */
         const float *pv[8], *pg[8];
-        oct_corners(b, c.IOFF, EN0, EN1, lm, am, shading, pv, pg);
+        {
+            const sf_l4 E0L = __builtin_convertvector(__builtin_shufflevector(IOFF, IOFF, 0, 1, 2, 3), sf_l4),
+                        E1L = __builtin_convertvector(__builtin_shufflevector(IOFF, IOFF, 4, 5, 6, 7), sf_l4);
+            const sf_l4 VS = {vs, vs, vs, vs}, FOUR = {4, 4, 4, 4};
+            const int vsh = vs == 4 ? 2 : 0; /* vstride 1 or 4: the values' offset is the entry's >> vsh */
+            const sf_l4 SV = {(long long)(size_t)sval, (long long)(size_t)sval, (long long)(size_t)sval,
+                              (long long)(size_t)sval};
+            const sf_l4 PV[2] = {SV + ((EN0 >> vsh) + E0L) * FOUR, SV + ((EN1 >> vsh) + E1L) * FOUR};
+            memcpy(pv, PV, sizeof pv);
+            if (shading) {
+                const sf_l4 SG = {(long long)(size_t)svox, (long long)(size_t)svox, (long long)(size_t)svox,
+                                  (long long)(size_t)svox};
+                const sf_l4 PG[2] = {SG + (EN0 + E0L * VS) * FOUR, SG + (EN1 + E1L * VS) * FOUR};
+                memcpy(pg, PG, sizeof pg);
+            }
+            if (lm != am) { /* lanes in empty bricks read a live lane's cell */
+                const int rl = __builtin_ctz(lm);
+                for (int j = 0; j < 8; j++)
+                    if (!(lm >> j & 1)) {
+                        pv[j] = pv[rl];
+                        if (shading)
+                            pg[j] = pg[rl];
+                    }
+            }
+        }
         const sf_i8 LIVE = lm == 0xffu ? I8(-1) : mask8(lm);
-        const sf_f8 V = oct_value(pv, DY1, DZ1, c.F, avx);
-        sf_f8 A, R[3], G[3] = {F8(0.0f), F8(0.0f), F8(0.0f)};
-        const int entries_read = oct_classify(&tab, V, LIVE, &A, R, avx);
+        /* the value: corners (x, y, z) at pv + x + y DY1 + z DZ1 */
+        sf_f8 V, G[3] = {F8(0.0f), F8(0.0f), F8(0.0f)}, VMIN, VMAX;
+        {
+            sf_f8 c[8]; /* c[x + 2y + 4z] */
+            PAIRS8(pv, 0, &c[0], &c[1]);
+            PAIRS8(pv, DY1, &c[2], &c[3]);
+            PAIRS8(pv, DZ1, &c[4], &c[5]);
+            PAIRS8(pv, DY1 + DZ1, &c[6], &c[7]);
+            sf_f8 x00 = lerp8(c[0], c[1], F[0]), x10 = lerp8(c[2], c[3], F[0]);
+            sf_f8 x01 = lerp8(c[4], c[5], F[0]), x11 = lerp8(c[6], c[7], F[0]);
+            V = lerp8(lerp8(x00, x10, F[1]), lerp8(x01, x11, F[1]), F[2]);
+            VMIN = min8(min8(min8(c[0], c[1]), min8(c[2], c[3])), min8(min8(c[4], c[5]), min8(c[6], c[7])));
+            VMAX = max8(max8(max8(c[0], c[1]), max8(c[2], c[3])), max8(max8(c[4], c[5]), max8(c[6], c[7])));
+        }
+        /* the value inside its cell's corner range (where the exact one lies) */
+        V = min8(max8(V, VMIN), VMAX);
+        /* classification: the table index and weight in float, the function a
+         * single-precision renderer's empty test uses (sf_tf_lut_range_empty_single) */
+        sf_f8 A, R[3];
+        {
+            const sf_f8 X = (V - F8(d0f)) * F8(scalef);
+            /* every live lane's index in the table's transparent prefix: its opacity is
+             * exactly 0 (entries floor(x) and floor(x)+1 of opacity 0, or entry 0), the step
+             * leaves C and T as they are, as below, without reading the entries */
+            if (BITS8((X < F8(zerof)) | ~LIVE) == 0xffu) {
+                NCLS -= LIVE;
+                k++;
+                continue;
+            }
+            /* as sf_lut_index: inside (0, n-1) entry floor(x) and weight x - floor(x);
+             * at or below 0 (and NaN) entry 0, at or above n-1 entry n-1, weight 0 */
+            const sf_i8 IN = (X > F8(0.0f)) & (X < F8(topf)), HI = X >= F8(topf);
+            const sf_f8 XI = F8SEL(IN, X, F8(0.0f));
+            const sf_i8 I = __builtin_convertvector(XI, sf_i8);
+            const sf_f8 FR = F8SEL(IN, XI - __builtin_convertvector(I, sf_f8), F8(0.0f));
+            const sf_i8 IDX = ((I & IN) | (I8(lut->n - 1) & HI & ~IN)) * I8(4);
+            const float *pe[8];
+            for (int j = 0; j < 8; j++)
+                pe[j] = frgba + IDX[j];
+            sf_f8 e[8]; /* r, g, b, a of entry idx, then of idx + 1 */
+            ROWS8(pe, 0, e);
+            A = F8SEL(LIVE, lerp8(e[3], e[7], FR), F8(0.0f));
+            for (int ch = 0; ch < 3; ch++)
+                R[ch] = F8SEL(LIVE, lerp8(e[ch], e[ch + 4], FR), F8(0.0f));
+        }
         NCLS -= LIVE;
-        if (!entries_read || !BITS8(A > F8(0.0f))) { /* every lane transparent: C and T stay as they are */
+        if (!BITS8(A > F8(0.0f))) { /* every lane transparent: C and T stay as they are */
             k++;
             continue;
         }
-        if (shading)
-            oct_gradient(pg, DY, DZ, c.F, G, avx);
+        if (shading) { /* the gradient: corners (x, y, z) at pg + x vs + y DY + z DZ */
+            sf_f8 y[2][3]; /* gx, gy, gz lerped in x and y, at z0 and z1 */
+            for (int z = 0; z < 2; z++) {
+                sf_f8 m0[8], m1[8]; /* (v, gx, gy, gz) at x0, then at x1; at y0 and y1 */
+                ROWS8(pg, z ? DZ : 0, m0);
+                ROWS8(pg, (z ? DZ : 0) + DY, m1);
+                for (int l = 0; l < 3; l++)
+                    y[z][l] = lerp8(lerp8(m0[l + 1], m0[l + 5], F[0]), lerp8(m1[l + 1], m1[l + 5], F[0]), F[1]);
+            }
+            for (int a = 0; a < 3; a++)
+                G[a] = lerp8(y[0][a], y[1][a], F[2]);
+        }
         if (alpha_exp != 1.0) /* a' = 1 - (1-a)^(step/step0), in double from the float a */
             for (int j = 0; j < 8; j++)
                 if (A[j] > 0.0f)
                     A[j] = A[j] >= 1.0f ? 1.0f : (float)-expm1(alpha_exp * log1p(-(double)A[j]));
-        if (shading)
-            oct_shade(&o, r->shade.shininess, G, R);
+        if (shading) { /* sf_shade_sample in float, lane by lane in vectors */
+            sf_f8 GG = G[0] * G[0] + G[1] * G[1] + G[2] * G[2];
+            sf_i8 HAS = GG > F8(0.0f);
+            sf_f8 GS = F8SEL(HAS, GG, F8(1.0f)), SQ;
+            for (int j = 0; j < 8; j++)
+                SQ[j] = __builtin_sqrtf(GS[j]);
+            sf_f8 INV = F8(1.0f) / SQ;
+            sf_f8 N[3] = {G[0] * INV, G[1] * INV, G[2] * INV};
+            sf_i8 FLIP = N[0] * D[0] + N[1] * D[1] + N[2] * D[2] > F8(0.0f); /* face the viewer */
+            for (int a = 0; a < 3; a++)
+                N[a] = F8SEL(FLIP, -N[a], N[a]);
+            sf_f8 NDL = N[0] * L[0] + N[1] * L[1] + N[2] * L[2];
+            sf_f8 LIT = F8SEL(HAS, F8(ka) + F8(kd) * F8SEL(NDL > F8(0.0f), NDL, F8(0.0f)), F8(kakd));
+            sf_f8 NDH = (N[0] * H[0] + N[1] * H[1] + N[2] * H[2]) / F8SEL(SPON, HN, F8(1.0f));
+            sf_i8 SP = HAS & SPON & (NDH > F8(0.0f));
+            sf_f8 SPEC = F8(0.0f);
+            if (ipow >= 0) { /* sf_shade_powi's sequence */
+                sf_f8 RR = F8(1.0f), BB = NDH;
+                for (int n = ipow; n; n >>= 1) {
+                    if (n & 1)
+                        RR = RR * BB;
+                    BB = BB * BB;
+                }
+                SPEC = F8SEL(SP, F8(ks) * RR, F8(0.0f));
+            } else {
+                for (int j = 0; j < 8; j++)
+                    SPEC[j] = SP[j] ? ks * (float)pow((double)NDH[j], sp->shininess) : 0.0f;
+            }
+            for (int ch = 0; ch < 3; ch++) {
+                sf_f8 v = R[ch] * LIT + SPEC;
+                R[ch] = F8SEL(v < F8(1.0f), F8SEL(v > F8(0.0f), v, F8(0.0f)), F8(1.0f));
+            }
+        }
         /* compositing, eqs. 4 and 5 */
         sf_f8 W = T * A;
         C0 += W * R[0];
@@ -634,7 +491,18 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
         }
         k++;
     }
-    oct_finish(alive, C0, C1, C2, T, NCLS, k0, stop, out, st);
+    for (int j = 0; j < 8; j++) {
+        if (!(alive >> j & 1))
+            continue;
+        out[j][0] = (double)C0[j];
+        out[j][1] = (double)C1[j];
+        out[j][2] = (double)C2[j];
+        out[j][3] = (double)T[j];
+        long long nsmp = stop[j] - k0[j] + 1;
+        st->samples += nsmp;
+        st->skipped += nsmp - NCLS[j];
+        st->classified += NCLS[j];
+    }
 }
 
 /* Parallel views: ray_begin for the group's rays, the origins, voxel coordinates
