@@ -5,9 +5,14 @@
 # lines after the "{" up to and including the "}" (struct and array initializers that open with "{" at column 0
 # are counted too, so a table over MAX lines is reported as well).
 #
-#   tests/fn_length.sh [MAX] FILE...   one "FAIL fn-length FILE:LINE NAME: N lines
+#   tests/fn_length.sh [--exempt LIST] [MAX] FILE...
+#                                      one "FAIL fn-length FILE:LINE NAME: N lines
 #                                      (limit MAX)" per long body, else one PASS line;
 #                                      exit status 1 when any body is too long
+#
+# LIST (tests/fn_length_exempt.txt) names the bodies that may be longer, one a line,
+# "FILE NAME reason": each is reported as a PASS with its reason, and an entry whose
+# body is no longer too long (or gone) fails, so the list cannot outlive its reason.
 #
 # Every run starts with the self-test (the check must be able to fail): a generated
 # temporary file with a 101-line function must be reported at the limit 100 (with
@@ -27,6 +32,7 @@ long_bodies() {
     !depth_open && /^\{/ {
       start = FNR; name = "?"; depth_open = 1
       s = head
+      gsub(/__attribute__[ \t]*\(\([^)]*\)\)/, "", s)
       if (match(s, /[A-Za-z_][A-Za-z0-9_:~]*[ \t]*\(/)) {
         # the identifier right before the first "(" of the declaration
         t = substr(s, RSTART, RLENGTH)
@@ -57,14 +63,28 @@ long_bodies() {
 fn_length() {
   local max=$1
   shift
-  local out file_line name n bad=0
+  local out file_line name n bad=0 nex=0 why ef en er
   out=$(long_bodies "$max" "$@") || { fail fn-length "awk failed on $*"; return 1; }
   while read -r file_line name n; do
     [[ -z $file_line ]] && continue
-    fail "fn-length $file_line $name" "$n lines (limit $max)"
-    bad=1
+    why=$(awk -v f="${file_line%:*}" -v n="$name" '$1 == f && $2 == n { $1 = $2 = ""; sub(/^  /, ""); print; exit }' \
+      "${exempt:-/dev/null}")
+    if [[ -n $why ]]; then
+      pass "fn-length-exempt $file_line $name" "$n lines, exempt: $why"
+      nex=$((nex + 1))
+    else
+      fail "fn-length $file_line $name" "$n lines (limit $max)"
+      bad=1
+    fi
   done <<<"$out"
-  ((bad == 0)) && pass fn-length "$# files, every function body at most $max lines"
+  if [[ -n ${exempt:-} ]]; then
+    while read -r ef en er; do
+      [[ -z $ef || $ef == \#* ]] && continue
+      grep -q "^$ef:[0-9]* $en " <<<"$out" ||
+        { fail "fn-length-exempt $ef $en" "listed in $exempt but not over $max lines (drop the entry)"; bad=1; }
+    done <"$exempt"
+  fi
+  ((bad == 0)) && pass fn-length "$# files, every function body at most $max lines$( ((nex)) && echo " but the $nex exempt in $exempt")"
   return $bad
 }
 
@@ -85,27 +105,40 @@ self_test() {
   trap 'rm -rf "$tmp"' RETURN
   write_function "$tmp/canary.c" canary_101 101
   write_function "$tmp/canary.c" fits_100 100
-  out=$(SF_TEST_PREFIX='' fn_length 100 "$tmp/canary.c")
+  out=$(exempt='' SF_TEST_PREFIX='' fn_length 100 "$tmp/canary.c")
   if grep -qx "FAIL fn-length $tmp/canary.c:2 canary_101: 101 lines (limit 100)" <<<"$out" &&
      ! grep -q fits_100 <<<"$out"; then
     pass fn-length-canary "a 101-line function is reported, a 100-line one is not"
   else
     fail fn-length-canary "unexpected report: $out"
   fi
-  out=$(SF_TEST_PREFIX='' fn_length 100 "$tmp/canary.c" 2>&1 >/dev/null; echo "rc=$?")
+  out=$(exempt='' SF_TEST_PREFIX='' fn_length 100 "$tmp/canary.c" 2>&1 >/dev/null; echo "rc=$?")
   check fn-length-canary-status "$([[ $out == rc=1 ]]; echo $?)" "exit status 1 on a long function"
-  out=$(SF_TEST_PREFIX='' fn_length 101 "$tmp/canary.c")
+  printf '%s canary_101 a test entry\n%s fits_100 a stale entry\n' "$tmp/canary.c" "$tmp/canary.c" >"$tmp/exempt.txt"
+  out=$(exempt=$tmp/exempt.txt SF_TEST_PREFIX='' fn_length 100 "$tmp/canary.c")
+  if grep -q "^PASS fn-length-exempt $tmp/canary.c:2 canary_101: 101 lines, exempt: a test entry" <<<"$out" &&
+     grep -q "^FAIL fn-length-exempt $tmp/canary.c fits_100: listed" <<<"$out"; then
+    pass fn-length-canary-exempt "an exempt body passes with its reason, a stale entry fails"
+  else
+    fail fn-length-canary-exempt "unexpected report: $out"
+  fi
+  out=$(exempt='' SF_TEST_PREFIX='' fn_length 101 "$tmp/canary.c")
   check fn-length-canary-limit "$([[ $out == "PASS fn-length: 1 files, every function body at most 101 lines" ]]; echo $?)" \
     "MAX 101 passes the same file"
 }
 
-max=100
+max=100 exempt=""
+if [[ ${1:-} == --exempt ]]; then
+  exempt=$2
+  [[ -f $exempt ]] || { echo "fn_length.sh: $exempt: no such file" >&2; exit 2; }
+  shift 2
+fi
 if [[ ${1:-} =~ ^[0-9]+$ ]]; then
   max=$1
   shift
 fi
 if (($# == 0)); then
-  echo "usage: tests/fn_length.sh [MAX] FILE..." >&2
+  echo "usage: tests/fn_length.sh [--exempt LIST] [MAX] FILE..." >&2
   exit 2
 fi
 self_test
