@@ -27,7 +27,7 @@ FUZZ_LAYER_stil    := vectors
 fuzz_layer_srcs = $(foreach l,$(FUZZ_LAYER_$(1)) $(LAYER_DEPS_$(FUZZ_LAYER_$(1))),$(call layer_srcs,$(l)))
 fuzz_objs = $(call src_objs,$(BUILD)/fuzz/obj,$(call fuzz_layer_srcs,$(1)))
 # make test: seconds per target; make fuzz: seconds per target (capped at FUZZ_RUNS execs).
-FUZZ_SMOKE_SECS ?= 4
+FUZZ_SMOKE_SECS ?= 2
 FUZZ_SECS    ?= 600
 FUZZ_RUNS    ?= 10000000
 

@@ -89,12 +89,17 @@ test-tree-tools: tree-tools
 	@BIN=$(BIN) tests/test_tree_tools.sh
 test-tree-sim: tree-tools | deps-hdl
 	@BIN=$(BIN) TREE_NO_MAKE=1 nice tests/test_tree_sim.sh
+# The same with the three other large trees (3x3x3, 2x3x5 at W=8, 8x4x2): minutes more.
+.PHONY: test-tree-sim-full
+test-tree-sim-full: tree-tools | deps-hdl
+	@BIN=$(BIN) TREE_NO_MAKE=1 SF_TREE_SIM_FULL=1 nice tests/test_tree_sim.sh
 LINT_TARGETS += lint-tree
 lint-tree: tree-tools | deps-hdl
 	@BIN=$(BIN) TREE_NO_MAKE=1 tests/test_tree_lint.sh
 bench-tree: tree-tools | deps-hdl
 	@BIN=$(BIN) TREE_NO_MAKE=1 tb/tree_bench.sh
 HELP_LINES += "make test-tree-sim      the RTL tree against the C model (Verilator), every topology and view"
+HELP_LINES += "make test-tree-sim-full  the same plus the 3x3x3, 2x3x5 (W=8) and 8x4x2 trees (not in make test)"
 HELP_LINES += "make bench-tree         tree simulation speed, 8 and 64 leaves at 1024x1024"
 HELP_LINES += "CHIPS=\"rtl minimal comb null\" make bench-tree  the same, the chip against the floor chips of tb/floor"
 

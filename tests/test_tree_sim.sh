@@ -12,8 +12,9 @@
 #     tree) and cycles <= pixels + depth x latency + 2, i.e. 1 pixel per clock;
 #   - with a wrong front bit on one chip, a wrong ROUND, a dropped or a duplicated
 #     root beat injected into the C side: the same comparison must fail.
-# Leaf counts N = 1, 2, 3, 5, 7 (a culled 2x2x2), 8, 27, 30, 64 (4x4x4 at W=16, 8x4x2 at
-# W=8; a 64-leaf build is most of this test's time); one small tree also with the
+# Leaf counts N = 1, 2, 3, 5, 7 (a culled 2x2x2), 8, 64 (4x4x4) at W=16 and 3 at W=8
+# (a 64-leaf build is most of this test's time); with SF_TREE_SIM_FULL=1 also 27 (3x3x3)
+# and 30 (2x3x5) at W=16 and 30 (2x3x5) and 64 (8x4x2) at W=8; one small tree also with the
 # chip's MUL_DSP=1 multiplier (same bits, same latency), and one at W=24 (lanes that
 # straddle 32-bit words in the harness's bus packing).
 # Every build is --checked: each chip is sf_comp_checked, AXI4-Stream monitors on all
@@ -63,12 +64,13 @@ cases=(
   "N5 5x1x1 all 16"
   "N7 2x2x2 11110111 16"
   "N8 2x2x2 all 16"
-  "N27 3x3x3 all 16"
-  "N30 2x3x5 all 16"
-  "N30 2x3x5 all 8"
   "N64 4x4x4 all 16"
-  "N64 8x4x2 all 8"
 )
+# The other large trees (a Verilator build of a minute or more each): with
+# SF_TREE_SIM_FULL=1 (make test-tree-sim-full), not in make test.
+if [[ ${SF_TREE_SIM_FULL:-0} == 1 ]]; then
+  cases+=("N27 3x3x3 all 16" "N30 2x3x5 all 16" "N30 2x3x5 all 8" "N64 8x4x2 all 8")
+fi
 for c in "${cases[@]}"; do
   read -r name grid keep w dsp <<<"$c"
   bin=$(build "$grid" "$keep" "$w" "${dsp:-0}") || continue
@@ -138,9 +140,9 @@ bin=$(build 4x4x4 all 16) && {
   else fail "N64 tiny frames wrong front caught" "rc $rc: $line"; fi
 }
 
-# 4. more ways the comparison must fail (on the 30-leaf tree): ROUND, a dropped beat,
+# 4. more ways the comparison must fail (on the 64-leaf tree): ROUND, a dropped beat,
 #    a duplicated beat
-bin=$(build 2x3x5 all 16) && {
+bin=$(build 4x4x4 all 16) && {
   line=$("$bin" --sweep --wrong-round --quiet --print-pixels 0 2>/dev/null); rc=$?
   m=$(field "$line" mismatches)
   if ((rc == 1 && m > 0)); then pass "wrong ROUND caught" "model with ROUND=0: $m mismatching beats"; else fail "wrong ROUND caught" "rc $rc: $line"; fi
