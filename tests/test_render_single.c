@@ -23,37 +23,13 @@
 #include "sf_check.h"
 #include "sf_render.h"
 #include "sf_synth.h"
+#include "render_fixture.h"
 
 static const double U = 0x1p-24, UD = 0x1p-53; /* unit roundoffs: float, double */
 
-/* A 40x36x44 anisotropic volume: Marschner-Lobb (kind 0) or shells (kind 1). */
-static int make_volume(int kind, sf_volume *v)
-{
-    sf_synth s;
-    sf_synth_defaults(&s, kind ? SF_SYNTH_SHELLS : SF_SYNTH_ML);
-    int dims[3] = {40, 36, 44};
-    sf_err err;
-    if (sf_synth_make(&s, dims, v, &err)) {
-        check(0, "single_volume", "%s", err.msg);
-        return -1;
-    }
-    v->spacing[0] = 1.0;
-    v->spacing[1] = 1.3;
-    v->spacing[2] = 0.8;
-    return 0;
-}
+static int make_volume(int kind, sf_volume *v) { return fixture_volume(kind, v, "single_volume"); }
 
-static void make_tf(sf_tf *tf)
-{
-    memset(tf, 0, sizeof *tf);
-    sf_tf_add_color(tf, 0.0, 0.1, 0.3, 0.9, NULL);
-    sf_tf_add_color(tf, 0.6, 1.0, 0.8, 0.4, NULL);
-    sf_tf_add_color(tf, 1.0, 0.9, 0.2, 0.1, NULL);
-    sf_tf_add_alpha(tf, 0.0, 0.0, NULL);
-    sf_tf_add_alpha(tf, 0.45, 0.0, NULL); /* bricks below 0.45 are empty */
-    sf_tf_add_alpha(tf, 0.6, 0.3, NULL);
-    sf_tf_add_alpha(tf, 1.0, 0.6, NULL);
-}
+static void make_tf(sf_tf *tf) { fixture_tf(tf); }
 
 static void opts_single(sf_render_opts *o, int shade)
 {
