@@ -50,7 +50,7 @@ $(ASIC_TECHS:%=asic-%): asic-%: $(ASIC_OUT)/%.done
 # each netlist replayed (to tell which run of the flow they replayed).
 ASIC_GATE_SETS := $(VEC_OUT)/chip_w16r1 $(VEC_OUT)/scene_default $(VEC_OUT)/all_w16r1
 ASIC_GATE_RUNS := $(foreach t,$(ASIC_TECHS),$(t)-synth $(t)-routed)
-$(ASIC_OUT)/gates/%.txt: $(ASIC_TECHS:%=$(ASIC_OUT)/%.done) syn/asic/gate_sim.sh tb/icarus/chip_replay_tb.v | deps-asic deps-hdl
+$(ASIC_OUT)/gates/%.txt: $(ASIC_TECHS:%=$(ASIC_OUT)/%.done) syn/asic/gate_sim.sh tb/icarus/replay_tb.v | deps-asic deps-hdl
 	@t=$(firstword $(subst -, ,$*)); k=$(lastword $(subst -, ,$*)); \
 	  net=$(ASIC_OUT)/$$t/synthesis/sf_comp$$( [ $$k = synth ] && echo _synth).rtlnopwr.v; \
 	  mkdir -p $(dir $@); t0=$$(date +%s); \
@@ -58,7 +58,7 @@ $(ASIC_OUT)/gates/%.txt: $(ASIC_TECHS:%=$(ASIC_OUT)/%.done) syn/asic/gate_sim.sh
 	    $(ASIC_GATE_SETS) >$@.tmp 2>$@.err; st=$$?; \
 	  echo "netlist $$net $$(md5sum <$$net | cut -c1-32)" >>$@.tmp; \
 	  echo "time_s $$(( $$(date +%s) - t0 ))" >>$@.tmp; cat $@.tmp; mv $@.tmp $@; exit $$st
-$(ASIC_OUT)/gates/tree-osu035.txt: $(ASIC_OUT)/osu035.done syn/asic/gate_tree.sh tb/icarus/tree_replay_tb.v | deps-asic deps-hdl
+$(ASIC_OUT)/gates/tree-osu035.txt: $(ASIC_OUT)/osu035.done syn/asic/gate_tree.sh tb/icarus/replay_tb.v | deps-asic deps-hdl
 	@mkdir -p $(dir $@); t0=$$(date +%s); net=$(ASIC_OUT)/osu035/synthesis/sf_comp_synth.rtlnopwr.v; \
 	  syn/asic/gate_tree.sh osu035 $(ASIC_OUT)/gates/tree-osu035 $$net $(VEC_OUT)/tree_3x1x1 \
 	    $(VEC_OUT)/tree_2x2x2_culled >$@.tmp 2>$@.err; st=$$?; \

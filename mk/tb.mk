@@ -50,7 +50,7 @@ HELP_LINES += "make bench-chip         Verilator throughput (beats/s) and latenc
 # ---- the chip's vectors under Icarus ----------------------------------------------
 # Vectors from the cycle-accurate C model (tb/icarus/chip_vecgen.c, format in
 # docs/vectors.md: meta.txt lists the fields), checked by semiframe vec, replayed
-# four-state by tb/icarus/chip_replay_tb.v (which checks meta.txt against itself).
+# four-state by tb/icarus/replay_tb.v (which checks meta.txt against itself).
 CHIP_VECGEN := $(CHIP_BUILD)/chip_vecgen
 $(CHIP_VECGEN): $(BUILD)/obj/tb/icarus/chip_vecgen.o $(BUILD)/obj/tb/icarus/chip_vec.o $(TB_LIBS)
 	@mkdir -p $(dir $@)

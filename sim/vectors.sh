@@ -21,12 +21,12 @@
 #   prod_w<W>r<R>/     all_w<W>r<R> followed by the top-up: the production set
 #   tree_3x1x1/        a small tree (3 leaves, 2 chips; the default scene's blocks at
 #                      32x24, two frames, tags 0 and 1): tb/icarus/treevec.c, replayed by
-#                      tb/icarus/tree_replay_tb.v
+#                      tb/icarus/replay_tb.v -DSF_TREE
 #   tree_2x2x2_culled/ 6 of 8 blocks (5 chips), perspective front bits per chip, TAG_W 2,
 #                      three frames
 # Each set is first checked by `semiframe vec` (the format: fields, digits, cycle and
 # beat counts; vectors/sf_vec.h), then replayed four-state under Icarus
-# (tb/icarus/chip_replay_tb.v: an X on a checked output fails; the bench takes the field
+# (tb/icarus/replay_tb.v: an X on a checked output fails; the bench takes the field
 # order, parameters, cycle and beat counts from meta.txt and checks them), a copy with one expected
 # bit flipped must fail, and (unless
 # --no-cover) the sets' toggle coverage of the chip is measured with Verilator
@@ -124,8 +124,8 @@ vec_check() {
 
 # 2. four-state replay under Icarus
 vvp=$out/replay_w${W}r$R.vvp
-log=$(iverilog -g2005 -Wall -P chip_replay_tb.W="$W" -P chip_replay_tb.ROUND="$R" -o "$vvp" \
-      tb/icarus/chip_replay_tb.v "${rtl[@]}" 2>&1)
+log=$(iverilog -g2005 -Wall -P replay_tb.W="$W" -P replay_tb.ROUND="$R" -o "$vvp" \
+      tb/icarus/replay_tb.v "${rtl[@]}" 2>&1)
 if [[ $? -ne 0 || -n $log ]]; then
   fail vectors-icarus-build "iverilog: ${log:-failed}"
   exit 1
@@ -165,7 +165,7 @@ if ((${#sets[@]} >= 2)); then
 fi
 
 # 4. small trees: the default scene cut into blocks, the netlist from semiframe treegen,
-# vectors from tb/icarus/treevec.c, replayed by tb/icarus/tree_replay_tb.v, each with its
+# vectors from tb/icarus/treevec.c, replayed by tb/icarus/replay_tb.v -DSF_TREE, each with its
 # own flipped-bit canary:
 #   3x1x1 (leaves 1 | 2: an uneven split, 2 chips), the scene's own front bits, 2 frames;
 #   2x2x2 culled to 6 leaves (5 chips, leaves of depth 2 and 3), perspective front bits
@@ -197,8 +197,8 @@ tree_case() {
     fail "vectors-tree-gen $name" "treegen/treevec for $tg keep $keep failed"; return
   fi
   local tvvp=$td/replay.vvp tp=() k log res
-  for k in W ROUND N NC TAG_W LEAF_TU; do tp+=(-P "tree_replay_tb.$k=$(meta "$td" "$k")"); done
-  log=$(iverilog -g2005 -Wall "${tp[@]}" -o "$tvvp" tb/icarus/tree_replay_tb.v "$td/sf_tree.v" "${rtl[@]}" 2>&1)
+  for k in W ROUND N NC TAG_W LEAF_TU; do tp+=(-P "replay_tb.$k=$(meta "$td" "$k")"); done
+  log=$(iverilog -g2005 -Wall "${tp[@]}" -o "$tvvp" -DSF_TREE tb/icarus/replay_tb.v "$td/sf_tree.v" "${rtl[@]}" 2>&1)
   if [[ $? -ne 0 || -n $log ]]; then
     fail "vectors-tree-build $name" "iverilog: ${log:-failed}"; return
   fi
@@ -236,15 +236,15 @@ if ((cover)); then
   bin=$cdir/Vreplay
   stale=0
   [[ -x $bin ]] || stale=1
-  for s in "${rtl[@]}" tb/icarus/chip_replay_tb.v tb/icarus/vec_check.vh tb/icarus/vec_cov_main.cpp "$0"; do [[ $s -nt $bin ]] && stale=1; done
+  for s in "${rtl[@]}" tb/icarus/replay_tb.v tb/icarus/vec_check.vh tb/icarus/vec_cov_main.cpp "$0"; do [[ $s -nt $bin ]] && stale=1; done
   if ((stale)); then
     progress "Verilator coverage build of the replay bench (W=$W ROUND=$R), once"
     mkdir -p "$cdir"
     top=$(pwd)
     if ! nice verilator --cc --exe --build --timing --coverage-toggle -j 2 -Wno-fatal -Wno-lint -Wno-style \
-         --top-module chip_replay_tb -GW="$W" -GROUND="$R" -Irtl --Mdir "$cdir/obj" -o "$top/$bin" \
+         --top-module replay_tb -GW="$W" -GROUND="$R" -Irtl --Mdir "$cdir/obj" -o "$top/$bin" \
          -MAKEFLAGS "OPT_FAST=-O1 OPT_SLOW=-O1 OPT_GLOBAL=-O1" \
-         tb/icarus/chip_replay_tb.v "${rtl[@]}" "$top/tb/icarus/vec_cov_main.cpp" >"$cdir/build.log" 2>&1; then
+         tb/icarus/replay_tb.v "${rtl[@]}" "$top/tb/icarus/vec_cov_main.cpp" >"$cdir/build.log" 2>&1; then
       fail vectors-coverage "Verilator build failed, see $cdir/build.log"
       exit 1
     fi
@@ -253,7 +253,7 @@ if ((cover)); then
   "$bin" +vec="$d" +name=cov +cov="$d/coverage.dat" >"$cdir/run.log" 2>&1
   dats=("$d/coverage.dat")
   # Each toggle point is one bit of one signal of the chip (page v_toggle/..., "h" =
-  # an instance under TOP.chip_replay_tb.dut): its count is the number of times it
+  # an instance under TOP.replay_tb.dut): its count is the number of times it
   # changed, so >= 2 means it went both ways.
   awk -v out="$out/coverage.txt" '
     BEGIN { A = sprintf("%c", 1); B = sprintf("%c", 2) }
@@ -261,7 +261,7 @@ if ((cover)); then
       q1 = index($0, "\047"); rest = substr($0, q1 + 1); q2 = index(rest, "\047")
       key = substr(rest, 1, q2 - 1); cnt = substr(rest, q2 + 2) + 0
       if (!index(key, A "page" B "v_toggle/")) next
-      if (!index(key, A "h" B "TOP.chip_replay_tb.dut")) next
+      if (!index(key, A "h" B "TOP.replay_tb.dut")) next
       sum[key] += cnt
     }
     END {

@@ -2,7 +2,7 @@
 # test_stil.sh VECGEN VEC — vector sets as STIL (target test-stil; docs/vectors.md, "STIL"):
 #   1. a chip set written as STIL and read back is the same set, file for file;
 #   2. the set read back from the STIL replays four-state under Icarus (the chip's RTL,
-#      tb/icarus/chip_replay_tb.v): every compared bit and the handshake count;
+#      tb/icarus/replay_tb.v): every compared bit and the handshake count;
 #   3. the STIL of a set with a flipped expected bit, read back, fails that replay on the
 #      flipped beat (the STIL carries what it is given);
 #   4. a damaged STIL is refused with one line naming the file, the line and the problem:
@@ -27,9 +27,9 @@ fi
 
 # 2. replay of the read-back set
 params=""
-for k in W ROUND MUL_LEVELS OUT_DEPTH TAG_W PASS_W; do params+=" -Pchip_replay_tb.$k=$(meta "$T/back" "$k")"; done
+for k in W ROUND MUL_LEVELS OUT_DEPTH TAG_W PASS_W; do params+=" -Preplay_tb.$k=$(meta "$T/back" "$k")"; done
 # shellcheck disable=SC2086
-if iverilog -g2005 $params -o "$T/tb.vvp" tb/icarus/chip_replay_tb.v $rtl 2>"$T/iverilog.log"; then
+if iverilog -g2005 $params -o "$T/tb.vvp" tb/icarus/replay_tb.v $rtl 2>"$T/iverilog.log"; then
   res=$(vvp -n "$T/tb.vvp" +vec="$T/back" +name=stil-replay | grep -E '^(PASS|FAIL)')
   if [[ $res == PASS* ]]; then pass stil-replay "the set read back from STIL: ${res#PASS stil-replay: }"
   else fail stil-replay "$res"; fi

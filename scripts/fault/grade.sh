@@ -42,7 +42,7 @@ if [[ -d $vec/prod_w16r1 ]]; then
   printf '# none\n' >"$work/none.txt"
   yosys -q -p "read_json $net; write_verilog -noattr $work/gates.tmp.v" >/dev/null 2>&1
   { echo '`timescale 1ns / 1ps'; cat "$work/gates.tmp.v"; } >"$work/gates.v"; rm -f "$work/gates.tmp.v"
-  iverilog -g2005 -DSF_GATE_LEVEL -o "$work/gate_replay.vvp" tb/icarus/chip_replay_tb.v "$work/gates.v" &&
+  iverilog -g2005 -DSF_GATE_LEVEL -o "$work/gate_replay.vvp" tb/icarus/replay_tb.v "$work/gates.v" &&
     r=$(vvp -n "$work/gate_replay.vvp" +vec="$vec/prod_w16r1" +name="fault-gate-replay prod_w16r1" | grep -E '^(PASS|FAIL)')
   echo "${r:-FAIL fault-gate-replay prod_w16r1: no result}" | tee "$work/gate_replay.txt"
   [[ ${r:-} == PASS* ]] || fails=$((fails + 1))

@@ -9,7 +9,7 @@
 # the power-up case split, which Icarus's X power-up cannot replay); then the same faults
 # are injected into the netlist (faultsim --inject: a selector mux at each site), Yosys
 # writes the netlist as Verilog (write_verilog), and Icarus replays SET on it with the
-# chip replay bench (tb/icarus/chip_replay_tb.v -DSF_GATE_LEVEL), once per fault with that
+# chip replay bench (tb/icarus/replay_tb.v -DSF_GATE_LEVEL), once per fault with that
 # fault switched on, stopping at the first definite mismatch (+definite: a compared
 # output 0/1 that differs from exp.hex). With no fault on, the replay must pass (the
 # netlist reproduces every expected output: the gate-level replay of the set).
@@ -36,8 +36,8 @@ if ! yosys -q -p "read_json $work/inj.json; write_verilog -noattr $work/gates.tm
 fi
 { echo '`timescale 1ns / 1ps'; cat "$work/gates.tmp.v"; } >"$work/gates.v" && rm -f "$work/gates.tmp.v"
 P=()
-for k in W ROUND MUL_LEVELS OUT_DEPTH TAG_W PASS_W; do P+=(-P "chip_replay_tb.$k=$(awk -v k=$k '$1 == k { print $2 }' "$set/meta.txt")"); done
-log=$(iverilog -g2005 "${P[@]}" -DSF_GATE_LEVEL -DSF_FAULT_SEL="$ns" -o "$work/tb.vvp" tb/icarus/chip_replay_tb.v "$work/gates.v" 2>&1)
+for k in W ROUND MUL_LEVELS OUT_DEPTH TAG_W PASS_W; do P+=(-P "replay_tb.$k=$(awk -v k=$k '$1 == k { print $2 }' "$set/meta.txt")"); done
+log=$(iverilog -g2005 "${P[@]}" -DSF_GATE_LEVEL -DSF_FAULT_SEL="$ns" -o "$work/tb.vvp" tb/icarus/replay_tb.v "$work/gates.v" 2>&1)
 [[ $? == 0 ]] || { fail "fault-xcheck $name" "iverilog: $log"; finish; }
 good=$(vvp -n "$work/tb.vvp" +vec="$set" +name="gate-replay $name" | grep -E '^(PASS|FAIL)')
 # (the bench fails a set without output beats; here only the mismatches count then)

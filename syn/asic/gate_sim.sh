@@ -11,7 +11,7 @@
 #             synthesis) or synthesis/sf_comp.rtlnopwr.v (the routed, LVS-checked one)
 #   SET...    vector set folders (meta.txt, in.hex, exp.hex) of those parameters
 #
-# Every SET is replayed with the netlist as the chip (tb/icarus/chip_replay_tb.v
+# Every SET is replayed with the netlist as the chip (tb/icarus/replay_tb.v
 # -DSF_GATE_LEVEL) and +xcheck (no output X after reset). --lockstep SET also runs the
 # RTL with the netlist beside it on SET (-DSF_LOCKSTEP: every output of every cycle equal,
 # X included; the RTL has no initial values, so both start all X). --canaries adds, on
@@ -48,7 +48,7 @@ IVFLAGS=(-g2005 -Wall -Wno-implicit -Wno-timescale -Ttyp)
 # build VVP DEFINE FILE...: one bench; any message fails it
 build() {
   local vvp=$1 def=$2 log; shift 2
-  if ! log=$(iverilog "${IVFLAGS[@]}" "$def" -o "$vvp" tb/icarus/chip_replay_tb.v "$@" "$cells" 2>&1) || [[ -n $log ]]; then
+  if ! log=$(iverilog "${IVFLAGS[@]}" "$def" -o "$vvp" tb/icarus/replay_tb.v "$@" "$cells" 2>&1) || [[ -n $log ]]; then
     fail "asic-gates-$label-build" "iverilog $def: $(head -c 300 <<<"${log:-failed}")"
     return 1
   fi

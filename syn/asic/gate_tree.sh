@@ -11,7 +11,7 @@
 # (sf_asic_flow.sh TECH DIR synth) runs once on a copy of rtl/ whose sf_comp defaults are
 # those values, into OUT/tTpP/, and the netlist's module is renamed sf_comp_tTpP. The
 # tree netlist of the set (SET/sf_tree.v, semiframe treegen) then instantiates those
-# modules in place of sf_comp #(...), and tb/icarus/tree_replay_tb.v replays the set;
+# modules in place of sf_comp #(...), and tb/icarus/replay_tb.v -DSF_TREE replays the set;
 # the set's canary SET.flipped (one expected root bit flipped, written by make vectors)
 # must fail with exactly that mismatch.
 set -uo pipefail
@@ -68,8 +68,8 @@ for set in "$@"; do
   fi
   chips=$(grep -c '^sf_comp_t[0-9]*p[0-9]* u_chip' "$d/sf_tree_gates.v")
   tp=()
-  for k in W ROUND N NC TAG_W LEAF_TU; do tp+=(-P "tree_replay_tb.$k=$(meta "$set" "$k")"); done
-  if ! log=$(iverilog "${IVFLAGS[@]}" "${tp[@]}" -o "$d/replay.vvp" tb/icarus/tree_replay_tb.v "$d/sf_tree_gates.v" \
+  for k in W ROUND N NC TAG_W LEAF_TU; do tp+=(-P "replay_tb.$k=$(meta "$set" "$k")"); done
+  if ! log=$(iverilog "${IVFLAGS[@]}" "${tp[@]}" -o "$d/replay.vvp" -DSF_TREE tb/icarus/replay_tb.v "$d/sf_tree_gates.v" \
                "${nets[@]}" "$cells" 2>&1) || [[ -n $log ]]; then
     fail "asic-gates-tree-$n" "iverilog: $(head -c 300 <<<"${log:-failed}")"; continue
   fi

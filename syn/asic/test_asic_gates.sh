@@ -35,7 +35,7 @@ syn/asic/gate_sim.sh osu035 "$net" "$out/gates" osu035-synth --lockstep "$out/he
   2>"$out/gate_sim.err" || fails=$((fails + 1))
 
 # the reset rule (+xcheck) on the RTL, and a copy of the RTL with stat_sync_err's reset removed
-if log=$(iverilog -g2005 -Wall -o "$out/rtl.vvp" tb/icarus/chip_replay_tb.v "${rtl[@]}" 2>&1) && [[ -z $log ]]; then
+if log=$(iverilog -g2005 -Wall -o "$out/rtl.vvp" tb/icarus/replay_tb.v "${rtl[@]}" 2>&1) && [[ -z $log ]]; then
   res=$(vvp -n "$out/rtl.vvp" +vec="$out/full" +name="asic-gates-rtl-xcheck $(basename "$out/full")" +xcheck | grep -E '^(PASS|FAIL|    )')
   echo "$res"
   grep -q '^FAIL' <<<"$res" && fails=$((fails + 1))
@@ -47,7 +47,7 @@ cp "${rtl[@]}" "$out/rtl-noreset/"
 sed -i '/^ *sync_err_reg <= 1.b0;$/d' "$out/rtl-noreset/sf_comp.v"
 if cmp -s rtl/sf_comp.v "$out/rtl-noreset/sf_comp.v"; then
   fail asic-gates-rtl-canary-x-reset "could not remove sync_err_reg's reset from a copy of rtl/sf_comp.v"
-elif iverilog -g2005 -o "$out/rtl-noreset.vvp" tb/icarus/chip_replay_tb.v "$out"/rtl-noreset/*.v 2>/dev/null; then
+elif iverilog -g2005 -o "$out/rtl-noreset.vvp" tb/icarus/replay_tb.v "$out"/rtl-noreset/*.v 2>/dev/null; then
   res=$(vvp -n "$out/rtl-noreset.vvp" +vec="$out/head400" +name="rtl no-reset" +xcheck)
   if grep -q '^FAIL rtl no-reset xcheck: ' <<<"$res" && grep -q '^FAIL rtl no-reset: ' <<<"$res" &&
      grep -q 'stat_sync_err = x' <<<"$res"; then

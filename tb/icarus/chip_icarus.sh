@@ -24,7 +24,7 @@ meta() { awk -v k="$2" '$1 == k { print $2 }' "$1/meta.txt"; }
 # the bench's -P flags for a set: its parameters from meta.txt
 params() {
   local k
-  for k in W ROUND MUL_LEVELS OUT_DEPTH TAG_W PASS_W; do printf -- '-Pchip_replay_tb.%s=%s ' "$k" "$(meta "$1" "$k")"; done
+  for k in W ROUND MUL_LEVELS OUT_DEPTH TAG_W PASS_W; do printf -- '-Preplay_tb.%s=%s ' "$k" "$(meta "$1" "$k")"; done
 }
 
 # build NAME DIR VVP [extra iverilog args]: compile the bench for DIR's parameters;
@@ -33,7 +33,7 @@ build() {
   local n=$1 dir=$2 vvp=$3; shift 3
   local log
   # shellcheck disable=SC2046
-  if ! log=$(iverilog -g2005 -Wall $(params "$dir") -o "$vvp" tb/icarus/chip_replay_tb.v $rtl "$@" 2>&1) ||
+  if ! log=$(iverilog -g2005 -Wall $(params "$dir") -o "$vvp" tb/icarus/replay_tb.v $rtl "$@" 2>&1) ||
      [[ -n $log ]]; then
     echo "FAIL chip-icarus $n: iverilog: ${log:-failed}"
     return 1

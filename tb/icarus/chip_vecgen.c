@@ -1,5 +1,5 @@
 /* chip_vecgen.c — make a cycle-by-cycle vector set for one chip from the C model
- * (docs/vectors.md); tb/icarus/chip_replay_tb.v replays it under Icarus.
+ * (docs/vectors.md); tb/icarus/replay_tb.v replays it under Icarus.
  *
  * Every frame carries its configuration in-band: its SOF beats' tuser holds the
  * frame's mode, front bit and tag (the frame number mod 2^TAG_W, one more each frame)

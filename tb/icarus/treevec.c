@@ -1,6 +1,6 @@
 /* treevec.c — cycle-by-cycle test vectors for a small tree of chips (make vectors,
  * docs/vectors.md "Tree sets"): the chip vectors' idea (tb/icarus/chip_vec.c) for the
- * netlist `semiframe treegen` writes, replayed by tb/icarus/tree_replay_tb.v under
+ * netlist `semiframe treegen` writes, replayed by tb/icarus/replay_tb.v (-DSF_TREE) under
  * Icarus.
  *
  * The expected outputs come from one cycle-accurate chip model (cmodel/sf_chip.h) per

@@ -1,13 +1,12 @@
 /*
- * vec_check.vh — the reading and checking half of the four-state vector replay benches
- * (tb/icarus/chip_replay_tb.v for one chip, tb/icarus/tree_replay_tb.v for a tree of
- * chips), kept once so both read, compare, count and report the same way
- * (docs/vectors.md).
+ * vec_check.vh — the reading and checking half of the four-state vector replay bench
+ * (tb/icarus/replay_tb.v): meta.txt, the vector files, comparing a port with its
+ * expected digits, counting beats and the result line (docs/vectors.md).
  *
  * Language: Verilog-2005, `include'd INSIDE the bench module, after its declarations.
  * The including module must declare: parameter MAXCYC; memories in_mem, exp_mem
- * (MAXCYC lines); reg clk; reg m_tready (the bench's m_axis_tready, driven from the
- * input line); localparams NF_IN, NF_OUT (fields of an in.hex / exp.hex line); and
+ * (MAXCYC lines); reg clk; m_tready (the device's m_axis_tready, driven from the input
+ * line); localparams NF_IN, NF_OUT (fields of an in.hex / exp.hex line); and
  *   task bench_field(input out, input integer k, output [8*48-1:0] tok):
  *       field k of in.hex (out = 0) or exp.hex (out = 1) as meta.txt lists it, "NAME:WIDTH";
  *   function integer bench_param(input [8*48-1:0] key): the bench's value of a

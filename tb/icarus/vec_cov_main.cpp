@@ -1,4 +1,4 @@
-// vec_cov_main.cpp — run the chip's vector replay bench (tb/icarus/chip_replay_tb.v)
+// vec_cov_main.cpp — run the chip's vector replay bench (tb/icarus/replay_tb.v)
 // under Verilator with toggle coverage, to measure how much of the chip a vector set
 // exercises (sim/vectors.sh, docs/sim.md "Vectors").
 //
@@ -9,7 +9,7 @@
 // four-state check is Icarus's job. Only the counters are used.
 #include <memory>
 
-#include "Vchip_replay_tb.h"
+#include "Vreplay_tb.h"
 #include "verilated.h"
 #include "verilated_cov.h"
 
@@ -17,7 +17,7 @@ int main(int argc, char **argv)
 {
     const std::unique_ptr<VerilatedContext> ctx{new VerilatedContext};
     ctx->commandArgs(argc, argv);
-    const std::unique_ptr<Vchip_replay_tb> top{new Vchip_replay_tb{ctx.get()}};
+    const std::unique_ptr<Vreplay_tb> top{new Vreplay_tb{ctx.get()}};
     while (!ctx->gotFinish()) {
         top->eval();
         if (!top->eventsPending())
