@@ -137,19 +137,6 @@ task port_name;
     end
 endtask
 
-function integer bench_param;
-    input [8*48-1:0] key;
-    begin
-        if (key == "W") bench_param = W;
-        else if (key == "ROUND") bench_param = ROUND;
-        else if (key == "TAG_W") bench_param = TAG_W;
-        else if (key == "N") bench_param = N;
-        else if (key == "NC") bench_param = NC;
-        else if (key == "LEAF_TU") bench_param = LEAF_TU;
-        else bench_param = -1;
-    end
-endfunction
-
 wire [N-1:0]         s_tvalid, s_tlast, s_tready;
 wire [N*LEAF_TU-1:0] s_tuser;
 wire [N*4*W-1:0]     s_tdata;
@@ -221,19 +208,6 @@ task port_name;
     end
 endtask
 
-function integer bench_param;
-    input [8*48-1:0] key;
-    begin
-        if (key == "W") bench_param = W;
-        else if (key == "ROUND") bench_param = ROUND;
-        else if (key == "TAG_W") bench_param = TAG_W;
-        else if (key == "MUL_LEVELS") bench_param = MUL_LEVELS;
-        else if (key == "OUT_DEPTH") bench_param = OUT_DEPTH;
-        else if (key == "PASS_W") bench_param = PASS_W;
-        else bench_param = -1;
-    end
-endfunction
-
 wire           a_tvalid, a_tlast, b_tvalid, b_tlast;
 wire [TU-1:0]  a_tuser, b_tuser, m_tuser;
 wire [4*W-1:0] a_tdata, b_tdata, m_tdata;
@@ -287,6 +261,23 @@ initial begin
 end
 `endif
 `endif
+
+// The bench's value of a meta.txt parameter (tb/icarus/vec_check.vh): the device's own
+// keys only, -1 for another.
+function integer bench_param;
+    input [8*48-1:0] key;
+    begin
+        bench_param = -1;
+        if (key == "W") bench_param = W;
+        else if (key == "ROUND") bench_param = ROUND;
+        else if (key == "TAG_W") bench_param = TAG_W;
+        else if (BENCH_KIND == "tree")
+            bench_param = key == "N" ? N : key == "NC" ? NC : key == "LEAF_TU" ? LEAF_TU : -1;
+        else
+            bench_param = key == "MUL_LEVELS" ? MUL_LEVELS : key == "OUT_DEPTH" ? OUT_DEPTH :
+                          key == "PASS_W" ? PASS_W : -1;
+    end
+endfunction
 
 // Field k of a line as meta.txt lists it, "NAME:WIDTH" (tb/icarus/vec_check.vh).
 task bench_field;

@@ -118,6 +118,7 @@ endtask
 integer          meta_fd, meta_n, meta_v, meta_k, meta_ch;
 reg              meta_out;
 reg [8*48-1:0]   meta_tok, meta_want;
+reg [8*8-1:0]    meta_kind; // BENCH_KIND in a variable: Icarus prints a string parameter as ""
 reg [3:0]        meta_seen; // KIND, IN, OUT, CYCLES
 task read_meta;
     begin
@@ -128,12 +129,13 @@ task read_meta;
             meta_fail;
         end
         meta_seen = 4'b0000;
+        meta_kind = BENCH_KIND;
         meta_n = $fscanf(meta_fd, "%s", meta_tok);
         while (meta_n == 1) begin
             if (meta_tok == "KIND") begin
                 meta_n = $fscanf(meta_fd, "%s", meta_tok);
                 if (meta_tok != {{(8*40){1'b0}}, BENCH_KIND}) begin
-                    $sformat(msg, "KIND %0s, but this bench replays %0s sets", meta_tok, BENCH_KIND);
+                    $sformat(msg, "KIND %0s, but this bench replays %0s sets", meta_tok, meta_kind);
                     meta_fail;
                 end
                 meta_seen[0] = 1'b1;
@@ -173,7 +175,7 @@ task read_meta;
                     // the tester's timing: this bench keeps its own (inputs, compare, edge)
                 end else if (bench_param(meta_tok) != meta_v) begin
                     if (bench_param(meta_tok) == -1)
-                        $sformat(msg, "%0s: not a key of a %0s set", meta_tok, BENCH_KIND);
+                        $sformat(msg, "%0s: not a key of a %0s set", meta_tok, meta_kind);
                     else
                         $sformat(msg, "%0s %0d, but this bench was built with %0d", meta_tok, meta_v,
                                  bench_param(meta_tok));
