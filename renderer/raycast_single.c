@@ -161,12 +161,360 @@ static inline __attribute__((always_inline)) sf_f8 lerp8(sf_f8 a, sf_f8 b, sf_f8
 static inline __attribute__((always_inline)) sf_f8 min8(sf_f8 a, sf_f8 b) { return F8SEL(a < b, a, b); }
 static inline __attribute__((always_inline)) sf_f8 max8(sf_f8 a, sf_f8 b) { return F8SEL(a > b, a, b); }
 
-/* ------------------------------------------------------------ the march */
+/* ------------------------------------------------------------ the march
+ * march_oct walks the lattice index k of a group of 8 rays; each step is one
+ * helper per stage (always inlined: the compiled march is one loop), data in and
+ * out by value. */
+#define SF_AI static inline __attribute__((always_inline))
 
-static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r, const sf_block_data *b,
-                                                            const sf_ray_span rs[8], unsigned alive,
-                                                            double *out[8], sf_render_stats *st, const int shading,
-                                                            const int avx)
+/* What the march reads of the group's rays and the block, fixed for the whole walk. */
+typedef struct {
+    sf_d4 ov[2][3], dv[2][3], idv[2][3]; /* voxel-space origin, direction, 1/direction: lanes 0-3, 4-7 */
+    sf_l4 dpos[2][3], dzero[2][3];        /* direction > 0, == 0 */
+    sf_f8 d[3], l[3], h[3], hn;           /* view direction, light, half vector, |h| (shading) */
+    sf_i8 spon;                           /* lanes with a specular term */
+    int ipow;                             /* the shininess as an integer power, or -1 */
+    long long k0[8], k1[8];               /* each ray's owned run of k */
+    sf_i8 lo[3], nb0, nb1;                /* the block's first cell, its bricks along x and y */
+    int B, E0, E1, vs;                    /* brick edge (cells), stored edge (voxels), values a voxel */
+    float invB;
+    ptrdiff_t DY, DZ, DY1, DZ1;           /* corner strides: with gradients, values only */
+} oct_lanes;
+
+SF_AI void oct_lanes_init(const sf_renderer *r, const sf_block_data *b, const sf_ray_span rs[8], int shading,
+                          oct_lanes *ln)
+{
+    const sf_shade_params *sp = &r->shade;
+    sf_shade_ray sr[8];
+    memset(sr, 0, sizeof sr);
+    for (int j = 0; shading && j < 8; j++)
+        sf_shade_ray_init(sp, rs[j].d, &sr[j]);
+    for (int a = 0; a < 3; a++) {
+        for (int h = 0; h < 2; h++) {
+            ln->ov[h][a] = (sf_d4){rs[4 * h].ov[a], rs[4 * h + 1].ov[a], rs[4 * h + 2].ov[a], rs[4 * h + 3].ov[a]};
+            ln->dv[h][a] = (sf_d4){rs[4 * h].dv[a], rs[4 * h + 1].dv[a], rs[4 * h + 2].dv[a], rs[4 * h + 3].dv[a]};
+            ln->idv[h][a] =
+                (sf_d4){rs[4 * h].idv[a], rs[4 * h + 1].idv[a], rs[4 * h + 2].idv[a], rs[4 * h + 3].idv[a]};
+            ln->dpos[h][a] = ln->dv[h][a] > D4(0.0);
+            ln->dzero[h][a] = ln->dv[h][a] == D4(0.0);
+        }
+        for (int j = 0; j < 8; j++) {
+            ln->d[a][j] = (float)rs[j].d[a];
+            ln->l[a][j] = (float)sr[j].l[a];
+            ln->h[a][j] = (float)sr[j].h[a];
+        }
+        ln->lo[a] = I8(b->lo[a]);
+    }
+    for (int j = 0; j < 8; j++) {
+        ln->hn[j] = (float)sr[j].hn;
+        ln->k0[j] = rs[j].k0;
+        ln->k1[j] = rs[j].k1;
+    }
+    ln->ipow = sr[0].ipow; /* the renderer's shininess: the same in every lane */
+    ln->spon = sp->ks > 0.0 ? (ln->hn > F8(0.0f)) : I8(0);
+    ln->nb0 = I8(b->bdims[0]);
+    ln->nb1 = I8(b->bdims[1]);
+    ln->B = b->bsize;
+    ln->E0 = b->sedge[0];
+    ln->E1 = b->sedge[1];
+    ln->vs = b->vstride;
+    ln->invB = 1.0f / (float)ln->B;
+    ln->DY = (ptrdiff_t)ln->E0 * ln->vs;
+    ln->DZ = (ptrdiff_t)ln->E0 * ln->E1 * ln->vs;
+    ln->DY1 = ln->E0;
+    ln->DZ1 = (ptrdiff_t)ln->E0 * ln->E1;
+}
+
+/* The lanes taking part at k (k in their run, not done); *kev: the next k at which
+ * that set can change (a run's start or end). */
+SF_AI unsigned oct_active(const oct_lanes *ln, unsigned done, long long k, long long *kev)
+{
+    unsigned am = 0;
+    *kev = LLONG_MAX;
+    for (int j = 0; j < 8; j++) {
+        if (done >> j & 1)
+            continue;
+        am |= (unsigned)(k >= ln->k0[j] && k <= ln->k1[j]) << j;
+        long long e = k < ln->k0[j] ? ln->k0[j] : k <= ln->k1[j] ? ln->k1[j] + 1 : LLONG_MAX;
+        *kev = e < *kev ? e : *kev;
+    }
+    return am;
+}
+
+/* The smallest run start after k among the lanes in mask, or LLONG_MAX. */
+SF_AI long long oct_next_start(const oct_lanes *ln, unsigned mask, long long k)
+{
+    long long kn = LLONG_MAX;
+    for (int j = 0; j < 8; j++)
+        if ((mask >> j & 1) && ln->k0[j] > k && ln->k0[j] < kn)
+            kn = ln->k0[j];
+    return kn;
+}
+
+/* Each lane's cell and trilinear weights at parameter t: positions in double
+ * (precision double's formula), lanes not taking part at the first one's. */
+typedef struct {
+    sf_i8 c[3];
+    sf_f8 f[3];
+} oct_cell;
+
+SF_AI oct_cell oct_cells(const sf_d4 ov[2][3], const sf_d4 dv[2][3], double t, unsigned am, int coarse)
+{
+    oct_cell o;
+    const int ref = __builtin_ctz(am);
+    const sf_l4 ACT0 = mask4(am & 15u), ACT1 = mask4(am >> 4);
+    for (int a = 0; a < 3; a++) {
+        sf_d4 P0 = ov[0][a] + D4(t) * dv[0][a], P1 = ov[1][a] + D4(t) * dv[1][a];
+        if (am != 0xffu) {
+            double pr = ref < 4 ? P0[ref] : P1[ref - 4];
+            P0 = D4SEL(ACT0, P0, D4(pr));
+            P1 = D4SEL(ACT1, P1, D4(pr));
+        }
+        sf_i4 c0 = __builtin_convertvector(P0, sf_i4), c1 = __builtin_convertvector(P1, sf_i4); /* floor */
+        o.c[a] = i8_join(c0, c1);
+        o.f[a] = f8_join(P0 - __builtin_convertvector(c0, sf_d4), P1 - __builtin_convertvector(c1, sf_d4));
+    }
+    if (coarse)
+        for (int a = 0; a < 3; a++)
+            o.f[a] = __builtin_convertvector(__builtin_convertvector(o.f[a] * F8(256.0f), sf_i8), sf_f8) *
+                     F8(1.0f / 256.0f);
+    return o;
+}
+
+/* Each lane's stored brick (sb along each axis, bid its number) and the cell's
+ * offset in it, in voxels: q = l mod B, l / B exactly (l < 2^20: (l + 1/2) / B is
+ * at least 1/(2B) from an integer, the float product's error below 2^-3 / B). */
+typedef struct {
+    sf_i8 bid, ioff, sb[3];
+} oct_brick;
+
+SF_AI oct_brick oct_bricks(const oct_lanes *ln, const oct_cell cl)
+{
+    oct_brick o;
+    sf_i8 Lc[3] = {cl.c[0] - ln->lo[0], cl.c[1] - ln->lo[1], cl.c[2] - ln->lo[2]}, Q[3];
+    for (int a = 0; a < 3; a++) {
+        o.sb[a] = __builtin_convertvector((__builtin_convertvector(Lc[a], sf_f8) + F8(0.5f)) * F8(ln->invB), sf_i8);
+        Q[a] = Lc[a] - o.sb[a] * I8(ln->B);
+    }
+    o.bid = o.sb[0] + ln->nb0 * (o.sb[1] + ln->nb1 * o.sb[2]);
+    o.ioff = Q[0] + I8(ln->E0) * (Q[1] + I8(ln->E1) * Q[2]);
+    return o;
+}
+
+/* Every lane taking part (am) is in an empty brick: the leap (sf_brick_exit, lane by
+ * lane in vectors) to the nearest of the lanes' targets, or LLONG_MAX when no lane
+ * has a sample left; lanes whose run is empty from here on join *done. */
+SF_AI long long oct_leap(const sf_renderer *r, const sf_block_data *b, const oct_lanes *ln, const oct_brick br,
+                         double tb, double step, long long k, unsigned am, unsigned *done)
+{
+    const unsigned char *bd = b->bdist;
+    const sf_i8 BID = br.bid;
+    const sf_i8 REACH =
+        (sf_i8){bd[BID[0]], bd[BID[1]], bd[BID[2]], bd[BID[3]], bd[BID[4]], bd[BID[5]], bd[BID[6]], bd[BID[7]]} +
+        I8(r->test_skip_extra - 1);
+    sf_d4 TE[2] = {D4(INFINITY), D4(INFINITY)};
+    for (int a = 0; a < 3; a++) {
+        const sf_i8 LOa = I8(b->lo[a]), HIa = I8(b->hi[a]);
+        sf_i8 up = LOa + (br.sb[a] + REACH + I8(1)) * I8(ln->B), dn = LOa + (br.sb[a] - REACH) * I8(ln->B);
+        up = (sf_i8)F8SEL(up < HIa, (sf_f8)up, (sf_f8)HIa);
+        dn = (sf_i8)F8SEL(dn > LOa, (sf_f8)dn, (sf_f8)LOa);
+        for (int h = 0; h < 2; h++) {
+            sf_i4 u4 = h ? __builtin_shufflevector(up, up, 4, 5, 6, 7) : __builtin_shufflevector(up, up, 0, 1, 2, 3);
+            sf_i4 d4 = h ? __builtin_shufflevector(dn, dn, 4, 5, 6, 7) : __builtin_shufflevector(dn, dn, 0, 1, 2, 3);
+            sf_d4 plane =
+                D4SEL(ln->dpos[h][a], __builtin_convertvector(u4, sf_d4), __builtin_convertvector(d4, sf_d4));
+            sf_d4 tt = D4SEL(ln->dzero[h][a], D4(INFINITY), (plane - ln->ov[h][a]) * ln->idv[h][a]);
+            TE[h] = D4SEL(tt < TE[h], tt, TE[h]);
+        }
+    }
+    long long kn = LLONG_MAX;
+    for (int j = 0; j < 8; j++) {
+        if (am >> j & 1) {
+            double u = (TE[j >> 2][j & 3] - tb) / step - 1e-6;
+            if (!(u < (double)ln->k1[j])) { /* the rest of the run is empty */
+                *done |= 1u << j;
+                continue;
+            }
+            double kk = -sf_fast_floor(-u); /* ceil */
+            long long kt = kk > (double)(k + 1) ? (long long)kk : k + 1;
+            kn = kt < kn ? kt : kn;
+        } else if (!(*done >> j & 1) && ln->k0[j] > k && ln->k0[j] < kn) {
+            kn = ln->k0[j];
+        }
+    }
+    return kn;
+}
+
+/* Each lane's first corner in the values (pv) and in the values with gradients
+ * (pg); lanes outside lm (in empty bricks) read a live lane's cell. */
+SF_AI void oct_corners(const sf_block_data *b, const oct_lanes *ln, sf_l4 EN0, sf_l4 EN1, sf_i8 IOFF, unsigned am,
+                       unsigned lm, int shading, const float *pv[8], const float *pg[8])
+{
+    const sf_l4 E0L = __builtin_convertvector(__builtin_shufflevector(IOFF, IOFF, 0, 1, 2, 3), sf_l4),
+                E1L = __builtin_convertvector(__builtin_shufflevector(IOFF, IOFF, 4, 5, 6, 7), sf_l4);
+    const sf_l4 VS = {ln->vs, ln->vs, ln->vs, ln->vs}, FOUR = {4, 4, 4, 4};
+    const int vsh = ln->vs == 4 ? 2 : 0; /* vstride 1 or 4: the values' offset is the entry's >> vsh */
+    const sf_l4 SV = {(long long)(size_t)b->sval, (long long)(size_t)b->sval, (long long)(size_t)b->sval,
+                      (long long)(size_t)b->sval};
+    const sf_l4 PV[2] = {SV + ((EN0 >> vsh) + E0L) * FOUR, SV + ((EN1 >> vsh) + E1L) * FOUR};
+    memcpy(pv, PV, 8 * sizeof pv[0]);
+    if (shading) {
+        const sf_l4 SG = {(long long)(size_t)b->svox, (long long)(size_t)b->svox, (long long)(size_t)b->svox,
+                          (long long)(size_t)b->svox};
+        const sf_l4 PG[2] = {SG + (EN0 + E0L * VS) * FOUR, SG + (EN1 + E1L * VS) * FOUR};
+        memcpy(pg, PG, 8 * sizeof pg[0]);
+    }
+    if (lm != am) {
+        const int rl = __builtin_ctz(lm);
+        for (int j = 0; j < 8; j++)
+            if (!(lm >> j & 1)) {
+                pv[j] = pv[rl];
+                if (shading)
+                    pg[j] = pg[rl];
+            }
+    }
+}
+
+/* The trilinear value from the corners (x, y, z) at pv + x + y DY1 + z DZ1, kept
+ * inside its cell's corner range (where the exact one lies). */
+SF_AI sf_f8 oct_value(const oct_lanes *ln, const float *const pv[8], const oct_cell cl, const int avx)
+{
+    const sf_f8 *F = cl.f;
+    sf_f8 c[8]; /* c[x + 2y + 4z] */
+    PAIRS8(pv, 0, &c[0], &c[1]);
+    PAIRS8(pv, ln->DY1, &c[2], &c[3]);
+    PAIRS8(pv, ln->DZ1, &c[4], &c[5]);
+    PAIRS8(pv, ln->DY1 + ln->DZ1, &c[6], &c[7]);
+    sf_f8 x00 = lerp8(c[0], c[1], F[0]), x10 = lerp8(c[2], c[3], F[0]);
+    sf_f8 x01 = lerp8(c[4], c[5], F[0]), x11 = lerp8(c[6], c[7], F[0]);
+    sf_f8 V = lerp8(lerp8(x00, x10, F[1]), lerp8(x01, x11, F[1]), F[2]);
+    sf_f8 VMIN = min8(min8(min8(c[0], c[1]), min8(c[2], c[3])), min8(min8(c[4], c[5]), min8(c[6], c[7])));
+    sf_f8 VMAX = max8(max8(max8(c[0], c[1]), max8(c[2], c[3])), max8(max8(c[4], c[5]), max8(c[6], c[7])));
+    return min8(max8(V, VMIN), VMAX);
+}
+
+/* Classification of the values V: opacity a and colour r of the live lanes (0 in
+ * the others), the table index and weight in float, the function a single-precision
+ * renderer's empty test uses (sf_tf_lut_range_empty_single). prefix: every live
+ * lane's index is in the table's transparent prefix, its opacity exactly 0 (entries
+ * floor(x) and floor(x)+1 of opacity 0, or entry 0), decided without reading the
+ * entries (a and r are then not set). */
+typedef struct {
+    sf_f8 a, r[3];
+    int prefix;
+} oct_class;
+
+SF_AI oct_class oct_classify(const sf_tf_lut *lut, sf_f8 V, sf_i8 LIVE, const int avx)
+{
+    oct_class o;
+    const float d0f = lut->d0f, scalef = lut->scalef, topf = (float)(lut->n - 1), zerof = lut->zero_below_f;
+    const sf_f8 X = (V - F8(d0f)) * F8(scalef);
+    o.prefix = BITS8((X < F8(zerof)) | ~LIVE) == 0xffu;
+    if (o.prefix)
+        return o;
+    /* as sf_lut_index: inside (0, n-1) entry floor(x) and weight x - floor(x);
+     * at or below 0 (and NaN) entry 0, at or above n-1 entry n-1, weight 0 */
+    const sf_i8 IN = (X > F8(0.0f)) & (X < F8(topf)), HI = X >= F8(topf);
+    const sf_f8 XI = F8SEL(IN, X, F8(0.0f));
+    const sf_i8 I = __builtin_convertvector(XI, sf_i8);
+    const sf_f8 FR = F8SEL(IN, XI - __builtin_convertvector(I, sf_f8), F8(0.0f));
+    const sf_i8 IDX = ((I & IN) | (I8(lut->n - 1) & HI & ~IN)) * I8(4);
+    const float *pe[8];
+    for (int j = 0; j < 8; j++)
+        pe[j] = lut->frgba + IDX[j];
+    sf_f8 e[8]; /* r, g, b, a of entry idx, then of idx + 1 */
+    ROWS8(pe, 0, e);
+    o.a = F8SEL(LIVE, lerp8(e[3], e[7], FR), F8(0.0f));
+    for (int ch = 0; ch < 3; ch++)
+        o.r[ch] = F8SEL(LIVE, lerp8(e[ch], e[ch + 4], FR), F8(0.0f));
+    return o;
+}
+
+/* The gradient: corners (x, y, z) at pg + x vs + y DY + z DZ, each holding
+ * (v, gx, gy, gz). */
+typedef struct {
+    sf_f8 g[3];
+} oct_grad;
+
+SF_AI oct_grad oct_gradient(const oct_lanes *ln, const float *const pg[8], const oct_cell cl, const int avx)
+{
+    const sf_f8 *F = cl.f;
+    oct_grad o;
+    sf_f8 y[2][3]; /* gx, gy, gz lerped in x and y, at z0 and z1 */
+    for (int z = 0; z < 2; z++) {
+        sf_f8 m0[8], m1[8]; /* (v, gx, gy, gz) at x0, then at x1; at y0 and y1 */
+        ROWS8(pg, z ? ln->DZ : 0, m0);
+        ROWS8(pg, (z ? ln->DZ : 0) + ln->DY, m1);
+        for (int l = 0; l < 3; l++)
+            y[z][l] = lerp8(lerp8(m0[l + 1], m0[l + 5], F[0]), lerp8(m1[l + 1], m1[l + 5], F[0]), F[1]);
+    }
+    for (int a = 0; a < 3; a++)
+        o.g[a] = lerp8(y[0][a], y[1][a], F[2]);
+    return o;
+}
+
+/* sf_shade_sample in float, lane by lane in vectors: the colour of cs lit at gradient gr. */
+SF_AI oct_class oct_shade(const sf_shade_params *sp, const oct_lanes *ln, const oct_grad gr, oct_class cs)
+{
+    const sf_f8 *G = gr.g;
+    const float ka = (float)sp->ka, kd = (float)sp->kd, ks = (float)sp->ks, kakd = (float)(sp->ka + sp->kd);
+    sf_f8 GG = G[0] * G[0] + G[1] * G[1] + G[2] * G[2];
+    sf_i8 HAS = GG > F8(0.0f);
+    sf_f8 GS = F8SEL(HAS, GG, F8(1.0f)), SQ;
+    for (int j = 0; j < 8; j++)
+        SQ[j] = __builtin_sqrtf(GS[j]);
+    sf_f8 INV = F8(1.0f) / SQ;
+    sf_f8 N[3] = {G[0] * INV, G[1] * INV, G[2] * INV};
+    sf_i8 FLIP = N[0] * ln->d[0] + N[1] * ln->d[1] + N[2] * ln->d[2] > F8(0.0f); /* face the viewer */
+    for (int a = 0; a < 3; a++)
+        N[a] = F8SEL(FLIP, -N[a], N[a]);
+    sf_f8 NDL = N[0] * ln->l[0] + N[1] * ln->l[1] + N[2] * ln->l[2];
+    sf_f8 LIT = F8SEL(HAS, F8(ka) + F8(kd) * F8SEL(NDL > F8(0.0f), NDL, F8(0.0f)), F8(kakd));
+    sf_f8 NDH = (N[0] * ln->h[0] + N[1] * ln->h[1] + N[2] * ln->h[2]) / F8SEL(ln->spon, ln->hn, F8(1.0f));
+    sf_i8 SP = HAS & ln->spon & (NDH > F8(0.0f));
+    sf_f8 SPEC = F8(0.0f);
+    if (ln->ipow >= 0) { /* sf_shade_powi's sequence */
+        sf_f8 RR = F8(1.0f), BB = NDH;
+        for (int n = ln->ipow; n; n >>= 1) {
+            if (n & 1)
+                RR = RR * BB;
+            BB = BB * BB;
+        }
+        SPEC = F8SEL(SP, F8(ks) * RR, F8(0.0f));
+    } else {
+        for (int j = 0; j < 8; j++)
+            SPEC[j] = SP[j] ? ks * (float)pow((double)NDH[j], sp->shininess) : 0.0f;
+    }
+    for (int ch = 0; ch < 3; ch++) {
+        sf_f8 v = cs.r[ch] * LIT + SPEC;
+        cs.r[ch] = F8SEL(v < F8(1.0f), F8SEL(v > F8(0.0f), v, F8(0.0f)), F8(1.0f));
+    }
+    return cs;
+}
+
+/* Each live lane's colour and transparency into its pixel, and its samples, skipped
+ * and classified ones into the statistics (a lane's samples end at its stop). */
+SF_AI void oct_write(const oct_lanes *ln, unsigned alive, sf_f8 C0, sf_f8 C1, sf_f8 C2, sf_f8 T, sf_i8 NCLS,
+                     const long long stop[8], double *out[8], sf_render_stats *st)
+{
+    for (int j = 0; j < 8; j++) {
+        if (!(alive >> j & 1))
+            continue;
+        out[j][0] = (double)C0[j];
+        out[j][1] = (double)C1[j];
+        out[j][2] = (double)C2[j];
+        out[j][3] = (double)T[j];
+        long long nsmp = stop[j] - ln->k0[j] + 1;
+        st->samples += nsmp;
+        st->skipped += nsmp - NCLS[j];
+        st->classified += NCLS[j];
+    }
+}
+
+/* The march of one group: the lattice steps k from the first run's start to the
+ * last run's end, each lane compositing its own samples (see the file's head). */
+SF_AI void march_oct(const sf_renderer *r, const sf_block_data *b, const sf_ray_span rs[8], unsigned alive,
+                     double *out[8], sf_render_stats *st, const int shading, const int avx)
 {
     const double tb = rs[0].tb, step = rs[0].step, thr = r->o.et_threshold;
     /* T < thr as a float comparison: the smallest float >= thr (no float lies
@@ -174,57 +522,23 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
     float thrf = (float)thr;
     if ((double)thrf < thr)
         thrf = nextafterf(thrf, INFINITY);
-    const float *svox = b->svox;
-    const ptrdiff_t *sbrick = b->sbrick;
-    const sf_tf_lut *lut = &r->lut;
-    const float *frgba = lut->frgba;
-    const float d0f = lut->d0f, scalef = lut->scalef, topf = (float)(lut->n - 1), zerof = lut->zero_below_f;
     const int skip = r->o.empty_skip, coarse = r->test_coarse_weights;
     const double alpha_exp = r->alpha_exp;
-    const sf_shade_params *sp = &r->shade;
-    /* the stored bricks: edge B cells from lo, sedge voxels an axis */
-    const int B = b->bsize, E0 = b->sedge[0], E1 = b->sedge[1], vs = b->vstride;
-    const float invB = 1.0f / (float)B;
-    const ptrdiff_t DY = (ptrdiff_t)E0 * vs, DZ = (ptrdiff_t)E0 * E1 * vs, DY1 = E0, DZ1 = (ptrdiff_t)E0 * E1;
-    const float *sval = b->sval;
-    const sf_i8 LO0 = I8(b->lo[0]), LO1 = I8(b->lo[1]), LO2 = I8(b->lo[2]);
-    const sf_i8 NB0 = I8(b->bdims[0]), NB1 = I8(b->bdims[1]);
-    sf_d4 OV[2][3], DV[2][3], IDV[2][3];
-    sf_l4 DPOS[2][3], DZERO[2][3];
-    sf_f8 D[3], L[3], H[3], HN;
-    sf_shade_ray sr[8];
-    memset(sr, 0, sizeof sr);
-    for (int j = 0; shading && j < 8; j++)
-        sf_shade_ray_init(sp, rs[j].d, &sr[j]);
-    for (int a = 0; a < 3; a++) {
-        for (int h = 0; h < 2; h++) {
-            OV[h][a] = (sf_d4){rs[4 * h].ov[a], rs[4 * h + 1].ov[a], rs[4 * h + 2].ov[a], rs[4 * h + 3].ov[a]};
-            DV[h][a] = (sf_d4){rs[4 * h].dv[a], rs[4 * h + 1].dv[a], rs[4 * h + 2].dv[a], rs[4 * h + 3].dv[a]};
-            IDV[h][a] = (sf_d4){rs[4 * h].idv[a], rs[4 * h + 1].idv[a], rs[4 * h + 2].idv[a], rs[4 * h + 3].idv[a]};
-            DPOS[h][a] = DV[h][a] > D4(0.0);
-            DZERO[h][a] = DV[h][a] == D4(0.0);
-        }
-        for (int j = 0; j < 8; j++) {
-            D[a][j] = (float)rs[j].d[a];
-            L[a][j] = (float)sr[j].l[a];
-            H[a][j] = (float)sr[j].h[a];
-        }
-    }
-    for (int j = 0; j < 8; j++)
-        HN[j] = (float)sr[j].hn;
-    const int ipow = sr[0].ipow; /* the renderer's shininess: the same in every lane */
-    const float ka = (float)sp->ka, kd = (float)sp->kd, ks = (float)sp->ks, kakd = (float)(sp->ka + sp->kd);
-    const sf_i8 NONE = I8(0), SPON = sp->ks > 0.0 ? (HN > F8(0.0f)) : NONE;
+    oct_lanes ln;
+    oct_lanes_init(r, b, rs, shading, &ln);
+    /* the per-step positions' operands as locals: read from ln they cost 2 % more
+     * instructions (GCC reloads the struct's members each step) */
+    sf_d4 OV[2][3], DV[2][3];
+    memcpy(OV, ln.ov, sizeof OV);
+    memcpy(DV, ln.dv, sizeof DV);
     sf_f8 C0 = F8(0.0f), C1 = F8(0.0f), C2 = F8(0.0f), T = F8(1.0f);
     sf_i8 NCLS = I8(0);
-    long long k0[8], k1[8], stop[8], k = LLONG_MAX, kend = LLONG_MIN;
+    long long stop[8], k = LLONG_MAX, kend = LLONG_MIN;
     for (int j = 0; j < 8; j++) {
-        k0[j] = rs[j].k0;
-        k1[j] = rs[j].k1;
-        stop[j] = k1[j];
+        stop[j] = ln.k1[j];
         if (alive >> j & 1) {
-            k = k0[j] < k ? k0[j] : k;
-            kend = k1[j] > kend ? k1[j] : kend;
+            k = ln.k0[j] < k ? ln.k0[j] : k;
+            kend = ln.k1[j] > kend ? ln.k1[j] : kend;
         }
     }
     unsigned done = ~alive & 0xffu, am = 0;
@@ -232,253 +546,62 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
      * ends, a stop or a leap: am is recomputed when k reaches kev, the next end */
     long long kev = LLONG_MIN;
     while (k <= kend) {
-        if (k >= kev) {
-            am = 0;
-            kev = LLONG_MAX;
-            for (int j = 0; j < 8; j++) {
-                if (done >> j & 1)
-                    continue;
-                am |= (unsigned)(k >= k0[j] && k <= k1[j]) << j;
-                long long e = k < k0[j] ? k0[j] : k <= k1[j] ? k1[j] + 1 : LLONG_MAX;
-                kev = e < kev ? e : kev;
-            }
-        }
+        if (k >= kev)
+            am = oct_active(&ln, done, k, &kev);
         if (!am) { /* between runs: on to the next one that starts */
-            long long kn = LLONG_MAX;
-            for (int j = 0; j < 8; j++)
-                if (!(done >> j & 1) && k0[j] > k && k0[j] < kn)
-                    kn = k0[j];
+            const long long kn = oct_next_start(&ln, ~done, k);
             if (kn == LLONG_MAX)
                 break;
             k = kn;
             kev = LLONG_MIN;
             continue;
         }
-        const int ref = __builtin_ctz(am);
-        const double t = tb + (double)k * step;
-        /* positions in double (precision double's formula), lanes not taking part at
-         * the first one's; cells and weights */
-        sf_i8 Cc[3];
-        sf_f8 F[3];
-        {
-            const sf_l4 ACT0 = mask4(am & 15u), ACT1 = mask4(am >> 4);
-            for (int a = 0; a < 3; a++) {
-                sf_d4 P0 = OV[0][a] + D4(t) * DV[0][a], P1 = OV[1][a] + D4(t) * DV[1][a];
-                if (am != 0xffu) {
-                    double pr = ref < 4 ? P0[ref] : P1[ref - 4];
-                    P0 = D4SEL(ACT0, P0, D4(pr));
-                    P1 = D4SEL(ACT1, P1, D4(pr));
-                }
-                sf_i4 c0 = __builtin_convertvector(P0, sf_i4), c1 = __builtin_convertvector(P1, sf_i4); /* floor */
-                Cc[a] = i8_join(c0, c1);
-                F[a] = f8_join(P0 - __builtin_convertvector(c0, sf_d4), P1 - __builtin_convertvector(c1, sf_d4));
-            }
-            if (coarse)
-                for (int a = 0; a < 3; a++)
-                    F[a] = __builtin_convertvector(__builtin_convertvector(F[a] * F8(256.0f), sf_i8), sf_f8) *
-                           F8(1.0f / 256.0f);
-        }
-        /* stored brick and the cell's place in it: q = l mod B, l / B exactly
-         * (l < 2^20: (l + 1/2) / B is at least 1/(2B) from an integer, the float
-         * product's error below 2^-3 / B) */
-        sf_i8 BID, IOFF, SB[3]; /* IOFF: in voxels */
-        {
-            sf_i8 Lc[3] = {Cc[0] - LO0, Cc[1] - LO1, Cc[2] - LO2}, Q[3];
-            for (int a = 0; a < 3; a++) {
-                SB[a] = __builtin_convertvector((__builtin_convertvector(Lc[a], sf_f8) + F8(0.5f)) * F8(invB), sf_i8);
-                Q[a] = Lc[a] - SB[a] * I8(B);
-            }
-            BID = SB[0] + NB0 * (SB[1] + NB1 * SB[2]);
-            IOFF = Q[0] + I8(E0) * (Q[1] + I8(E1) * Q[2]);
-        }
-        /* each lane's brick entry (offset of its data, or -1: empty) and first corner */
+        const oct_cell cl = oct_cells(OV, DV, tb + (double)k * step, am, coarse);
+        const oct_brick br = oct_bricks(&ln, cl);
+        /* each lane's brick entry (offset of its data, or -1: empty) */
         sf_l4 EN0, EN1;
-        if (BITS8(BID == I8(BID[0])) == 0xffu) { /* one brick (the usual case) */
-            const long long e = sbrick[BID[0]];
+        if (BITS8(br.bid == I8(br.bid[0])) == 0xffu) { /* one brick (the usual case) */
+            const long long e = b->sbrick[br.bid[0]];
             EN0 = EN1 = (sf_l4){e, e, e, e};
         } else {
-            EN0 = (sf_l4){sbrick[BID[0]], sbrick[BID[1]], sbrick[BID[2]], sbrick[BID[3]]};
-            EN1 = (sf_l4){sbrick[BID[4]], sbrick[BID[5]], sbrick[BID[6]], sbrick[BID[7]]};
+            const ptrdiff_t *sb = b->sbrick;
+            EN0 = (sf_l4){sb[br.bid[0]], sb[br.bid[1]], sb[br.bid[2]], sb[br.bid[3]]};
+            EN1 = (sf_l4){sb[br.bid[4]], sb[br.bid[5]], sb[br.bid[6]], sb[br.bid[7]]};
         }
         unsigned lm = am;
         if (skip)
             lm &= ~(BITS8(i8_join(__builtin_convertvector(EN0 < (sf_l4){0, 0, 0, 0}, sf_i4),
                                   __builtin_convertvector(EN1 < (sf_l4){0, 0, 0, 0}, sf_i4))));
-        if (!lm) { /* every lane taking part is in an empty brick: leap (sf_brick_exit, lane by lane
-                      in vectors, to the nearest of the lanes' targets) */
+        if (!lm) {
             st->skipped += r->test_leap_count;
-            const unsigned char *bd = b->bdist;
-            const sf_i8 REACH = (sf_i8){bd[BID[0]], bd[BID[1]], bd[BID[2]], bd[BID[3]], bd[BID[4]], bd[BID[5]],
-                                        bd[BID[6]], bd[BID[7]]} +
-                                I8(r->test_skip_extra - 1);
-            sf_d4 TE[2] = {D4(INFINITY), D4(INFINITY)};
-            for (int a = 0; a < 3; a++) {
-                const sf_i8 LOa = I8(b->lo[a]), HIa = I8(b->hi[a]);
-                sf_i8 up = LOa + (SB[a] + REACH + I8(1)) * I8(B), dn = LOa + (SB[a] - REACH) * I8(B);
-                up = (sf_i8)F8SEL(up < HIa, (sf_f8)up, (sf_f8)HIa);
-                dn = (sf_i8)F8SEL(dn > LOa, (sf_f8)dn, (sf_f8)LOa);
-                for (int h = 0; h < 2; h++) {
-                    sf_i4 u4 = h ? __builtin_shufflevector(up, up, 4, 5, 6, 7) : __builtin_shufflevector(up, up, 0, 1, 2, 3);
-                    sf_i4 d4 = h ? __builtin_shufflevector(dn, dn, 4, 5, 6, 7) : __builtin_shufflevector(dn, dn, 0, 1, 2, 3);
-                    sf_d4 plane = D4SEL(DPOS[h][a], __builtin_convertvector(u4, sf_d4), __builtin_convertvector(d4, sf_d4));
-                    sf_d4 tt = D4SEL(DZERO[h][a], D4(INFINITY), (plane - OV[h][a]) * IDV[h][a]);
-                    TE[h] = D4SEL(tt < TE[h], tt, TE[h]);
-                }
-            }
-            long long kn = LLONG_MAX;
-            for (int j = 0; j < 8; j++) {
-                if (am >> j & 1) {
-                    double u = (TE[j >> 2][j & 3] - tb) / step - 1e-6;
-                    if (!(u < (double)k1[j])) { /* the rest of the run is empty */
-                        done |= 1u << j;
-                        continue;
-                    }
-                    double kk = -sf_fast_floor(-u); /* ceil */
-                    long long kt = kk > (double)(k + 1) ? (long long)kk : k + 1;
-                    kn = kt < kn ? kt : kn;
-                } else if (!(done >> j & 1) && k0[j] > k && k0[j] < kn) {
-                    kn = k0[j];
-                }
-            }
+            const long long kn = oct_leap(r, b, &ln, br, tb, step, k, am, &done);
             if (kn == LLONG_MAX)
                 break;
             k = kn;
             kev = LLONG_MIN;
             continue;
         }
-        /* each lane's first corner in the values (pv) and in the values with gradients (pg) */
         const float *pv[8], *pg[8];
-        {
-            const sf_l4 E0L = __builtin_convertvector(__builtin_shufflevector(IOFF, IOFF, 0, 1, 2, 3), sf_l4),
-                        E1L = __builtin_convertvector(__builtin_shufflevector(IOFF, IOFF, 4, 5, 6, 7), sf_l4);
-            const sf_l4 VS = {vs, vs, vs, vs}, FOUR = {4, 4, 4, 4};
-            const int vsh = vs == 4 ? 2 : 0; /* vstride 1 or 4: the values' offset is the entry's >> vsh */
-            const sf_l4 SV = {(long long)(size_t)sval, (long long)(size_t)sval, (long long)(size_t)sval,
-                              (long long)(size_t)sval};
-            const sf_l4 PV[2] = {SV + ((EN0 >> vsh) + E0L) * FOUR, SV + ((EN1 >> vsh) + E1L) * FOUR};
-            memcpy(pv, PV, sizeof pv);
-            if (shading) {
-                const sf_l4 SG = {(long long)(size_t)svox, (long long)(size_t)svox, (long long)(size_t)svox,
-                                  (long long)(size_t)svox};
-                const sf_l4 PG[2] = {SG + (EN0 + E0L * VS) * FOUR, SG + (EN1 + E1L * VS) * FOUR};
-                memcpy(pg, PG, sizeof pg);
-            }
-            if (lm != am) { /* lanes in empty bricks read a live lane's cell */
-                const int rl = __builtin_ctz(lm);
-                for (int j = 0; j < 8; j++)
-                    if (!(lm >> j & 1)) {
-                        pv[j] = pv[rl];
-                        if (shading)
-                            pg[j] = pg[rl];
-                    }
-            }
-        }
+        oct_corners(b, &ln, EN0, EN1, br.ioff, am, lm, shading, pv, pg);
         const sf_i8 LIVE = lm == 0xffu ? I8(-1) : mask8(lm);
-        /* the value: corners (x, y, z) at pv + x + y DY1 + z DZ1 */
-        sf_f8 V, G[3] = {F8(0.0f), F8(0.0f), F8(0.0f)}, VMIN, VMAX;
-        {
-            sf_f8 c[8]; /* c[x + 2y + 4z] */
-            PAIRS8(pv, 0, &c[0], &c[1]);
-            PAIRS8(pv, DY1, &c[2], &c[3]);
-            PAIRS8(pv, DZ1, &c[4], &c[5]);
-            PAIRS8(pv, DY1 + DZ1, &c[6], &c[7]);
-            sf_f8 x00 = lerp8(c[0], c[1], F[0]), x10 = lerp8(c[2], c[3], F[0]);
-            sf_f8 x01 = lerp8(c[4], c[5], F[0]), x11 = lerp8(c[6], c[7], F[0]);
-            V = lerp8(lerp8(x00, x10, F[1]), lerp8(x01, x11, F[1]), F[2]);
-            VMIN = min8(min8(min8(c[0], c[1]), min8(c[2], c[3])), min8(min8(c[4], c[5]), min8(c[6], c[7])));
-            VMAX = max8(max8(max8(c[0], c[1]), max8(c[2], c[3])), max8(max8(c[4], c[5]), max8(c[6], c[7])));
-        }
-        /* the value inside its cell's corner range (where the exact one lies) */
-        V = min8(max8(V, VMIN), VMAX);
-        /* classification: the table index and weight in float, the function a
-         * single-precision renderer's empty test uses (sf_tf_lut_range_empty_single) */
-        sf_f8 A, R[3];
-        {
-            const sf_f8 X = (V - F8(d0f)) * F8(scalef);
-            /* every live lane's index in the table's transparent prefix: its opacity is
-             * exactly 0 (entries floor(x) and floor(x)+1 of opacity 0, or entry 0), the step
-             * leaves C and T as they are, as below, without reading the entries */
-            if (BITS8((X < F8(zerof)) | ~LIVE) == 0xffu) {
-                NCLS -= LIVE;
-                k++;
-                continue;
-            }
-            /* as sf_lut_index: inside (0, n-1) entry floor(x) and weight x - floor(x);
-             * at or below 0 (and NaN) entry 0, at or above n-1 entry n-1, weight 0 */
-            const sf_i8 IN = (X > F8(0.0f)) & (X < F8(topf)), HI = X >= F8(topf);
-            const sf_f8 XI = F8SEL(IN, X, F8(0.0f));
-            const sf_i8 I = __builtin_convertvector(XI, sf_i8);
-            const sf_f8 FR = F8SEL(IN, XI - __builtin_convertvector(I, sf_f8), F8(0.0f));
-            const sf_i8 IDX = ((I & IN) | (I8(lut->n - 1) & HI & ~IN)) * I8(4);
-            const float *pe[8];
-            for (int j = 0; j < 8; j++)
-                pe[j] = frgba + IDX[j];
-            sf_f8 e[8]; /* r, g, b, a of entry idx, then of idx + 1 */
-            ROWS8(pe, 0, e);
-            A = F8SEL(LIVE, lerp8(e[3], e[7], FR), F8(0.0f));
-            for (int ch = 0; ch < 3; ch++)
-                R[ch] = F8SEL(LIVE, lerp8(e[ch], e[ch + 4], FR), F8(0.0f));
-        }
+        oct_class cs = oct_classify(&r->lut, oct_value(&ln, pv, cl, avx), LIVE, avx);
         NCLS -= LIVE;
-        if (!BITS8(A > F8(0.0f))) { /* every lane transparent: C and T stay as they are */
+        if (cs.prefix || !BITS8(cs.a > F8(0.0f))) { /* every lane transparent: C and T stay as they are */
             k++;
             continue;
         }
-        if (shading) { /* the gradient: corners (x, y, z) at pg + x vs + y DY + z DZ */
-            sf_f8 y[2][3]; /* gx, gy, gz lerped in x and y, at z0 and z1 */
-            for (int z = 0; z < 2; z++) {
-                sf_f8 m0[8], m1[8]; /* (v, gx, gy, gz) at x0, then at x1; at y0 and y1 */
-                ROWS8(pg, z ? DZ : 0, m0);
-                ROWS8(pg, (z ? DZ : 0) + DY, m1);
-                for (int l = 0; l < 3; l++)
-                    y[z][l] = lerp8(lerp8(m0[l + 1], m0[l + 5], F[0]), lerp8(m1[l + 1], m1[l + 5], F[0]), F[1]);
-            }
-            for (int a = 0; a < 3; a++)
-                G[a] = lerp8(y[0][a], y[1][a], F[2]);
-        }
         if (alpha_exp != 1.0) /* a' = 1 - (1-a)^(step/step0), in double from the float a */
             for (int j = 0; j < 8; j++)
-                if (A[j] > 0.0f)
-                    A[j] = A[j] >= 1.0f ? 1.0f : (float)-expm1(alpha_exp * log1p(-(double)A[j]));
-        if (shading) { /* sf_shade_sample in float, lane by lane in vectors */
-            sf_f8 GG = G[0] * G[0] + G[1] * G[1] + G[2] * G[2];
-            sf_i8 HAS = GG > F8(0.0f);
-            sf_f8 GS = F8SEL(HAS, GG, F8(1.0f)), SQ;
-            for (int j = 0; j < 8; j++)
-                SQ[j] = __builtin_sqrtf(GS[j]);
-            sf_f8 INV = F8(1.0f) / SQ;
-            sf_f8 N[3] = {G[0] * INV, G[1] * INV, G[2] * INV};
-            sf_i8 FLIP = N[0] * D[0] + N[1] * D[1] + N[2] * D[2] > F8(0.0f); /* face the viewer */
-            for (int a = 0; a < 3; a++)
-                N[a] = F8SEL(FLIP, -N[a], N[a]);
-            sf_f8 NDL = N[0] * L[0] + N[1] * L[1] + N[2] * L[2];
-            sf_f8 LIT = F8SEL(HAS, F8(ka) + F8(kd) * F8SEL(NDL > F8(0.0f), NDL, F8(0.0f)), F8(kakd));
-            sf_f8 NDH = (N[0] * H[0] + N[1] * H[1] + N[2] * H[2]) / F8SEL(SPON, HN, F8(1.0f));
-            sf_i8 SP = HAS & SPON & (NDH > F8(0.0f));
-            sf_f8 SPEC = F8(0.0f);
-            if (ipow >= 0) { /* sf_shade_powi's sequence */
-                sf_f8 RR = F8(1.0f), BB = NDH;
-                for (int n = ipow; n; n >>= 1) {
-                    if (n & 1)
-                        RR = RR * BB;
-                    BB = BB * BB;
-                }
-                SPEC = F8SEL(SP, F8(ks) * RR, F8(0.0f));
-            } else {
-                for (int j = 0; j < 8; j++)
-                    SPEC[j] = SP[j] ? ks * (float)pow((double)NDH[j], sp->shininess) : 0.0f;
-            }
-            for (int ch = 0; ch < 3; ch++) {
-                sf_f8 v = R[ch] * LIT + SPEC;
-                R[ch] = F8SEL(v < F8(1.0f), F8SEL(v > F8(0.0f), v, F8(0.0f)), F8(1.0f));
-            }
-        }
+                if (cs.a[j] > 0.0f)
+                    cs.a[j] = cs.a[j] >= 1.0f ? 1.0f : (float)-expm1(alpha_exp * log1p(-(double)cs.a[j]));
+        if (shading)
+            cs = oct_shade(&r->shade, &ln, oct_gradient(&ln, pg, cl, avx), cs);
         /* compositing, eqs. 4 and 5 */
-        sf_f8 W = T * A;
-        C0 += W * R[0];
-        C1 += W * R[1];
-        C2 += W * R[2];
-        T = T * (F8(1.0f) - A);
+        sf_f8 W = T * cs.a;
+        C0 += W * cs.r[0];
+        C1 += W * cs.r[1];
+        C2 += W * cs.r[2];
+        T = T * (F8(1.0f) - cs.a);
         const unsigned stopm = BITS8(T < F8(thrf)) & lm;
         if (stopm) {
             for (int j = 0; j < 8; j++)
@@ -491,18 +614,7 @@ static inline __attribute__((always_inline)) void march_oct(const sf_renderer *r
         }
         k++;
     }
-    for (int j = 0; j < 8; j++) {
-        if (!(alive >> j & 1))
-            continue;
-        out[j][0] = (double)C0[j];
-        out[j][1] = (double)C1[j];
-        out[j][2] = (double)C2[j];
-        out[j][3] = (double)T[j];
-        long long nsmp = stop[j] - k0[j] + 1;
-        st->samples += nsmp;
-        st->skipped += nsmp - NCLS[j];
-        st->classified += NCLS[j];
-    }
+    oct_write(&ln, alive, C0, C1, C2, T, NCLS, stop, out, st);
 }
 
 /* Parallel views: ray_begin for the group's rays, the origins, voxel coordinates
