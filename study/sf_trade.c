@@ -357,6 +357,11 @@ static int study_renderer(trade *t, sf_err *err)
     add_knob(k, &n, "classification", "post", &o, 1, b->classify == SF_CLASSIFY_POST);
     o.classify = SF_CLASSIFY_PRE;
     add_knob(k, &n, "classification", "pre", &o, 1, b->classify == SF_CLASSIFY_PRE);
+    o = *b;
+    o.precision = SF_PRECISION_DOUBLE;
+    add_knob(k, &n, "precision", "double", &o, 1, b->precision == SF_PRECISION_DOUBLE);
+    o.precision = SF_PRECISION_SINGLE;
+    add_knob(k, &n, "precision", "single", &o, 1, b->precision == SF_PRECISION_SINGLE);
     static const int scales[] = {4, 2, 1};
     static const char *scale_l[] = {"1/4", "1/2", "full"};
     for (int i = 0; i < 3; i++) {

@@ -105,6 +105,17 @@ first=$1
   echo " the scenes' 0.002 is about half an 8-bit display LSB (error-model.md: a stopped ray changes"
   echo "the display by less than the threshold) and costs at most a tenth of a dB here."
   echo
+  # Precision: what single-precision sampling and compositing costs and saves.
+  echo -n "**Precision.** Single (eight float lanes, docs/renderer.md) against double, CPU time and PSNR:"
+  for d in "$@"; do
+    pd=$(rget "$d" precision double 5) td=$(rget "$d" precision double 10)
+    ps=$(rget "$d" precision single 5) ts=$(rget "$d" precision single 10)
+    awk -v n="$(basename "$d")" -v pd="$pd" -v td="$td" -v ps="$ps" -v ts="$ts" 'BEGIN {
+      printf " %s: %.0f -> %.0f ms (%.2fx), %.2f -> %.2f dB;", n, td, ts, td / ts, pd, ps }'
+  done
+  echo " single's difference from double is bounded in error-model.md and stays far below the"
+  echo "sampling error the step leaves, so it is the setting for speed; double is the reference."
+  echo
   # W: the smallest width whose chip error stays below 1/2 display LSB in every scene
   # AND in the 1024-leaf drift test (the deepest tree the project supports), ROUND=1.
   drift=$("$BUILD/tests/test_extremes_tree" 2>/dev/null | sed -n 's/^PASS tree_drift_round1: W=\([0-9]*\) .*root error C max \([0-9.]*\) .*/\1 \2/p' || true)
