@@ -21,6 +21,15 @@ bench-render: $(BIN)/semiframe-benchrender
 	nice $(BIN)/semiframe-benchrender --data data $(BENCH_RENDER_ARGS)
 HELP_LINES += "make bench-render               ms/frame and samples/s of the ray caster, 256^3 -> 512x512"
 
+# The shipped scenes rendered by this tree and by an earlier commit, interleaved
+# (docs/renderer.md, "Before and after"). 0653d63: the last commit before the
+# quad and eight-lane marches.
+RENDER_HISTORY_REV ?= 0653d63
+.PHONY: bench-render-history
+bench-render-history: | deps-c
+	@SHARED_DATA=$(SHARED_DATA) bench/render_history.sh $(RENDER_HISTORY_REV)
+HELP_LINES += "make bench-render-history       the scenes' render time now and at RENDER_HISTORY_REV, interleaved (minutes)"
+
 # Lint: the ray caster's sources also pass -Wpedantic -Wconversion (syntax only, fast).
 LINT_TARGETS += lint-render
 lint-render: | deps-c
