@@ -45,17 +45,26 @@ $(ASIC_OUT)/osu018.done: $(ASIC_DEPS) $(ASIC_RC2SPEF) | deps-asic $(ASIC_OUT)/os
 	@touch $@
 $(ASIC_TECHS:%=asic-%): asic-%: $(ASIC_OUT)/%.done
 
-# Gate-level replays of the vector sets on the flows' netlists (CPU hours on the shared
-# machine: two at a time). gates.txt: the PASS/FAIL lines, the run times and the md5 of
-# each netlist replayed (to tell which run of the flow they replayed).
-ASIC_GATE_SETS := $(VEC_OUT)/chip_w16r1 $(VEC_OUT)/scene_default $(VEC_OUT)/all_w16r1
+# Gate-level replays of the vector sets on the flows' netlists (about half an hour of CPU
+# a netlist). prod_w16r1 holds every chip set line for line (chip_w16r1, scene_default,
+# then the stuck-at top-up), and is replayed with the RTL beside the netlist (lockstep:
+# the RTL against exp.hex, the gates against the RTL on every output of every cycle, X
+# included), so every set's every compared bit is checked on the gates; the gates alone
+# (+xcheck) and the canaries run on the first 1000 cycles of chip_w16r1. gates.txt: the
+# PASS/FAIL lines, the run times and the md5 of each netlist replayed (to tell which run
+# of the flow they replayed).
+ASIC_GATE_HEAD := $(ASIC_OUT)/gates/chip_w16r1_head1000
+$(ASIC_GATE_HEAD)/meta.txt: syn/asic/vec_head.sh | $(VEC_OUT)/prod_w16r1
+	syn/asic/vec_head.sh $(VEC_OUT)/chip_w16r1 $(ASIC_GATE_HEAD) 1000
+$(VEC_OUT)/prod_w16r1:
+	$(MAKE) --no-print-directory vectors
 ASIC_GATE_RUNS := $(foreach t,$(ASIC_TECHS),$(t)-synth $(t)-routed)
-$(ASIC_OUT)/gates/%.txt: $(ASIC_TECHS:%=$(ASIC_OUT)/%.done) syn/asic/gate_sim.sh tb/icarus/replay_tb.v | deps-asic deps-hdl
+$(ASIC_OUT)/gates/%.txt: $(ASIC_TECHS:%=$(ASIC_OUT)/%.done) $(ASIC_GATE_HEAD)/meta.txt syn/asic/gate_sim.sh tb/icarus/replay_tb.v | deps-asic deps-hdl
 	@t=$(firstword $(subst -, ,$*)); k=$(lastword $(subst -, ,$*)); \
 	  net=$(ASIC_OUT)/$$t/synthesis/sf_comp$$( [ $$k = synth ] && echo _synth).rtlnopwr.v; \
 	  mkdir -p $(dir $@); t0=$$(date +%s); \
-	  syn/asic/gate_sim.sh $$t $$net $(ASIC_OUT)/gates/$* $* --lockstep $(VEC_OUT)/all_w16r1 --canaries \
-	    $(ASIC_GATE_SETS) >$@.tmp 2>$@.err; st=$$?; \
+	  syn/asic/gate_sim.sh $$t $$net $(ASIC_OUT)/gates/$* $* --lockstep $(VEC_OUT)/prod_w16r1 --canaries \
+	    $(ASIC_GATE_HEAD) >$@.tmp 2>$@.err; st=$$?; \
 	  echo "netlist $$net $$(md5sum <$$net | cut -c1-32)" >>$@.tmp; \
 	  echo "time_s $$(( $$(date +%s) - t0 ))" >>$@.tmp; cat $@.tmp; mv $@.tmp $@; exit $$st
 $(ASIC_OUT)/gates/tree-osu035.txt: $(ASIC_OUT)/osu035.done syn/asic/gate_tree.sh tb/icarus/replay_tb.v | deps-asic deps-hdl
@@ -67,7 +76,7 @@ $(ASIC_OUT)/gates/tree-osu035.txt: $(ASIC_OUT)/osu035.done syn/asic/gate_tree.sh
 ASIC_GATE_TXT := $(ASIC_GATE_RUNS:%=$(ASIC_OUT)/gates/%.txt) $(ASIC_OUT)/gates/tree-osu035.txt
 .PHONY: asic-gates
 asic-gates: | deps-asic
-	@t0=$$(date +%s); test -d $(VEC_OUT)/all_w16r1 || $(MAKE) --no-print-directory vectors; \
+	@t0=$$(date +%s); test -d $(VEC_OUT)/prod_w16r1 || $(MAKE) --no-print-directory vectors; \
 	  $(MAKE) --no-print-directory -j2 $(ASIC_GATE_TXT); st=$$?; \
 	  cat $(ASIC_GATE_TXT) 2>/dev/null | grep -E '^(PASS|FAIL)' >$(ASIC_OUT)/gates.txt; \
 	  cat $(ASIC_GATE_TXT) 2>/dev/null | grep -E '^(netlist|time_s) ' >>$(ASIC_OUT)/gates.txt; \

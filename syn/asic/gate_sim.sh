@@ -13,8 +13,9 @@
 #
 # Every SET is replayed with the netlist as the chip (tb/icarus/replay_tb.v
 # -DSF_GATE_LEVEL) and +xcheck (no output X after reset). --lockstep SET also runs the
-# RTL with the netlist beside it on SET (-DSF_LOCKSTEP: every output of every cycle equal,
-# X included; the RTL has no initial values, so both start all X). --canaries adds, on
+# RTL with the netlist beside it on SET (-DSF_LOCKSTEP, +xcheck: the RTL's outputs against
+# exp.hex and the netlist's against the RTL's, every output of every cycle, X included;
+# the RTL has no initial values, so both start all X). --canaries adds, on
 # the first SET, the checks that the replay can fail:
 #   flip     one expected m_axis_tdata bit flipped -> FAIL with exactly that mismatch;
 #   x-reset  the netlist with the flip-flop behind stat_drop holding its own value (it is
@@ -71,7 +72,7 @@ done
 if [[ -n $lock ]]; then
   rename "$net" "$out/gate_renamed.v" || { fail "asic-gates-$label-lockstep" "cannot rename the module of $net"; exit 1; }
   if build "$out/lockstep.vvp" -DSF_LOCKSTEP "${rtl[@]}" "$out/gate_renamed.v"; then
-    res=$(run "$out/lockstep.vvp" "$lock" "asic-gates-$label $(basename "$lock") RTL")
+    res=$(run "$out/lockstep.vvp" "$lock" "asic-gates-$label $(basename "$lock") RTL" +xcheck)
     echo "$res"
     grep -q '^FAIL' <<<"$res" && fails=$((fails + 1))
   fi
