@@ -264,6 +264,37 @@ for t in "${techs[@]}"; do
 done
 
 echo
+echo "## Gate-level replay (\`make asic-gates\`)"
+echo
+echo "Icarus, four-state, with the OSU cells' own Verilog models (zero delay: the timing is the"
+echo "sign-off STA's); syn/asic/gate_sim.sh. prod_w16r1 holds every chip vector set line for line"
+echo "(chip_w16r1, scene_default, then the stuck-at top-up) and is replayed with the RTL beside"
+echo "the netlist: the RTL's outputs against exp.hex, the netlist's against the RTL's on every"
+echo "output of every cycle, X included, and no output X after reset. The gates alone and the"
+echo "canaries (a flipped expected bit; a flip-flop left unreset) run on the first 1000 cycles of"
+echo "chip_w16r1. Each run names the netlist it replayed by its md5, checked here against the"
+echo "netlist of the flow this report describes."
+echo
+ngates=0
+for t in "${techs[@]}"; do
+  for k in synth routed; do
+    g=$R/gates/$t-$k.txt
+    [[ -s $g ]] || continue
+    ngates=$((ngates + 1))
+    f=$R/$t/synthesis/sf_comp$([[ $k == synth ]] && echo _synth).rtlnopwr.v
+    want=$(sed -n 's/^netlist [^ ]* \([0-9a-f]*\)$/\1/p' "$g")
+    have=$( [[ -s $f ]] && md5sum <"$f" | cut -c1-32 || echo none)
+    same="the same netlist as this report's ($(basename "$f"))"
+    [[ $want == "$have" ]] || same="**not** this report's netlist ($(basename "$f") differs): rerun make asic-gates"
+    echo "**$t, $([[ $k == synth ]] && echo "synthesized netlist" || echo "routed netlist (after back-annotation, the one LVS checked)")**: $(grep -c '^PASS' "$g") PASS, $(grep -c '^FAIL' "$g") FAIL in $(sed -n 's/^time_s //p' "$g") s; $same."
+    echo
+    echo '```'
+    grep -E '^(PASS|FAIL)' "$g" | cut -c1-200
+    echo '```'
+    echo
+  done
+done
+((ngates)) || { echo "Not run yet for these netlists (\`make asic-gates\` after \`make asic\`)."; echo; }
 echo "## What the GDS holds"
 echo
 echo "The Debian packages qflow-tech-osu035/osu018 ship the OSU cells' LEF abstracts, liberty,"
