@@ -60,7 +60,8 @@ fi
 now=$(scripts/chip_rev.sh)
 # recorded FILE KEY -> the revision the report records after KEY
 recorded() { sed -n "s|^$2\([0-9a-f+]*\).*|\1|p" "$1" 2>/dev/null | head -1; }
-for r in docs/synth.md:"Chip measured: rtl/ at commit " docs/formal.md:"Chip proved: rtl/ at commit "; do
+for r in docs/synth.md:"Chip measured: rtl/ at commit " docs/formal.md:"Chip proved: rtl/ at commit " \
+  docs/asic.md:"Chip measured: rtl/ at commit "; do
   f=${r%%:*} key=${r#*:}
   got=$(recorded "$f" "$key")
   if [[ -n $got && $got == "$now" ]]; then

@@ -281,7 +281,8 @@ for t in "${techs[@]}"; do
     g=$R/gates/$t-$k.txt
     [[ -s $g ]] || continue
     ngates=$((ngates + 1))
-    f=$R/$t/synthesis/sf_comp$([[ $k == synth ]] && echo _synth).rtlnopwr.v
+    sfx=""; [[ $k == synth ]] && sfx=_synth
+    f=$R/$t/synthesis/sf_comp$sfx.rtlnopwr.v
     want=$(sed -n 's/^netlist [^ ]* \([0-9a-f]*\)$/\1/p' "$g")
     have=$( [[ -s $f ]] && md5sum <"$f" | cut -c1-32 || echo none)
     same="the same netlist as this report's ($(basename "$f"))"
@@ -294,6 +295,21 @@ for t in "${techs[@]}"; do
     echo
   done
 done
+g=$R/gates/tree-osu035.txt
+if [[ -s $g ]] && [[ " ${techs[*]} " == *" osu035 "* ]]; then
+  ngates=$((ngates + 1))
+  f=$R/osu035/synthesis/sf_comp_synth.rtlnopwr.v
+  want=$(sed -n 's/^netlist [^ ]* \([0-9a-f]*\)$/\1/p' "$g")
+  have=$( [[ -s $f ]] && md5sum <"$f" | cut -c1-32 || echo none)
+  same="the same netlist as this report's ($(basename "$f"))"
+  [[ $want == "$have" ]] || same="**not** this report's netlist ($(basename "$f") differs): rerun make asic-gates"
+  echo "**Trees of osu035 synthesized chips** (syn/asic/gate_tree.sh: the tree netlist of each set with every chip the gate-level netlist, replayed against the C model's root): $(grep -c '^PASS' "$g") PASS, $(grep -c '^FAIL' "$g") FAIL in $(sed -n 's/^time_s //p' "$g") s; $same."
+  echo
+  echo '```'
+  grep -E '^(PASS|FAIL)' "$g" | cut -c1-200
+  echo '```'
+  echo
+fi
 ((ngates)) || { echo "Not run yet for these netlists (\`make asic-gates\` after \`make asic\`)."; echo; }
 echo "## What the GDS holds"
 echo
