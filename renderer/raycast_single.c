@@ -258,7 +258,9 @@ typedef struct {
     sf_f8 f[3];
 } oct_cell;
 
-SF_AI oct_cell oct_cells(const sf_d4 ov[2][3], const sf_d4 dv[2][3], double t, unsigned am, int coarse)
+/* (ov, dv not const-qualified: ISO C before C23 does not convert a pointer to arrays to a
+ * pointer to const arrays) */
+SF_AI oct_cell oct_cells(sf_d4 ov[2][3], sf_d4 dv[2][3], double t, unsigned am, int coarse)
 {
     oct_cell o;
     const int ref = __builtin_ctz(am);
