@@ -20,6 +20,7 @@ old=$top/$BUILD/render-history/$rev
 if [[ ! -x $old/build/bin/semiframe-render ]]; then
   echo "render_history.sh: building semiframe render at $rev in $old" >&2
   rm -rf "$old"
+  git worktree prune # a scratch worktree removed with build/ (make clean) is forgotten first
   git worktree add -q --detach "$old" "$rev"
   make -C "$old" --no-print-directory -s -j2 build/bin/semiframe-render >&2
 fi
