@@ -322,9 +322,10 @@ static int add_knob(knob *k, int *n, const char *study, const char *label, const
     return 0;
 }
 
-static int study_renderer(trade *t, sf_err *err)
+/* The renderer knobs: the scene's settings, then each knob's values one at a time; returns
+ * how many it wrote into k (at most 64). */
+static int renderer_knobs(const trade *t, knob *k)
 {
-    static knob k[64];
     int n = 0;
     const sf_render_opts *b = &t->base;
     sf_render_opts o;
@@ -377,7 +378,14 @@ static int study_renderer(trade *t, sf_err *err)
         o.threads = threads[i];
         add_knob(k, &n, "threads", thr_l[i], &o, 1, threads[i] == b->threads);
     }
+    return n;
+}
 
+static int study_renderer(trade *t, sf_err *err)
+{
+    static knob k[64];
+    const int n = renderer_knobs(t, k);
+    const sf_render_opts *b = &t->base;
     FILE *f = open_tsv(t, "renderer.tsv", "study\tvalue\tdefault\tms\tpsnr_db\tmax_err_lsb8\tsamples\tclassified\tterminated\tcpu_ms",
                        err);
     if (!f)
