@@ -20,6 +20,8 @@
 #include "render_internal.h"
 #include "sf_render.h"
 
+#include "render_subbox.h"
+
 #define IMG 48
 
 /* The deliberately wrong skipping of the skip test's negative control. */
@@ -409,29 +411,14 @@ static void test_subbox(const scene *s)
     int blk = 1 + 3 * 1 + 6 * 1; /* an interior-ish block (1,1,1) */
     sf_fframe whole, part;
     sf_render_block(r, &c, blk, &whole, &err);
-    int below[3], above[3], lo[3], hi[3];
-    sf_render_ghost(r, below, above);
-    sf_kd_block_box(o.grid, s->vol.dims, blk, lo, hi);
-    sf_renderer_free(r);
+    int below[3], above[3];
     sf_volume sub;
-    memset(&sub, 0, sizeof sub);
-    int n = 1;
-    for (int a = 0; a < 3; a++) {
-        sub.lo[a] = lo[a] - below[a] < 0 ? 0 : lo[a] - below[a];
-        int h = hi[a] + above[a] > s->vol.dims[a] ? s->vol.dims[a] : hi[a] + above[a];
-        sub.dims[a] = h - sub.lo[a];
-        n *= sub.dims[a];
-    }
-    memcpy(sub.spacing, s->vol.spacing, sizeof sub.spacing);
-    snprintf(sub.name, sizeof sub.name, "sub-box");
-    sub.data = malloc((size_t)n * sizeof *sub.data);
-    for (int z = 0; z < sub.dims[2]; z++)
-        for (int y = 0; y < sub.dims[1]; y++)
-            for (int x = 0; x < sub.dims[0]; x++)
-                sub.data[x + sub.dims[0] * (y + sub.dims[1] * z)] =
-                    sf_volume_at(&s->vol, x + sub.lo[0], y + sub.lo[1], z + sub.lo[2]);
+    int sub_rc = render_subbox(r, o.grid, &s->vol, blk, &sub, below, above);
+    sf_renderer_free(r);
+    if (sub_rc)
+        sf_err_set(&err, "sub-box: out of memory");
     memcpy(o.volume_dims, s->vol.dims, sizeof o.volume_dims);
-    if (sf_renderer_new(&sub, &s->tf, &o, &r, &err) || sf_render_block(r, &c, blk, &part, &err)) {
+    if (sub_rc || sf_renderer_new(&sub, &s->tf, &o, &r, &err) || sf_render_block(r, &c, blk, &part, &err)) {
         check(0, "subbox", "%s", err.msg);
     } else {
         check(same_bits(&whole, &part), "subbox-own-voxels",

@@ -24,6 +24,7 @@
 #include "sf_render.h"
 #include "sf_synth.h"
 #include "render_fixture.h"
+#include "render_subbox.h"
 
 static const double U = 0x1p-24, UD = 0x1p-53; /* unit roundoffs: float, double */
 
@@ -226,28 +227,13 @@ static int blocks_subbox(const sf_volume *v, const sf_tf *tf)
     int blk = 1 + 3 * 1 + 6 * 1;
     sf_fframe whole, part;
     sf_err err;
-    int below[3], above[3], lo[3], hi[3];
-    sf_render_ghost(r, below, above);
-    sf_kd_block_box(o.grid, v->dims, blk, lo, hi);
-    int ok = sf_render_block(r, &cam, blk, &whole, &err) == 0;
-    sf_renderer_free(r);
+    int below[3], above[3];
     sf_volume sub;
-    memset(&sub, 0, sizeof sub);
-    size_t n = 1;
-    for (int a = 0; a < 3; a++) {
-        sub.lo[a] = lo[a] - below[a] < 0 ? 0 : lo[a] - below[a];
-        int h = hi[a] + above[a] > v->dims[a] ? v->dims[a] : hi[a] + above[a];
-        sub.dims[a] = h - sub.lo[a];
-        n *= (size_t)sub.dims[a];
-    }
-    memcpy(sub.spacing, v->spacing, sizeof sub.spacing);
-    snprintf(sub.name, sizeof sub.name, "sub-box");
-    sub.data = malloc(n * sizeof *sub.data);
-    for (int z = 0; z < sub.dims[2]; z++)
-        for (int y = 0; y < sub.dims[1]; y++)
-            for (int x = 0; x < sub.dims[0]; x++)
-                sub.data[x + sub.dims[0] * (y + sub.dims[1] * z)] =
-                    sf_volume_at(v, x + sub.lo[0], y + sub.lo[1], z + sub.lo[2]);
+    int ok = render_subbox(r, o.grid, v, blk, &sub, below, above) == 0;
+    if (!ok)
+        sf_err_set(&err, "sub-box: out of memory");
+    ok = ok && sf_render_block(r, &cam, blk, &whole, &err) == 0;
+    sf_renderer_free(r);
     memcpy(o.volume_dims, v->dims, sizeof o.volume_dims);
     if (ok && sf_renderer_new(&sub, tf, &o, &r, &err) == 0 && sf_render_block(r, &cam, blk, &part, &err) == 0) {
         check(differ(&whole, &part) == 0, "single_subbox", "block %d from a %dx%dx%d sub-box == whole volume", blk,
