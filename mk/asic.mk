@@ -67,7 +67,7 @@ $(ASIC_OUT)/gates/%.txt: $(ASIC_TECHS:%=$(ASIC_OUT)/%.done) $(ASIC_GATE_HEAD)/me
 	    $(ASIC_GATE_HEAD) >$@.tmp 2>$@.err; st=$$?; \
 	  echo "netlist $$net $$(md5sum <$$net | cut -c1-32)" >>$@.tmp; \
 	  echo "time_s $$(( $$(date +%s) - t0 ))" >>$@.tmp; cat $@.tmp; mv $@.tmp $@; exit $$st
-$(ASIC_OUT)/gates/tree-osu035.txt: $(ASIC_OUT)/osu035.done syn/asic/gate_tree.sh tb/icarus/replay_tb.v | deps-asic deps-hdl
+$(ASIC_OUT)/gates/tree-osu035.txt: $(ASIC_OUT)/osu035.done syn/asic/gate_tree.sh tb/icarus/replay_tb.v | deps-asic deps-hdl $(VEC_OUT)/prod_w16r1
 	@mkdir -p $(dir $@); t0=$$(date +%s); net=$(ASIC_OUT)/osu035/synthesis/sf_comp_synth.rtlnopwr.v; \
 	  syn/asic/gate_tree.sh osu035 $(ASIC_OUT)/gates/tree-osu035 $$net $(VEC_OUT)/tree_3x1x1 \
 	    $(VEC_OUT)/tree_2x2x2_culled >$@.tmp 2>$@.err; st=$$?; \
@@ -76,7 +76,7 @@ $(ASIC_OUT)/gates/tree-osu035.txt: $(ASIC_OUT)/osu035.done syn/asic/gate_tree.sh
 ASIC_GATE_TXT := $(ASIC_GATE_RUNS:%=$(ASIC_OUT)/gates/%.txt) $(ASIC_OUT)/gates/tree-osu035.txt
 .PHONY: asic-gates
 asic-gates: | deps-asic
-	@t0=$$(date +%s); test -d $(VEC_OUT)/prod_w16r1 || $(MAKE) --no-print-directory vectors; \
+	@t0=$$(date +%s); \
 	  $(MAKE) --no-print-directory -j2 $(ASIC_GATE_TXT); st=$$?; \
 	  cat $(ASIC_GATE_TXT) 2>/dev/null | grep -E '^(PASS|FAIL)' >$(ASIC_OUT)/gates.txt; \
 	  cat $(ASIC_GATE_TXT) 2>/dev/null | grep -E '^(netlist|time_s) ' >>$(ASIC_OUT)/gates.txt; \

@@ -275,40 +275,33 @@ echo "canaries (a flipped expected bit; a flip-flop left unreset) run on the fir
 echo "chip_w16r1. Each run names the netlist it replayed by its md5, checked here against the"
 echo "netlist of the flow this report describes."
 echo
-ngates=0
-for t in "${techs[@]}"; do
-  for k in synth routed; do
-    g=$R/gates/$t-$k.txt
-    [[ -s $g ]] || continue
-    ngates=$((ngates + 1))
-    sfx=""; [[ $k == synth ]] && sfx=_synth
-    f=$R/$t/synthesis/sf_comp$sfx.rtlnopwr.v
-    want=$(sed -n 's/^netlist [^ ]* \([0-9a-f]*\)$/\1/p' "$g")
-    have=$( [[ -s $f ]] && md5sum <"$f" | cut -c1-32 || echo none)
-    same="the same netlist as this report's ($(basename "$f"))"
-    [[ $want == "$have" ]] || same="**not** this report's netlist ($(basename "$f") differs): rerun make asic-gates"
-    echo "**$t, $([[ $k == synth ]] && echo "synthesized netlist" || echo "routed netlist (after back-annotation, the one LVS checked)")**: $(grep -c '^PASS' "$g") PASS, $(grep -c '^FAIL' "$g") FAIL in $(sed -n 's/^time_s //p' "$g") s; $same."
-    echo
-    echo '```'
-    grep -E '^(PASS|FAIL)' "$g" | cut -c1-200
-    echo '```'
-    echo
-  done
-done
-g=$R/gates/tree-osu035.txt
-if [[ -s $g ]] && [[ " ${techs[*]} " == *" osu035 "* ]]; then
-  ngates=$((ngates + 1))
-  f=$R/osu035/synthesis/sf_comp_synth.rtlnopwr.v
+# gate_run GATES_TXT NETLIST TITLE: one run's summary line, whether it replayed NETLIST
+# (by the md5 it recorded), and its PASS/FAIL lines
+gate_run() {
+  local g=$1 f=$2 want have same
   want=$(sed -n 's/^netlist [^ ]* \([0-9a-f]*\)$/\1/p' "$g")
   have=$( [[ -s $f ]] && md5sum <"$f" | cut -c1-32 || echo none)
   same="the same netlist as this report's ($(basename "$f"))"
   [[ $want == "$have" ]] || same="**not** this report's netlist ($(basename "$f") differs): rerun make asic-gates"
-  echo "**Trees of osu035 synthesized chips** (syn/asic/gate_tree.sh: the tree netlist of each set with every chip the gate-level netlist, replayed against the C model's root): $(grep -c '^PASS' "$g") PASS, $(grep -c '^FAIL' "$g") FAIL in $(sed -n 's/^time_s //p' "$g") s; $same."
+  echo "**$3**: $(grep -c '^PASS' "$g") PASS, $(grep -c '^FAIL' "$g") FAIL in $(sed -n 's/^time_s //p' "$g") s; $same."
   echo
   echo '```'
   grep -E '^(PASS|FAIL)' "$g" | cut -c1-200
   echo '```'
   echo
+}
+ngates=0
+for t in "${techs[@]}"; do
+  [[ -s $R/gates/$t-synth.txt ]] && ngates=$((ngates + 1)) &&
+    gate_run "$R/gates/$t-synth.txt" "$R/$t/synthesis/sf_comp_synth.rtlnopwr.v" "$t, synthesized netlist"
+  [[ -s $R/gates/$t-routed.txt ]] && ngates=$((ngates + 1)) &&
+    gate_run "$R/gates/$t-routed.txt" "$R/$t/synthesis/sf_comp.rtlnopwr.v" \
+      "$t, routed netlist (after back-annotation, the one LVS checked)"
+done
+if [[ -s $R/gates/tree-osu035.txt && " ${techs[*]} " == *" osu035 "* ]]; then
+  ngates=$((ngates + 1))
+  gate_run "$R/gates/tree-osu035.txt" "$R/osu035/synthesis/sf_comp_synth.rtlnopwr.v" \
+    "Trees of osu035 synthesized chips (syn/asic/gate_tree.sh: the tree netlist of each set with every chip the gate-level netlist, replayed against the C model's root)"
 fi
 ((ngates)) || { echo "Not run yet for these netlists (\`make asic-gates\` after \`make asic\`)."; echo; }
 echo "## What the GDS holds"
