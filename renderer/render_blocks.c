@@ -242,6 +242,13 @@ int sf_render_block_is_empty(sf_renderer *r, int block)
 
 /* ------------------------------------------------------------------ parallel work */
 
+/* One thread's counters, on cache lines of their own: the march adds to them at every
+ * ray and every leap over empty space, and counters of two threads on one line would
+ * make the cores pass the line back and forth. */
+typedef struct thread_stats {
+    _Alignas(64) sf_render_stats s;
+} thread_stats;
+
 typedef struct job {
     sf_renderer *r;
     const sf_view *view;
@@ -254,7 +261,7 @@ typedef struct job {
     atomic_int done;
     pthread_mutex_t plock;  /* progress printing */
     struct timespec t0, last;
-    sf_render_stats *tstats; /* per thread */
+    thread_stats *tstats;   /* per thread */
     int prep;               /* 1: the items are blocks whose copies to make */
     int *prep_rc;           /* per item: sf_block_data_get's result */
     sf_err *prep_err;       /* per item: its message */
@@ -290,7 +297,7 @@ static void *worker(void *p)
 {
     worker_arg *wa = p;
     job *j = wa->j;
-    sf_render_stats *st = &j->tstats[wa->tid];
+    sf_render_stats *st = &j->tstats[wa->tid].s;
     for (;;) {
         int it = atomic_fetch_add(&j->next, 1);
         if (it >= j->nitems)
@@ -338,7 +345,7 @@ static int run_job(job *j, int nthreads, sf_err *err)
 {
     if (nthreads > j->nitems)
         nthreads = j->nitems > 0 ? j->nitems : 1;
-    j->tstats = calloc((size_t)nthreads, sizeof *j->tstats);
+    j->tstats = aligned_alloc(_Alignof(thread_stats), (size_t)nthreads * sizeof *j->tstats);
     pthread_t *th = calloc((size_t)nthreads, sizeof *th);
     worker_arg *wa = calloc((size_t)nthreads, sizeof *wa);
     if (!j->tstats || !th || !wa) {
@@ -347,6 +354,7 @@ static int run_job(job *j, int nthreads, sf_err *err)
         free(wa);
         return sf_err_set(err, "render: out of memory for %d threads", nthreads);
     }
+    memset(j->tstats, 0, (size_t)nthreads * sizeof *j->tstats);
     int started = 1;
     for (int i = 0; i < nthreads; i++) {
         wa[i].j = j;
@@ -361,7 +369,7 @@ static int run_job(job *j, int nthreads, sf_err *err)
     for (int i = 1; i < started; i++)
         pthread_join(th[i], NULL);
     for (int i = 0; i < nthreads; i++)
-        sf_render_stats_add(&j->r->stats, &j->tstats[i]);
+        sf_render_stats_add(&j->r->stats, &j->tstats[i].s);
     free(j->tstats);
     free(th);
     free(wa);

@@ -52,20 +52,31 @@ run() {
                        --save "${save:-$OUT/img}" --save-frames "${saves:--1}") ;;
     vtk)       out=$("$PY" "$here/vtk_peer.py" "$c" "$s" "$t" "$FRAMES" "${save:-$OUT/img}" "${saves}") ;;
     volpack)   out=$("$VOLPACK_PEER" "$c" "$s" "$FRAMES" "${save:-$OUT/img}" "${saves:--1}") ;;
+    pair)      # two one-thread runs of precision single at once: what the machine gives two
+               # independent jobs; their mean ms per frame
+               "$SF_PEER" render --case "$c" --shade "$s" --threads 1 --frames "$FRAMES" --precision single \
+                 --save "$OUT/img" --save-frames -1 >"$OUT/pair.out" & local other=$!
+               out=$("$SF_PEER" render --case "$c" --shade "$s" --threads 1 --frames "$FRAMES" --precision single \
+                       --save "$OUT/img" --save-frames -1)
+               wait "$other"
+               out+=$'\n'$(cat "$OUT/pair.out") ;;
   esac
-  awk '$1 == "ms_per_frame" { w = $2 } $1 == "cpu_ms_per_frame" { c = $2 } END { print w "\t" c }' <<<"$out"
+  awk '$1 == "ms_per_frame" { w += $2; n++ } $1 == "cpu_ms_per_frame" { c += $2 } END { print w / n "\t" c / n }' <<<"$out"
 }
 
-renderers=(semiframe single vtk volpack) # semiframe: precision double; single: precision single
+# semiframe: precision double; single: precision single; pair: two one-thread runs of
+# single at once (the thread table's measure of the machine; not a renderer)
+renderers=(semiframe single vtk volpack pair)
 times=$OUT/times.tsv
 : >"$times"
 for ((rep = 0; rep < REPS; rep++)); do
   for c in "${cases[@]}"; do
     for s in 0 1; do
       for t in $THREADS; do
-        for ((k = 0; k < 4; k++)); do
-          r=${renderers[$(((k + rep) % 4))]}
-          [[ $r == volpack && $t != 1 ]] && continue
+        for ((k = 0; k < ${#renderers[@]}; k++)); do
+          r=${renderers[$(((k + rep) % ${#renderers[@]}))]}
+          [[ ($r == volpack || $r == pair) && $t != 1 ]] && continue
+          [[ $r == pair && " $THREADS " != *" 2 "* ]] && continue
           save=""
           ((rep == 0)) && save=$OUT/img/$c-s$s-t$t-$r
           ms=$(run "$r" "$c" "$s" "$t" "$save")
@@ -120,15 +131,18 @@ done
 # Thread scaling of each renderer (1 -> 2 threads, same run).
 if [[ " $THREADS " == *" 1 "* && " $THREADS " == *" 2 "* ]]; then
   echo
-  echo "| volume | shading | double 1 -> 2 threads | single 1 -> 2 threads | VTK 1 -> 2 threads | single CPU ms per frame, 1 / 2 threads |"
-  echo "|---|---|---:|---:|---:|---:|"
+  # machine: 2 x (one run alone) / (each of two runs at once), the speed-up that two
+  # independent one-thread jobs get from the second core in the same run
+  echo "| volume | shading | double 1 -> 2 threads | single 1 -> 2 threads | VTK 1 -> 2 threads | machine: two single runs at once | single / machine | single CPU ms per frame, 1 / 2 threads |"
+  echo "|---|---|---:|---:|---:|---:|---:|---:|"
   for c in "${cases[@]}"; do
     for s in 0 1; do
       awk -v c="$c" -v s="$s" -v a="$(med "$c" "$s" 1 semiframe 5)" -v b="$(med "$c" "$s" 2 semiframe 5)" \
         -v e="$(med "$c" "$s" 1 single 5)" -v f="$(med "$c" "$s" 2 single 5)" \
         -v g="$(med "$c" "$s" 1 single 6)" -v h="$(med "$c" "$s" 2 single 6)" \
-        -v x="$(med "$c" "$s" 1 vtk 5)" -v y="$(med "$c" "$s" 2 vtk 5)" \
-        'BEGIN { printf "| %s | %s | %.2fx | %.2fx | %.2fx | %.0f / %.0f |\n", c, s ? "on" : "off", a / b, e / f, x / y, g, h }'
+        -v x="$(med "$c" "$s" 1 vtk 5)" -v y="$(med "$c" "$s" 2 vtk 5)" -v p="$(med "$c" "$s" 1 pair 5)" \
+        'BEGIN { m = 2 * e / p; printf "| %s | %s | %.2fx | %.2fx | %.2fx | %.2fx | %.2f | %.0f / %.0f |\n", c, s ? "on" : "off",
+                 a / b, e / f, x / y, m, e / f / m, g, h }'
     done
   done
 fi
