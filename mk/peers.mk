@@ -11,13 +11,13 @@ deps-peers:
 	@scripts/deps.sh peers
 
 $(PEERS_SF): LAYER_INC := $(ALL_INC)
-$(PEERS_SF): bench/peers/sf_peer.c $(call libs_of,renderer) | deps-c
+$(PEERS_SF): bench/peers/sf_peer.c bench/peers/frame_times.h $(call libs_of,renderer) | deps-c
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -o $@ $^ $(LDLIBS)
+	$(CC) $(CFLAGS) -o $@ $(filter-out %.h,$^) $(LDLIBS)
 
 # VolPack's header predates prototypes-everywhere C: the harness is plain C11 with
 # the project's warnings, the library is Debian's static one.
-$(PEERS_VP): bench/peers/volpack_peer.c | deps-c deps-peers
+$(PEERS_VP): bench/peers/volpack_peer.c bench/peers/frame_times.h | deps-c deps-peers
 	@mkdir -p $(dir $@)
 	$(CC) $(CSTD) $(WARN) $(OPT) -o $@ $< -lvolpack -lm
 

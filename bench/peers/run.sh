@@ -6,11 +6,12 @@
 #
 # For every case (volume), shading off/on and 1 and 2 threads, each renderer (semiframe in
 # precision double and in precision single, VTK, VolPack) renders
-# FRAMES frames 1 degree apart after one untimed frame; a run reports its mean wall
-# ms per frame (and CPU ms over all threads: on a shared machine the wall clock also
-# measures the waits for a core) and the table gives the median over REPS runs, the runs of the four renderers
-# interleaved (the order rotates every repeat) so that a change in the machine's load
-# hits them alike. Image error: PSNR (peak 1, R, G, B) of each renderer's 8-bit frames
+# FRAMES frames 1 degree apart after one untimed frame; a run reports the median of its
+# frames' wall ms (and of their CPU ms over all threads: on a shared machine the wall
+# clock also measures the waits for a core) and the table gives the median over REPS
+# runs, the runs of the four renderers and the machine's measure (two one-thread runs of
+# precision single at once) interleaved (the order rotates every repeat) so that a change
+# in the machine's load hits them alike. Image error: PSNR (peak 1, R, G, B) of each renderer's 8-bit frames
 # PSNR_FRAMES against the ground truth (sf_peer truth: one block, double, step 1/8
 # voxel, no early termination; cached in OUT/truth until sf_peer changes), all frames'
 # squared errors pooled. VolPack is single-threaded: its 2-thread rows repeat the
@@ -53,7 +54,7 @@ run() {
     vtk)       out=$("$PY" "$here/vtk_peer.py" "$c" "$s" "$t" "$FRAMES" "${save:-$OUT/img}" "${saves}") ;;
     volpack)   out=$("$VOLPACK_PEER" "$c" "$s" "$FRAMES" "${save:-$OUT/img}" "${saves:--1}") ;;
     pair)      # two one-thread runs of precision single at once: what the machine gives two
-               # independent jobs; their mean ms per frame
+               # independent jobs; the mean of their two ms per frame
                "$SF_PEER" render --case "$c" --shade "$s" --threads 1 --frames "$FRAMES" --precision single \
                  --save "$OUT/img" --save-frames -1 >"$OUT/pair.out" & local other=$!
                out=$("$SF_PEER" render --case "$c" --shade "$s" --threads 1 --frames "$FRAMES" --precision single \

@@ -9,7 +9,8 @@
  *   sf_peer render --case DIR/NAME --shade 0|1 --threads T [--frames F]
  *                  [--save DIR --save-frames LIST] [--precision double|single]
  *       Render the F frames (after one untimed warm-up frame) and print
- *       "ms_per_frame X" (wall) and "cpu_ms_per_frame X" (all threads); save chosen frames as 8-bit PPM (display over black),
+ *       "ms_per_frame X" (wall) and "cpu_ms_per_frame X" (all threads), the medians
+ *       of the frames' times (frame_times.h); save chosen frames as 8-bit PPM (display over black),
  *       with --raw 1 also the float semiframe (frameNNN.f64, RGBA doubles).
  *   sf_peer truth --case DIR/NAME --shade 0|1 --frame I --out FILE
  *       The ground truth of one frame: one block, double precision, step 1/8
@@ -29,6 +30,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "frame_times.h"
 #include "sf_render.h"
 #include "sf_resample.h"
 #include "sf_synth.h"
@@ -358,7 +360,10 @@ static int render(int argc, char **argv)
     sf_err err;
     if (sf_renderer_new(&pc.v, &tf, &o, &r, &err))
         return fail(err.msg);
-    double total = 0.0, cpu_total = 0.0, cpu_min = INFINITY;
+    double cpu_min = INFINITY;
+    frame_times ft;
+    if (frame_times_init(&ft, frames))
+        return fail("out of memory");
     sf_render_stats sum;
     memset(&sum, 0, sizeof sum);
     for (int i = 0; i <= frames; i++) { /* frame 0: warm-up (makes the block copy) */
@@ -370,8 +375,7 @@ static int render(int argc, char **argv)
         if (i > 0) {
             sf_render_stats st;
             sf_renderer_stats(r, &st);
-            total += t;
-            cpu_total += ct;
+            frame_times_add(&ft, t, ct);
             cpu_min = ct < cpu_min ? ct : cpu_min;
             sum.rays += st.rays;
             sum.samples += st.samples;
@@ -394,8 +398,9 @@ static int render(int argc, char **argv)
         }
         sf_fframe_free(&f);
     }
-    printf("ms_per_frame %.3f\ncpu_ms_per_frame %.3f\ncpu_ms_min_frame %.3f\n", total / frames, cpu_total / frames,
-           cpu_min);
+    printf("ms_per_frame %.3f\ncpu_ms_per_frame %.3f\ncpu_ms_min_frame %.3f\n", frame_times_median(ft.wall, ft.n),
+           frame_times_median(ft.cpu, ft.n), cpu_min);
+    frame_times_free(&ft);
     printf("per_frame rays %lld lattice_points %lld classified %lld skipped %lld terminated %lld\n",
            sum.rays / frames, sum.samples / frames, sum.classified / frames, sum.skipped / frames,
            sum.terminated / frames);

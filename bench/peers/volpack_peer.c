@@ -4,9 +4,9 @@
  *   volpack_peer CASE SHADE FRAMES SAVE_DIR SAVE_FRAMES
  *
  * Reads a case written by `sf_peer prep` (NAME.raw, NAME.txt, NAME.cam), renders the
- * workload of bench/peers/sf_peer.c and prints "ms_per_frame X" (wall, frames
- * 1..FRAMES after the untimed frame 0; per frame: the view, the shading table for
- * the headlight, the render), "cpu_ms_per_frame X" and "classify_ms X" (gradients,
+ * workload of bench/peers/sf_peer.c and prints "ms_per_frame X" (wall, the median
+ * of frames 1..FRAMES after the untimed frame 0, frame_times.h; per frame: the view,
+ * the shading table for the headlight, the render), "cpu_ms_per_frame X" and "classify_ms X" (gradients,
  * normals and the run-length encoding, once); writes SAVE_DIR/frameNNN.ppm for the
  * listed frames.
  *
@@ -29,6 +29,8 @@
 #include <time.h>
 
 #include <volpack.h>
+
+#include "frame_times.h"
 
 #define IMG 512
 
@@ -296,20 +298,21 @@ int main(int argc, char **argv)
     static unsigned char img[IMG * IMG];
     if (shading(vpc, shade, img))
         return 1;
-    double total = 0.0, cpu_total = 0.0;
+    frame_times ft;
+    if (frame_times_init(&ft, frames))
+        return 1;
     for (int i = 0; i <= frames; i++) {
         double t1 = now_ms(), c1 = clock_ms(CLOCK_PROCESS_CPUTIME_ID);
         if (render_frame(vpc, &pc, pc.cams[i], shade))
             return 1;
-        if (i > 0) {
-            total += now_ms() - t1;
-            cpu_total += clock_ms(CLOCK_PROCESS_CPUTIME_ID) - c1;
-        }
+        if (i > 0)
+            frame_times_add(&ft, now_ms() - t1, clock_ms(CLOCK_PROCESS_CPUTIME_ID) - c1);
         if (in_list(saves, i) && save_ppm(save, i, img))
             return 1;
     }
-    printf("ms_per_frame %.3f\ncpu_ms_per_frame %.3f\nclassify_ms %.1f\n", total / frames, cpu_total / frames,
-           classify_ms);
+    printf("ms_per_frame %.3f\ncpu_ms_per_frame %.3f\nclassify_ms %.1f\n", frame_times_median(ft.wall, ft.n),
+           frame_times_median(ft.cpu, ft.n), classify_ms);
+    frame_times_free(&ft);
     vpDestroyContext(vpc);
     free(pc.sc);
     free(vox);

@@ -9,12 +9,13 @@ renderer's headlight when shaded. VTK's fixed-point caster stops a ray at a
 remaining transparency below 255/32767 (0.0078), the workload's 0.008.
 
 usage: vtk_peer.py CASE SHADE THREADS FRAMES SAVE_DIR SAVE_FRAMES
-Prints "ms_per_frame X" (wall time of the render window's Render(), frames
-1..FRAMES after the untimed frame 0), "cpu_ms_per_frame X" (the process's CPU
-time over all threads) and "mapper_ms_per_frame X" (the mapper's own time to
-draw); writes SAVE_DIR/frameNNN.ppm for the listed frames.
+Prints "ms_per_frame X" (wall time of the render window's Render(), the median
+of frames 1..FRAMES after the untimed frame 0, as sf_peer and volpack_peer do),
+"cpu_ms_per_frame X" (the process's CPU time over all threads, median) and
+"mapper_ms_per_frame X" (the mapper's own time to draw, median); writes SAVE_DIR/frameNNN.ppm for the listed frames.
 Run by the system python3 under xvfb-run.
 """
+import statistics
 import sys
 import time
 
@@ -96,9 +97,7 @@ def main():
     cam = ren.GetActiveCamera()
     cam.ParallelProjectionOn()
 
-    total = 0.0
-    cpu_total = 0.0
-    mapper_total = 0.0
+    walls, cpus, mappers = [], [], []
     for i in range(frames + 1):
         c = cams[i]
         cam.SetPosition(c[0], c[1], c[2])
@@ -110,9 +109,9 @@ def main():
         win.Render()
         t, ct = time.perf_counter() - t0, time.process_time() - c0
         if i > 0:
-            total += t
-            cpu_total += ct
-            mapper_total += mapper.GetTimeToDraw()
+            walls.append(t)
+            cpus.append(ct)
+            mappers.append(mapper.GetTimeToDraw())
         if i in save_frames:
             grab = vtkWindowToImageFilter()
             grab.SetInput(win)
@@ -122,9 +121,9 @@ def main():
             w.SetInputConnection(grab.GetOutputPort())
             w.SetFileName("%s/frame%03d.ppm" % (save, i))
             w.Write()
-    print("ms_per_frame %.3f" % (1e3 * total / frames))
-    print("cpu_ms_per_frame %.3f" % (1e3 * cpu_total / frames))
-    print("mapper_ms_per_frame %.3f" % (1e3 * mapper_total / frames))
+    print("ms_per_frame %.3f" % (1e3 * statistics.median(walls)))
+    print("cpu_ms_per_frame %.3f" % (1e3 * statistics.median(cpus)))
+    print("mapper_ms_per_frame %.3f" % (1e3 * statistics.median(mappers)))
 
 
 if __name__ == "__main__":
