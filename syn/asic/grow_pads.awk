@@ -3,7 +3,9 @@
 # direction (from the LEF's LAYER ... DIRECTION) until it has that area, keeping its width
 # across the tracks and its centre: in a LEF, the metal pads of each VIA; in a DEF, the I/O
 # pins ("+ LAYER metalN ( x1 y1 ) ( x2 y2 )", DEF units from UNITS DISTANCE MICRONS).
-# metal1 is left alone: a via's metal1 pad lands on a cell pin, which has the area.
+# metal1 is left alone: a via's metal1 pad lands on a cell pin, which has the area, and a
+# grown one no longer fits beside the cells' metal1 (on OSU 0.18 um qrouter then finds no
+# tap point on 2,228 cell pins).
 function grow(lo1, hi1, lo2, hi2, vertical, scale,    w, l, c, need) {
   # returns "x1 y1 x2 y2"; 1 = x, 2 = y
   if (vertical) { w = hi1 - lo1; l = hi2 - lo2; c = (lo2 + hi2) / 2 }
