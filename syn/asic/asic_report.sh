@@ -137,7 +137,14 @@ c_fanout() {
   echo "\`$v\`"
 }
 c_nets() { echo "$(get "$1" spef_nets) / $(get "$1" route_failed)"; }
-c_drc() { get "$1" drc_errors; }
+# DRC: the final count; with the flow's repair (sf_asic_flow.sh stage_drc) also the count as
+# routed and the lone metal1 vias dropped
+c_drc() {
+  local r
+  r=$(sed -n 's/^drc_errors_routed=//p' "$R/$1/result.txt" | tail -n 1)
+  if [[ -n $r ]]; then echo "$(get "$1" drc_errors) (as routed $r; $(get "$1" drc_vias_dropped) lone metal1 vias dropped)"
+  else get "$1" drc_errors; fi
+}
 c_lvs() { echo "$(get "$1" lvs) ($(get "$1" lvs_errors) errors)"; }
 c_gds() { get "$1" gds_bytes; }
 c_fps() { awk -v f="$(get "$1" fmax_mhz)" 'BEGIN { printf "%.0f", f * 1e6 / 1048576 }'; }
@@ -195,7 +202,7 @@ for t in "${techs[@]}"; do
   echo
   if [[ $(get "$t" drc_errors) != 0 ]]; then
     [[ -s $R/$t/drc_why.txt ]] || die "$R/$t/drc_why.txt missing"
-    echo "**DRC: $(get "$t" drc_errors) errors** (magic, \`drc listall why\`; boxes in magic internal units):"
+    echo "**DRC errors: $(get "$t" drc_errors)** (magic, \`drc listall why\`; boxes in magic internal units):"
     echo
     sed 's/^DRC: /- /' "$R/$t/drc_why.txt"
     echo

@@ -12,7 +12,8 @@
 # technology's GrayWolf parameters), syn/asic/sf_comp.sdc.in (-> synthesis/sf_comp.sdc).
 # Each stage appends key=value lines to OUT_DIR/result.txt (read by asic_report.sh):
 # time.<stage>=seconds, and the stage's figures. Any failure stops with a message naming
-# the stage and its log.
+# the stage and its log. The drc stage also repairs what the router leaves below metal1's
+# minimum area (lone vias, drop_dangling_vias.awk) and checks the layout again.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -259,26 +260,61 @@ stage_sta() {
   rec time.sta $((SECONDS - t0))
 }
 
-stage_drc() {
+# drc_run: the layout from the routed DEF (qflow migrate), magic's DRC count -> $drc_n,
+# and when it is not 0 where and why (magic's own list, at most 20 boxes a rule, in
+# OUT/drc_why.txt) and the centres of the metal1 minimum-area errors in DEF units (one
+# "X Y" a line in OUT/drc_m1area.txt)
+drc_run() {
   run_qflow migrate migrate migrate
   # qflow's drc step exits non-zero when magic finds errors; the count is recorded, the
   # later stages still run (LVS, GDS, picture), and the flow fails at its end.
   local t0=$SECONDS
   (cd "$out" && nice qflow drc -T "$tech" "$top") >"$log/drc.out" 2>&1 || true
   rec time.drc $((SECONDS - t0))
-  local n
-  n=$(sed -n 's/^drc = *\([0-9][0-9]*\).*/\1/p' "$log/drc.log" | tail -n 1)
-  [[ -n $n ]] || die "drc: no DRC count in $log/drc.log"
-  rec drc_errors "$n"
-  # where and why (magic's own list, at most 20 boxes a rule)
-  if [[ $n != 0 ]]; then
-    drc_failed=$n
-    { echo "lef read $(sed -n 's/^lef read //p' "$out/layout/run_drc_$top.tcl" | head -n 1)"
-      echo "load $top"; echo "drc on"; echo "select top cell"; echo "expand"; echo "drc check"; echo "drc catchup"
-      echo 'foreach {why boxes} [drc listall why] { puts "DRC: $why: [llength $boxes] boxes, first [lrange $boxes 0 3]" }'
-      echo "quit"; } >"$out/layout/drc_why.tcl"
-    (cd "$out/layout" && nice magic -dnull -noconsole drc_why.tcl) 2>&1 | grep '^DRC:' >"$out/drc_why.txt" || true
+  drc_n=$(sed -n 's/^drc = *\([0-9][0-9]*\).*/\1/p' "$log/drc.log" | tail -n 1)
+  [[ -n $drc_n ]] || die "drc: no DRC count in $log/drc.log"
+  : >"$out/drc_why.txt"
+  : >"$out/drc_m1area.txt"
+  [[ $drc_n == 0 ]] && return
+  local units
+  units=$(awk '$1 == "UNITS" && $2 == "DISTANCE" { print $4; exit }' "$out/layout/$top.def")
+  [[ -n $units ]] || die "drc: no UNITS DISTANCE in $out/layout/$top.def"
+  { echo "lef read $(sed -n 's/^lef read //p' "$out/layout/run_drc_$top.tcl" | head -n 1)"
+    echo "load $top"; echo "drc on"; echo "select top cell"; echo "expand"; echo "drc check"; echo "drc catchup"
+    echo "set u [expr {[cif scale out] * $units}]"
+    echo 'foreach {why boxes} [drc listall why] {'
+    echo '  puts "DRC: $why: [llength $boxes] boxes, first [lrange $boxes 0 3]"'
+    echo '  if {[string match "Metal1 area*" $why]} { foreach b $boxes { lassign $b x1 y1 x2 y2'
+    echo '    puts "M1AREA: [expr {round(($x1 + $x2) * $u / 2.0)}] [expr {round(($y1 + $y2) * $u / 2.0)}]" } }'
+    echo '}'
+    echo "quit"; } >"$out/layout/drc_why.tcl"
+  (cd "$out/layout" && nice magic -dnull -noconsole drc_why.tcl) >"$log/drc_why.out" 2>&1 || true
+  grep '^DRC:' "$log/drc_why.out" >"$out/drc_why.txt" || true
+  sed -n 's/^M1AREA: //p' "$log/drc_why.out" >"$out/drc_m1area.txt"
+}
+
+stage_drc() {
+  drc_run
+  rec drc_errors_routed "$drc_n"
+  # The router's lone metal1 via pads (drop_dangling_vias.awk says which): dropped from the
+  # routed DEF (the original stays as TOP_routed.def), and the layout made and checked again.
+  local nv
+  nv=$(wc -l <"$out/drc_m1area.txt")
+  rec drc_vias_dropped "$nv"
+  if ((nv > 0)); then
+    cp "$out/layout/$top.def" "$out/layout/${top}_routed.def"
+    awk -v at="$(paste -sd';' "$out/drc_m1area.txt")" -f "$here/drop_dangling_vias.awk" \
+      "$out/layout/${top}_routed.def" >"$out/layout/$top.def" 2>"$log/drop_vias.log" \
+      || die "drc: the metal1 minimum-area errors are not lone vias; see $log/drop_vias.log"
+    local tm td
+    tm=$(sed -n 's/^time.migrate=//p' "$res"); td=$(sed -n 's/^time.drc=//p' "$res")
+    drc_run
+    # the stages' times: both passes
+    rec time.migrate $((tm + $(sed -n 's/^time.migrate=//p' "$res")))
+    rec time.drc $((td + $(sed -n 's/^time.drc=//p' "$res")))
   fi
+  rec drc_errors "$drc_n"
+  [[ $drc_n == 0 ]] || drc_failed=$drc_n
 }
 
 stage_lvs() {

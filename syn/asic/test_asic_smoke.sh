@@ -4,7 +4,8 @@
 # stage synth) gives a netlist of library cells with the RTL's ports, flip-flops, no latch
 # and no undriven net (syn/asic/check_netlist.sh). Two negative controls show the checks
 # can fail: the netlist with one port deleted, and a chip stand-in that infers a latch
-# (which qflow would drop silently, leaving its output undriven).
+# (which qflow would drop silently, leaving its output undriven). Last, the flow's DRC
+# repair (syn/asic/drop_dangling_vias.awk) on a small routed DEF, and its refusal.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 out=build/asic-smoke
@@ -61,4 +62,42 @@ elif grep -q "latch inferred" "$out/latch.log"; then
   fi
 else
   ko "asic-smoke-latch-check-fires" "failed, but not on the latch: $(tail -n 1 "$out/latch.log")"
+fi
+
+# The DRC repair of the flow (stage drc): the router's lone metal1-metal2 vias at the
+# centres of magic's metal1 minimum-area errors are dropped from the routed DEF, a net's
+# next statement taking the place of a first one dropped; everything else stays byte for
+# byte; a point with no such via stops the repair.
+cat >"$out/vias.def" <<'D'
+UNITS DISTANCE MICRONS 100 ;
+NETS 2 ;
+- n1
+  ( PIN a ) ( INVX1_1 A )
++ ROUTED metal1 ( 1000 2000 ) M2_M1
+  NEW metal2 ( 1000 2000 ) ( * 4000 ) M3_M2
+  NEW metal1 ( 1000 4000 ) ( 1200 * ) ;
+- n2
+  ( PIN b ) ( INVX1_2 A )
++ ROUTED metal3 ( 500 600 ) ( 900 * ) M3_M2
+  NEW metal1 ( 900 600 ) M2_M1
+  NEW metal2 ( 900 600 ) ( * 800 ) M2_M1 ;
+END NETS
+D
+if awk -v at="1000 2000;900 600" -f syn/asic/drop_dangling_vias.awk "$out/vias.def" >"$out/vias_fixed.def" 2>"$out/vias.log"; then
+  want=$(grep -v -e '^+ ROUTED metal1 ( 1000 2000 ) M2_M1$' -e '^  NEW metal1 ( 900 600 ) M2_M1$' "$out/vias.def" |
+         sed 's/^  NEW metal2 ( 1000 2000 )/+ ROUTED metal2 ( 1000 2000 )/')
+  if [[ $(cat "$out/vias_fixed.def") == "$want" ]] && grep -q "dropped 2 vias" "$out/vias.log"; then
+    ok "asic-drc-repair: the 2 lone vias dropped, the net's next statement first, the rest unchanged"
+  else
+    ko "asic-drc-repair" "unexpected output: $(diff <(echo "$want") "$out/vias_fixed.def" | head -n 4 | tr '\n' ' ')"
+  fi
+else
+  ko "asic-drc-repair" "refused: $(cat "$out/vias.log")"
+fi
+if awk -v at="1000 4000" -f syn/asic/drop_dangling_vias.awk "$out/vias.def" >/dev/null 2>"$out/vias_bad.log"; then
+  ko "asic-drc-repair-refuses" "a point with a metal1 wire and no lone via was accepted"
+elif grep -q "no M2_M1 via on metal1 at 1000 4000" "$out/vias_bad.log"; then
+  ok "asic-drc-repair-refuses: a point without a lone via stops the repair, naming the point"
+else
+  ko "asic-drc-repair-refuses" "failed for another reason: $(cat "$out/vias_bad.log")"
 fi
