@@ -11,10 +11,10 @@
 # clock also measures the waits for a core) and the table gives the median over REPS
 # runs, the runs of the four renderers and the machine's measure (two one-thread runs of
 # precision single at once) interleaved (the order rotates every repeat) so that a change
-# in the machine's load hits them alike. Image error: PSNR (peak 1, R, G, B) of each renderer's 8-bit frames
-# PSNR_FRAMES against the ground truth (sf_peer truth: one block, double, step 1/8
-# voxel, no early termination; cached in OUT/truth until sf_peer changes), all frames'
-# squared errors pooled. VolPack is single-threaded: its 2-thread rows repeat the
+# in the machine's load hits them alike. Image error: PSNR (peak 1, R, G, B) of each
+# renderer's 8-bit frames PSNR_FRAMES against the ground truth (sf_peer truth: one block,
+# double, step 1/8 voxel, no early termination; cached in OUT/truth until sf_peer
+# changes), all frames' squared errors pooled. VolPack is single-threaded: its 2-thread rows repeat the
 # 1-thread run.
 #
 # Environment: SF_PEER, VOLPACK_PEER (the programs), OUT (work directory),
