@@ -14,8 +14,8 @@
 # in the machine's load hits them alike. Image error: PSNR (peak 1, R, G, B) of each
 # renderer's 8-bit frames PSNR_FRAMES against the ground truth (sf_peer truth: one block,
 # double, step 1/8 voxel, no early termination; cached in OUT/truth until sf_peer
-# changes), all frames' squared errors pooled. VolPack is single-threaded: its 2-thread rows repeat the
-# 1-thread run.
+# changes), all frames' squared errors pooled. VolPack is single-threaded: its 2-thread
+# rows repeat the 1-thread run.
 #
 # Environment: SF_PEER, VOLPACK_PEER (the programs), OUT (work directory),
 # SHARED_DATA, REPS (3), ONLY (case names to run, default all), VOLUMES (extra 8-bit
