@@ -143,22 +143,11 @@ done
 # output beat of the scene set (a line whose m_tvalid digit is 1: tdata is checked)
 if ((${#sets[@]} >= 2)); then
   src=${sets[1]} fl=$out/flipped
-  rm -rf "$fl" && mkdir -p "$fl" && cp "$src/in.hex" "$src/meta.txt" "$fl/"
-  # (exp.hex: the first group's third digit is m_axis_tvalid, the last field m_axis_tdata;
-  # meta.txt OUT)
-  awk 'BEGIN { n = 0 }
-       /^\/\// { print; next }
-       { k = split($0, f, "_"); if (substr(f[1], 3, 1) == "1" && ++n == 100) {
-           t = f[k]; last = substr(t, length(t), 1)
-           v = index("0123456789abcdef", last) - 1; v = (v % 2) ? v - 1 : v + 1
-           f[k] = substr(t, 1, length(t) - 1) substr("0123456789abcdef", v + 1, 1)
-           $0 = f[1]; for (i = 2; i <= k; i++) $0 = $0 "_" f[i]; line = NR }
-         print }
-       END { print line > "/dev/stderr" }' "$src/exp.hex" >"$fl/exp.hex" 2>"$fl/flipped_line"
+  flipped_line=$("$(dirname "$0")/../scripts/vec_flip.sh" "$src" "$fl" 100)
   res=$(replay "$fl" "vectors-icarus flipped")
   n=$(grep -c 'm_axis_tdata' <<<"$res")
   if grep -q '^FAIL vectors-icarus flipped' <<<"$res" && [[ $n == 1 ]]; then
-    pass vectors-flipped-bit-fails "one flipped expected bit (exp.hex line $(cat "$fl/flipped_line")) -> replay FAILs with exactly that mismatch"
+    pass vectors-flipped-bit-fails "one flipped expected bit (exp.hex line $flipped_line) -> replay FAILs with exactly that mismatch"
   else
     fail vectors-flipped-bit-fails "a flipped expected bit was not reported exactly once: $(head -3 <<<"$res")"
   fi

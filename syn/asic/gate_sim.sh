@@ -80,22 +80,11 @@ fi
 
 if ((canaries)); then
   src=${sets[0]}
-  # flip: bit 0 of m_tdata on the line of the 20th output beat (a line whose m_tvalid
-  # digit, the third of the first group, is 1)
   fl=$out/flipped
-  rm -rf "$fl" && mkdir -p "$fl" && cp "$src/in.hex" "$src/meta.txt" "$fl/"
-  awk 'BEGIN { n = 0 }
-       /^\/\// { print; next }
-       { k = split($0, f, "_"); if (substr(f[1], 3, 1) == "1" && ++n == 20) {
-           t = f[k]; last = substr(t, length(t), 1)
-           v = index("0123456789abcdef", last) - 1; v = (v % 2) ? v - 1 : v + 1
-           f[k] = substr(t, 1, length(t) - 1) substr("0123456789abcdef", v + 1, 1)
-           $0 = f[1]; for (i = 2; i <= k; i++) $0 = $0 "_" f[i]; line = NR }
-         print }
-       END { print line > "/dev/stderr" }' "$src/exp.hex" >"$fl/exp.hex" 2>"$fl/flipped_line"
+  flipped_line=$(scripts/vec_flip.sh "$src" "$fl" 20)
   res=$(run "$gl" "$fl" "gates flipped")
   if grep -q '^FAIL gates flipped' <<<"$res" && [[ $(grep -c 'm_axis_tdata' <<<"$res") == 1 ]]; then
-    pass "asic-gates-$label-canary-flip" "one flipped expected bit (exp.hex line $(cat "$fl/flipped_line") of $(basename "$src")) -> the gate-level replay FAILs with exactly that mismatch"
+    pass "asic-gates-$label-canary-flip" "one flipped expected bit (exp.hex line $flipped_line of $(basename "$src")) -> the gate-level replay FAILs with exactly that mismatch"
   else
     fail "asic-gates-$label-canary-flip" "a flipped expected bit was not reported exactly once: $(head -3 <<<"$res" | tr '\n' ' ')"
   fi
