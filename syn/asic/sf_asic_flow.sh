@@ -165,6 +165,10 @@ stage_place() {
   run_qflow place place place
   local def=$out/layout/$top.def
   [[ -s $def ]] || die "place: no placed DEF $def"
+  # the rows on the routing grid, or the router finds no tap point on the pins (an hour of
+  # routing that cannot succeed): stop here
+  awk -f "$here/rows_on_grid.awk" "$techdir/${tech}_stdcells.lef" "$def" >"$log/rows_on_grid.out" 2>&1 \
+    || die "place: $(tail -n 1 "$log/rows_on_grid.out") (ROW_SEP=$ROW_SEP in $cfg)"
   grow_pins "$def"
   # pre-route estimate (qflow sta: OpenSTA without wires)
   run_qflow sta_pre sta sta

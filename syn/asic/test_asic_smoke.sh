@@ -5,7 +5,8 @@
 # and no undriven net (syn/asic/check_netlist.sh). Two negative controls show the checks
 # can fail: the netlist with one port deleted, and a chip stand-in that infers a latch
 # (which qflow would drop silently, leaving its output undriven). Last, the flow's DRC
-# repair (syn/asic/drop_dangling_vias.awk) on a small routed DEF, and its refusal.
+# repair (syn/asic/drop_dangling_vias.awk) on a small routed DEF, and its refusal, and the
+# placement's row-grid guard (syn/asic/rows_on_grid.awk) on rows on and off the grid.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 out=build/asic-smoke
@@ -100,4 +101,26 @@ elif grep -q "no M2_M1 via on metal1 at 1000 4000" "$out/vias_bad.log"; then
   ok "asic-drc-repair-refuses: a point without a lone via stops the repair, naming the point"
 else
   ko "asic-drc-repair-refuses" "failed for another reason: $(cat "$out/vias_bad.log")"
+fi
+
+# The row-grid guard after placement: OSU 0.35 um metal1 has PITCH 2 and OFFSET 1 (um), so
+# rows must start 1 um above a track; the placement of GrayWolf rowSep 1.5 put them on the
+# tracks (rows at 4 + 50 k um, tracks at 2 k um).
+lef035=/usr/share/qflow/tech/osu035/osu035_stdcells.lef
+rows_def() { # TRACK_Y0 ROW_Y...
+  echo "UNITS DISTANCE MICRONS 100 ;"; echo "TRACKS Y $1 DO 100 STEP 200 LAYER metal1 ;"; shift
+  echo "COMPONENTS $# ;"; local i=0 y
+  for y in "$@"; do i=$((i + 1)); echo "- INVX1_$i INVX1 + PLACED ( 1600 $y ) N ;"; done
+  echo "END COMPONENTS"
+}
+rows_def -400 100 4100 8100 >"$out/rows_good.def"
+rows_def 0 400 5400 10400 >"$out/rows_bad.def"
+if ! msg=$(awk -f syn/asic/rows_on_grid.awk "$lef035" "$out/rows_good.def" 2>&1); then
+  ko "asic-rows-on-grid" "rows 1 um above the tracks were refused: $msg"
+elif msg=$(awk -f syn/asic/rows_on_grid.awk "$lef035" "$out/rows_bad.def" 2>&1); then
+  ko "asic-rows-on-grid" "rows on the tracks were accepted: $msg"
+elif [[ $msg == *"cells at y = "*" are 100 off the metal1 grid"* ]]; then
+  ok "asic-rows-on-grid: rows 1 um above the tracks pass, rows on the tracks stop the flow (${msg##*: })"
+else
+  ko "asic-rows-on-grid" "refused for another reason: $msg"
 fi
