@@ -24,6 +24,14 @@
  * node is kept as a wire node of the net, so its resistance and capacitance stay in the
  * tree; how many there were is printed.
  *
+ * qrouter's walk also ends in ERROR where a route meets a chip output's pin through a stack
+ * of vias on the pin itself: the line then counts the port as a receiver that its tree never
+ * names. When exactly that receiver is missing (the net is an output port of the netlist,
+ * its pin not in the tree, one receiver short), the port is put at the ERROR node farthest
+ * from the driver in resistance (the whole wire between them, the slower choice); how many
+ * ports were placed so is printed. Any other shortfall of receivers stops the conversion.
+ * LVS, not this program, checks that the wire reaches the pin.
+ *
  * --cap-scale K multiplies every wire capacitance by K (the flow's what-if for a LEF whose
  * layers have area capacitance only, no fringe).
  *
@@ -137,6 +145,7 @@ static void set_clear(strset *t)
 
 /* ------------------------------------------------------------------ the netlist's names */
 static strset scalars, vectors, idents;
+static strset out_scalars, out_vectors; /* the output ports among them */
 
 static int ident_start(int c) { return isalpha(c) || c == '_'; }
 static int ident_char(int c) { return isalnum(c) || c == '_' || c == '$'; }
@@ -174,10 +183,11 @@ static void netlist_names(const char *path)
         while (*p == ' ' || *p == '\t')
             p++;
         size_t kw = 0;
+        int is_out = 0;
         if (!strncmp(p, "input", 5))
             kw = 5;
         else if (!strncmp(p, "output", 6))
-            kw = 6;
+            kw = 6, is_out = 1;
         else if (!strncmp(p, "inout", 5))
             kw = 5;
         if (kw && (p[kw] == ' ' || p[kw] == '\t')) {
@@ -205,6 +215,8 @@ static void netlist_names(const char *path)
                         e--;
                     if (e > s)
                         set_add(vec ? &vectors : &scalars, s, (size_t)(e - s));
+                    if (e > s && is_out)
+                        set_add(vec ? &out_vectors : &out_scalars, s, (size_t)(e - s));
                 }
             }
         }
@@ -224,6 +236,22 @@ static void netlist_names(const char *path)
     free(t);
 }
 
+/* Whether the name n is a port of the sets (a scalar, or NAME[digits] of a vector). */
+static int is_port(const char *n, const strset *sc, const strset *vc)
+{
+    size_t len = strlen(n);
+    if (set_has(sc, n, len))
+        return 1;
+    if (len >= 3 && n[len - 1] == ']') {
+        size_t k = len - 1;
+        while (k > 0 && isdigit((unsigned char)n[k - 1]))
+            k--;
+        if (k < len - 1 && k > 1 && n[k - 1] == '[' && set_has(vc, n, k - 1))
+            return 1;
+    }
+    return 0;
+}
+
 /* The netlist's name of an .rc net (a static buffer). */
 static const char *netname(const char *n, const char *netlist)
 {
@@ -232,16 +260,8 @@ static const char *netname(const char *n, const char *netlist)
     size_t len = strlen(n);
     if (len + 1 > cap)
         buf = xrealloc(buf, cap = 2 * len + 64);
-    if (set_has(&scalars, n, len))
+    if (is_port(n, &scalars, &vectors))
         return strcpy(buf, n);
-    /* NAME[digits] with NAME a vector port */
-    if (len >= 3 && n[len - 1] == ']') {
-        size_t k = len - 1;
-        while (k > 0 && isdigit((unsigned char)n[k - 1]))
-            k--;
-        if (k < len - 1 && k > 1 && n[k - 1] == '[' && set_has(&vectors, n, k - 1))
-            return strcpy(buf, n);
-    }
     for (size_t i = 0; i <= len; i++)
         buf[i] = (n[i] == '[' || n[i] == ']' || n[i] == '.' || n[i] == '$') ? '_' : n[i];
     if (!set_has(&idents, buf, len))
@@ -321,7 +341,11 @@ typedef struct {
     char *rcv_kind;
     size_t rk_cap;
     strvec stack;             /* node names of the open nodes (not owned) */
-    long counter, nstub;
+    double *path_r;           /* resistance from the driver to each open node */
+    size_t pr_cap;
+    long err_node;            /* the ERROR node farthest from the driver (index of cap_name), or -1 */
+    double err_r;
+    long counter, nstub, nport_at_stub;
 } rcnet;
 
 static char *take(rcnet *n)
@@ -351,14 +375,16 @@ static double take_value(rcnet *n, const char *what)
 
 /* The node's own name: its new receiver pin, or NET:K for a wire node (a stub that names
  * a pin already met, or ERROR, stays wire). */
-static char *node_name(rcnet *n)
+static char *node_name(rcnet *n, int *is_error)
 {
     char *me = NULL;
+    *is_error = 0;
     const char *nx = n->pos < toks.n ? toks.v[n->pos] : NULL;
     if (nx && strcmp(nx, "(") && strcmp(nx, ")") && strcmp(nx, ",")) {
         n->pos++;
         if (!strcmp(nx, "ERROR") || set_has(&n->seen, nx, strlen(nx))) {
             n->nstub++;
+            *is_error = !strcmp(nx, "ERROR");
         } else {
             char k;
             set_add(&n->seen, nx, strlen(nx));
@@ -383,7 +409,13 @@ static void open_node(rcnet *n)
     const char *parent = n->stack.n ? n->stack.v[n->stack.n - 1] : n->dname;
     double r = take_value(n, "resistance");
     double c = take_value(n, "capacitance") * n->scale;
-    char *me = node_name(n);
+    int is_error;
+    char *me = node_name(n, &is_error);
+    double pr = (n->stack.n ? n->path_r[n->stack.n - 1] : 0) + r;
+    if (is_error && (n->err_node < 0 || pr > n->err_r)) {
+        n->err_node = (long)n->ncap;
+        n->err_r = pr;
+    }
     if (n->ncap == n->cv_cap)
         n->cap_v = xrealloc(n->cap_v, (n->cv_cap = n->cv_cap ? 2 * n->cv_cap : 256) * sizeof *n->cap_v);
     n->cap_v[n->ncap++] = c;
@@ -393,7 +425,48 @@ static void open_node(rcnet *n)
     n->res_v[n->nres++] = r > 1e-3 ? r : 1e-3;
     vec_push(&n->res_a, xstrndup(parent, strlen(parent)));
     vec_push(&n->res_b, xstrndup(me, strlen(me)));
+    if (n->stack.n == n->pr_cap)
+        n->path_r = xrealloc(n->path_r, (n->pr_cap = n->pr_cap ? 2 * n->pr_cap : 256) * sizeof *n->path_r);
+    n->path_r[n->stack.n] = pr;
     vec_push(&n->stack, me);
+}
+
+/* The wire node NAME renamed to the pin TO wherever it appears (a node, a segment end). */
+static void rename_node(rcnet *n, const char *name, const char *to)
+{
+    strvec *lists[] = {&n->cap_name, &n->res_a, &n->res_b};
+    for (size_t l = 0; l < 3; l++)
+        for (size_t i = 0; i < lists[l]->n; i++)
+            if (!strcmp(lists[l]->v[i], name)) {
+                free(lists[l]->v[i]);
+                lists[l]->v[i] = xstrndup(to, strlen(to));
+            }
+}
+
+/* A chip output that the line counts but its tree does not name: the port at the farthest
+ * ERROR node (see the head of the file). Returns 1 when it placed the port. */
+static int port_at_stub(rcnet *n, long nrcv)
+{
+    if ((long)n->rcv.n != nrcv - 1 || n->err_node < 0 || n->dkind == 'P'
+        || !is_port(n->net, &out_scalars, &out_vectors))
+        return 0;
+    size_t l = strlen(n->net);
+    char *pinname = xmalloc(l + 5);
+    snprintf(pinname, l + 5, "PIN/%s", n->net);
+    int seen = set_has(&n->seen, pinname, l + 4);
+    free(pinname);
+    if (seen)
+        return 0;
+    char *old = xstrndup(n->cap_name.v[n->err_node], strlen(n->cap_name.v[n->err_node]));
+    rename_node(n, old, n->net);
+    free(old);
+    if (n->rcv.n == n->rk_cap)
+        n->rcv_kind = xrealloc(n->rcv_kind, n->rk_cap = n->rk_cap ? 2 * n->rk_cap : 256);
+    n->rcv_kind[n->rcv.n] = 'P';
+    vec_push(&n->rcv, xstrndup(n->net, l));
+    n->nport_at_stub++;
+    n->nstub--;
+    return 1;
 }
 
 /* One .rc line (tokenized): NET NDRV DRIVER NRCV followed by the node tree. */
@@ -414,6 +487,8 @@ static void parse_net(rcnet *n)
     vec_clear(&n->rcv);
     n->ncap = n->nres = 0;
     n->counter = n->nstub = 0;
+    n->err_node = -1;
+    n->err_r = 0;
     n->dname = pin(drv, &n->dkind, n->rc, n->lineno);
     set_add(&n->seen, drv, strlen(drv));
     n->stack.n = 0;
@@ -432,8 +507,25 @@ static void parse_net(rcnet *n)
     }
     if (n->stack.n)
         die("%s:%ld: net %s: %zu nodes not closed", n->rc, n->lineno, n->net, n->stack.n);
-    if ((long)n->rcv.n != nrcv)
+    if ((long)n->rcv.n != nrcv && !port_at_stub(n, nrcv))
         die("%s:%ld: net %s: %zu receivers, the line says %ld", n->rc, n->lineno, n->net, n->rcv.n, nrcv);
+}
+
+/* Everything a net being converted holds. */
+static void rcnet_free(rcnet *n)
+{
+    strvec *lists[] = {&n->cap_name, &n->res_a, &n->res_b, &n->rcv};
+    for (size_t l = 0; l < 4; l++) {
+        vec_clear(lists[l]);
+        free(lists[l]->v);
+    }
+    set_clear(&n->seen);
+    free(n->seen.slot);
+    free(n->stack.v);
+    free(n->cap_v);
+    free(n->res_v);
+    free(n->rcv_kind);
+    free(n->path_r);
 }
 
 /* The net as a SPEF *D_NET. */
@@ -490,7 +582,7 @@ int main(int argc, char **argv)
 
     char *line = NULL;
     size_t lcap = 0;
-    long nnets = 0, stubs = 0;
+    long nnets = 0, stubs = 0, ports = 0;
     rcnet n = {.rc = rc, .netlist = netlist, .scale = scale};
     while (getline(&line, &lcap, in) > 0) {
         n.lineno++;
@@ -499,6 +591,8 @@ int main(int argc, char **argv)
             continue;
         parse_net(&n);
         stubs += n.nstub;
+        ports += n.nport_at_stub;
+        n.nport_at_stub = 0;
         write_net(out, &n);
         nnets++;
         free(n.dname);
@@ -514,7 +608,12 @@ int main(int argc, char **argv)
     if (rename(tmp, outp) != 0)
         die("cannot rename %s to %s", tmp, outp);
     out_tmp = NULL;
-    printf("rc2spef: %ld nets, %ld stub nodes without a new pin kept as wire\n", nnets, stubs);
+    free(tmp);
+    printf("rc2spef: %ld nets, %ld stub nodes without a new pin kept as wire, %ld output ports"
+           " placed at a stub\n", nnets, stubs, ports);
     free(line);
+    rcnet_free(&n);
+    vec_clear(&toks);
+    free(toks.v);
     return 0;
 }

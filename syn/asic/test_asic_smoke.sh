@@ -5,8 +5,10 @@
 # and no undriven net (syn/asic/check_netlist.sh). Two negative controls show the checks
 # can fail: the netlist with one port deleted, and a chip stand-in that infers a latch
 # (which qflow would drop silently, leaving its output undriven). Last, the flow's DRC
-# repair (syn/asic/drop_dangling_vias.awk) on a small routed DEF, and its refusal, and the
-# placement's row-grid guard (syn/asic/rows_on_grid.awk) on rows on and off the grid.
+# repair (syn/asic/drop_dangling_vias.awk) on a small routed DEF, and its refusal, the
+# placement's row-grid guard (syn/asic/rows_on_grid.awk) on rows on and off the grid, and
+# the RC-to-SPEF converter (syn/asic/rc2spef.c, built with ASan and UBSan) on a small .rc,
+# and its refusals.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 out=build/asic-smoke
@@ -123,4 +125,55 @@ elif [[ $msg == *"cells at y = "*" are 100 off the metal1 grid"* ]]; then
   ok "asic-rows-on-grid: rows 1 um above the tracks pass, rows on the tracks stop the flow (${msg##*: })"
 else
   ko "asic-rows-on-grid" "refused for another reason: $msg"
+fi
+
+# rc2spef on qrouter's cases: a tree with a stub (ERROR) and a pin met twice, a chip output
+# whose tree ends in ERROR (the port goes at the farther ERROR node), an output reached
+# normally; then a net short of a receiver it is not an output's, and a line that ends early.
+cc -std=c11 -Wall -Wextra -Werror -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all \
+  -o "$out/rc2spef" syn/asic/rc2spef.c 2>"$out/rc2spef_cc.log" || ko "asic-rc2spef" "does not compile: $(head -n 1 "$out/rc2spef_cc.log")"
+cat >"$out/rc.v" <<'V'
+module sf_comp (a, y, z);
+input a;
+output y;
+output [1:0] z;
+INVX1 INVX1_1 ( .A(a), .Y(n_1_) );
+INVX1 INVX1_2 ( .A(n_1_), .Y(z[0]) );
+INVX1 INVX1_3 ( .A(n_1_), .Y(y_pre) );
+BUFX2 BUFX2_1 ( .A(y_pre), .Y(y) );
+BUFX2 BUFX2_2 ( .A(n_1_), .Y(z[1]) );
+endmodule
+V
+cat >"$out/rc_good.rc" <<'R'
+n[1] 1 INVX1_1/Y 3 ( 10 0.001 INVX1_2/A , ( 5 0.002 INVX1_3/A ) ( 1 0.0005 ERROR ) ( 2 0.0001 INVX1_2/A ) ( 3 0.0002 BUFX2_2/A ) )
+y 1 BUFX2_1/Y 1 ( 2 0.001 , ( 1 0.0003 ERROR ) ( 40 0.005 ERROR ) )
+z[1] 1 BUFX2_2/Y 1 ( 20 0.003 PIN/z[1] )
+R
+if [[ -x $out/rc2spef ]]; then
+  if ! msg=$("$out/rc2spef" "$out/rc.v" "$out/rc_good.rc" "$out/rc.spef" 2>&1); then
+    ko "asic-rc2spef" "refused good input: $msg"
+  else
+    y=$(awk '/^\*D_NET y /,/^\*END/' "$out/rc.spef" | tr '\n' '|')
+    want='*D_NET y 0.0063|*CONN|*I BUFX2_1:Y O|*P y O|*CAP|1 y:1 0.001|2 y:2 0.0003|3 y 0.005|*RES|1 BUFX2_1:Y y:1 2|2 y:1 y:2 1|3 y:1 y 40|*END|'
+    if [[ $y != "$want" ]]; then
+      ko "asic-rc2spef" "net y as SPEF: $y"
+    elif ! grep -q '^\*I INVX1_2:A I$' "$out/rc.spef" || [[ $(grep -c '^\*[IP] ' "$out/rc.spef") != 8 ]]; then
+      ko "asic-rc2spef" "connections of n[1] or z[1] wrong: $(grep '^\*[IP] ' "$out/rc.spef" | tr '\n' ' ')"
+    elif [[ $msg != *"3 nets, 3 stub nodes without a new pin kept as wire, 1 output ports placed at a stub" ]]; then
+      ko "asic-rc2spef" "summary: $msg"
+    else
+      ok "asic-rc2spef: stubs and a pin met twice kept as wire, an output port at the farther of two ERROR ends"
+    fi
+  fi
+  sed 's/^n\[1\] 1 INVX1_1\/Y 3/n[1] 1 INVX1_1\/Y 4/' "$out/rc_good.rc" >"$out/rc_short.rc"
+  printf 'z[1] 1 BUFX2_2/Y 1 ( 20\n' >"$out/rc_trunc.rc"
+  r1=$("$out/rc2spef" "$out/rc.v" "$out/rc_short.rc" "$out/rc_short.spef" 2>&1); s1=$?
+  r2=$("$out/rc2spef" "$out/rc.v" "$out/rc_trunc.rc" "$out/rc_trunc.spef" 2>&1); s2=$?
+  if [[ $s1 == 1 && $r1 == "rc2spef: $out/rc_short.rc:1: net n_1_: 3 receivers, the line says 4" &&
+        $s2 == 1 && $r2 == "rc2spef: $out/rc_trunc.rc:1: line ends early" &&
+        ! -e $out/rc_short.spef && ! -e $out/rc_trunc.spef ]]; then
+    ok "asic-rc2spef-refuses: a receiver short of an inner net and a cut line stop it with file, line and problem, no SPEF left"
+  else
+    ko "asic-rc2spef-refuses" "status $s1 '$r1'; status $s2 '$r2'"
+  fi
 fi
