@@ -8,7 +8,7 @@
 # repair (syn/asic/drop_dangling_vias.awk) on a small routed DEF, and its refusal, the
 # placement's row-grid guard (syn/asic/rows_on_grid.awk) on rows on and off the grid, and
 # the RC-to-SPEF converter (syn/asic/rc2spef.c, built with ASan and UBSan) on a small .rc,
-# and its refusals.
+# and its refusals, and the I/O pins grown away from the core (syn/asic/grow_pads.awk).
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 out=build/asic-smoke
@@ -175,5 +175,39 @@ if [[ -x $out/rc2spef ]]; then
     ok "asic-rc2spef-refuses: a receiver short of an inner net and a cut line stop it with file, line and problem, no SPEF left"
   else
     ko "asic-rc2spef-refuses" "status $s1 '$r1'; status $s2 '$r2'"
+  fi
+fi
+
+# The I/O pins grown to the minimum area (OSU 0.18 um: 0.2 um^2, pins 0.3 x 0.3 um -> 0.68 um
+# long) away from the core: left and right pins on metal3 (horizontal) outwards in x, bottom
+# and top pins on metal2 (vertical) outwards in y, the inner end kept; a pin in another
+# orientation than N is refused.
+lef018=/usr/share/qflow/tech/osu018/osu018_stdcells.lef
+pins_def() { # ORIENT
+  echo "UNITS DISTANCE MICRONS 100 ;"; echo "DIEAREA ( -320 -300 ) ( 10000 8000 ) ;"; echo "PINS 4 ;"
+  local p
+  for p in "l metal3 -240 4000 $1" "r metal3 9920 4000 N" "b metal2 5000 -260 N" "t metal2 5000 8000 N"; do
+    set -- $p
+    echo "- $1 + NET $1"; echo "  + LAYER $2 ( -15 -15 ) ( 15 15 )"; echo "  + PLACED ( $3 $4 ) $5 ;"
+  done
+  echo "END PINS"
+}
+pins_def N >"$out/pins.def"
+pins_def FS >"$out/pins_fs.def"
+if ! awk -v a=0.2 -f syn/asic/grow_pads.awk "$lef018" "$out/pins.def" >"$out/pins_grown.def" 2>"$out/pins.log"; then
+  ko "asic-pins-grow-outwards" "refused: $(cat "$out/pins.log")"
+else
+  got=$(grep -- '+ LAYER' "$out/pins_grown.def" | tr -s ' ' | tr '\n' '|')
+  want=' + LAYER metal3 ( -53 -15 ) ( 15 15 )| + LAYER metal3 ( -15 -15 ) ( 53 15 )| + LAYER metal2 ( -15 -53 ) ( 15 15 )| + LAYER metal2 ( -15 -15 ) ( 15 53 )|'
+  if [[ $got != "$want" ]]; then
+    ko "asic-pins-grow-outwards" "pins as grown: $got"
+  elif ! awk -v a=0.2 -f syn/asic/grow_pads.awk "$lef018" "$out/pins_grown.def" | cmp -s - "$out/pins_grown.def"; then
+    ko "asic-pins-grow-outwards" "growing the grown pins again changed them"
+  elif msg=$(awk -v a=0.2 -f syn/asic/grow_pads.awk "$lef018" "$out/pins_fs.def" 2>&1 >/dev/null); then
+    ko "asic-pins-grow-outwards" "a pin placed FS was accepted"
+  elif [[ $msg != *"pins_fs.def:6: pin placed FS, only N is handled" ]]; then
+    ko "asic-pins-grow-outwards" "refused FS for another reason: $msg"
+  else
+    ok "asic-pins-grow-outwards: each side's pin grown away from the core to 0.68 um, a second pass changes nothing, a pin placed FS refused"
   fi
 fi
