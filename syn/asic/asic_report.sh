@@ -138,11 +138,13 @@ c_fanout() {
 }
 c_nets() { echo "$(get "$1" spef_nets) / $(get "$1" route_failed)"; }
 # DRC: the final count; with the flow's repair (sf_asic_flow.sh stage_drc) also the count as
-# routed and the lone metal1 vias dropped
+# routed, the lone metal1 vias dropped and the router's spacing defects mended
 c_drc() {
-  local r
+  local r m
   r=$(sed -n 's/^drc_errors_routed=//p' "$R/$1/result.txt" | tail -n 1)
-  if [[ -n $r ]]; then echo "$(get "$1" drc_errors) (as routed $r; $(get "$1" drc_vias_dropped) lone metal1 vias dropped)"
+  m=$(sed -n 's/^drc_routes_repaired=//p' "$R/$1/result.txt" | tail -n 1)
+  if [[ -n $r ]]; then
+    echo "$(get "$1" drc_errors) (as routed $r; $(get "$1" drc_vias_dropped) lone metal1 vias dropped${m:+, $m route defects mended})"
   else get "$1" drc_errors; fi
 }
 c_lvs() { echo "$(get "$1" lvs) ($(get "$1" lvs_errors) errors)"; }

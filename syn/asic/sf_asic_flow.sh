@@ -12,8 +12,9 @@
 # technology's GrayWolf parameters), syn/asic/sf_comp.sdc.in (-> synthesis/sf_comp.sdc).
 # Each stage appends key=value lines to OUT_DIR/result.txt (read by asic_report.sh):
 # time.<stage>=seconds, and the stage's figures. Any failure stops with a message naming
-# the stage and its log. The drc stage also repairs what the router leaves below metal1's
-# minimum area (lone vias, drop_dangling_vias.awk) and checks the layout again.
+# the stage and its log. The drc stage also repairs what the router leaves where magic
+# finds errors (lone metal1 vias, drop_dangling_vias.awk; qrouter's spacing defects,
+# repair_routes.awk) and checks the layout again.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -266,9 +267,9 @@ stage_sta() {
 }
 
 # drc_run: the layout from the routed DEF (qflow migrate), magic's DRC count -> $drc_n,
-# and when it is not 0 where and why (magic's own list, at most 20 boxes a rule, in
-# OUT/drc_why.txt) and the centres of the metal1 minimum-area errors in DEF units (one
-# "X Y" a line in OUT/drc_m1area.txt)
+# and when it is not 0 where and why: magic's rules and counts (OUT/drc_why.txt), every
+# error box in DEF units ("X1 Y1 X2 Y2 rule" a line, OUT/drc_boxes.txt) and the centres of
+# the metal1 minimum-area errors ("X Y" a line, OUT/drc_m1area.txt)
 drc_run() {
   run_qflow migrate migrate migrate
   # qflow's drc step exits non-zero when magic finds errors; the count is recorded, the
@@ -279,6 +280,7 @@ drc_run() {
   drc_n=$(sed -n 's/^drc = *\([0-9][0-9]*\).*/\1/p' "$log/drc.log" | tail -n 1)
   [[ -n $drc_n ]] || die "drc: no DRC count in $log/drc.log"
   : >"$out/drc_why.txt"
+  : >"$out/drc_boxes.txt"
   : >"$out/drc_m1area.txt"
   [[ $drc_n == 0 ]] && return
   local units
@@ -289,28 +291,41 @@ drc_run() {
     echo "set u [expr {[cif scale out] * $units}]"
     echo 'foreach {why boxes} [drc listall why] {'
     echo '  puts "DRC: $why: [llength $boxes] boxes, first [lrange $boxes 0 3]"'
-    echo '  if {[string match "Metal1 area*" $why]} { foreach b $boxes { lassign $b x1 y1 x2 y2'
-    echo '    puts "M1AREA: [expr {round(($x1 + $x2) * $u / 2.0)}] [expr {round(($y1 + $y2) * $u / 2.0)}]" } }'
+    echo '  foreach b $boxes { lassign $b x1 y1 x2 y2'
+    echo '    puts "BOX: [expr {round($x1 * $u)}] [expr {round($y1 * $u)}] [expr {round($x2 * $u)}] [expr {round($y2 * $u)}] $why" }'
     echo '}'
     echo "quit"; } >"$out/layout/drc_why.tcl"
   (cd "$out/layout" && nice magic -dnull -noconsole drc_why.tcl) >"$log/drc_why.out" 2>&1 || true
   grep '^DRC:' "$log/drc_why.out" >"$out/drc_why.txt" || true
-  sed -n 's/^M1AREA: //p' "$log/drc_why.out" >"$out/drc_m1area.txt"
+  sed -n 's/^BOX: //p' "$log/drc_why.out" >"$out/drc_boxes.txt"
+  awk '/ Metal1 area/ { printf "%d %d\n", ($1 + $3) / 2, ($2 + $4) / 2 }' "$out/drc_boxes.txt" >"$out/drc_m1area.txt"
 }
 
 stage_drc() {
   drc_run
   rec drc_errors_routed "$drc_n"
-  # The router's lone metal1 via pads (drop_dangling_vias.awk says which): dropped from the
-  # routed DEF (the original stays as TOP_routed.def), and the layout made and checked again.
-  local nv
+  # What the router leaves and magic finds, mended in the routed DEF (the original stays
+  # as TOP_routed.def), and the layout made and checked again: lone metal1 via pads
+  # (drop_dangling_vias.awk, at the metal1 minimum-area errors) and qrouter's spacing
+  # defects at the spacing errors (repair_routes.awk: offset taps, narrow necks, pin gaps).
+  local nv nr boxes
   nv=$(wc -l <"$out/drc_m1area.txt")
+  boxes=$(awk '/ spacing/ { printf "%s%s %s %s %s", (n++ ? ";" : ""), $1, $2, $3, $4 }' "$out/drc_boxes.txt")
   rec drc_vias_dropped "$nv"
-  if ((nv > 0)); then
+  if ((nv > 0)) || [[ -n $boxes ]]; then
     cp "$out/layout/$top.def" "$out/layout/${top}_routed.def"
-    awk -v at="$(paste -sd';' "$out/drc_m1area.txt")" -f "$here/drop_dangling_vias.awk" \
-      "$out/layout/${top}_routed.def" >"$out/layout/$top.def" 2>"$log/drop_vias.log" \
-      || die "drc: the metal1 minimum-area errors are not lone vias; see $log/drop_vias.log"
+    local def=$out/layout/${top}_routed.def
+    if ((nv > 0)); then
+      awk -v at="$(paste -sd';' "$out/drc_m1area.txt")" -f "$here/drop_dangling_vias.awk" \
+        "$def" >"$out/layout/${top}_vias.def" 2>"$log/drop_vias.log" \
+        || die "drc: the metal1 minimum-area errors are not lone vias; see $log/drop_vias.log"
+      def=$out/layout/${top}_vias.def
+    fi
+    awk -v boxes="$boxes" -f "$here/repair_routes.awk" "$def" "$def" >"$out/layout/$top.def" 2>"$log/repair_routes.log" \
+      || die "drc: repair_routes.awk failed; see $log/repair_routes.log"
+    rm -f "$out/layout/${top}_vias.def"
+    nr=$(grep -c '^repaired:' "$log/repair_routes.log" || true)
+    rec drc_routes_repaired "$nr"
     local tm td
     tm=$(sed -n 's/^time.migrate=//p' "$res"); td=$(sed -n 's/^time.drc=//p' "$res")
     drc_run
