@@ -8,7 +8,8 @@
 # repair (syn/asic/drop_dangling_vias.awk) on a small routed DEF, and its refusal, the
 # placement's row-grid guard (syn/asic/rows_on_grid.awk) on rows on and off the grid, and
 # the RC-to-SPEF converter (syn/asic/rc2spef.c, built with ASan and UBSan) on a small .rc,
-# and its refusals, and the I/O pins grown away from the core (syn/asic/grow_pads.awk).
+# and its refusals, the I/O pins grown away from the core (syn/asic/grow_pads.awk), and
+# the drc stage's route repairs (syn/asic/repair_routes.awk) and their refusal.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 out=build/asic-smoke
@@ -210,4 +211,65 @@ else
   else
     ok "asic-pins-grow-outwards: each side's pin grown away from the core to 0.68 um, a second pass changes nothing, a pin placed FS refused"
   fi
+fi
+
+# The route repairs of the drc stage (repair_routes.awk) on a small routed DEF: an offset tap
+# (the via moves one metal2 track towards the pin, the metal2 wire starts at it), a narrow
+# neck (the stub drawn from the via to the pin), a pin gap (the wire starts at the pin); a
+# defect with no error box near it stays; a box with no defect is listed; a DEF without
+# tracks is refused.
+cat >"$out/routes.def" <<'D'
+UNITS DISTANCE MICRONS 100 ;
+TRACKS Y 0 DO 100 STEP 200 LAYER metal1 ;
+TRACKS X -480 DO 100 STEP 160 LAYER metal2 ;
+PINS 1 ;
+- p + NET p
+  + LAYER metal3 ( -30 -30 ) ( 30 30 )
+  + PLACED ( 9000 9000 ) N ;
+END PINS
+NETS 4 ;
+- t
+  ( DFFPOSX1_1 Q ) ( INVX1_1 A )
++ ROUTED metal1 ( 5600 1490 ) ( 5280 * ) M2_M1 
+  NEW metal2 ( 5280 1400 ) ( * 600 ) M3_M2 ;
+- u
+  ( DFFPOSX1_2 Q ) ( INVX1_2 A )
++ ROUTED metal1 ( 7600 3490 ) ( 7280 * ) M2_M1 
+  NEW metal2 ( 7280 3400 ) ( * 2600 ) M3_M2 ;
+- k
+  ( NAND3X1_1 C ) ( INVX1_3 Y )
++ ROUTED metal3 ( 3000 3000 ) ( 4000 * ) M3_M2 
+  NEW metal1 ( 7840 8050 ) ( * 8000 ) M2_M1 ;
+- p
+  ( PIN p ) ( BUFX2_1 Y )
++ ROUTED metal3 ( 9000 8910 ) ( * 8800 ) ( 8000 * ) M3_M2 ;
+END NETS
+SPECIALNETS 1 ;
+- k
++ ROUTED metal1 80 ( 7840 8080 ) ;
+END SPECIALNETS
+D
+rb="5240 1450 5320 1530;7800 8080 7810 8100;8990 8940 9010 8960;100 100 120 120"
+if awk -v boxes="$rb" -f syn/asic/repair_routes.awk "$out/routes.def" "$out/routes.def" >"$out/routes_fixed.def" 2>"$out/routes.log"; then
+  want=$(sed -e 's/^+ ROUTED metal1 ( 5600 1490 ) ( 5280 \* ) M2_M1 $/+ ROUTED metal1 ( 5600 1490 ) ( 5440 * ) M2_M1/' \
+             -e 's/^  NEW metal2 ( 5280 1400 ) ( \* 600 ) M3_M2 ;$/  NEW metal2 ( 5440 1490 ) ( 5280 * ) ( * 600 ) M3_M2 ;/' \
+             -e 's/^+ ROUTED metal1 80 ( 7840 8080 ) ;$/+ ROUTED metal1 80 ( 7840 8000 ) ( * 8080 ) ;/' \
+             -e 's/^+ ROUTED metal3 ( 9000 8910 ) ( \* 8800 ) ( 8000 \* ) M3_M2 ;$/+ ROUTED metal3 ( 9000 9000 ) ( * 8800 ) ( 8000 * ) M3_M2 ;/' \
+             "$out/routes.def")
+  if [[ $(cat "$out/routes_fixed.def") != "$want" ]]; then
+    ko "asic-route-repair" "unexpected output: $(diff <(echo "$want") "$out/routes_fixed.def" | head -n 6 | tr '\n' ' ')"
+  elif [[ $(grep -c '^repaired:' "$out/routes.log") != 3 ]] || ! grep -q '^not repaired: box 100 100 120 120$' "$out/routes.log"; then
+    ko "asic-route-repair" "log: $(tr '\n' ' ' <"$out/routes.log")"
+  else
+    ok "asic-route-repair: offset tap, narrow neck and pin gap mended at their boxes, the same defect without a box left, a box without a defect listed"
+  fi
+else
+  ko "asic-route-repair" "refused: $(cat "$out/routes.log")"
+fi
+if grep -v '^TRACKS' "$out/routes.def" >"$out/routes_notracks.def" &&
+   ! awk -v boxes="$rb" -f syn/asic/repair_routes.awk "$out/routes_notracks.def" "$out/routes_notracks.def" >/dev/null 2>"$out/routes_bad.log" &&
+   grep -q "routes_notracks.def: no TRACKS for metal1 and metal2" "$out/routes_bad.log"; then
+  ok "asic-route-repair-refuses: a DEF without routing tracks stops it, naming the file"
+else
+  ko "asic-route-repair-refuses" "$(cat "$out/routes_bad.log")"
 fi
