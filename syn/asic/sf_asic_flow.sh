@@ -145,8 +145,7 @@ stage_synth() {
   rec cells.synth "$(grep -c '^\.gate' "$blif")"
 }
 
-# grow_pins DEF: I/O pins below the minimum area grow along their layer, away from the core
-# (grow_pads.awk; the inner end stays, so no grown pin nears a neighbouring via; qflow draws them
+# grow_pins DEF: I/O pins below the minimum area grow like the via pads (qflow draws them
 # one wire width square); done on the placed DEF for the router and again on the routed
 # one, whose pins qrouter writes back at their old size.
 grow_pins() {

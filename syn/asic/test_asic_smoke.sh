@@ -8,7 +8,7 @@
 # repair (syn/asic/drop_dangling_vias.awk) on a small routed DEF, and its refusal, the
 # placement's row-grid guard (syn/asic/rows_on_grid.awk) on rows on and off the grid, and
 # the RC-to-SPEF converter (syn/asic/rc2spef.c, built with ASan and UBSan) on a small .rc,
-# and its refusals, the I/O pins grown away from the core (syn/asic/grow_pads.awk), and
+# and its refusals, the I/O pins grown to the minimum area (syn/asic/grow_pads.awk), and
 # the drc stage's route repairs (syn/asic/repair_routes.awk) and their refusal.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -179,37 +179,25 @@ if [[ -x $out/rc2spef ]]; then
   fi
 fi
 
-# The I/O pins grown to the minimum area (OSU 0.18 um: 0.2 um^2, pins 0.3 x 0.3 um -> 0.68 um
-# long) away from the core: left and right pins on metal3 (horizontal) outwards in x, bottom
-# and top pins on metal2 (vertical) outwards in y, the inner end kept; a pin in another
-# orientation than N is refused.
+# The I/O pins grown to the minimum area along their layer about their centre (OSU 0.18 um:
+# 0.2 um^2, pins 0.3 x 0.3 um -> 0.68 um long): pins on metal3 (horizontal) in x, on metal2
+# (vertical) in y; a second pass changes nothing.
 lef018=/usr/share/qflow/tech/osu018/osu018_stdcells.lef
-pins_def() { # ORIENT
-  echo "UNITS DISTANCE MICRONS 100 ;"; echo "DIEAREA ( -320 -300 ) ( 10000 8000 ) ;"; echo "PINS 4 ;"
-  local p
-  for p in "l metal3 -240 4000 $1" "r metal3 9920 4000 N" "b metal2 5000 -260 N" "t metal2 5000 8000 N"; do
-    set -- $p
-    echo "- $1 + NET $1"; echo "  + LAYER $2 ( -15 -15 ) ( 15 15 )"; echo "  + PLACED ( $3 $4 ) $5 ;"
-  done
-  echo "END PINS"
-}
-pins_def N >"$out/pins.def"
-pins_def FS >"$out/pins_fs.def"
+{ echo "UNITS DISTANCE MICRONS 100 ;"; echo "PINS 2 ;"
+  echo "- l + NET l"; echo "  + LAYER metal3 ( -15 -15 ) ( 15 15 )"; echo "  + PLACED ( -240 4000 ) N ;"
+  echo "- b + NET b"; echo "  + LAYER metal2 ( -15 -15 ) ( 15 15 )"; echo "  + PLACED ( 5000 -260 ) N ;"
+  echo "END PINS"; } >"$out/pins.def"
 if ! awk -v a=0.2 -f syn/asic/grow_pads.awk "$lef018" "$out/pins.def" >"$out/pins_grown.def" 2>"$out/pins.log"; then
-  ko "asic-pins-grow-outwards" "refused: $(cat "$out/pins.log")"
+  ko "asic-pins-grow" "refused: $(cat "$out/pins.log")"
 else
   got=$(grep -- '+ LAYER' "$out/pins_grown.def" | tr -s ' ' | tr '\n' '|')
-  want=' + LAYER metal3 ( -53 -15 ) ( 15 15 )| + LAYER metal3 ( -15 -15 ) ( 53 15 )| + LAYER metal2 ( -15 -53 ) ( 15 15 )| + LAYER metal2 ( -15 -15 ) ( 15 53 )|'
+  want=' + LAYER metal3 ( -34 -15 ) ( 34 15 )| + LAYER metal2 ( -15 -34 ) ( 15 34 )|'
   if [[ $got != "$want" ]]; then
-    ko "asic-pins-grow-outwards" "pins as grown: $got"
+    ko "asic-pins-grow" "pins as grown: $got"
   elif ! awk -v a=0.2 -f syn/asic/grow_pads.awk "$lef018" "$out/pins_grown.def" | cmp -s - "$out/pins_grown.def"; then
-    ko "asic-pins-grow-outwards" "growing the grown pins again changed them"
-  elif msg=$(awk -v a=0.2 -f syn/asic/grow_pads.awk "$lef018" "$out/pins_fs.def" 2>&1 >/dev/null); then
-    ko "asic-pins-grow-outwards" "a pin placed FS was accepted"
-  elif [[ $msg != *"pins_fs.def:6: pin placed FS, only N is handled" ]]; then
-    ko "asic-pins-grow-outwards" "refused FS for another reason: $msg"
+    ko "asic-pins-grow" "growing the grown pins again changed them"
   else
-    ok "asic-pins-grow-outwards: each side's pin grown away from the core to 0.68 um, a second pass changes nothing, a pin placed FS refused"
+    ok "asic-pins-grow: a metal3 pin grown in x and a metal2 pin in y to 0.68 um about their centre, a second pass changes nothing"
   fi
 fi
 
