@@ -14,8 +14,12 @@
 #                the wire is narrower than both (a notch); the stub is drawn W wide from the
 #                via to the pin, ( X YV ) ( * Y ).
 #   pin gap      a net's first wire starting beside its I/O pin on the pin's layer, on the
-#                pin's line but off it (0 < distance < 2 tracks): the wire starts at the
-#                pin's centre.
+#                pin's line but outside its rectangle (less than 2 tracks from its centre):
+#                the wire starts at the pin's centre.
+#   via by a pin a via ending a wire within 2 metal2 tracks of another net's I/O pin, where
+#                the net goes on from the via in one straight wire to a via up: the wire
+#                below is carried on to that point and the two vias stacked there, so the
+#                via pad leaves the pin.
 #
 # A box with no such defect within 1 um (100 DEF units at 100 per um) is left, and listed on
 # stderr as "not repaired"; each repair is listed as "repaired: KIND net NET at X Y".
@@ -45,7 +49,7 @@ FNR == NR {
   if ($1 == "PINS") sect = "p"; else if ($1 == "NETS") sect = "n"; else if ($1 == "SPECIALNETS") sect = "s"
   if ($1 == "END") sect = ""
   if (sect == "p" && $1 == "-") pinname = $2
-  if (sect == "p" && $2 == "LAYER") pinlay[pinname] = $3
+  if (sect == "p" && $2 == "LAYER") { pinlay[pinname] = $3; prx1[pinname] = $5; pry1[pinname] = $6; prx2[pinname] = $9; pry2[pinname] = $10 }
   if (sect == "p" && $2 == "PLACED") { pinx[pinname] = $4; piny[pinname] = $5 }
   if (sect != "" && sect != "p" && $1 == "-") { net = $2; first = 1 }
   if (sect == "n" && ($1 == "+" || $1 == "NEW")) {
@@ -59,7 +63,14 @@ FNR == NR {
     }
     if (lay == "metal2") { nm = ++nm2[net]; ML[net, nm] = FNR; MX[net, nm] = PX[1]; MY[net, nm] = PY[1] }
     if (first && (net in pinlay) && lay == pinlay[net]) { firstline[net] = FNR; fx[net] = PX[1]; fy[net] = PY[1] }
+    # a wire ending in a via, then one straight wire from that via on its upper layer to a via
+    if (!first && prevnet == net && prevvia != "" && k == 2 && v != "" && PX[1] == prevx && PY[1] == prevy &&
+        lay == "metal" substr(prevvia, 2, 1)) {
+      nslide++; SLA[nslide] = prevline; SLB[nslide] = FNR; SLN[nslide] = net
+      SLX[nslide] = prevx; SLY[nslide] = prevy; SLX2[nslide] = PX[2]; SLY2[nslide] = PY[2]
+    }
     first = 0
+    prevnet = net; prevline = FNR; prevvia = ($NF == ";") ? "" : v; prevx = PX[k]; prevy = PY[k]
   }
   if (sect == "s" && $1 == "+" && $2 == "ROUTED" && $3 == "metal1" && pts() == 1 && $NF == ";") {
     np = ++npt[net]; PL[net, np] = FNR; PTX[net, np] = PX[1]; PTY[net, np] = PY[1]; PW[net, np] = $4
@@ -94,10 +105,18 @@ FNR == 1 {
   for (net in firstline) {
     x = fx[net]; y = fy[net]; px = pinx[net]; py = piny[net]
     d = (x - px) ^ 2 + (y - py) ^ 2
-    if ((x == px || y == py) && d > 0 && d < (2 * pitch1) ^ 2 && near(x, y)) {
+    inside = (x >= px + prx1[net] && x <= px + prx2[net] && y >= py + pry1[net] && y <= py + pry2[net])
+    if ((x == px || y == py) && !inside && d < (2 * pitch1) ^ 2 && near(x, y)) {
       startfix[firstline[net]] = px " " py
       print "repaired: pin gap net " net " at " x " " y > "/dev/stderr"
     }
+  }
+  for (i = 1; i <= nslide; i++) {
+    x = SLX[i]; y = SLY[i]; hit = 0
+    for (pn in pinx) if (pn != SLN[i] && (pinx[pn] - x) ^ 2 + (piny[pn] - y) ^ 2 < (2 * pitch2) ^ 2) hit = 1
+    if (!hit || !near(x, y)) continue
+    slideto[SLA[i]] = SLX2[i] " " SLY2[i]; slidefrom[SLB[i]] = SLX2[i] " " SLY2[i]
+    print "repaired: via by a pin net " SLN[i] " at " x " " y > "/dev/stderr"
   }
   for (i = 1; i <= nb; i++) if (!used[i]) print "not repaired: box " B[i] > "/dev/stderr"
 }
@@ -113,6 +132,14 @@ FNR == 1 {
   out(); next
 }
 (FNR in ptfix) { print ptfix[FNR]; next }
+(FNR in slideto) {  # "... VIA" -> "... ( X2 Y2 ) VIA"
+  split(slideto[FNR], r, " "); $NF = "( " r[1] " " r[2] " ) " $NF
+  out(); next
+}
+(FNR in slidefrom) {  # "NEW metalN ( X Y ) ( X2 Y2 ) VIA" -> "NEW metalN ( X2 Y2 ) VIA"
+  split(slidefrom[FNR], r, " "); v = endvia(); semi = ($NF == ";") ? " ;" : ""
+  print ($1 == "NEW" ? "  NEW " $2 : "+ ROUTED " $3) " ( " r[1] " " r[2] " ) " v semi; next
+}
 (FNR in startfix) {
   split(startfix[FNR], r, " ")
   for (f = 1; f <= NF; f++) if ($f == "(") break

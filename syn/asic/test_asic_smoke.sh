@@ -203,19 +203,22 @@ fi
 
 # The route repairs of the drc stage (repair_routes.awk) on a small routed DEF: an offset tap
 # (the via moves one metal2 track towards the pin, the metal2 wire starts at it), a narrow
-# neck (the stub drawn from the via to the pin), a pin gap (the wire starts at the pin); a
-# defect with no error box near it stays; a box with no defect is listed; a DEF without
-# tracks is refused.
+# neck (the stub drawn from the via to the pin), a pin gap (the wire starts at the pin), a
+# via beside another net's pin (carried on to the next via, stacked there); a defect with no
+# error box near it stays; a box with no defect is listed; a DEF without tracks is refused.
 cat >"$out/routes.def" <<'D'
 UNITS DISTANCE MICRONS 100 ;
 TRACKS Y 0 DO 100 STEP 200 LAYER metal1 ;
 TRACKS X -480 DO 100 STEP 160 LAYER metal2 ;
-PINS 1 ;
+PINS 2 ;
 - p + NET p
   + LAYER metal3 ( -30 -30 ) ( 30 30 )
   + PLACED ( 9000 9000 ) N ;
+- q + NET q
+  + LAYER metal3 ( -30 -30 ) ( 30 30 )
+  + PLACED ( 1000 5000 ) N ;
 END PINS
-NETS 4 ;
+NETS 5 ;
 - t
   ( DFFPOSX1_1 Q ) ( INVX1_1 A )
 + ROUTED metal1 ( 5600 1490 ) ( 5280 * ) M2_M1 
@@ -231,25 +234,32 @@ NETS 4 ;
 - p
   ( PIN p ) ( BUFX2_1 Y )
 + ROUTED metal3 ( 9000 8910 ) ( * 8800 ) ( 8000 * ) M3_M2 ;
+- v
+  ( INVX1_4 A ) ( INVX1_5 Y )
++ ROUTED metal3 ( 700 4800 ) ( * 5000 ) M4_M3 
+  NEW metal4 ( 700 5000 ) ( 860 * ) M5_M4 
+  NEW metal5 ( 860 5000 ) ( * 6000 ) ;
 END NETS
 SPECIALNETS 1 ;
 - k
 + ROUTED metal1 80 ( 7840 8080 ) ;
 END SPECIALNETS
 D
-rb="5240 1450 5320 1530;7800 8080 7810 8100;8990 8940 9010 8960;100 100 120 120"
+rb="5240 1450 5320 1530;7800 8080 7810 8100;8990 8940 9010 8960;720 4980 730 5020;100 100 120 120"
 if awk -v boxes="$rb" -f syn/asic/repair_routes.awk "$out/routes.def" "$out/routes.def" >"$out/routes_fixed.def" 2>"$out/routes.log"; then
   want=$(sed -e 's/^+ ROUTED metal1 ( 5600 1490 ) ( 5280 \* ) M2_M1 $/+ ROUTED metal1 ( 5600 1490 ) ( 5440 * ) M2_M1/' \
              -e 's/^  NEW metal2 ( 5280 1400 ) ( \* 600 ) M3_M2 ;$/  NEW metal2 ( 5440 1490 ) ( 5280 * ) ( * 600 ) M3_M2 ;/' \
              -e 's/^+ ROUTED metal1 80 ( 7840 8080 ) ;$/+ ROUTED metal1 80 ( 7840 8000 ) ( * 8080 ) ;/' \
              -e 's/^+ ROUTED metal3 ( 9000 8910 ) ( \* 8800 ) ( 8000 \* ) M3_M2 ;$/+ ROUTED metal3 ( 9000 9000 ) ( * 8800 ) ( 8000 * ) M3_M2 ;/' \
+             -e 's/^+ ROUTED metal3 ( 700 4800 ) ( \* 5000 ) M4_M3 $/+ ROUTED metal3 ( 700 4800 ) ( * 5000 ) ( 860 5000 ) M4_M3/' \
+             -e 's/^  NEW metal4 ( 700 5000 ) ( 860 \* ) M5_M4 $/  NEW metal4 ( 860 5000 ) M5_M4/' \
              "$out/routes.def")
   if [[ $(cat "$out/routes_fixed.def") != "$want" ]]; then
     ko "asic-route-repair" "unexpected output: $(diff <(echo "$want") "$out/routes_fixed.def" | head -n 6 | tr '\n' ' ')"
-  elif [[ $(grep -c '^repaired:' "$out/routes.log") != 3 ]] || ! grep -q '^not repaired: box 100 100 120 120$' "$out/routes.log"; then
+  elif [[ $(grep -c '^repaired:' "$out/routes.log") != 4 ]] || ! grep -q '^not repaired: box 100 100 120 120$' "$out/routes.log"; then
     ko "asic-route-repair" "log: $(tr '\n' ' ' <"$out/routes.log")"
   else
-    ok "asic-route-repair: offset tap, narrow neck and pin gap mended at their boxes, the same defect without a box left, a box without a defect listed"
+    ok "asic-route-repair: offset tap, narrow neck, pin gap and via by a pin mended at their boxes, the same defect without a box left, a box without a defect listed"
   fi
 else
   ko "asic-route-repair" "refused: $(cat "$out/routes.log")"
