@@ -144,7 +144,7 @@ c_drc() {
   r=$(sed -n 's/^drc_errors_routed=//p' "$R/$1/result.txt" | tail -n 1)
   m=$(sed -n 's/^drc_routes_repaired=//p' "$R/$1/result.txt" | tail -n 1)
   if [[ -n $r ]]; then
-    echo "$(get "$1" drc_errors) (as routed $r; $(get "$1" drc_vias_dropped) lone metal1 vias dropped${m:+, $m route defects mended})"
+    echo "$(get "$1" drc_errors) (as routed $r; lone metal1 vias dropped: $(get "$1" drc_vias_dropped)${m:+; route defects mended: $m})"
   else get "$1" drc_errors; fi
 }
 c_lvs() { echo "$(get "$1" lvs) ($(get "$1" lvs_errors) errors)"; }
