@@ -306,7 +306,8 @@ stage_drc() {
   # What the router leaves and magic finds, mended in the routed DEF (the original stays
   # as TOP_routed.def), and the layout made and checked again: lone metal1 via pads
   # (drop_dangling_vias.awk, at the metal1 minimum-area errors) and qrouter's spacing
-  # defects at the spacing errors (repair_routes.awk: offset taps, narrow necks, pin gaps).
+  # defects at the spacing errors (repair_routes.awk: offset taps, narrow necks, pin gaps,
+  # vias by a pin).
   local nv nr boxes
   nv=$(wc -l <"$out/drc_m1area.txt")
   boxes=$(awk '/ spacing/ { printf "%s%s %s %s %s", (n++ ? ";" : ""), $1, $2, $3, $4 }' "$out/drc_boxes.txt")
