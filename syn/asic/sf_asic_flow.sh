@@ -265,39 +265,37 @@ stage_sta() {
   rec time.sta $((SECONDS - t0))
 }
 
-# drc_run: the layout from the routed DEF (qflow migrate), magic's DRC count -> $drc_n,
-# and when it is not 0 where and why: magic's rules and counts (OUT/drc_why.txt), every
-# error box in DEF units ("X1 Y1 X2 Y2 rule" a line, OUT/drc_boxes.txt) and the centres of
-# the metal1 minimum-area errors ("X Y" a line, OUT/drc_m1area.txt)
+# drc_run: the layout from the routed DEF (qflow migrate), then one magic run: its DRC count
+# -> $drc_n, and when it is not 0 where and why: magic's rules and counts
+# (OUT/drc_why.txt), every error box in DEF units ("X1 Y1 X2 Y2 rule" a line,
+# OUT/drc_boxes.txt) and the centres of the metal1 minimum-area errors ("X Y" a line,
+# OUT/drc_m1area.txt). Errors are recorded, not fatal: the later stages still run (LVS,
+# GDS, picture), and the flow fails at its end.
 drc_run() {
   run_qflow migrate migrate migrate
-  # qflow's drc step exits non-zero when magic finds errors; the count is recorded, the
-  # later stages still run (LVS, GDS, picture), and the flow fails at its end.
-  local t0=$SECONDS
-  (cd "$out" && nice qflow drc -T "$tech" "$top") >"$log/drc.out" 2>&1 || true
-  rec time.drc $((SECONDS - t0))
-  drc_n=$(sed -n 's/^drc = *\([0-9][0-9]*\).*/\1/p' "$log/drc.log" | tail -n 1)
-  [[ -n $drc_n ]] || die "drc: no DRC count in $log/drc.log"
-  : >"$out/drc_why.txt"
-  : >"$out/drc_boxes.txt"
-  : >"$out/drc_m1area.txt"
-  [[ $drc_n == 0 ]] && return
-  local units
+  local t0=$SECONDS units lef=$techdir/${tech}_stdcells.lef
+  [[ $MIN_AREA_UM2 != 0 ]] && lef=$out/tech/${tech}_stdcells.lef
   units=$(awk '$1 == "UNITS" && $2 == "DISTANCE" { print $4; exit }' "$out/layout/$top.def")
   [[ -n $units ]] || die "drc: no UNITS DISTANCE in $out/layout/$top.def"
-  { echo "lef read $(sed -n 's/^lef read //p' "$out/layout/run_drc_$top.tcl" | head -n 1)"
+  { echo "lef read $lef"
     echo "load $top"; echo "drc on"; echo "select top cell"; echo "expand"; echo "drc check"; echo "drc catchup"
+    echo 'puts "drc = [drc list count total]"'
     echo "set u [expr {[cif scale out] * $units}]"
     echo 'foreach {why boxes} [drc listall why] {'
     echo '  puts "DRC: $why: [llength $boxes] boxes, first [lrange $boxes 0 3]"'
     echo '  foreach b $boxes { lassign $b x1 y1 x2 y2'
     echo '    puts "BOX: [expr {round($x1 * $u)}] [expr {round($y1 * $u)}] [expr {round($x2 * $u)}] [expr {round($y2 * $u)}] $why" }'
     echo '}'
-    echo "quit"; } >"$out/layout/drc_why.tcl"
-  (cd "$out/layout" && nice magic -dnull -noconsole drc_why.tcl) >"$log/drc_why.out" 2>&1 || true
-  grep '^DRC:' "$log/drc_why.out" >"$out/drc_why.txt" || true
-  sed -n 's/^BOX: //p' "$log/drc_why.out" >"$out/drc_boxes.txt"
+    echo "quit"; } >"$out/layout/drc_$top.tcl"
+  (cd "$out/layout" && nice magic -dnull -noconsole "drc_$top.tcl") >"$log/drc.log" 2>&1 \
+    || die "drc: magic failed; see $log/drc.log"
+  rec time.drc $((SECONDS - t0))
+  drc_n=$(sed -n 's/^drc = *\([0-9][0-9]*\).*/\1/p' "$log/drc.log" | tail -n 1)
+  [[ -n $drc_n ]] || die "drc: no DRC count in $log/drc.log"
+  grep '^DRC:' "$log/drc.log" >"$out/drc_why.txt" || true
+  sed -n 's/^BOX: //p' "$log/drc.log" >"$out/drc_boxes.txt"
   awk '/ Metal1 area/ { printf "%d %d\n", ($1 + $3) / 2, ($2 + $4) / 2 }' "$out/drc_boxes.txt" >"$out/drc_m1area.txt"
+  [[ $drc_n == 0 || -s $out/drc_boxes.txt ]] || die "drc: magic counted $drc_n errors but listed no box; see $log/drc.log"
 }
 
 stage_drc() {
