@@ -373,6 +373,15 @@ static double take_value(rcnet *n, const char *what)
     return v;
 }
 
+/* A receiver of the net: its SPEF name (copied) and kind ('P' a port, 'I' an instance pin). */
+static void add_receiver(rcnet *n, const char *name, char kind)
+{
+    if (n->rcv.n == n->rk_cap)
+        n->rcv_kind = xrealloc(n->rcv_kind, n->rk_cap = n->rk_cap ? 2 * n->rk_cap : 256);
+    n->rcv_kind[n->rcv.n] = kind;
+    vec_push(&n->rcv, xstrndup(name, strlen(name)));
+}
+
 /* The node's own name: its new receiver pin, or NET:K for a wire node (a stub that names
  * a pin already met, or ERROR, stays wire). */
 static char *node_name(rcnet *n, int *is_error)
@@ -389,10 +398,7 @@ static char *node_name(rcnet *n, int *is_error)
             char k;
             set_add(&n->seen, nx, strlen(nx));
             me = pin(nx, &k, n->rc, n->lineno);
-            if (n->rcv.n == n->rk_cap)
-                n->rcv_kind = xrealloc(n->rcv_kind, n->rk_cap = n->rk_cap ? 2 * n->rk_cap : 256);
-            n->rcv_kind[n->rcv.n] = k;
-            vec_push(&n->rcv, xstrndup(me, strlen(me)));
+            add_receiver(n, me, k);
         }
     }
     if (!me) {
@@ -460,10 +466,7 @@ static int port_at_stub(rcnet *n, long nrcv)
     char *old = xstrndup(n->cap_name.v[n->err_node], strlen(n->cap_name.v[n->err_node]));
     rename_node(n, old, n->net);
     free(old);
-    if (n->rcv.n == n->rk_cap)
-        n->rcv_kind = xrealloc(n->rcv_kind, n->rk_cap = n->rk_cap ? 2 * n->rk_cap : 256);
-    n->rcv_kind[n->rcv.n] = 'P';
-    vec_push(&n->rcv, xstrndup(n->net, l));
+    add_receiver(n, n->net, 'P');
     n->nport_at_stub++;
     n->nstub--;
     return 1;

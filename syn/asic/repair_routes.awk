@@ -37,6 +37,11 @@ function pts(    f, k) {  # the points of the current statement into PX[1..], PY
   return k
 }
 function out() { print (($1 == "NEW") ? "  " : "") $0 }
+function set_first(x, y,    f) {  # the statement's first point set to (x, y); returns the field of its "("
+  for (f = 1; f <= NF; f++) if ($f == "(") break
+  $(f + 1) = x; $(f + 2) = y
+  return f
+}
 function endvia(    t) { t = $NF; if (t == ";") t = $(NF - 1); return (t ~ /^M[0-9]_M[0-9]$/) ? t : "" }
 BEGIN {
   nb = split(boxes, B, ";")
@@ -127,8 +132,7 @@ FNR == 1 {
 }
 (FNR in m2fix) {  # "NEW metal2 ( XV YG ) REST" -> "NEW metal2 ( XN YO ) ( XV * ) REST"
   split(m2fix[FNR], r, " ")
-  for (f = 1; f <= NF; f++) if ($f == "(") break
-  $(f + 1) = r[1]; $(f + 2) = r[2]; $(f + 3) = ") ( " r[3] " * )"
+  f = set_first(r[1], r[2]); $(f + 3) = ") ( " r[3] " * )"
   out(); next
 }
 (FNR in ptfix) { print ptfix[FNR]; next }
@@ -142,8 +146,7 @@ FNR == 1 {
 }
 (FNR in startfix) {
   split(startfix[FNR], r, " ")
-  for (f = 1; f <= NF; f++) if ($f == "(") break
-  $(f + 1) = r[1]; $(f + 2) = r[2]
+  set_first(r[1], r[2])
   out(); next
 }
 { print }

@@ -60,6 +60,8 @@ rec() {
   [[ -f $res ]] && { grep -v "^$1=" "$res" >"$res.tmp" || true; mv "$res.tmp" "$res"; }
   echo "$1=$2" >>"$res"
 }
+# val KEY [FILE]: the value of KEY in FILE (default result.txt), empty when it has none
+val() { sed -n "s/^$1=//p" "${2:-$res}" | tail -n 1; }
 # rec_file FILE: every KEY=VALUE line of FILE through rec
 rec_file() {
   local k v
@@ -217,7 +219,7 @@ cell_stats() {
   die=$(awk -v u="$units" '$1 == "DIEAREA" { printf "%.1f %.1f", ($7 - $3) / u, ($8 - $4) / u }' "$def")
   [[ -n $die ]] || die "no DIEAREA in $def"
   rec die_um "$die"
-  rec utilisation "$(awk -v d="$die" -v a="$(sed -n 's/^area_cells=//p' "$out/cells.txt")" \
+  rec utilisation "$(awk -v d="$die" -v a="$(val area_cells "$out/cells.txt")" \
     'BEGIN { split(d, x, " "); printf "%.3f", a / (x[1] * x[2]) }')"
 }
 
@@ -258,9 +260,9 @@ stage_sta() {
       || die "sta: OpenSTA (capacitance what-if) failed; see $log/signoff_capx.out"
     "$here/signoff_parse.sh" "$log/signoff_capx.out" "$PERIOD_NS" >"$out/signoff_capx.txt" \
       || die "sta: incomplete report $log/signoff_capx.out"
-    rec capx_wns_ns "$(sed -n 's/^wns_ns=//p' "$out/signoff_capx.txt")"
-    rec capx_fmax_mhz "$(sed -n 's/^fmax_mhz=//p' "$out/signoff_capx.txt")"
-    rec capx_whs_reg2reg_ns "$(sed -n 's/^whs_reg2reg_ns=//p' "$out/signoff_capx.txt")"
+    rec capx_wns_ns "$(val wns_ns "$out/signoff_capx.txt")"
+    rec capx_fmax_mhz "$(val fmax_mhz "$out/signoff_capx.txt")"
+    rec capx_whs_reg2reg_ns "$(val whs_reg2reg_ns "$out/signoff_capx.txt")"
   fi
   rec time.sta $((SECONDS - t0))
 }
@@ -325,11 +327,11 @@ stage_drc() {
     nr=$(grep -c '^repaired:' "$log/repair_routes.log" || true)
     rec drc_routes_repaired "$nr"
     local tm td
-    tm=$(sed -n 's/^time.migrate=//p' "$res"); td=$(sed -n 's/^time.drc=//p' "$res")
+    tm=$(val time.migrate); td=$(val time.drc)
     drc_run
     # the stages' times: both passes
-    rec time.migrate $((tm + $(sed -n 's/^time.migrate=//p' "$res")))
-    rec time.drc $((td + $(sed -n 's/^time.drc=//p' "$res")))
+    rec time.migrate $((tm + $(val time.migrate)))
+    rec time.drc $((td + $(val time.drc)))
   fi
   rec drc_errors "$drc_n"
   [[ $drc_n == 0 ]] || drc_failed=$drc_n
