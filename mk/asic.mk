@@ -45,8 +45,8 @@ $(ASIC_OUT)/osu018.done: $(ASIC_DEPS) $(ASIC_RC2SPEF) | deps-asic $(ASIC_OUT)/os
 	@touch $@
 $(ASIC_TECHS:%=asic-%): asic-%: $(ASIC_OUT)/%.done
 
-# Gate-level replays of the vector sets on the flows' netlists (about half an hour of CPU
-# a netlist). prod_w16r1 holds every chip set line for line (chip_w16r1, scene_default,
+# Gate-level replays of the vector sets on the flows' netlists (5-15 minutes
+# a netlist here). prod_w16r1 holds every chip set line for line (chip_w16r1, scene_default,
 # then the stuck-at top-up), and is replayed with the RTL beside the netlist (lockstep:
 # the RTL against exp.hex, the gates against the RTL on every output of every cycle, X
 # included), so every set's every compared bit is checked on the gates; the gates alone
