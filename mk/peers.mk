@@ -1,6 +1,6 @@
 # peers.mk — `make bench-peers`: the ray caster against VTK's fixed-point ray caster
 # and VolPack's shear-warp on one workload (docs/renderer.md, "Against VTK and VolPack").
-# Not in `make test`: it installs the peers and takes minutes.
+# Not in `make test`: it installs the peers and takes minutes (test-peers-inputs is).
 
 PEERS_DIR := $(BUILD)/peers
 PEERS_SF  := $(PEERS_DIR)/sf_peer
@@ -14,6 +14,17 @@ $(PEERS_SF): LAYER_INC := $(ALL_INC)
 $(PEERS_SF): bench/peers/sf_peer.c bench/peers/frame_times.h $(call libs_of,renderer) | deps-c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -o $@ $(filter-out %.h,$^) $(LDLIBS)
+
+# The harness under ASan and UBSan for its input checks (in `make test`; no peer needed)
+$(PEERS_SF)-san: LAYER_INC := $(ALL_INC)
+$(PEERS_SF)-san: bench/peers/sf_peer.c bench/peers/frame_times.h $(call libs_san_of,renderer) | deps-c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_SAN) -o $@ $(filter-out %.h,$^) $(LDLIBS)
+.PHONY: test-peers-inputs
+TESTS += test-peers-inputs
+test-peers-inputs: $(PEERS_SF)-san
+	@tests/test_peers_inputs.sh $(PEERS_SF)-san
+HELP_LINES += "make test-peers-inputs       the peer harness's case and frame checks (sanitized)"
 
 # VolPack's header predates prototypes-everywhere C: the harness is plain C11 with
 # the project's warnings, the library is Debian's static one.

@@ -14,21 +14,27 @@ typedef struct frame_times {
     int n, cap;
 } frame_times;
 
+/* Room for cap frames (cap >= 1); -1 for a cap below 1 or no memory. */
 static inline int frame_times_init(frame_times *ft, int cap)
 {
     ft->n = 0;
-    ft->cap = cap > 0 ? cap : 1;
+    ft->cap = cap;
+    ft->wall = ft->cpu = NULL;
+    if (cap < 1)
+        return -1;
     ft->wall = malloc((size_t)ft->cap * sizeof *ft->wall);
     ft->cpu = malloc((size_t)ft->cap * sizeof *ft->cpu);
     return ft->wall && ft->cpu ? 0 : -1;
 }
 
-static inline void frame_times_add(frame_times *ft, double wall_ms, double cpu_ms)
+/* One frame's times; -1 (nothing kept) when the cap frames are already held. */
+static inline int frame_times_add(frame_times *ft, double wall_ms, double cpu_ms)
 {
-    if (ft->n < ft->cap) {
-        ft->wall[ft->n] = wall_ms;
-        ft->cpu[ft->n++] = cpu_ms;
-    }
+    if (ft->n >= ft->cap)
+        return -1;
+    ft->wall[ft->n] = wall_ms;
+    ft->cpu[ft->n++] = cpu_ms;
+    return 0;
 }
 
 static int frame_times_cmp(const void *a, const void *b)

@@ -277,13 +277,20 @@ static int load_case(const char *base, pcase *pc)
     f = fopen(path, "r");
     if (!f)
         return fail("cannot read the cameras (NAME.cam)");
-    while (pc->ncam < 400) {
-        sf_camera *c = &pc->cam[pc->ncam];
-        memset(c, 0, sizeof *c);
-        if (fscanf(f, "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &c->eye[0], &c->eye[1], &c->eye[2], &c->target[0],
-                   &c->target[1], &c->target[2], &c->up[0], &c->up[1], &c->up[2], &c->view_height) != 10)
+    for (;;) {
+        sf_camera c;
+        memset(&c, 0, sizeof c);
+        int got = fscanf(f, "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &c.eye[0], &c.eye[1], &c.eye[2], &c.target[0],
+                         &c.target[1], &c.target[2], &c.up[0], &c.up[1], &c.up[2], &c.view_height);
+        if (got == EOF)
             break;
-        pc->ncam++;
+        if (got != 10 || pc->ncam == (int)(sizeof pc->cam / sizeof pc->cam[0])) {
+            fclose(f);
+            fprintf(stderr, "sf_peer: %s: camera %d: %s\n", path, pc->ncam + 1,
+                    got != 10 ? "not 10 numbers" : "more cameras than the 400 a case may hold");
+            return 1;
+        }
+        pc->cam[pc->ncam++] = c;
     }
     fclose(f);
     return pc->ncam > 0 ? 0 : fail("no cameras in NAME.cam");
@@ -345,8 +352,11 @@ static int render(int argc, char **argv)
     static pcase pc;
     if (!cs || shade < 0 || threads < 1 || load_case(cs, &pc))
         return cs ? 1 : (usage(stderr), 2);
-    if (frames > pc.ncam - 1)
-        frames = pc.ncam - 1;
+    if (frames < 1 || frames > pc.ncam - 1) {
+        fprintf(stderr, "sf_peer: --frames %d: %s.cam has %d cameras (a warm-up frame and 1..%d timed)\n", frames, cs,
+                pc.ncam, pc.ncam - 1);
+        return 2;
+    }
     sf_tf tf;
     workload_tf(&tf);
     sf_render_opts o;
@@ -375,7 +385,8 @@ static int render(int argc, char **argv)
         if (i > 0) {
             sf_render_stats st;
             sf_renderer_stats(r, &st);
-            frame_times_add(&ft, t, ct);
+            if (frame_times_add(&ft, t, ct))
+                return fail("more timed frames than --frames");
             cpu_min = ct < cpu_min ? ct : cpu_min;
             sum.rays += st.rays;
             sum.samples += st.samples;

@@ -131,15 +131,25 @@ static int read_case(const char *cs, peer_case *pc)
     }
     snprintf(path, sizeof path, "%s.cam", cs);
     f = fopen(path, "r");
-    while (f && pc->ncam < 400) {
-        double *c = pc->cams[pc->ncam];
-        if (fscanf(f, "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &c[0], &c[1], &c[2], &c[3], &c[4], &c[5], &c[6], &c[7],
-                   &c[8], &c[9]) != 10)
-            break;
-        pc->ncam++;
+    if (!f) {
+        fprintf(stderr, "volpack_peer: cannot read %s\n", path);
+        return 1;
     }
-    if (f)
-        fclose(f);
+    for (;;) {
+        double c[10];
+        int got = fscanf(f, "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &c[0], &c[1], &c[2], &c[3], &c[4], &c[5], &c[6],
+                         &c[7], &c[8], &c[9]);
+        if (got == EOF)
+            break;
+        if (got != 10 || pc->ncam == (int)(sizeof pc->cams / sizeof pc->cams[0])) {
+            fclose(f);
+            fprintf(stderr, "volpack_peer: %s: camera %d: %s\n", path, pc->ncam + 1,
+                    got != 10 ? "not 10 numbers" : "more cameras than the 400 a case may hold");
+            return 1;
+        }
+        memcpy(pc->cams[pc->ncam++], c, sizeof c);
+    }
+    fclose(f);
     if (pc->ncam < 1) {
         fprintf(stderr, "volpack_peer: no cameras in %s\n", path);
         return 1;
@@ -285,8 +295,11 @@ int main(int argc, char **argv)
     static peer_case pc;
     if (read_case(argv[1], &pc))
         return 1;
-    if (frames > pc.ncam - 1)
-        frames = pc.ncam - 1;
+    if (frames < 1 || frames > pc.ncam - 1) {
+        fprintf(stderr, "volpack_peer: FRAMES %d: %s.cam has %d cameras (a warm-up frame and 1..%d timed)\n", frames,
+                argv[1], pc.ncam, pc.ncam - 1);
+        return 2;
+    }
     voxel *vox = malloc(pc.n * sizeof *vox);
     if (!vox)
         return 1;
@@ -306,7 +319,10 @@ int main(int argc, char **argv)
         if (render_frame(vpc, &pc, pc.cams[i], shade))
             return 1;
         if (i > 0)
-            frame_times_add(&ft, now_ms() - t1, clock_ms(CLOCK_PROCESS_CPUTIME_ID) - c1);
+            if (frame_times_add(&ft, now_ms() - t1, clock_ms(CLOCK_PROCESS_CPUTIME_ID) - c1)) {
+                fprintf(stderr, "volpack_peer: more timed frames than FRAMES\n");
+                return 1;
+            }
         if (in_list(saves, i) && save_ppm(save, i, img))
             return 1;
     }
