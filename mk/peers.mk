@@ -11,13 +11,13 @@ deps-peers:
 	@scripts/deps.sh peers
 
 $(PEERS_SF): LAYER_INC := $(ALL_INC)
-$(PEERS_SF): bench/peers/sf_peer.c bench/peers/frame_times.h $(call libs_of,renderer) | deps-c
+$(PEERS_SF): bench/peers/sf_peer.c bench/peers/frame_times.h bench/peers/peer_cameras.h $(call libs_of,renderer) | deps-c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -o $@ $(filter-out %.h,$^) $(LDLIBS)
 
 # The harness under ASan and UBSan for its input checks (in `make test`; no peer needed)
 $(PEERS_SF)-san: LAYER_INC := $(ALL_INC)
-$(PEERS_SF)-san: bench/peers/sf_peer.c bench/peers/frame_times.h $(call libs_san_of,renderer) | deps-c
+$(PEERS_SF)-san: bench/peers/sf_peer.c bench/peers/frame_times.h bench/peers/peer_cameras.h $(call libs_san_of,renderer) | deps-c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_SAN) -o $@ $(filter-out %.h,$^) $(LDLIBS)
 .PHONY: test-peers-inputs
@@ -28,7 +28,7 @@ HELP_LINES += "make test-peers-inputs       the peer harness's case and frame ch
 
 # VolPack's header predates prototypes-everywhere C: the harness is plain C11 with
 # the project's warnings, the library is Debian's static one.
-$(PEERS_VP): bench/peers/volpack_peer.c bench/peers/frame_times.h | deps-c deps-peers
+$(PEERS_VP): bench/peers/volpack_peer.c bench/peers/frame_times.h bench/peers/peer_cameras.h | deps-c deps-peers
 	@mkdir -p $(dir $@)
 	$(CC) $(CSTD) $(WARN) $(OPT) -o $@ $< -lvolpack -lm
 

@@ -31,6 +31,7 @@
 #include <time.h>
 
 #include "frame_times.h"
+#include "peer_cameras.h"
 #include "sf_render.h"
 #include "sf_resample.h"
 #include "sf_synth.h"
@@ -252,7 +253,7 @@ static int prep(int argc, char **argv)
 typedef struct pcase {
     sf_volume v;
     int ncam;
-    sf_camera cam[400];
+    sf_camera cam[PEER_CAMERAS_MAX];
 } pcase;
 
 static int load_case(const char *base, pcase *pc)
@@ -277,22 +278,22 @@ static int load_case(const char *base, pcase *pc)
     f = fopen(path, "r");
     if (!f)
         return fail("cannot read the cameras (NAME.cam)");
-    for (;;) {
-        sf_camera c;
-        memset(&c, 0, sizeof c);
-        int got = fscanf(f, "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &c.eye[0], &c.eye[1], &c.eye[2], &c.target[0],
-                         &c.target[1], &c.target[2], &c.up[0], &c.up[1], &c.up[2], &c.view_height);
-        if (got == EOF)
-            break;
-        if (got != 10 || pc->ncam == (int)(sizeof pc->cam / sizeof pc->cam[0])) {
-            fclose(f);
-            fprintf(stderr, "sf_peer: %s: camera %d: %s\n", path, pc->ncam + 1,
-                    got != 10 ? "not 10 numbers" : "more cameras than the 400 a case may hold");
-            return 1;
-        }
-        pc->cam[pc->ncam++] = c;
-    }
+    static double cams[PEER_CAMERAS_MAX][10];
+    pc->ncam = peer_cameras_read("sf_peer", f, path, cams);
     fclose(f);
+    if (pc->ncam < 0)
+        return 1;
+    for (int i = 0; i < pc->ncam; i++) {
+        const double *c = cams[i];
+        sf_camera *k = &pc->cam[i];
+        memset(k, 0, sizeof *k);
+        for (int j = 0; j < 3; j++) {
+            k->eye[j] = c[j];
+            k->target[j] = c[3 + j];
+            k->up[j] = c[6 + j];
+        }
+        k->view_height = c[9];
+    }
     return pc->ncam > 0 ? 0 : fail("no cameras in NAME.cam");
 }
 
@@ -352,11 +353,8 @@ static int render(int argc, char **argv)
     static pcase pc;
     if (!cs || shade < 0 || threads < 1 || load_case(cs, &pc))
         return cs ? 1 : (usage(stderr), 2);
-    if (frames < 1 || frames > pc.ncam - 1) {
-        fprintf(stderr, "sf_peer: --frames %d: %s.cam has %d cameras (a warm-up frame and 1..%d timed)\n", frames, cs,
-                pc.ncam, pc.ncam - 1);
+    if (peer_frames_check("sf_peer", "--frames", frames, cs, pc.ncam))
         return 2;
-    }
     sf_tf tf;
     workload_tf(&tf);
     sf_render_opts o;

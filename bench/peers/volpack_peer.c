@@ -31,6 +31,7 @@
 #include <volpack.h>
 
 #include "frame_times.h"
+#include "peer_cameras.h"
 
 #define IMG 512
 
@@ -102,7 +103,7 @@ typedef struct peer_case {
     size_t n;
     unsigned char *sc;
     int ncam;
-    double cams[400][10];
+    double cams[PEER_CAMERAS_MAX][10];
 } peer_case;
 
 static int read_case(const char *cs, peer_case *pc)
@@ -135,21 +136,10 @@ static int read_case(const char *cs, peer_case *pc)
         fprintf(stderr, "volpack_peer: cannot read %s\n", path);
         return 1;
     }
-    for (;;) {
-        double c[10];
-        int got = fscanf(f, "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &c[0], &c[1], &c[2], &c[3], &c[4], &c[5], &c[6],
-                         &c[7], &c[8], &c[9]);
-        if (got == EOF)
-            break;
-        if (got != 10 || pc->ncam == (int)(sizeof pc->cams / sizeof pc->cams[0])) {
-            fclose(f);
-            fprintf(stderr, "volpack_peer: %s: camera %d: %s\n", path, pc->ncam + 1,
-                    got != 10 ? "not 10 numbers" : "more cameras than the 400 a case may hold");
-            return 1;
-        }
-        memcpy(pc->cams[pc->ncam++], c, sizeof c);
-    }
+    pc->ncam = peer_cameras_read("volpack_peer", f, path, pc->cams);
     fclose(f);
+    if (pc->ncam < 0)
+        return 1;
     if (pc->ncam < 1) {
         fprintf(stderr, "volpack_peer: no cameras in %s\n", path);
         return 1;
@@ -295,11 +285,8 @@ int main(int argc, char **argv)
     static peer_case pc;
     if (read_case(argv[1], &pc))
         return 1;
-    if (frames < 1 || frames > pc.ncam - 1) {
-        fprintf(stderr, "volpack_peer: FRAMES %d: %s.cam has %d cameras (a warm-up frame and 1..%d timed)\n", frames,
-                argv[1], pc.ncam, pc.ncam - 1);
+    if (peer_frames_check("volpack_peer", "FRAMES", frames, argv[1], pc.ncam))
         return 2;
-    }
     voxel *vox = malloc(pc.n * sizeof *vox);
     if (!vox)
         return 1;
@@ -318,11 +305,10 @@ int main(int argc, char **argv)
         double t1 = now_ms(), c1 = clock_ms(CLOCK_PROCESS_CPUTIME_ID);
         if (render_frame(vpc, &pc, pc.cams[i], shade))
             return 1;
-        if (i > 0)
-            if (frame_times_add(&ft, now_ms() - t1, clock_ms(CLOCK_PROCESS_CPUTIME_ID) - c1)) {
-                fprintf(stderr, "volpack_peer: more timed frames than FRAMES\n");
-                return 1;
-            }
+        if (i > 0 && frame_times_add(&ft, now_ms() - t1, clock_ms(CLOCK_PROCESS_CPUTIME_ID) - c1)) {
+            fprintf(stderr, "volpack_peer: more timed frames than FRAMES\n");
+            return 1;
+        }
         if (in_list(saves, i) && save_ppm(save, i, img))
             return 1;
     }
